@@ -1,0 +1,13 @@
+# The algorithms. Plain structs in, plain structs out: no gRPC, no Protobuf, no SQLite here.
+add_library(semap_core STATIC
+  geometry/pose2.cc
+  sensors/frame_validation.cc
+  mapping/occupancy_grid.cc
+  mapping/map_render.cc
+  pipeline/site_pipeline.cc
+)
+target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(semap_core
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+semap_warnings(semap_core)

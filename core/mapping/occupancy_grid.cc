@@ -1,0 +1,170 @@
+#include "core/mapping/occupancy_grid.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace semap {
+namespace {
+
+constexpr float kUnobserved = std::numeric_limits<float>::quiet_NaN();
+
+int32_t FloorDiv(int32_t a, int32_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+OccupancyGrid::TileKey TileOf(const CellIndex& c) {
+  return {FloorDiv(c.x, OccupancyGrid::kTileSide), FloorDiv(c.y, OccupancyGrid::kTileSide)};
+}
+
+int OffsetInTile(const CellIndex& c, const OccupancyGrid::TileKey& t) {
+  return (c.y - t.ty * OccupancyGrid::kTileSide) * OccupancyGrid::kTileSide +
+         (c.x - t.tx * OccupancyGrid::kTileSide);
+}
+
+// Visits the cells a segment crosses, in order, from the cell of `from` up to but not
+// including the cell of `to` (Amanatides and Woo's traversal, exact for any direction).
+template <typename Visit>
+void TraverseCells(const Eigen::Vector2d& from, const Eigen::Vector2d& to, double resolution,
+                   Visit&& visit) {
+  const Eigen::Vector2d a = from / resolution, b = to / resolution;
+  CellIndex cell{static_cast<int32_t>(std::floor(a.x())), static_cast<int32_t>(std::floor(a.y()))};
+  const CellIndex last{static_cast<int32_t>(std::floor(b.x())),
+                       static_cast<int32_t>(std::floor(b.y()))};
+  const Eigen::Vector2d d = b - a;
+  const int step_x = d.x() > 0 ? 1 : -1, step_y = d.y() > 0 ? 1 : -1;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const double delta_x = d.x() != 0 ? std::abs(1.0 / d.x()) : kInf;
+  const double delta_y = d.y() != 0 ? std::abs(1.0 / d.y()) : kInf;
+  double t_x = d.x() != 0 ? ((step_x > 0 ? cell.x + 1 - a.x() : a.x() - cell.x) * delta_x) : kInf;
+  double t_y = d.y() != 0 ? ((step_y > 0 ? cell.y + 1 - a.y() : a.y() - cell.y) * delta_y) : kInf;
+  // The number of cells crossed is bounded by the Manhattan distance between end cells.
+  int remaining = std::abs(last.x - cell.x) + std::abs(last.y - cell.y);
+  while (remaining-- > 0 && !(cell == last)) {
+    visit(cell);
+    if (t_x < t_y) {
+      cell.x += step_x;
+      t_x += delta_x;
+    } else {
+      cell.y += step_y;
+      t_y += delta_y;
+    }
+  }
+}
+
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(const Options& options) : options_(options) {}
+
+float* OccupancyGrid::MutableCell(const CellIndex& cell) {
+  const TileKey key = TileOf(cell);
+  auto [it, inserted] = tiles_.try_emplace(key);
+  if (inserted) it->second.fill(kUnobserved);
+  return &it->second[OffsetInTile(cell, key)];
+}
+
+void OccupancyGrid::Update(const CellIndex& cell, float delta) {
+  const TileKey key = TileOf(cell);
+  auto& stamp = stamps_[key];
+  if (!stamp) stamp = std::make_unique<ScanStamp>();
+  const int offset = OffsetInTile(cell, key);
+  if (stamp->last_scan[offset] == scan_counter_) return;
+  stamp->last_scan[offset] = scan_counter_;
+  float* value = MutableCell(cell);
+  const float before = std::isnan(*value) ? 0.0f : *value;
+  *value = std::clamp(before + delta, options_.log_odds_min, options_.log_odds_max);
+  dirty_[key] = true;
+}
+
+void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan) {
+  ++scan_counter_;  // stamps start at 0, so the first scan is 1
+  const Pose2 map_from_sensor = map_from_robot * scan.sensor_pose;
+  const Eigen::Vector2d origin = map_from_sensor.translation();
+
+  // Returns first: a cell holding any return this scan is marked occupied, however many
+  // other beams pass through it.
+  std::vector<Eigen::Vector2d> ends;
+  std::vector<bool> is_return;
+  ends.reserve(scan.ranges.size());
+  is_return.reserve(scan.ranges.size());
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const float r = scan.ranges[i];
+    if (r < scan.range_min) continue;  // invalid reading: says nothing
+    const bool hit = scan.IsReturn(r);
+    const double reach = hit ? r : std::min<double>(scan.range_max, options_.no_return_clear_range_m);
+    if (!hit && reach <= 0.0) continue;
+    const double a = scan.BeamAngle(i);
+    const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * std::cos(a), reach * std::sin(a));
+    if (hit) Update(CellOf(end), options_.log_odds_hit);
+    ends.push_back(end);
+    is_return.push_back(hit);
+  }
+  for (std::size_t i = 0; i < ends.size(); ++i) {
+    TraverseCells(origin, ends[i], options_.resolution_m,
+                  [&](const CellIndex& cell) { Update(cell, options_.log_odds_miss); });
+    // A no-return beam also clears the cell it stops in.
+    if (!is_return[i]) Update(CellOf(ends[i]), options_.log_odds_miss);
+  }
+}
+
+float OccupancyGrid::LogOdds(const CellIndex& cell) const {
+  const TileKey key = TileOf(cell);
+  auto it = tiles_.find(key);
+  return it == tiles_.end() ? kUnobserved : it->second[OffsetInTile(cell, key)];
+}
+
+CellState OccupancyGrid::State(const CellIndex& cell) const {
+  const float l = LogOdds(cell);
+  if (std::isnan(l)) return CellState::kUnknown;
+  const float p = Probability(l);
+  if (p > options_.occupied_probability) return CellState::kOccupied;
+  if (p < options_.free_probability) return CellState::kFree;
+  return CellState::kUnknown;
+}
+
+CellIndex OccupancyGrid::CellOf(const Eigen::Vector2d& point) const {
+  return {static_cast<int32_t>(std::floor(point.x() / options_.resolution_m)),
+          static_cast<int32_t>(std::floor(point.y() / options_.resolution_m))};
+}
+
+Eigen::Vector2d OccupancyGrid::CellCorner(const CellIndex& cell) const {
+  return {cell.x * options_.resolution_m, cell.y * options_.resolution_m};
+}
+
+Eigen::Vector2d OccupancyGrid::CellCentre(const CellIndex& cell) const {
+  return CellCorner(cell) + Eigen::Vector2d::Constant(0.5 * options_.resolution_m);
+}
+
+std::optional<CellBounds> OccupancyGrid::ObservedBounds() const {
+  std::optional<CellBounds> bounds;
+  for (const auto& [key, cells] : tiles_) {
+    for (int i = 0; i < kTileCells; ++i) {
+      if (std::isnan(cells[i])) continue;
+      const CellIndex c{key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide};
+      if (!bounds) {
+        bounds = CellBounds{c, c};
+      } else {
+        bounds->min = {std::min(bounds->min.x, c.x), std::min(bounds->min.y, c.y)};
+        bounds->max = {std::max(bounds->max.x, c.x), std::max(bounds->max.y, c.y)};
+      }
+    }
+  }
+  return bounds;
+}
+
+std::size_t OccupancyGrid::ObservedCellCount() const {
+  std::size_t count = 0;
+  for (const auto& [key, cells] : tiles_) {
+    count += std::count_if(cells.begin(), cells.end(), [](float l) { return !std::isnan(l); });
+  }
+  return count;
+}
+
+std::vector<OccupancyGrid::TileKey> OccupancyGrid::TakeDirtyTiles() {
+  std::vector<TileKey> keys;
+  keys.reserve(dirty_.size());
+  for (const auto& [key, unused] : dirty_) keys.push_back(key);
+  dirty_.clear();
+  return keys;
+}
+
+void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) { tiles_[key] = cells; }
+
+}  // namespace semap

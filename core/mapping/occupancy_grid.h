@@ -1,0 +1,124 @@
+#ifndef SEMAP_CORE_MAPPING_OCCUPANCY_GRID_H_
+#define SEMAP_CORE_MAPPING_OCCUPANCY_GRID_H_
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/pose2.h"
+#include "core/sensors/sensor_frame.h"
+
+namespace semap {
+
+// Integer cell coordinates; cell (i, j) covers [i, i+1) x [j, j+1) times the resolution.
+struct CellIndex {
+  int32_t x = 0;
+  int32_t y = 0;
+  bool operator==(const CellIndex&) const = default;
+};
+
+// A rectangle of cells, both corners included.
+struct CellBounds {
+  CellIndex min;
+  CellIndex max;
+  int32_t width() const { return max.x - min.x + 1; }
+  int32_t height() const { return max.y - min.y + 1; }
+};
+
+enum class CellState : uint8_t { kUnknown, kFree, kOccupied };
+
+// A log-odds occupancy grid (Thrun, Burgard and Fox, Probabilistic Robotics, ch. 9) that
+// grows with the explored area: cells live in square tiles created on first touch, so a
+// map costs memory only where the robot has looked. Tiles are also the unit of
+// persistence; the grid remembers which changed since they were last taken.
+class OccupancyGrid {
+ public:
+  static constexpr int kTileSide = 64;  // cells; 3.2 m at 5 cm
+  static constexpr int kTileCells = kTileSide * kTileSide;
+
+  struct Options {
+    double resolution_m = 0.05;      // cell side; thesis 3.4.2 uses 5 cm
+    float log_odds_hit = 0.847f;     // log(0.7 / 0.3): a return makes a cell 70 % occupied
+    float log_odds_miss = -0.405f;   // log(0.4 / 0.6): a beam through it, 40 %
+    float log_odds_min = -4.0f;      // clamping keeps the map able to change its mind
+    float log_odds_max = 4.0f;
+    float occupied_probability = 0.65f;  // above: occupied (ROS map_server default)
+    float free_probability = 0.35f;      // below: free (two misses, no hit)
+    // How far a beam with no return (range >= range_max) clears the cells it crossed.
+    // Beyond a few metres a missing return says little (glass, black surfaces, beam
+    // divergence); 0 disables clearing on no-return beams.
+    double no_return_clear_range_m = 5.0;
+  };
+
+  // Tile coordinates: tile (tx, ty) holds cells [tx*64, tx*64+64) x [ty*64, ty*64+64).
+  struct TileKey {
+    int32_t tx = 0;
+    int32_t ty = 0;
+    bool operator==(const TileKey&) const = default;
+  };
+  struct TileKeyHash {
+    std::size_t operator()(const TileKey& k) const {
+      return std::hash<uint64_t>()((static_cast<uint64_t>(static_cast<uint32_t>(k.tx)) << 32) |
+                                   static_cast<uint32_t>(k.ty));
+    }
+  };
+  // Log-odds of each cell, row-major (y then x); NaN marks a cell never observed.
+  using TileCells = std::array<float, kTileCells>;
+
+  explicit OccupancyGrid(const Options& options);
+  OccupancyGrid(const OccupancyGrid&) = delete;
+  OccupancyGrid& operator=(const OccupancyGrid&) = delete;
+
+  const Options& options() const { return options_; }
+  double resolution() const { return options_.resolution_m; }
+
+  // Casts every beam of the scan from the sensor, taken at map_from_robot: cells the beam
+  // crossed become more free, the cell of its return more occupied. Each cell is updated
+  // at most once per scan and a return wins over a crossing, so that grazing beams do not
+  // erode walls.
+  void InsertScan(const Pose2& map_from_robot, const LaserScan& scan);
+
+  // NaN if never observed.
+  float LogOdds(const CellIndex& cell) const;
+  CellState State(const CellIndex& cell) const;
+  static float Probability(float log_odds) { return 1.0f - 1.0f / (1.0f + std::exp(log_odds)); }
+
+  CellIndex CellOf(const Eigen::Vector2d& point) const;
+  // Map-frame position of a cell's lower-left corner.
+  Eigen::Vector2d CellCorner(const CellIndex& cell) const;
+  Eigen::Vector2d CellCentre(const CellIndex& cell) const;
+
+  // The smallest rectangle holding every observed cell, or nothing if none is.
+  std::optional<CellBounds> ObservedBounds() const;
+  std::size_t ObservedCellCount() const;
+
+  // Persistence: every tile, the tiles changed since the last call (and forget them), and
+  // restoring a tile as it was stored.
+  const std::unordered_map<TileKey, TileCells, TileKeyHash>& tiles() const { return tiles_; }
+  std::vector<TileKey> TakeDirtyTiles();
+  void RestoreTile(const TileKey& key, const TileCells& cells);
+
+ private:
+  struct ScanStamp {
+    std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated the cell
+  };
+  float* MutableCell(const CellIndex& cell);
+  // Applies `delta` unless the cell was already updated during the current scan.
+  void Update(const CellIndex& cell, float delta);
+
+  const Options options_;
+  std::unordered_map<TileKey, TileCells, TileKeyHash> tiles_;
+  std::unordered_map<TileKey, std::unique_ptr<ScanStamp>, TileKeyHash> stamps_;
+  std::unordered_map<TileKey, bool, TileKeyHash> dirty_;
+  uint32_t scan_counter_ = 0;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_MAPPING_OCCUPANCY_GRID_H_

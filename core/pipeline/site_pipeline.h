@@ -1,0 +1,82 @@
+#ifndef SEMAP_CORE_PIPELINE_SITE_PIPELINE_H_
+#define SEMAP_CORE_PIPELINE_SITE_PIPELINE_H_
+
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/geometry/pose2.h"
+#include "core/mapping/occupancy_grid.h"
+#include "core/sensors/frame_validation.h"
+#include "core/sensors/sensor_frame.h"
+
+namespace semap {
+
+// What the site knows of one robot run.
+struct SessionRecord {
+  std::string session_id;
+  std::string robot_id;
+  double started_at = 0.0;     // server clock, Unix seconds, first accepted frame
+  double last_frame_at = 0.0;  // server clock, last accepted frame
+  uint64_t frames_accepted = 0;
+  uint64_t frames_rejected = 0;
+  uint64_t last_sequence = 0;  // last accepted
+  double last_timestamp = -std::numeric_limits<double>::infinity();  // robot clock
+};
+
+// How a frame was placed in the map frame.
+enum class Placement {
+  // No localiser yet: the session's odometry frame is taken as the map frame.
+  kOdometryAsMapFrame,
+};
+
+struct FrameResult {
+  uint64_t sequence = 0;
+  Pose2 map_from_robot;
+  Placement placement = Placement::kOdometryAsMapFrame;
+};
+
+// The per-site processing of frames, in arrival order: one instance per site, called by
+// one thread at a time (the server serialises a site's frames). It owns the site's map
+// and session bookkeeping; persisting them is the caller's job, helped by the dirty sets.
+class SitePipeline {
+ public:
+  struct Options {
+    OccupancyGrid::Options grid;
+    FrameLimits limits;
+  };
+
+  SitePipeline(std::string site_id, const Options& options);
+  SitePipeline(const SitePipeline&) = delete;
+  SitePipeline& operator=(const SitePipeline&) = delete;
+
+  // Validates the frame, checks it comes after its session's last one, and folds it into
+  // the map. A rejected frame changes nothing but its session's rejected count.
+  // `now` is the server clock (Unix seconds).
+  absl::StatusOr<FrameResult> ProcessFrame(const SensorFrame& frame, double now);
+
+  const std::string& site_id() const { return site_id_; }
+  const OccupancyGrid& grid() const { return grid_; }
+  OccupancyGrid& mutable_grid() { return grid_; }
+  const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
+
+  // Restoring state loaded from storage.
+  void RestoreSession(const SessionRecord& session);
+  // Sessions changed since the last call.
+  std::vector<SessionRecord> TakeDirtySessions();
+
+ private:
+  const std::string site_id_;
+  const Options options_;
+  OccupancyGrid grid_;
+  std::map<std::string, SessionRecord> sessions_;
+  std::set<std::string> dirty_sessions_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_PIPELINE_SITE_PIPELINE_H_

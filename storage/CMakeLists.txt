@@ -1,0 +1,11 @@
+# SQLite persistence of core types: schema, migrations, one repository per aggregate.
+add_library(semap_storage STATIC
+  database.cc
+  statement.cc
+  migrations.cc
+  site_repository.cc
+  map_tile_repository.cc
+)
+target_include_directories(semap_storage PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(semap_storage PUBLIC semap_core SQLite::SQLite3 absl::status absl::statusor)
+semap_warnings(semap_storage)

@@ -1,0 +1,117 @@
+#include "storage/database.h"
+
+#include <sqlite3.h>
+
+#include "absl/strings/str_cat.h"
+#include "storage/migrations.h"
+
+namespace semap::storage {
+
+absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::string& path,
+                                                                    const Options& options) {
+  sqlite3* raw = nullptr;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw,
+                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
+                                 nullptr);
+  if (rc != SQLITE_OK) {
+    absl::Status error = SqliteError(raw, rc, absl::StrCat("opening database ", path));
+    sqlite3_close(raw);
+    return error;
+  }
+  std::unique_ptr<Database> db(new Database(raw, path));
+  sqlite3_busy_timeout(raw, options.busy_timeout_ms);
+  sqlite3_extended_result_codes(raw, 1);
+
+  // The first statement reads the header: a file that is not a database fails here.
+  const bool in_memory = path == ":memory:";
+  absl::Status setup = db->Execute(in_memory ? "PRAGMA foreign_keys = ON;"
+                                             : "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; "
+                                               "PRAGMA synchronous = FULL;");
+  if (!setup.ok()) {
+    return absl::Status(setup.code(), absl::StrCat(path, " cannot be used as a semap database: ",
+                                                   setup.message()));
+  }
+  if (options.check_integrity && !in_memory) {
+    absl::StatusOr<Statement> check = db->Prepare("PRAGMA quick_check");
+    if (!check.ok()) return check.status();
+    absl::StatusOr<bool> row = check->Step();
+    if (!row.ok()) {
+      return absl::DataLossError(absl::StrCat(path, " failed its integrity check: ", row.status().message()));
+    }
+    if (*row && check->ColumnText(0) != "ok") {
+      return absl::DataLossError(absl::StrCat(path, " is corrupt: ", check->ColumnText(0)));
+    }
+  }
+  return db;
+}
+
+absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path,
+                                                         const Options& options) {
+  absl::StatusOr<std::unique_ptr<Database>> db = OpenConnection(path, options);
+  if (!db.ok()) return db.status();
+  if (absl::Status migrated = Migrate(**db); !migrated.ok()) {
+    return absl::Status(migrated.code(), absl::StrCat(path, ": ", migrated.message()));
+  }
+  return db;
+}
+
+absl::StatusOr<std::unique_ptr<Database>> Database::OpenInMemory() { return Open(":memory:"); }
+
+absl::StatusOr<std::unique_ptr<Database>> Database::OpenUnmigrated(const std::string& path) {
+  return OpenConnection(path, Options{});
+}
+
+Database::~Database() {
+  // Statements are owned by callers and finalised before this; close_v2 waits for any
+  // straggler rather than failing.
+  sqlite3_close_v2(db_);
+}
+
+absl::Status Database::Transaction(absl::string_view begin,
+                                   const std::function<absl::Status()>& body) {
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  if (depth_ > 0) {  // joins the enclosing transaction
+    ++depth_;
+    absl::Status status = body();
+    --depth_;
+    return status;
+  }
+  if (absl::Status s = Execute(begin); !s.ok()) return s;
+  depth_ = 1;
+  absl::Status status = body();
+  depth_ = 0;
+  if (status.ok()) {
+    status = Execute("COMMIT");
+    if (status.ok()) return status;
+  }
+  // A failed COMMIT may leave the transaction open; rolling back closes it either way.
+  Execute("ROLLBACK").IgnoreError();
+  return status;
+}
+
+absl::Status Database::WriteTransaction(const std::function<absl::Status()>& body) {
+  return Transaction("BEGIN IMMEDIATE", body);
+}
+
+absl::Status Database::ReadTransaction(const std::function<absl::Status()>& body) {
+  return Transaction("BEGIN DEFERRED", body);
+}
+
+absl::StatusOr<Statement> Database::Prepare(absl::string_view sql) {
+  sqlite3_stmt* stmt = nullptr;
+  const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
+  if (rc != SQLITE_OK) return SqliteError(db_, rc, absl::StrCat("preparing ", sql));
+  return Statement(db_, stmt);
+}
+
+absl::Status Database::Execute(absl::string_view sql) {
+  char* error = nullptr;
+  const std::string text(sql);
+  const int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error);
+  if (rc == SQLITE_OK) return absl::OkStatus();
+  absl::Status status = SqliteError(db_, rc, absl::StrCat("executing ", text.substr(0, 60)));
+  sqlite3_free(error);
+  return status;
+}
+
+}  // namespace semap::storage

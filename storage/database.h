@@ -1,0 +1,75 @@
+#ifndef SEMAP_STORAGE_DATABASE_H_
+#define SEMAP_STORAGE_DATABASE_H_
+
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include "absl/strings/string_view.h"
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "storage/statement.h"
+
+struct sqlite3;
+
+namespace semap::storage {
+
+// One SQLite connection, shared by the whole process and made safe for it: every use goes
+// through a transaction, and transactions of different threads take turns (the connection
+// is one, so interleaving them would mix their statements).
+//
+// Opening sets WAL journaling (readers do not block the writer), foreign keys, a busy
+// timeout and full synchronous commits, checks the file is a sound database, and migrates
+// its schema forward.
+class Database {
+ public:
+  struct Options {
+    int busy_timeout_ms = 5000;        // wait this long for another process's lock
+    bool check_integrity = true;       // PRAGMA quick_check on open
+  };
+
+  // Opens or creates the file. A file that is not a SQLite database, is corrupt, or has a
+  // schema newer than this build gets DATA_LOSS / FAILED_PRECONDITION naming the file.
+  static absl::StatusOr<std::unique_ptr<Database>> Open(const std::string& path,
+                                                       const Options& options);
+  static absl::StatusOr<std::unique_ptr<Database>> Open(const std::string& path) {
+    return Open(path, Options{});
+  }
+  // A private in-memory database with the same schema, for tests.
+  static absl::StatusOr<std::unique_ptr<Database>> OpenInMemory();
+  // Opens without migrating, for migration tests.
+  static absl::StatusOr<std::unique_ptr<Database>> OpenUnmigrated(const std::string& path);
+
+  Database(const Database&) = delete;
+  Database& operator=(const Database&) = delete;
+  ~Database();
+
+  // Runs `body` inside one BEGIN IMMEDIATE transaction (the write lock is taken up front,
+  // so the transaction cannot fail half-way on lock upgrade): commits when it returns OK,
+  // rolls back otherwise. A call made inside another transaction joins it.
+  absl::Status WriteTransaction(const std::function<absl::Status()>& body);
+  // Runs `body` inside one read transaction: a consistent snapshot.
+  absl::Status ReadTransaction(const std::function<absl::Status()>& body);
+
+  // For use inside a transaction body.
+  absl::StatusOr<Statement> Prepare(absl::string_view sql);
+  absl::Status Execute(absl::string_view sql);  // one or more statements, no results
+
+  const std::string& path() const { return path_; }
+
+ private:
+  Database(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  static absl::StatusOr<std::unique_ptr<Database>> OpenConnection(const std::string& path,
+                                                                  const Options& options);
+  absl::Status Transaction(absl::string_view begin, const std::function<absl::Status()>& body);
+
+  sqlite3* db_;
+  const std::string path_;
+  std::recursive_mutex mutex_;  // guards db_ and depth_: one transaction at a time
+  int depth_ = 0;               // nesting of Transaction calls on the owning thread
+};
+
+}  // namespace semap::storage
+
+#endif  // SEMAP_STORAGE_DATABASE_H_

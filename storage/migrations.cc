@@ -1,0 +1,195 @@
+#include "storage/migrations.h"
+
+#include <algorithm>
+#include <chrono>
+
+#include "absl/strings/str_cat.h"
+#include "storage/database.h"
+
+namespace semap::storage {
+namespace {
+
+constexpr absl::string_view kSchemaV1 = R"sql(
+-- A site is one building's map and everything learned in it.
+CREATE TABLE sites (
+  site_id      TEXT PRIMARY KEY,
+  display_name TEXT NOT NULL DEFAULT '',
+  resolution_m REAL NOT NULL CHECK (resolution_m > 0),
+  created_at   REAL NOT NULL
+) STRICT;
+
+-- One run of one robot in a site.
+CREATE TABLE sessions (
+  site_id         TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  session_id      TEXT NOT NULL,
+  robot_id        TEXT NOT NULL DEFAULT '',
+  started_at      REAL NOT NULL,
+  last_frame_at   REAL NOT NULL,
+  frames_accepted INTEGER NOT NULL DEFAULT 0,
+  frames_rejected INTEGER NOT NULL DEFAULT 0,
+  last_sequence   INTEGER NOT NULL DEFAULT 0,
+  last_timestamp  REAL NOT NULL,
+  PRIMARY KEY (site_id, session_id)
+) STRICT;
+
+-- The static map in 64 x 64 cell tiles; `cells` holds float32 log-odds, NaN = unobserved.
+CREATE TABLE map_tiles (
+  site_id    TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  layer      TEXT NOT NULL,
+  tile_x     INTEGER NOT NULL,
+  tile_y     INTEGER NOT NULL,
+  cells      BLOB NOT NULL,
+  updated_at REAL NOT NULL,
+  PRIMARY KEY (site_id, layer, tile_x, tile_y)
+) STRICT;
+
+-- On-line dictionaries (thesis Algorithm 2), one per descriptor type and site.
+CREATE TABLE dictionaries (
+  dictionary_id   INTEGER PRIMARY KEY,
+  site_id         TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  descriptor_type TEXT NOT NULL,
+  threshold       REAL NOT NULL,
+  UNIQUE (site_id, descriptor_type)
+) STRICT;
+
+CREATE TABLE words (
+  dictionary_id INTEGER NOT NULL REFERENCES dictionaries (dictionary_id) ON DELETE CASCADE,
+  word_id       INTEGER NOT NULL,
+  descriptor    BLOB NOT NULL,
+  PRIMARY KEY (dictionary_id, word_id)
+) STRICT;
+
+-- One observation = one track's graph-of-views model (thesis 5.3.2).
+CREATE TABLE observations (
+  observation_id INTEGER PRIMARY KEY,
+  site_id        TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  session_id     TEXT NOT NULL,
+  track_id       INTEGER NOT NULL,
+  started_at     REAL NOT NULL,
+  ended_at       REAL NOT NULL,
+  view_count     INTEGER NOT NULL,
+  model          BLOB NOT NULL
+) STRICT;
+
+-- Clusters of observations: the learned objects (thesis chapter 6).
+CREATE TABLE objects (
+  object_id    INTEGER PRIMARY KEY,
+  site_id      TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  created_at   REAL NOT NULL,
+  merged_model BLOB
+) STRICT;
+
+CREATE TABLE object_members (
+  observation_id INTEGER PRIMARY KEY REFERENCES observations (observation_id) ON DELETE CASCADE,
+  object_id      INTEGER NOT NULL REFERENCES objects (object_id) ON DELETE CASCADE
+) STRICT;
+
+-- Edges of the similarity graph between observations (thesis 6.3.3).
+CREATE TABLE similarity_edges (
+  from_observation INTEGER NOT NULL REFERENCES observations (observation_id) ON DELETE CASCADE,
+  to_observation   INTEGER NOT NULL REFERENCES observations (observation_id) ON DELETE CASCADE,
+  similarity       TEXT NOT NULL,
+  weight           REAL NOT NULL,
+  PRIMARY KEY (from_observation, to_observation, similarity)
+) STRICT;
+
+-- Names people gave to learned objects.
+CREATE TABLE labels (
+  object_id   INTEGER PRIMARY KEY REFERENCES objects (object_id) ON DELETE CASCADE,
+  label       TEXT NOT NULL,
+  labelled_at REAL NOT NULL
+) STRICT;
+
+-- Where and when an object was seen.
+CREATE TABLE sightings (
+  sighting_id    INTEGER PRIMARY KEY,
+  object_id      INTEGER NOT NULL REFERENCES objects (object_id) ON DELETE CASCADE,
+  observation_id INTEGER REFERENCES observations (observation_id) ON DELETE SET NULL,
+  session_id     TEXT NOT NULL DEFAULT '',
+  x              REAL NOT NULL,
+  y              REAL NOT NULL,
+  seen_at        REAL NOT NULL,
+  confidence     REAL NOT NULL
+) STRICT;
+)sql";
+
+// Indexes for the look-ups the object memory makes by site and time, and for the
+// foreign keys that ON DELETE CASCADE walks (without them a site delete scans tables).
+constexpr absl::string_view kSchemaV2 = R"sql(
+CREATE INDEX observations_by_site ON observations (site_id, ended_at);
+CREATE INDEX objects_by_site ON objects (site_id);
+CREATE INDEX object_members_by_object ON object_members (object_id);
+CREATE INDEX similarity_edges_by_target ON similarity_edges (to_observation);
+CREATE INDEX sightings_by_object ON sightings (object_id, seen_at);
+CREATE INDEX sightings_by_observation ON sightings (observation_id);
+CREATE INDEX labels_by_label ON labels (label);
+)sql";
+
+double UnixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+const std::vector<Migration>& AllMigrations() {
+  static const std::vector<Migration> kMigrations = {
+      {1, "sites, sessions, map tiles, dictionaries, observations, objects, labels, sightings",
+       kSchemaV1},
+      {2, "indexes for per-site look-ups and cascading deletes", kSchemaV2},
+  };
+  return kMigrations;
+}
+
+int64_t LatestSchemaVersion() { return AllMigrations().back().version; }
+
+absl::StatusOr<int64_t> SchemaVersion(Database& db) {
+  int64_t version = 0;
+  absl::Status status = db.ReadTransaction([&]() -> absl::Status {
+    absl::StatusOr<Statement> exists =
+        db.Prepare("SELECT count(*) FROM sqlite_master WHERE type = 'table' AND name = 'schema_version'");
+    if (!exists.ok()) return exists.status();
+    if (absl::StatusOr<bool> row = exists->Step(); !row.ok()) return row.status();
+    if (exists->ColumnInt(0) == 0) return absl::OkStatus();
+    absl::StatusOr<Statement> max = db.Prepare("SELECT coalesce(max(version), 0) FROM schema_version");
+    if (!max.ok()) return max.status();
+    if (absl::StatusOr<bool> row = max->Step(); !row.ok()) return row.status();
+    version = max->ColumnInt(0);
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return version;
+}
+
+absl::Status Migrate(Database& db, std::optional<int64_t> target) {
+  const int64_t goal = target.value_or(LatestSchemaVersion());
+  absl::StatusOr<int64_t> current = SchemaVersion(db);
+  if (!current.ok()) return current.status();
+  if (*current > LatestSchemaVersion()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("the database has schema version ", *current, " but this build knows only up to ",
+                     LatestSchemaVersion(), "; use a newer semap"));
+  }
+  for (const Migration& step : AllMigrations()) {
+    if (step.version <= *current || step.version > goal) continue;
+    absl::Status applied = db.WriteTransaction([&]() -> absl::Status {
+      if (absl::Status s = db.Execute(
+              "CREATE TABLE IF NOT EXISTS schema_version (version INTEGER PRIMARY KEY, "
+              "description TEXT NOT NULL, applied_at REAL NOT NULL) STRICT");
+          !s.ok()) {
+        return s;
+      }
+      if (absl::Status s = db.Execute(step.sql); !s.ok()) return s;
+      absl::StatusOr<Statement> record =
+          db.Prepare("INSERT INTO schema_version (version, description, applied_at) VALUES (?, ?, ?)");
+      if (!record.ok()) return record.status();
+      return record->Bind(1, step.version).Bind(2, step.description).Bind(3, UnixNow()).Run();
+    });
+    if (!applied.ok()) {
+      return absl::Status(applied.code(), absl::StrCat("migrating the schema to version ", step.version,
+                                                       ": ", applied.message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace semap::storage
