@@ -4,6 +4,7 @@ set(SEMAP_PROTOS
   semap/v1/ingest.proto
   semap/v1/maps.proto
   semap/v1/objects.proto
+  grpc/health/v1/health.proto
 )
 add_library(semap_proto STATIC)
 target_sources(semap_proto PRIVATE ${SEMAP_PROTOS})

@@ -1,1 +1,16 @@
-# filled below
+# The gRPC services, per-site session management and the semap-server binary.
+add_library(semap_server_lib STATIC
+  conversions.cc
+  site_registry.cc
+  ingest_service.cc
+  maps_service.cc
+  objects_service.cc
+  server_options.cc
+)
+target_include_directories(semap_server_lib PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(semap_server_lib PUBLIC semap_core semap_storage semap_proto gRPC::grpc++)
+semap_warnings(semap_server_lib)
+
+add_executable(semap-server main.cc)
+target_link_libraries(semap-server PRIVATE semap_server_lib gRPC::grpc++_reflection)
+semap_warnings(semap-server)

@@ -70,7 +70,7 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta) {
   float* value = MutableCell(cell);
   const float before = std::isnan(*value) ? 0.0f : *value;
   *value = std::clamp(before + delta, options_.log_odds_min, options_.log_odds_max);
-  dirty_[key] = true;
+  dirty_.insert(key);
 }
 
 void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan) {
@@ -157,12 +157,8 @@ std::size_t OccupancyGrid::ObservedCellCount() const {
   return count;
 }
 
-std::vector<OccupancyGrid::TileKey> OccupancyGrid::TakeDirtyTiles() {
-  std::vector<TileKey> keys;
-  keys.reserve(dirty_.size());
-  for (const auto& [key, unused] : dirty_) keys.push_back(key);
-  dirty_.clear();
-  return keys;
+std::vector<OccupancyGrid::TileKey> OccupancyGrid::DirtyTiles() const {
+  return {dirty_.begin(), dirty_.end()};
 }
 
 void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) { tiles_[key] = cells; }

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 #include <Eigen/Core>
@@ -98,10 +99,11 @@ class OccupancyGrid {
   std::optional<CellBounds> ObservedBounds() const;
   std::size_t ObservedCellCount() const;
 
-  // Persistence: every tile, the tiles changed since the last call (and forget them), and
-  // restoring a tile as it was stored.
+  // Persistence: every tile; the tiles changed since they were last marked clean (the
+  // caller clears them only once they are safely stored); restoring a stored tile.
   const std::unordered_map<TileKey, TileCells, TileKeyHash>& tiles() const { return tiles_; }
-  std::vector<TileKey> TakeDirtyTiles();
+  std::vector<TileKey> DirtyTiles() const;
+  void ClearDirtyTiles() { dirty_.clear(); }
   void RestoreTile(const TileKey& key, const TileCells& cells);
 
  private:
@@ -115,7 +117,7 @@ class OccupancyGrid {
   const Options options_;
   std::unordered_map<TileKey, TileCells, TileKeyHash> tiles_;
   std::unordered_map<TileKey, std::unique_ptr<ScanStamp>, TileKeyHash> stamps_;
-  std::unordered_map<TileKey, bool, TileKeyHash> dirty_;
+  std::unordered_set<TileKey, TileKeyHash> dirty_;
   uint32_t scan_counter_ = 0;
 };
 

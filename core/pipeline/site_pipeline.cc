@@ -62,10 +62,9 @@ void SitePipeline::RestoreSession(const SessionRecord& session) {
   sessions_[session.session_id] = session;
 }
 
-std::vector<SessionRecord> SitePipeline::TakeDirtySessions() {
+std::vector<SessionRecord> SitePipeline::DirtySessions() const {
   std::vector<SessionRecord> changed;
   for (const std::string& id : dirty_sessions_) changed.push_back(sessions_.at(id));
-  dirty_sessions_.clear();
   return changed;
 }
 

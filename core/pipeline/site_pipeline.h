@@ -66,8 +66,9 @@ class SitePipeline {
 
   // Restoring state loaded from storage.
   void RestoreSession(const SessionRecord& session);
-  // Sessions changed since the last call.
-  std::vector<SessionRecord> TakeDirtySessions();
+  // Sessions changed since they were last marked clean (once safely stored).
+  std::vector<SessionRecord> DirtySessions() const;
+  void ClearDirtySessions() { dirty_sessions_.clear(); }
 
  private:
   const std::string site_id_;

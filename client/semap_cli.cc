@@ -1,0 +1,214 @@
+// semap: the command-line client of semap-server.
+
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "absl/strings/str_cat.h"
+#include "client/semap_client.h"
+
+namespace {
+
+constexpr char kUsage[] = R"(usage: semap [--server HOST:PORT] [--json] COMMAND
+
+commands:
+  health                         is the server up and serving?
+  maps                           list the sites (maps) with their size and sessions
+  map create SITE [--name TEXT] [--resolution METRES]
+                                 create an empty site (default resolution 0.05 m)
+  map show SITE                  one site's metadata and sessions
+  map export SITE FILE           write the static map: FILE.pgm (and FILE.yaml beside
+                                 it, ROS map_server format) or FILE.png
+  map delete SITE                delete a site and everything it holds
+
+options:
+  --server HOST:PORT   the server; default $SEMAP_SERVER, else 127.0.0.1:50051
+  --json               print results as JSON instead of text
+  --help               show this text
+
+exit status: 0 on success, 1 when the server answers with an error, 2 on bad usage.
+)";
+
+struct Cli {
+  std::string server;
+  bool json = false;
+  std::vector<std::string> words;  // command and its arguments, options removed
+  std::string name;
+  double resolution = 0.0;
+};
+
+int Fail(const absl::Status& status) {
+  std::cerr << "semap: " << absl::StatusCodeToString(status.code()) << ": " << status.message() << "\n";
+  return 1;
+}
+
+int Usage(const std::string& problem) {
+  std::cerr << "semap: " << problem << "\n\n" << kUsage;
+  return 2;
+}
+
+void PrintJson(const google::protobuf::Message& message) {
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  std::cout << json;
+}
+
+std::string Extent(const semap::v1::MapInfo& map) {
+  if (map.width() == 0) return "nothing mapped yet";
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << map.width() * map.resolution() << " x "
+      << map.height() * map.resolution() << " m (" << map.width() << " x " << map.height()
+      << " cells, origin " << map.origin().x() << ", " << map.origin().y() << ")";
+  return out.str();
+}
+
+void PrintMap(const semap::v1::MapInfo& map, bool with_sessions) {
+  std::cout << map.site_id();
+  if (!map.display_name().empty()) std::cout << " \"" << map.display_name() << "\"";
+  std::cout << ": " << map.resolution() << " m cells, " << Extent(map) << ", " << map.known_cells()
+            << " cells observed, " << map.sessions_size() << " session(s)\n";
+  if (!with_sessions) return;
+  for (const auto& s : map.sessions()) {
+    std::cout << "  session " << s.session_id() << " robot " << (s.robot_id().empty() ? "-" : s.robot_id())
+              << ": " << s.frames_accepted() << " frames accepted, " << s.frames_rejected()
+              << " rejected, last sequence " << s.last_sequence() << "\n";
+  }
+}
+
+bool WriteFile(const std::string& path, const std::string& bytes) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  return static_cast<bool>(out);
+}
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+int Export(semap::client::SemapClient& client, const Cli& cli, const std::string& site,
+           const std::string& file) {
+  const bool pgm = EndsWith(file, ".pgm"), png = EndsWith(file, ".png");
+  if (!pgm && !png) return Usage("map export: FILE must end in .pgm or .png");
+  const std::string base = file.substr(file.find_last_of('/') + 1);
+  auto map = client.GetStaticMap(site, pgm ? semap::v1::MAP_FORMAT_PGM_YAML : semap::v1::MAP_FORMAT_PNG, base);
+  if (!map.ok()) return Fail(map.status());
+  if (!WriteFile(file, map->data())) return Fail(absl::PermissionDeniedError(absl::StrCat("cannot write ", file)));
+  std::string yaml_path;
+  if (pgm) {
+    yaml_path = file.substr(0, file.size() - 4) + ".yaml";
+    if (!WriteFile(yaml_path, map->yaml())) {
+      return Fail(absl::PermissionDeniedError(absl::StrCat("cannot write ", yaml_path)));
+    }
+  }
+  if (cli.json) {
+    semap::v1::StaticMap meta = *map;
+    meta.clear_data();
+    PrintJson(meta);
+  } else {
+    std::cout << "wrote " << file << (yaml_path.empty() ? "" : " and " + yaml_path) << ": "
+              << map->width() << " x " << map->height() << " cells at " << map->resolution() << " m\n";
+  }
+  return 0;
+}
+
+int Run(const Cli& cli) {
+  const std::vector<std::string>& w = cli.words;
+  semap::client::SemapClient client(semap::client::ResolveServerAddress(cli.server));
+  if (w[0] == "health" && w.size() == 1) {
+    auto health = client.Health();
+    if (!health.ok()) return Fail(health.status());
+    if (cli.json) {
+      std::cout << "{\"server\": \"" << client.address() << "\", \"status\": \"" << *health << "\"}\n";
+    } else {
+      std::cout << client.address() << ": " << *health << "\n";
+    }
+    return *health == "SERVING" ? 0 : 1;
+  }
+  if (w[0] == "maps" && w.size() == 1) {
+    auto maps = client.ListMaps();
+    if (!maps.ok()) return Fail(maps.status());
+    if (cli.json) {
+      PrintJson(*maps);
+    } else if (maps->maps().empty()) {
+      std::cout << "no maps yet; create one with: semap map create SITE\n";
+    } else {
+      for (const auto& map : maps->maps()) PrintMap(map, false);
+    }
+    return 0;
+  }
+  if (w[0] == "map" && w.size() >= 3) {
+    const std::string& verb = w[1];
+    const std::string& site = w[2];
+    if (verb == "create" && w.size() == 3) {
+      auto map = client.CreateMap(site, cli.name, cli.resolution);
+      if (!map.ok()) return Fail(map.status());
+      cli.json ? PrintJson(*map) : PrintMap(*map, true);
+      return 0;
+    }
+    if (verb == "show" && w.size() == 3) {
+      auto map = client.GetMap(site);
+      if (!map.ok()) return Fail(map.status());
+      cli.json ? PrintJson(*map) : PrintMap(*map, true);
+      return 0;
+    }
+    if (verb == "delete" && w.size() == 3) {
+      if (absl::Status deleted = client.DeleteMap(site); !deleted.ok()) return Fail(deleted);
+      if (cli.json) {
+        std::cout << "{\"deleted\": \"" << site << "\"}\n";
+      } else {
+        std::cout << "deleted " << site << "\n";
+      }
+      return 0;
+    }
+    if (verb == "export" && w.size() == 4) return Export(client, cli, site, w[3]);
+  }
+  return Usage("unknown command or wrong arguments: " + [&] {
+    std::string joined;
+    for (const auto& word : w) joined += (joined.empty() ? "" : " ") + word;
+    return joined;
+  }());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Cli cli;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const std::string& flag) -> const char* {
+      if (i + 1 >= argc) return nullptr;
+      (void)flag;
+      return argv[++i];
+    };
+    if (arg == "--help" || arg == "-h") {
+      std::cout << kUsage;
+      return 0;
+    } else if (arg == "--json") {
+      cli.json = true;
+    } else if (arg == "--server" || arg == "--name" || arg == "--resolution") {
+      const char* v = value(arg);
+      if (!v) return Usage(arg + " needs a value");
+      if (arg == "--server") cli.server = v;
+      if (arg == "--name") cli.name = v;
+      if (arg == "--resolution") {
+        char* end = nullptr;
+        cli.resolution = std::strtod(v, &end);
+        if (end == v || *end != '\0') return Usage("--resolution must be a number of metres");
+      }
+    } else if (arg.rfind("--", 0) == 0) {
+      return Usage("unknown option " + arg);
+    } else {
+      cli.words.push_back(arg);
+    }
+  }
+  if (cli.words.empty()) return Usage("no command given");
+  return Run(cli);
+}

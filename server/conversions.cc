@@ -1,0 +1,70 @@
+#include "server/conversions.h"
+
+namespace semap::server {
+
+grpc::Status ToGrpcStatus(const absl::Status& status) {
+  if (status.ok()) return grpc::Status::OK;
+  return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
+}
+
+Pose2 FromProto(const v1::Pose2D& pose) { return {pose.x(), pose.y(), pose.theta()}; }
+
+v1::Pose2D ToProto(const Pose2& pose) {
+  v1::Pose2D out;
+  out.set_x(pose.x);
+  out.set_y(pose.y);
+  out.set_theta(pose.theta);
+  return out;
+}
+
+absl::StatusOr<SensorFrame> FromProto(const v1::SensorFrame& in) {
+  if (!in.has_scan()) return absl::InvalidArgumentError("scan is missing; every frame needs a laser scan");
+  SensorFrame frame;
+  frame.site_id = in.site_id();
+  frame.robot_id = in.robot_id();
+  frame.session_id = in.session_id();
+  frame.sequence = in.sequence();
+  frame.timestamp = in.timestamp();
+  frame.odometry = FromProto(in.odometry());
+  const v1::LaserScan& scan = in.scan();
+  frame.scan.angle_min = scan.angle_min();
+  frame.scan.angle_increment = scan.angle_increment();
+  frame.scan.range_min = scan.range_min();
+  frame.scan.range_max = scan.range_max();
+  frame.scan.ranges.assign(scan.ranges().begin(), scan.ranges().end());
+  frame.scan.intensities.assign(scan.intensities().begin(), scan.intensities().end());
+  frame.scan.sensor_pose = FromProto(scan.sensor_pose());
+  if (in.has_rgbd()) {
+    const v1::RgbdFrame& rgbd = in.rgbd();
+    RgbdImage image;
+    image.width = rgbd.width();
+    image.height = rgbd.height();
+    image.depth_le16.assign(rgbd.depth().begin(), rgbd.depth().end());
+    image.rgb.assign(rgbd.color().begin(), rgbd.color().end());
+    image.fx = rgbd.fx();
+    image.fy = rgbd.fy();
+    image.cx = rgbd.cx();
+    image.cy = rgbd.cy();
+    if (!rgbd.has_camera_pose()) {
+      return absl::InvalidArgumentError("rgbd.camera_pose is missing; an RGB-D frame needs it");
+    }
+    const v1::CameraPose& p = rgbd.camera_pose();
+    image.camera_pose = {p.x(), p.y(), p.z(), p.qw(), p.qx(), p.qy(), p.qz()};
+    frame.rgbd = std::move(image);
+  }
+  return frame;
+}
+
+v1::SessionInfo ToProto(const SessionRecord& session) {
+  v1::SessionInfo out;
+  out.set_session_id(session.session_id);
+  out.set_robot_id(session.robot_id);
+  out.set_started_at(session.started_at);
+  out.set_last_frame_at(session.last_frame_at);
+  out.set_frames_accepted(session.frames_accepted);
+  out.set_frames_rejected(session.frames_rejected);
+  out.set_last_sequence(session.last_sequence);
+  return out;
+}
+
+}  // namespace semap::server

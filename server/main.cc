@@ -1,0 +1,129 @@
+// semap-server: the semantic map service.
+
+#include <signal.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include <grpcpp/ext/proto_server_reflection_plugin.h>
+#include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/server.h>
+#include <grpcpp/server_builder.h>
+
+#include "server/ingest_service.h"
+#include "server/maps_service.h"
+#include "server/objects_service.h"
+#include "server/server_options.h"
+#include "server/site_registry.h"
+#include "storage/database.h"
+
+namespace {
+
+using semap::server::ServerOptions;
+
+// The address clients should dial: the host part of --listen with the port actually bound.
+std::string BoundAddress(const std::string& listen, int port) {
+  return listen.substr(0, listen.rfind(':')) + ":" + std::to_string(port);
+}
+
+bool WriteReadyFile(const std::string& path, const std::string& address) {
+  // Written whole and renamed into place so a watcher never reads half an address.
+  const std::string temporary = path + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << address << "\n";
+    if (!out) return false;
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, path, error);
+  return !error;
+}
+
+int Serve(const ServerOptions& options) {
+  absl::StatusOr<std::unique_ptr<semap::storage::Database>> db =
+      semap::storage::Database::Open(options.db_path);
+  if (!db.ok()) {
+    std::cerr << "semap-server: cannot use database " << options.db_path << ": " << db.status() << "\n";
+    return 2;
+  }
+  semap::server::SiteRegistry::Options registry_options;
+  registry_options.flush_every_frames = options.flush_every_frames;
+  semap::server::SiteRegistry registry(**db, registry_options);
+
+  std::atomic<bool> stopping{false};
+  semap::server::IngestService ingest(registry, stopping);
+  semap::server::MapsService maps(registry);
+  semap::server::ObjectsService objects;
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  int port = 0;
+  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &port);
+  builder.SetMaxReceiveMessageSize(options.max_message_mb * 1024 * 1024);
+  builder.RegisterService(&ingest);
+  builder.RegisterService(&maps);
+  builder.RegisterService(&objects);
+  std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
+  if (!server || port == 0) {
+    std::cerr << "semap-server: cannot listen on " << options.listen << "\n";
+    return 2;
+  }
+  const std::string address = BoundAddress(options.listen, port);
+  std::cout << "semap-server: listening on " << address << ", database " << options.db_path << std::endl;
+  if (!options.ready_file.empty() && !WriteReadyFile(options.ready_file, address)) {
+    std::cerr << "semap-server: cannot write ready file " << options.ready_file << "\n";
+    server->Shutdown();
+    return 2;
+  }
+
+  // Signals were blocked in every thread before gRPC started its own, so they arrive here.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  int received = 0;
+  sigwait(&signals, &received);
+  std::cout << "semap-server: " << (received == SIGINT ? "SIGINT" : "SIGTERM")
+            << " received, shutting down" << std::endl;
+
+  stopping = true;
+  server->GetHealthCheckService()->Shutdown();  // health now answers NOT_SERVING
+  server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(options.shutdown_grace_ms));
+  server->Wait();
+  int exit_code = 0;
+  if (absl::Status flushed = registry.FlushAll(); !flushed.ok()) {
+    std::cerr << "semap-server: storing the last changes failed: " << flushed << "\n";
+    exit_code = 1;
+  }
+  db->reset();  // closes the database (and checkpoints the WAL) before saying so
+  std::cout << "semap-server: stopped, database closed" << std::endl;
+  return exit_code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  absl::StatusOr<ServerOptions> options =
+      semap::server::ParseServerOptions(std::vector<std::string>(argv + 1, argv + argc));
+  if (!options.ok()) {
+    std::cerr << "semap-server: " << options.status().message() << "\n";
+    return 2;
+  }
+  if (options->help) {
+    std::cout << semap::server::ServerUsage();
+    return 0;
+  }
+  return Serve(*options);
+}

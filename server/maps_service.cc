@@ -1,0 +1,111 @@
+#include "server/maps_service.h"
+
+#include <optional>
+
+#include "absl/strings/str_cat.h"
+#include "core/mapping/map_render.h"
+#include "core/sensors/frame_validation.h"
+#include "server/conversions.h"
+
+namespace semap::server {
+
+absl::Status MapsService::DescribeSite(const std::string& site_id, v1::MapInfo* info) {
+  if (absl::Status valid = ValidateSiteId(site_id); !valid.ok()) return valid;
+  return registry_.ReadSite(site_id, [&](const storage::SiteRecord& record, const SitePipeline& pipeline) {
+    info->set_site_id(record.site_id);
+    info->set_display_name(record.display_name);
+    info->set_resolution(record.resolution_m);
+    info->set_created_at(record.created_at);
+    const OccupancyGrid& grid = pipeline.grid();
+    if (std::optional<CellBounds> bounds = grid.ObservedBounds()) {
+      info->set_width(static_cast<uint32_t>(bounds->width()));
+      info->set_height(static_cast<uint32_t>(bounds->height()));
+      const Eigen::Vector2d origin = grid.CellCorner(bounds->min);
+      info->mutable_origin()->set_x(origin.x());
+      info->mutable_origin()->set_y(origin.y());
+    }
+    info->set_known_cells(grid.ObservedCellCount());
+    for (const auto& [id, session] : pipeline.sessions()) *info->add_sessions() = ToProto(session);
+    return absl::OkStatus();
+  });
+}
+
+grpc::Status MapsService::CreateMap(grpc::ServerContext*, const v1::CreateMapRequest* request,
+                                    v1::MapInfo* response) {
+  absl::StatusOr<storage::SiteRecord> created =
+      registry_.CreateSite(request->site_id(), request->display_name(), request->resolution());
+  if (!created.ok()) return ToGrpcStatus(created.status());
+  return ToGrpcStatus(DescribeSite(request->site_id(), response));
+}
+
+grpc::Status MapsService::ListMaps(grpc::ServerContext*, const v1::ListMapsRequest*,
+                                   v1::ListMapsResponse* response) {
+  absl::StatusOr<std::vector<storage::SiteRecord>> sites = registry_.ListSites();
+  if (!sites.ok()) return ToGrpcStatus(sites.status());
+  for (const storage::SiteRecord& site : *sites) {
+    if (absl::Status s = DescribeSite(site.site_id, response->add_maps()); !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status MapsService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* request,
+                                 v1::MapInfo* response) {
+  return ToGrpcStatus(DescribeSite(request->site_id(), response));
+}
+
+grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStaticMapRequest* request,
+                                       v1::StaticMap* response) {
+  if (absl::Status valid = ValidateSiteId(request->site_id()); !valid.ok()) return ToGrpcStatus(valid);
+  const v1::MapFormat format =
+      request->format() == v1::MAP_FORMAT_UNSPECIFIED ? v1::MAP_FORMAT_PGM_YAML : request->format();
+  if (!v1::MapFormat_IsValid(format)) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("format is ", static_cast<int>(format), "; use PGM_YAML, PNG or RAW")));
+  }
+  std::optional<RasterMap> raster;
+  absl::Status read = registry_.ReadSite(request->site_id(), [&](const storage::SiteRecord&,
+                                                                 const SitePipeline& pipeline) {
+    raster = Rasterise(pipeline.grid());
+    return absl::OkStatus();
+  });
+  if (!read.ok()) return ToGrpcStatus(read);
+  if (!raster) {
+    return ToGrpcStatus(absl::FailedPreconditionError(
+        absl::StrCat("site '", request->site_id(), "' has no mapped cells yet; stream frames to it first")));
+  }
+  response->set_format(format);
+  response->set_resolution(raster->resolution);
+  response->set_width(static_cast<uint32_t>(raster->width));
+  response->set_height(static_cast<uint32_t>(raster->height));
+  response->mutable_origin()->set_x(raster->origin.x());
+  response->mutable_origin()->set_y(raster->origin.y());
+  absl::StatusOr<std::vector<uint8_t>> bytes;
+  switch (format) {
+    case v1::MAP_FORMAT_PNG: bytes = EncodePng(*raster); break;
+    case v1::MAP_FORMAT_RAW:
+      bytes = std::vector<uint8_t>(raster->cells.begin(), raster->cells.end());
+      break;
+    default: {
+      bytes = EncodePgm(*raster);
+      const std::string image = request->image_name().empty() ? "map.pgm" : request->image_name();
+      if (image.find('\n') != std::string::npos || image.size() > 255) {
+        return ToGrpcStatus(absl::InvalidArgumentError("image_name must be one line of at most 255 characters"));
+      }
+      response->set_yaml(MapServerYaml(*raster, image));
+      break;
+    }
+  }
+  if (!bytes.ok()) return ToGrpcStatus(bytes.status());
+  response->set_data(bytes->data(), bytes->size());
+  return grpc::Status::OK;
+}
+
+grpc::Status MapsService::DeleteMap(grpc::ServerContext*, const v1::DeleteMapRequest* request,
+                                    v1::DeleteMapResponse*) {
+  if (absl::Status valid = ValidateSiteId(request->site_id()); !valid.ok()) return ToGrpcStatus(valid);
+  return ToGrpcStatus(registry_.DeleteSite(request->site_id()));
+}
+
+}  // namespace semap::server

@@ -1,0 +1,131 @@
+#include "server/server_options.h"
+
+#include <charconv>
+#include <fstream>
+#include <map>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
+#include "absl/strings/ascii.h"
+
+namespace semap::server {
+namespace {
+
+absl::Status SetInt(const std::string& key, const std::string& value, int min, int max, int& out) {
+  int parsed = 0;
+  auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), parsed);
+  if (error != std::errc() || end != value.data() + value.size() || parsed < min || parsed > max) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(key, " is '", value, "'; it must be a whole number from ", min, " to ", max));
+  }
+  out = parsed;
+  return absl::OkStatus();
+}
+
+absl::Status Apply(const std::string& key, const std::string& value, ServerOptions& options) {
+  if (key == "db") {
+    if (value.empty()) return absl::InvalidArgumentError("db must not be empty");
+    options.db_path = value;
+  } else if (key == "listen") {
+    if (value.find(':') == std::string::npos) {
+      return absl::InvalidArgumentError(absl::StrCat("listen is '", value, "'; it must be host:port"));
+    }
+    options.listen = value;
+  } else if (key == "ready-file") {
+    options.ready_file = value;
+  } else if (key == "flush-every") {
+    return SetInt(key, value, 1, 100000, options.flush_every_frames);
+  } else if (key == "shutdown-grace-ms") {
+    return SetInt(key, value, 0, 600000, options.shutdown_grace_ms);
+  } else if (key == "max-message-mb") {
+    return SetInt(key, value, 1, 1024, options.max_message_mb);
+  } else {
+    return absl::InvalidArgumentError(absl::StrCat("unknown option '", key, "' (see --help)"));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ReadConfig(const std::string& path, ServerOptions& options) {
+  std::ifstream in(path);
+  if (!in) return absl::NotFoundError(absl::StrCat("config file ", path, " cannot be read"));
+  std::string line;
+  for (int number = 1; std::getline(in, line); ++number) {
+    std::string text = line.substr(0, line.find('#'));
+    absl::StripAsciiWhitespace(&text);
+    if (text.empty()) continue;
+    const std::size_t eq = text.find('=');
+    if (eq == std::string::npos) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ":", number, ": expected 'key = value', got '", text, "'"));
+    }
+    std::string key = text.substr(0, eq), value = text.substr(eq + 1);
+    absl::StripAsciiWhitespace(&key);
+    absl::StripAsciiWhitespace(&value);
+    if (absl::Status s = Apply(key, value, options); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": ", s.message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+std::string ServerUsage() {
+  return R"(usage: semap-server [options]
+
+Serves the semap v1 API (Ingest, Maps, Objects, grpc.health.v1, reflection) over gRPC,
+keeping every site in one SQLite file.
+
+options:
+  --db PATH               SQLite database file, created if missing   [./semap.db]
+  --listen HOST:PORT      address to serve on; port 0 = any free one  [127.0.0.1:50051]
+  --config FILE           read options from FILE ("key = value" lines, keys as the
+                          flags without dashes); command-line flags override it
+  --ready-file PATH       once serving, write the bound address to PATH
+  --flush-every N         store a site's map every N frames            [20]
+  --shutdown-grace-ms MS  on SIGINT/SIGTERM, time open streams get     [2000]
+  --max-message-mb MB     largest frame accepted                        [32]
+  --help                  show this text
+)";
+}
+
+absl::StatusOr<ServerOptions> ParseServerOptions(const std::vector<std::string>& args) {
+  ServerOptions options;
+  std::vector<std::pair<std::string, std::string>> flags;
+  std::string config_path;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& arg = args[i];
+    if (arg == "--help" || arg == "-h") {
+      options.help = true;
+      return options;
+    }
+    if (arg.rfind("--", 0) != 0) {
+      return absl::InvalidArgumentError(absl::StrCat("unexpected argument '", arg, "' (see --help)"));
+    }
+    std::string key = arg.substr(2), value;
+    if (const std::size_t eq = key.find('='); eq != std::string::npos) {
+      value = key.substr(eq + 1);
+      key = key.substr(0, eq);
+    } else if (i + 1 < args.size()) {
+      value = args[++i];
+    } else {
+      return absl::InvalidArgumentError(absl::StrCat("--", key, " needs a value"));
+    }
+    if (key == "config") {
+      config_path = value;
+    } else {
+      flags.emplace_back(key, value);
+    }
+  }
+  if (!config_path.empty()) {
+    if (absl::Status s = ReadConfig(config_path, options); !s.ok()) return s;
+  }
+  for (const auto& [key, value] : flags) {
+    if (absl::Status s = Apply(key, value, options); !s.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat("--", s.message()));
+    }
+  }
+  return options;
+}
+
+}  // namespace semap::server

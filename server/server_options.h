@@ -1,0 +1,31 @@
+#ifndef SEMAP_SERVER_SERVER_OPTIONS_H_
+#define SEMAP_SERVER_SERVER_OPTIONS_H_
+
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+
+namespace semap::server {
+
+struct ServerOptions {
+  std::string db_path = "./semap.db";       // SQLite file, created if missing
+  std::string listen = "127.0.0.1:50051";   // host:port; port 0 lets the OS choose
+  std::string ready_file;                   // if set, the bound address is written here
+  int flush_every_frames = 20;              // frames of a site between two stores
+  int shutdown_grace_ms = 2000;             // how long open streams get to finish
+  int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
+  bool help = false;
+};
+
+// The usage text `--help` prints.
+std::string ServerUsage();
+
+// Parses the command line. `--config FILE` reads `key = value` lines (keys are the flag
+// names without dashes, `#` starts a comment) first; flags on the command line override it.
+// INVALID_ARGUMENT names the bad flag, key or value.
+absl::StatusOr<ServerOptions> ParseServerOptions(const std::vector<std::string>& args);
+
+}  // namespace semap::server
+
+#endif  // SEMAP_SERVER_SERVER_OPTIONS_H_

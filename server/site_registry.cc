@@ -1,0 +1,156 @@
+#include "server/site_registry.h"
+
+#include <chrono>
+#include <iostream>
+
+#include "absl/strings/str_cat.h"
+#include "core/sensors/frame_validation.h"
+
+namespace semap::server {
+
+double UnixNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+SiteRegistry::SiteRegistry(storage::Database& db, const Options& options)
+    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db) {}
+
+absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& site_id,
+                                                             const std::string& display_name,
+                                                             double resolution_m) {
+  if (absl::Status valid = ValidateSiteId(site_id); !valid.ok()) return valid;
+  if (resolution_m == 0.0) resolution_m = options_.pipeline.grid.resolution_m;
+  if (!(resolution_m >= 0.01 && resolution_m <= 1.0)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("resolution is ", resolution_m, "; it must be 0.01 to 1 metre (0 = default)"));
+  }
+  if (display_name.size() > 256) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("display_name has ", display_name.size(), " characters; at most 256"));
+  }
+  storage::SiteRecord record{site_id, display_name, resolution_m, UnixNow()};
+  if (absl::Status created = sites_repo_.Create(record); !created.ok()) return created;
+  return record;
+}
+
+absl::Status SiteRegistry::DeleteSite(const std::string& site_id) {
+  std::lock_guard<std::mutex> registry_lock(mutex_);
+  auto it = loaded_.find(site_id);
+  if (it == loaded_.end()) return sites_repo_.Delete(site_id);
+  std::shared_ptr<Site> site = it->second;
+  std::lock_guard<std::mutex> site_lock(site->mutex);
+  if (absl::Status removed = sites_repo_.Delete(site_id); !removed.ok()) return removed;
+  site->deleted = true;  // streams still holding it now get NOT_FOUND
+  loaded_.erase(it);
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<storage::SiteRecord>> SiteRegistry::ListSites() {
+  return sites_repo_.List();
+}
+
+absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std::string& site_id) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (auto it = loaded_.find(site_id); it != loaded_.end()) return it->second;
+  absl::StatusOr<storage::SiteRecord> record = sites_repo_.Get(site_id);
+  if (!record.ok()) {
+    if (absl::IsNotFound(record.status())) {
+      return absl::NotFoundError(absl::StrCat("site '", site_id,
+                                              "' does not exist; create it with Maps.CreateMap"));
+    }
+    return record.status();
+  }
+  auto site = std::make_shared<Site>(*record);
+  SitePipeline::Options pipeline_options = options_.pipeline;
+  pipeline_options.grid.resolution_m = record->resolution_m;
+  site->pipeline = std::make_unique<SitePipeline>(site_id, pipeline_options);
+  if (absl::Status loaded = tiles_repo_.LoadTiles(site_id, site->pipeline->mutable_grid()); !loaded.ok()) {
+    return loaded;
+  }
+  absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site_id);
+  if (!sessions.ok()) return sessions.status();
+  for (const SessionRecord& session : *sessions) {
+    site->pipeline->RestoreSession(session);
+    site->durable[session.session_id] = session.last_sequence;
+  }
+  loaded_.emplace(site_id, site);
+  return site;
+}
+
+absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
+  if (absl::Status valid = ValidateSiteId(frame.site_id); !valid.ok()) return valid;
+  absl::StatusOr<std::shared_ptr<Site>> found = Find(frame.site_id);
+  if (!found.ok()) return found.status();
+  Site& site = **found;
+  std::lock_guard<std::mutex> lock(site.mutex);
+  if (site.deleted) {
+    return absl::NotFoundError(absl::StrCat("site '", frame.site_id, "' was deleted"));
+  }
+  absl::StatusOr<FrameResult> result = site.pipeline->ProcessFrame(frame, UnixNow());
+  if (!result.ok()) return result.status();
+  if (++site.frames_since_flush >= options_.flush_every_frames) {
+    if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
+      // The frame is applied in memory and stays dirty, so the next flush retries it; the
+      // robot sees durable_sequence stand still meanwhile.
+      std::cerr << "semap-server: storing site '" << frame.site_id << "' failed: " << flushed << "\n";
+    }
+  }
+  return IngestResult{*result, site.durable[frame.session_id]};
+}
+
+absl::Status SiteRegistry::ReadSite(
+    const std::string& site_id,
+    const std::function<absl::Status(const storage::SiteRecord&, const SitePipeline&)>& read) {
+  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
+  if (!found.ok()) return found.status();
+  Site& site = **found;
+  std::lock_guard<std::mutex> lock(site.mutex);
+  if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
+  return read(site.record, *site.pipeline);
+}
+
+absl::Status SiteRegistry::FlushLocked(Site& site) {
+  if (site.deleted) return absl::OkStatus();
+  OccupancyGrid& grid = site.pipeline->mutable_grid();
+  const std::vector<OccupancyGrid::TileKey> tiles = grid.DirtyTiles();
+  const std::vector<SessionRecord> sessions = site.pipeline->DirtySessions();
+  if (tiles.empty() && sessions.empty()) return absl::OkStatus();
+  const std::string& site_id = site.record.site_id;
+  absl::Status stored = db_.WriteTransaction([&]() -> absl::Status {
+    if (absl::Status s = tiles_repo_.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
+    return sites_repo_.SaveSessions(site_id, sessions);
+  });
+  if (!stored.ok()) return stored;
+  grid.ClearDirtyTiles();
+  site.pipeline->ClearDirtySessions();
+  for (const SessionRecord& session : sessions) site.durable[session.session_id] = session.last_sequence;
+  site.frames_since_flush = 0;
+  return absl::OkStatus();
+}
+
+absl::Status SiteRegistry::Flush(const std::string& site_id) {
+  std::shared_ptr<Site> site;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = loaded_.find(site_id);
+    if (it == loaded_.end()) return absl::OkStatus();  // nothing loaded, nothing changed
+    site = it->second;
+  }
+  std::lock_guard<std::mutex> lock(site->mutex);
+  return FlushLocked(*site);
+}
+
+absl::Status SiteRegistry::FlushAll() {
+  std::vector<std::string> ids;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, site] : loaded_) ids.push_back(id);
+  }
+  absl::Status first_error;
+  for (const std::string& id : ids) {
+    if (absl::Status s = Flush(id); !s.ok() && first_error.ok()) first_error = s;
+  }
+  return first_error;
+}
+
+}  // namespace semap::server

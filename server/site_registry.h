@@ -1,0 +1,91 @@
+#ifndef SEMAP_SERVER_SITE_REGISTRY_H_
+#define SEMAP_SERVER_SITE_REGISTRY_H_
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/pipeline/site_pipeline.h"
+#include "storage/database.h"
+#include "storage/map_tile_repository.h"
+#include "storage/site_repository.h"
+
+namespace semap::server {
+
+// What ingesting one frame produced, for the PerceptionEvents.
+struct IngestResult {
+  FrameResult frame;
+  // Every accepted frame of the session up to here is stored.
+  uint64_t durable_sequence = 0;
+};
+
+// The sites the server knows, each with its own pipeline (loaded from storage on first
+// use) behind its own mutex: frames of one site are processed one at a time, in the
+// order they arrive, while different sites proceed in parallel.
+//
+// Persistence is batched: a site's changed map tiles and sessions are written together in
+// one transaction every `flush_every_frames` frames, when a stream ends, and at shutdown.
+// A crash therefore loses at most the last batch of a site, never half of one, and
+// FrameAccepted.durable_sequence tells the robot what is safe.
+class SiteRegistry {
+ public:
+  struct Options {
+    SitePipeline::Options pipeline;
+    int flush_every_frames = 20;  // half a second of a 40 Hz laser
+  };
+
+  SiteRegistry(storage::Database& db, const Options& options);
+  SiteRegistry(const SiteRegistry&) = delete;
+  SiteRegistry& operator=(const SiteRegistry&) = delete;
+
+  // resolution_m 0 means the default; ALREADY_EXISTS, INVALID_ARGUMENT.
+  absl::StatusOr<storage::SiteRecord> CreateSite(const std::string& site_id,
+                                                 const std::string& display_name,
+                                                 double resolution_m);
+  absl::Status DeleteSite(const std::string& site_id);
+  absl::StatusOr<std::vector<storage::SiteRecord>> ListSites();
+
+  // Processes one frame of its site; NOT_FOUND for an unknown site, or the pipeline's
+  // rejection.
+  absl::StatusOr<IngestResult> Ingest(const SensorFrame& frame);
+
+  // Runs `read` on the site's pipeline while no frame is being processed there.
+  absl::Status ReadSite(const std::string& site_id,
+                        const std::function<absl::Status(const storage::SiteRecord&,
+                                                         const SitePipeline&)>& read);
+
+  // Stores what changed in one site, or in all.
+  absl::Status Flush(const std::string& site_id);
+  absl::Status FlushAll();
+
+ private:
+  struct Site {
+    explicit Site(storage::SiteRecord r) : record(std::move(r)) {}
+    const storage::SiteRecord record;
+    std::mutex mutex;
+    std::unique_ptr<SitePipeline> pipeline;       // guarded by mutex
+    std::map<std::string, uint64_t> durable;      // guarded by mutex: session -> stored seq
+    int frames_since_flush = 0;                   // guarded by mutex
+    bool deleted = false;                         // guarded by mutex
+  };
+
+  absl::StatusOr<std::shared_ptr<Site>> Find(const std::string& site_id);
+  absl::Status FlushLocked(Site& site);
+
+  storage::Database& db_;
+  const Options options_;
+  storage::SiteRepository sites_repo_;
+  storage::MapTileRepository tiles_repo_;
+  std::mutex mutex_;                                   // guards loaded_
+  std::map<std::string, std::shared_ptr<Site>> loaded_;
+};
+
+double UnixNow();
+
+}  // namespace semap::server
+
+#endif  // SEMAP_SERVER_SITE_REGISTRY_H_
