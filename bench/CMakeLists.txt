@@ -1,1 +1,1 @@
-# filled below
+# Google Benchmark micro-benchmarks come with the mapping issue

@@ -45,9 +45,7 @@ absl::StatusOr<SensorFrame> FromProto(const v1::SensorFrame& in) {
     image.fy = rgbd.fy();
     image.cx = rgbd.cx();
     image.cy = rgbd.cy();
-    if (!rgbd.has_camera_pose()) {
-      return absl::InvalidArgumentError("rgbd.camera_pose is missing; an RGB-D frame needs it");
-    }
+    // An absent pose reads as all zeros, which validation rejects as a non-unit quaternion.
     const v1::CameraPose& p = rgbd.camera_pose();
     image.camera_pose = {p.x(), p.y(), p.z(), p.qw(), p.qx(), p.qy(), p.qz()};
     frame.rgbd = std::move(image);

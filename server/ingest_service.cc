@@ -49,6 +49,7 @@ grpc::Status IngestService::StreamFrames(
     v1::PerceptionEvent event;
     absl::StatusOr<SensorFrame> frame = FromProto(wire);
     if (!frame.ok()) {
+      registry_.CountUnreadableFrame(wire.site_id(), wire.session_id());
       event = Rejection(wire.sequence(), frame.status());
     } else {
       absl::StatusOr<IngestResult> result = registry_.Ingest(*frame);

@@ -98,6 +98,14 @@ absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
   return IngestResult{*result, site.durable[frame.session_id]};
 }
 
+void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {
+  if (!ValidateSiteId(site_id).ok()) return;
+  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
+  if (!found.ok()) return;
+  std::lock_guard<std::mutex> lock((*found)->mutex);
+  if (!(*found)->deleted) (*found)->pipeline->CountRejection(session_id);
+}
+
 absl::Status SiteRegistry::ReadSite(
     const std::string& site_id,
     const std::function<absl::Status(const storage::SiteRecord&, const SitePipeline&)>& read) {

@@ -1,1 +1,42 @@
-# filled below
+include(GoogleTest)
+
+# Helpers shared by tests: a temporary directory and a real semap-server process.
+add_library(semap_test_support STATIC support/temp_dir.cc support/server_process.cc)
+target_include_directories(semap_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(semap_test_support PUBLIC GTest::gtest GTest::gmock absl::status absl::statusor)
+target_compile_definitions(semap_test_support PRIVATE
+  SEMAP_SERVER_BINARY="$<TARGET_FILE:semap-server>")
+add_dependencies(semap_test_support semap-server)
+semap_warnings(semap_test_support)
+
+# One test binary per module, mirroring the source tree.
+function(semap_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} semap_test_support GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    SEMAP_CLI_BINARY="$<TARGET_FILE:semap>"
+    SEMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+  semap_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
+endfunction()
+
+semap_test(core_test
+  SOURCES core/geometry/pose2_test.cc core/sensors/frame_validation_test.cc
+          core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
+          core/pipeline/site_pipeline_test.cc
+  LIBS semap_core semap_sim opencv_core opencv_imgcodecs)
+
+semap_test(storage_test
+  SOURCES storage/database_test.cc storage/site_repository_test.cc
+          storage/map_tile_repository_test.cc
+  LIBS semap_storage semap_sim SQLite::SQLite3)
+
+semap_test(server_test
+  SOURCES server/server_options_test.cc server/site_registry_test.cc
+  LIBS semap_server_lib semap_sim)
+
+semap_test(e2e_test
+  SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc
+  LIBS semap_client semap_agent_lib semap_sim opencv_core opencv_imgcodecs)
+add_dependencies(e2e_test semap)

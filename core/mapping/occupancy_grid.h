@@ -75,6 +75,7 @@ class OccupancyGrid {
   explicit OccupancyGrid(const Options& options);
   OccupancyGrid(const OccupancyGrid&) = delete;
   OccupancyGrid& operator=(const OccupancyGrid&) = delete;
+  OccupancyGrid(OccupancyGrid&&) = default;
 
   const Options& options() const { return options_; }
   double resolution() const { return options_.resolution_m; }

@@ -9,13 +9,17 @@ namespace semap {
 SitePipeline::SitePipeline(std::string site_id, const Options& options)
     : site_id_(std::move(site_id)), options_(options), grid_(options.grid) {}
 
+void SitePipeline::CountRejection(const std::string& session_id) {
+  auto it = sessions_.find(session_id);
+  if (it == sessions_.end()) return;  // a session starts with its first accepted frame
+  ++it->second.frames_rejected;
+  dirty_sessions_.insert(session_id);
+}
+
 absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame, double now) {
   auto session_it = sessions_.find(frame.session_id);
   auto reject = [&](absl::Status status) {
-    if (session_it != sessions_.end()) {
-      ++session_it->second.frames_rejected;
-      dirty_sessions_.insert(frame.session_id);
-    }
+    CountRejection(frame.session_id);
     return status;
   };
 

@@ -59,6 +59,10 @@ class SitePipeline {
   // `now` is the server clock (Unix seconds).
   absl::StatusOr<FrameResult> ProcessFrame(const SensorFrame& frame, double now);
 
+  // Counts a frame rejected before processing (e.g. unreadable on the wire) against its
+  // session, if the session exists.
+  void CountRejection(const std::string& session_id);
+
   const std::string& site_id() const { return site_id_; }
   const OccupancyGrid& grid() const { return grid_; }
   OccupancyGrid& mutable_grid() { return grid_; }

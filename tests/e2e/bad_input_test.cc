@@ -1,0 +1,226 @@
+// Bad input against a real server: every rule of the contract answered with a rejection
+// or status that names the field and the rule, the stream going on, nothing half written.
+
+#include <limits>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+class BadInputTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    auto started = ServerProcess::Start(dir_->File("semap.db"), {"--max-message-mb", "4"});
+    ASSERT_TRUE(started.ok()) << started.status();
+    server_ = started->release();
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete dir_;
+  }
+  void SetUp() override {
+    client_ = std::make_unique<client::SemapClient>(server_->address());
+    site_ = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    ASSERT_TRUE(client_->CreateMap(site_, "", 0.0).ok());
+    good_ = RoomWireFrames(3, site_, "s");
+    // The first frame is mapped, so what follows can be checked to change nothing.
+    ASSERT_EQ(StreamAll(*client_, {good_[0]}).summary.frames_accepted, 1u);
+    cells_before_ = client_->GetMap(site_)->known_cells();
+  }
+
+  // Streams [bad, good_[1]]: the bad one must be rejected with `code` and a reason holding
+  // `reason`, the good one after it accepted, and the map must be as before the bad one.
+  void ExpectRejected(const v1::SensorFrame& bad, grpc::StatusCode code, const std::string& reason) {
+    const Exchange exchange = StreamAll(*client_, {bad, good_[1]});
+    ASSERT_TRUE(exchange.summary.status.ok()) << exchange.summary.status;
+    ASSERT_EQ(exchange.events.size(), 2u);
+    ASSERT_TRUE(exchange.events[0].has_frame_rejected()) << exchange.events[0].DebugString();
+    EXPECT_EQ(exchange.events[0].frame_rejected().code(), static_cast<int>(code));
+    EXPECT_THAT(exchange.events[0].frame_rejected().reason(), HasSubstr(reason));
+    EXPECT_EQ(exchange.events[0].frame_rejected().sequence(), bad.sequence());
+    ASSERT_TRUE(exchange.events[1].has_frame_accepted()) << exchange.events[1].DebugString();
+  }
+
+  // A frame like good_[1] but broken by `mutate`, checked before good_[1] is applied.
+  v1::SensorFrame Broken(const std::function<void(v1::SensorFrame&)>& mutate) {
+    v1::SensorFrame frame = good_[1];
+    mutate(frame);
+    return frame;
+  }
+
+  void ExpectMapUnchangedByRejections() {
+    // Only good_[1] was applied after the setup's frame: the cells it adds are the
+    // difference, which the same frame alone on a fresh site reproduces.
+    absl::StatusOr<v1::MapInfo> info = client_->GetMap(site_);
+    ASSERT_TRUE(info.ok());
+    const std::string control = site_ + "-control";
+    ASSERT_TRUE(client_->CreateMap(control, "", 0.0).ok());
+    std::vector<v1::SensorFrame> control_frames = {good_[0], good_[1]};
+    for (auto& f : control_frames) f.set_site_id(control);
+    ASSERT_EQ(StreamAll(*client_, control_frames).summary.frames_accepted, 2u);
+    EXPECT_EQ(info->known_cells(), client_->GetMap(control)->known_cells());
+    EXPECT_EQ(info->sessions(0).frames_accepted(), 2u);
+    EXPECT_EQ(info->sessions(0).frames_rejected(), 1u);
+  }
+
+  static TempDir* dir_;
+  static ServerProcess* server_;
+  std::unique_ptr<client::SemapClient> client_;
+  std::string site_;
+  std::vector<v1::SensorFrame> good_;
+  uint64_t cells_before_ = 0;
+};
+
+TempDir* BadInputTest::dir_ = nullptr;
+ServerProcess* BadInputTest::server_ = nullptr;
+
+TEST_F(BadInputTest, AScanWithNoRanges) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_scan()->clear_ranges(); }), grpc::StatusCode::INVALID_ARGUMENT,
+                 "scan.ranges has 0 values");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, ANanRange) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_scan()->set_ranges(17, std::nanf("")); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "scan.ranges[17] is nan");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AnInfiniteRange) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_scan()->set_ranges(3, std::numeric_limits<float>::infinity()); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "scan.ranges[3] is inf");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, ANegativeRange) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_scan()->set_ranges(0, -2.0f); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "scan.ranges[0] is -2");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AZeroAngleIncrement) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_scan()->set_angle_increment(0.0f); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "scan.angle_increment is 0");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, IntensitiesThatDisagreeWithTheRanges) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_scan()->add_intensities(1.0f); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "scan.intensities has 1 values");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AnRgbdImageWhoseBytesDisagreeWithItsSize) {
+  ExpectRejected(Broken([](auto& f) {
+                   v1::RgbdFrame* rgbd = f.mutable_rgbd();
+                   rgbd->set_width(640);
+                   rgbd->set_height(480);
+                   rgbd->set_depth(std::string(1000, '\0'));
+                   rgbd->set_color(std::string(640 * 480 * 3, '\0'));
+                   rgbd->set_fx(525);
+                   rgbd->set_fy(525);
+                   rgbd->mutable_camera_pose()->set_qw(1);
+                 }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "rgbd.depth has 1000 bytes; width x height (640 x 480) needs 614400");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AnAbsurdBeamCount) {
+  ExpectRejected(Broken([](auto& f) {
+                   f.mutable_scan()->set_angle_increment(1e-5f);
+                   f.mutable_scan()->mutable_ranges()->Resize(200000, 1.0f);
+                 }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "scan.ranges has 200000 values");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AnAbsurdImageSize) {
+  ExpectRejected(Broken([](auto& f) {
+                   f.mutable_rgbd()->set_width(100000);
+                   f.mutable_rgbd()->set_height(1);
+                 }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "rgbd.width is 100000");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AnRgbdFrameWithoutCameraPose) {
+  ExpectRejected(Broken([](auto& f) {
+                   v1::RgbdFrame* rgbd = f.mutable_rgbd();
+                   rgbd->set_width(2);
+                   rgbd->set_height(2);
+                   rgbd->set_depth(std::string(8, '\0'));
+                   rgbd->set_color(std::string(12, '\0'));
+                   rgbd->set_fx(525);
+                   rgbd->set_fy(525);
+                 }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "rgbd.camera_pose has a quaternion of norm 0");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AMissingScan) {
+  ExpectRejected(Broken([](auto& f) { f.clear_scan(); }), grpc::StatusCode::INVALID_ARGUMENT, "scan is missing");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AnUnknownSite) {
+  ExpectRejected(Broken([](auto& f) { f.set_site_id("nowhere"); }), grpc::StatusCode::NOT_FOUND,
+                 "site 'nowhere' does not exist");
+  absl::StatusOr<v1::MapInfo> info = client_->GetMap(site_);
+  EXPECT_EQ(info->sessions(0).frames_accepted(), 2u);
+}
+
+TEST_F(BadInputTest, AReplayedSequenceNumber) {
+  ExpectRejected(good_[0], grpc::StatusCode::ALREADY_EXISTS, "sequence 1 is not after the last accepted sequence 1");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, AFrameOverTheMessageLimitEndsOnlyItsStream) {
+  v1::SensorFrame huge = Broken([](auto& f) { f.mutable_rgbd()->set_color(std::string(5 << 20, '\x7f')); });
+  const Exchange exchange = StreamAll(*client_, {huge});
+  EXPECT_EQ(exchange.summary.status.code(), absl::StatusCode::kResourceExhausted) << exchange.summary.status;
+  EXPECT_TRUE(exchange.events.empty());
+  // The server goes on serving, and the site is as it was.
+  EXPECT_EQ(*client_->Health(), "SERVING");
+  EXPECT_EQ(StreamAll(*client_, {good_[1]}).summary.frames_accepted, 1u);
+  EXPECT_EQ(client_->GetMap(site_)->sessions(0).frames_accepted(), 2u);
+}
+
+TEST_F(BadInputTest, MapsCallsWithBadArguments) {
+  EXPECT_EQ(client_->GetStaticMap("nowhere", v1::MAP_FORMAT_PNG).status().code(), absl::StatusCode::kNotFound);
+  const absl::Status bad_id = client_->GetMap("../etc/passwd").status();
+  EXPECT_EQ(bad_id.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad_id.message()), HasSubstr("site_id contains '/'"));
+  const absl::Status bad_resolution = client_->CreateMap(site_ + "-x", "", 7.0).status();
+  EXPECT_EQ(bad_resolution.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad_resolution.message()), HasSubstr("resolution is 7"));
+  EXPECT_EQ(client_->CreateMap(site_, "", 0.0).status().code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(client_->DeleteMap("nowhere").code(), absl::StatusCode::kNotFound);
+  ASSERT_TRUE(client_->CreateMap(site_ + "-empty", "", 0.0).ok());
+  const absl::Status empty = client_->GetStaticMap(site_ + "-empty", v1::MAP_FORMAT_PGM_YAML).status();
+  EXPECT_EQ(empty.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(empty.message()), HasSubstr("no mapped cells yet"));
+}
+
+TEST(CorruptDatabase, TheServerRefusesToStartAndNamesTheFile) {
+  TempDir dir;
+  const std::string path = dir.File("corrupt.db");
+  const std::string garbage = std::string("SQLite format 3") + std::string(5000, '\x13');
+  WriteFileBytes(path, garbage);
+  const auto [code, output] = RunServerToExit({"--db", path, "--listen", "127.0.0.1:0"});
+  EXPECT_EQ(code, 2);
+  EXPECT_THAT(output, HasSubstr(path));
+  EXPECT_THAT(output, HasSubstr("DATA_LOSS"));
+  EXPECT_EQ(ReadFileBytes(path), garbage);  // nothing was written into it
+}
+
+}  // namespace
+}  // namespace semap::testing

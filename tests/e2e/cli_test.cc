@@ -1,0 +1,78 @@
+// The `semap` CLI against a real server.
+
+#include <cstdlib>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto started = ServerProcess::Start(dir_.File("semap.db"));
+    ASSERT_TRUE(started.ok()) << started.status();
+    server_ = std::move(*started);
+  }
+  std::pair<int, std::string> Semap(std::vector<std::string> args) {
+    args.insert(args.begin(), {"--server", server_->address()});
+    return RunProgram(SEMAP_CLI_BINARY, args);
+  }
+  TempDir dir_;
+  std::unique_ptr<ServerProcess> server_;
+};
+
+TEST_F(CliTest, CreatesListsShowsExportsAndDeletesMaps) {
+  EXPECT_THAT(Semap({"health"}).second, HasSubstr("SERVING"));
+  auto [created, created_out] = Semap({"map", "create", "room", "--name", "Room"});
+  EXPECT_EQ(created, 0) << created_out;
+  client::SemapClient client(server_->address());
+  ASSERT_EQ(StreamAll(client, RoomWireFrames(6, "room")).summary.frames_accepted, 6u);
+
+  auto [listed, list_out] = Semap({"maps"});
+  EXPECT_EQ(listed, 0);
+  EXPECT_THAT(list_out, HasSubstr("room \"Room\": 0.05 m cells"));
+  auto [json_code, json] = Semap({"--json", "map", "show", "room"});
+  EXPECT_EQ(json_code, 0);
+  EXPECT_THAT(json, HasSubstr("\"site_id\": \"room\""));
+  EXPECT_THAT(json, HasSubstr("\"frames_accepted\": \"6\""));
+
+  const std::string pgm = dir_.File("room.pgm"), png = dir_.File("room.png");
+  auto [exported, export_out] = Semap({"map", "export", "room", pgm});
+  EXPECT_EQ(exported, 0) << export_out;
+  EXPECT_THAT(ReadFileBytes(dir_.File("room.yaml")), HasSubstr("image: room.pgm\n"));
+  EXPECT_EQ(Semap({"map", "export", "room", png}).first, 0);
+  const cv::Mat from_pgm = cv::imread(pgm, cv::IMREAD_UNCHANGED), from_png = cv::imread(png, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(from_pgm.empty());
+  EXPECT_NEAR(from_pgm.cols * 0.05, 6.0, 0.16);
+  EXPECT_EQ(cv::norm(from_pgm, from_png, cv::NORM_INF), 0.0);
+
+  EXPECT_EQ(Semap({"map", "delete", "room"}).first, 0);
+  auto [missing, missing_out] = Semap({"map", "show", "room"});
+  EXPECT_EQ(missing, 1);
+  EXPECT_THAT(missing_out, HasSubstr("NOT_FOUND: site 'room' does not exist"));
+}
+
+TEST_F(CliTest, ReadsTheServerFromTheEnvironmentAndReportsBadUsage) {
+  setenv("SEMAP_SERVER", server_->address().c_str(), 1);
+  auto [code, out] = RunProgram(SEMAP_CLI_BINARY, {"health"});
+  unsetenv("SEMAP_SERVER");
+  EXPECT_EQ(code, 0);
+  EXPECT_THAT(out, HasSubstr(server_->address() + ": SERVING"));
+  EXPECT_EQ(Semap({"map", "export", "room", dir_.File("x.jpg")}).first, 2);
+  EXPECT_EQ(Semap({"frobnicate"}).first, 2);
+  auto [unreachable, why] = RunProgram(SEMAP_CLI_BINARY, {"--server", "127.0.0.1:1", "maps"});
+  EXPECT_EQ(unreachable, 1);
+  EXPECT_THAT(why, HasSubstr("127.0.0.1:1"));
+}
+
+}  // namespace
+}  // namespace semap::testing

@@ -1,0 +1,163 @@
+// A real semap-server on a free loopback port: a room is streamed in, its map comes out,
+// and survives a restart byte for byte.
+
+#include <signal.h>
+
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <grpcpp/client_context.h>
+#include <gtest/gtest.h>
+
+#include "semap/v1/objects.grpc.pb.h"
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+// Checks the raw map against the known room: walls occupied, inside free.
+void ExpectRoom(const v1::StaticMap& map) {
+  ASSERT_EQ(map.data().size(), static_cast<std::size_t>(map.width()) * map.height());
+  EXPECT_NEAR(map.width() * map.resolution(), 6.0, 0.16);
+  EXPECT_NEAR(map.height() * map.resolution(), 4.0, 0.16);
+  auto cell = [&](double x, double y) {
+    const int cx = static_cast<int>(std::floor((x - map.origin().x()) / map.resolution()));
+    const int cy = static_cast<int>(std::floor((y - map.origin().y()) / map.resolution()));
+    return static_cast<int8_t>(map.data()[static_cast<std::size_t>(cy) * map.width() + cx]);
+  };
+  int wall = 0, wall_occupied = 0, inside = 0, inside_free = 0;
+  for (double s = 0.2; s < 5.8; s += 0.05) {
+    for (double y : {0.0, 4.0}) {
+      ++wall;
+      wall_occupied += std::max(cell(s, y - 0.025), cell(s, y + 0.025)) > 65;
+    }
+  }
+  for (double x = 0.3; x < 5.7; x += 0.05) {
+    for (double y = 0.3; y < 3.7; y += 0.05) {
+      ++inside;
+      const int8_t v = cell(x, y);
+      inside_free += v >= 0 && v < 35;
+    }
+  }
+  EXPECT_GE(wall_occupied, 0.95 * wall) << wall_occupied << " / " << wall;
+  EXPECT_GE(inside_free, 0.99 * inside) << inside_free << " / " << inside;
+}
+
+TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
+  TempDir dir;
+  const std::string db = dir.File("semap.db");
+  auto server = ServerProcess::Start(db);
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  EXPECT_EQ(*client.Health(), "SERVING");
+  ASSERT_TRUE(client.CreateMap("room", "6 x 4 m room", 0.0).ok());
+
+  const std::vector<v1::SensorFrame> frames = RoomWireFrames(8, "room");
+  const Exchange exchange = StreamAll(client, frames);
+  ASSERT_TRUE(exchange.summary.status.ok()) << exchange.summary.status;
+  EXPECT_EQ(exchange.summary.frames_accepted, 8u);
+  EXPECT_EQ(exchange.summary.frames_rejected, 0u);
+  ASSERT_EQ(exchange.events.size(), 8u);
+  for (std::size_t i = 0; i < 8; ++i) {
+    const v1::FrameAccepted& accepted = exchange.events[i].frame_accepted();
+    EXPECT_EQ(accepted.sequence(), i + 1);
+    EXPECT_EQ(accepted.source(), v1::LOCALISATION_SOURCE_ODOMETRY_AS_MAP_FRAME);
+    EXPECT_DOUBLE_EQ(accepted.map_pose().x(), frames[i].odometry().x());
+  }
+
+  absl::StatusOr<v1::StaticMap> raw = client.GetStaticMap("room", v1::MAP_FORMAT_RAW);
+  ASSERT_TRUE(raw.ok()) << raw.status();
+  ExpectRoom(*raw);
+  absl::StatusOr<v1::StaticMap> pgm = client.GetStaticMap("room", v1::MAP_FORMAT_PGM_YAML, "room.pgm");
+  absl::StatusOr<v1::StaticMap> png = client.GetStaticMap("room", v1::MAP_FORMAT_PNG);
+  ASSERT_TRUE(pgm.ok() && png.ok());
+  EXPECT_THAT(pgm->yaml(), HasSubstr("image: room.pgm"));
+  EXPECT_EQ(pgm->data().substr(0, 2), "P5");
+  EXPECT_EQ(png->data().substr(1, 3), "PNG");
+
+  EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
+  EXPECT_THAT((*server)->Output(), HasSubstr("stopped, database closed"));
+
+  auto restarted = ServerProcess::Start(db);
+  ASSERT_TRUE(restarted.ok()) << restarted.status();
+  client::SemapClient again((*restarted)->address());
+  absl::StatusOr<v1::StaticMap> raw2 = again.GetStaticMap("room", v1::MAP_FORMAT_RAW);
+  absl::StatusOr<v1::StaticMap> pgm2 = again.GetStaticMap("room", v1::MAP_FORMAT_PGM_YAML, "room.pgm");
+  absl::StatusOr<v1::StaticMap> png2 = again.GetStaticMap("room", v1::MAP_FORMAT_PNG);
+  ASSERT_TRUE(raw2.ok() && pgm2.ok() && png2.ok());
+  EXPECT_EQ(raw2->data(), raw->data());
+  EXPECT_EQ(pgm2->data(), pgm->data());
+  EXPECT_EQ(pgm2->yaml(), pgm->yaml());
+  EXPECT_EQ(png2->data(), png->data());
+
+  absl::StatusOr<v1::MapInfo> info = again.GetMap("room");
+  ASSERT_TRUE(info.ok());
+  ASSERT_EQ(info->sessions_size(), 1);
+  EXPECT_EQ(info->sessions(0).last_sequence(), 8u);
+  EXPECT_EQ(info->sessions(0).frames_accepted(), 8u);
+  EXPECT_EQ(info->display_name(), "6 x 4 m room");
+
+  // Resending an old frame after the restart is refused; the next new one is taken.
+  const std::vector<v1::SensorFrame> more = RoomWireFrames(9, "room");
+  const Exchange resumed = StreamAll(again, {frames[2], more[8]});
+  ASSERT_EQ(resumed.events.size(), 2u);
+  EXPECT_EQ(resumed.events[0].frame_rejected().code(), static_cast<int>(grpc::StatusCode::ALREADY_EXISTS));
+  EXPECT_EQ(resumed.events[1].frame_accepted().sequence(), 9u);
+}
+
+TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {
+  TempDir dir;
+  const std::string db = dir.File("semap.db");
+  auto server = ServerProcess::Start(db, {"--shutdown-grace-ms", "300"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  ASSERT_TRUE(client.CreateMap("room", "", 0.0).ok());
+
+  auto stub = v1::Ingest::NewStub(client.channel());
+  grpc::ClientContext context;
+  auto stream = stub->StreamFrames(&context);
+  const std::vector<v1::SensorFrame> frames = RoomWireFrames(5, "room");
+  for (const v1::SensorFrame& frame : frames) {
+    ASSERT_TRUE(stream->Write(frame));
+    v1::PerceptionEvent event;
+    ASSERT_TRUE(stream->Read(&event));
+    ASSERT_TRUE(event.has_frame_accepted());
+  }
+  // The stream is open and idle when the server is told to stop.
+  EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
+  v1::PerceptionEvent event;
+  EXPECT_FALSE(stream->Read(&event));
+  EXPECT_FALSE(stream->Finish().ok());
+
+  auto restarted = ServerProcess::Start(db);
+  ASSERT_TRUE(restarted.ok());
+  absl::StatusOr<v1::MapInfo> info = client::SemapClient((*restarted)->address()).GetMap("room");
+  ASSERT_TRUE(info.ok());
+  ASSERT_EQ(info->sessions_size(), 1);
+  EXPECT_EQ(info->sessions(0).last_sequence(), 5u);
+  EXPECT_GT(info->known_cells(), 5000u);
+}
+
+TEST(MapRoundTrip, ObjectMethodsSayTheyAreNotBuiltYet) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("semap.db"));
+  ASSERT_TRUE(server.ok());
+  client::SemapClient client((*server)->address());
+  auto objects = v1::Objects::NewStub(client.channel());
+  grpc::ClientContext context;
+  v1::WhereIsRequest request;
+  request.set_site_id("room");
+  request.set_label("red armchair");
+  v1::WhereIsResponse response;
+  const grpc::Status status = objects->WhereIs(&context, request, &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("Objects.WhereIs is not available yet"));
+  EXPECT_EQ(response.places_size(), 0);
+}
+
+}  // namespace
+}  // namespace semap::testing

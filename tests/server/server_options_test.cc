@@ -1,0 +1,72 @@
+#include "server/server_options.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "tests/support/temp_dir.h"
+
+namespace semap::server {
+namespace {
+
+using ::testing::HasSubstr;
+
+TEST(ServerOptions, DefaultsAreTheDocumentedOnes) {
+  absl::StatusOr<ServerOptions> options = ParseServerOptions({});
+  ASSERT_TRUE(options.ok());
+  EXPECT_EQ(options->db_path, "./semap.db");
+  EXPECT_EQ(options->listen, "127.0.0.1:50051");
+  EXPECT_EQ(options->flush_every_frames, 20);
+  EXPECT_THAT(ServerUsage(), HasSubstr("[./semap.db]"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("[127.0.0.1:50051]"));
+}
+
+TEST(ServerOptions, FlagsTakeSpaceOrEqualsSeparatedValues) {
+  absl::StatusOr<ServerOptions> options =
+      ParseServerOptions({"--db", "/tmp/x.db", "--listen=0.0.0.0:7000", "--flush-every", "5"});
+  ASSERT_TRUE(options.ok()) << options.status();
+  EXPECT_EQ(options->db_path, "/tmp/x.db");
+  EXPECT_EQ(options->listen, "0.0.0.0:7000");
+  EXPECT_EQ(options->flush_every_frames, 5);
+}
+
+TEST(ServerOptions, AConfigFileIsReadAndCommandLineFlagsOverrideIt) {
+  testing::TempDir dir;
+  testing::WriteFileBytes(dir.File("semap.conf"),
+                          "# semap-server configuration\n"
+                          "db = /var/lib/semap/semap.db\n"
+                          "listen = 0.0.0.0:50051   # all interfaces\n"
+                          "\n"
+                          "flush-every = 40\n");
+  absl::StatusOr<ServerOptions> options =
+      ParseServerOptions({"--config", dir.File("semap.conf"), "--flush-every", "3"});
+  ASSERT_TRUE(options.ok()) << options.status();
+  EXPECT_EQ(options->db_path, "/var/lib/semap/semap.db");
+  EXPECT_EQ(options->listen, "0.0.0.0:50051");
+  EXPECT_EQ(options->flush_every_frames, 3);
+}
+
+TEST(ServerOptions, ErrorsNameTheFlagOrTheConfigLine) {
+  EXPECT_THAT(std::string(ParseServerOptions({"--bogus", "1"}).status().message()),
+              HasSubstr("unknown option 'bogus'"));
+  EXPECT_THAT(std::string(ParseServerOptions({"--flush-every", "zero"}).status().message()),
+              HasSubstr("flush-every is 'zero'"));
+  EXPECT_THAT(std::string(ParseServerOptions({"--listen", "nowhere"}).status().message()),
+              HasSubstr("host:port"));
+  EXPECT_THAT(std::string(ParseServerOptions({"--db"}).status().message()), HasSubstr("--db needs a value"));
+  testing::TempDir dir;
+  testing::WriteFileBytes(dir.File("bad.conf"), "db = a.db\nthis line has no equals sign\n");
+  const absl::Status status = ParseServerOptions({"--config", dir.File("bad.conf")}).status();
+  EXPECT_EQ(status.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("bad.conf:2: expected 'key = value'"));
+  EXPECT_EQ(ParseServerOptions({"--config", dir.File("missing.conf")}).status().code(),
+            absl::StatusCode::kNotFound);
+}
+
+TEST(ServerOptions, HelpIsRecognised) {
+  absl::StatusOr<ServerOptions> options = ParseServerOptions({"--db", "x", "--help"});
+  ASSERT_TRUE(options.ok());
+  EXPECT_TRUE(options->help);
+}
+
+}  // namespace
+}  // namespace semap::server

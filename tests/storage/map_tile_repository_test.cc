@@ -1,0 +1,76 @@
+#include "storage/map_tile_repository.h"
+
+#include <cstring>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "robot-agent/sim/room_scenario.h"
+#include "storage/site_repository.h"
+
+namespace semap::storage {
+namespace {
+
+using ::testing::HasSubstr;
+
+class MapTileRepositoryTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto opened = Database::OpenInMemory();
+    ASSERT_TRUE(opened.ok());
+    db_ = std::move(*opened);
+    ASSERT_TRUE(SiteRepository(*db_).Create({"lab", "", 0.05, 0}).ok());
+    for (const SensorFrame& f : sim::RoomFrames(sim::RoomScenario{}, "lab", "s")) {
+      grid_.InsertScan(f.odometry, f.scan);
+    }
+  }
+  std::unique_ptr<Database> db_;
+  OccupancyGrid grid_{OccupancyGrid::Options{}};
+};
+
+TEST_F(MapTileRepositoryTest, TilesRoundTripBitForBit) {
+  MapTileRepository repo(*db_);
+  ASSERT_GT(grid_.tiles().size(), 1u);
+  ASSERT_TRUE(repo.SaveTiles("lab", grid_, grid_.DirtyTiles(), 1.0).ok());
+  OccupancyGrid loaded(OccupancyGrid::Options{});
+  ASSERT_TRUE(repo.LoadTiles("lab", loaded).ok());
+  ASSERT_EQ(loaded.tiles().size(), grid_.tiles().size());
+  for (const auto& [key, cells] : grid_.tiles()) {
+    ASSERT_TRUE(loaded.tiles().contains(key));
+    // memcmp, because unobserved cells are NaN and NaN != NaN.
+    EXPECT_EQ(std::memcmp(cells.data(), loaded.tiles().at(key).data(), sizeof(cells)), 0);
+  }
+  EXPECT_EQ(loaded.ObservedCellCount(), grid_.ObservedCellCount());
+}
+
+TEST_F(MapTileRepositoryTest, AFailedSaveStoresNoTileAtAll) {
+  MapTileRepository repo(*db_);
+  // Refuse the third tile written, as a full disk might.
+  ASSERT_TRUE(db_->WriteTransaction([&] {
+    return db_->Execute(
+        "CREATE TRIGGER third_fails BEFORE INSERT ON map_tiles "
+        "WHEN (SELECT count(*) FROM map_tiles) >= 2 BEGIN SELECT RAISE(ABORT, 'disk full'); END");
+  }).ok());
+  const absl::Status saved = repo.SaveTiles("lab", grid_, grid_.DirtyTiles(), 1.0);
+  ASSERT_GE(grid_.DirtyTiles().size(), 3u);
+  EXPECT_FALSE(saved.ok());
+  OccupancyGrid loaded(OccupancyGrid::Options{});
+  ASSERT_TRUE(repo.LoadTiles("lab", loaded).ok());
+  EXPECT_TRUE(loaded.tiles().empty());
+}
+
+TEST_F(MapTileRepositoryTest, ATruncatedTileIsDataLossAndLeavesTheGridUntouched) {
+  MapTileRepository repo(*db_);
+  ASSERT_TRUE(repo.SaveTiles("lab", grid_, grid_.DirtyTiles(), 1.0).ok());
+  ASSERT_TRUE(db_->WriteTransaction([&] {
+    return db_->Execute("UPDATE map_tiles SET cells = substr(cells, 1, 100) WHERE tile_x = 0 AND tile_y = 0");
+  }).ok());
+  OccupancyGrid loaded(OccupancyGrid::Options{});
+  const absl::Status status = repo.LoadTiles("lab", loaded);
+  EXPECT_EQ(status.code(), absl::StatusCode::kDataLoss);
+  EXPECT_THAT(std::string(status.message()), HasSubstr("map tile (0, 0) of site 'lab' has 100 bytes"));
+  EXPECT_TRUE(loaded.tiles().empty());
+}
+
+}  // namespace
+}  // namespace semap::storage
