@@ -1,1 +1,10 @@
-# Google Benchmark micro-benchmarks come with the mapping issue
+# Google Benchmark micro-benchmarks. Speed is measured here, never asserted in tests.
+function(semap_bench name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} benchmark::benchmark benchmark::benchmark_main)
+  semap_warnings(${name})
+endfunction()
+
+semap_bench(mapping_bench SOURCES mapping/occupancy_grid_bench.cc LIBS semap_core semap_sim)
+semap_bench(storage_bench SOURCES storage/map_tile_bench.cc LIBS semap_storage semap_sim)

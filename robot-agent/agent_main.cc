@@ -5,6 +5,8 @@
 #include <string>
 #include <thread>
 
+#include <unistd.h>
+
 #include "absl/strings/str_cat.h"
 #include "client/semap_client.h"
 #include "robot-agent/frame_to_proto.h"
@@ -103,14 +105,22 @@ int main(int argc, char** argv) {
     }
     return semap::agent::ToProto(frames[next++]);
   };
-  uint64_t accepted = 0;
+  uint64_t accepted = 0, answered = 0;
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  const std::size_t step = std::max<std::size_t>(1, frames.size() / 10);
   auto on_event = [&](const semap::v1::PerceptionEvent& event) {
-    if (event.has_frame_accepted()) ++accepted;
+    if (event.has_frame_accepted()) ++accepted, ++answered;
     if (event.has_frame_rejected()) {
-      std::cerr << "\nsemap-agent: frame " << event.frame_rejected().sequence()
+      ++answered;
+      std::cerr << (tty ? "\n" : "") << "semap-agent: frame " << event.frame_rejected().sequence()
                 << " rejected: " << event.frame_rejected().reason() << "\n";
     }
-    std::cerr << "\rsemap-agent: " << accepted << "/" << frames.size() << " frames accepted" << std::flush;
+    // A live counter on a terminal; in a log, a line every tenth of the run.
+    if (tty) {
+      std::cerr << "\rsemap-agent: " << accepted << "/" << frames.size() << " frames accepted" << std::flush;
+    } else if (answered % step == 0 || answered == frames.size()) {
+      std::cerr << "semap-agent: " << accepted << "/" << frames.size() << " frames accepted\n";
+    }
   };
   const semap::client::StreamSummary summary = semap::client::StreamFrames(*client.channel(), source_fn, on_event);
   std::cerr << "\n";

@@ -20,9 +20,9 @@ absl::Status MapTileRepository::SaveTiles(absl::string_view site_id, const Occup
         "VALUES (?, ?, ?, ?, ?, ?)");
     if (!upsert.ok()) return upsert.status();
     for (const OccupancyGrid::TileKey& key : keys) {
-      auto tile = grid.tiles().find(key);
-      if (tile == grid.tiles().end()) continue;
-      const auto* bytes = reinterpret_cast<const uint8_t*>(tile->second.data());
+      const OccupancyGrid::TileCells* tile = grid.FindTile(key);
+      if (!tile) continue;
+      const auto* bytes = reinterpret_cast<const uint8_t*>(tile->data());
       absl::Status written = upsert->Reset()
                                  .Bind(1, site_id)
                                  .Bind(2, kOccupancyLayer)

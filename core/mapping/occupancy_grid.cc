@@ -53,24 +53,28 @@ void TraverseCells(const Eigen::Vector2d& from, const Eigen::Vector2d& to, doubl
 
 OccupancyGrid::OccupancyGrid(const Options& options) : options_(options) {}
 
-float* OccupancyGrid::MutableCell(const CellIndex& cell) {
-  const TileKey key = TileOf(cell);
-  auto [it, inserted] = tiles_.try_emplace(key);
-  if (inserted) it->second.fill(kUnobserved);
-  return &it->second[OffsetInTile(cell, key)];
+OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
+  if (cached_tile_ && cached_key_ == key) return *cached_tile_;
+  std::unique_ptr<Tile>& tile = tiles_[key];
+  if (!tile) {
+    tile = std::make_unique<Tile>();
+    tile->log_odds.fill(kUnobserved);
+  }
+  dirty_.insert(key);  // every caller is about to write
+  cached_tile_ = tile.get();
+  cached_key_ = key;
+  return *tile;
 }
 
 void OccupancyGrid::Update(const CellIndex& cell, float delta) {
   const TileKey key = TileOf(cell);
-  auto& stamp = stamps_[key];
-  if (!stamp) stamp = std::make_unique<ScanStamp>();
+  Tile& tile = TileFor(key);
   const int offset = OffsetInTile(cell, key);
-  if (stamp->last_scan[offset] == scan_counter_) return;
-  stamp->last_scan[offset] = scan_counter_;
-  float* value = MutableCell(cell);
-  const float before = std::isnan(*value) ? 0.0f : *value;
-  *value = std::clamp(before + delta, options_.log_odds_min, options_.log_odds_max);
-  dirty_.insert(key);
+  if (tile.last_scan[offset] == scan_counter_) return;
+  tile.last_scan[offset] = scan_counter_;
+  float& value = tile.log_odds[offset];
+  value = std::clamp((std::isnan(value) ? 0.0f : value) + delta, options_.log_odds_min,
+                     options_.log_odds_max);
 }
 
 void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan) {
@@ -106,8 +110,8 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
 
 float OccupancyGrid::LogOdds(const CellIndex& cell) const {
   const TileKey key = TileOf(cell);
-  auto it = tiles_.find(key);
-  return it == tiles_.end() ? kUnobserved : it->second[OffsetInTile(cell, key)];
+  const TileCells* tile = FindTile(key);
+  return tile ? (*tile)[OffsetInTile(cell, key)] : kUnobserved;
 }
 
 CellState OccupancyGrid::State(const CellIndex& cell) const {
@@ -134,9 +138,9 @@ Eigen::Vector2d OccupancyGrid::CellCentre(const CellIndex& cell) const {
 
 std::optional<CellBounds> OccupancyGrid::ObservedBounds() const {
   std::optional<CellBounds> bounds;
-  for (const auto& [key, cells] : tiles_) {
+  for (const auto& [key, tile] : tiles_) {
     for (int i = 0; i < kTileCells; ++i) {
-      if (std::isnan(cells[i])) continue;
+      if (std::isnan(tile->log_odds[i])) continue;
       const CellIndex c{key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide};
       if (!bounds) {
         bounds = CellBounds{c, c};
@@ -151,8 +155,9 @@ std::optional<CellBounds> OccupancyGrid::ObservedBounds() const {
 
 std::size_t OccupancyGrid::ObservedCellCount() const {
   std::size_t count = 0;
-  for (const auto& [key, cells] : tiles_) {
-    count += std::count_if(cells.begin(), cells.end(), [](float l) { return !std::isnan(l); });
+  for (const auto& [key, tile] : tiles_) {
+    count += std::count_if(tile->log_odds.begin(), tile->log_odds.end(),
+                           [](float l) { return !std::isnan(l); });
   }
   return count;
 }
@@ -161,6 +166,22 @@ std::vector<OccupancyGrid::TileKey> OccupancyGrid::DirtyTiles() const {
   return {dirty_.begin(), dirty_.end()};
 }
 
-void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) { tiles_[key] = cells; }
+std::vector<OccupancyGrid::TileKey> OccupancyGrid::TileKeys() const {
+  std::vector<TileKey> keys;
+  keys.reserve(tiles_.size());
+  for (const auto& [key, tile] : tiles_) keys.push_back(key);
+  return keys;
+}
+
+const OccupancyGrid::TileCells* OccupancyGrid::FindTile(const TileKey& key) const {
+  auto it = tiles_.find(key);
+  return it == tiles_.end() ? nullptr : &it->second->log_odds;
+}
+
+void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
+  std::unique_ptr<Tile>& tile = tiles_[key];
+  if (!tile) tile = std::make_unique<Tile>();
+  tile->log_odds = cells;
+}
 
 }  // namespace semap

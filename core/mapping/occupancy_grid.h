@@ -100,24 +100,31 @@ class OccupancyGrid {
   std::optional<CellBounds> ObservedBounds() const;
   std::size_t ObservedCellCount() const;
 
-  // Persistence: every tile; the tiles changed since they were last marked clean (the
-  // caller clears them only once they are safely stored); restoring a stored tile.
-  const std::unordered_map<TileKey, TileCells, TileKeyHash>& tiles() const { return tiles_; }
+  // Persistence: the tiles there are; one tile's cells (null if absent); the tiles changed
+  // since they were last marked clean (the caller clears them only once they are safely
+  // stored); restoring a stored tile.
+  std::size_t TileCount() const { return tiles_.size(); }
+  std::vector<TileKey> TileKeys() const;
+  const TileCells* FindTile(const TileKey& key) const;
   std::vector<TileKey> DirtyTiles() const;
   void ClearDirtyTiles() { dirty_.clear(); }
   void RestoreTile(const TileKey& key, const TileCells& cells);
 
  private:
-  struct ScanStamp {
-    std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated the cell
+  struct Tile {
+    TileCells log_odds;
+    std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated each cell
   };
-  float* MutableCell(const CellIndex& cell);
+  Tile& TileFor(const TileKey& key);
   // Applies `delta` unless the cell was already updated during the current scan.
   void Update(const CellIndex& cell, float delta);
 
   const Options options_;
-  std::unordered_map<TileKey, TileCells, TileKeyHash> tiles_;
-  std::unordered_map<TileKey, std::unique_ptr<ScanStamp>, TileKeyHash> stamps_;
+  // Tiles are heap-allocated so that pointers to them stay valid as the map grows; the
+  // last one touched is cached because consecutive cells of a beam share a tile.
+  std::unordered_map<TileKey, std::unique_ptr<Tile>, TileKeyHash> tiles_;
+  Tile* cached_tile_ = nullptr;
+  TileKey cached_key_;
   std::unordered_set<TileKey, TileKeyHash> dirty_;
   uint32_t scan_counter_ = 0;
 };

@@ -30,15 +30,16 @@ class MapTileRepositoryTest : public ::testing::Test {
 
 TEST_F(MapTileRepositoryTest, TilesRoundTripBitForBit) {
   MapTileRepository repo(*db_);
-  ASSERT_GT(grid_.tiles().size(), 1u);
+  ASSERT_GT(grid_.TileCount(), 1u);
   ASSERT_TRUE(repo.SaveTiles("lab", grid_, grid_.DirtyTiles(), 1.0).ok());
   OccupancyGrid loaded(OccupancyGrid::Options{});
   ASSERT_TRUE(repo.LoadTiles("lab", loaded).ok());
-  ASSERT_EQ(loaded.tiles().size(), grid_.tiles().size());
-  for (const auto& [key, cells] : grid_.tiles()) {
-    ASSERT_TRUE(loaded.tiles().contains(key));
+  ASSERT_EQ(loaded.TileCount(), grid_.TileCount());
+  for (const OccupancyGrid::TileKey& key : grid_.TileKeys()) {
+    ASSERT_NE(loaded.FindTile(key), nullptr);
     // memcmp, because unobserved cells are NaN and NaN != NaN.
-    EXPECT_EQ(std::memcmp(cells.data(), loaded.tiles().at(key).data(), sizeof(cells)), 0);
+    EXPECT_EQ(std::memcmp(grid_.FindTile(key)->data(), loaded.FindTile(key)->data(),
+                          sizeof(OccupancyGrid::TileCells)), 0);
   }
   EXPECT_EQ(loaded.ObservedCellCount(), grid_.ObservedCellCount());
 }
@@ -56,7 +57,7 @@ TEST_F(MapTileRepositoryTest, AFailedSaveStoresNoTileAtAll) {
   EXPECT_FALSE(saved.ok());
   OccupancyGrid loaded(OccupancyGrid::Options{});
   ASSERT_TRUE(repo.LoadTiles("lab", loaded).ok());
-  EXPECT_TRUE(loaded.tiles().empty());
+  EXPECT_EQ(loaded.TileCount(), 0u);
 }
 
 TEST_F(MapTileRepositoryTest, ATruncatedTileIsDataLossAndLeavesTheGridUntouched) {
@@ -69,7 +70,7 @@ TEST_F(MapTileRepositoryTest, ATruncatedTileIsDataLossAndLeavesTheGridUntouched)
   const absl::Status status = repo.LoadTiles("lab", loaded);
   EXPECT_EQ(status.code(), absl::StatusCode::kDataLoss);
   EXPECT_THAT(std::string(status.message()), HasSubstr("map tile (0, 0) of site 'lab' has 100 bytes"));
-  EXPECT_TRUE(loaded.tiles().empty());
+  EXPECT_EQ(loaded.TileCount(), 0u);
 }
 
 }  // namespace

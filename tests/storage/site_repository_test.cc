@@ -91,7 +91,7 @@ TEST_F(SiteRepositoryTest, DeletingASiteDeletesItsSessionsAndTiles) {
   EXPECT_TRUE(repo_->Sessions("lab")->empty());
   OccupancyGrid reloaded(OccupancyGrid::Options{});
   ASSERT_TRUE(tiles.LoadTiles("lab", reloaded).ok());
-  EXPECT_TRUE(reloaded.tiles().empty());
+  EXPECT_EQ(reloaded.TileCount(), 0u);
 }
 
 }  // namespace

@@ -136,7 +136,7 @@ TEST(OccupancyGrid, WorksAtNegativeCoordinatesAcrossTileBorders) {
   EXPECT_NEAR(grid.LogOdds(grid.CellOf({-0.2, -3.17})), grid.options().log_odds_miss, 1e-6);
   EXPECT_NEAR(grid.LogOdds(grid.CellOf({0.2, -3.17})), grid.options().log_odds_miss, 1e-6);
   EXPECT_EQ(grid.CellOf({-0.01, -0.01}), (CellIndex{-1, -1}));
-  EXPECT_EQ(grid.tiles().size(), 2u);
+  EXPECT_EQ(grid.TileCount(), 2u);
 }
 
 TEST(OccupancyGrid, TracksDirtyTilesUntilCleared) {
