@@ -1,133 +1,400 @@
-// semap-agent: streams a robot's frames to semap-server.
-
-#include <chrono>
-#include <iostream>
-#include <string>
-#include <thread>
+// semap-agent: streams a robot's frames to semap-server, from the simulator or a real log.
 
 #include <unistd.h>
 
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <map>
+#include <string>
+#include <thread>
+
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_split.h"
 #include "client/semap_client.h"
 #include "robot-agent/frame_to_proto.h"
+#include "robot-agent/replay/carmen_log.h"
+#include "robot-agent/resuming_streamer.h"
+#include "robot-agent/sim/render.h"
 #include "robot-agent/sim/room_scenario.h"
+#include "robot-agent/sim/scenario.h"
 
 namespace {
 
-constexpr char kUsage[] = R"(usage: semap-agent [--server HOST:PORT] SOURCE [options]
+constexpr char kUsage[] = R"(usage: semap-agent SOURCE [options]
 
 sources:
-  room     a simulated robot looping inside an empty rectangular room (Hokuyo-like
-           270 degree laser), the first end-to-end scenario
+  sim      the seeded house/lab simulator (laser, optional RGB-D, odometry drift)
+  replay FILE
+           a real CARMEN log (FLASER, ROBOTLASER1, RAWLASER1, ODOM; plain or .gz),
+           with the poses the file carries
+  room     a robot looping in an empty rectangular room (the smallest known map)
 
-options:
+common options:
   --server HOST:PORT   the server; default $SEMAP_SERVER, else 127.0.0.1:50051
-  --site ID            the site to feed, created if missing           [room]
-  --session ID         the session id                                 [room-<seed>]
-  --frames N           frames to send                                 [12]
-  --width M --height M the room's size in metres                      [6 x 4]
-  --seed N             noise seed; the same seed sends the same frames [1]
-  --rate HZ|max        send in real time at HZ, or as fast as the server accepts [max]
+  --site ID            the site to feed, created if missing   [sim: sim, replay: log, room: room]
+  --rate realtime|max|HZ
+                       send at the recording's pace, as fast as the server takes
+                       frames, or at HZ frames per second      [realtime]
+  --frames N           stop after N frames in all (0 = everything)  [0]
   --help               show this text
+
+sim options:
+  --world NAME|FILE    house or lab, or a world file (JSON)    [house; lab for approach/spiral]
+  --scenario KIND      exploration, days, approach or spiral    [exploration]
+  --runs N             runs (days), trajectories per object (approach, spiral); 0 = default
+  --seed N             the same seed gives the same frames, bit for bit  [1]
+  --objects A,B,...    approach/spiral: the object types recorded   [all movable types]
+  --moved N --added N --removed N
+                       days: objects moved / brought / taken away between runs  [8, 1, 1]
+  --no-person          no walking person
+  --laser-rate HZ      laser scans per second                 [40]
+  --rgbd-rate HZ       RGB-D frames per second (0 = none)     [0]
+  --rgbd-size WxH      RGB-D image size                       [640x480]
+  --no-drift           exact odometry
+  --render FILE.png    draw the world, objects, trajectories and one scan
+  --render-only        draw and exit without streaming
+
+replay options:
+  --session ID         the session id                         [the file's name]
+  --every N            send every N-th scan                   [1]
+
+room options:
+  --session ID --width M --height M --seed N                  [room-<seed>, 6, 4, 1]
 )";
 
 int Usage(const std::string& problem) {
-  std::cerr << "semap-agent: " << problem << "\n\n" << kUsage;
+  std::cerr << "semap-agent: " << problem << "\n\nsee semap-agent --help\n";
   return 2;
+}
+
+// A session to stream: its id and where its frames come from.
+struct SessionSource {
+  std::string session_id;
+  std::function<std::optional<semap::SensorFrame>()> next;
+  std::size_t expected = 0;  // frames, for the progress line
+};
+
+struct Totals {
+  uint64_t sent = 0, accepted = 0, rejected = 0, events = 0, sessions = 0;
+  int reconnects = 0;
+};
+
+class Progress {
+ public:
+  Progress(std::size_t total) : total_(total), tty_(isatty(STDERR_FILENO) != 0) {}
+  void Update(const std::string& session, uint64_t accepted, uint64_t rejected, bool force = false) {
+    const auto now = std::chrono::steady_clock::now();
+    if (!force && now - last_ < std::chrono::milliseconds(tty_ ? 200 : 2000)) return;
+    last_ = now;
+    std::cerr << (tty_ ? "\r" : "") << "semap-agent: " << session << ": " << accepted << " accepted, " << rejected
+              << " rejected" << (total_ ? absl::StrCat(" of ", total_, " frames in all") : "") << (tty_ ? "   " : "\n")
+              << std::flush;
+  }
+  void Done() {
+    if (tty_) std::cerr << "\n";
+  }
+
+ private:
+  std::size_t total_;
+  bool tty_;
+  std::chrono::steady_clock::time_point last_{};
+};
+
+struct Common {
+  std::string server, site, rate = "realtime";
+  uint64_t max_frames = 0;
+};
+
+int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_t total_frames) {
+  semap::client::SemapClient client(semap::client::ResolveServerAddress(common.server));
+  if (auto created = client.CreateMap(common.site, "", 0.0);
+      !created.ok() && !absl::IsAlreadyExists(created.status())) {
+    std::cerr << "semap-agent: cannot create site " << common.site << ": " << created.status() << "\n";
+    return 1;
+  }
+  double hz = 0.0;
+  const bool realtime = common.rate == "realtime";
+  if (!realtime && common.rate != "max") hz = std::stod(common.rate);
+  Totals totals;
+  Progress progress(total_frames);
+  uint64_t budget = common.max_frames ? common.max_frames : UINT64_MAX;
+  for (SessionSource& session : sessions) {
+    if (budget == 0) break;
+    const auto start = std::chrono::steady_clock::now();
+    double first_stamp = NAN;
+    uint64_t index = 0, accepted = 0, rejected = 0;
+    auto source = [&]() -> std::optional<semap::v1::SensorFrame> {
+      if (budget == 0) return std::nullopt;
+      std::optional<semap::SensorFrame> frame = session.next();
+      if (!frame) return std::nullopt;
+      --budget;
+      if (std::isnan(first_stamp)) first_stamp = frame->timestamp;
+      if (realtime) {
+        std::this_thread::sleep_until(start + std::chrono::duration<double>(frame->timestamp - first_stamp));
+      } else if (hz > 0) {
+        std::this_thread::sleep_until(start + std::chrono::duration<double>(index / hz));
+      }
+      ++index;
+      frame->site_id = common.site;
+      frame->session_id = session.session_id;
+      return semap::agent::ToProto(*frame);
+    };
+    auto on_event = [&](const semap::v1::PerceptionEvent& event) {
+      if (event.has_frame_accepted()) ++accepted;
+      if (event.has_frame_rejected()) {
+        ++rejected;
+        std::cerr << "\nsemap-agent: " << session.session_id << " frame " << event.frame_rejected().sequence()
+                  << " rejected: " << event.frame_rejected().reason() << "\n";
+      }
+      progress.Update(session.session_id, accepted, rejected);
+    };
+    const semap::agent::SessionStreamSummary s =
+        semap::agent::StreamSession(client, common.site, session.session_id, source, on_event);
+    progress.Update(session.session_id, accepted, rejected, true);
+    totals.sent += s.frames_sent;
+    totals.accepted += s.frames_accepted;
+    totals.rejected += s.frames_rejected;
+    totals.events += s.events_received;
+    totals.reconnects += s.reconnects;
+    ++totals.sessions;
+    if (!s.status.ok()) {
+      progress.Done();
+      std::cerr << "semap-agent: session " << session.session_id << " failed: " << s.status << "\n";
+      return 1;
+    }
+  }
+  progress.Done();
+  std::cout << "semap-agent: site " << common.site << ": " << totals.sessions << " session(s), " << totals.sent
+            << " frames sent, " << totals.accepted << " accepted, " << totals.rejected << " rejected, "
+            << totals.events << " events received";
+  if (totals.reconnects) std::cout << ", " << totals.reconnects << " reconnect(s)";
+  std::cout << std::endl;
+  return totals.rejected == 0 ? 0 : 1;
+}
+
+// Flag parsing: --name value pairs and bare switches, the positional words kept.
+struct Args {
+  std::map<std::string, std::string> values;
+  std::vector<std::string> switches, words;
+  bool Has(const std::string& s) const { return std::find(switches.begin(), switches.end(), s) != switches.end(); }
+  std::string Get(const std::string& k, const std::string& fallback) const {
+    auto it = values.find(k);
+    return it == values.end() ? fallback : it->second;
+  }
+};
+
+bool ParseNumber(const std::string& text, double min, double max, double& out) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (end == text.c_str() || *end != '\0' || !(v >= min && v <= max)) return false;
+  out = v;
+  return true;
+}
+
+int RunSim(const Args& args, Common common) {
+  semap::sim::ScenarioOptions options;
+  absl::StatusOr<semap::sim::ScenarioKind> kind = semap::sim::ParseScenarioKind(args.Get("scenario", "exploration"));
+  if (!kind.ok()) return Usage(std::string(kind.status().message()));
+  options.kind = *kind;
+  const bool single_object = *kind == semap::sim::ScenarioKind::kApproach || *kind == semap::sim::ScenarioKind::kSpiral;
+  options.world = args.Get("world", single_object ? "lab" : "house");
+  double v = 0;
+  auto number = [&](const char* flag, double min, double max, double fallback) -> std::optional<double> {
+    if (!args.values.contains(flag)) return fallback;
+    if (!ParseNumber(args.values.at(flag), min, max, v)) return std::nullopt;
+    return v;
+  };
+  const auto runs = number("runs", 0, 10000, 0), seed = number("seed", 0, 1e18, 1),
+             moved = number("moved", 0, 1000, 8), added = number("added", 0, 1000, 1),
+             removed = number("removed", 0, 1000, 1), laser = number("laser-rate", 0.1, 1000, 40),
+             rgbd = number("rgbd-rate", 0, 60, 0);
+  if (!runs || !seed || !moved || !added || !removed || !laser || !rgbd) {
+    return Usage("a numeric sim option is out of range (see --help)");
+  }
+  options.runs = static_cast<int>(*runs);
+  options.seed = static_cast<uint64_t>(*seed);
+  options.moved_per_run = static_cast<int>(*moved);
+  options.added_per_run = static_cast<int>(*added);
+  options.removed_per_run = static_cast<int>(*removed);
+  options.laser_rate_hz = *laser;
+  options.rgbd_rate_hz = *rgbd;
+  options.person = !args.Has("no-person");
+  if (args.Has("no-drift")) options.odometry = {0.0, 0.0, 0.0};
+  if (args.values.contains("objects")) {
+    options.object_types = absl::StrSplit(args.values.at("objects"), ',', absl::SkipEmpty());
+  }
+  if (args.values.contains("rgbd-size")) {
+    std::vector<std::string> wh = absl::StrSplit(args.values.at("rgbd-size"), 'x');
+    double w = 0, h = 0;
+    if (wh.size() != 2 || !ParseNumber(wh[0], 8, 4096, w) || !ParseNumber(wh[1], 8, 4096, h)) {
+      return Usage("--rgbd-size must be WIDTHxHEIGHT, e.g. 160x120");
+    }
+    options.camera.width = static_cast<uint32_t>(w);
+    options.camera.height = static_cast<uint32_t>(h);
+  }
+  if (common.site.empty()) common.site = "sim";
+  options.site_id = common.site;
+  absl::StatusOr<std::unique_ptr<semap::sim::ScenarioRunner>> created = semap::sim::ScenarioRunner::Create(options);
+  if (!created.ok()) {
+    std::cerr << "semap-agent: " << created.status().message() << "\n";
+    return 2;
+  }
+  std::shared_ptr<semap::sim::ScenarioRunner> runner = std::move(*created);
+  std::cerr << "semap-agent: " << semap::sim::ScenarioKindName(options.kind) << " in " << runner->world().name
+            << ", seed " << options.seed << ": " << runner->runs().size() << " run(s), " << runner->total_frames()
+            << " frames\n";
+  if (args.values.contains("render")) {
+    // Render from a throwaway runner so the streamed frames start at the beginning.
+    auto preview = semap::sim::ScenarioRunner::Create(options);
+    std::optional<semap::sim::SimFrame> sample;
+    const std::size_t wanted = std::min<std::size_t>(runner->runs().front().trajectory.size() / 3, 2000);
+    for (std::size_t i = 0; i <= wanted; ++i) sample = (*preview)->Next();
+    if (absl::Status drawn = semap::sim::RenderScenario(**preview, *sample, args.values.at("render")); !drawn.ok()) {
+      std::cerr << "semap-agent: " << drawn.message() << "\n";
+      return 1;
+    }
+    std::cerr << "semap-agent: drew " << args.values.at("render") << "\n";
+    if (args.Has("render-only")) return 0;
+  }
+  // One session per run; frames come from the shared runner in order.
+  std::vector<SessionSource> sessions;
+  auto pending = std::make_shared<std::optional<semap::sim::SimFrame>>();
+  for (std::size_t r = 0; r < runner->runs().size(); ++r) {
+    const std::string session = runner->runs()[r].session_id;
+    sessions.push_back({session,
+                        [runner, pending, r]() -> std::optional<semap::SensorFrame> {
+                          if (!pending->has_value()) *pending = runner->Next();
+                          if (!pending->has_value() || (*pending)->truth.run != static_cast<int>(r)) return std::nullopt;
+                          semap::SensorFrame frame = std::move((*pending)->frame);
+                          pending->reset();
+                          return frame;
+                        },
+                        runner->runs()[r].trajectory.size()});
+  }
+  return Stream(common, std::move(sessions), runner->total_frames());
+}
+
+int RunReplay(const Args& args, Common common) {
+  if (args.words.size() != 2) return Usage("replay needs exactly one FILE");
+  const std::string path = args.words[1];
+  double every = 1;
+  if (args.values.contains("every") && !ParseNumber(args.values.at("every"), 1, 1e6, every)) {
+    return Usage("--every must be a whole number >= 1");
+  }
+  absl::StatusOr<semap::replay::CarmenLog> log = semap::replay::ReadCarmenLog(path);
+  if (!log.ok()) {
+    std::cerr << "semap-agent: " << log.status().message() << "\n";
+    return 2;
+  }
+  const std::string base = path.substr(path.find_last_of('/') + 1);
+  std::string session = args.Get("session", base);
+  for (char& c : session) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  }
+  if (common.site.empty()) common.site = "log";
+  std::cerr << "semap-agent: " << path << ": " << log->scans.size() << " scans (" << log->flaser << " FLASER, "
+            << log->robotlaser << " ROBOTLASER1, " << log->rawlaser << " RAWLASER1), " << log->odom << " ODOM\n";
+  auto scans = std::make_shared<std::vector<semap::replay::LogScan>>(std::move(log->scans));
+  auto index = std::make_shared<std::size_t>(0);
+  auto sequence = std::make_shared<uint64_t>(0);
+  auto last_stamp = std::make_shared<double>(-INFINITY);
+  const auto step = static_cast<std::size_t>(every);
+  SessionSource source{session,
+                       [scans, index, sequence, last_stamp, step]() -> std::optional<semap::SensorFrame> {
+                         if (*index >= scans->size()) return std::nullopt;
+                         const semap::replay::LogScan& s = (*scans)[*index];
+                         *index += step;
+                         semap::SensorFrame frame;
+                         frame.robot_id = "log";
+                         frame.sequence = ++*sequence;
+                         // Some logs have broken stamps (0, wrapped, or rounded): keep
+                         // time from going backwards, as the contract requires.
+                         *last_stamp = std::isfinite(s.timestamp) ? std::max(*last_stamp, s.timestamp)
+                                                                   : std::max(*last_stamp, 0.0);
+                         frame.timestamp = *last_stamp;
+                         frame.odometry = s.robot_pose;
+                         frame.scan = s.scan;
+                         return frame;
+                       },
+                       scans->size() / step};
+  return Stream(common, {source}, scans->size() / step);
+}
+
+int RunRoom(const Args& args, Common common) {
+  semap::sim::RoomScenario room;
+  double v = 0;
+  if (args.values.contains("frames") && ParseNumber(args.values.at("frames"), 1, 1e7, v)) room.frames = static_cast<int>(v);
+  if (args.values.contains("width") && !ParseNumber(args.values.at("width"), 2.5, 100, room.width_m)) {
+    return Usage("--width must be 2.5 to 100 metres");
+  }
+  if (args.values.contains("height") && !ParseNumber(args.values.at("height"), 2.5, 100, room.height_m)) {
+    return Usage("--height must be 2.5 to 100 metres");
+  }
+  if (args.values.contains("seed")) {
+    if (!ParseNumber(args.values.at("seed"), 0, 1e18, v)) return Usage("--seed must be a non-negative number");
+    room.seed = static_cast<uint64_t>(v);
+  }
+  if (common.site.empty()) common.site = "room";
+  const std::string session = args.Get("session", absl::StrCat("room-", room.seed));
+  auto frames = std::make_shared<std::vector<semap::SensorFrame>>(semap::sim::RoomFrames(room, common.site, session));
+  auto index = std::make_shared<std::size_t>(0);
+  SessionSource source{session,
+                       [frames, index]() -> std::optional<semap::SensorFrame> {
+                         if (*index >= frames->size()) return std::nullopt;
+                         return (*frames)[(*index)++];
+                       },
+                       frames->size()};
+  common.max_frames = 0;  // --frames is the room's own count
+  return Stream(common, {source}, frames->size());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string server, site = "room", session, source;
-  semap::sim::RoomScenario room;
-  double rate_hz = 0.0;  // 0 = max
+  Args args;
+  const std::vector<std::string> switches = {"no-person", "no-drift", "render-only", "help"};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
-    if (arg == "--help" || arg == "-h") {
+    if (arg == "-h" || arg == "--help") {
       std::cout << kUsage;
       return 0;
     }
     if (arg.rfind("--", 0) != 0) {
-      if (!source.empty()) return Usage("unexpected argument " + arg);
-      source = arg;
+      args.words.push_back(arg);
       continue;
     }
-    if (i + 1 >= argc) return Usage(arg + " needs a value");
-    const std::string value = argv[++i];
-    auto number = [&](double min, double max, double& out) {
-      char* end = nullptr;
-      const double v = std::strtod(value.c_str(), &end);
-      if (end == value.c_str() || *end != '\0' || v < min || v > max) return false;
-      out = v;
-      return true;
-    };
-    double n = 0;
-    if (arg == "--server") {
-      server = value;
-    } else if (arg == "--site") {
-      site = value;
-    } else if (arg == "--session") {
-      session = value;
-    } else if (arg == "--frames") {
-      if (!number(1, 1e7, n)) return Usage("--frames must be 1 to 10000000");
-      room.frames = static_cast<int>(n);
-    } else if (arg == "--width") {
-      if (!number(2.5, 100, room.width_m)) return Usage("--width must be 2.5 to 100 metres");
-    } else if (arg == "--height") {
-      if (!number(2.5, 100, room.height_m)) return Usage("--height must be 2.5 to 100 metres");
-    } else if (arg == "--seed") {
-      if (!number(0, 1e18, n)) return Usage("--seed must be a non-negative number");
-      room.seed = static_cast<uint64_t>(n);
-    } else if (arg == "--rate") {
-      if (value != "max" && !number(0.1, 1000, rate_hz)) return Usage("--rate must be max or 0.1 to 1000 Hz");
+    const std::string name = arg.substr(2);
+    if (std::find(switches.begin(), switches.end(), name) != switches.end()) {
+      args.switches.push_back(name);
+    } else if (i + 1 < argc) {
+      args.values[name] = argv[++i];
     } else {
-      return Usage("unknown option " + arg);
+      return Usage(arg + " needs a value");
     }
   }
-  if (source != "room") return Usage(source.empty() ? "no source given" : "unknown source " + source);
-  if (session.empty()) session = absl::StrCat("room-", room.seed);
-
-  semap::client::SemapClient client(semap::client::ResolveServerAddress(server));
-  if (auto created = client.CreateMap(site, "simulated room", 0.0);
-      !created.ok() && !absl::IsAlreadyExists(created.status())) {
-    std::cerr << "semap-agent: cannot create site " << site << ": " << created.status() << "\n";
-    return 1;
+  if (args.words.empty()) return Usage("no source given (sim, replay FILE or room)");
+  const std::vector<std::string> known = {"server", "site", "rate", "frames", "world", "scenario", "runs", "seed",
+                                          "objects", "moved", "added", "removed", "laser-rate", "rgbd-rate",
+                                          "rgbd-size", "render", "session", "every", "width", "height"};
+  for (const auto& [name, value] : args.values) {
+    if (std::find(known.begin(), known.end(), name) == known.end()) return Usage("unknown option --" + name);
   }
-
-  const std::vector<semap::SensorFrame> frames = semap::sim::RoomFrames(room, site, session);
-  std::size_t next = 0;
-  const auto start = std::chrono::steady_clock::now();
-  auto source_fn = [&]() -> std::optional<semap::v1::SensorFrame> {
-    if (next >= frames.size()) return std::nullopt;
-    if (rate_hz > 0) {
-      std::this_thread::sleep_until(start + std::chrono::duration<double>(next / rate_hz));
-    }
-    return semap::agent::ToProto(frames[next++]);
-  };
-  uint64_t accepted = 0, answered = 0;
-  const bool tty = isatty(STDERR_FILENO) != 0;
-  const std::size_t step = std::max<std::size_t>(1, frames.size() / 10);
-  auto on_event = [&](const semap::v1::PerceptionEvent& event) {
-    if (event.has_frame_accepted()) ++accepted, ++answered;
-    if (event.has_frame_rejected()) {
-      ++answered;
-      std::cerr << (tty ? "\n" : "") << "semap-agent: frame " << event.frame_rejected().sequence()
-                << " rejected: " << event.frame_rejected().reason() << "\n";
-    }
-    // A live counter on a terminal; in a log, a line every tenth of the run.
-    if (tty) {
-      std::cerr << "\rsemap-agent: " << accepted << "/" << frames.size() << " frames accepted" << std::flush;
-    } else if (answered % step == 0 || answered == frames.size()) {
-      std::cerr << "semap-agent: " << accepted << "/" << frames.size() << " frames accepted\n";
-    }
-  };
-  const semap::client::StreamSummary summary = semap::client::StreamFrames(*client.channel(), source_fn, on_event);
-  std::cerr << "\n";
-  std::cout << "semap-agent: site " << site << " session " << session << ": " << summary.frames_sent
-            << " frames sent, " << summary.frames_accepted << " accepted, " << summary.frames_rejected
-            << " rejected, " << summary.events_received << " events received";
-  if (!summary.status.ok()) std::cout << "; stream ended with " << summary.status;
-  std::cout << "\n";
-  return summary.status.ok() && summary.frames_rejected == 0 ? 0 : 1;
+  Common common;
+  common.server = args.Get("server", "");
+  common.site = args.Get("site", "");
+  common.rate = args.Get("rate", "realtime");
+  double v = 0;
+  if (common.rate != "realtime" && common.rate != "max" && !ParseNumber(common.rate, 0.1, 10000, v)) {
+    return Usage("--rate must be realtime, max or a number of frames per second");
+  }
+  if (args.values.contains("frames")) {
+    if (!ParseNumber(args.values.at("frames"), 0, 1e12, v)) return Usage("--frames must be a non-negative number");
+    common.max_frames = static_cast<uint64_t>(v);
+  }
+  const std::string& source = args.words[0];
+  if (source == "sim" && args.words.size() == 1) return RunSim(args, common);
+  if (source == "replay") return RunReplay(args, common);
+  if (source == "room" && args.words.size() == 1) return RunRoom(args, common);
+  return Usage("unknown source or extra arguments: " + source);
 }

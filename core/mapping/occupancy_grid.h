@@ -52,9 +52,10 @@ class OccupancyGrid {
     float occupied_probability = 0.65f;  // above: occupied (ROS map_server default)
     float free_probability = 0.35f;      // below: free (two misses, no hit)
     // How far a beam with no return (range >= range_max) clears the cells it crossed.
-    // Beyond a few metres a missing return says little (glass, black surfaces, beam
-    // divergence); 0 disables clearing on no-return beams.
-    double no_return_clear_range_m = 5.0;
+    // Off by default: a missing return is not evidence of free space, because black and
+    // shiny surfaces swallow beams (thesis 4.4), and clearing along them erases the walls
+    // behind such objects and the unknown space beyond.
+    double no_return_clear_range_m = 0.0;
   };
 
   // Tile coordinates: tile (tx, ty) holds cells [tx*64, tx*64+64) x [ty*64, ty*64+64).

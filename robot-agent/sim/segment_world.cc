@@ -1,5 +1,7 @@
 #include "robot-agent/sim/segment_world.h"
 
+#include "robot-agent/sim/shape.h"
+
 #include <algorithm>
 #include <cmath>
 #include <optional>
@@ -19,15 +21,8 @@ std::optional<double> SegmentWorld::CastRay(const Eigen::Vector2d& origin,
                                             double max_range) const {
   std::optional<double> nearest;
   for (const Segment& s : segments_) {
-    // Solve origin + t * direction = s.a + u * (s.b - s.a) for t >= 0, u in [0, 1].
-    const Eigen::Vector2d e = s.b - s.a;
-    const double denominator = direction.x() * e.y() - direction.y() * e.x();
-    if (std::abs(denominator) < 1e-12) continue;  // parallel
-    const Eigen::Vector2d w = s.a - origin;
-    const double t = (w.x() * e.y() - w.y() * e.x()) / denominator;
-    const double u = (w.x() * direction.y() - w.y() * direction.x()) / denominator;
-    if (t < 0.0 || u < 0.0 || u > 1.0 || t > max_range) continue;
-    if (!nearest || t < *nearest) nearest = t;
+    const std::optional<double> t = IntersectSegment(origin, direction, s.a, s.b);
+    if (t && *t <= max_range && (!nearest || *t < *nearest)) nearest = t;
   }
   return nearest;
 }

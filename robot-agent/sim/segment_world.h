@@ -2,6 +2,7 @@
 #define SEMAP_ROBOT_AGENT_SIM_SEGMENT_WORLD_H_
 
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -44,8 +45,10 @@ struct LaserModel {
   double angle_increment = 0.004363323129985824;  // 0.25 degrees
   double range_min = 0.1;
   double range_max = 30.0;
-  double noise_sigma_m = 0.01;
-  Pose2 sensor_pose;  // robot_from_sensor
+  double noise_sigma_m = 0.01;      // to 10 m
+  double far_noise_sigma_m = 0.03;  // beyond 10 m
+  double height_m = 0.2;            // the scan plane above the floor
+  Pose2 sensor_pose;                // robot_from_sensor
 };
 
 // One scan of the world from the robot pose. Beams with no return read range_max.

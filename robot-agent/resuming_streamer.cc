@@ -1,0 +1,107 @@
+#include "robot-agent/resuming_streamer.h"
+
+#include <chrono>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+
+namespace semap::agent {
+namespace {
+
+// Worth waiting for: the server went away or is restarting.
+bool IsTransient(const absl::Status& status) {
+  return absl::IsUnavailable(status) || absl::IsCancelled(status) || absl::IsDeadlineExceeded(status) ||
+         absl::IsAborted(status);
+}
+
+// The last sequence of the session the server has stored, once it answers again.
+absl::StatusOr<uint64_t> StoredSequence(client::SemapClient& client, const std::string& site_id,
+                                        const std::string& session_id, double timeout_s) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  absl::Status last;
+  while (std::chrono::steady_clock::now() < deadline) {
+    absl::StatusOr<v1::MapInfo> info = client.GetMap(site_id);
+    if (info.ok()) {
+      for (const v1::SessionInfo& s : info->sessions()) {
+        if (s.session_id() == session_id) return s.last_sequence();
+      }
+      return 0;  // nothing of this session was stored
+    }
+    last = info.status();
+    if (!IsTransient(last)) return last;
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));
+  }
+  return absl::UnavailableError(absl::StrCat("the server did not come back within ", timeout_s, " s: ", last.message()));
+}
+
+}  // namespace
+
+SessionStreamSummary StreamSession(client::SemapClient& client, const std::string& site_id,
+                                   const std::string& session_id,
+                                   const std::function<std::optional<v1::SensorFrame>()>& source,
+                                   const std::function<void(const v1::PerceptionEvent&)>& on_event,
+                                   const SessionStreamOptions& options) {
+  SessionStreamSummary summary;
+  std::mutex mutex;
+  std::deque<v1::SensorFrame> unstored;  // guarded by mutex: sent, not yet durable
+  std::deque<v1::SensorFrame> resend;    // frames to send again before new ones
+  bool source_done = false;
+  for (;;) {
+    auto next = [&]() -> std::optional<v1::SensorFrame> {
+      std::optional<v1::SensorFrame> frame;
+      if (!resend.empty()) {
+        frame = std::move(resend.front());
+        resend.pop_front();
+      } else if (!source_done) {
+        frame = source();
+        if (!frame) source_done = true;
+        else ++summary.frames_from_source;
+      }
+      if (frame) {
+        std::lock_guard<std::mutex> lock(mutex);
+        unstored.push_back(*frame);
+      }
+      return frame;
+    };
+    auto handle = [&](const v1::PerceptionEvent& event) {
+      if (event.has_frame_accepted()) {
+        std::lock_guard<std::mutex> lock(mutex);
+        const uint64_t durable = event.frame_accepted().durable_sequence();
+        while (!unstored.empty() && unstored.front().sequence() <= durable) unstored.pop_front();
+      }
+      if (on_event) on_event(event);
+    };
+    const client::StreamSummary pass = client::StreamFrames(*client.channel(), next, handle);
+    summary.frames_sent += pass.frames_sent;
+    summary.frames_accepted += pass.frames_accepted;
+    summary.frames_rejected += pass.frames_rejected;
+    summary.events_received += pass.events_received;
+    if (pass.status.ok() && source_done && resend.empty()) {
+      summary.status = absl::OkStatus();
+      return summary;
+    }
+    if (!pass.status.ok() && !IsTransient(pass.status)) {
+      summary.status = pass.status;
+      return summary;
+    }
+    // The connection was lost: find out what survived and send the rest again.
+    absl::StatusOr<uint64_t> stored = StoredSequence(client, site_id, session_id, options.reconnect_timeout_s);
+    if (!stored.ok()) {
+      summary.status = stored.status();
+      return summary;
+    }
+    ++summary.reconnects;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::deque<v1::SensorFrame> again;
+    for (v1::SensorFrame& f : unstored) {
+      if (f.sequence() > *stored) again.push_back(std::move(f));
+    }
+    for (v1::SensorFrame& f : resend) again.push_back(std::move(f));
+    unstored.clear();
+    resend = std::move(again);
+  }
+}
+
+}  // namespace semap::agent

@@ -1,0 +1,216 @@
+#include "robot-agent/sim/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "absl/strings/str_cat.h"
+
+namespace semap::sim {
+namespace {
+
+constexpr int32_t kPersonId = 1000;  // the walking person's ground-truth id
+constexpr double kPersonSpeed = 0.8;
+
+// Per-run seeds, so that a run's frames depend only on the seed and its index.
+uint64_t RunSeed(uint64_t seed, std::size_t run) { return seed * 0x9E3779B97F4A7C15ull + run * 0xBF58476D1CE4E5B9ull + 1; }
+
+}  // namespace
+
+absl::StatusOr<ScenarioKind> ParseScenarioKind(const std::string& name) {
+  if (name == "exploration") return ScenarioKind::kExploration;
+  if (name == "days") return ScenarioKind::kDays;
+  if (name == "approach") return ScenarioKind::kApproach;
+  if (name == "spiral") return ScenarioKind::kSpiral;
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown scenario '", name, "'; use exploration, days, approach or spiral"));
+}
+
+std::string ScenarioKindName(ScenarioKind kind) {
+  switch (kind) {
+    case ScenarioKind::kExploration: return "exploration";
+    case ScenarioKind::kDays: return "days";
+    case ScenarioKind::kApproach: return "approach";
+    case ScenarioKind::kSpiral: return "spiral";
+  }
+  return "?";
+}
+
+absl::StatusOr<std::unique_ptr<ScenarioRunner>> ScenarioRunner::Create(const ScenarioOptions& options) {
+  if (options.laser_rate_hz <= 0 || options.laser_rate_hz > 1000) {
+    return absl::InvalidArgumentError(absl::StrCat("laser rate ", options.laser_rate_hz, " Hz; it must be in (0, 1000]"));
+  }
+  if (options.runs < 0 || options.runs > 10000) {
+    return absl::InvalidArgumentError(absl::StrCat("runs is ", options.runs, "; it must be 0 to 10000"));
+  }
+  for (const std::string& type : options.object_types) {
+    absl::StatusOr<const ObjectType*> found = FindType(type);
+    if (!found.ok()) return found.status();
+    if (!(*found)->movable) return absl::InvalidArgumentError(absl::StrCat("'", type, "' is static furniture"));
+  }
+  absl::StatusOr<World> world = LoadWorld(options.world);
+  if (!world.ok()) return world.status();
+  const bool needs_tour = options.kind == ScenarioKind::kExploration || options.kind == ScenarioKind::kDays;
+  if (needs_tour && world->tour.empty()) {
+    return absl::FailedPreconditionError(absl::StrCat("world '", world->name, "' has no tour for this scenario"));
+  }
+  std::unique_ptr<ScenarioRunner> runner(new ScenarioRunner(options, std::move(*world)));
+  runner->PlanRuns();
+  return runner;
+}
+
+void ScenarioRunner::PlanRuns() {
+  MotionLimits motion = options_.motion;
+  motion.rate_hz = options_.laser_rate_hz;
+  std::mt19937_64 rng(RunSeed(options_.seed, 999983));
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const std::string prefix = absl::StrCat(world_.name, "-", ScenarioKindName(options_.kind), "-s", options_.seed);
+
+  if (options_.kind == ScenarioKind::kExploration || options_.kind == ScenarioKind::kDays) {
+    const int runs = options_.runs > 0 ? options_.runs : (options_.kind == ScenarioKind::kDays ? 8 : 1);
+    std::vector<Placed> objects = world_.objects;
+    std::vector<Pose2> free_spots = world_.placements;
+    const std::vector<std::string> movable = MovableTypeNames();
+    for (int r = 0; r < runs; ++r) {
+      if (r > 0 && options_.kind == ScenarioKind::kDays) {
+        // Take some away, freeing their spots.
+        for (int k = 0; k < options_.removed_per_run && objects.size() > 1; ++k) {
+          const std::size_t victim = static_cast<std::size_t>(unit(rng) * objects.size()) % objects.size();
+          free_spots.push_back(objects[victim].pose);
+          objects.erase(objects.begin() + static_cast<long>(victim));
+        }
+        // Move some: they and the free spots are shuffled together.
+        std::vector<std::size_t> order(objects.size());
+        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+        std::shuffle(order.begin(), order.end(), rng);
+        const std::size_t moved = std::min<std::size_t>(options_.moved_per_run, objects.size());
+        std::vector<Pose2> spots = free_spots;
+        for (std::size_t k = 0; k < moved; ++k) spots.push_back(objects[order[k]].pose);
+        std::shuffle(spots.begin(), spots.end(), rng);
+        for (std::size_t k = 0; k < moved; ++k) {
+          Pose2 spot = spots[k];
+          spot.theta = NormaliseAngle(2 * std::numbers::pi * unit(rng));
+          objects[order[k]].pose = spot;
+        }
+        free_spots.assign(spots.begin() + static_cast<long>(moved), spots.end());
+        // Bring new ones onto free spots.
+        for (int k = 0; k < options_.added_per_run && !free_spots.empty(); ++k) {
+          std::string type;
+          do {
+            type = movable[static_cast<std::size_t>(unit(rng) * movable.size()) % movable.size()];
+          } while (type == "person");
+          int32_t id = 1;
+          for (const Placed& o : objects) id = std::max(id, o.id + 1);
+          for (const RunPlan& plan : runs_) {
+            for (const Placed& o : plan.objects) id = std::max(id, o.id + 1);
+          }
+          Pose2 spot = free_spots.back();
+          free_spots.pop_back();
+          spot.theta = NormaliseAngle(2 * std::numbers::pi * unit(rng));
+          objects.push_back({id, *FindType(type), spot});
+        }
+      }
+      RunPlan plan;
+      plan.session_id = absl::StrCat(prefix, "-run", r + 1);
+      plan.trajectory = FollowWaypoints(world_.dock, world_.tour, motion);
+      plan.objects = objects;
+      plan.person = options_.person && world_.person_path.size() >= 2;
+      plan.person_phase_s = 30.0 * unit(rng);
+      plan.illumination = 0.8 + 0.4 * unit(rng);
+      runs_.push_back(std::move(plan));
+    }
+    return;
+  }
+
+  std::vector<std::string> subjects = options_.object_types;
+  if (subjects.empty()) {
+    for (const std::string& t : MovableTypeNames()) {
+      if (t != "person") subjects.push_back(t);
+    }
+  }
+  const bool approach = options_.kind == ScenarioKind::kApproach;
+  const int per_object = options_.runs > 0 ? options_.runs : (approach ? 6 : 2);
+  for (const std::string& subject : subjects) {
+    for (int r = 0; r < per_object; ++r) {
+      RunPlan plan;
+      plan.session_id = absl::StrCat(prefix, "-", subject, "-", r + 1);
+      plan.subject = subject;
+      const double jitter = (unit(rng) - 0.5) * 0.3;
+      if (approach) {
+        // Six directions, 60 degrees apart; then round the object, either way.
+        const double bearing = 2 * std::numbers::pi * r / per_object + jitter;
+        const double arc = (unit(rng) < 0.5 ? 1.0 : -1.0) * (std::numbers::pi / 2 + unit(rng) * std::numbers::pi / 2);
+        plan.trajectory = ApproachAndCircle(world_.stage, bearing, 3.0, 1.0, arc, motion);
+      } else {
+        plan.trajectory = Spiral(world_.stage, 2.5, 0.7, 2.0, 2 * std::numbers::pi * unit(rng), r % 2 == 0, motion);
+      }
+      plan.objects = {{1, *FindType(subject), {world_.stage.x(), world_.stage.y(),
+                                               NormaliseAngle(2 * std::numbers::pi * unit(rng))}}};
+      plan.illumination = 0.8 + 0.4 * unit(rng);
+      runs_.push_back(std::move(plan));
+    }
+  }
+}
+
+std::size_t ScenarioRunner::total_frames() const {
+  std::size_t total = 0;
+  for (const RunPlan& plan : runs_) total += plan.trajectory.size();
+  return total;
+}
+
+void ScenarioRunner::StartRun(std::size_t run) {
+  const RunPlan& plan = runs_[run];
+  run_world_ = world_;
+  run_world_.objects = plan.objects;
+  rng_.seed(RunSeed(options_.seed, run));
+  // Every session's odometry frame is the dock's: the robot starts where it knows it is.
+  const Pose2 start = world_.dock.Inverse() * plan.trajectory.front().pose;
+  odometry_ = std::make_unique<Odometry>(options_.odometry, start, RunSeed(options_.seed, run) ^ 0x5bd1e995);
+  next_rgbd_time_ = 0.0;
+  step_ = 0;
+  run_started_ = true;
+}
+
+std::optional<SimFrame> ScenarioRunner::Next() {
+  while (run_ < runs_.size() && run_started_ && step_ >= runs_[run_].trajectory.size()) {
+    ++run_;
+    run_started_ = false;
+  }
+  if (run_ >= runs_.size()) return std::nullopt;
+  if (!run_started_) StartRun(run_);
+  const RunPlan& plan = runs_[run_];
+  const TimedPose& now = plan.trajectory[step_];
+  // Poses are in the world frame; the map frame is the dock's.
+  const Pose2 map_from_world = world_.dock.Inverse();
+
+  SimFrame sim;
+  sim.truth.run = static_cast<int>(run_);
+  sim.truth.robot_pose = map_from_world * now.pose;
+  std::vector<SceneItem> extra;
+  if (plan.person) {
+    const Pose2 walker = WalkerPose(world_.person_path, kPersonSpeed, plan.person_phase_s + now.time);
+    const ObjectType& person = **FindType("person");
+    extra.push_back({kPersonId, walker, ShapeAt(person, now.time), person.Reach()});
+    sim.truth.objects.push_back({kPersonId, "person", map_from_world * walker});
+  }
+  for (const Placed& o : run_world_.objects) sim.truth.objects.push_back({o.id, o.type->name, map_from_world * o.pose});
+  const Scene scene(run_world_, now.time, extra);
+
+  SensorFrame& frame = sim.frame;
+  frame.site_id = options_.site_id;
+  frame.robot_id = options_.robot_id;
+  frame.session_id = plan.session_id;
+  frame.sequence = step_ + 1;
+  frame.timestamp = now.time;
+  frame.odometry = step_ == 0 ? odometry_->pose()
+                              : odometry_->Step(plan.trajectory[step_ - 1].pose, now.pose);
+  frame.scan = SimulateLaser(scene, now.pose, options_.laser, rng_, &sim.truth.beam_ids);
+  if (options_.rgbd_rate_hz > 0 && now.time + 1e-9 >= next_rgbd_time_) {
+    frame.rgbd = SimulateCamera(scene, now.pose, options_.camera, plan.illumination, rng_, &sim.truth.pixel_ids);
+    next_rgbd_time_ += 1.0 / options_.rgbd_rate_hz;
+  }
+  ++step_;
+  return sim;
+}
+
+}  // namespace semap::sim

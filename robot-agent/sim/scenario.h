@@ -1,0 +1,112 @@
+#ifndef SEMAP_ROBOT_AGENT_SIM_SCENARIO_H_
+#define SEMAP_ROBOT_AGENT_SIM_SCENARIO_H_
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/sensors/sensor_frame.h"
+#include "robot-agent/sim/sensors.h"
+#include "robot-agent/sim/trajectory.h"
+#include "robot-agent/sim/world.h"
+
+namespace semap::sim {
+
+enum class ScenarioKind {
+  kExploration,  // (a) one tour through the world
+  kDays,         // (b) repeated tours; objects moved, added, removed between runs (thesis 3.5.2)
+  kApproach,     // (c) approach-and-circle from six directions around one object (thesis 5.4.1)
+  kSpiral,       // (d) spirals around one object (thesis 4.4)
+};
+absl::StatusOr<ScenarioKind> ParseScenarioKind(const std::string& name);
+std::string ScenarioKindName(ScenarioKind kind);
+
+struct ScenarioOptions {
+  std::string world = "house";  // bundled name or path (approach and spiral default to lab)
+  ScenarioKind kind = ScenarioKind::kExploration;
+  uint64_t seed = 1;
+  int runs = 0;             // 0: the kind's default (1, 8, 6 per object, 2 per object)
+  int moved_per_run = 8;    // days: objects moved between two runs (thesis 3.5.2: 8)
+  int added_per_run = 1;    // days: objects brought in between runs
+  int removed_per_run = 1;  // days: objects taken away between runs
+  bool person = true;       // a person walks the world's person_path (exploration, days)
+  // approach and spiral: the objects recorded, each alone on the stage; empty = every
+  // movable type but the person.
+  std::vector<std::string> object_types;
+  double laser_rate_hz = 40.0;
+  double rgbd_rate_hz = 0.0;  // 0: no camera frames
+  MotionLimits motion;
+  LaserModel laser;
+  CameraModel camera;
+  OdometryModel odometry;
+  std::string site_id = "sim";
+  std::string robot_id = "sim-robot";
+};
+
+// What really happened at one frame; never sent to the server.
+struct ObjectTruth {
+  int32_t id = 0;
+  std::string type;
+  Pose2 pose;
+};
+struct FrameTruth {
+  int run = 0;
+  Pose2 robot_pose;                 // map (= dock) frame
+  std::vector<int32_t> beam_ids;    // per beam
+  std::vector<int32_t> pixel_ids;   // per pixel, when the frame has an image
+  std::vector<ObjectTruth> objects; // every object, the person included, at this instant
+};
+
+struct SimFrame {
+  SensorFrame frame;
+  FrameTruth truth;
+};
+
+// One run: a session of its own, with the objects where they stand during it.
+struct RunPlan {
+  std::string session_id;
+  std::vector<TimedPose> trajectory;  // true poses, world frame
+  std::vector<Placed> objects;
+  bool person = false;
+  double person_phase_s = 0.0;  // where along its walk the person is at the run's start
+  double illumination = 1.0;
+  std::string subject;          // approach and spiral: the recorded object's type
+};
+
+// Generates a scenario's frames one at a time (a days scenario is tens of thousands of
+// frames; they are never all held). The same options give the same frames, bit for bit.
+class ScenarioRunner {
+ public:
+  static absl::StatusOr<std::unique_ptr<ScenarioRunner>> Create(const ScenarioOptions& options);
+
+  const ScenarioOptions& options() const { return options_; }
+  const World& world() const { return world_; }
+  const std::vector<RunPlan>& runs() const { return runs_; }
+  std::size_t total_frames() const;
+
+  // The next frame, or nothing when the scenario is over.
+  std::optional<SimFrame> Next();
+
+ private:
+  ScenarioRunner(const ScenarioOptions& options, World world) : options_(options), world_(std::move(world)) {}
+  void PlanRuns();
+  void StartRun(std::size_t run);
+
+  const ScenarioOptions options_;
+  World world_;
+  std::vector<RunPlan> runs_;
+  std::size_t run_ = 0, step_ = 0;
+  bool run_started_ = false;
+  World run_world_;
+  std::mt19937_64 rng_;
+  std::unique_ptr<Odometry> odometry_;
+  double next_rgbd_time_ = 0.0;
+};
+
+}  // namespace semap::sim
+
+#endif  // SEMAP_ROBOT_AGENT_SIM_SCENARIO_H_
