@@ -16,6 +16,7 @@ function(semap_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} semap_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SEMAP_CLI_BINARY="$<TARGET_FILE:semap>"
+    SEMAP_AGENT_BINARY="$<TARGET_FILE:semap-agent>"
     SEMAP_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
   semap_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
@@ -36,7 +37,12 @@ semap_test(server_test
   SOURCES server/server_options_test.cc server/site_registry_test.cc
   LIBS semap_server_lib semap_sim)
 
+semap_test(robot_agent_test
+  SOURCES robot-agent/sim/sensors_test.cc robot-agent/sim/scenario_test.cc
+          robot-agent/replay/carmen_log_test.cc
+  LIBS semap_sim semap_replay semap_agent_lib)
+
 semap_test(e2e_test
-  SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc
+  SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc
   LIBS semap_client semap_agent_lib semap_sim opencv_core opencv_imgcodecs)
-add_dependencies(e2e_test semap)
+add_dependencies(e2e_test semap semap-agent)

@@ -96,6 +96,26 @@ std::pair<int, std::string> RunProgram(const std::string& binary, const std::vec
   return {ExitCode(status), output};
 }
 
+BackgroundProgram::BackgroundProgram(const std::string& binary, const std::vector<std::string>& args)
+    : log_(UniqueLogPath("semap-background")) {
+  pid_ = Spawn(binary, args, log_);
+}
+
+BackgroundProgram::~BackgroundProgram() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+  }
+  std::filesystem::remove(log_);
+}
+
+std::pair<int, std::string> BackgroundProgram::Wait() {
+  int status = 0;
+  waitpid(pid_, &status, 0);
+  pid_ = 0;
+  return {ExitCode(status), ReadFileBytes(log_)};
+}
+
 std::pair<int, std::string> RunServerToExit(const std::vector<std::string>& args) {
   return RunProgram(SEMAP_SERVER_BINARY, args);
 }

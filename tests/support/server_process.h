@@ -37,6 +37,21 @@ class ServerProcess {
 // returns the exit code and the combined output.
 std::pair<int, std::string> RunServerToExit(const std::vector<std::string>& args);
 
+// A program running in the background, its output collected.
+class BackgroundProgram {
+ public:
+  BackgroundProgram(const std::string& binary, const std::vector<std::string>& args);
+  ~BackgroundProgram();
+  BackgroundProgram(const BackgroundProgram&) = delete;
+  BackgroundProgram& operator=(const BackgroundProgram&) = delete;
+  // Waits for the exit: exit code and combined output.
+  std::pair<int, std::string> Wait();
+
+ private:
+  pid_t pid_;
+  std::string log_;
+};
+
 // Runs any binary to completion: exit code and combined output.
 std::pair<int, std::string> RunProgram(const std::string& binary, const std::vector<std::string>& args);
 
