@@ -8,3 +8,4 @@ endfunction()
 
 semap_bench(mapping_bench SOURCES mapping/occupancy_grid_bench.cc LIBS semap_core semap_sim)
 semap_bench(storage_bench SOURCES storage/map_tile_bench.cc LIBS semap_storage semap_sim)
+semap_bench(sim_bench SOURCES sim/simulator_bench.cc LIBS semap_sim)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <thread>
 
 #include <Eigen/Geometry>
 
@@ -86,31 +87,53 @@ RgbdImage SimulateCamera(const Scene& scene, const Pose2& map_from_robot, const 
   const Eigen::Vector3d origin = Eigen::Vector3d(map_from_robot.x, map_from_robot.y, 0.0) +
                                  map_from_robot_rotation * Eigen::Vector3d(camera.mount_x_m, 0.0, camera.mount_z_m);
   const Eigen::Vector3d light = Eigen::Vector3d(0.3, 0.2, 1.0).normalized();
-  std::normal_distribution<double> unit(0.0, 1.0);
   // Beyond the usable depth the camera measures nothing, but the ground truth still says
   // what is there, up to a generous horizon.
   const double horizon = 3.0 * camera.max_depth_m;
-  for (uint32_t v = 0; v < camera.height; ++v) {
-    for (uint32_t u = 0; u < camera.width; ++u) {
-      const Eigen::Vector3d ray_camera((u + 0.5 - image.cx) / image.fx, (v + 0.5 - image.cy) / image.fy, 1.0);
-      const Eigen::Vector3d unit_camera = ray_camera.normalized();
-      const std::optional<Scene::CameraHit> hit = scene.CastCamera(origin, map_from_camera * unit_camera, horizon);
-      const double depth_noise = unit(rng), nr = unit(rng), ng = unit(rng), nb = unit(rng);
-      if (!hit) continue;
-      const std::size_t i = static_cast<std::size_t>(v) * camera.width + u;
-      if (pixel_ids) (*pixel_ids)[i] = hit->id;
-      const double depth = hit->distance * unit_camera.z();  // along the optical axis
-      if (depth >= camera.min_depth_m && depth <= camera.max_depth_m) {
-        const double noisy = depth + camera.depth_noise_per_m2 * depth * depth * depth_noise;
-        const auto mm = static_cast<uint16_t>(std::clamp(std::lround(noisy * 1000.0), 1l, 65535l));
-        image.depth_le16[2 * i] = static_cast<uint8_t>(mm & 0xff);
-        image.depth_le16[2 * i + 1] = static_cast<uint8_t>(mm >> 8);
+  // The horizontal half field of view of the image corners, with margin for the tilt.
+  const double half_diagonal = std::atan(std::hypot(std::tan(camera.horizontal_fov_deg * kDegree / 2),
+                                                    std::tan(camera.vertical_fov_deg * kDegree / 2)));
+  const Scene::Visible visible =
+      scene.InWedge(origin.head<2>(), map_from_robot.theta, half_diagonal + 0.05, horizon);
+  // Each row has its own noise stream seeded from the frame's, so rows can be rendered
+  // on several threads and the image is still the same for the same seed.
+  const uint64_t frame_seed = rng();
+  auto render_rows = [&](uint32_t first_row, uint32_t end_row) {
+    for (uint32_t v = first_row; v < end_row; ++v) {
+      std::mt19937_64 row_rng(frame_seed ^ (0x9E3779B97F4A7C15ull * (v + 1)));
+      std::normal_distribution<double> unit(0.0, 1.0);
+      for (uint32_t u = 0; u < camera.width; ++u) {
+        const Eigen::Vector3d ray_camera((u + 0.5 - image.cx) / image.fx, (v + 0.5 - image.cy) / image.fy, 1.0);
+        const Eigen::Vector3d unit_camera = ray_camera.normalized();
+        const std::optional<Scene::CameraHit> hit =
+            scene.CastCamera(origin, map_from_camera * unit_camera, horizon, visible);
+        const double depth_noise = unit(row_rng), nr = unit(row_rng), ng = unit(row_rng), nb = unit(row_rng);
+        if (!hit) continue;
+        const std::size_t i = static_cast<std::size_t>(v) * camera.width + u;
+        if (pixel_ids) (*pixel_ids)[i] = hit->id;
+        const double depth = hit->distance * unit_camera.z();  // along the optical axis
+        if (depth >= camera.min_depth_m && depth <= camera.max_depth_m) {
+          const double noisy = depth + camera.depth_noise_per_m2 * depth * depth * depth_noise;
+          const auto mm = static_cast<uint16_t>(std::clamp(std::lround(noisy * 1000.0), 1l, 65535l));
+          image.depth_le16[2 * i] = static_cast<uint8_t>(mm & 0xff);
+          image.depth_le16[2 * i + 1] = static_cast<uint8_t>(mm >> 8);
+        }
+        const double shade = illumination * (0.55 + 0.45 * std::abs(hit->normal.dot(light)));
+        image.rgb[3 * i] = Channel(hit->colour.r * shade + camera.colour_noise * nr);
+        image.rgb[3 * i + 1] = Channel(hit->colour.g * shade + camera.colour_noise * ng);
+        image.rgb[3 * i + 2] = Channel(hit->colour.b * shade + camera.colour_noise * nb);
       }
-      const double shade = illumination * (0.55 + 0.45 * std::abs(hit->normal.dot(light)));
-      image.rgb[3 * i] = Channel(hit->colour.r * shade + camera.colour_noise * nr);
-      image.rgb[3 * i + 1] = Channel(hit->colour.g * shade + camera.colour_noise * ng);
-      image.rgb[3 * i + 2] = Channel(hit->colour.b * shade + camera.colour_noise * nb);
     }
+  };
+  const unsigned threads = std::clamp(std::thread::hardware_concurrency(), 1u, 8u);
+  if (threads == 1 || camera.height < 64) {
+    render_rows(0, camera.height);
+  } else {
+    std::vector<std::thread> workers;
+    for (unsigned k = 0; k < threads; ++k) {
+      workers.emplace_back(render_rows, camera.height * k / threads, camera.height * (k + 1) / threads);
+    }
+    for (std::thread& w : workers) w.join();
   }
   return image;
 }

@@ -6,10 +6,24 @@
 namespace semap::sim {
 namespace {
 
-// The entry and exit distances of the 2D line o + t d through the part, in order, with
-// the outward normal at each: every crossing, so that prisms can test each against z.
-std::vector<Hit2> Crossings(const Part& part, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
-  std::vector<Hit2> hits;
+// The crossings of a 2D line with a part's outline, in order of distance. A fixed buffer:
+// this runs per beam and per pixel, where a heap allocation would cost more than the
+// geometry. Catalogue polygons have at most kMaxCrossings vertices.
+constexpr int kMaxCrossings = 16;
+struct Crossings {
+  std::array<Hit2, kMaxCrossings> hits;
+  int count = 0;
+  void Add(const Hit2& h) {
+    if (count < kMaxCrossings) hits[count++] = h;
+  }
+  const Hit2* begin() const { return hits.data(); }
+  const Hit2* end() const { return hits.data() + count; }
+};
+
+// The entry and exit distances of the 2D line o + t d (t >= 0) through the part, in order,
+// with the outward normal at each: every crossing, so that prisms can test each against z.
+Crossings CrossingsOf(const Part& part, const Eigen::Vector2d& o, const Eigen::Vector2d& d) {
+  Crossings hits;
   if (part.kind == Part::Kind::kDisc) {
     // |o + t d - c|^2 = r^2 with |d| possibly < 1 (a 3D ray's horizontal part).
     const Eigen::Vector2d f = o - part.centre;
@@ -18,7 +32,7 @@ std::vector<Hit2> Crossings(const Part& part, const Eigen::Vector2d& o, const Ei
     if (a < 1e-18 || discriminant < 0) return hits;
     const double root = std::sqrt(discriminant);
     for (double t : {(-b - root) / (2 * a), (-b + root) / (2 * a)}) {
-      if (t >= 0) hits.push_back({t, (o + t * d - part.centre).normalized()});
+      if (t >= 0) hits.Add({t, (o + t * d - part.centre).normalized()});
     }
     return hits;
   }
@@ -28,10 +42,11 @@ std::vector<Hit2> Crossings(const Part& part, const Eigen::Vector2d& o, const Ei
     const Eigen::Vector2d& b = part.polygon[(i + 1) % n];
     if (std::optional<double> t = IntersectSegment(o, d, a, b)) {
       const Eigen::Vector2d edge = b - a;
-      hits.push_back({*t, Eigen::Vector2d(edge.y(), -edge.x()).normalized()});  // outward for CCW
+      hits.Add({*t, Eigen::Vector2d(edge.y(), -edge.x()).normalized()});  // outward for CCW
     }
   }
-  std::sort(hits.begin(), hits.end(), [](const Hit2& x, const Hit2& y) { return x.distance < y.distance; });
+  std::sort(hits.hits.begin(), hits.hits.begin() + hits.count,
+            [](const Hit2& x, const Hit2& y) { return x.distance < y.distance; });
   return hits;
 }
 
@@ -90,7 +105,7 @@ bool PartContains(const Part& part, const Eigen::Vector2d& p) {
 
 std::optional<Hit2> IntersectPart(const Part& part, const Eigen::Vector2d& origin,
                                   const Eigen::Vector2d& direction, double max_distance) {
-  for (const Hit2& hit : Crossings(part, origin, direction)) {
+  for (const Hit2& hit : CrossingsOf(part, origin, direction)) {
     if (hit.distance > max_distance) break;
     // The first crossing whose normal faces the ray is where it enters.
     if (hit.normal.dot(direction) < 0) return hit;
@@ -106,7 +121,7 @@ std::optional<Hit3> IntersectPrism(const Part& part, double z_min, double z_max,
     if (hit.distance <= max_distance && (!best || hit.distance < best->distance)) best = hit;
   };
   const Eigen::Vector2d o2 = origin.head<2>(), d2 = direction.head<2>();
-  for (const Hit2& side : Crossings(part, o2, d2)) {
+  for (const Hit2& side : CrossingsOf(part, o2, d2)) {
     if (side.normal.dot(d2) >= 0) continue;  // leaving, seen from inside: not visible
     const double z = origin.z() + side.distance * direction.z();
     if (z >= z_min && z <= z_max) {

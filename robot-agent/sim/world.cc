@@ -129,9 +129,41 @@ std::optional<Scene::LaserHit> Scene::CastLaser(const Eigen::Vector2d& origin,
   return best;
 }
 
+Scene::Visible Scene::InWedge(const Eigen::Vector2d& origin, double heading, double half_angle,
+                              double range) const {
+  Visible visible;
+  const Eigen::Vector2d forward(std::cos(heading), std::sin(heading));
+  // A point (grown by `radius`) is inside the wedge when its bearing is within
+  // half_angle plus the angle the radius subtends.
+  auto in_wedge = [&](const Eigen::Vector2d& p, double radius) {
+    const Eigen::Vector2d d = p - origin;
+    const double distance = d.norm();
+    if (distance <= radius) return true;
+    if (distance - radius > range) return false;
+    const double bearing = std::acos(std::clamp(d.dot(forward) / distance, -1.0, 1.0));
+    return bearing <= half_angle + std::asin(std::min(1.0, radius / distance));
+  };
+  const auto& walls = world_.walls.segments();
+  for (std::size_t i = 0; i < walls.size(); ++i) {
+    // A segment is kept if any point along it, sampled every 0.25 m, is in the wedge.
+    const double length = (walls[i].b - walls[i].a).norm();
+    const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.25)));
+    for (int k = 0; k <= samples; ++k) {
+      if (in_wedge(walls[i].a + (walls[i].b - walls[i].a) * (static_cast<double>(k) / samples), 0.25)) {
+        visible.walls.push_back(i);
+        break;
+      }
+    }
+  }
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    if (in_wedge(items_[i].pose.translation(), items_[i].reach)) visible.items.push_back(i);
+  }
+  return visible;
+}
+
 std::optional<Scene::CameraHit> Scene::CastCamera(const Eigen::Vector3d& origin,
                                                   const Eigen::Vector3d& direction,
-                                                  double max_range) const {
+                                                  double max_range, const Visible& visible) const {
   std::optional<CameraHit> best;
   auto limit = [&] { return best ? best->distance : max_range; };
   // Floor and ceiling.
@@ -145,7 +177,8 @@ std::optional<Scene::CameraHit> Scene::CastCamera(const Eigen::Vector3d& origin,
   // Walls: where the ray's ground track crosses a wall segment below the wall's top.
   const Eigen::Vector2d ground = direction.head<2>();
   const double ground_norm = ground.norm();
-  for (const SegmentWorld::Segment& wall : world_.walls.segments()) {
+  for (std::size_t w : visible.walls) {
+    const SegmentWorld::Segment& wall = world_.walls.segments()[w];
     std::optional<double> t = IntersectSegment(origin.head<2>(), ground, wall.a, wall.b);
     if (!t || *t >= limit()) continue;
     const double z = origin.z() + *t * direction.z();
@@ -155,7 +188,8 @@ std::optional<Scene::CameraHit> Scene::CastCamera(const Eigen::Vector3d& origin,
     if (normal.head<2>().dot(ground) > 0) normal = -normal;
     best = CameraHit{*t, kStaticStructure, kWallColour, normal};
   }
-  for (const SceneItem& item : items_) {
+  for (std::size_t index : visible.items) {
+    const SceneItem& item = items_[index];
     // Cull by how close the ray's ground track passes to the item's centre.
     const Eigen::Vector2d w = item.pose.translation() - origin.head<2>();
     double closest = w.norm();

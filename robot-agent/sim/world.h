@@ -81,9 +81,18 @@ class Scene {
     Rgb colour;
     Eigen::Vector3d normal = Eigen::Vector3d::Zero();
   };
-  // The first surface a 3D ray (unit direction) meets, floor and ceiling included.
+  // Which walls and items a sensor at `origin` could see within `range` and within
+  // `half_angle` of the heading (a horizontal wedge): the rest need not be tested.
+  struct Visible {
+    std::vector<std::size_t> walls;
+    std::vector<std::size_t> items;
+  };
+  Visible InWedge(const Eigen::Vector2d& origin, double heading, double half_angle, double range) const;
+
+  // The first surface a 3D ray (unit direction) meets, floor and ceiling included, among
+  // the `visible` walls and items.
   std::optional<CameraHit> CastCamera(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
-                                      double max_range) const;
+                                      double max_range, const Visible& visible) const;
 
   const std::vector<SceneItem>& items() const { return items_; }
 
