@@ -4,6 +4,11 @@ add_library(semap_core STATIC
   sensors/frame_validation.cc
   mapping/occupancy_grid.cc
   mapping/map_render.cc
+  mapping/static_map.cc
+  mapping/distance_field.cc
+  perception/novelty_detector.cc
+  perception/scan_segmenter.cc
+  perception/tracker.cc
   pipeline/site_pipeline.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")

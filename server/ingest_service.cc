@@ -17,6 +17,41 @@ v1::PerceptionEvent Rejection(uint64_t sequence, const absl::Status& status) {
   return event;
 }
 
+// What a frame caused, after its FrameAccepted: detections with their tracks, then the
+// tracks that started and ended.
+std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
+  std::vector<v1::PerceptionEvent> events;
+  for (const FrameDetection& d : frame.detections) {
+    v1::PerceptionEvent event;
+    v1::Detection* detection = event.mutable_detection();
+    detection->set_sequence(frame.sequence);
+    detection->set_source(DetectionSourceName(d.detection.source));
+    for (const Eigen::Vector2d& p : d.detection.points) {
+      v1::Point2D* point = detection->add_points();
+      point->set_x(p.x());
+      point->set_y(p.y());
+    }
+    detection->mutable_centroid()->set_x(d.detection.centroid.x());
+    detection->mutable_centroid()->set_y(d.detection.centroid.y());
+    detection->set_track_id(d.track_id);
+    events.push_back(std::move(event));
+  }
+  for (uint64_t id : frame.tracks_started) {
+    v1::PerceptionEvent event;
+    event.mutable_track_started()->set_track_id(id);
+    event.mutable_track_started()->set_sequence(frame.sequence);
+    events.push_back(std::move(event));
+  }
+  for (const Track& track : frame.tracks_ended) {
+    v1::PerceptionEvent event;
+    event.mutable_track_ended()->set_track_id(track.id);
+    event.mutable_track_ended()->set_sequence(frame.sequence);
+    event.mutable_track_ended()->set_views(static_cast<uint32_t>(track.views.size()));
+    events.push_back(std::move(event));
+  }
+  return events;
+}
+
 v1::PerceptionEvent Acceptance(const IngestResult& result) {
   v1::PerceptionEvent event;
   v1::FrameAccepted* accepted = event.mutable_frame_accepted();
@@ -46,21 +81,24 @@ grpc::Status IngestService::StreamFrames(
   };
   v1::SensorFrame wire;
   while (!stopping_ && stream->Read(&wire)) {
-    v1::PerceptionEvent event;
+    std::vector<v1::PerceptionEvent> events;
     absl::StatusOr<SensorFrame> frame = FromProto(wire);
     if (!frame.ok()) {
       registry_.CountUnreadableFrame(wire.site_id(), wire.session_id());
-      event = Rejection(wire.sequence(), frame.status());
+      events.push_back(Rejection(wire.sequence(), frame.status()));
     } else {
       absl::StatusOr<IngestResult> result = registry_.Ingest(*frame);
       if (result.ok()) {
         sites_fed.insert(frame->site_id);
-        event = Acceptance(*result);
+        events.push_back(Acceptance(*result));
+        for (v1::PerceptionEvent& e : Perceptions(result->frame)) events.push_back(std::move(e));
       } else {
-        event = Rejection(wire.sequence(), result.status());
+        events.push_back(Rejection(wire.sequence(), result.status()));
       }
     }
-    if (!stream->Write(event)) break;  // the robot went away
+    bool written = true;
+    for (const v1::PerceptionEvent& event : events) written = written && stream->Write(event);
+    if (!written) break;  // the robot went away
   }
   // What a finished stream sent is stored before the call ends, so a robot that saw its
   // stream close cleanly can rely on it.

@@ -19,7 +19,7 @@ absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& 
                                                              const std::string& display_name,
                                                              double resolution_m) {
   if (absl::Status valid = ValidateSiteId(site_id); !valid.ok()) return valid;
-  if (resolution_m == 0.0) resolution_m = options_.pipeline.grid.resolution_m;
+  if (resolution_m == 0.0) resolution_m = options_.pipeline.static_map.resolution_m;
   if (!(resolution_m >= 0.01 && resolution_m <= 1.0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("resolution is ", resolution_m, "; it must be 0.01 to 1 metre (0 = default)"));
@@ -62,7 +62,7 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
   }
   auto site = std::make_shared<Site>(*record);
   SitePipeline::Options pipeline_options = options_.pipeline;
-  pipeline_options.grid.resolution_m = record->resolution_m;
+  pipeline_options.static_map.resolution_m = record->resolution_m;
   site->pipeline = std::make_unique<SitePipeline>(site_id, pipeline_options);
   if (absl::Status loaded = tiles_repo_.LoadTiles(site_id, site->pipeline->mutable_grid()); !loaded.ok()) {
     return loaded;

@@ -51,7 +51,9 @@ void TraverseCells(const Eigen::Vector2d& from, const Eigen::Vector2d& to, doubl
 
 }  // namespace
 
-OccupancyGrid::OccupancyGrid(const Options& options) : options_(options) {}
+OccupancyGrid::OccupancyGrid(const Options& options)
+    : options_(options),
+      occupied_log_odds_(std::log(options.occupied_probability / (1.0f - options.occupied_probability))) {}
 
 OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
   if (cached_tile_ && cached_key_ == key) return *cached_tile_;
@@ -66,6 +68,15 @@ OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
   return *tile;
 }
 
+bool OccupancyGrid::HasOccupiedNeighbour(const CellIndex& cell) const {
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if ((dx || dy) && State({cell.x + dx, cell.y + dy}) == CellState::kOccupied) return true;
+    }
+  }
+  return false;
+}
+
 void OccupancyGrid::Update(const CellIndex& cell, float delta) {
   const TileKey key = TileOf(cell);
   Tile& tile = TileFor(key);
@@ -73,8 +84,12 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta) {
   if (tile.last_scan[offset] == scan_counter_) return;
   tile.last_scan[offset] = scan_counter_;
   float& value = tile.log_odds[offset];
-  value = std::clamp((std::isnan(value) ? 0.0f : value) + delta, options_.log_odds_min,
-                     options_.log_odds_max);
+  const float before = std::isnan(value) ? 0.0f : value;
+  // Locked free (thesis 3.4.2); the neighbour test comes last because it costs 8 look-ups.
+  if (delta > 0 && before <= options_.free_lock_log_odds && !HasOccupiedNeighbour(cell)) return;
+  const float occupied_above = occupied_log_odds_;
+  value = std::clamp(before + delta, options_.log_odds_min, options_.log_odds_max);
+  if ((before > occupied_above) != (value > occupied_above)) ++occupied_version_;
 }
 
 void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan) {
@@ -182,6 +197,7 @@ void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
   std::unique_ptr<Tile>& tile = tiles_[key];
   if (!tile) tile = std::make_unique<Tile>();
   tile->log_odds = cells;
+  ++occupied_version_;
 }
 
 }  // namespace semap

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <unordered_map>
@@ -56,6 +57,11 @@ class OccupancyGrid {
     // shiny surfaces swallow beams (thesis 4.4), and clearing along them erases the walls
     // behind such objects and the unknown space beyond.
     double no_return_clear_range_m = 0.0;
+    // The static-map rule (thesis 3.4.2): once a cell's log-odds has fallen to this level
+    // it has been seen free enough to be locked, and returns no longer raise it, unless
+    // one of its 8 neighbours is occupied (so that walls do not shrink or shift with
+    // localisation error). NaN, the default of a plain grid, disables locking.
+    float free_lock_log_odds = std::numeric_limits<float>::quiet_NaN();
   };
 
   // Tile coordinates: tile (tx, ty) holds cells [tx*64, tx*64+64) x [ty*64, ty*64+64).
@@ -100,6 +106,9 @@ class OccupancyGrid {
   // The smallest rectangle holding every observed cell, or nothing if none is.
   std::optional<CellBounds> ObservedBounds() const;
   std::size_t ObservedCellCount() const;
+  // Changes whenever a cell becomes or stops being occupied: what a distance field over the
+  // occupied cells depends on.
+  uint64_t occupied_version() const { return occupied_version_; }
 
   // Persistence: the tiles there are; one tile's cells (null if absent); the tiles changed
   // since they were last marked clean (the caller clears them only once they are safely
@@ -117,10 +126,13 @@ class OccupancyGrid {
     std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated each cell
   };
   Tile& TileFor(const TileKey& key);
-  // Applies `delta` unless the cell was already updated during the current scan.
+  bool HasOccupiedNeighbour(const CellIndex& cell) const;
+  // Applies `delta` unless the cell was already updated during the current scan, or is
+  // locked free (see free_lock_log_odds).
   void Update(const CellIndex& cell, float delta);
 
   const Options options_;
+  const float occupied_log_odds_;  // log-odds equivalent of occupied_probability
   // Tiles are heap-allocated so that pointers to them stay valid as the map grows; the
   // last one touched is cached because consecutive cells of a beam share a tile.
   std::unordered_map<TileKey, std::unique_ptr<Tile>, TileKeyHash> tiles_;
@@ -128,6 +140,7 @@ class OccupancyGrid {
   TileKey cached_key_;
   std::unordered_set<TileKey, TileKeyHash> dirty_;
   uint32_t scan_counter_ = 0;
+  uint64_t occupied_version_ = 0;
 };
 
 }  // namespace semap

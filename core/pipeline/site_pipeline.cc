@@ -1,5 +1,6 @@
 #include "core/pipeline/site_pipeline.h"
 
+#include <cmath>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -7,7 +8,12 @@
 namespace semap {
 
 SitePipeline::SitePipeline(std::string site_id, const Options& options)
-    : site_id_(std::move(site_id)), options_(options), grid_(options.grid) {}
+    : site_id_(std::move(site_id)),
+      options_(options),
+      static_map_(options.static_map),
+      distance_field_(options.distance_field),
+      novelty_(options.novelty),
+      segmenter_(options.segmenter) {}
 
 void SitePipeline::CountRejection(const std::string& session_id) {
   auto it = sessions_.find(session_id);
@@ -44,7 +50,45 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
 
   // Until the localiser exists, the odometry frame is the map frame.
   const Pose2 map_from_robot = frame.odometry;
-  grid_.InsertScan(map_from_robot, frame.scan);
+  FrameResult result{frame.sequence, map_from_robot, Placement::kOdometryAsMapFrame, {}, {}, {}};
+
+  // Detection against the map as it stood before this scan.
+  std::vector<Detection> detections;
+  const Pose2 map_from_sensor = map_from_robot * frame.scan.sensor_pose;
+  std::vector<Eigen::Vector2d> endpoints;
+  endpoints.reserve(frame.scan.ranges.size());
+  for (std::size_t i = 0; i < frame.scan.ranges.size(); ++i) {
+    const float r = frame.scan.ranges[i];
+    if (!frame.scan.IsReturn(r)) continue;
+    const double a = frame.scan.BeamAngle(i);
+    const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
+    // Only where the map has seen something can a point contradict it: beyond the mapped
+    // area everything would be "novel" (an empty map makes every point an outlier).
+    if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
+  }
+  distance_field_.Update(static_map_.grid());
+  auto centroid = [](const std::vector<Eigen::Vector2d>& points) {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& p : points) sum += p;
+    return points.empty() ? sum : Eigen::Vector2d(sum / static_cast<double>(points.size()));
+  };
+  for (PointCluster& c : novelty_.Detect(distance_field_, endpoints)) {
+    const Eigen::Vector2d mean = centroid(c.points);
+    detections.push_back({DetectionSource::kNovelty, std::move(c.points), mean});
+  }
+  for (ScanSegment& s : segmenter_.Segment(frame.scan, map_from_robot)) {
+    const Eigen::Vector2d mean = centroid(s.points);
+    detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
+  }
+  auto tracker = trackers_.try_emplace(frame.session_id, options_.tracker).first;
+  Tracker::Update update = tracker->second.Process(detections, map_from_robot, frame.timestamp, frame.sequence);
+  for (std::size_t i = 0; i < detections.size(); ++i) {
+    result.detections.push_back({std::move(detections[i]), update.assigned[i]});
+  }
+  result.tracks_started = std::move(update.started);
+  result.tracks_ended = std::move(update.ended);
+
+  static_map_.InsertScan(map_from_robot, frame.scan);
 
   if (session_it == sessions_.end()) {
     SessionRecord fresh;
@@ -59,7 +103,7 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   session.last_timestamp = frame.timestamp;
   session.last_frame_at = now;
   dirty_sessions_.insert(frame.session_id);
-  return FrameResult{frame.sequence, map_from_robot, Placement::kOdometryAsMapFrame};
+  return result;
 }
 
 void SitePipeline::RestoreSession(const SessionRecord& session) {

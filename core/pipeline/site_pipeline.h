@@ -10,7 +10,12 @@
 
 #include "absl/status/statusor.h"
 #include "core/geometry/pose2.h"
+#include "core/mapping/distance_field.h"
 #include "core/mapping/occupancy_grid.h"
+#include "core/mapping/static_map.h"
+#include "core/perception/novelty_detector.h"
+#include "core/perception/scan_segmenter.h"
+#include "core/perception/tracker.h"
 #include "core/sensors/frame_validation.h"
 #include "core/sensors/sensor_frame.h"
 
@@ -34,10 +39,19 @@ enum class Placement {
   kOdometryAsMapFrame,
 };
 
+// A detection as the frame produced it, with the track it joined.
+struct FrameDetection {
+  Detection detection;
+  uint64_t track_id = 0;
+};
+
 struct FrameResult {
   uint64_t sequence = 0;
   Pose2 map_from_robot;
   Placement placement = Placement::kOdometryAsMapFrame;
+  std::vector<FrameDetection> detections;
+  std::vector<uint64_t> tracks_started;
+  std::vector<Track> tracks_ended;
 };
 
 // The per-site processing of frames, in arrival order: one instance per site, called by
@@ -46,7 +60,11 @@ struct FrameResult {
 class SitePipeline {
  public:
   struct Options {
-    OccupancyGrid::Options grid;
+    StaticMap::Options static_map;
+    DistanceField::Options distance_field;
+    NoveltyDetector::Options novelty;
+    ScanSegmenter::Options segmenter;
+    Tracker::Options tracker;
     FrameLimits limits;
   };
 
@@ -54,8 +72,10 @@ class SitePipeline {
   SitePipeline(const SitePipeline&) = delete;
   SitePipeline& operator=(const SitePipeline&) = delete;
 
-  // Validates the frame, checks it comes after its session's last one, and folds it into
-  // the map. A rejected frame changes nothing but its session's rejected count.
+  // Validates the frame, checks it comes after its session's last one, looks for what
+  // moved (novelty against the static map as it was, and segmentation), feeds the
+  // session's tracker, and folds the scan into the static map. A rejected frame changes
+  // nothing but its session's rejected count.
   // `now` is the server clock (Unix seconds).
   absl::StatusOr<FrameResult> ProcessFrame(const SensorFrame& frame, double now);
 
@@ -64,8 +84,8 @@ class SitePipeline {
   void CountRejection(const std::string& session_id);
 
   const std::string& site_id() const { return site_id_; }
-  const OccupancyGrid& grid() const { return grid_; }
-  OccupancyGrid& mutable_grid() { return grid_; }
+  const OccupancyGrid& grid() const { return static_map_.grid(); }
+  OccupancyGrid& mutable_grid() { return static_map_.mutable_grid(); }
   const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
 
   // Restoring state loaded from storage.
@@ -77,7 +97,11 @@ class SitePipeline {
  private:
   const std::string site_id_;
   const Options options_;
-  OccupancyGrid grid_;
+  StaticMap static_map_;
+  DistanceField distance_field_;
+  NoveltyDetector novelty_;
+  ScanSegmenter segmenter_;
+  std::map<std::string, Tracker> trackers_;  // per session: each has its own clock
   std::map<std::string, SessionRecord> sessions_;
   std::set<std::string> dirty_sessions_;
 };

@@ -42,12 +42,12 @@ class BadInputTest : public ::testing::Test {
   void ExpectRejected(const v1::SensorFrame& bad, grpc::StatusCode code, const std::string& reason) {
     const Exchange exchange = StreamAll(*client_, {bad, good_[1]});
     ASSERT_TRUE(exchange.summary.status.ok()) << exchange.summary.status;
-    ASSERT_EQ(exchange.events.size(), 2u);
-    ASSERT_TRUE(exchange.events[0].has_frame_rejected()) << exchange.events[0].DebugString();
-    EXPECT_EQ(exchange.events[0].frame_rejected().code(), static_cast<int>(code));
-    EXPECT_THAT(exchange.events[0].frame_rejected().reason(), HasSubstr(reason));
-    EXPECT_EQ(exchange.events[0].frame_rejected().sequence(), bad.sequence());
-    ASSERT_TRUE(exchange.events[1].has_frame_accepted()) << exchange.events[1].DebugString();
+    ASSERT_EQ(exchange.answers.size(), 2u);
+    ASSERT_TRUE(exchange.answers[0].has_frame_rejected()) << exchange.answers[0].DebugString();
+    EXPECT_EQ(exchange.answers[0].frame_rejected().code(), static_cast<int>(code));
+    EXPECT_THAT(exchange.answers[0].frame_rejected().reason(), HasSubstr(reason));
+    EXPECT_EQ(exchange.answers[0].frame_rejected().sequence(), bad.sequence());
+    ASSERT_TRUE(exchange.answers[1].has_frame_accepted()) << exchange.answers[1].DebugString();
   }
 
   // A frame like good_[1] but broken by `mutate`, checked before good_[1] is applied.

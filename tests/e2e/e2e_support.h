@@ -19,9 +19,11 @@ inline std::vector<v1::SensorFrame> RoomWireFrames(int n, const std::string& sit
   return wire;
 }
 
-// Streams the frames on one call and returns every event in order with the summary.
+// Streams the frames on one call and returns every event in order with the summary;
+// `answers` are only the FrameAccepted / FrameRejected events, one per frame.
 struct Exchange {
   std::vector<v1::PerceptionEvent> events;
+  std::vector<v1::PerceptionEvent> answers;
   client::StreamSummary summary;
 };
 
@@ -34,7 +36,10 @@ inline Exchange StreamAll(client::SemapClient& client, const std::vector<v1::Sen
         if (next >= frames.size()) return std::nullopt;
         return frames[next++];
       },
-      [&](const v1::PerceptionEvent& event) { exchange.events.push_back(event); });
+      [&](const v1::PerceptionEvent& event) {
+        exchange.events.push_back(event);
+        if (event.has_frame_accepted() || event.has_frame_rejected()) exchange.answers.push_back(event);
+      });
   return exchange;
 }
 

@@ -61,9 +61,9 @@ TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
   ASSERT_TRUE(exchange.summary.status.ok()) << exchange.summary.status;
   EXPECT_EQ(exchange.summary.frames_accepted, 8u);
   EXPECT_EQ(exchange.summary.frames_rejected, 0u);
-  ASSERT_EQ(exchange.events.size(), 8u);
+  ASSERT_EQ(exchange.answers.size(), 8u);
   for (std::size_t i = 0; i < 8; ++i) {
-    const v1::FrameAccepted& accepted = exchange.events[i].frame_accepted();
+    const v1::FrameAccepted& accepted = exchange.answers[i].frame_accepted();
     EXPECT_EQ(accepted.sequence(), i + 1);
     EXPECT_EQ(accepted.source(), v1::LOCALISATION_SOURCE_ODOMETRY_AS_MAP_FRAME);
     EXPECT_DOUBLE_EQ(accepted.map_pose().x(), frames[i].odometry().x());
@@ -104,9 +104,9 @@ TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
   // Resending an old frame after the restart is refused; the next new one is taken.
   const std::vector<v1::SensorFrame> more = RoomWireFrames(9, "room");
   const Exchange resumed = StreamAll(again, {frames[2], more[8]});
-  ASSERT_EQ(resumed.events.size(), 2u);
-  EXPECT_EQ(resumed.events[0].frame_rejected().code(), static_cast<int>(grpc::StatusCode::ALREADY_EXISTS));
-  EXPECT_EQ(resumed.events[1].frame_accepted().sequence(), 9u);
+  ASSERT_EQ(resumed.answers.size(), 2u);
+  EXPECT_EQ(resumed.answers[0].frame_rejected().code(), static_cast<int>(grpc::StatusCode::ALREADY_EXISTS));
+  EXPECT_EQ(resumed.answers[1].frame_accepted().sequence(), 9u);
 }
 
 TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {
@@ -124,13 +124,16 @@ TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {
   for (const v1::SensorFrame& frame : frames) {
     ASSERT_TRUE(stream->Write(frame));
     v1::PerceptionEvent event;
-    ASSERT_TRUE(stream->Read(&event));
-    ASSERT_TRUE(event.has_frame_accepted());
+    do {
+      ASSERT_TRUE(stream->Read(&event));  // detections and tracks may follow an acceptance
+    } while (!event.has_frame_accepted() || event.frame_accepted().sequence() != frame.sequence());
   }
   // The stream is open and idle when the server is told to stop.
   EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
   v1::PerceptionEvent event;
-  EXPECT_FALSE(stream->Read(&event));
+  while (stream->Read(&event)) {
+    EXPECT_FALSE(event.has_frame_accepted());  // only what frame 5 caused may still come
+  }
   EXPECT_FALSE(stream->Finish().ok());
 
   auto restarted = ServerProcess::Start(db);

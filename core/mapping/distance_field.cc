@@ -1,0 +1,64 @@
+#include "core/mapping/distance_field.h"
+
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+namespace semap {
+
+bool DistanceField::Update(const OccupancyGrid& grid) {
+  if (grid_ == &grid && version_ == grid.occupied_version()) return false;
+  grid_ = &grid;
+  version_ = grid.occupied_version();
+  ++computations_;
+  resolution_ = grid.resolution();
+  const std::optional<CellBounds> bounds = grid.ObservedBounds();
+  if (!bounds) {
+    width_ = height_ = 0;
+    metres_.clear();
+    return true;
+  }
+  // A margin of max distance around the observed area, so points just outside it get
+  // their true distance rather than the saturation value.
+  const int32_t margin = static_cast<int32_t>(std::ceil(options_.max_distance_m / resolution_));
+  min_ = {bounds->min.x - margin, bounds->min.y - margin};
+  width_ = bounds->width() + 2 * margin;
+  height_ = bounds->height() + 2 * margin;
+  // distanceTransform measures to the nearest zero pixel: occupied cells are the zeros.
+  cv::Mat free(height_, width_, CV_8UC1, cv::Scalar(255));
+  bool any_occupied = false;
+  const float p = grid.options().occupied_probability;
+  const float occupied_above = std::log(p / (1.0f - p));
+  // Tile by tile rather than cell by cell: one look-up per 4096 cells.
+  constexpr int kSide = OccupancyGrid::kTileSide;
+  for (const OccupancyGrid::TileKey& key : grid.TileKeys()) {
+    const OccupancyGrid::TileCells& cells = *grid.FindTile(key);
+    for (int i = 0; i < OccupancyGrid::kTileCells; ++i) {
+      if (!(cells[i] > occupied_above)) continue;  // NaN (unobserved) is not occupied
+      const int32_t x = key.tx * kSide + i % kSide - min_.x, y = key.ty * kSide + i / kSide - min_.y;
+      free.at<uint8_t>(y, x) = 0;
+      any_occupied = true;
+    }
+  }
+  metres_.assign(static_cast<std::size_t>(width_) * height_, static_cast<float>(options_.max_distance_m));
+  if (!any_occupied) return true;
+  cv::Mat cells;
+  cv::distanceTransform(free, cells, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  for (int32_t y = 0; y < height_; ++y) {
+    const float* row = cells.ptr<float>(y);
+    for (int32_t x = 0; x < width_; ++x) {
+      metres_[static_cast<std::size_t>(y) * width_ + x] =
+          std::min(static_cast<float>(options_.max_distance_m), static_cast<float>(row[x] * resolution_));
+    }
+  }
+  return true;
+}
+
+double DistanceField::Distance(const Eigen::Vector2d& point) const {
+  const int32_t x = static_cast<int32_t>(std::floor(point.x() / resolution_)) - min_.x;
+  const int32_t y = static_cast<int32_t>(std::floor(point.y() / resolution_)) - min_.y;
+  if (x < 0 || y < 0 || x >= width_ || y >= height_) return options_.max_distance_m;
+  return metres_[static_cast<std::size_t>(y) * width_ + x];
+}
+
+}  // namespace semap

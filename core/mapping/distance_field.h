@@ -1,0 +1,47 @@
+#ifndef SEMAP_CORE_MAPPING_DISTANCE_FIELD_H_
+#define SEMAP_CORE_MAPPING_DISTANCE_FIELD_H_
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/mapping/occupancy_grid.h"
+
+namespace semap {
+
+// Distance from any point to the nearest occupied cell of a grid (OpenCV's exact
+// Euclidean distance transform), for the novelty detector (thesis Algorithm 1, line 3) and
+// the localiser's likelihood field (thesis 3.4.2). It is recomputed only when the set of
+// occupied cells has changed since the last update.
+class DistanceField {
+ public:
+  struct Options {
+    double max_distance_m = 3.0;  // distances saturate here, and outside the grid
+  };
+
+  explicit DistanceField(const Options& options) : options_(options) {}
+
+  // Brings the field up to date with the grid; returns whether it recomputed.
+  bool Update(const OccupancyGrid& grid);
+
+  // Metres to the nearest occupied cell's centre; max_distance_m beyond the mapped area or
+  // when nothing is occupied.
+  double Distance(const Eigen::Vector2d& point) const;
+
+  uint64_t computations() const { return computations_; }
+
+ private:
+  Options options_;
+  std::vector<float> metres_;  // row-major, row 0 at min.y
+  CellIndex min_;
+  int32_t width_ = 0, height_ = 0;
+  double resolution_ = 0.05;
+  uint64_t version_ = UINT64_MAX;
+  const OccupancyGrid* grid_ = nullptr;
+  uint64_t computations_ = 0;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_MAPPING_DISTANCE_FIELD_H_

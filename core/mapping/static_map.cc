@@ -1,0 +1,19 @@
+#include "core/mapping/static_map.h"
+
+#include <cmath>
+
+namespace semap {
+
+OccupancyGrid::Options StaticMap::GridOptions(const Options& options) {
+  OccupancyGrid::Options grid = options.grid;
+  grid.resolution_m = options.resolution_m;
+  grid.free_lock_log_odds = options.free_lock_log_odds;
+  return grid;
+}
+
+bool StaticMap::IsLockedFree(const CellIndex& cell) const {
+  const float l = grid_.LogOdds(cell);
+  return !std::isnan(l) && l <= grid_.options().free_lock_log_odds;
+}
+
+}  // namespace semap

@@ -1,0 +1,43 @@
+#ifndef SEMAP_CORE_MAPPING_STATIC_MAP_H_
+#define SEMAP_CORE_MAPPING_STATIC_MAP_H_
+
+#include "core/mapping/occupancy_grid.h"
+
+namespace semap {
+
+// The static map of thesis 3.4.2 (Figure 3.8): an occupancy grid that keeps only what
+// never moves. Occupied means always seen occupied; a cell seen free enough is locked free
+// and never turns occupied again, except next to an occupied cell (walls must not shrink
+// with localisation error); unknown otherwise. It grows as the site is explored.
+class StaticMap {
+ public:
+  struct Options {
+    double resolution_m = 0.05;       // thesis 3.4.2
+    // The freeness level at which a cell locks: about five misses without a hit
+    // (p = 0.12). The thesis gives no number.
+    float free_lock_log_odds = -2.0f;
+    // Everything else as a plain grid (hit and miss log-odds, clamps, thresholds).
+    OccupancyGrid::Options grid;
+  };
+
+  explicit StaticMap(const Options& options) : grid_(GridOptions(options)) {}
+  StaticMap(const StaticMap&) = delete;
+  StaticMap& operator=(const StaticMap&) = delete;
+
+  void InsertScan(const Pose2& map_from_robot, const LaserScan& scan) { grid_.InsertScan(map_from_robot, scan); }
+  CellState State(const CellIndex& cell) const { return grid_.State(cell); }
+  // A cell is locked when it is free beyond the lock level.
+  bool IsLockedFree(const CellIndex& cell) const;
+
+  const OccupancyGrid& grid() const { return grid_; }
+  OccupancyGrid& mutable_grid() { return grid_; }
+
+  static OccupancyGrid::Options GridOptions(const Options& options);
+
+ private:
+  OccupancyGrid grid_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_MAPPING_STATIC_MAP_H_

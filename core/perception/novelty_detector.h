@@ -1,0 +1,42 @@
+#ifndef SEMAP_CORE_PERCEPTION_NOVELTY_DETECTOR_H_
+#define SEMAP_CORE_PERCEPTION_NOVELTY_DETECTOR_H_
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/mapping/distance_field.h"
+
+namespace semap {
+
+// Map-frame points of one detected thing.
+struct PointCluster {
+  std::vector<Eigen::Vector2d> points;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+};
+
+// Novelty detection, thesis Algorithm 1 (3.4.3): laser endpoints far from every occupied
+// cell of the static map are outliers; outliers are clustered greedily around running
+// centres; inliers within the radius of a centre join its cluster (without moving the
+// centre), so that an object standing by a wall keeps its border; small clusters go.
+class NoveltyDetector {
+ public:
+  struct Options {
+    double distance_threshold_m = 0.20;  // thesis 3.4.3
+    double radius_m = 0.5;               // thesis 3.4.3: objects are under 1 m wide
+    std::size_t size_threshold = 5;      // thesis 3.4.3: thin objects seen close
+  };
+
+  explicit NoveltyDetector(const Options& options) : options_(options) {}
+
+  std::vector<PointCluster> Detect(const DistanceField& static_map,
+                                   const std::vector<Eigen::Vector2d>& endpoints) const;
+
+ private:
+  Options options_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_PERCEPTION_NOVELTY_DETECTOR_H_

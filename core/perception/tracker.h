@@ -1,0 +1,78 @@
+#ifndef SEMAP_CORE_PERCEPTION_TRACKER_H_
+#define SEMAP_CORE_PERCEPTION_TRACKER_H_
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/pose2.h"
+
+namespace semap {
+
+// Which detector saw a view.
+enum class DetectionSource { kNovelty, kSegmentation, kRgbd };
+std::string DetectionSourceName(DetectionSource source);
+
+// One detection of one thing in one frame.
+struct Detection {
+  DetectionSource source = DetectionSource::kNovelty;
+  std::vector<Eigen::Vector2d> points;  // map frame
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+};
+
+// A view of a tracked thing: what a detection saw, from where, when.
+struct TrackView {
+  Detection detection;
+  Pose2 map_from_robot;
+  double time = 0.0;
+  uint64_t sequence = 0;
+};
+
+// The thesis's "tracker" (3.4.5): every view of one thing from its first detection until
+// it is lost.
+struct Track {
+  uint64_t id = 0;
+  std::vector<TrackView> views;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // of the latest view
+  double last_time = 0.0;
+};
+
+// Threshold tracking, thesis 3.4.5: a detection joins the nearest live track whose last
+// centroid is within the distance threshold, or starts a new track; a track ends when it
+// has not been seen for the timeout. Detections of every source (novelty, segmentation,
+// later RGB-D) feed the same tracks.
+class Tracker {
+ public:
+  struct Options {
+    double max_distance_m = 0.5;  // gd_semnav: 0.35-0.5 m; a walking person moves 5 cm a scan
+    double timeout_s = 2.0;       // gd_semnav: 2 s
+  };
+
+  struct Update {
+    std::vector<uint64_t> assigned;  // track id for each detection, in order
+    std::vector<uint64_t> started;
+    std::vector<Track> ended;
+  };
+
+  explicit Tracker(const Options& options) : options_(options) {}
+
+  // Ends the tracks not seen within the timeout before `time`, then assigns detections.
+  Update Process(const std::vector<Detection>& detections, const Pose2& map_from_robot, double time,
+                 uint64_t sequence);
+  // Ends every live track (at the end of a session).
+  std::vector<Track> EndAll();
+
+  const std::map<uint64_t, Track>& live() const { return live_; }
+
+ private:
+  Options options_;
+  std::map<uint64_t, Track> live_;
+  uint64_t next_id_ = 1;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_PERCEPTION_TRACKER_H_
