@@ -1,5 +1,7 @@
 #include "core/perception/tracker.h"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 
 namespace semap {
@@ -13,6 +15,20 @@ std::string DetectionSourceName(DetectionSource source) {
   return "?";
 }
 
+double Tracker::Gap(const Detection& a, const Eigen::Vector2d& shift, const Detection& b) {
+  if (a.points.empty() || b.points.empty()) return (a.centroid + shift - b.centroid).norm();
+  // Strided so that two 500-point views cost at most 40 x 40 distances.
+  const std::size_t step_a = std::max<std::size_t>(1, a.points.size() / 40);
+  const std::size_t step_b = std::max<std::size_t>(1, b.points.size() / 40);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < a.points.size(); i += step_a) {
+    for (std::size_t j = 0; j < b.points.size(); j += step_b) {
+      best = std::min(best, (a.points[i] + shift - b.points[j]).squaredNorm());
+    }
+  }
+  return std::sqrt(best);
+}
+
 Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const Pose2& map_from_robot,
                                  double time, uint64_t sequence) {
   Update update;
@@ -24,13 +40,21 @@ Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const
       ++it;
     }
   }
+  // Detections are compared with each track's view from before this frame, so the second
+  // cluster of one object is compared with where the object was, not with its first
+  // cluster of this frame.
+  std::map<uint64_t, std::size_t> reference;  // track id -> index of its previous view
+  for (const auto& [id, track] : live_) reference[id] = track.views.size() - 1;
   for (const Detection& d : detections) {
     Track* nearest = nullptr;
     double best = options_.max_distance_m;
     for (auto& [id, track] : live_) {
-      const double distance = (track.centroid - d.centroid).norm();
-      if (distance <= best) {
-        best = distance;
+      auto ref = reference.find(id);
+      const Detection& previous = ref == reference.end() ? track.views.back().detection : track.views[ref->second].detection;
+      const double dt = ref == reference.end() ? 0.0 : time - track.views[ref->second].time;
+      const double gap = Gap(previous, track.velocity * dt, d);
+      if (gap <= best) {
+        best = gap;
         nearest = &track;
       }
     }
@@ -40,8 +64,22 @@ Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const
       nearest->id = id;
       update.started.push_back(id);
     }
-    nearest->views.push_back({d, map_from_robot, time, sequence});
-    nearest->centroid = d.centroid;
+    if (!nearest->views.empty() && nearest->views.back().sequence == sequence) {
+      // A second detection of the same thing in this frame: one view of all its points.
+      Detection& view = nearest->views.back().detection;
+      const double n0 = static_cast<double>(view.points.size()), n1 = static_cast<double>(d.points.size());
+      view.centroid = (view.centroid * n0 + d.centroid * n1) / std::max(1.0, n0 + n1);
+      view.points.insert(view.points.end(), d.points.begin(), d.points.end());
+    } else {
+      if (!nearest->views.empty() && time > nearest->last_time) {
+        // Exponential smoothing: views of one object wobble by a few centimetres.
+        const Eigen::Vector2d measured = (d.centroid - nearest->centroid) / (time - nearest->last_time);
+        nearest->velocity = 0.8 * nearest->velocity + 0.2 * measured;
+      }
+      nearest->views.push_back({d, map_from_robot, time, sequence});
+      update.updated.push_back(nearest->id);
+    }
+    nearest->centroid = nearest->views.back().detection.centroid;
     nearest->last_time = time;
     update.assigned.push_back(nearest->id);
   }

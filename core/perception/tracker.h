@@ -37,22 +37,34 @@ struct Track {
   uint64_t id = 0;
   std::vector<TrackView> views;
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // of the latest view
+  Eigen::Vector2d velocity = Eigen::Vector2d::Zero();  // m/s, smoothed over views
   double last_time = 0.0;
 };
 
-// Threshold tracking, thesis 3.4.5: a detection joins the nearest live track whose last
-// centroid is within the distance threshold, or starts a new track; a track ends when it
-// has not been seen for the timeout. Detections of every source (novelty, segmentation,
-// later RGB-D) feed the same tracks.
+// Threshold tracking, thesis 3.4.5: a detection joins the closest live track within the
+// distance threshold, or starts a new track; a track ends when it has not been seen for
+// the timeout. Detections of every source (novelty, segmentation, later RGB-D) feed the
+// same tracks.
+//
+// "Closest" is read as the gap between point sets (the nearest pair of points of the
+// detection and of the track's latest view), not between centroids: a large object often
+// comes as two or three clusters (novelty clusters have a 0.5 m radius), and its centroid
+// jumps between them, which split one object into several tracks when compared by
+// centroid. The latest view is first moved by the track's velocity to the detection's
+// time, so a walking person missed for a few scans is still found. All detections a track
+// gets in one frame become one view.
 class Tracker {
  public:
   struct Options {
-    double max_distance_m = 0.5;  // gd_semnav: 0.35-0.5 m; a walking person moves 5 cm a scan
+    // Largest gap between a detection and a track's latest view (gd_semnav compared
+    // centroids within 0.35-0.5 m); a person walking 1 m/s moves 2.5 cm per 40 Hz scan.
+    double max_distance_m = 0.5;
     double timeout_s = 2.0;       // gd_semnav: 2 s
   };
 
   struct Update {
     std::vector<uint64_t> assigned;  // track id for each detection, in order
+    std::vector<uint64_t> updated;   // tracks that got a view in this frame
     std::vector<uint64_t> started;
     std::vector<Track> ended;
   };
@@ -66,6 +78,10 @@ class Tracker {
   std::vector<Track> EndAll();
 
   const std::map<uint64_t, Track>& live() const { return live_; }
+
+  // The gap between two detections, the first moved by `shift`: their nearest pair of
+  // points.
+  static double Gap(const Detection& a, const Eigen::Vector2d& shift, const Detection& b);
 
  private:
   Options options_;

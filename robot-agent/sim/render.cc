@@ -75,8 +75,9 @@ absl::Status RenderScenario(const ScenarioRunner& runner, const SimFrame& frame,
     cv::putText(canvas.image(), o.type->name, canvas.At(o.pose.translation() + Eigen::Vector2d(0.25, 0.25)),
                 cv::FONT_HERSHEY_SIMPLEX, 0.35, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
   }
-  for (const SegmentWorld::Segment& s : world.walls.segments()) {
-    cv::line(canvas.image(), canvas.At(s.a), canvas.At(s.b), cv::Scalar(0, 0, 0), 3, cv::LINE_AA);
+  const int wall_px = std::max(1, static_cast<int>(std::lround(world.wall_thickness * pixels_per_metre)));
+  for (const SegmentWorld::Segment& s : world.wall_lines) {
+    cv::line(canvas.image(), canvas.At(s.a), canvas.At(s.b), cv::Scalar(0, 0, 0), wall_px);
   }
   for (std::size_t r = 0; r < runner.runs().size(); ++r) {
     std::vector<cv::Point> line;

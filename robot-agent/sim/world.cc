@@ -48,16 +48,28 @@ absl::StatusOr<World> LoadWorld(const std::string& name_or_path) {
   World world;
   world.name = file.name().empty() ? name_or_path : file.name();
   world.wall_height = file.wall_height() > 0 ? file.wall_height() : 2.5;
+  world.wall_thickness = file.wall_thickness() > 0 ? file.wall_thickness() : 0.1;
+  const double half = world.wall_thickness / 2;
+  // Each wall piece is a slab: the outline of the segment grown by half the thickness on
+  // every side (so that pieces meeting at a corner overlap instead of leaving a gap).
+  auto add_slab = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d along = (b - a).normalized() * half, across(-along.y(), along.x());
+    const Eigen::Vector2d p0 = a - along - across, p1 = b + along - across, p2 = b + along + across,
+                          p3 = a - along + across;
+    world.walls.AddSegment(p0, p1);
+    world.walls.AddSegment(p1, p2);
+    world.walls.AddSegment(p2, p3);
+    world.walls.AddSegment(p3, p0);
+    world.wall_lines.push_back({a, b});
+  };
   for (int i = 0; i < file.walls_size(); ++i) {
     const v1::Polyline& line = file.walls(i);
     if (line.points_size() < 2) {
       return absl::InvalidArgumentError(absl::StrCat(path, ": walls[", i, "] has ", line.points_size(),
                                                      " points; a wall needs at least 2"));
     }
-    for (int k = 0; k + 1 < line.points_size(); ++k) {
-      world.walls.AddSegment(FromFile(line.points(k)), FromFile(line.points(k + 1)));
-    }
-    if (line.closed()) world.walls.AddSegment(FromFile(line.points(line.points_size() - 1)), FromFile(line.points(0)));
+    for (int k = 0; k + 1 < line.points_size(); ++k) add_slab(FromFile(line.points(k)), FromFile(line.points(k + 1)));
+    if (line.closed()) add_slab(FromFile(line.points(line.points_size() - 1)), FromFile(line.points(0)));
   }
   auto type_of = [&](const std::string& field, int i, const std::string& name,
                      bool movable) -> absl::StatusOr<const ObjectType*> {

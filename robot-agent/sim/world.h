@@ -33,7 +33,9 @@ struct Placed {
 struct World {
   std::string name;
   double wall_height = 2.5;
-  SegmentWorld walls;
+  double wall_thickness = 0.1;
+  SegmentWorld walls;                         // the faces of the wall slabs
+  std::vector<SegmentWorld::Segment> wall_lines;  // the walls' centre lines, as written
   std::vector<Placed> furniture;  // ids are all kStaticStructure
   std::vector<Placed> objects;    // ids from 1
   std::vector<Pose2> placements;  // free spots (besides the objects' own)

@@ -21,14 +21,15 @@ World EmptyLab() {
   return *lab;
 }
 
-// Distance from p along direction a to the walls of the square [0, 8]^2.
+// Distance from p along direction a to the walls of the square [0, 8]^2, whose 0.1 m
+// slabs put the inner faces at 0.05 and 7.95.
 double ToSquareWall(const Eigen::Vector2d& p, double a) {
-  const double c = std::cos(a), s = std::sin(a);
+  const double c = std::cos(a), s = std::sin(a), lo = 0.05, hi = 7.95;
   double t = 1e9;
-  if (c > 1e-12) t = std::min(t, (8 - p.x()) / c);
-  if (c < -1e-12) t = std::min(t, -p.x() / c);
-  if (s > 1e-12) t = std::min(t, (8 - p.y()) / s);
-  if (s < -1e-12) t = std::min(t, -p.y() / s);
+  if (c > 1e-12) t = std::min(t, (hi - p.x()) / c);
+  if (c < -1e-12) t = std::min(t, (lo - p.x()) / c);
+  if (s > 1e-12) t = std::min(t, (hi - p.y()) / s);
+  if (s < -1e-12) t = std::min(t, (lo - p.y()) / s);
   return t;
 }
 
@@ -177,7 +178,7 @@ TEST(SimulatedCamera, DepthOfAKnownBoxFaceMatchesItsDistance) {
   }
   std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
   EXPECT_NEAR(depths[depths.size() / 2], 1.9, 0.01);
-  // Above the box the camera sees the far wall (x = 8), beyond the usable depth: no depth.
+  // Above the box the camera sees the far wall (x = 7.95), beyond the usable depth: no depth.
   EXPECT_EQ(ids[5 * 160 + 80], kStaticStructure);
   EXPECT_EQ(image.DepthMm(80, 5), 0);
   // The box is cardboard brown, the wall pale.

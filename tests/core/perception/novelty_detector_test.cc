@@ -1,0 +1,206 @@
+// Novelty detection (Algorithm 1) and the tracker on the last run of the days, against a
+// static map built from the runs before it.
+
+#include "core/perception/novelty_detector.h"
+
+#include <iostream>
+#include <map>
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "core/mapping/static_map.h"
+#include "core/perception/tracker.h"
+#include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/sensors.h"
+#include "robot-agent/sim/trajectory.h"
+
+namespace semap {
+namespace {
+
+struct LastDay {
+  LastDay() {
+    sim::ScenarioOptions options;
+    options.kind = sim::ScenarioKind::kDays;
+    options.seed = 11;
+    options.laser_rate_hz = 8.0;
+    auto runner = *sim::ScenarioRunner::Create(options);
+    const int last = static_cast<int>(runner->runs().size()) - 1;
+    while (std::optional<sim::SimFrame> f = runner->Next()) {
+      if (f->truth.run < last) {
+        map.InsertScan(f->truth.robot_pose, f->frame.scan);
+      } else {
+        frames.push_back(std::move(*f));
+      }
+    }
+    field.Update(map.grid());
+  }
+  StaticMap map{StaticMap::Options{}};
+  DistanceField field{DistanceField::Options{}};
+  std::vector<sim::SimFrame> frames;
+};
+
+const LastDay& TheLastDay() {
+  static const LastDay* day = new LastDay();
+  return *day;
+}
+
+struct Endpoint {
+  Eigen::Vector2d point;
+  int32_t id;
+};
+
+std::vector<Endpoint> Endpoints(const sim::SimFrame& f) {
+  std::vector<Endpoint> points;
+  const Pose2 map_from_sensor = f.truth.robot_pose * f.frame.scan.sensor_pose;
+  for (std::size_t i = 0; i < f.frame.scan.ranges.size(); ++i) {
+    const float r = f.frame.scan.ranges[i];
+    if (!f.frame.scan.IsReturn(r)) continue;
+    const double a = f.frame.scan.BeamAngle(i);
+    points.push_back({map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a)), f.truth.beam_ids[i]});
+  }
+  return points;
+}
+
+// The ground-truth id most of a cluster's outliers came from: what triggered the
+// detection (Algorithm 1 then adds nearby inliers, wall points among them, on purpose).
+int32_t MajorityId(const PointCluster& c, const std::vector<Endpoint>& endpoints, const DistanceField& field) {
+  std::map<int32_t, int> votes;
+  for (const Eigen::Vector2d& p : c.points) {
+    if (field.Distance(p) <= NoveltyDetector::Options{}.distance_threshold_m) continue;
+    for (const Endpoint& e : endpoints) {
+      if (e.point == p) {
+        ++votes[e.id];
+        break;
+      }
+    }
+  }
+  int32_t best = sim::kNoHit;
+  int most = 0;
+  for (const auto& [id, n] : votes) {
+    if (n > most) best = id, most = n;
+  }
+  return best;
+}
+
+TEST(NoveltyDetector, FindsMovedObjectsAndAlmostNeverWalls) {
+  const LastDay& day = TheLastDay();
+  const NoveltyDetector detector(NoveltyDetector::Options{});
+  // An object is new to the map where its returns land on cells the map holds free.
+  int seen = 0, detected = 0, scans = 0, scans_with_wall_detection = 0;
+  for (const sim::SimFrame& f : day.frames) {
+    const std::vector<Endpoint> endpoints = Endpoints(f);
+    std::vector<Eigen::Vector2d> points;
+    for (const Endpoint& e : endpoints) points.push_back(e.point);
+    const std::vector<PointCluster> clusters = detector.Detect(day.field, points);
+    ++scans;
+    std::set<int32_t> found;
+    bool wall = false;
+    for (const PointCluster& c : clusters) {
+      const int32_t id = MajorityId(c, endpoints, day.field);
+      found.insert(id);
+      wall = wall || id == sim::kStaticStructure;
+    }
+    scans_with_wall_detection += wall;
+    // Objects seen with 5 or more returns, and standing off the static map (most of their
+    // returns more than the threshold from occupied cells).
+    std::map<int32_t, std::pair<int, int>> per_object;  // id -> (returns, returns off the map)
+    for (const Endpoint& e : endpoints) {
+      if (e.id <= 0) continue;
+      per_object[e.id].first++;
+      per_object[e.id].second += day.field.Distance(e.point) > 0.2;
+    }
+    for (const auto& [id, counts] : per_object) {
+      if (counts.first < 5 || counts.second * 2 < counts.first) continue;
+      ++seen;
+      detected += found.contains(id);
+    }
+  }
+  std::cout << "novelty on the last day: moved objects detected in " << detected << " of " << seen
+            << " scans that see them; " << scans_with_wall_detection << " of " << scans << " scans detect a wall\n";
+  ASSERT_GT(seen, 500);
+  EXPECT_GE(detected, 0.95 * seen) << detected << " of " << seen;
+  EXPECT_LE(scans_with_wall_detection, 0.01 * scans) << scans_with_wall_detection << " of " << scans;
+}
+
+// A still robot in the lab (like the real demo_stationary log) watching a box that was
+// not there when the map was made, and a person walking back and forth for 20 s.
+TEST(Tracker, OneTrackForAStillObjectAndOneForAWalkingPerson) {
+  sim::World lab = *sim::LoadWorld("lab");
+  const Pose2 robot{2.0, 2.0, 0.785};
+  sim::LaserModel laser;
+  std::mt19937_64 rng(2);
+  StaticMap map{StaticMap::Options{}};
+  std::vector<int32_t> ids;
+  for (int k = 0; k < 40; ++k) map.InsertScan(robot, sim::SimulateLaser(sim::Scene(lab, 0.0), robot, laser, rng, &ids));
+  DistanceField field{DistanceField::Options{}};
+  field.Update(map.grid());
+  lab.AddObject(*sim::FindType("box_large"), {5.5, 5.5, 0.3});
+  const sim::ObjectType& person = **sim::FindType("person");
+  const NoveltyDetector detector(NoveltyDetector::Options{});
+  Tracker tracker(Tracker::Options{});
+  std::map<int32_t, std::set<uint64_t>> tracks_of;
+  int frames_with_person = 0;
+  for (int k = 0; k < 800; ++k) {
+    const double t = k / 40.0;
+    const Pose2 walker = sim::WalkerPose(lab.person_path, 0.8, t);
+    const sim::Scene scene(lab, t, {{1000, walker, sim::ShapeAt(person, t), person.Reach()}});
+    const LaserScan scan = sim::SimulateLaser(scene, robot, laser, rng, &ids);
+    sim::SimFrame f;
+    f.frame.scan = scan;
+    f.truth.robot_pose = robot;
+    f.truth.beam_ids = ids;
+    const std::vector<Endpoint> endpoints = Endpoints(f);
+    std::vector<Eigen::Vector2d> points;
+    for (const Endpoint& e : endpoints) points.push_back(e.point);
+    std::vector<Detection> detections;
+    std::vector<int32_t> truth;
+    for (PointCluster& c : detector.Detect(field, points)) {
+      truth.push_back(MajorityId(c, endpoints, field));
+      detections.push_back({DetectionSource::kNovelty, c.points, c.centre});
+    }
+    const Tracker::Update update = tracker.Process(detections, robot, t, k + 1);
+    bool person_seen = false;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+      tracks_of[truth[i]].insert(update.assigned[i]);
+      person_seen = person_seen || truth[i] == 1000;
+    }
+    frames_with_person += person_seen;
+  }
+  EXPECT_GT(frames_with_person, 700);
+  EXPECT_EQ(tracks_of[1000].size(), 1u);  // the person
+  EXPECT_EQ(tracks_of[1].size(), 1u);     // the box
+  EXPECT_FALSE(tracks_of.contains(sim::kStaticStructure));
+}
+
+TEST(Tracker, ReportsStartsAndEndsWithTheirViews) {
+  Tracker tracker(Tracker::Options{});
+  auto at = [](double x, double y) { return Detection{DetectionSource::kSegmentation, {{x, y}}, {x, y}}; };
+  // A still box and a person walking 1 m/s past it, 40 frames a second for 2 s.
+  uint64_t box = 0, person = 0;
+  for (int k = 0; k < 80; ++k) {
+    const double t = k / 40.0;
+    const Tracker::Update u = tracker.Process({at(2.0, 0.0), at(-1.0 + t, 1.0)}, {}, t, k + 1);
+    if (k == 0) {
+      ASSERT_EQ(u.started.size(), 2u);
+      box = u.assigned[0];
+      person = u.assigned[1];
+    } else {
+      EXPECT_TRUE(u.started.empty());
+      EXPECT_EQ(u.assigned[0], box);
+      EXPECT_EQ(u.assigned[1], person);
+    }
+  }
+  // Both leave; 2 s later the tracks end with all their views.
+  const Tracker::Update later = tracker.Process({}, {}, 2.0 + 2.1, 81);
+  ASSERT_EQ(later.ended.size(), 2u);
+  EXPECT_EQ(later.ended[0].views.size(), 80u);
+  EXPECT_TRUE(tracker.live().empty());
+  // A detection far from every live track starts a new one.
+  const Tracker::Update again = tracker.Process({at(2.0, 0.0)}, {}, 4.2, 82);
+  EXPECT_EQ(again.started.size(), 1u);
+  EXPECT_NE(again.assigned[0], box);
+}
+
+}  // namespace
+}  // namespace semap
