@@ -1,0 +1,130 @@
+// Per-scan cost of the static map and the detectors on 1081-beam scans of the simulated
+// house, beside the thesis's Table 3.1 figures (3.5.2: detector 0.7 ms, tracking 0.1 ms,
+// on the robot's laptop). The ratio counter is ours / thesis.
+
+#include <benchmark/benchmark.h>
+
+#include "core/mapping/distance_field.h"
+#include "core/mapping/static_map.h"
+#include "core/perception/novelty_detector.h"
+#include "core/perception/scan_segmenter.h"
+#include "core/perception/tracker.h"
+#include "robot-agent/sim/scenario.h"
+
+namespace semap {
+namespace {
+
+// The first day of the house mapped from true poses, and frames of the second day.
+struct House {
+  House() {
+    sim::ScenarioOptions options;
+    options.kind = sim::ScenarioKind::kDays;
+    options.runs = 2;
+    options.laser_rate_hz = 8.0;
+    auto runner = *sim::ScenarioRunner::Create(options);
+    while (std::optional<sim::SimFrame> f = runner->Next()) {
+      if (f->truth.run == 0) {
+        map.InsertScan(f->truth.robot_pose, f->frame.scan);
+      } else {
+        frames.push_back(std::move(*f));
+      }
+    }
+    field.Update(map.grid());
+  }
+  std::vector<Eigen::Vector2d> Endpoints(const sim::SimFrame& f) const {
+    std::vector<Eigen::Vector2d> points;
+    const Pose2 map_from_sensor = f.truth.robot_pose * f.frame.scan.sensor_pose;
+    for (std::size_t i = 0; i < f.frame.scan.ranges.size(); ++i) {
+      const float r = f.frame.scan.ranges[i];
+      if (!f.frame.scan.IsReturn(r)) continue;
+      const double a = f.frame.scan.BeamAngle(i);
+      points.push_back(map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a)));
+    }
+    return points;
+  }
+  StaticMap map{StaticMap::Options{}};
+  DistanceField field{DistanceField::Options{}};
+  std::vector<sim::SimFrame> frames;
+};
+
+const House& TheHouse() {
+  static const House* house = new House();
+  return *house;
+}
+
+void Ratio(benchmark::State& state, double thesis_ms) {
+  state.counters["thesis_ms"] = thesis_ms;
+  // Seconds per iteration over the thesis's seconds: below 1 is faster than the thesis.
+  state.counters["ratio"] = benchmark::Counter(1e-3 * thesis_ms, benchmark::Counter::kIsIterationInvariantRate |
+                                                                      benchmark::Counter::kInvert);
+}
+
+void BM_StaticMapUpdate(benchmark::State& state) {
+  const House& house = TheHouse();
+  StaticMap map{StaticMap::Options{}};
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
+    map.InsertScan(f.truth.robot_pose, f.frame.scan);
+  }
+}
+BENCHMARK(BM_StaticMapUpdate)->Unit(benchmark::kMicrosecond);
+
+// A full recomputation, as after a change of the occupied cells.
+void BM_DistanceFieldUpdate(benchmark::State& state) {
+  const House& house = TheHouse();
+  for (auto _ : state) {
+    DistanceField field{DistanceField::Options{}};
+    benchmark::DoNotOptimize(field.Update(house.map.grid()));
+  }
+}
+BENCHMARK(BM_DistanceFieldUpdate)->Unit(benchmark::kMicrosecond);
+
+void BM_NoveltyDetection(benchmark::State& state) {
+  const House& house = TheHouse();
+  const NoveltyDetector detector(NoveltyDetector::Options{});
+  std::vector<std::vector<Eigen::Vector2d>> endpoints;
+  for (std::size_t i = 0; i < house.frames.size(); i += 7) endpoints.push_back(house.Endpoints(house.frames[i]));
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(detector.Detect(house.field, endpoints[i++ % endpoints.size()]));
+  Ratio(state, 0.7);
+}
+BENCHMARK(BM_NoveltyDetection)->Unit(benchmark::kMicrosecond);
+
+void BM_Segmentation(benchmark::State& state) {
+  const House& house = TheHouse();
+  const ScanSegmenter segmenter(ScanSegmenter::Options{});
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const sim::SimFrame& f = house.frames[(i += 7) % house.frames.size()];
+    benchmark::DoNotOptimize(segmenter.Segment(f.frame.scan, f.truth.robot_pose));
+  }
+  Ratio(state, 0.7);
+}
+BENCHMARK(BM_Segmentation)->Unit(benchmark::kMicrosecond);
+
+void BM_Tracking(benchmark::State& state) {
+  const House& house = TheHouse();
+  const NoveltyDetector detector(NoveltyDetector::Options{});
+  std::vector<std::vector<Detection>> per_frame;
+  for (const sim::SimFrame& f : house.frames) {
+    std::vector<Detection> detections;
+    for (PointCluster& c : detector.Detect(house.field, house.Endpoints(f))) {
+      detections.push_back({DetectionSource::kNovelty, c.points, c.centre});
+    }
+    per_frame.push_back(std::move(detections));
+  }
+  Tracker tracker(Tracker::Options{});
+  std::size_t i = 0;
+  double time = 0.0;
+  for (auto _ : state) {
+    const std::size_t k = i++ % per_frame.size();
+    time += 1.0 / 8.0;
+    benchmark::DoNotOptimize(tracker.Process(per_frame[k], house.frames[k].truth.robot_pose, time, i));
+  }
+  Ratio(state, 0.1);
+}
+BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace semap
