@@ -9,6 +9,7 @@
 #include "core/perception/novelty_detector.h"
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
+#include "core/sensors/scan_points.h"
 #include "robot-agent/sim/scenario.h"
 
 namespace semap {
@@ -32,15 +33,7 @@ struct House {
     field.Update(map.grid());
   }
   std::vector<Eigen::Vector2d> Endpoints(const sim::SimFrame& f) const {
-    std::vector<Eigen::Vector2d> points;
-    const Pose2 map_from_sensor = f.truth.robot_pose * f.frame.scan.sensor_pose;
-    for (std::size_t i = 0; i < f.frame.scan.ranges.size(); ++i) {
-      const float r = f.frame.scan.ranges[i];
-      if (!f.frame.scan.IsReturn(r)) continue;
-      const double a = f.frame.scan.BeamAngle(i);
-      points.push_back(map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a)));
-    }
-    return points;
+    return ScanEndpoints(f.frame.scan, f.truth.robot_pose);
   }
   StaticMap map{StaticMap::Options{}};
   DistanceField field{DistanceField::Options{}};

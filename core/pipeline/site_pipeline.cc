@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/sensors/scan_points.h"
 
 namespace semap {
 
@@ -54,16 +55,10 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
 
   // Detection against the map as it stood before this scan.
   std::vector<Detection> detections;
-  const Pose2 map_from_sensor = map_from_robot * frame.scan.sensor_pose;
+  // Only where the map has seen something can a point contradict it: beyond the mapped
+  // area everything would be "novel" (an empty map makes every point an outlier).
   std::vector<Eigen::Vector2d> endpoints;
-  endpoints.reserve(frame.scan.ranges.size());
-  for (std::size_t i = 0; i < frame.scan.ranges.size(); ++i) {
-    const float r = frame.scan.ranges[i];
-    if (!frame.scan.IsReturn(r)) continue;
-    const double a = frame.scan.BeamAngle(i);
-    const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
-    // Only where the map has seen something can a point contradict it: beyond the mapped
-    // area everything would be "novel" (an empty map makes every point an outlier).
+  for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, map_from_robot)) {
     if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
   }
   distance_field_.Update(static_map_.grid());

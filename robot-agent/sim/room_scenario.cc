@@ -4,6 +4,9 @@
 #include <numbers>
 #include <random>
 
+#include "robot-agent/sim/sensors.h"
+#include "robot-agent/sim/world.h"
+
 namespace semap::sim {
 
 SegmentWorld MakeRoom(const RoomScenario& scenario) {
@@ -27,7 +30,9 @@ std::vector<Pose2> RoomTrajectory(const RoomScenario& scenario) {
 
 std::vector<SensorFrame> RoomFrames(const RoomScenario& scenario, const std::string& site_id,
                                     const std::string& session_id) {
-  const SegmentWorld world = MakeRoom(scenario);
+  World world;
+  world.walls = MakeRoom(scenario);
+  const Scene scene(world, 0.0);
   std::mt19937_64 rng(scenario.seed);
   std::vector<SensorFrame> frames;
   const std::vector<Pose2> poses = RoomTrajectory(scenario);
@@ -39,7 +44,7 @@ std::vector<SensorFrame> RoomFrames(const RoomScenario& scenario, const std::str
     frame.sequence = i + 1;
     frame.timestamp = static_cast<double>(i) / scenario.rate_hz;
     frame.odometry = poses[i];
-    frame.scan = SimulateScan(world, poses[i], scenario.laser, rng);
+    frame.scan = SimulateLaser(scene, poses[i], scenario.laser, rng, nullptr);
     frames.push_back(std::move(frame));
   }
   return frames;

@@ -51,9 +51,6 @@ struct LaserModel {
   Pose2 sensor_pose;                // robot_from_sensor
 };
 
-// One scan of the world from the robot pose. Beams with no return read range_max.
-LaserScan SimulateScan(const SegmentWorld& world, const Pose2& map_from_robot,
-                       const LaserModel& laser, std::mt19937_64& rng);
 
 }  // namespace semap::sim
 
