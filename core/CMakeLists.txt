@@ -7,6 +7,7 @@ add_library(semap_core STATIC
   mapping/map_render.cc
   mapping/static_map.cc
   mapping/distance_field.cc
+  localisation/localiser.cc
   perception/novelty_detector.cc
   perception/scan_segmenter.cc
   perception/tracker.cc

@@ -42,7 +42,8 @@ semap_test(core_test
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
           core/pipeline/site_pipeline_test.cc core/mapping/static_map_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
-  LIBS semap_core semap_sim opencv_core opencv_imgcodecs)
+          core/localisation/localiser_test.cc
+  LIBS semap_core semap_sim semap_replay opencv_core opencv_imgcodecs)
 
 semap_test(storage_test
   SOURCES storage/database_test.cc storage/site_repository_test.cc
