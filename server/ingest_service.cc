@@ -56,13 +56,20 @@ v1::PerceptionEvent Acceptance(const IngestResult& result) {
   v1::PerceptionEvent event;
   v1::FrameAccepted* accepted = event.mutable_frame_accepted();
   accepted->set_sequence(result.frame.sequence);
-  *accepted->mutable_map_pose() = ToProto(result.frame.map_from_robot);
   switch (result.frame.placement) {
     case Placement::kOdometryAsMapFrame:
       accepted->set_source(v1::LOCALISATION_SOURCE_ODOMETRY_AS_MAP_FRAME);
+      *accepted->mutable_map_pose() = ToProto(result.frame.map_from_robot);
+      break;
+    case Placement::kLocalised:
+      accepted->set_source(v1::LOCALISATION_SOURCE_LOCALISED);
+      *accepted->mutable_map_pose() = ToProto(result.frame.map_from_robot);
+      break;
+    case Placement::kNotLocalised:
+      accepted->set_source(v1::LOCALISATION_SOURCE_NOT_LOCALISED);
       break;
   }
-  accepted->set_confidence(0.0);  // no localiser: no confidence to report
+  accepted->set_confidence(result.frame.confidence);
   accepted->set_durable_sequence(result.durable_sequence);
   return event;
 }

@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "core/localisation/localiser.h"
 #include "core/mapping/distance_field.h"
 #include "core/mapping/static_map.h"
 #include "core/perception/novelty_detector.h"
@@ -118,6 +119,37 @@ void BM_Tracking(benchmark::State& state) {
   Ratio(state, 0.1);
 }
 BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
+
+// One localiser update once localised (tracking: a few uniform hypotheses, three Gaussian
+// rounds) and one while searching (2000 uniform hypotheses), against the thesis's 50 ms.
+void LocaliserStep(benchmark::State& state, bool localised) {
+  const House& house = TheHouse();
+  const std::vector<Eigen::Vector2d> free = FreeCellCentres(house.map.grid());
+  Localiser localiser(Localiser::Options{});
+  if (localised) {
+    localiser.SetGuess({});
+    for (int k = 0; k < 40; ++k) {
+      const sim::SimFrame& f = house.frames[k];
+      localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free);
+    }
+    if (!localiser.estimate().localised) state.SkipWithError("did not localise");
+  }
+  std::size_t i = 40;
+  for (auto _ : state) {
+    const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
+    benchmark::DoNotOptimize(localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free));
+    if (!localised) {
+      state.PauseTiming();
+      localiser = Localiser(Localiser::Options{});
+      state.ResumeTiming();
+    }
+  }
+  Ratio(state, 50.0);
+}
+void BM_LocaliserTracking(benchmark::State& state) { LocaliserStep(state, true); }
+void BM_LocaliserSearching(benchmark::State& state) { LocaliserStep(state, false); }
+BENCHMARK(BM_LocaliserTracking)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocaliserSearching)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace semap

@@ -49,19 +49,45 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     }
   }
 
-  // Until the localiser exists, the odometry frame is the map frame.
-  const Pose2 map_from_robot = frame.odometry;
-  FrameResult result{frame.sequence, map_from_robot, Placement::kOdometryAsMapFrame, {}, {}, {}};
+  FrameResult result;
+  result.sequence = frame.sequence;
+  auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
+  SessionPerception& perception = perception_it->second;
+  // A session that begins on an empty map defines the map frame (thesis 3.4.2); any other
+  // is localised in the static map before it may change it.
+  if (first_frame && static_map_.grid().TileCount() == 0) perception.defines_map_frame = true;
+  distance_field_.Update(static_map_.grid());
+  if (perception.defines_map_frame) {
+    result.map_from_robot = frame.odometry;
+    result.placement = Placement::kOdometryAsMapFrame;
+    result.confidence = 1.0;
+  } else {
+    if (free_cells_version_ != static_map_.grid().occupied_version()) {
+      free_cells_ = FreeCellCentres(static_map_.grid());
+      free_cells_version_ = static_map_.grid().occupied_version();
+    }
+    const Localiser::Estimate estimate =
+        perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_);
+    result.confidence = estimate.score;
+    result.placement = estimate.localised ? Placement::kLocalised : Placement::kNotLocalised;
+    result.map_from_robot = estimate.map_from_odom * frame.odometry;
+  }
+  const Pose2 map_from_robot = result.map_from_robot;
+  const bool placed = result.placement != Placement::kNotLocalised;
+  // The map changes only under a confident placement.
+  const bool confident = perception.defines_map_frame ||
+                         (placed && result.confidence >= options_.localiser.localised_score);
 
   // Detection against the map as it stood before this scan.
   std::vector<Detection> detections;
   // Only where the map has seen something can a point contradict it: beyond the mapped
   // area everything would be "novel" (an empty map makes every point an outlier).
   std::vector<Eigen::Vector2d> endpoints;
-  for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, map_from_robot)) {
-    if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
+  if (placed) {
+    for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, map_from_robot)) {
+      if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
+    }
   }
-  distance_field_.Update(static_map_.grid());
   auto centroid = [](const std::vector<Eigen::Vector2d>& points) {
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     for (const Eigen::Vector2d& p : points) sum += p;
@@ -71,19 +97,20 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     const Eigen::Vector2d mean = centroid(c.points);
     detections.push_back({DetectionSource::kNovelty, std::move(c.points), mean});
   }
-  for (ScanSegment& s : segmenter_.Segment(frame.scan, map_from_robot)) {
-    const Eigen::Vector2d mean = centroid(s.points);
-    detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
+  if (placed) {
+    for (ScanSegment& s : segmenter_.Segment(frame.scan, map_from_robot)) {
+      const Eigen::Vector2d mean = centroid(s.points);
+      detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
+    }
   }
-  auto tracker = trackers_.try_emplace(frame.session_id, options_.tracker).first;
-  Tracker::Update update = tracker->second.Process(detections, map_from_robot, frame.timestamp, frame.sequence);
+  Tracker::Update update = perception.tracker.Process(detections, map_from_robot, frame.timestamp, frame.sequence);
   for (std::size_t i = 0; i < detections.size(); ++i) {
     result.detections.push_back({std::move(detections[i]), update.assigned[i]});
   }
   result.tracks_started = std::move(update.started);
   result.tracks_ended = std::move(update.ended);
 
-  static_map_.InsertScan(map_from_robot, frame.scan);
+  if (confident) static_map_.InsertScan(map_from_robot, frame.scan);
 
   if (session_it == sessions_.end()) {
     SessionRecord fresh;

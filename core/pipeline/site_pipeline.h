@@ -10,6 +10,7 @@
 
 #include "absl/status/statusor.h"
 #include "core/geometry/pose2.h"
+#include "core/localisation/localiser.h"
 #include "core/mapping/distance_field.h"
 #include "core/mapping/occupancy_grid.h"
 #include "core/mapping/static_map.h"
@@ -35,8 +36,14 @@ struct SessionRecord {
 
 // How a frame was placed in the map frame.
 enum class Placement {
-  // No localiser yet: the session's odometry frame is taken as the map frame.
+  // The session defined the map frame (it began on an empty map): its odometry frame is
+  // the map frame.
   kOdometryAsMapFrame,
+  // The localiser has placed the session's odometry frame in the static map.
+  kLocalised,
+  // The localiser has not converged: the frame has no map pose, and neither maps nor
+  // detects anything.
+  kNotLocalised,
 };
 
 // A detection as the frame produced it, with the track it joined.
@@ -47,8 +54,9 @@ struct FrameDetection {
 
 struct FrameResult {
   uint64_t sequence = 0;
-  Pose2 map_from_robot;
+  Pose2 map_from_robot;  // meaningful unless placement is kNotLocalised
   Placement placement = Placement::kOdometryAsMapFrame;
+  double confidence = 0.0;  // the localiser's match score; 1 for the frame-defining session
   std::vector<FrameDetection> detections;
   std::vector<uint64_t> tracks_started;
   std::vector<Track> tracks_ended;
@@ -65,6 +73,7 @@ class SitePipeline {
     NoveltyDetector::Options novelty;
     ScanSegmenter::Options segmenter;
     Tracker::Options tracker;
+    Localiser::Options localiser;
     FrameLimits limits;
   };
 
@@ -101,7 +110,17 @@ class SitePipeline {
   DistanceField distance_field_;
   NoveltyDetector novelty_;
   ScanSegmenter segmenter_;
-  std::map<std::string, Tracker> trackers_;  // per session: each has its own clock
+  // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
+  struct SessionPerception {
+    explicit SessionPerception(const Options& options)
+        : tracker(options.tracker), localiser(options.localiser) {}
+    Tracker tracker;
+    Localiser localiser;
+    bool defines_map_frame = false;
+  };
+  std::map<std::string, SessionPerception> perception_;
+  std::vector<Eigen::Vector2d> free_cells_;  // for the localiser, as of free_cells_version_
+  uint64_t free_cells_version_ = UINT64_MAX;
   std::map<std::string, SessionRecord> sessions_;
   std::set<std::string> dirty_sessions_;
 };

@@ -1,9 +1,12 @@
 #include "core/pipeline/site_pipeline.h"
 
+#include <iostream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/room_scenario.h"
+#include "robot-agent/sim/scenario.h"
 
 namespace semap {
 namespace {
@@ -81,6 +84,60 @@ TEST(SitePipeline, AnInvalidFirstFrameCreatesNoSession) {
   EXPECT_TRUE(pipeline.sessions().empty());
   EXPECT_TRUE(pipeline.DirtySessions().empty());
   EXPECT_EQ(pipeline.grid().ObservedCellCount(), 0u);
+}
+
+}  // namespace
+}  // namespace semap
+
+namespace semap {
+namespace {
+
+// Two days in the house: the first session defines the map frame; the second starts with
+// no placement, is localised in the map the first built, and only then maps and detects.
+TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
+  sim::ScenarioOptions options;
+  options.kind = sim::ScenarioKind::kDays;
+  options.runs = 2;
+  options.seed = 9;
+  options.laser_rate_hz = 8.0;
+  // Exact odometry: the first session's frame, which becomes the map frame, is then the
+  // true (dock) frame, so the second session's placements can be checked against truth.
+  options.odometry = {0.0, 0.0, 0.0};
+  auto runner = *sim::ScenarioRunner::Create(options);
+  SitePipeline pipeline("sim", SitePipeline::Options{});
+  int day_two = 0, not_localised = 0, localised = 0, within = 0, detections_unplaced = 0;
+  std::size_t cells_before_day_two = 0;
+  while (std::optional<sim::SimFrame> f = runner->Next()) {
+    if (f->truth.run == 1 && day_two == 0) cells_before_day_two = pipeline.grid().ObservedCellCount();
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, 0.0);
+    ASSERT_TRUE(result.ok()) << result.status();
+    if (f->truth.run == 0) {
+      ASSERT_EQ(result->placement, Placement::kOdometryAsMapFrame);
+      continue;
+    }
+    ++day_two;
+    if (result->placement == Placement::kNotLocalised) {
+      ++not_localised;
+      detections_unplaced += static_cast<int>(result->detections.size());
+      if (localised == 0) {
+        EXPECT_EQ(pipeline.grid().ObservedCellCount(), cells_before_day_two);
+      }
+      continue;
+    }
+    ASSERT_EQ(result->placement, Placement::kLocalised);
+    ++localised;
+    const double error = (result->map_from_robot.translation() - f->truth.robot_pose.translation()).norm();
+    // 10 cm, not the localiser's own 5 cm (tested on a fixed map): here the session also
+    // extends the map it is matched against, and its own small errors feed back (measured:
+    // 3-4 cm at first, 8 cm by the end of the run).
+    within += error < 0.10;
+  }
+  EXPECT_GT(not_localised, 0);  // it had to find itself first
+  EXPECT_EQ(detections_unplaced, 0);
+  EXPECT_GT(localised, 0.9 * day_two);
+  EXPECT_GT(within, 0.95 * localised) << within << " of " << localised;
+  std::cout << "second session: " << not_localised << " frames before localisation, " << within << " of " << localised
+            << " localised frames within 10 cm\n";
 }
 
 }  // namespace
