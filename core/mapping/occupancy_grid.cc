@@ -103,10 +103,22 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   std::vector<bool> is_return;
   ends.reserve(scan.ranges.size());
   is_return.reserve(scan.ranges.size());
+  // Whether beam i sits in a run of no-return beams long enough to count as open space.
+  const int half_run = options_.no_return_clear_min_run / 2;
+  auto open_space = [&](std::size_t i) {
+    for (int k = -half_run; k <= half_run; ++k) {
+      const long j = static_cast<long>(i) + k;
+      if (j < 0 || j >= static_cast<long>(scan.ranges.size())) return false;
+      const float r = scan.ranges[static_cast<std::size_t>(j)];
+      if (r < scan.range_max) return false;
+    }
+    return true;
+  };
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const float r = scan.ranges[i];
     if (r < scan.range_min) continue;  // invalid reading: says nothing
     const bool hit = scan.IsReturn(r);
+    if (!hit && !open_space(i)) continue;
     const double reach = hit ? r : std::min<double>(scan.range_max, options_.no_return_clear_range_m);
     if (!hit && reach <= 0.0) continue;
     const double a = scan.BeamAngle(i);

@@ -57,6 +57,10 @@ class OccupancyGrid {
     // shiny surfaces swallow beams (thesis 4.4), and clearing along them erases the walls
     // behind such objects and the unknown space beyond.
     double no_return_clear_range_m = 0.0;
+    // ... and only where a run of at least this many consecutive beams (centred on it)
+    // all return nothing: open space, not the scattered dropouts of a dark or shiny
+    // surface (up to 45 % of its beams, thesis 4.4), which would clear through it.
+    int no_return_clear_min_run = 5;
     // The static-map rule (thesis 3.4.2): once a cell's log-odds has fallen to this level
     // it has been seen free enough to be locked, and returns no longer raise it, unless
     // one of its 8 neighbours is occupied (so that walls do not shrink or shift with

@@ -8,6 +8,7 @@ OccupancyGrid::Options StaticMap::GridOptions(const Options& options) {
   OccupancyGrid::Options grid = options.grid;
   grid.resolution_m = options.resolution_m;
   grid.free_lock_log_odds = options.free_lock_log_odds;
+  grid.no_return_clear_range_m = options.no_return_clear_range_m;
   return grid;
 }
 

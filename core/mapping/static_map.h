@@ -16,6 +16,11 @@ class StaticMap {
     // The freeness level at which a cell locks: about five misses without a hit
     // (p = 0.12). The thesis gives no number.
     float free_lock_log_odds = -2.0f;
+    // Beams with no return clear up to here. The static map must forget people who walked
+    // where the scanner sees nothing behind them (the leg-tracker log: two thirds of its
+    // beams return nothing within 5.6 m); dropouts on dark objects then clear a little
+    // beyond them too, which hits on the same cells outweigh.
+    double no_return_clear_range_m = 6.0;
     // Everything else as a plain grid (hit and miss log-odds, clamps, thresholds).
     OccupancyGrid::Options grid;
   };

@@ -116,7 +116,12 @@ TEST(OccupancyGrid, NoReturnBeamsClearOnlyUpToTheirLimitAndShortReadingsAreIgnor
   OccupancyGrid::Options options;
   options.no_return_clear_range_m = 1.0;
   OccupancyGrid grid(options);
-  grid.InsertScan({0.025, 0.025, 0.0}, OneBeam(30.0f, 30.0f));  // no return
+  // Seven beams 0.001 rad apart, none returning: open space.
+  LaserScan open = OneBeam(30.0f, 30.0f);
+  open.angle_min = -0.003f;
+  open.angle_increment = 0.001f;
+  open.ranges.assign(7, 30.0f);
+  grid.InsertScan({0.025, 0.025, 0.0}, open);
   EXPECT_EQ(grid.State({10, 0}), CellState::kUnknown);          // one miss: undecided
   EXPECT_NEAR(grid.LogOdds({10, 0}), options.log_odds_miss, 1e-6);
   EXPECT_TRUE(std::isnan(grid.LogOdds({25, 0})));
@@ -125,6 +130,13 @@ TEST(OccupancyGrid, NoReturnBeamsClearOnlyUpToTheirLimitAndShortReadingsAreIgnor
   OccupancyGrid untouched(options);
   untouched.InsertScan({0.025, 0.025, 0.0}, OneBeam(0.05f));  // below range_min
   EXPECT_EQ(untouched.ObservedCellCount(), 0u);
+
+  // A lone dropout among returns (a dark surface) clears nothing beyond the returns.
+  OccupancyGrid dark(options);
+  LaserScan scattered = open;
+  scattered.ranges = {0.5f, 0.5f, 0.5f, 30.0f, 0.5f, 0.5f, 0.5f};
+  dark.InsertScan({0.025, 0.025, 0.0}, scattered);
+  EXPECT_TRUE(std::isnan(dark.LogOdds({15, 0})));
 }
 
 TEST(OccupancyGrid, WorksAtNegativeCoordinatesAcrossTileBorders) {
