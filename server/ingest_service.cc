@@ -17,10 +17,16 @@ v1::PerceptionEvent Rejection(uint64_t sequence, const absl::Status& status) {
   return event;
 }
 
-// What a frame caused, after its FrameAccepted: detections with their tracks, then the
-// tracks that started and ended.
+// What a frame caused, after its FrameAccepted: the tracks it started, its detections
+// (each on a track announced by then), and the tracks that ended.
 std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
   std::vector<v1::PerceptionEvent> events;
+  for (uint64_t id : frame.tracks_started) {
+    v1::PerceptionEvent event;
+    event.mutable_track_started()->set_track_id(id);
+    event.mutable_track_started()->set_sequence(frame.sequence);
+    events.push_back(std::move(event));
+  }
   for (const FrameDetection& d : frame.detections) {
     v1::PerceptionEvent event;
     v1::Detection* detection = event.mutable_detection();
@@ -34,12 +40,6 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
     detection->mutable_centroid()->set_x(d.detection.centroid.x());
     detection->mutable_centroid()->set_y(d.detection.centroid.y());
     detection->set_track_id(d.track_id);
-    events.push_back(std::move(event));
-  }
-  for (uint64_t id : frame.tracks_started) {
-    v1::PerceptionEvent event;
-    event.mutable_track_started()->set_track_id(id);
-    event.mutable_track_started()->set_sequence(frame.sequence);
     events.push_back(std::move(event));
   }
   for (const Track& track : frame.tracks_ended) {

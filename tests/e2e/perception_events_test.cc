@@ -1,0 +1,62 @@
+// A real server's PerceptionEvents for two simulated days: the second session is
+// localised, then reports novelty detections of the objects moved overnight, each on a
+// track that was announced before it was used.
+
+#include <set>
+
+#include <gtest/gtest.h>
+
+#include "robot-agent/sim/scenario.h"
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("semap.db"));
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  ASSERT_TRUE(client.CreateMap("house", "", 0.0).ok());
+  sim::ScenarioOptions options;
+  options.kind = sim::ScenarioKind::kDays;
+  options.runs = 2;
+  options.seed = 4;
+  options.laser_rate_hz = 8.0;
+  options.site_id = "house";
+  auto runner = *sim::ScenarioRunner::Create(options);
+  std::vector<std::vector<v1::SensorFrame>> days(2);
+  while (std::optional<sim::SimFrame> f = runner->Next()) days[f->truth.run].push_back(agent::ToProto(f->frame));
+
+  const Exchange first = StreamAll(client, days[0]);
+  ASSERT_EQ(first.summary.frames_accepted, days[0].size());
+  for (const v1::PerceptionEvent& e : first.answers) {
+    EXPECT_EQ(e.frame_accepted().source(), v1::LOCALISATION_SOURCE_ODOMETRY_AS_MAP_FRAME);
+  }
+  const Exchange second = StreamAll(client, days[1]);
+  ASSERT_EQ(second.summary.frames_accepted, days[1].size());
+  int localised = 0, novelty = 0;
+  std::set<uint64_t> announced, used;
+  for (const v1::PerceptionEvent& e : second.events) {
+    if (e.has_frame_accepted() && e.frame_accepted().source() == v1::LOCALISATION_SOURCE_LOCALISED) {
+      ++localised;
+      EXPECT_TRUE(e.frame_accepted().has_map_pose());
+      EXPECT_GE(e.frame_accepted().confidence(), 0.3);
+    }
+    if (e.has_track_started()) announced.insert(e.track_started().track_id());
+    if (e.has_detection()) {
+      EXPECT_TRUE(announced.contains(e.detection().track_id())) << "track " << e.detection().track_id();
+      used.insert(e.detection().track_id());
+      novelty += e.detection().source() == "novelty";
+      EXPECT_GT(e.detection().points_size(), 0);
+    }
+  }
+  EXPECT_GT(localised, 0.9 * days[1].size());
+  EXPECT_GT(novelty, 100);
+  EXPECT_GE(used.size(), 5u);
+}
+
+}  // namespace
+}  // namespace semap::testing
