@@ -20,6 +20,7 @@ add_library(semap_sim STATIC
   sim/trajectory.cc
   sim/scenario.cc
   sim/render.cc
+  sim/truth_mapping.cc
 )
 target_include_directories(semap_sim PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_sim PUBLIC semap_core absl::strings PRIVATE semap_sim_proto opencv_core opencv_imgproc opencv_imgcodecs)

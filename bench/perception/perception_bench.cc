@@ -12,6 +12,7 @@
 #include "core/perception/tracker.h"
 #include "core/sensors/scan_points.h"
 #include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
 namespace {
@@ -24,13 +25,7 @@ struct House {
     options.runs = 2;
     options.laser_rate_hz = 8.0;
     auto runner = *sim::ScenarioRunner::Create(options);
-    while (std::optional<sim::SimFrame> f = runner->Next()) {
-      if (f->truth.run == 0) {
-        map.InsertScan(f->truth.robot_pose, f->frame.scan);
-      } else {
-        frames.push_back(std::move(*f));
-      }
-    }
+    frames = sim::MapRunsFromTruth(*runner, 1, map);
     field.Update(map.grid());
   }
   std::vector<Eigen::Vector2d> Endpoints(const sim::SimFrame& f) const {

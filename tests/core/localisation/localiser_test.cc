@@ -12,6 +12,7 @@
 #include "core/mapping/static_map.h"
 #include "robot-agent/replay/carmen_log.h"
 #include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
 namespace {
@@ -64,13 +65,7 @@ struct HouseDays {
     options.seed = 5;
     options.laser_rate_hz = 8.0;
     auto runner = *sim::ScenarioRunner::Create(options);
-    while (std::optional<sim::SimFrame> f = runner->Next()) {
-      if (f->truth.run == 0) {
-        map.InsertScan(f->truth.robot_pose, f->frame.scan);
-      } else {
-        day_two.push_back(std::move(*f));
-      }
-    }
+    day_two = sim::MapRunsFromTruth(*runner, 1, map);
   }
   StaticMap map{StaticMap::Options{}};
   std::vector<sim::SimFrame> day_two;

@@ -14,6 +14,7 @@
 #include "core/mapping/distance_field.h"
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/shape.h"
+#include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
 namespace {
@@ -27,16 +28,10 @@ struct Days {
     options.seed = 7;
     options.laser_rate_hz = 8.0;
     runner = *sim::ScenarioRunner::Create(options);
-    while (std::optional<sim::SimFrame> f = runner->Next()) {
-      map.InsertScan(f->truth.robot_pose, f->frame.scan);
-      if (f->truth.run == 0 && first_run_ids.empty()) {
-        for (const sim::ObjectTruth& o : f->truth.objects) first_run_ids.insert(o.id);
-      }
-    }
+    sim::MapRunsFromTruth(*runner, static_cast<int>(runner->runs().size()), map);
   }
   std::unique_ptr<sim::ScenarioRunner> runner;
   StaticMap map{StaticMap::Options{}};
-  std::set<int32_t> first_run_ids;
 };
 
 const Days& TheDays() {

@@ -14,6 +14,7 @@
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/trajectory.h"
+#include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
 namespace {
@@ -25,14 +26,7 @@ struct LastDay {
     options.seed = 11;
     options.laser_rate_hz = 8.0;
     auto runner = *sim::ScenarioRunner::Create(options);
-    const int last = static_cast<int>(runner->runs().size()) - 1;
-    while (std::optional<sim::SimFrame> f = runner->Next()) {
-      if (f->truth.run < last) {
-        map.InsertScan(f->truth.robot_pose, f->frame.scan);
-      } else {
-        frames.push_back(std::move(*f));
-      }
-    }
+    frames = sim::MapRunsFromTruth(*runner, static_cast<int>(runner->runs().size()) - 1, map);
     field.Update(map.grid());
   }
   StaticMap map{StaticMap::Options{}};
