@@ -83,26 +83,30 @@ Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserS
   const std::size_t uniform = trusting_guess ? 0
                               : matching     ? options_.uniform_when_localised
                                              : options_.uniform_particles;
+  const Pose2 robot_from_odom = odom_from_robot.Inverse();
   if (!free_cells.empty()) {
     std::uniform_int_distribution<std::size_t> cell(0, free_cells.size() - 1);
     std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
-    const Pose2 robot_from_odom = odom_from_robot.Inverse();
     for (std::size_t k = 0; k < uniform; ++k) {
       const Eigen::Vector2d at = free_cells[cell(rng_)];
       consider(Pose2{at.x(), at.y(), heading(rng_)} * robot_from_odom);
     }
   }
-  // Gaussian hypotheses around the best, in rounds of narrowing width: the first finds
-  // the basin, the last reaches the map's resolution.
   std::normal_distribution<double> unit(0.0, 1.0);
+  // Gaussian hypotheses around the best, in rounds of narrowing width: the first finds
+  // the basin, the last reaches the map's resolution. They perturb where the best puts the
+  // robot now, turning about the robot: turning the transform about the odometry origin
+  // instead would swing the robot by metres when odometry reads hundreds of metres
+  // (mit-csail.clf starts at x = 576 m).
   const double widest = estimate_.localised ? 1.0 : options_.searching_scale;
   for (double scale : {widest, 0.25, 0.0625}) {
     if (!best_) break;
-    const Pose2 centre = *best_;
+    const Pose2 robot_in_map = *best_ * odom_from_robot;
     for (std::size_t k = 0; k < options_.gaussian_particles; ++k) {
-      consider({centre.x + scale * options_.gaussian_sigma_m * unit(rng_),
-                centre.y + scale * options_.gaussian_sigma_m * unit(rng_),
-                NormaliseAngle(centre.theta + scale * options_.gaussian_sigma_rad * unit(rng_))});
+      const Pose2 moved{robot_in_map.x + scale * options_.gaussian_sigma_m * unit(rng_),
+                        robot_in_map.y + scale * options_.gaussian_sigma_m * unit(rng_),
+                        NormaliseAngle(robot_in_map.theta + scale * options_.gaussian_sigma_rad * unit(rng_))};
+      consider(moved * robot_from_odom);
     }
   }
   if (!best_) return estimate_;

@@ -117,7 +117,7 @@ TEST(Localiser, ConvergesOnTheIntelLabFromAWrongGuess) {
 // and 2 degrees of csail.log's corrected poses. This localiser scores a session-wide
 // map-from-odometry transform over the last 50 scans, which suits odometry that holds
 // still over seconds (the thesis's input was a local SLAM); the raw b21 odometry of this
-// log bends by several degrees within that window and the last run gave 9 of 685. Run it
+// log bends by several degrees within that window and the last run gave 59 of 686. Run it
 // with --gtest_also_run_disabled_tests --gtest_filter='*MitCsail*'.
 TEST(Localiser, DISABLED_LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
   absl::StatusOr<replay::CarmenLog> corrected = replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/csail.log");
