@@ -5,20 +5,12 @@
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/room_scenario.h"
+#include "tests/support/scans.h"
 
 namespace semap {
 namespace {
 
-// A single-beam scan pointing along the sensor's x axis.
-LaserScan OneBeam(float range, float range_max = 30.0f) {
-  LaserScan scan;
-  scan.angle_min = 0.0f;
-  scan.angle_increment = 0.01f;
-  scan.range_min = 0.1f;
-  scan.range_max = range_max;
-  scan.ranges = {range};
-  return scan;
-}
+using testing::OneBeam;
 
 struct RoomCounts {
   int interior = 0, interior_free = 0;

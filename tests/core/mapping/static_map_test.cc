@@ -15,6 +15,7 @@
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/shape.h"
 #include "robot-agent/sim/truth_mapping.h"
+#include "tests/support/scans.h"
 
 namespace semap {
 namespace {
@@ -160,12 +161,7 @@ TEST(StaticMap, AWalkingPersonLeavesNoTrail) {
 
 TEST(StaticMap, ALockedFreeCellIgnoresReturnsUnlessBesideAWall) {
   StaticMap map{StaticMap::Options{}};
-  LaserScan scan;
-  scan.angle_min = 0.0f;
-  scan.angle_increment = 0.01f;
-  scan.range_min = 0.1f;
-  scan.range_max = 30.0f;
-  scan.ranges = {2.0f};
+  LaserScan scan = testing::OneBeam(2.0f);
   const Pose2 robot{0.025, 0.025, 0.0};
   for (int i = 0; i < 10; ++i) map.InsertScan(robot, scan);  // cells 0..39 seen free 10 times
   ASSERT_TRUE(map.IsLockedFree({20, 0}));
@@ -181,12 +177,7 @@ TEST(StaticMap, ALockedFreeCellIgnoresReturnsUnlessBesideAWall) {
 
 TEST(DistanceField, MeasuresToTheNearestOccupiedCellAndRecomputesOnlyOnChange) {
   StaticMap map{StaticMap::Options{}};
-  LaserScan scan;
-  scan.angle_min = 0.0f;
-  scan.angle_increment = 0.01f;
-  scan.range_min = 0.1f;
-  scan.range_max = 30.0f;
-  scan.ranges = {2.0f};
+  LaserScan scan = testing::OneBeam(2.0f);
   map.InsertScan({0.025, 0.025, 0.0}, scan);  // occupied: cell (40, 0), centre (2.025, 0.025)
   DistanceField field(DistanceField::Options{});
   EXPECT_TRUE(field.Update(map.grid()));
