@@ -113,13 +113,13 @@ TEST(Localiser, ConvergesOnTheIntelLabFromAWrongGuess) {
   EXPECT_GE(e.within, 0.95 * e.frames);
 }
 
-// NOT MET YET, so disabled: issue 4 asks for 95 % of mit-csail.clf's scans within 10 cm
-// and 2 degrees of csail.log's corrected poses. This localiser scores a session-wide
-// map-from-odometry transform over the last 50 scans, which suits odometry that holds
-// still over seconds (the thesis's input was a local SLAM); the raw b21 odometry of this
-// log bends by several degrees within that window and the last run gave 59 of 686. Run it
-// with --gtest_also_run_disabled_tests --gtest_filter='*MitCsail*'.
-TEST(Localiser, DISABLED_LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
+// Issue 4: 95 % of mit-csail.clf's scans within 10 cm and 2 degrees of csail.log's
+// corrected poses. This b21's raw odometry errs by 5 degrees RMS between twins (up to 20),
+// stalls for four scans at 1581-1584 and then jumps 85 degrees, so this exercises the
+// tracking step: a short window, the newest scan's share, and the search that widens
+// with the odometry step. The default seed gives 670 of 686; seeds 2 to 4 gave 665, 661
+// and 651.
+TEST(Localiser, LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
   absl::StatusOr<replay::CarmenLog> corrected = replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/csail.log");
   absl::StatusOr<replay::CarmenLog> raw = replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/mit-csail.clf");
   ASSERT_TRUE(corrected.ok() && raw.ok());
