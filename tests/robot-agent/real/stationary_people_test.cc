@@ -1,8 +1,10 @@
 // The real leg-tracker log (../shared/data, section C): a still robot, people walking past.
 // The pipeline should keep only the background in its static map and detect and track
-// the people.
+// the people, one track per person passing (issue 4).
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <iostream>
 #include <map>
 #include <set>
@@ -14,6 +16,41 @@
 
 namespace semap {
 namespace {
+
+// A person passing as the background tells it, independently of the pipeline: the
+// endpoints of beams 0.3 m or more in front of their median range, clustered by 0.6 m
+// (two legs make one person), and the clusters linked from scan to scan by 0.6 m.
+struct ReferencePass {
+  std::vector<std::pair<std::size_t, Eigen::Vector2d>> sightings;  // scan, centroid
+};
+
+std::vector<Eigen::Vector2d> ClusterCentroids(const std::vector<Eigen::Vector2d>& points, double gap, std::size_t min_points) {
+  std::vector<int> label(points.size(), -1);
+  std::vector<Eigen::Vector2d> centroids;
+  for (std::size_t seed = 0; seed < points.size(); ++seed) {
+    if (label[seed] >= 0) continue;
+    const int id = static_cast<int>(centroids.size());
+    std::vector<std::size_t> members{seed}, frontier{seed};
+    label[seed] = id;
+    while (!frontier.empty()) {
+      const std::size_t i = frontier.back();
+      frontier.pop_back();
+      for (std::size_t j = 0; j < points.size(); ++j) {
+        if (label[j] < 0 && (points[i] - points[j]).norm() <= gap) {
+          label[j] = id;
+          members.push_back(j);
+          frontier.push_back(j);
+        }
+      }
+    }
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    for (std::size_t m : members) sum += points[m];
+    centroids.push_back(members.size() >= min_points ? Eigen::Vector2d(sum / members.size())
+                                                     : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  }
+  std::erase_if(centroids, [](const Eigen::Vector2d& c) { return std::isnan(c.x()); });
+  return centroids;
+}
 
 TEST(StationaryRobotWithPeople, TheStaticMapHoldsTheBackgroundAndPeopleAreTracked) {
   absl::StatusOr<replay::CarmenLog> log =
@@ -33,6 +70,9 @@ TEST(StationaryRobotWithPeople, TheStaticMapHoldsTheBackgroundAndPeopleAreTracke
   SitePipeline pipeline("still", SitePipeline::Options{});
   int foreground_scans = 0, foreground_detected = 0;
   std::map<uint64_t, int> views_per_track;
+  std::vector<std::vector<FrameDetection>> detections_by_scan(log->scans.size());
+  std::vector<ReferencePass> passes;
+  std::vector<std::size_t> live;  // indices into passes, seen within the last 5 scans
   std::vector<int> foreground_episode_starts;
   int last_foreground = -1000;
   for (std::size_t k = 0; k < log->scans.size(); ++k) {
@@ -47,10 +87,28 @@ TEST(StationaryRobotWithPeople, TheStaticMapHoldsTheBackgroundAndPeopleAreTracke
     absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(frame, 0.0);
     ASSERT_TRUE(result.ok()) << result.status();
     int foreground = 0;
+    std::vector<Eigen::Vector2d> foreground_points;
     for (std::size_t b = 0; b < beams; ++b) {
-      foreground += s.scan.IsReturn(s.scan.ranges[b]) && s.scan.ranges[b] < background[b] - 0.3f;
+      if (!s.scan.IsReturn(s.scan.ranges[b]) || s.scan.ranges[b] >= background[b] - 0.3f) continue;
+      ++foreground;
+      const double a = s.scan.BeamAngle(b);
+      foreground_points.push_back(s.robot_pose * Eigen::Vector2d(s.scan.ranges[b] * std::cos(a), s.scan.ranges[b] * std::sin(a)));
+    }
+    std::erase_if(live, [&](std::size_t p) { return k - passes[p].sightings.back().first > 5; });
+    for (const Eigen::Vector2d& c : ClusterCentroids(foreground_points, 0.6, 5)) {
+      auto nearest = std::min_element(live.begin(), live.end(), [&](std::size_t a, std::size_t b) {
+        return (passes[a].sightings.back().second - c).norm() < (passes[b].sightings.back().second - c).norm();
+      });
+      if (nearest != live.end() && passes[*nearest].sightings.back().first < k &&
+          (passes[*nearest].sightings.back().second - c).norm() <= 0.6) {
+        passes[*nearest].sightings.push_back({k, c});
+      } else {
+        live.push_back(passes.size());
+        passes.push_back({{{k, c}}});
+      }
     }
     for (const FrameDetection& d : result->detections) ++views_per_track[d.track_id];
+    detections_by_scan[k] = result->detections;
     if (foreground < 5 || k < 100) continue;  // the first 10 s build the map
     ++foreground_scans;
     foreground_detected += !result->detections.empty();
@@ -81,12 +139,44 @@ TEST(StationaryRobotWithPeople, TheStaticMapHoldsTheBackgroundAndPeopleAreTracke
   }
   int long_tracks = 0;
   for (const auto& [id, views] : views_per_track) long_tracks += views >= 20;
+  // (b) One track per person passing: for each reference pass of 2 s or more after the
+  // map's first 10 s, the detections nearest its sightings should mostly carry one id.
+  int long_passes = 0, one_track_passes = 0;
+  std::size_t sightings = 0, sightings_matched = 0;
+  for (const ReferencePass& pass : passes) {
+    if (pass.sightings.size() < 20 || pass.sightings.front().first < 100) continue;
+    ++long_passes;
+    std::map<uint64_t, int> ids;
+    int matched = 0;
+    for (const auto& [scan, centroid] : pass.sightings) {
+      const FrameDetection* nearest = nullptr;
+      for (const FrameDetection& d : detections_by_scan[scan]) {
+        if ((d.detection.centroid - centroid).norm() <= 0.5 &&
+            (!nearest || (d.detection.centroid - centroid).norm() < (nearest->detection.centroid - centroid).norm())) {
+          nearest = &d;
+        }
+      }
+      if (!nearest) continue;
+      ++matched;
+      ++ids[nearest->track_id];
+    }
+    sightings += pass.sightings.size();
+    sightings_matched += matched;
+    int dominant = 0;
+    for (const auto& [id, n] : ids) dominant = std::max(dominant, n);
+    one_track_passes += matched > 0 && dominant >= 0.8 * matched;
+  }
   std::cout << "leg-tracker log: " << on_background << " of " << occupied << " occupied cells on the background; "
             << foreground_detected << " of " << foreground_scans << " scans with people have a detection; "
             << long_tracks << " tracks of 20+ views for " << foreground_episode_starts.size()
-            << " stretches with people in view\n";
+            << " stretches with people in view; " << one_track_passes << " of " << long_passes
+            << " reference passes of 2 s or more followed by one track for 80 % of their matched scans (" << sightings_matched
+            << " of their " << sightings << " sightings matched a detection)\n";
   EXPECT_GE(on_background, 0.98 * occupied);
   EXPECT_GE(foreground_detected, 0.9 * foreground_scans);
+  ASSERT_GE(long_passes, 5) << "the reference found too few people to judge the tracker by";
+  EXPECT_GE(sightings_matched, 0.9 * sightings);
+  EXPECT_GE(one_track_passes, 0.9 * long_passes);
 }
 
 }  // namespace
