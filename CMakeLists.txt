@@ -41,6 +41,7 @@ add_subdirectory(storage)
 add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(robot-agent)
+add_subdirectory(eval)
 
 if(SEMAP_BUILD_TESTS)
   enable_testing()

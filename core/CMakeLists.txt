@@ -12,6 +12,14 @@ add_library(semap_core STATIC
   perception/scan_segmenter.cc
   perception/tracker.cc
   pipeline/site_pipeline.cc
+  description/descriptor.cc
+  description/polyline.cc
+  description/laser_descriptors.cc
+  recognition/online_dictionary.cc
+  recognition/graph_of_views.cc
+  recognition/bag_of_views.cc
+  recognition/view_filter.cc
+  recognition/similarity.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core

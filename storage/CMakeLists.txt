@@ -5,6 +5,7 @@ add_library(semap_storage STATIC
   migrations.cc
   site_repository.cc
   map_tile_repository.cc
+  dictionary_repository.cc
 )
 target_include_directories(semap_storage PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_storage PUBLIC semap_core SQLite::SQLite3 absl::status absl::statusor)

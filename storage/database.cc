@@ -114,4 +114,6 @@ absl::Status Database::Execute(absl::string_view sql) {
   return status;
 }
 
+int64_t Database::LastInsertRowId() const { return sqlite3_last_insert_rowid(db_); }
+
 }  // namespace semap::storage

@@ -55,6 +55,8 @@ class Database {
   // For use inside a transaction body.
   absl::StatusOr<Statement> Prepare(absl::string_view sql);
   absl::Status Execute(absl::string_view sql);  // one or more statements, no results
+  // The rowid of the last row this connection inserted: for use inside a transaction body.
+  int64_t LastInsertRowId() const;
 
   const std::string& path() const { return path_; }
 

@@ -42,12 +42,14 @@ semap_test(core_test
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
           core/pipeline/site_pipeline_test.cc core/mapping/static_map_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
-          core/localisation/localiser_test.cc
-  LIBS semap_core semap_sim semap_replay opencv_core opencv_imgcodecs)
+          core/localisation/localiser_test.cc core/description/laser_descriptors_test.cc
+          core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc
+          core/recognition/online_dictionary_test.cc
+  LIBS semap_core semap_sim semap_replay semap_eval opencv_core opencv_imgcodecs)
 
 semap_test(storage_test
   SOURCES storage/database_test.cc storage/site_repository_test.cc
-          storage/map_tile_repository_test.cc
+          storage/map_tile_repository_test.cc storage/dictionary_repository_test.cc
   LIBS semap_storage semap_sim SQLite::SQLite3)
 
 semap_test(server_test

@@ -1,0 +1,52 @@
+#ifndef SEMAP_CORE_DESCRIPTION_DESCRIPTOR_H_
+#define SEMAP_CORE_DESCRIPTION_DESCRIPTOR_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace semap {
+
+// The kinds of view descriptor (thesis 4.3 and 5.4.1). Each has its own dictionary; a
+// graph-of-views node is a (type, word) pair. The RGB-D types are named here so that the
+// wire, the store and the models know them before their extractors exist.
+enum class DescriptorType : int {
+  kPpld = 0,     // pair-of-points laser descriptor, 4.3.1
+  kTld = 1,      // triangle laser descriptor, 4.3.2
+  kSize = 2,     // longest distance between two points of a laser view, 5.4.1
+  kSurflet = 3,  // RGB-D shape (3.3.2)
+  kTbgr = 4,     // RGB-D contrast (3.3.2)
+  kColour = 5,   // RGB-D colour-opponent histogram (5.4.1)
+};
+inline constexpr int kDescriptorTypeCount = 6;
+
+// "ppld", "tld", "size", "surflet", "tbgr", "colour": the names the store, the CLI and
+// the evaluation use.
+std::string DescriptorTypeName(DescriptorType type);
+std::optional<DescriptorType> ParseDescriptorType(const std::string& name);
+
+// How two descriptors of a type are compared: histograms with the symmetric chi-square
+// (4.1), the size by the absolute difference in metres (Table 5.2's thresholds).
+enum class DescriptorMetric { kSymmetricChiSquare, kAbsoluteDifference };
+DescriptorMetric MetricOf(DescriptorType type);
+
+struct Descriptor {
+  DescriptorType type = DescriptorType::kTld;
+  std::vector<float> values;
+};
+
+// The symmetric chi-square distance of thesis equation 4.1, 1/2 sum (a-b)^2/(a+b), bins
+// where both are 0 skipped. For histograms that each sum to 1 it lies in [0, 1].
+double SymmetricChiSquare(const std::vector<float>& a, const std::vector<float>& b);
+
+// The distance `MetricOf(type)` names. Descriptors of different lengths are infinitely far.
+double DescriptorDistance(DescriptorType type, const std::vector<float>& a, const std::vector<float>& b);
+
+// As DescriptorDistance, but it may stop as soon as the distance exceeds `bound` and then
+// returns any value above it: the dictionary's nearest-word search needs no more.
+double DescriptorDistanceBounded(DescriptorType type, const std::vector<float>& a, const std::vector<float>& b,
+                                 double bound);
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_DESCRIPTION_DESCRIPTOR_H_

@@ -1,0 +1,15 @@
+# `semap-eval`: the thesis's experiments reproduced on the simulator.
+add_library(semap_eval STATIC
+  recognition_dataset.cc
+  described_runs.cc
+  recognition_experiments.cc
+  experiment_output.cc
+)
+target_include_directories(semap_eval PUBLIC "${PROJECT_SOURCE_DIR}")
+target_link_libraries(semap_eval PUBLIC semap_core semap_sim absl::strings absl::str_format_internal
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
+semap_warnings(semap_eval)
+
+add_executable(semap-eval eval_main.cc)
+target_link_libraries(semap-eval PRIVATE semap_eval)
+semap_warnings(semap-eval)
