@@ -20,6 +20,8 @@ add_library(semap_core STATIC
   recognition/bag_of_views.cc
   recognition/view_filter.cc
   recognition/similarity.cc
+  recognition/laser_vocabulary.cc
+  recognition/track_modeller.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core

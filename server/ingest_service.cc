@@ -47,6 +47,12 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
     event.mutable_track_ended()->set_track_id(track.id);
     event.mutable_track_ended()->set_sequence(frame.sequence);
     event.mutable_track_ended()->set_views(static_cast<uint32_t>(track.views.size()));
+    for (const TrackModel& model : frame.models_ended) {
+      if (model.track_id != track.id) continue;
+      event.mutable_track_ended()->set_model_views(static_cast<uint32_t>(model.views));
+      event.mutable_track_ended()->set_model_nodes(static_cast<uint32_t>(model.graph.nodes().size()));
+      event.mutable_track_ended()->set_model_edges(static_cast<uint32_t>(model.graph.edges().size()));
+    }
     events.push_back(std::move(event));
   }
   return events;

@@ -13,7 +13,7 @@ double UnixNow() {
 }
 
 SiteRegistry::SiteRegistry(storage::Database& db, const Options& options)
-    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db) {}
+    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db), dictionaries_repo_(db) {}
 
 absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& site_id,
                                                              const std::string& display_name,
@@ -66,6 +66,13 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
   site->pipeline = std::make_unique<SitePipeline>(site_id, pipeline_options);
   if (absl::Status loaded = tiles_repo_.LoadTiles(site_id, site->pipeline->mutable_grid()); !loaded.ok()) {
     return loaded;
+  }
+  absl::StatusOr<std::vector<OnlineDictionary>> dictionaries = dictionaries_repo_.Load(site_id);
+  if (!dictionaries.ok()) return dictionaries.status();
+  for (OnlineDictionary& d : *dictionaries) {
+    if (absl::Status restored = site->pipeline->vocabulary().Restore(std::move(d)); !restored.ok()) {
+      return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "': ", restored.message()));
+    }
   }
   absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site_id);
   if (!sessions.ok()) return sessions.status();
@@ -122,13 +129,20 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   OccupancyGrid& grid = site.pipeline->mutable_grid();
   const std::vector<OccupancyGrid::TileKey> tiles = grid.DirtyTiles();
   const std::vector<SessionRecord> sessions = site.pipeline->DirtySessions();
-  if (tiles.empty() && sessions.empty()) return absl::OkStatus();
+  const std::vector<OnlineDictionary*> dictionaries = site.pipeline->vocabulary().dictionaries();
+  bool new_words = false;
+  for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
+  if (tiles.empty() && sessions.empty() && !new_words) return absl::OkStatus();
   const std::string& site_id = site.record.site_id;
   absl::Status stored = db_.WriteTransaction([&]() -> absl::Status {
     if (absl::Status s = tiles_repo_.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
+    for (const OnlineDictionary* d : dictionaries) {
+      if (absl::Status s = dictionaries_repo_.Save(site_id, *d); !s.ok()) return s;
+    }
     return sites_repo_.SaveSessions(site_id, sessions);
   });
   if (!stored.ok()) return stored;
+  for (OnlineDictionary* d : dictionaries) d->MarkStored();
   grid.ClearDirtyTiles();
   site.pipeline->ClearDirtySessions();
   for (const SessionRecord& session : sessions) site.durable[session.session_id] = session.last_sequence;

@@ -11,6 +11,7 @@
 #include "absl/status/statusor.h"
 #include "core/pipeline/site_pipeline.h"
 #include "storage/database.h"
+#include "storage/dictionary_repository.h"
 #include "storage/map_tile_repository.h"
 #include "storage/site_repository.h"
 
@@ -84,6 +85,7 @@ class SiteRegistry {
   const Options options_;
   storage::SiteRepository sites_repo_;
   storage::MapTileRepository tiles_repo_;
+  storage::DictionaryRepository dictionaries_repo_;
   std::mutex mutex_;                                   // guards loaded_
   std::map<std::string, std::shared_ptr<Site>> loaded_;
 };

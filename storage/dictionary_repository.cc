@@ -9,9 +9,9 @@ namespace semap::storage {
 
 static_assert(std::endian::native == std::endian::little, "word blobs are little-endian float32");
 
-absl::Status DictionaryRepository::Save(absl::string_view site_id, OnlineDictionary& dictionary) {
+absl::Status DictionaryRepository::Save(absl::string_view site_id, const OnlineDictionary& dictionary) {
   const std::string type = DescriptorTypeName(dictionary.options().type);
-  absl::Status status = db_.WriteTransaction([&]() -> absl::Status {
+  return db_.WriteTransaction([&]() -> absl::Status {
     absl::StatusOr<Statement> find =
         db_.Prepare("SELECT dictionary_id, threshold FROM dictionaries WHERE site_id = ? AND descriptor_type = ?");
     if (!find.ok()) return find.status();
@@ -36,7 +36,7 @@ absl::Status DictionaryRepository::Save(absl::string_view site_id, OnlineDiction
       id = db_.LastInsertRowId();
     }
     absl::StatusOr<Statement> word =
-        db_.Prepare("INSERT INTO words (dictionary_id, word_id, descriptor) VALUES (?, ?, ?)");
+        db_.Prepare("INSERT OR IGNORE INTO words (dictionary_id, word_id, descriptor) VALUES (?, ?, ?)");
     if (!word.ok()) return word.status();
     for (auto w = static_cast<std::size_t>(dictionary.first_unstored()); w < dictionary.size(); ++w) {
       const std::vector<float>& values = dictionary.word(static_cast<int32_t>(w));
@@ -50,8 +50,6 @@ absl::Status DictionaryRepository::Save(absl::string_view site_id, OnlineDiction
     }
     return absl::OkStatus();
   });
-  if (status.ok()) dictionary.MarkStored();
-  return status;
 }
 
 absl::StatusOr<std::vector<OnlineDictionary>> DictionaryRepository::Load(absl::string_view site_id) {

@@ -18,9 +18,11 @@ class DictionaryRepository {
   explicit DictionaryRepository(Database& db) : db_(db) {}
 
   // Writes the dictionary's unstored words (and the dictionary row, on its first save) in
-  // one transaction, then marks them stored. A stored dictionary of the same type with
-  // another threshold is FAILED_PRECONDITION: its words would mean something else.
-  absl::Status Save(absl::string_view site_id, OnlineDictionary& dictionary);
+  // one transaction, or in the caller's. The caller marks them stored (MarkStored) once
+  // that has committed; saving them again meanwhile is harmless, since a word never
+  // changes. A stored dictionary of the same type with another threshold is
+  // FAILED_PRECONDITION: its words would mean something else.
+  absl::Status Save(absl::string_view site_id, const OnlineDictionary& dictionary);
 
   // Every dictionary of the site, words restored in id order. A word blob that is not a
   // whole number of floats, a gap in the ids or an unknown type is DATA_LOSS naming it.

@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include "bench/support/thesis_ratio.h"
 #include "core/localisation/localiser.h"
 #include "core/mapping/distance_field.h"
 #include "core/mapping/static_map.h"
@@ -41,13 +42,6 @@ const House& TheHouse() {
   return *house;
 }
 
-void Ratio(benchmark::State& state, double thesis_ms) {
-  state.counters["thesis_ms"] = thesis_ms;
-  // Seconds per iteration over the thesis's seconds: below 1 is faster than the thesis.
-  state.counters["ratio"] = benchmark::Counter(1e-3 * thesis_ms, benchmark::Counter::kIsIterationInvariantRate |
-                                                                      benchmark::Counter::kInvert);
-}
-
 void BM_StaticMapUpdate(benchmark::State& state) {
   const House& house = TheHouse();
   StaticMap map{StaticMap::Options{}};
@@ -76,7 +70,7 @@ void BM_NoveltyDetection(benchmark::State& state) {
   for (std::size_t i = 0; i < house.frames.size(); i += 7) endpoints.push_back(house.Endpoints(house.frames[i]));
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(detector.Detect(house.field, endpoints[i++ % endpoints.size()]));
-  Ratio(state, 0.7);
+  ThesisRatio(state, 0.7);
 }
 BENCHMARK(BM_NoveltyDetection)->Unit(benchmark::kMicrosecond);
 
@@ -88,7 +82,7 @@ void BM_Segmentation(benchmark::State& state) {
     const sim::SimFrame& f = house.frames[(i += 7) % house.frames.size()];
     benchmark::DoNotOptimize(segmenter.Segment(f.frame.scan, f.truth.robot_pose));
   }
-  Ratio(state, 0.7);
+  ThesisRatio(state, 0.7);
 }
 BENCHMARK(BM_Segmentation)->Unit(benchmark::kMicrosecond);
 
@@ -111,7 +105,7 @@ void BM_Tracking(benchmark::State& state) {
     time += 1.0 / 8.0;
     benchmark::DoNotOptimize(tracker.Process(per_frame[k], house.frames[k].truth.robot_pose, time, i));
   }
-  Ratio(state, 0.1);
+  ThesisRatio(state, 0.1);
 }
 BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
 
@@ -139,7 +133,7 @@ void LocaliserStep(benchmark::State& state, bool localised) {
       state.ResumeTiming();
     }
   }
-  Ratio(state, 50.0);
+  ThesisRatio(state, 50.0);
 }
 void BM_LocaliserTracking(benchmark::State& state) { LocaliserStep(state, true); }
 void BM_LocaliserSearching(benchmark::State& state) { LocaliserStep(state, false); }

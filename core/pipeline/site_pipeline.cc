@@ -1,5 +1,6 @@
 #include "core/pipeline/site_pipeline.h"
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -7,6 +8,26 @@
 #include "core/sensors/scan_points.h"
 
 namespace semap {
+namespace {
+
+// A view's points in the robot's frame, in the order the laser swept them and without the
+// duplicates a view merged from both detectors holds: the descriptors follow the outline.
+std::vector<Eigen::Vector2d> InScanOrder(const std::vector<Eigen::Vector2d>& map_points, const Pose2& robot_from_map) {
+  std::vector<std::pair<double, Eigen::Vector2d>> by_bearing;
+  by_bearing.reserve(map_points.size());
+  for (const Eigen::Vector2d& p : map_points) {
+    const Eigen::Vector2d r = robot_from_map * p;
+    by_bearing.emplace_back(std::atan2(r.y(), r.x()), r);
+  }
+  std::sort(by_bearing.begin(), by_bearing.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<Eigen::Vector2d> outline;
+  for (const auto& [bearing, p] : by_bearing) {
+    if (outline.empty() || (outline.back() - p).squaredNorm() > 1e-8) outline.push_back(p);
+  }
+  return outline;
+}
+
+}  // namespace
 
 SitePipeline::SitePipeline(std::string site_id, const Options& options)
     : site_id_(std::move(site_id)),
@@ -14,7 +35,8 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       static_map_(options.static_map),
       distance_field_(options.distance_field),
       novelty_(options.novelty),
-      segmenter_(options.segmenter) {}
+      segmenter_(options.segmenter),
+      vocabulary_(options.vocabulary) {}
 
 void SitePipeline::CountRejection(const std::string& session_id) {
   auto it = sessions_.find(session_id);
@@ -107,6 +129,16 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   for (std::size_t i = 0; i < detections.size(); ++i) {
     result.detections.push_back({std::move(detections[i]), update.assigned[i]});
   }
+  // Each track that got a view is described, and its graph-of-views grows (thesis 5.3).
+  const Pose2 robot_from_map = map_from_robot.Inverse();
+  for (uint64_t id : update.updated) {
+    const std::vector<Eigen::Vector2d> outline =
+        InScanOrder(perception.tracker.live().at(id).views.back().detection.points, robot_from_map);
+    perception.modeller.AddView(id, vocabulary_.Learn(outline), centroid(outline));
+  }
+  for (const Track& ended : update.ended) {
+    if (std::optional<TrackModel> model = perception.modeller.Finish(ended.id)) result.models_ended.push_back(std::move(*model));
+  }
   result.tracks_started = std::move(update.started);
   result.tracks_ended = std::move(update.ended);
 
@@ -126,6 +158,11 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   session.last_frame_at = now;
   dirty_sessions_.insert(frame.session_id);
   return result;
+}
+
+const GraphOfViews* SitePipeline::TrackGraph(const std::string& session_id, uint64_t track_id) const {
+  auto it = perception_.find(session_id);
+  return it == perception_.end() ? nullptr : it->second.modeller.Graph(track_id);
 }
 
 void SitePipeline::RestoreSession(const SessionRecord& session) {

@@ -17,6 +17,8 @@
 #include "core/perception/novelty_detector.h"
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
+#include "core/recognition/laser_vocabulary.h"
+#include "core/recognition/track_modeller.h"
 #include "core/sensors/frame_validation.h"
 #include "core/sensors/sensor_frame.h"
 
@@ -60,6 +62,7 @@ struct FrameResult {
   std::vector<FrameDetection> detections;
   std::vector<uint64_t> tracks_started;
   std::vector<Track> tracks_ended;
+  std::vector<TrackModel> models_ended;  // the graph-of-views of each ended track that had one
 };
 
 // The per-site processing of frames, in arrival order: one instance per site, called by
@@ -74,6 +77,8 @@ class SitePipeline {
     ScanSegmenter::Options segmenter;
     Tracker::Options tracker;
     Localiser::Options localiser;
+    LaserVocabulary::Options vocabulary;
+    TrackModeller::Options modeller;
     FrameLimits limits;
   };
 
@@ -96,6 +101,11 @@ class SitePipeline {
   const OccupancyGrid& grid() const { return static_map_.grid(); }
   OccupancyGrid& mutable_grid() { return static_map_.mutable_grid(); }
   const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
+  // The site's laser dictionaries: to persist and restore.
+  LaserVocabulary& vocabulary() { return vocabulary_; }
+  const LaserVocabulary& vocabulary() const { return vocabulary_; }
+  // The graph-of-views a live track of a session has grown so far, if any.
+  const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 
   // Restoring state loaded from storage.
   void RestoreSession(const SessionRecord& session);
@@ -110,12 +120,14 @@ class SitePipeline {
   DistanceField distance_field_;
   NoveltyDetector novelty_;
   ScanSegmenter segmenter_;
+  LaserVocabulary vocabulary_;  // shared by the sessions: a word means one thing site-wide
   // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
   struct SessionPerception {
     explicit SessionPerception(const Options& options)
-        : tracker(options.tracker), localiser(options.localiser) {}
+        : tracker(options.tracker), localiser(options.localiser), modeller(options.modeller) {}
     Tracker tracker;
     Localiser localiser;
+    TrackModeller modeller;
     bool defines_map_frame = false;
   };
   std::map<std::string, SessionPerception> perception_;

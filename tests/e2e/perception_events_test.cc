@@ -37,7 +37,7 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   }
   const Exchange second = StreamAll(client, days[1]);
   ASSERT_EQ(second.summary.frames_accepted, days[1].size());
-  int localised = 0, novelty = 0;
+  int localised = 0, novelty = 0, ended = 0, modelled = 0;
   std::set<uint64_t> announced, used;
   for (const v1::PerceptionEvent& e : second.events) {
     if (e.has_frame_accepted() && e.frame_accepted().source() == v1::LOCALISATION_SOURCE_LOCALISED) {
@@ -52,10 +52,18 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
       novelty += e.detection().source() == "novelty";
       EXPECT_GT(e.detection().points_size(), 0);
     }
+    if (e.has_track_ended() && e.track_ended().views() >= 20) {
+      ++ended;
+      // A long track carries its graph-of-views: laser words as nodes, joined by edges.
+      modelled += e.track_ended().model_views() > 0 && e.track_ended().model_nodes() > 0 &&
+                  e.track_ended().model_edges() > 0 && e.track_ended().model_views() <= e.track_ended().views();
+    }
   }
   EXPECT_GT(localised, 0.9 * days[1].size());
   EXPECT_GT(novelty, 100);
   EXPECT_GE(used.size(), 5u);
+  EXPECT_GE(ended, 5);
+  EXPECT_GE(modelled, 0.9 * ended) << modelled << " of " << ended << " long tracks reported a model";
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 #include "server/site_registry.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/room_scenario.h"
+#include "robot-agent/sim/scenario.h"
 #include "tests/support/temp_dir.h"
 
 namespace semap::server {
@@ -57,6 +60,47 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
   ASSERT_TRUE(after_flush.ReadSite("lab", [&](const storage::SiteRecord&, const SitePipeline& p) {
     EXPECT_EQ(p.sessions().at("run").last_sequence, 10u);
     EXPECT_GE(p.grid().ObservedCellCount(), stored_cells);
+    return absl::OkStatus();
+  }).ok());
+}
+
+TEST(SiteRegistry, StoresTheSitesDictionariesAndRestoresThemWordForWord) {
+  auto db = storage::Database::OpenInMemory();
+  ASSERT_TRUE(db.ok());
+  SiteRegistry::Options options;
+  options.flush_every_frames = 50;
+  SiteRegistry registry(**db, options);
+  ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
+  sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kExploration;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  for (int i = 0; i < 400; ++i) {
+    std::optional<sim::SimFrame> f = runner->Next();
+    ASSERT_TRUE(f.has_value());
+    ASSERT_TRUE(registry.Ingest(f->frame).ok());
+  }
+  ASSERT_TRUE(registry.Flush("sim").ok());
+  std::vector<std::vector<std::vector<float>>> words;  // per dictionary, per word
+  ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    for (const OnlineDictionary* d : p.vocabulary().dictionaries()) {
+      auto& copy = words.emplace_back();
+      for (std::size_t w = 0; w < d->size(); ++w) copy.push_back(d->word(static_cast<int32_t>(w)));
+    }
+    return absl::OkStatus();
+  }).ok());
+  ASSERT_EQ(words.size(), 2u);
+  EXPECT_GT(words[0].size(), 3u) << "the exploration's tracks should have made TLD words";
+  EXPECT_GT(words[1].size(), 3u) << "...and size words";
+  SiteRegistry reopened(**db, options);
+  ASSERT_TRUE(reopened.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    const std::vector<const OnlineDictionary*> restored = p.vocabulary().dictionaries();
+    for (std::size_t k = 0; k < restored.size(); ++k) {
+      EXPECT_EQ(restored[k]->size(), words[k].size());
+      for (std::size_t w = 0; w < std::min(words[k].size(), restored[k]->size()); ++w) {
+        EXPECT_EQ(restored[k]->word(static_cast<int32_t>(w)), words[k][w]);
+      }
+    }
     return absl::OkStatus();
   }).ok());
 }

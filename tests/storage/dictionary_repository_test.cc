@@ -39,6 +39,8 @@ TEST(DictionaryRepository, RoundTripsWordsExactlyAcrossAReopenAndAppends) {
     }
     DictionaryRepository repo(**db);
     ASSERT_TRUE(repo.Save("lab", tld).ok());
+    ASSERT_TRUE(repo.Save("lab", tld).ok());  // again before marking: harmless
+    tld.MarkStored();
     ASSERT_TRUE(repo.Save("lab", size).ok());
   }
   ASSERT_GT(tld.size(), 20u);

@@ -1,5 +1,6 @@
 #include "core/pipeline/site_pipeline.h"
 
+#include <algorithm>
 #include <iostream>
 
 #include <gmock/gmock.h>
@@ -106,6 +107,7 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
   auto runner = *sim::ScenarioRunner::Create(options);
   SitePipeline pipeline("sim", SitePipeline::Options{});
   int day_two = 0, not_localised = 0, localised = 0, within = 0, detections_unplaced = 0;
+  int models = 0, long_models = 0, recurring = 0;
   std::size_t cells_before_day_two = 0;
   while (std::optional<sim::SimFrame> f = runner->Next()) {
     if (f->truth.run == 1 && day_two == 0) cells_before_day_two = pipeline.grid().ObservedCellCount();
@@ -116,6 +118,18 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
       continue;
     }
     ++day_two;
+    for (const TrackModel& m : result->models_ended) {
+      ++models;
+      EXPECT_GT(m.views, 0);
+      EXPECT_GE(m.graph.nodes().size(), 1u);
+      if (m.views < 20) continue;
+      ++long_models;
+      // The TLD is built to be invariant to the viewpoint (thesis 4.3.2): over a long
+      // track its words come back, so the model holds fewer TLD words than views.
+      const auto tld_words = std::count_if(m.graph.nodes().begin(), m.graph.nodes().end(),
+                                           [](const Word& w) { return w.type == DescriptorType::kTld; });
+      recurring += tld_words < m.views;
+    }
     if (result->placement == Placement::kNotLocalised) {
       ++not_localised;
       detections_unplaced += static_cast<int>(result->detections.size());
@@ -137,7 +151,10 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
   EXPECT_GT(localised, 0.9 * day_two);
   EXPECT_GT(within, 0.95 * localised) << within << " of " << localised;
   std::cout << "second session: " << not_localised << " frames before localisation, " << within << " of " << localised
-            << " localised frames within 10 cm\n";
+            << " localised frames within 10 cm; " << models << " track models, " << recurring << " of the " << long_models
+            << " with 20+ views have fewer TLD words than views\n";
+  EXPECT_GE(long_models, 5);
+  EXPECT_GE(recurring, 0.8 * long_models);
 }
 
 }  // namespace
