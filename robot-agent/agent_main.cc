@@ -78,6 +78,8 @@ struct SessionSource {
 struct Totals {
   uint64_t sent = 0, accepted = 0, rejected = 0, events = 0, sessions = 0;
   int reconnects = 0;
+  // Tracks the server ended, and those that came with a graph-of-views model.
+  uint64_t tracks_ended = 0, models = 0, model_nodes = 0, model_edges = 0;
 };
 
 class Progress {
@@ -142,6 +144,14 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
     };
     auto on_event = [&](const semap::v1::PerceptionEvent& event) {
       if (event.has_frame_accepted()) ++accepted;
+      if (event.has_track_ended()) {
+        ++totals.tracks_ended;
+        if (event.track_ended().model_nodes() > 0) {
+          ++totals.models;
+          totals.model_nodes += event.track_ended().model_nodes();
+          totals.model_edges += event.track_ended().model_edges();
+        }
+      }
       if (event.has_frame_rejected()) {
         ++rejected;
         std::cerr << "\nsemap-agent: " << session.session_id << " frame " << event.frame_rejected().sequence()
@@ -170,6 +180,15 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
             << totals.events << " events received";
   if (totals.reconnects) std::cout << ", " << totals.reconnects << " reconnect(s)";
   std::cout << std::endl;
+  if (totals.tracks_ended > 0) {
+    std::cout << "semap-agent: " << totals.tracks_ended << " tracks ended, " << totals.models
+              << " with a graph-of-views model";
+    if (totals.models > 0) {
+      std::cout << " (on average " << totals.model_nodes / totals.models << " laser words and "
+                << totals.model_edges / totals.models << " edges)";
+    }
+    std::cout << std::endl;
+  }
   return totals.rejected == 0 ? 0 : 1;
 }
 

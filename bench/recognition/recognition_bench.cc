@@ -37,6 +37,7 @@ void SetPointCounter(benchmark::State& state) {
 }
 
 void BM_Ppld(benchmark::State& state) {
+  Views();  // recorded once, outside the timing
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(ComputePpld(Views()[i++ % Views().size()].points));
   SetPointCounter(state);
@@ -45,6 +46,7 @@ void BM_Ppld(benchmark::State& state) {
 BENCHMARK(BM_Ppld)->Unit(benchmark::kMillisecond);
 
 void BM_Tld(benchmark::State& state) {
+  Views();  // recorded once, outside the timing
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(ComputeTld(Views()[i++ % Views().size()].points));
   SetPointCounter(state);
@@ -53,6 +55,7 @@ void BM_Tld(benchmark::State& state) {
 BENCHMARK(BM_Tld)->Unit(benchmark::kMillisecond);
 
 void BM_Size(benchmark::State& state) {
+  Views();  // recorded once, outside the timing
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(ComputeSize(Views()[i++ % Views().size()].points));
   SetPointCounter(state);

@@ -36,13 +36,17 @@ std::optional<Descriptor> ComputePpld(const std::vector<Eigen::Vector2d>& points
   std::vector<Vector> vectors;
   vectors.reserve(p.size() * (p.size() - 1) / 2);
   std::vector<int> reference(options.reference_angle_bins, 0);
+  const double reference_scale = options.reference_angle_bins / (2.0 * kPi);
+  const int half = options.reference_angle_bins / 2;
   for (std::size_t i = 0; i < p.size(); ++i) {
     for (std::size_t j = i + 1; j < p.size(); ++j) {
       const Eigen::Vector2d d = p[j] - p[i];
       const double angle = std::atan2(d.y(), d.x());
       vectors.push_back({static_cast<float>(d.norm()), static_cast<float>(angle)});
-      ++reference[Bin(angle, -kPi, kPi, options.reference_angle_bins)];
-      ++reference[Bin(angle > 0.0 ? angle - kPi : angle + kPi, -kPi, kPi, options.reference_angle_bins)];
+      // The reverse pair's angle is this one plus pi: half the histogram further on.
+      const int b = std::min(static_cast<int>((angle + kPi) * reference_scale), options.reference_angle_bins - 1);
+      ++reference[b];
+      ++reference[(b + half) % options.reference_angle_bins];
     }
   }
   // The reference angle: the peak of the angle histogram (Rofer 2002), its bin's centre.
@@ -50,11 +54,16 @@ std::optional<Descriptor> ComputePpld(const std::vector<Eigen::Vector2d>& points
   const double reference_angle = -kPi + (static_cast<double>(peak) + 0.5) * 2.0 * kPi / options.reference_angle_bins;
 
   std::vector<float> histogram(options.distance_bins * options.angle_bins, 0.0f);
+  const double angle_scale = options.angle_bins / (2.0 * kPi);
+  const double distance_scale = options.distance_bins / options.max_distance_m;
+  // Hot loop (tens of thousands of pairs per view): plain wrapping instead of remainder().
   auto add = [&](double length, double angle) {
-    const double relative = std::remainder(angle - reference_angle, 2.0 * kPi);  // [-pi, pi]
-    const int a = Bin(relative, -kPi, kPi, options.angle_bins);
-    const int r = Bin(length, 0.0, options.max_distance_m, options.distance_bins);
-    histogram[r * options.angle_bins + a] += 1.0f;
+    double relative = angle - reference_angle;
+    if (relative < -kPi) relative += 2.0 * kPi;
+    if (relative >= kPi) relative -= 2.0 * kPi;
+    const int a = std::min(static_cast<int>((relative + kPi) * angle_scale), options.angle_bins - 1);
+    const int r = std::min(static_cast<int>(length * distance_scale), options.distance_bins - 1);
+    histogram[r * options.angle_bins + std::max(a, 0)] += 1.0f;
   };
   for (const Vector& v : vectors) {
     add(v.length, v.angle);
