@@ -57,11 +57,16 @@ cv::Mat DrawConfusion(const Confusion& c) {
   }
   // Column labels, written vertically: drawn on a rotated strip.
   cv::Mat strip(cell * n, 146, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Turned a quarter anticlockwise, the strip's top row becomes the left column and its
+  // right edge the top: so each label is written right-aligned, ending next to the matrix.
   for (int j = 0; j < n; ++j) {
-    cv::putText(strip, c.labels[j], {4, j * cell + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1);
+    int baseline = 0;
+    const cv::Size text = cv::getTextSize(c.labels[j], cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &baseline);
+    cv::putText(strip, c.labels[j], {strip.cols - 4 - text.width, j * cell + 16}, cv::FONT_HERSHEY_SIMPLEX,
+                0.4, cv::Scalar(0, 0, 0), 1);
   }
   cv::Mat rotated;
-  cv::rotate(strip, rotated, cv::ROTATE_90_CLOCKWISE);
+  cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
   rotated.copyTo(image(cv::Rect(left, top + n * cell + 2, rotated.cols, rotated.rows)));
   cv::putText(image, absl::StrCat(c.title, ": ", std::lround(1000 * c.Rate()) / 10.0, " %"), {4, 24},
               cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
@@ -101,7 +106,7 @@ cv::Mat DrawCurves(const Curves& curves) {
     cv::putText(image, curves.names[i], {width - right + 10, top + 20 * static_cast<int>(i + 1)},
                 cv::FONT_HERSHEY_SIMPLEX, 0.45, colour, 1);
   }
-  cv::putText(image, curves.title, {left, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0));
+  cv::putText(image, curves.title, {left + 70, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0));
   cv::putText(image, curves.x_label, {width / 2 - 60, height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   cv::putText(image, curves.y_label, {4, top - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   return image;

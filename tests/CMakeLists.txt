@@ -32,6 +32,7 @@ function(semap_test name)
   target_compile_definitions(${name} PRIVATE
     SEMAP_CLI_BINARY="$<TARGET_FILE:semap>"
     SEMAP_AGENT_BINARY="$<TARGET_FILE:semap-agent>"
+    SEMAP_EVAL_BINARY="$<TARGET_FILE:semap-eval>"
     SEMAP_DATA_DIR="${SEMAP_DATA_DIR}")
   semap_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
@@ -65,3 +66,8 @@ semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc
   LIBS semap_client semap_agent_lib semap_sim opencv_core opencv_imgcodecs)
 add_dependencies(e2e_test semap semap-agent)
+
+semap_test(eval_test
+  SOURCES eval/semap_eval_test.cc
+  LIBS absl::status)
+add_dependencies(eval_test semap-eval)

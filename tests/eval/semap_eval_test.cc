@@ -1,0 +1,79 @@
+// semap-eval as a user runs it: a small recognition suite writes its tables and figures
+// and ends with one JSON line of rates; bad usage is refused with a reason.
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+std::string LastLine(const std::string& output) {
+  std::string line, last;
+  std::istringstream in(output);
+  while (std::getline(in, line)) {
+    if (!line.empty()) last = line;
+  }
+  return last;
+}
+
+// The number after "key": in a flat JSON object, or -1.
+double JsonNumber(const std::string& json, const std::string& key) {
+  const std::size_t at = json.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1.0;
+  return std::stod(json.substr(at + key.size() + 3));
+}
+
+TEST(SemapEval, ASmallRecognitionRunWritesTablesFiguresAndAJsonLine) {
+  TempDir dir;
+  const std::string out = dir.File("eval");
+  const auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--out", out, "--trials", "2",
+                                                             "--objects", "box_small,bin_round,armchair_red,luggage",
+                                                             "--approach-runs", "3", "--laser-rate", "5",
+                                                             "--experiments", "cde"});
+  ASSERT_EQ(code, 0) << output;
+  for (const char* file : {"c_bag_against_graph.csv", "c_bag_against_graph_1.png", "c_bag_against_graph_2.png",
+                           "d_similarities.csv", "e_merging.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  std::ifstream similarities(out + "/d_similarities.csv");
+  std::string header;
+  std::getline(similarities, header);
+  EXPECT_EQ(header, "similarity,recognition_rate,thesis_rate,tests");
+  int rows = 0;
+  for (std::string line; std::getline(similarities, line);) rows += !line.empty();
+  EXPECT_EQ(rows, 12);  // the thesis's ten, nodes only and edges only
+
+  const std::string json = LastLine(output);
+  ASSERT_EQ(json.front(), '{') << json;
+  ASSERT_EQ(json.back(), '}') << json;
+  // Four objects of clearly different shapes and sizes: graph-of-views with TLD and size
+  // words tells them apart far better than chance (25 %).
+  const double graph = JsonNumber(json, "precise_graph_of_views");
+  EXPECT_GE(graph, 0.75) << json;
+  EXPECT_LE(graph, 1.0);
+  EXPECT_GE(JsonNumber(json, "similarity_normalized_jmi"), 0.75) << json;
+  EXPECT_GT(JsonNumber(json, "approach_views"), 100) << json;
+}
+
+TEST(SemapEval, RefusesBadUsageNamingTheProblem) {
+  auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--trials", "0"});
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(output.find("--trials"), std::string::npos) << output;
+  std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"clustering"});
+  EXPECT_EQ(code, 2);
+  std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--objects", "unicorn", "--experiments", "c"});
+  EXPECT_NE(code, 0);
+  EXPECT_NE(output.find("unicorn"), std::string::npos) << output;
+  std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"--help"});
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(output.find("usage: semap-eval recognition"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace semap::testing
