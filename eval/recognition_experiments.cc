@@ -37,6 +37,15 @@ Labelled LabelRuns(const std::vector<DescribedRun>& runs) {
   return out;
 }
 
+// One run of each label drawn at random: the training models of a split.
+std::vector<std::size_t> OnePerLabel(const Labelled& labelled, std::mt19937_64& rng) {
+  std::vector<std::size_t> picked;
+  for (const auto& candidates : labelled.runs_of) {
+    picked.push_back(candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)]);
+  }
+  return picked;
+}
+
 std::vector<RunModels> AllModels(const std::vector<DescribedRun>& runs, const WordedRuns& words) {
   std::vector<RunModels> models;
   for (std::size_t r = 0; r < runs.size(); ++r) models.push_back(BuildModels(runs[r], words.words[r]));
@@ -97,14 +106,12 @@ ExperimentOutput ThresholdExperiment(const std::vector<DescribedRun>& spiral, co
       const WordedRuns words = LearnWords(spiral, {row.type}, {row.threshold}, rng);
       size_sum += static_cast<double>(words.dictionary_sizes[0]);
       const std::vector<RunModels> models = AllModels(spiral, words);
+      const std::vector<std::size_t> picked = OnePerLabel(labelled, rng);
+      const std::set<std::size_t> training(picked.begin(), picked.end());
       std::vector<const BagOfViews*> gallery;
       std::vector<int> gallery_labels;
-      std::set<std::size_t> training;
-      for (std::size_t label = 0; label < labelled.runs_of.size(); ++label) {
-        const auto& candidates = labelled.runs_of[label];
-        const std::size_t pick = candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
-        training.insert(pick);
-        gallery.push_back(&models[pick].bag);
+      for (std::size_t label = 0; label < picked.size(); ++label) {
+        gallery.push_back(&models[picked[label]].bag);
         gallery_labels.push_back(static_cast<int>(label));
       }
       for (std::size_t r = 0; r < spiral.size(); ++r) {
@@ -141,14 +148,12 @@ ExperimentOutput TrajectoryLengthExperiment(const std::vector<DescribedRun>& spi
     for (int t = 0; t < options.trials; ++t) {
       std::mt19937_64 rng(options.seed * 2000 + t);
       const WordedRuns words = LearnWords(spiral, {type}, {threshold}, rng);
+      const std::vector<std::size_t> picked = OnePerLabel(labelled, rng);
+      const std::set<std::size_t> trained(picked.begin(), picked.end());
       std::vector<BagOfViews> training;
       std::vector<int> gallery_labels;
-      std::set<std::size_t> trained;
-      for (std::size_t label = 0; label < labelled.runs_of.size(); ++label) {
-        const auto& candidates = labelled.runs_of[label];
-        const std::size_t pick = candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)];
-        trained.insert(pick);
-        training.push_back(BuildModels(spiral[pick], words.words[pick]).bag);
+      for (std::size_t label = 0; label < picked.size(); ++label) {
+        training.push_back(BuildModels(spiral[picked[label]], words.words[picked[label]]).bag);
         gallery_labels.push_back(static_cast<int>(label));
       }
       std::vector<const BagOfViews*> gallery;
