@@ -22,6 +22,11 @@ add_library(semap_core STATIC
   recognition/similarity.cc
   recognition/laser_vocabulary.cc
   recognition/track_modeller.cc
+  learning/merged_model.cc
+  learning/cluster_memory.cc
+  learning/classifier.cc
+  learning/sequential_clusterer.cc
+  learning/graph_clusterer.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core

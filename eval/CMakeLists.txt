@@ -4,6 +4,8 @@ add_library(semap_eval STATIC
   described_runs.cc
   recognition_experiments.cc
   experiment_output.cc
+  clustering_simulation.cc
+  clustering_experiments.cc
 )
 target_include_directories(semap_eval PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_eval PUBLIC semap_core semap_sim absl::strings absl::str_format_internal

@@ -11,6 +11,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "eval/clustering_experiments.h"
 #include "eval/described_runs.h"
 #include "eval/recognition_dataset.h"
 #include "eval/recognition_experiments.h"
@@ -18,6 +19,8 @@
 namespace {
 
 constexpr char kUsage[] = R"(usage: semap-eval recognition [options]
+       semap-eval clustering-sim [options]
+       semap-eval clustering [options]
 
 Reproduces the laser recognition experiments of the thesis (chapters 4 and 5) on the
 simulator's lab: spiral runs for (a) dictionary thresholds, Table 4.1, and (b) recognition
@@ -27,6 +30,14 @@ graph-of-views, Tables 5.3 and 5.4, (d) every similarity function, Table 5.6, an
 experiment into the output folder; progress goes to stderr, and the last line on stdout
 is one JSON object of headline numbers.
 
+clustering-sim reproduces the simulated learning of thesis 6.4.2 (Figures 6.12, 6.15):
+objects as random view sequences sharing up to a resemblance, partial noisy stretches of
+them as graphs-of-views, learned one by one by graph clustering (and sequential clustering
+for comparison); then sweeps the number of objects, the partial length and the noise,
+with the time per learning step and the memory kept. clustering compares sequential and
+graph clustering on the approach-and-circle runs' models (thesis 6.4.3, Figures 6.16 to
+6.18), with label-by-cluster matrices.
+
 options:
   --out DIR            output folder (default: eval-out), created if missing
   --trials N           random dictionaries and splits per experiment (default: 10)
@@ -35,13 +46,33 @@ options:
   --spiral-runs N      spirals per object (default: 4)
   --approach-runs N    approach-and-circle runs per object (default: 6)
   --objects A,B,...    catalogue types to record (default: every movable type but the person)
-  --experiments LIST   letters of the experiments to run (default: abcde)
+  --experiments LIST   recognition: letters of the experiments to run (default: abcde)
+  --sim-objects N      clustering-sim: objects (default: 10)
+  --models N           clustering-sim: partial models learned (default: 2000)
+  --resemblance F      clustering-sim: shared share of the sequences, 0-1 (default: 0.5)
+  --max-partial F      clustering-sim: longest partial model, share of a sequence (default: 0.3)
+  --noise F            clustering-sim: share of a partial model's views replaced (default: 0.05)
+  --sweep-objects LIST clustering-sim: objects of the sweep (default: 10,50,200,1000; none: skip sweeps)
+  --similarity NAME    clustering, clustering-sim: the edge weight of graph clustering
+                       (default: intersection_over_union)
+  --consolidate-min F  clustering, clustering-sim: the similarity at which consolidating
+                       graph clustering unites two models (default: 0.2)
   --help               show this text
 )";
 
 int Usage(const std::string& problem) {
   std::cerr << "semap-eval: " << problem << "\n\nsee semap-eval --help\n";
   return 2;
+}
+
+bool ParseFraction(const std::string& text, double& out) {
+  try {
+    std::size_t used = 0;
+    out = std::stod(text, &used);
+    return used == text.size() && out >= 0.0 && out <= 1.0;
+  } catch (...) {
+    return false;
+  }
 }
 
 bool ParseCount(const std::string& text, long low, long high, long& out) {
@@ -74,7 +105,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> words;
   std::map<std::string, std::string> values = {{"out", "eval-out"},         {"trials", "10"},      {"seed", "1"},
                                                {"laser-rate", "10"},        {"spiral-runs", "4"},  {"approach-runs", "6"},
-                                               {"objects", ""},             {"experiments", "abcde"}};
+                                               {"objects", ""},             {"experiments", "abcde"},
+                                               {"sim-objects", "10"},       {"models", "2000"},
+                                               {"resemblance", "0.5"},      {"max-partial", "0.3"},
+                                               {"noise", "0.05"},           {"sweep-objects", "10,50,200,1000"},
+                                               {"similarity", "intersection_over_union"},
+                                               {"consolidate-min", "0.2"}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") {
@@ -90,7 +126,10 @@ int main(int argc, char** argv) {
       words.push_back(arg);
     }
   }
-  if (words.size() != 1 || words[0] != "recognition") return Usage("the one experiment suite is 'recognition'");
+  if (words.size() != 1 || (words[0] != "recognition" && words[0] != "clustering-sim" && words[0] != "clustering")) {
+    return Usage("name one suite: recognition, clustering-sim or clustering");
+  }
+  const std::string suite = words[0];
   long trials = 0, seed = 0, rate = 0, spiral_runs = 0, approach_runs = 0;
   if (!ParseCount(values["trials"], 1, 1000, trials)) return Usage("--trials must be 1 to 1000");
   if (!ParseCount(values["seed"], 0, 1L << 40, seed)) return Usage("--seed must be a non-negative number");
@@ -128,7 +167,50 @@ int main(int argc, char** argv) {
     return semap::eval::DescribeRuns(*recorded, types, [&](int d, int t) { Progress("describing " + name + " views", d, t); });
   };
 
-  if (experiments.find_first_of("ab") != std::string::npos) {
+  if (suite == "clustering-sim") {
+    long sim_objects = 0, models = 0;
+    semap::eval::ClusteringSimulationOptions simulation;
+    if (!ParseCount(values["sim-objects"], 1, 100000, sim_objects)) return Usage("--sim-objects must be 1 to 100000");
+    if (!ParseCount(values["models"], 1, 10000000, models)) return Usage("--models must be 1 to 10^7");
+    if (!ParseFraction(values["resemblance"], simulation.resemblance)) return Usage("--resemblance must be 0 to 1");
+    if (!ParseFraction(values["max-partial"], simulation.max_partial)) return Usage("--max-partial must be 0 to 1");
+    if (!ParseFraction(values["noise"], simulation.noise)) return Usage("--noise must be 0 to 1");
+    std::vector<int> sweep;
+    if (values["sweep-objects"] != "none") {
+      for (absl::string_view part : absl::StrSplit(values["sweep-objects"], ',')) {
+        long n = 0;
+        if (!ParseCount(std::string(part), 1, 100000, n)) return Usage("--sweep-objects takes counts like 10,50 or none");
+        sweep.push_back(static_cast<int>(n));
+      }
+    }
+    simulation.objects = static_cast<int>(sim_objects);
+    simulation.models = static_cast<int>(models);
+    simulation.seed = static_cast<uint64_t>(seed);
+    semap::GraphClusterer::Options graph;
+    graph.similarity = values["similarity"];
+    if (!semap::MakeGraphSimilarity(graph.similarity)) return Usage("unknown --similarity " + graph.similarity);
+    if (!ParseFraction(values["consolidate-min"], graph.consolidate_min_similarity)) {
+      return Usage("--consolidate-min must be 0 to 1");
+    }
+    std::cerr << "learning " << simulation.models << " simulated models of " << simulation.objects << " objects...\n";
+    outputs.push_back(semap::eval::ClusteringEvolution(simulation, graph, semap::SequentialClusterer::Options{}));
+    if (!sweep.empty()) {
+      std::cerr << "sweeps: objects, partial length, noise...\n";
+      outputs.push_back(semap::eval::ClusteringSweeps(simulation, graph, sweep));
+    }
+  } else if (suite == "clustering") {
+    semap::GraphClusterer::Options graph;
+    graph.similarity = values["similarity"];
+    if (!semap::MakeGraphSimilarity(graph.similarity)) return Usage("unknown --similarity " + graph.similarity);
+    if (!ParseFraction(values["consolidate-min"], graph.consolidate_min_similarity)) {
+      return Usage("--consolidate-min must be 0 to 1");
+    }
+    auto approach = record(semap::sim::ScenarioKind::kApproach, approach_runs,
+                           {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
+    if (!approach.ok()) return Usage(std::string(approach.status().message()));
+    std::cerr << "sequential against graph clustering...\n";
+    outputs.push_back(semap::eval::ClusteringOnApproachRuns(*approach, graph, static_cast<uint64_t>(seed)));
+  } else if (experiments.find_first_of("ab") != std::string::npos) {
     auto spiral = record(semap::sim::ScenarioKind::kSpiral, spiral_runs,
                          {semap::DescriptorType::kPpld, semap::DescriptorType::kTld}, "spiral");
     if (!spiral.ok()) return Usage(std::string(spiral.status().message()));
@@ -141,7 +223,7 @@ int main(int argc, char** argv) {
       outputs.push_back(semap::eval::TrajectoryLengthExperiment(*spiral, options));
     }
   }
-  if (experiments.find_first_of("cde") != std::string::npos) {
+  if (suite == "recognition" && experiments.find_first_of("cde") != std::string::npos) {
     auto approach = record(semap::sim::ScenarioKind::kApproach, approach_runs,
                            {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
     if (!approach.ok()) return Usage(std::string(approach.status().message()));

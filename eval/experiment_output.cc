@@ -41,35 +41,49 @@ absl::Status WriteCsv(const Table& table, const std::string& path) {
 // Each row normalised by its total, drawn in grey levels (black = all answers there),
 // with the labels along both axes.
 cv::Mat DrawConfusion(const Confusion& c) {
-  const int n = static_cast<int>(c.labels.size());
+  const std::vector<std::string>& columns = c.column_labels.empty() ? c.labels : c.column_labels;
+  const int rows = static_cast<int>(c.labels.size()), cols = static_cast<int>(columns.size());
   const int cell = 22, left = 150, top = 40;
-  cv::Mat image(top + n * cell + 150, left + n * cell + 20, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (int i = 0; i < n; ++i) {
-    int row_total = c.unanswered[i];
+  cv::Mat image(top + rows * cell + 150, std::max(left + cols * cell + 20, 420), CV_8UC3, cv::Scalar(255, 255, 255));
+  int largest = 1;
+  for (const auto& row : c.counts) {
+    for (int v : row) largest = std::max(largest, v);
+  }
+  for (int i = 0; i < rows; ++i) {
+    int row_total = c.unanswered.empty() ? 0 : c.unanswered[i];
     for (int v : c.counts[i]) row_total += v;
-    for (int j = 0; j < n; ++j) {
-      const double share = row_total == 0 ? 0.0 : static_cast<double>(c.counts[i][j]) / row_total;
+    for (int j = 0; j < cols; ++j) {
+      // A confusion matrix is shaded by the share of its row; a count matrix by the count.
+      const double share = !c.column_labels.empty() ? static_cast<double>(c.counts[i][j]) / largest
+                           : row_total == 0        ? 0.0
+                                                   : static_cast<double>(c.counts[i][j]) / row_total;
       const int grey = static_cast<int>(255 * (1.0 - share));
-      cv::rectangle(image, cv::Rect(left + j * cell, top + i * cell, cell, cell), cv::Scalar(grey, grey, grey), cv::FILLED);
-      cv::rectangle(image, cv::Rect(left + j * cell, top + i * cell, cell, cell), cv::Scalar(200, 200, 200), 1);
+      const cv::Rect box(left + j * cell, top + i * cell, cell, cell);
+      cv::rectangle(image, box, cv::Scalar(grey, grey, grey), cv::FILLED);
+      cv::rectangle(image, box, cv::Scalar(200, 200, 200), 1);
+      if (!c.column_labels.empty() && c.counts[i][j] > 0) {
+        cv::putText(image, absl::StrCat(c.counts[i][j]), {box.x + 5, box.y + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                    grey < 128 ? cv::Scalar(255, 255, 255) : cv::Scalar(0, 0, 0), 1);
+      }
     }
     cv::putText(image, c.labels[i], {4, top + i * cell + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1);
   }
-  // Column labels, written vertically: drawn on a rotated strip.
-  cv::Mat strip(cell * n, 146, CV_8UC3, cv::Scalar(255, 255, 255));
-  // Turned a quarter anticlockwise, the strip's top row becomes the left column and its
-  // right edge the top: so each label is written right-aligned, ending next to the matrix.
-  for (int j = 0; j < n; ++j) {
+  // Column labels, written vertically: drawn on a strip turned a quarter anticlockwise, so
+  // its top row becomes the left column and its right edge the top; each label is written
+  // right-aligned, ending next to the matrix.
+  cv::Mat strip(cell * cols, 146, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int j = 0; j < cols; ++j) {
     int baseline = 0;
-    const cv::Size text = cv::getTextSize(c.labels[j], cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &baseline);
-    cv::putText(strip, c.labels[j], {strip.cols - 4 - text.width, j * cell + 16}, cv::FONT_HERSHEY_SIMPLEX,
-                0.4, cv::Scalar(0, 0, 0), 1);
+    const cv::Size text = cv::getTextSize(columns[j], cv::FONT_HERSHEY_SIMPLEX, 0.4, 1, &baseline);
+    cv::putText(strip, columns[j], {strip.cols - 4 - text.width, j * cell + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(0, 0, 0), 1);
   }
   cv::Mat rotated;
   cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-  rotated.copyTo(image(cv::Rect(left, top + n * cell + 2, rotated.cols, rotated.rows)));
-  cv::putText(image, absl::StrCat(c.title, ": ", std::lround(1000 * c.Rate()) / 10.0, " %"), {4, 24},
-              cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
+  rotated.copyTo(image(cv::Rect(left, top + rows * cell + 2, rotated.cols, rotated.rows)));
+  const std::string title =
+      c.column_labels.empty() ? absl::StrCat(c.title, ": ", std::lround(1000 * c.Rate()) / 10.0, " %") : c.title;
+  cv::putText(image, title, {4, 24}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1);
   return image;
 }
 
@@ -81,24 +95,32 @@ cv::Mat DrawCurves(const Curves& curves) {
     for (const auto& [x, y] : line) x_max = std::max(x_max, x);
   }
   if (x_max <= 0.0) x_max = 1.0;
+  double y_max = curves.y_max;
+  if (y_max <= 0.0) {
+    for (const auto& line : curves.lines) {
+      for (const auto& [x, y] : line) y_max = std::max(y_max, y);
+    }
+    if (y_max <= 0.0) y_max = 1.0;
+  }
   auto at = [&](double x, double y) {
     return cv::Point(left + static_cast<int>((width - left - right) * x / x_max),
-                     height - bottom - static_cast<int>((height - bottom - top) * std::clamp(y, 0.0, 1.0)));
+                     height - bottom - static_cast<int>((height - bottom - top) * std::clamp(y / y_max, 0.0, 1.0)));
   };
   cv::line(image, at(0, 0), at(x_max, 0), cv::Scalar(0, 0, 0));
   cv::line(image, at(0, 0), at(0, 1), cv::Scalar(0, 0, 0));
-  for (int k = 0; k <= 10; k += 2) {
-    cv::putText(image, absl::StrCat(k * 10), at(0, k / 10.0) + cv::Point(-30, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(0, 0, 0));
+  for (int k = 0; k <= 5; ++k) {
+    const double y = y_max * k / 5;
+    const std::string label = curves.y_percent ? absl::StrCat(std::lround(100 * y)) : absl::StrCat(std::lround(y));
+    cv::putText(image, label, at(0, y) + cv::Point(-40, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
   }
   for (int k = 0; k <= 4; ++k) {
     const double x = x_max * k / 4;
     cv::putText(image, absl::StrCat(std::lround(x * 10) / 10.0), at(x, 0) + cv::Point(-8, 18), cv::FONT_HERSHEY_SIMPLEX,
                 0.4, cv::Scalar(0, 0, 0));
   }
-  const cv::Scalar colours[] = {{0, 0, 220}, {0, 160, 0}, {200, 0, 0}, {0, 140, 200}, {160, 0, 160}};
+  const cv::Scalar colours[] = {{0, 0, 220}, {0, 160, 0}, {200, 0, 0}, {200, 0, 200}, {200, 200, 0}, {0, 200, 220}, {90, 90, 90}};
   for (std::size_t i = 0; i < curves.lines.size(); ++i) {
-    const cv::Scalar colour = colours[i % 5];
+    const cv::Scalar colour = colours[i % 7];
     for (std::size_t k = 1; k < curves.lines[i].size(); ++k) {
       cv::line(image, at(curves.lines[i][k - 1].first, curves.lines[i][k - 1].second),
                at(curves.lines[i][k].first, curves.lines[i][k].second), colour, 2, cv::LINE_AA);

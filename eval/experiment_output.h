@@ -15,10 +15,12 @@ struct Table {
   std::vector<std::vector<std::string>> rows;
 };
 
-// A confusion matrix: rows are the true labels, columns the answers.
+// A confusion matrix: rows are the true labels, columns the answers. With column_labels
+// set it is any count matrix by label (drawn the same way, without a rate).
 struct Confusion {
   std::string title;
   std::vector<std::string> labels;
+  std::vector<std::string> column_labels;  // empty: the same as labels (a confusion matrix)
   std::vector<std::vector<int>> counts;
   std::vector<int> unanswered;  // per true label: no model scored above 0 (a miss)
   Confusion() = default;
@@ -44,6 +46,8 @@ struct Curves {
   std::string title, x_label, y_label;
   std::vector<std::string> names;
   std::vector<std::vector<std::pair<double, double>>> lines;
+  double y_max = 1.0;        // the top of the y axis; 0: the largest value plotted
+  bool y_percent = true;     // label the y axis 0-100 (values are fractions)
 };
 
 // What one experiment produced: `name`.csv, `name`_<k>.png per confusion and curve, and

@@ -45,7 +45,7 @@ semap_test(core_test
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
           core/localisation/localiser_test.cc core/description/laser_descriptors_test.cc
           core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc
-          core/recognition/online_dictionary_test.cc
+          core/recognition/online_dictionary_test.cc core/learning/graph_clusterer_test.cc
   LIBS semap_core semap_sim semap_replay semap_eval opencv_core opencv_imgcodecs)
 
 semap_test(storage_test

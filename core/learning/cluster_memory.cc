@@ -1,0 +1,246 @@
+#include "core/learning/cluster_memory.h"
+
+#include <algorithm>
+#include <deque>
+
+#include "absl/strings/str_cat.h"
+
+namespace semap {
+
+ModelId ClusterMemory::AddModel(Observation observation) {
+  const ModelId id = next_model_++;
+  models_.emplace(id, std::move(observation));
+  return id;
+}
+
+void ClusterMemory::RemoveModel(ModelId id) {
+  auto it = models_.find(id);
+  if (it == models_.end()) return;
+  if (auto e = edges_.find(id); e != edges_.end()) {
+    for (const auto& [other, weight] : e->second) edges_[other].erase(id);
+    edges_.erase(e);
+  }
+  if (const ClusterId c = ClusterOf(id)) {
+    Cluster& cluster = clusters_.at(c);
+    cluster.members.erase(id);
+    cluster.merged.Remove(it->second.graph);
+    cluster_of_.erase(id);
+    if (cluster.members.empty()) clusters_.erase(c);
+  }
+  models_.erase(it);
+}
+
+void ClusterMemory::SetEdge(ModelId a, ModelId b, double weight) {
+  if (a == b) return;
+  edges_[a][b] = weight;
+  edges_[b][a] = weight;
+}
+
+void ClusterMemory::RemoveEdge(ModelId a, ModelId b) {
+  if (auto it = edges_.find(a); it != edges_.end()) {
+    it->second.erase(b);
+    if (it->second.empty()) edges_.erase(it);
+  }
+  if (auto it = edges_.find(b); it != edges_.end()) {
+    it->second.erase(a);
+    if (it->second.empty()) edges_.erase(it);
+  }
+}
+
+const std::map<ModelId, double>& ClusterMemory::Edges(ModelId id) const {
+  static const std::map<ModelId, double> kNone;
+  auto it = edges_.find(id);
+  return it == edges_.end() ? kNone : it->second;
+}
+
+std::size_t ClusterMemory::EdgeCount() const {
+  std::size_t twice = 0;
+  for (const auto& [id, neighbours] : edges_) twice += neighbours.size();
+  return twice / 2;
+}
+
+ClusterId ClusterMemory::ClusterOf(ModelId id) const {
+  auto it = cluster_of_.find(id);
+  return it == cluster_of_.end() ? 0 : it->second;
+}
+
+ClusterId ClusterMemory::NewCluster(const std::set<ModelId>& members) {
+  const ClusterId id = next_cluster_++;
+  clusters_[id];
+  SetMembers(id, members);
+  return id;
+}
+
+void ClusterMemory::AddToCluster(ClusterId cluster, ModelId model) {
+  Cluster& c = clusters_.at(cluster);
+  if (!c.members.insert(model).second) return;
+  c.merged.Add(models_.at(model).graph);
+  cluster_of_[model] = cluster;
+}
+
+void ClusterMemory::SetMembers(ClusterId cluster, const std::set<ModelId>& members) {
+  Cluster& c = clusters_.at(cluster);
+  std::vector<ModelId> leaving;
+  std::set_difference(c.members.begin(), c.members.end(), members.begin(), members.end(), std::back_inserter(leaving));
+  for (ModelId m : leaving) {
+    c.merged.Remove(models_.at(m).graph);
+    c.members.erase(m);
+    if (ClusterOf(m) == cluster) cluster_of_.erase(m);
+  }
+  for (ModelId m : members) {
+    if (c.members.insert(m).second) c.merged.Add(models_.at(m).graph);
+    cluster_of_[m] = cluster;
+  }
+}
+
+void ClusterMemory::RemoveCluster(ClusterId cluster) {
+  auto it = clusters_.find(cluster);
+  if (it == clusters_.end()) return;
+  for (ModelId m : it->second.members) {
+    if (ClusterOf(m) == cluster) cluster_of_.erase(m);
+  }
+  clusters_.erase(it);
+}
+
+std::vector<std::set<ModelId>> ClusterMemory::Components(const std::set<ModelId>& seeds) const {
+  std::vector<std::set<ModelId>> components;
+  std::set<ModelId> seen;
+  for (ModelId seed : seeds) {
+    if (seen.contains(seed) || !models_.contains(seed)) continue;
+    std::set<ModelId>& component = components.emplace_back();
+    // Breadth-first rather than the thesis's recursion: the same components, no deep stack.
+    std::deque<ModelId> queue{seed};
+    seen.insert(seed);
+    while (!queue.empty()) {
+      const ModelId m = queue.front();
+      queue.pop_front();
+      component.insert(m);
+      for (const auto& [next, weight] : Edges(m)) {
+        if (seen.insert(next).second) queue.push_back(next);
+      }
+    }
+  }
+  return components;
+}
+
+std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched) {
+  // Close the set over old cluster membership: a cluster a touched model was in may now
+  // fall apart, and a component may reach into other clusters through a new edge.
+  std::set<ModelId> involved;
+  std::deque<ModelId> pending(touched.begin(), touched.end());
+  std::vector<std::set<ModelId>> components;
+  while (!pending.empty()) {
+    const ModelId m = pending.front();
+    pending.pop_front();
+    if (involved.contains(m) || !models_.contains(m)) continue;
+    for (const std::set<ModelId>& component : Components({m})) {
+      for (ModelId x : component) {
+        involved.insert(x);
+        if (const ClusterId c = ClusterOf(x)) {
+          for (ModelId mate : clusters_.at(c).members) {
+            if (!involved.contains(mate)) pending.push_back(mate);
+          }
+        }
+      }
+      components.push_back(component);
+    }
+  }
+  std::set<ClusterId> old;
+  for (ModelId m : involved) {
+    if (const ClusterId c = ClusterOf(m)) old.insert(c);
+  }
+  // Each component keeps the old id it overlaps most, biggest components choosing first.
+  std::sort(components.begin(), components.end(), [](const auto& a, const auto& b) {
+    return a.size() != b.size() ? a.size() > b.size() : *a.begin() < *b.begin();
+  });
+  std::vector<std::pair<ClusterId, const std::set<ModelId>*>> assigned;
+  std::set<ClusterId> reused;
+  for (const std::set<ModelId>& component : components) {
+    std::map<ClusterId, int> overlap;
+    for (ModelId m : component) {
+      if (const ClusterId c = ClusterOf(m); c && !reused.contains(c)) ++overlap[c];
+    }
+    ClusterId best = 0;
+    int most = 0;
+    for (const auto& [c, n] : overlap) {
+      if (n > most) {
+        most = n;
+        best = c;
+      }
+    }
+    if (best) reused.insert(best);
+    assigned.emplace_back(best, &component);
+  }
+  for (ClusterId c : old) {
+    if (!reused.contains(c)) RemoveCluster(c);
+  }
+  // Shrink the kept clusters first, so that a model moving between them is never counted
+  // in two merged models.
+  for (const auto& [id, component] : assigned) {
+    if (!id) continue;
+    std::set<ModelId> staying;
+    std::set_intersection(clusters_.at(id).members.begin(), clusters_.at(id).members.end(), component->begin(),
+                          component->end(), std::inserter(staying, staying.end()));
+    SetMembers(id, staying);
+  }
+  std::vector<ClusterId> result;
+  for (const auto& [id, component] : assigned) {
+    if (id) {
+      for (ModelId m : *component) {
+        if (const ClusterId c = ClusterOf(m); c && c != id) {
+          clusters_.at(c).members.erase(m);
+          clusters_.at(c).merged.Remove(models_.at(m).graph);
+          cluster_of_.erase(m);
+        }
+      }
+      SetMembers(id, *component);
+      result.push_back(id);
+    } else {
+      result.push_back(NewCluster(*component));
+    }
+  }
+  return result;
+}
+
+absl::Status ClusterMemory::RestoreModel(ModelId id, Observation observation) {
+  if (models_.contains(id)) return absl::DataLossError(absl::StrCat("model ", id, " restored twice"));
+  models_.emplace(id, std::move(observation));
+  next_model_ = std::max(next_model_, id + 1);
+  return absl::OkStatus();
+}
+
+absl::Status ClusterMemory::RestoreCluster(ClusterId id, const std::set<ModelId>& members) {
+  if (clusters_.contains(id)) return absl::DataLossError(absl::StrCat("cluster ", id, " restored twice"));
+  for (ModelId m : members) {
+    if (!models_.contains(m)) return absl::DataLossError(absl::StrCat("cluster ", id, " holds unknown model ", m));
+    if (ClusterOf(m)) return absl::DataLossError(absl::StrCat("model ", m, " is in two clusters"));
+  }
+  clusters_[id];
+  SetMembers(id, members);
+  next_cluster_ = std::max(next_cluster_, id + 1);
+  return absl::OkStatus();
+}
+
+void ClusterMemory::RestoreNextIds(ModelId next_model, ClusterId next_cluster) {
+  next_model_ = std::max(next_model_, next_model);
+  next_cluster_ = std::max(next_cluster_, next_cluster);
+}
+
+bool ClusterMemory::operator==(const ClusterMemory& other) const {
+  if (models_.size() != other.models_.size() || edges_ != other.edges_ || cluster_of_ != other.cluster_of_ ||
+      next_model_ != other.next_model_ || next_cluster_ != other.next_cluster_) {
+    return false;
+  }
+  for (const auto& [id, m] : models_) {
+    auto it = other.models_.find(id);
+    if (it == other.models_.end() || !(it->second.graph == m.graph) || it->second.length != m.length) return false;
+  }
+  if (clusters_.size() != other.clusters_.size()) return false;
+  for (const auto& [id, c] : clusters_) {
+    auto it = other.clusters_.find(id);
+    if (it == other.clusters_.end() || it->second.members != c.members || !(it->second.merged == c.merged)) return false;
+  }
+  return true;
+}
+
+}  // namespace semap

@@ -1,0 +1,91 @@
+#ifndef SEMAP_CORE_LEARNING_CLUSTER_MEMORY_H_
+#define SEMAP_CORE_LEARNING_CLUSTER_MEMORY_H_
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/learning/merged_model.h"
+#include "core/recognition/graph_of_views.h"
+
+namespace semap {
+
+using ModelId = uint64_t;
+using ClusterId = uint64_t;
+
+// A partial model of an object as the learner receives it: a track's graph-of-views and
+// how much was observed (thesis 6.3.3 ranks singletons by "the length of sequence
+// originally observed").
+struct Observation {
+  GraphOfViews graph;
+  double length = 0.0;
+};
+
+struct Cluster {
+  std::set<ModelId> members;
+  MergedModel merged;  // the union of the members' graphs, kept current
+};
+
+// The learner's memory (thesis 6.3): the models kept, the weighted similarity edges
+// between them, and the clusters (the learned objects), each with its merged model. Both
+// clusterers work on it; storage persists it. Ids are never reused.
+class ClusterMemory {
+ public:
+  ModelId AddModel(Observation observation);
+  // Removes the model, its edges and its membership (its cluster's merged model is
+  // updated; a cluster left empty is removed).
+  void RemoveModel(ModelId id);
+  const Observation& model(ModelId id) const { return models_.at(id); }
+  bool HasModel(ModelId id) const { return models_.contains(id); }
+  const std::map<ModelId, Observation>& models() const { return models_; }
+
+  void SetEdge(ModelId a, ModelId b, double weight);
+  void RemoveEdge(ModelId a, ModelId b);
+  // The model's edges: neighbour -> weight (empty for none).
+  const std::map<ModelId, double>& Edges(ModelId id) const;
+  std::size_t EdgeCount() const;
+
+  const std::map<ClusterId, Cluster>& clusters() const { return clusters_; }
+  // The cluster of a model, or 0.
+  ClusterId ClusterOf(ModelId id) const;
+  ClusterId NewCluster(const std::set<ModelId>& members);
+  void AddToCluster(ClusterId cluster, ModelId model);
+  // Replaces the membership of `cluster` (kept id) by `members`, updating its merged model
+  // by the difference only.
+  void SetMembers(ClusterId cluster, const std::set<ModelId>& members);
+  void RemoveCluster(ClusterId cluster);  // the cluster, not its models
+
+  // Thesis Algorithm 9: the connected components of the similarity graph that hold the
+  // given models, each followed as far as its edges go.
+  std::vector<std::set<ModelId>> Components(const std::set<ModelId>& seeds) const;
+
+  // Makes the clusters of the given models (and of every model their old clusters held)
+  // the connected components again, after edges or models changed. A component keeps the
+  // id of the old cluster it shares the most models with (the oldest on ties), so that a
+  // learned object keeps its id; the rest get new ids. Returns the resulting clusters.
+  std::vector<ClusterId> Recluster(const std::set<ModelId>& touched);
+
+  // For restoring from storage: models, edges and clusters as they were, and the ids to
+  // continue from.
+  absl::Status RestoreModel(ModelId id, Observation observation);
+  absl::Status RestoreCluster(ClusterId id, const std::set<ModelId>& members);
+  void RestoreNextIds(ModelId next_model, ClusterId next_cluster);
+  ModelId next_model_id() const { return next_model_; }
+  ClusterId next_cluster_id() const { return next_cluster_; }
+
+  bool operator==(const ClusterMemory& other) const;
+
+ private:
+  std::map<ModelId, Observation> models_;
+  std::map<ModelId, std::map<ModelId, double>> edges_;  // symmetric
+  std::map<ClusterId, Cluster> clusters_;
+  std::map<ModelId, ClusterId> cluster_of_;
+  ModelId next_model_ = 1;
+  ClusterId next_cluster_ = 1;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_LEARNING_CLUSTER_MEMORY_H_

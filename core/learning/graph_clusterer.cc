@@ -1,0 +1,209 @@
+#include "core/learning/graph_clusterer.h"
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+namespace semap {
+
+GraphClusterer::GraphClusterer(const Options& options)
+    : options_(options), similarity_(MakeGraphSimilarity(options.similarity, options.similarity_options)) {
+  if (!similarity_) throw std::invalid_argument("unknown similarity '" + options.similarity + "'");
+}
+
+double GraphClusterer::Similarity(ModelId a, ModelId b) const {
+  const GraphOfViews* other = &memory_.model(b).graph;
+  return similarity_->Scores(memory_.model(a).graph, {other}).front();
+}
+
+double GraphClusterer::Inclusion(ModelId a, ModelId b) const {
+  return InclusionDegree(memory_.model(a).graph, memory_.model(b).graph);
+}
+
+void GraphClusterer::FilterEdges(ModelId m, std::set<ModelId>& touched) {
+  // The weakest go first (the newer model on ties, so that older structure stands).
+  while (memory_.Edges(m).size() > options_.max_edges_per_model) {
+    const auto& edges = memory_.Edges(m);
+    auto weakest = edges.begin();
+    for (auto it = edges.begin(); it != edges.end(); ++it) {
+      if (it->second < weakest->second || (it->second == weakest->second && it->first > weakest->first)) weakest = it;
+    }
+    const ModelId other = weakest->first;
+    memory_.RemoveEdge(m, other);
+    touched.insert(other);
+  }
+  touched.insert(m);
+}
+
+bool GraphClusterer::UpdateSimilarityGraph(ModelId g, const std::set<ModelId>& compared, std::set<ModelId>& touched) {
+  touched.insert(g);
+  for (ModelId m : compared) {
+    if (m == g || !memory_.HasModel(m)) continue;
+    if (Inclusion(g, m) > options_.high_inclusion_threshold) {
+      // g tells nothing m does not: discard it, and give m the links g had made.
+      const std::map<ModelId, double> links = memory_.Edges(g);
+      memory_.RemoveModel(g);
+      touched.erase(g);
+      for (const auto& [x, weight] : links) {
+        if (x != m) memory_.SetEdge(m, x, Similarity(m, x));
+        touched.insert(x);
+      }
+      FilterEdges(m, touched);
+      return false;
+    }
+    if (Inclusion(m, g) > options_.high_inclusion_threshold) {
+      const std::map<ModelId, double> links = memory_.Edges(m);
+      for (const auto& [x, weight] : links) touched.insert(x);
+      if (const ClusterId c = memory_.ClusterOf(m)) touched.insert(memory_.clusters().at(c).members.begin(),
+                                                                   memory_.clusters().at(c).members.end());
+      memory_.RemoveModel(m);
+      touched.erase(m);
+      for (const auto& [x, weight] : links) {
+        if (x != g) memory_.SetEdge(g, x, Similarity(g, x));
+      }
+      FilterEdges(g, touched);
+      continue;
+    }
+    const double s = Similarity(g, m);
+    if (s > options_.low_similarity_threshold) {
+      memory_.SetEdge(g, m, s);
+      FilterEdges(g, touched);
+      FilterEdges(m, touched);
+    }
+  }
+  return true;
+}
+
+void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters) {
+  std::vector<ClusterId> pending = clusters;
+  while (!pending.empty()) {
+    const ClusterId id = pending.back();
+    pending.pop_back();
+    auto it = memory_.clusters().find(id);
+    if (it == memory_.clusters().end() || it->second.members.size() <= options_.max_models_per_cluster) continue;
+    const std::set<ModelId> members = it->second.members;
+    if (options_.consolidate) {
+      // Ours: unite the most similar pair, if similar enough, and look again.
+      ModelId a = 0, b = 0;
+      double strongest = -1.0;
+      for (ModelId m : members) {
+        for (const auto& [n, w] : memory_.Edges(m)) {
+          if (n > m && members.contains(n) && w > strongest) {
+            strongest = w;
+            a = m;
+            b = n;
+          }
+        }
+      }
+      if (a != 0 && strongest >= options_.consolidate_min_similarity) {
+        std::set<ModelId> touched;
+        MergeModels(a, b, touched);
+        for (ClusterId c : memory_.Recluster(touched)) pending.push_back(c);
+        continue;
+      }
+    }
+    // Algorithm 6: cut the weakest edge inside the cluster, recompute, and go on with each
+    // part that is still too big.
+    ModelId a = 0, b = 0;
+    double weakest = std::numeric_limits<double>::infinity();
+    for (ModelId m : members) {
+      for (const auto& [n, w] : memory_.Edges(m)) {
+        if (n <= m || !members.contains(n)) continue;
+        if (w < weakest) {
+          weakest = w;
+          a = m;
+          b = n;
+        }
+      }
+    }
+    if (a == 0) continue;  // no edge: cannot happen in a component of more than one model
+    memory_.RemoveEdge(a, b);
+    for (ClusterId c : memory_.Recluster(members)) pending.push_back(c);
+  }
+}
+
+ModelId GraphClusterer::MergeModels(ModelId a, ModelId b, std::set<ModelId>& touched) {
+  Observation united{Union(memory_.model(a).graph, memory_.model(b).graph),
+                     memory_.model(a).length + memory_.model(b).length};
+  std::set<ModelId> neighbours;
+  for (ModelId m : {a, b}) {
+    for (const auto& [n, w] : memory_.Edges(m)) {
+      if (n != a && n != b) neighbours.insert(n);
+    }
+  }
+  const ModelId merged = memory_.AddModel(std::move(united));
+  merges_.push_back({merged, a, b});
+  // Join the cluster before the parts leave it, so that it keeps its id.
+  if (const ClusterId c = memory_.ClusterOf(a)) memory_.AddToCluster(c, merged);
+  memory_.RemoveModel(a);
+  memory_.RemoveModel(b);
+  for (ModelId n : neighbours) {
+    const double s = Similarity(merged, n);
+    if (s > options_.low_similarity_threshold) memory_.SetEdge(merged, n, s);
+    touched.insert(n);
+  }
+  FilterEdges(merged, touched);
+  return merged;
+}
+
+void GraphClusterer::ReduceSingletons() {
+  std::vector<std::pair<double, ModelId>> singletons;
+  for (const auto& [id, cluster] : memory_.clusters()) {
+    if (cluster.members.size() == 1) {
+      const ModelId m = *cluster.members.begin();
+      singletons.emplace_back(memory_.model(m).length, m);
+    }
+  }
+  if (singletons.size() <= options_.max_singletons) return;
+  // Shortest observations first, the oldest among equals.
+  std::sort(singletons.begin(), singletons.end());
+  for (std::size_t k = 0; k + options_.max_singletons < singletons.size(); ++k) memory_.RemoveModel(singletons[k].second);
+}
+
+LearnResult GraphClusterer::Learn(const Observation& candidate) {
+  LearnResult result;
+  merges_.clear();
+  const std::vector<ClusterScore> ranked = Classify(candidate.graph, memory_);
+  if (!ranked.empty()) {
+    result.recognised = ranked.front().cluster;
+    result.score = ranked.front().inclusion;
+  }
+  const ModelId g = memory_.AddModel(candidate);
+  result.model = g;
+  std::set<ModelId> touched{g};
+  bool kept = true;
+  if (ranked.empty() || ranked.front().inclusion <= options_.low_similarity_threshold) {
+    // Nothing like it in memory: a singleton (Algorithm 8, line 4).
+  } else if (ranked.front().inclusion >= options_.high_inclusion_threshold) {
+    // Wholly explained by one cluster: compare with its models only (line 2).
+    kept = UpdateSimilarityGraph(g, memory_.clusters().at(ranked.front().cluster).members, touched);
+  } else {
+    // The k most similar clusters and every singleton (lines 7 and 8).
+    std::set<ModelId> compared;
+    for (std::size_t k = 0; k < ranked.size() && k < options_.compared_clusters; ++k) {
+      const auto& members = memory_.clusters().at(ranked[k].cluster).members;
+      compared.insert(members.begin(), members.end());
+    }
+    for (const auto& [id, cluster] : memory_.clusters()) {
+      if (cluster.members.size() == 1) compared.insert(*cluster.members.begin());
+    }
+    kept = UpdateSimilarityGraph(g, compared, touched);
+  }
+  ReduceClusters(memory_.Recluster(touched));
+  ReduceSingletons();
+  // Follow the candidate into any union it became part of.
+  ModelId holder = g;
+  for (const LearnResult::Merge& m : merges_) {
+    if (m.first == holder || m.second == holder) holder = m.merged;
+  }
+  result.merges = merges_;
+  result.kept = kept && memory_.HasModel(holder);
+  if (result.kept) {
+    result.kept_as = holder;
+    result.cluster = memory_.ClusterOf(holder);
+    result.is_new = memory_.clusters().at(result.cluster).members.size() == 1;
+  }
+  return result;
+}
+
+}  // namespace semap

@@ -1,0 +1,78 @@
+#ifndef SEMAP_CORE_LEARNING_GRAPH_CLUSTERER_H_
+#define SEMAP_CORE_LEARNING_GRAPH_CLUSTERER_H_
+
+#include <memory>
+#include <set>
+#include <string>
+
+#include "core/learning/classifier.h"
+#include "core/recognition/similarity.h"
+
+namespace semap {
+
+// Thesis 6.3.3, Algorithm 8 with Algorithms 5 to 9: a graph of strong similarities between
+// the models kept, whose connected components are the clusters. Each candidate is compared
+// with the models of the k most similar clusters and with every singleton; edges are kept
+// to the best few per model, clusters above the size limit are cut at their weakest edges
+// until every part fits, and the shortest singletons are dropped past their limit. Soft
+// decisions: a later model can merge two clusters or take a model from one.
+class GraphClusterer : public Clusterer {
+ public:
+  struct Options {
+    double low_similarity_threshold = 0.01;  // below: no edge; best score below: a singleton
+    double high_inclusion_threshold = 0.95;  // above: "near 1", and a model wholly included
+    std::size_t max_models_per_cluster = 5;
+    std::size_t max_edges_per_model = 4;     // max_models_per_cluster - 1, thesis 6.3.3
+    std::size_t compared_clusters = 2;       // k
+    std::size_t max_singletons = 30;
+    // The edge weight. The thesis does not say which similarity weighs the edges
+    // (DESIGN.md); a symmetric one suits an undirected graph.
+    std::string similarity = "intersection_over_union";
+    SimilarityOptions similarity_options;
+    // false: the thesis's Algorithm 6 as written, which cuts an oversized cluster at its
+    // weakest edges. true: ours, which first merges (unites) the two most similar models
+    // of the cluster while their similarity is at least `consolidate_min_similarity`, and
+    // cuts only what is left over. See docs/results.md for why: with partial models each
+    // under a third of an object, the literal version keeps several clusters per object
+    // and its memory keeps growing.
+    bool consolidate = false;
+    double consolidate_min_similarity = 0.2;
+  };
+
+  explicit GraphClusterer(const Options& options);
+
+  LearnResult Learn(const Observation& candidate) override;
+  const ClusterMemory& memory() const override { return memory_; }
+  ClusterMemory& mutable_memory() override { return memory_; }
+  const Options& options() const { return options_; }
+
+  // The steps of Algorithm 8, public so that each can be checked on the thesis's figures.
+  // Algorithm 5: links model g (already in memory) to the compared models it is similar
+  // to, discarding g (returns false) when it is wholly included in one of them, or a
+  // compared model wholly included in g. Every model whose edges changed is added to
+  // `touched`.
+  bool UpdateSimilarityGraph(ModelId g, const std::set<ModelId>& compared, std::set<ModelId>& touched);
+  // Algorithm 5's FILTER_EDGES: drops the model's weakest edges down to the limit.
+  void FilterEdges(ModelId m, std::set<ModelId>& touched);
+  // Algorithm 6 on each given cluster: cut the weakest edge of a cluster over the limit
+  // and recompute, until every part fits.
+  void ReduceClusters(const std::vector<ClusterId>& clusters);
+  // Algorithm 7: drops the shortest singletons past their limit.
+  void ReduceSingletons();
+  // Unites models a and b of one cluster into one model (which takes their cluster and
+  // the links either had); returns its id.
+  ModelId MergeModels(ModelId a, ModelId b, std::set<ModelId>& touched);
+
+ private:
+  double Similarity(ModelId a, ModelId b) const;
+  double Inclusion(ModelId a, ModelId b) const;  // of a in b
+
+  Options options_;
+  std::unique_ptr<GraphSimilarity> similarity_;
+  ClusterMemory memory_;
+  std::vector<LearnResult::Merge> merges_;  // of the current step
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_LEARNING_GRAPH_CLUSTERER_H_

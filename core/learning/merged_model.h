@@ -1,0 +1,31 @@
+#ifndef SEMAP_CORE_LEARNING_MERGED_MODEL_H_
+#define SEMAP_CORE_LEARNING_MERGED_MODEL_H_
+
+#include <map>
+
+#include "core/recognition/graph_of_views.h"
+
+namespace semap {
+
+// The union of a cluster's models (thesis 6.2: the classifier compares a candidate with
+// "the union of all m_i of c_j"), kept with a count per element so that a model can
+// leave the cluster without the union being rebuilt from the others.
+class MergedModel {
+ public:
+  void Add(const GraphOfViews& model);
+  void Remove(const GraphOfViews& model);  // a model that was added
+
+  // |g n U| / |g|, thesis equation 6.2.
+  double Inclusion(const GraphOfViews& g) const;
+  GraphOfViews ToGraph() const;
+  std::size_t size() const { return nodes_.size() + edges_.size(); }
+  bool operator==(const MergedModel&) const = default;
+
+ private:
+  std::map<Word, int> nodes_;
+  std::map<WordPair, int> edges_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_LEARNING_MERGED_MODEL_H_

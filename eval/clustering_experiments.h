@@ -1,0 +1,32 @@
+#ifndef SEMAP_EVAL_CLUSTERING_EXPERIMENTS_H_
+#define SEMAP_EVAL_CLUSTERING_EXPERIMENTS_H_
+
+#include <vector>
+
+#include "core/learning/graph_clusterer.h"
+#include "core/learning/sequential_clusterer.h"
+#include "eval/clustering_simulation.h"
+#include "eval/described_runs.h"
+#include "eval/experiment_output.h"
+
+namespace semap::eval {
+
+// The simulated learning of thesis 6.4.2 (Figures 6.12 and 6.15): the evolution of the
+// memory as graph clustering (and, for comparison, sequential clustering) learns the
+// simulated models one by one.
+ExperimentOutput ClusteringEvolution(const ClusteringSimulationOptions& simulation,
+                                     const GraphClusterer::Options& graph, const SequentialClusterer::Options& sequential);
+
+// Sweeps of the simulation: the number of objects, the partial length and the noise; for
+// each, the final counts, the time per learning step late in the run, and the memory.
+ExperimentOutput ClusteringSweeps(const ClusteringSimulationOptions& base, const GraphClusterer::Options& graph,
+                                  const std::vector<int>& objects);
+
+// Thesis 6.4.3 (Figures 6.16 to 6.18): sequential against graph clustering of the models
+// of approach-and-circle runs given in a random order, with the label-by-cluster matrices.
+ExperimentOutput ClusteringOnApproachRuns(const std::vector<DescribedRun>& approach,
+                                          const GraphClusterer::Options& graph, uint64_t seed);
+
+}  // namespace semap::eval
+
+#endif  // SEMAP_EVAL_CLUSTERING_EXPERIMENTS_H_

@@ -1,0 +1,54 @@
+#ifndef SEMAP_EVAL_CLUSTERING_SIMULATION_H_
+#define SEMAP_EVAL_CLUSTERING_SIMULATION_H_
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <vector>
+
+#include "core/learning/classifier.h"
+#include "core/learning/cluster_memory.h"
+
+namespace semap::eval {
+
+// The simulation of thesis 6.4.2: each object is a random cyclic sequence of view ids (the
+// views all around it); objects share runs of their sequences up to a resemblance; a
+// partial model is a random stretch of one sequence with some views replaced by noise,
+// made into a graph-of-views (consecutive views joined).
+struct ClusteringSimulationOptions {
+  int objects = 10;
+  int sequence_length = 100;  // views around one object
+  double resemblance = 0.5;   // each object shares up to this share of its sequence
+  int models = 2000;
+  double max_partial = 0.3;   // a partial model covers at most this share of its sequence
+  double noise = 0.05;        // share of a partial model's views replaced by noise
+  uint64_t seed = 1;
+};
+
+struct SimulatedModel {
+  int object = 0;  // ground truth, never shown to the learner
+  Observation observation;
+};
+
+std::vector<SimulatedModel> SimulateModels(const ClusteringSimulationOptions& options);
+
+// The state of a memory against the ground truth, with the thesis's counts (Figure 6.15).
+struct ClusteringCounts {
+  int clusters = 0;
+  int correct = 0;     // two or more models, all of one object
+  int corrupted = 0;   // models of more than one object
+  int duplicates = 0;  // uncorrupted clusters of an object beyond its first
+  int singletons = 0;  // one model
+  int learned = 0;     // objects with at least one correct cluster
+  std::size_t models = 0, edges = 0;  // what the memory holds
+};
+// The true objects behind each model id: one for a learned model, several for a union of
+// models of different objects.
+using ModelObjects = std::map<ModelId, std::set<int>>;
+// Records one learning step's provenance: the candidate's object, and unions.
+void TrackProvenance(const LearnResult& result, int object, ModelObjects& objects);
+ClusteringCounts CountClusters(const ClusterMemory& memory, const ModelObjects& objects);
+
+}  // namespace semap::eval
+
+#endif  // SEMAP_EVAL_CLUSTERING_SIMULATION_H_
