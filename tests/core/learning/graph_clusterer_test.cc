@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/learning/sequential_clusterer.h"
+#include "eval/clustering_simulation.h"
 
 namespace semap {
 namespace {
@@ -153,6 +154,63 @@ TEST(SequentialClusterer, JoinsTheBestClusterAboveTheThresholdElseStartsOne) {
   EXPECT_EQ(learner.memory().clusters().size(), 2u);
   EXPECT_EQ(learner.memory().clusters().at(a.cluster).members.size(), 2u);
 }
+
+}  // namespace
+}  // namespace semap
+
+namespace semap {
+namespace {
+
+// Checks the memory's invariants; returns the first broken one, or "".
+std::string BrokenInvariant(const ClusterMemory& memory, const GraphClusterer::Options& options) {
+  std::size_t singletons = 0;
+  for (const auto& [id, cluster] : memory.clusters()) {
+    if (cluster.members.size() > options.max_models_per_cluster) return "cluster " + std::to_string(id) + " too big";
+    singletons += cluster.members.size() == 1;
+    MergedModel expected;
+    for (ModelId m : cluster.members) expected.Add(memory.model(m).graph);
+    if (!(expected == cluster.merged)) return "cluster " + std::to_string(id) + "'s merged model is not its union";
+    // A cluster is a connected component: its members reach each other and nothing else.
+    const std::vector<std::set<ModelId>> components = memory.Components({*cluster.members.begin()});
+    if (components.size() != 1 || components[0] != cluster.members) return "cluster " + std::to_string(id) + " is no component";
+  }
+  if (singletons > options.max_singletons) return "too many singletons";
+  std::size_t clustered = 0;
+  for (const auto& [id, model] : memory.models()) {
+    if (memory.Edges(id).size() > options.max_edges_per_model) return "model " + std::to_string(id) + " has too many edges";
+    for (const auto& [n, w] : memory.Edges(id)) {
+      if (!memory.HasModel(n) || memory.Edges(n).at(id) != w) return "edge " + std::to_string(id) + " is not symmetric";
+    }
+    clustered += memory.ClusterOf(id) != 0;
+  }
+  if (clustered != memory.models().size()) return "a model is in no cluster";
+  return "";
+}
+
+class LongRandomRun : public ::testing::TestWithParam<bool> {};
+
+TEST_P(LongRandomRun, KeepsEveryInvariantAfterEveryStepAndRepeatsExactly) {
+  eval::ClusteringSimulationOptions simulation;
+  simulation.objects = 12;
+  simulation.models = 600;
+  simulation.seed = 5;
+  const std::vector<eval::SimulatedModel> models = eval::SimulateModels(simulation);
+  GraphClusterer::Options options;
+  options.consolidate = GetParam();
+  options.max_singletons = 10;  // reached early, so that singleton reduction runs
+  GraphClusterer learner(options), again(options);
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    learner.Learn(models[i].observation);
+    const std::string broken = BrokenInvariant(learner.memory(), options);
+    ASSERT_EQ(broken, "") << "after step " << i + 1;
+  }
+  for (const eval::SimulatedModel& m : models) again.Learn(m.observation);
+  EXPECT_TRUE(learner.memory() == again.memory()) << "the same models in the same order gave another memory";
+  EXPECT_GT(learner.memory().clusters().size(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(LiteralAndConsolidating, LongRandomRun, ::testing::Bool(),
+                         [](const auto& param_info) { return param_info.param ? "Consolidating" : "Literal"; });
 
 }  // namespace
 }  // namespace semap
