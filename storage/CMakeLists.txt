@@ -6,6 +6,8 @@ add_library(semap_storage STATIC
   site_repository.cc
   map_tile_repository.cc
   dictionary_repository.cc
+  graph_codec.cc
+  learner_repository.cc
 )
 target_include_directories(semap_storage PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_storage PUBLIC semap_core SQLite::SQLite3 absl::status absl::statusor)

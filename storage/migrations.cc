@@ -125,6 +125,23 @@ CREATE INDEX sightings_by_observation ON sightings (observation_id);
 CREATE INDEX labels_by_label ON labels (label);
 )sql";
 
+// The learner's memory (thesis 6.3.3) in the v1 tables: each observation row is a model
+// of the per-site memory, each object row a cluster, with the learner's own ids, and the
+// ids it continues from.
+constexpr absl::string_view kSchemaV3 = R"sql(
+ALTER TABLE observations ADD COLUMN model_id INTEGER;
+ALTER TABLE observations ADD COLUMN length REAL NOT NULL DEFAULT 0;
+CREATE UNIQUE INDEX observations_by_model ON observations (site_id, model_id);
+ALTER TABLE objects ADD COLUMN cluster_id INTEGER;
+CREATE UNIQUE INDEX objects_by_cluster ON objects (site_id, cluster_id);
+CREATE TABLE learner_state (
+  site_id         TEXT PRIMARY KEY REFERENCES sites (site_id) ON DELETE CASCADE,
+  clusterer       TEXT NOT NULL,
+  next_model_id   INTEGER NOT NULL,
+  next_cluster_id INTEGER NOT NULL
+) STRICT;
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -136,6 +153,7 @@ const std::vector<Migration>& AllMigrations() {
       {1, "sites, sessions, map tiles, dictionaries, observations, objects, labels, sightings",
        kSchemaV1},
       {2, "indexes for per-site look-ups and cascading deletes", kSchemaV2},
+      {3, "the learner's model and cluster ids, and where it continues from", kSchemaV3},
   };
   return kMigrations;
 }

@@ -51,7 +51,8 @@ semap_test(core_test
 semap_test(storage_test
   SOURCES storage/database_test.cc storage/site_repository_test.cc
           storage/map_tile_repository_test.cc storage/dictionary_repository_test.cc
-  LIBS semap_storage semap_sim SQLite::SQLite3)
+          storage/learner_repository_test.cc
+  LIBS semap_storage semap_sim semap_eval SQLite::SQLite3)
 
 semap_test(server_test
   SOURCES server/server_options_test.cc server/site_registry_test.cc

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "absl/status/status.h"
@@ -21,6 +22,10 @@ using ClusterId = uint64_t;
 struct Observation {
   GraphOfViews graph;
   double length = 0.0;
+  // Where it came from, when the server learns it (kept, not used by the learners).
+  std::string session_id;
+  uint64_t track_id = 0;
+  double started_at = 0.0, ended_at = 0.0;
 };
 
 struct Cluster {

@@ -123,8 +123,11 @@ void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters) {
 }
 
 ModelId GraphClusterer::MergeModels(ModelId a, ModelId b, std::set<ModelId>& touched) {
-  Observation united{Union(memory_.model(a).graph, memory_.model(b).graph),
-                     memory_.model(a).length + memory_.model(b).length};
+  Observation united;
+  united.graph = Union(memory_.model(a).graph, memory_.model(b).graph);
+  united.length = memory_.model(a).length + memory_.model(b).length;
+  united.started_at = std::min(memory_.model(a).started_at, memory_.model(b).started_at);
+  united.ended_at = std::max(memory_.model(a).ended_at, memory_.model(b).ended_at);
   std::set<ModelId> neighbours;
   for (ModelId m : {a, b}) {
     for (const auto& [n, w] : memory_.Edges(m)) {

@@ -61,8 +61,9 @@ TEST(Database, MigratesForwardStepByStep) {
   }
   absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(dir.File("old.db"));
   ASSERT_TRUE(db.ok()) << db.status();
-  EXPECT_EQ(*SchemaVersion(**db), 2);
+  EXPECT_EQ(*SchemaVersion(**db), 3);
   EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'sightings_by_object'"), "1");
+  EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'learner_state'"), "1");
   EXPECT_EQ(*QueryText(**db, "SELECT site_id FROM sites"), "kept");
 }
 

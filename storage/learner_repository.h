@@ -1,0 +1,42 @@
+#ifndef SEMAP_STORAGE_LEARNER_REPOSITORY_H_
+#define SEMAP_STORAGE_LEARNER_REPOSITORY_H_
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "core/learning/cluster_memory.h"
+#include "storage/database.h"
+
+namespace semap::storage {
+
+// A site's learner memory (thesis 6.3.3): models as observations, clusters as objects,
+// the similarity edges, and the ids the learner continues from. A save after each
+// learning step, in one transaction, makes a restarted learner continue exactly where it
+// stopped.
+class LearnerRepository {
+ public:
+  explicit LearnerRepository(Database& db) : db_(db) {}
+
+  // Writes the memory's state: new models are inserted and models it dropped deleted
+  // (their edges and memberships go with them); clusters are kept by id, so the names
+  // people gave objects stay; edges and memberships are rewritten. `clusterer` names the
+  // learner, which a load checks.
+  absl::Status Save(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory, double now);
+
+  // The stored memory (empty, with `clusterer` unset, if the site never learned). Any
+  // inconsistency is DATA_LOSS naming it.
+  struct Loaded {
+    std::string clusterer;
+    ClusterMemory memory;
+  };
+  absl::StatusOr<Loaded> Load(absl::string_view site_id);
+
+ private:
+  Database& db_;
+};
+
+}  // namespace semap::storage
+
+#endif  // SEMAP_STORAGE_LEARNER_REPOSITORY_H_

@@ -1,0 +1,130 @@
+// The learner's memory through SQLite: saved after every step, a restarted learner ends
+// exactly where an uninterrupted one does.
+
+#include "storage/learner_repository.h"
+
+#include <gtest/gtest.h>
+
+#include "core/learning/graph_clusterer.h"
+#include "eval/clustering_simulation.h"
+#include "storage/site_repository.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::storage {
+namespace {
+
+std::vector<eval::SimulatedModel> Models(int n) {
+  eval::ClusteringSimulationOptions options;
+  options.objects = 8;
+  options.models = n;
+  options.seed = 3;
+  return eval::SimulateModels(options);
+}
+
+GraphClusterer::Options Learner() {
+  GraphClusterer::Options options;
+  options.consolidate = true;
+  options.max_singletons = 8;
+  return options;
+}
+
+std::unique_ptr<Database> Open(const std::string& path) {
+  auto db = Database::Open(path);
+  EXPECT_TRUE(db.ok()) << db.status();
+  return std::move(*db);
+}
+
+TEST(LearnerRepository, AResumedLearnerEndsInTheSameStateAsAnUninterruptedOne) {
+  const std::vector<eval::SimulatedModel> models = Models(240);
+  ::semap::testing::TempDir dir;
+  const std::string path = dir.File("semap.db");
+  {
+    auto db = Open(path);
+    ASSERT_TRUE(SiteRepository(*db).Create({"lab", "", 0.05, 0}).ok());
+  }
+  GraphClusterer uninterrupted(Learner());
+  for (const auto& m : models) uninterrupted.Learn(m.observation);
+
+  {
+    auto db = Open(path);
+    LearnerRepository repo(*db);
+    GraphClusterer learner(Learner());
+    for (std::size_t i = 0; i < 150; ++i) {
+      learner.Learn(models[i].observation);
+      ASSERT_TRUE(repo.Save("lab", "graph", learner.memory(), 1.0).ok()) << "step " << i;
+    }
+  }  // the process "stops"
+  auto db = Open(path);
+  LearnerRepository repo(*db);
+  absl::StatusOr<LearnerRepository::Loaded> loaded = repo.Load("lab");
+  ASSERT_TRUE(loaded.ok()) << loaded.status();
+  EXPECT_EQ(loaded->clusterer, "graph");
+  GraphClusterer resumed(Learner());
+  resumed.mutable_memory() = std::move(loaded->memory);
+  for (std::size_t i = 150; i < models.size(); ++i) {
+    resumed.Learn(models[i].observation);
+    ASSERT_TRUE(repo.Save("lab", "graph", resumed.memory(), 2.0).ok());
+  }
+  EXPECT_TRUE(resumed.memory() == uninterrupted.memory());
+  EXPECT_GT(resumed.memory().clusters().size(), 2u);
+  EXPECT_GT(resumed.memory().EdgeCount(), 0u);
+  // And what is stored is that state.
+  absl::StatusOr<LearnerRepository::Loaded> final = repo.Load("lab");
+  ASSERT_TRUE(final.ok()) << final.status();
+  EXPECT_TRUE(final->memory == uninterrupted.memory());
+}
+
+TEST(LearnerRepository, AnEmptySiteLoadsEmptyAndObjectsKeepTheirNamesAcrossSaves) {
+  auto opened = Database::OpenInMemory();
+  ASSERT_TRUE(opened.ok());
+  Database& db = **opened;
+  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  LearnerRepository repo(db);
+  absl::StatusOr<LearnerRepository::Loaded> empty = repo.Load("lab");
+  ASSERT_TRUE(empty.ok());
+  EXPECT_TRUE(empty->clusterer.empty());
+  EXPECT_TRUE(empty->memory.models().empty());
+
+  GraphClusterer learner(Learner());
+  const std::vector<eval::SimulatedModel> models = Models(60);
+  const LearnResult first = learner.Learn(models[0].observation);
+  ASSERT_TRUE(repo.Save("lab", "graph", learner.memory(), 1.0).ok());
+  ASSERT_TRUE(db.WriteTransaction([&] {
+    return db.Execute(absl::StrCat("INSERT INTO labels SELECT object_id, 'trash bin', 0 FROM objects WHERE cluster_id = ",
+                                   first.cluster));
+  }).ok());
+  for (std::size_t i = 1; i < models.size(); ++i) {
+    learner.Learn(models[i].observation);
+    ASSERT_TRUE(repo.Save("lab", "graph", learner.memory(), 1.0).ok());
+  }
+  int labels = -1;
+  ASSERT_TRUE(db.ReadTransaction([&]() -> absl::Status {
+    absl::StatusOr<Statement> count = db.Prepare("SELECT COUNT(*) FROM labels");
+    if (!count.ok()) return count.status();
+    absl::StatusOr<bool> row = count->Step();
+    if (!row.ok()) return row.status();
+    labels = static_cast<int>(count->ColumnInt(0));
+    return absl::OkStatus();
+  }).ok());
+  // The label lives as long as its cluster does.
+  EXPECT_EQ(labels, learner.memory().clusters().contains(first.cluster) ? 1 : 0);
+}
+
+TEST(LearnerRepository, ACorruptModelIsReportedAsDataLoss) {
+  auto opened = Database::OpenInMemory();
+  ASSERT_TRUE(opened.ok());
+  Database& db = **opened;
+  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  LearnerRepository repo(db);
+  GraphClusterer learner(Learner());
+  for (const auto& m : Models(20)) learner.Learn(m.observation);
+  ASSERT_TRUE(repo.Save("lab", "graph", learner.memory(), 1.0).ok());
+  ASSERT_TRUE(db.WriteTransaction([&] { return db.Execute("UPDATE observations SET model = x'00010203'"); }).ok());
+  absl::StatusOr<LearnerRepository::Loaded> loaded = repo.Load("lab");
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.status().code(), absl::StatusCode::kDataLoss);
+  EXPECT_NE(loaded.status().message().find("model"), std::string::npos) << loaded.status();
+}
+
+}  // namespace
+}  // namespace semap::storage
