@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iostream>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -80,6 +81,9 @@ struct Totals {
   int reconnects = 0;
   // Tracks the server ended, and those that came with a graph-of-views model.
   uint64_t tracks_ended = 0, models = 0, model_nodes = 0, model_edges = 0;
+  // Learning steps the server reported, and the learned objects they named.
+  uint64_t learned = 0, discarded = 0;
+  std::set<uint64_t> objects;
 };
 
 class Progress {
@@ -144,6 +148,14 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
     };
     auto on_event = [&](const semap::v1::PerceptionEvent& event) {
       if (event.has_frame_accepted()) ++accepted;
+      if (event.has_recognition()) {
+        ++totals.learned;
+        if (event.recognition().kept()) {
+          totals.objects.insert(event.recognition().object_id());
+        } else {
+          ++totals.discarded;
+        }
+      }
       if (event.has_track_ended()) {
         ++totals.tracks_ended;
         if (event.track_ended().model_nodes() > 0) {
@@ -188,6 +200,10 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
                 << totals.model_edges / totals.models << " edges)";
     }
     std::cout << std::endl;
+  }
+  if (totals.learned > 0) {
+    std::cout << "semap-agent: " << totals.learned << " observations learned (" << totals.discarded
+              << " added nothing new), into " << totals.objects.size() << " learned objects" << std::endl;
   }
   return totals.rejected == 0 ? 0 : 1;
 }

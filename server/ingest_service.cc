@@ -55,6 +55,18 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
     }
     events.push_back(std::move(event));
   }
+  // After the track ends, what learning made of it.
+  for (const auto& [track_id, learned] : frame.learned) {
+    v1::PerceptionEvent event;
+    v1::Recognition* r = event.mutable_recognition();
+    r->set_track_id(track_id);
+    r->set_object_id(learned.cluster);
+    r->set_score(learned.score);
+    r->set_is_new(learned.is_new);
+    r->set_recognised_object_id(learned.recognised);
+    r->set_kept(learned.kept);
+    events.push_back(std::move(event));
+  }
   return events;
 }
 

@@ -7,13 +7,20 @@
 #include "core/sensors/frame_validation.h"
 
 namespace semap::server {
+namespace {
+// The name the learner's state is stored under: a site learned by another variant is
+// refused at load rather than continued with other rules.
+std::string LearnerName(const GraphClusterer::Options& options) {
+  return options.consolidate ? "graph-consolidating" : "graph";
+}
+}  // namespace
 
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 SiteRegistry::SiteRegistry(storage::Database& db, const Options& options)
-    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db), dictionaries_repo_(db) {}
+    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db), dictionaries_repo_(db), learner_repo_(db) {}
 
 absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& site_id,
                                                              const std::string& display_name,
@@ -74,6 +81,13 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
       return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "': ", restored.message()));
     }
   }
+  absl::StatusOr<storage::LearnerRepository::Loaded> learner = learner_repo_.Load(site_id);
+  if (!learner.ok()) return learner.status();
+  if (!learner->clusterer.empty() && learner->clusterer != LearnerName(options_.pipeline.learner)) {
+    return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "' was learned by '", learner->clusterer,
+                                                      "'; this server learns with '", LearnerName(options_.pipeline.learner), "'"));
+  }
+  site->pipeline->RestoreLearner(std::move(learner->memory));
   absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site_id);
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
@@ -95,7 +109,10 @@ absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
   }
   absl::StatusOr<FrameResult> result = site.pipeline->ProcessFrame(frame, UnixNow());
   if (!result.ok()) return result.status();
-  if (++site.frames_since_flush >= options_.flush_every_frames) {
+  // A learning step is stored at once, with everything the frames before it changed, so
+  // that what is durable stays consistent (thesis 6.3.3 learning is not idempotent).
+  if (!result->learned.empty()) site.learner_dirty = true;
+  if (++site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty) {
     if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
       // The frame is applied in memory and stays dirty, so the next flush retries it; the
       // robot sees durable_sequence stand still meanwhile.
@@ -132,17 +149,23 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   const std::vector<OnlineDictionary*> dictionaries = site.pipeline->vocabulary().dictionaries();
   bool new_words = false;
   for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
-  if (tiles.empty() && sessions.empty() && !new_words) return absl::OkStatus();
+  if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty) return absl::OkStatus();
   const std::string& site_id = site.record.site_id;
   absl::Status stored = db_.WriteTransaction([&]() -> absl::Status {
     if (absl::Status s = tiles_repo_.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
     for (const OnlineDictionary* d : dictionaries) {
       if (absl::Status s = dictionaries_repo_.Save(site_id, *d); !s.ok()) return s;
     }
+    if (site.learner_dirty) {
+      if (absl::Status s = learner_repo_.Save(site_id, LearnerName(options_.pipeline.learner), site.pipeline->learner_memory(), UnixNow()); !s.ok()) {
+        return s;
+      }
+    }
     return sites_repo_.SaveSessions(site_id, sessions);
   });
   if (!stored.ok()) return stored;
   for (OnlineDictionary* d : dictionaries) d->MarkStored();
+  site.learner_dirty = false;
   grid.ClearDirtyTiles();
   site.pipeline->ClearDirtySessions();
   for (const SessionRecord& session : sessions) site.durable[session.session_id] = session.last_sequence;

@@ -12,6 +12,7 @@
 #include "core/pipeline/site_pipeline.h"
 #include "storage/database.h"
 #include "storage/dictionary_repository.h"
+#include "storage/learner_repository.h"
 #include "storage/map_tile_repository.h"
 #include "storage/site_repository.h"
 
@@ -75,6 +76,7 @@ class SiteRegistry {
     std::unique_ptr<SitePipeline> pipeline;       // guarded by mutex
     std::map<std::string, uint64_t> durable;      // guarded by mutex: session -> stored seq
     int frames_since_flush = 0;                   // guarded by mutex
+    bool learner_dirty = false;                   // guarded by mutex: learned since stored
     bool deleted = false;                         // guarded by mutex
   };
 
@@ -86,6 +88,7 @@ class SiteRegistry {
   storage::SiteRepository sites_repo_;
   storage::MapTileRepository tiles_repo_;
   storage::DictionaryRepository dictionaries_repo_;
+  storage::LearnerRepository learner_repo_;
   std::mutex mutex_;                                   // guards loaded_
   std::map<std::string, std::shared_ptr<Site>> loaded_;
 };

@@ -36,7 +36,8 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       distance_field_(options.distance_field),
       novelty_(options.novelty),
       segmenter_(options.segmenter),
-      vocabulary_(options.vocabulary) {}
+      vocabulary_(options.vocabulary),
+      learner_(options.learner) {}
 
 void SitePipeline::CountRejection(const std::string& session_id) {
   auto it = sessions_.find(session_id);
@@ -137,7 +138,20 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     perception.modeller.AddView(id, vocabulary_.Learn(outline), centroid(outline));
   }
   for (const Track& ended : update.ended) {
-    if (std::optional<TrackModel> model = perception.modeller.Finish(ended.id)) result.models_ended.push_back(std::move(*model));
+    std::optional<TrackModel> model = perception.modeller.Finish(ended.id);
+    if (!model) continue;
+    // One learning step per ended track (thesis Algorithm 8).
+    if (model->views >= options_.min_views_to_learn) {
+      Observation observation;
+      observation.graph = model->graph;
+      observation.length = model->views;
+      observation.session_id = frame.session_id;
+      observation.track_id = ended.id;
+      observation.started_at = ended.views.empty() ? ended.last_time : ended.views.front().time;
+      observation.ended_at = ended.last_time;
+      result.learned.emplace_back(ended.id, learner_.Learn(observation));
+    }
+    result.models_ended.push_back(std::move(*model));
   }
   result.tracks_started = std::move(update.started);
   result.tracks_ended = std::move(update.ended);

@@ -17,6 +17,7 @@
 #include "core/perception/novelty_detector.h"
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
+#include "core/learning/graph_clusterer.h"
 #include "core/recognition/laser_vocabulary.h"
 #include "core/recognition/track_modeller.h"
 #include "core/sensors/frame_validation.h"
@@ -63,6 +64,8 @@ struct FrameResult {
   std::vector<uint64_t> tracks_started;
   std::vector<Track> tracks_ended;
   std::vector<TrackModel> models_ended;  // the graph-of-views of each ended track that had one
+  // What learning made of each ended track's model, by track id.
+  std::vector<std::pair<uint64_t, LearnResult>> learned;
 };
 
 // The per-site processing of frames, in arrival order: one instance per site, called by
@@ -79,6 +82,14 @@ class SitePipeline {
     Localiser::Options localiser;
     LaserVocabulary::Options vocabulary;
     TrackModeller::Options modeller;
+    // The object learner. The service consolidates (docs/results.md: the literal
+    // algorithm keeps several clusters per object and a memory that keeps growing).
+    GraphClusterer::Options learner = [] {
+      GraphClusterer::Options o;
+      o.consolidate = true;
+      return o;
+    }();
+    int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     FrameLimits limits;
   };
 
@@ -104,6 +115,9 @@ class SitePipeline {
   // The site's laser dictionaries: to persist and restore.
   LaserVocabulary& vocabulary() { return vocabulary_; }
   const LaserVocabulary& vocabulary() const { return vocabulary_; }
+  // The object learner's memory: to persist and restore.
+  const ClusterMemory& learner_memory() const { return learner_.memory(); }
+  void RestoreLearner(ClusterMemory memory) { learner_.mutable_memory() = std::move(memory); }
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 
@@ -121,6 +135,7 @@ class SitePipeline {
   NoveltyDetector novelty_;
   ScanSegmenter segmenter_;
   LaserVocabulary vocabulary_;  // shared by the sessions: a word means one thing site-wide
+  GraphClusterer learner_;
   // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
   struct SessionPerception {
     explicit SessionPerception(const Options& options)

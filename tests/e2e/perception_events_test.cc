@@ -37,7 +37,8 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   }
   const Exchange second = StreamAll(client, days[1]);
   ASSERT_EQ(second.summary.frames_accepted, days[1].size());
-  int localised = 0, novelty = 0, ended = 0, modelled = 0;
+  int localised = 0, novelty = 0, ended = 0, modelled = 0, recognitions = 0;
+  std::set<uint64_t> ended_tracks, objects;
   std::set<uint64_t> announced, used;
   for (const v1::PerceptionEvent& e : second.events) {
     if (e.has_frame_accepted() && e.frame_accepted().source() == v1::LOCALISATION_SOURCE_LOCALISED) {
@@ -52,6 +53,18 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
       novelty += e.detection().source() == "novelty";
       EXPECT_GT(e.detection().points_size(), 0);
     }
+    if (e.has_track_ended()) ended_tracks.insert(e.track_ended().track_id());
+    if (e.has_recognition()) {
+      // Learning follows the track's end, one step per track.
+      ++recognitions;
+      EXPECT_TRUE(ended_tracks.contains(e.recognition().track_id())) << "track " << e.recognition().track_id();
+      EXPECT_GE(e.recognition().score(), 0.0);
+      EXPECT_LE(e.recognition().score(), 1.0);
+      if (e.recognition().kept()) {
+        EXPECT_GT(e.recognition().object_id(), 0u);
+        objects.insert(e.recognition().object_id());
+      }
+    }
     if (e.has_track_ended() && e.track_ended().views() >= 20) {
       ++ended;
       // A long track carries its graph-of-views: laser words as nodes, joined by edges.
@@ -64,6 +77,9 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   EXPECT_GE(used.size(), 5u);
   EXPECT_GE(ended, 5);
   EXPECT_GE(modelled, 0.9 * ended) << modelled << " of " << ended << " long tracks reported a model";
+  EXPECT_GE(recognitions, ended) << "every long track should have been learned";
+  EXPECT_GE(objects.size(), 2u);
+  EXPECT_LT(objects.size(), static_cast<std::size_t>(recognitions)) << "learning should group some observations";
 }
 
 }  // namespace

@@ -64,7 +64,7 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
   }).ok());
 }
 
-TEST(SiteRegistry, StoresTheSitesDictionariesAndRestoresThemWordForWord) {
+TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
   auto db = storage::Database::OpenInMemory();
   ASSERT_TRUE(db.ok());
   SiteRegistry::Options options;
@@ -82,7 +82,9 @@ TEST(SiteRegistry, StoresTheSitesDictionariesAndRestoresThemWordForWord) {
   }
   ASSERT_TRUE(registry.Flush("sim").ok());
   std::vector<std::vector<std::vector<float>>> words;  // per dictionary, per word
+  ClusterMemory learned;
   ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    learned = p.learner_memory();
     for (const OnlineDictionary* d : p.vocabulary().dictionaries()) {
       auto& copy = words.emplace_back();
       for (std::size_t w = 0; w < d->size(); ++w) copy.push_back(d->word(static_cast<int32_t>(w)));
@@ -92,8 +94,10 @@ TEST(SiteRegistry, StoresTheSitesDictionariesAndRestoresThemWordForWord) {
   ASSERT_EQ(words.size(), 2u);
   EXPECT_GT(words[0].size(), 3u) << "the exploration's tracks should have made TLD words";
   EXPECT_GT(words[1].size(), 3u) << "...and size words";
+  EXPECT_GT(learned.models().size(), 2u) << "the exploration's ended tracks should have been learned";
   SiteRegistry reopened(**db, options);
   ASSERT_TRUE(reopened.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    EXPECT_TRUE(p.learner_memory() == learned) << "the learner's memory did not come back as it was";
     const std::vector<const OnlineDictionary*> restored = p.vocabulary().dictionaries();
     for (std::size_t k = 0; k < restored.size(); ++k) {
       EXPECT_EQ(restored[k]->size(), words[k].size());
