@@ -11,3 +11,4 @@ semap_bench(storage_bench SOURCES storage/map_tile_bench.cc LIBS semap_storage s
 semap_bench(sim_bench SOURCES sim/simulator_bench.cc LIBS semap_sim)
 semap_bench(perception_bench SOURCES perception/perception_bench.cc LIBS semap_core semap_sim)
 semap_bench(recognition_bench SOURCES recognition/recognition_bench.cc LIBS semap_core semap_eval)
+semap_bench(learning_bench SOURCES learning/learning_bench.cc LIBS semap_core semap_eval)

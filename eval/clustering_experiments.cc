@@ -223,17 +223,26 @@ ExperimentOutput ClusteringOnApproachRuns(const std::vector<DescribedRun>& appro
     }
   }
   SequentialClusterer sequential(SequentialClusterer::Options{best_threshold});
-  GraphClusterer graph_learner(graph);
+  GraphClusterer::Options literal = graph, consolidating = graph;
+  literal.consolidate = false;
+  consolidating.consolidate = true;
+  GraphClusterer graph_learner(literal), consolidating_learner(consolidating);
   const Run sequential_run = Learn(sequential, models, 5);
   const Run graph_run = Learn(graph_learner, models, 5);
+  const Run consolidating_run = Learn(consolidating_learner, models, 5);
   add_row("sequential_chosen", absl::StrCat(best_threshold), sequential_run);
   add_row("graph", "", graph_run);
+  add_row("graph_consolidating", "", consolidating_run);
   out.curves.push_back(EvolutionCurves(absl::StrCat("sequential clustering (threshold ", best_threshold, ")"), sequential_run));
-  out.curves.push_back(EvolutionCurves("graph clustering", graph_run));
+  out.curves.push_back(EvolutionCurves("graph clustering as the thesis writes it", graph_run));
+  out.curves.push_back(EvolutionCurves("graph clustering, consolidating", consolidating_run));
   out.confusions.push_back(matrix(absl::StrCat("sequential clustering (threshold ", best_threshold, "): clusters by size"),
                                   sequential.memory(), sequential_run.object_of));
   out.confusions.push_back(matrix("graph clustering: clusters by size", graph_learner.memory(), graph_run.object_of));
+  out.confusions.push_back(matrix("consolidating graph clustering: clusters by size", consolidating_learner.memory(),
+                                  consolidating_run.object_of));
   Headline(out, "approach_graph", graph_run);
+  Headline(out, "approach_graph_consolidating", consolidating_run);
   Headline(out, "approach_sequential", sequential_run);
   out.headline["approach_models"] = static_cast<double>(models.size());
   out.headline["approach_objects"] = static_cast<double>(labels.size());

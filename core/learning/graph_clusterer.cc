@@ -35,7 +35,7 @@ void GraphClusterer::FilterEdges(ModelId m, std::set<ModelId>& touched) {
   touched.insert(m);
 }
 
-bool GraphClusterer::UpdateSimilarityGraph(ModelId g, const std::set<ModelId>& compared, std::set<ModelId>& touched) {
+bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared, std::set<ModelId>& touched) {
   touched.insert(g);
   for (ModelId m : compared) {
     if (m == g || !memory_.HasModel(m)) continue;

@@ -50,8 +50,8 @@ class GraphClusterer : public Clusterer {
   // Algorithm 5: links model g (already in memory) to the compared models it is similar
   // to, discarding g (returns false) when it is wholly included in one of them, or a
   // compared model wholly included in g. Every model whose edges changed is added to
-  // `touched`.
-  bool UpdateSimilarityGraph(ModelId g, const std::set<ModelId>& compared, std::set<ModelId>& touched);
+  // `touched`. `compared` is a copy: the models it names may leave memory meanwhile.
+  bool UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared, std::set<ModelId>& touched);
   // Algorithm 5's FILTER_EDGES: drops the model's weakest edges down to the limit.
   void FilterEdges(ModelId m, std::set<ModelId>& touched);
   // Algorithm 6 on each given cluster: cut the weakest edge of a cluster over the limit

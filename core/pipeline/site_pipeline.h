@@ -82,13 +82,10 @@ class SitePipeline {
     Localiser::Options localiser;
     LaserVocabulary::Options vocabulary;
     TrackModeller::Options modeller;
-    // The object learner. The service consolidates (docs/results.md: the literal
-    // algorithm keeps several clusters per object and a memory that keeps growing).
-    GraphClusterer::Options learner = [] {
-      GraphClusterer::Options o;
-      o.consolidate = true;
-      return o;
-    }();
+    // The object learner: graph clustering as the thesis writes it. On the simulator's
+    // approach runs it learns 22 of 23 objects with one corrupted cluster, where the
+    // consolidating variant corrupts most (docs/results.md).
+    GraphClusterer::Options learner;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     FrameLimits limits;
   };
