@@ -61,12 +61,50 @@ TEST(SemapEval, ASmallRecognitionRunWritesTablesFiguresAndAJsonLine) {
   EXPECT_GT(JsonNumber(json, "approach_views"), 100) << json;
 }
 
+TEST(SemapEval, ClusteringSimWritesTheEvolutionOfBothLearnersAndLearnsTheObjects) {
+  TempDir dir;
+  const std::string out = dir.File("eval");
+  const auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"clustering-sim", "--out", out, "--models", "400",
+                                                             "--sweep-objects", "none"});
+  ASSERT_EQ(code, 0) << output;
+  for (const char* file : {"clustering_sim_evolution.csv", "clustering_sim_evolution_1.png",
+                           "clustering_sim_evolution_2.png", "clustering_sim_evolution_3.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  const std::string json = LastLine(output);
+  // Graph clustering as written never corrupts this simulation and learns all 10 objects
+  // (it keeps duplicates: docs/results.md).
+  EXPECT_EQ(JsonNumber(json, "graph_learned"), 10) << json;
+  EXPECT_EQ(JsonNumber(json, "graph_corrupted"), 0) << json;
+  EXPECT_LE(JsonNumber(json, "graph_models_kept"), 400) << json;
+  EXPECT_EQ(JsonNumber(json, "sequential_models_kept"), 400) << json;  // it never forgets
+}
+
+TEST(SemapEval, ClusteringComparesTheLearnersOnApproachRunsWithLabelByClusterMatrices) {
+  TempDir dir;
+  const std::string out = dir.File("eval");
+  const auto [code, output] =
+      RunProgram(SEMAP_EVAL_BINARY, {"clustering", "--out", out, "--objects", "box_small,bin_round,armchair_red,luggage",
+                                     "--approach-runs", "4", "--laser-rate", "5"});
+  ASSERT_EQ(code, 0) << output;
+  for (const char* file : {"clustering_approach.csv", "clustering_approach_1.png", "clustering_approach_2.png",
+                           "clustering_approach_3.png"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  const std::string json = LastLine(output);
+  EXPECT_EQ(JsonNumber(json, "approach_objects"), 4) << json;
+  EXPECT_EQ(JsonNumber(json, "approach_models"), 16) << json;
+  // Four clearly different objects: graph clustering learns at least three of them.
+  EXPECT_GE(JsonNumber(json, "approach_graph_learned"), 3) << json;
+}
+
 TEST(SemapEval, RefusesBadUsageNamingTheProblem) {
   auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--trials", "0"});
   EXPECT_EQ(code, 2);
   EXPECT_NE(output.find("--trials"), std::string::npos) << output;
-  std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"clustering"});
+  std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"astrology"});
   EXPECT_EQ(code, 2);
+  EXPECT_NE(output.find("clustering-sim"), std::string::npos) << output;  // names the suites
   std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--objects", "unicorn", "--experiments", "c"});
   EXPECT_NE(code, 0);
   EXPECT_NE(output.find("unicorn"), std::string::npos) << output;
