@@ -1,5 +1,6 @@
 #include "storage/learner_repository.h"
 
+#include <functional>
 #include <map>
 #include <set>
 
@@ -7,24 +8,42 @@
 #include "storage/graph_codec.h"
 
 namespace semap::storage {
+namespace {
+
+// Steps a prepared, bound statement to its end, handing each row to `row`.
+absl::Status EachRow(Statement& statement, const std::function<absl::Status()>& row) {
+  for (;;) {
+    absl::StatusOr<bool> more = statement.Step();
+    if (!more.ok()) return more.status();
+    if (!*more) return absl::OkStatus();
+    if (absl::Status s = row(); !s.ok()) return s;
+  }
+}
+
+// The site's (learner id -> row id) pairs of a two-column query bound to the site.
+absl::StatusOr<std::map<uint64_t, int64_t>> IdPairs(Database& db, absl::string_view sql, absl::string_view site_id) {
+  absl::StatusOr<Statement> select = db.Prepare(sql);
+  if (!select.ok()) return select.status();
+  select->Bind(1, site_id);
+  std::map<uint64_t, int64_t> pairs;
+  absl::Status status = EachRow(*select, [&] {
+    pairs[static_cast<uint64_t>(select->ColumnInt(0))] = select->ColumnInt(1);
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return pairs;
+}
+
+}  // namespace
 
 absl::Status LearnerRepository::Save(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory,
                                      double now) {
   return db_.WriteTransaction([&]() -> absl::Status {
-    // Models: which the store holds, by the learner's id.
-    std::map<ModelId, int64_t> stored;  // model id -> observation row
-    {
-      absl::StatusOr<Statement> select =
-          db_.Prepare("SELECT model_id, observation_id FROM observations WHERE site_id = ? AND model_id IS NOT NULL");
-      if (!select.ok()) return select.status();
-      select->Bind(1, site_id);
-      for (;;) {
-        absl::StatusOr<bool> row = select->Step();
-        if (!row.ok()) return row.status();
-        if (!*row) break;
-        stored[static_cast<ModelId>(select->ColumnInt(0))] = select->ColumnInt(1);
-      }
-    }
+    // Models: which the store holds, by the learner's id (model id -> observation row).
+    absl::StatusOr<std::map<uint64_t, int64_t>> stored_models = IdPairs(
+        db_, "SELECT model_id, observation_id FROM observations WHERE site_id = ? AND model_id IS NOT NULL", site_id);
+    if (!stored_models.ok()) return stored_models.status();
+    std::map<uint64_t, int64_t>& stored = *stored_models;
     absl::StatusOr<Statement> drop = db_.Prepare("DELETE FROM observations WHERE observation_id = ?");
     if (!drop.ok()) return drop.status();
     for (auto it = stored.begin(); it != stored.end();) {
@@ -76,19 +95,10 @@ absl::Status LearnerRepository::Save(absl::string_view site_id, absl::string_vie
       }
     }
     // Clusters: objects kept by the learner's cluster id.
-    std::map<ClusterId, int64_t> objects;
-    {
-      absl::StatusOr<Statement> select =
-          db_.Prepare("SELECT cluster_id, object_id FROM objects WHERE site_id = ? AND cluster_id IS NOT NULL");
-      if (!select.ok()) return select.status();
-      select->Bind(1, site_id);
-      for (;;) {
-        absl::StatusOr<bool> row = select->Step();
-        if (!row.ok()) return row.status();
-        if (!*row) break;
-        objects[static_cast<ClusterId>(select->ColumnInt(0))] = select->ColumnInt(1);
-      }
-    }
+    absl::StatusOr<std::map<uint64_t, int64_t>> stored_objects = IdPairs(
+        db_, "SELECT cluster_id, object_id FROM objects WHERE site_id = ? AND cluster_id IS NOT NULL", site_id);
+    if (!stored_objects.ok()) return stored_objects.status();
+    const std::map<uint64_t, int64_t>& objects = *stored_objects;
     absl::StatusOr<Statement> drop_object = db_.Prepare("DELETE FROM objects WHERE object_id = ?");
     absl::StatusOr<Statement> new_object =
         db_.Prepare("INSERT INTO objects (site_id, created_at, merged_model, cluster_id) VALUES (?, ?, ?, ?)");
@@ -147,10 +157,7 @@ absl::StatusOr<LearnerRepository::Loaded> LearnerRepository::Load(absl::string_v
         "WHERE site_id = ? AND model_id IS NOT NULL ORDER BY model_id");
     if (!models.ok()) return models.status();
     models->Bind(1, site_id);
-    for (;;) {
-      absl::StatusOr<bool> row = models->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
+    absl::Status read_models = EachRow(*models, [&]() -> absl::Status {
       const auto id = static_cast<ModelId>(models->ColumnInt(1));
       absl::StatusOr<GraphOfViews> graph = DecodeGraph(models->ColumnBlob(2));
       if (!graph.ok()) {
@@ -160,36 +167,36 @@ absl::StatusOr<LearnerRepository::Loaded> LearnerRepository::Load(absl::string_v
                     static_cast<uint64_t>(models->ColumnInt(5)), models->ColumnDouble(6), models->ColumnDouble(7)};
       if (absl::Status s = loaded.memory.RestoreModel(id, std::move(o)); !s.ok()) return s;
       model_of[models->ColumnInt(0)] = id;
-    }
+      return absl::OkStatus();
+    });
+    if (!read_models.ok()) return read_models;
     absl::StatusOr<Statement> edges = db_.Prepare(
         "SELECT from_observation, to_observation, weight FROM similarity_edges WHERE from_observation IN "
         "(SELECT observation_id FROM observations WHERE site_id = ?)");
     if (!edges.ok()) return edges.status();
     edges->Bind(1, site_id);
-    for (;;) {
-      absl::StatusOr<bool> row = edges->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
+    absl::Status read_edges = EachRow(*edges, [&]() -> absl::Status {
       auto a = model_of.find(edges->ColumnInt(0)), b = model_of.find(edges->ColumnInt(1));
       if (a == model_of.end() || b == model_of.end()) {
         return absl::DataLossError(absl::StrCat("site '", site_id, "': a similarity edge joins a non-model observation"));
       }
       loaded.memory.SetEdge(a->second, b->second, edges->ColumnDouble(2));
-    }
+      return absl::OkStatus();
+    });
+    if (!read_edges.ok()) return read_edges;
     absl::StatusOr<Statement> members = db_.Prepare(
         "SELECT o.cluster_id, m.observation_id FROM objects o JOIN object_members m ON m.object_id = o.object_id "
         "WHERE o.site_id = ? AND o.cluster_id IS NOT NULL ORDER BY o.cluster_id");
     if (!members.ok()) return members.status();
     members->Bind(1, site_id);
     std::map<ClusterId, std::set<ModelId>> clusters;
-    for (;;) {
-      absl::StatusOr<bool> row = members->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) break;
+    absl::Status read_members = EachRow(*members, [&]() -> absl::Status {
       auto m = model_of.find(members->ColumnInt(1));
       if (m == model_of.end()) return absl::DataLossError(absl::StrCat("site '", site_id, "': an object holds a non-model"));
       clusters[static_cast<ClusterId>(members->ColumnInt(0))].insert(m->second);
-    }
+      return absl::OkStatus();
+    });
+    if (!read_members.ok()) return read_members;
     for (const auto& [id, set] : clusters) {
       if (absl::Status s = loaded.memory.RestoreCluster(id, set); !s.ok()) {
         return absl::DataLossError(absl::StrCat("site '", site_id, "': ", s.message()));
