@@ -85,6 +85,16 @@ bool ParseCount(const std::string& text, long low, long high, long& out) {
   }
 }
 
+// The graph clusterer's options from the flags; the problem with them, or "".
+std::string GraphOptions(const std::map<std::string, std::string>& values, semap::GraphClusterer::Options& graph) {
+  graph.similarity = values.at("similarity");
+  if (!semap::MakeGraphSimilarity(graph.similarity)) return "unknown --similarity " + graph.similarity;
+  if (!ParseFraction(values.at("consolidate-min"), graph.consolidate_min_similarity)) {
+    return "--consolidate-min must be 0 to 1";
+  }
+  return "";
+}
+
 std::string Json(const std::map<std::string, double>& values) {
   std::string out = "{";
   for (const auto& [key, value] : values) {
@@ -187,11 +197,7 @@ int main(int argc, char** argv) {
     simulation.models = static_cast<int>(models);
     simulation.seed = static_cast<uint64_t>(seed);
     semap::GraphClusterer::Options graph;
-    graph.similarity = values["similarity"];
-    if (!semap::MakeGraphSimilarity(graph.similarity)) return Usage("unknown --similarity " + graph.similarity);
-    if (!ParseFraction(values["consolidate-min"], graph.consolidate_min_similarity)) {
-      return Usage("--consolidate-min must be 0 to 1");
-    }
+    if (std::string problem = GraphOptions(values, graph); !problem.empty()) return Usage(problem);
     std::cerr << "learning " << simulation.models << " simulated models of " << simulation.objects << " objects...\n";
     outputs.push_back(semap::eval::ClusteringEvolution(simulation, graph, semap::SequentialClusterer::Options{}));
     if (!sweep.empty()) {
@@ -200,11 +206,7 @@ int main(int argc, char** argv) {
     }
   } else if (suite == "clustering") {
     semap::GraphClusterer::Options graph;
-    graph.similarity = values["similarity"];
-    if (!semap::MakeGraphSimilarity(graph.similarity)) return Usage("unknown --similarity " + graph.similarity);
-    if (!ParseFraction(values["consolidate-min"], graph.consolidate_min_similarity)) {
-      return Usage("--consolidate-min must be 0 to 1");
-    }
+    if (std::string problem = GraphOptions(values, graph); !problem.empty()) return Usage(problem);
     auto approach = record(semap::sim::ScenarioKind::kApproach, approach_runs,
                            {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
     if (!approach.ok()) return Usage(std::string(approach.status().message()));
