@@ -57,6 +57,8 @@ options:
                        (default: intersection_over_union)
   --consolidate-min F  clustering, clustering-sim: the similarity at which consolidating
                        graph clustering unites two models (default: 0.2)
+  --high-inclusion F   clustering, clustering-sim: the inclusion at which a model counts as
+                       wholly included in another (default: 0.95, the thesis's)
   --help               show this text
 )";
 
@@ -92,6 +94,9 @@ std::string GraphOptions(const std::map<std::string, std::string>& values, semap
   if (!ParseFraction(values.at("consolidate-min"), graph.consolidate_min_similarity)) {
     return "--consolidate-min must be 0 to 1";
   }
+  if (!ParseFraction(values.at("high-inclusion"), graph.high_inclusion_threshold)) {
+    return "--high-inclusion must be 0 to 1";
+  }
   return "";
 }
 
@@ -120,7 +125,7 @@ int main(int argc, char** argv) {
                                                {"resemblance", "0.5"},      {"max-partial", "0.3"},
                                                {"noise", "0.05"},           {"sweep-objects", "10,50,200,1000"},
                                                {"similarity", "intersection_over_union"},
-                                               {"consolidate-min", "0.2"}};
+                                               {"consolidate-min", "0.2"},  {"high-inclusion", "0.95"}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") {
