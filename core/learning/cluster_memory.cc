@@ -23,9 +23,9 @@ void ClusterMemory::RemoveModel(ModelId id) {
   if (const ClusterId c = ClusterOf(id)) {
     Cluster& cluster = clusters_.at(c);
     cluster.members.erase(id);
-    cluster.merged.Remove(it->second.graph);
+    RemoveFromMerged(c, it->second.graph);
     cluster_of_.erase(id);
-    if (cluster.members.empty()) clusters_.erase(c);
+    if (cluster.members.empty()) EraseCluster(c);
   }
   models_.erase(it);
 }
@@ -74,7 +74,7 @@ ClusterId ClusterMemory::NewCluster(const std::set<ModelId>& members) {
 void ClusterMemory::AddToCluster(ClusterId cluster, ModelId model) {
   Cluster& c = clusters_.at(cluster);
   if (!c.members.insert(model).second) return;
-  c.merged.Add(models_.at(model).graph);
+  AddToMerged(cluster, models_.at(model).graph);
   cluster_of_[model] = cluster;
 }
 
@@ -83,12 +83,12 @@ void ClusterMemory::SetMembers(ClusterId cluster, const std::set<ModelId>& membe
   std::vector<ModelId> leaving;
   std::set_difference(c.members.begin(), c.members.end(), members.begin(), members.end(), std::back_inserter(leaving));
   for (ModelId m : leaving) {
-    c.merged.Remove(models_.at(m).graph);
+    RemoveFromMerged(cluster, models_.at(m).graph);
     c.members.erase(m);
     if (ClusterOf(m) == cluster) cluster_of_.erase(m);
   }
   for (ModelId m : members) {
-    if (c.members.insert(m).second) c.merged.Add(models_.at(m).graph);
+    if (c.members.insert(m).second) AddToMerged(cluster, models_.at(m).graph);
     cluster_of_[m] = cluster;
   }
 }
@@ -99,7 +99,7 @@ void ClusterMemory::RemoveCluster(ClusterId cluster) {
   for (ModelId m : it->second.members) {
     if (ClusterOf(m) == cluster) cluster_of_.erase(m);
   }
-  clusters_.erase(it);
+  EraseCluster(cluster);
 }
 
 std::vector<std::set<ModelId>> ClusterMemory::Components(const std::set<ModelId>& seeds) const {
@@ -189,7 +189,7 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
       for (ModelId m : *component) {
         if (const ClusterId c = ClusterOf(m); c && c != id) {
           clusters_.at(c).members.erase(m);
-          clusters_.at(c).merged.Remove(models_.at(m).graph);
+          RemoveFromMerged(c, models_.at(m).graph);
           cluster_of_.erase(m);
         }
       }
@@ -200,6 +200,63 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
     }
   }
   return result;
+}
+
+void ClusterMemory::AddToMerged(ClusterId cluster, const GraphOfViews& graph) {
+  MergedModel& merged = clusters_.at(cluster).merged;
+  for (const Word& n : graph.nodes()) {
+    if (!merged.Contains(n)) node_index_[n].insert(cluster);
+  }
+  for (const WordPair& e : graph.edges()) {
+    if (!merged.Contains(e)) edge_index_[e].insert(cluster);
+  }
+  merged.Add(graph);
+}
+
+namespace {
+
+template <typename Key>
+void Unindex(std::map<Key, std::set<ClusterId>>& index, const Key& key, ClusterId cluster) {
+  auto it = index.find(key);
+  if (it == index.end()) return;
+  it->second.erase(cluster);
+  if (it->second.empty()) index.erase(it);
+}
+
+}  // namespace
+
+void ClusterMemory::RemoveFromMerged(ClusterId cluster, const GraphOfViews& graph) {
+  MergedModel& merged = clusters_.at(cluster).merged;
+  merged.Remove(graph);
+  for (const Word& n : graph.nodes()) {
+    if (!merged.Contains(n)) Unindex(node_index_, n, cluster);
+  }
+  for (const WordPair& e : graph.edges()) {
+    if (!merged.Contains(e)) Unindex(edge_index_, e, cluster);
+  }
+}
+
+void ClusterMemory::EraseCluster(ClusterId cluster) {
+  auto it = clusters_.find(cluster);
+  if (it == clusters_.end()) return;
+  for (const auto& [n, count] : it->second.merged.node_counts()) Unindex(node_index_, n, cluster);
+  for (const auto& [e, count] : it->second.merged.edge_counts()) Unindex(edge_index_, e, cluster);
+  clusters_.erase(it);
+}
+
+std::map<ClusterId, std::size_t> ClusterMemory::SharedCounts(const GraphOfViews& g) const {
+  std::map<ClusterId, std::size_t> shared;
+  for (const Word& n : g.nodes()) {
+    if (auto it = node_index_.find(n); it != node_index_.end()) {
+      for (ClusterId c : it->second) ++shared[c];
+    }
+  }
+  for (const WordPair& e : g.edges()) {
+    if (auto it = edge_index_.find(e); it != edge_index_.end()) {
+      for (ClusterId c : it->second) ++shared[c];
+    }
+  }
+  return shared;
 }
 
 absl::Status ClusterMemory::RestoreModel(ModelId id, Observation observation) {

@@ -80,13 +80,25 @@ class ClusterMemory {
   ModelId next_model_id() const { return next_model_; }
   ClusterId next_cluster_id() const { return next_cluster_; }
 
+  // For each cluster sharing any element with g, how many of g's nodes and edges its
+  // merged model holds: the numerator of the inclusion (6.2), from an index of which
+  // clusters hold each word and word pair, so that clusters sharing nothing cost nothing.
+  std::map<ClusterId, std::size_t> SharedCounts(const GraphOfViews& g) const;
+
   bool operator==(const ClusterMemory& other) const;
 
  private:
+  // Every change to a cluster's merged model goes through these, to keep the index.
+  void AddToMerged(ClusterId cluster, const GraphOfViews& graph);
+  void RemoveFromMerged(ClusterId cluster, const GraphOfViews& graph);
+  void EraseCluster(ClusterId cluster);
+
   std::map<ModelId, Observation> models_;
   std::map<ModelId, std::map<ModelId, double>> edges_;  // symmetric
   std::map<ClusterId, Cluster> clusters_;
   std::map<ModelId, ClusterId> cluster_of_;
+  std::map<Word, std::set<ClusterId>> node_index_;       // which merged models hold a word
+  std::map<WordPair, std::set<ClusterId>> edge_index_;   // ...and a word pair
   ModelId next_model_ = 1;
   ClusterId next_cluster_ = 1;
 };

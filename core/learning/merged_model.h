@@ -18,6 +18,10 @@ class MergedModel {
   // |g n U| / |g|, thesis equation 6.2.
   double Inclusion(const GraphOfViews& g) const;
   GraphOfViews ToGraph() const;
+  bool Contains(const Word& n) const { return nodes_.contains(n); }
+  bool Contains(const WordPair& e) const { return edges_.contains(e); }
+  const std::map<Word, int>& node_counts() const { return nodes_; }
+  const std::map<WordPair, int>& edge_counts() const { return edges_; }
   std::size_t size() const { return nodes_.size() + edges_.size(); }
   bool operator==(const MergedModel&) const = default;
 

@@ -203,6 +203,11 @@ TEST_P(LongRandomRun, KeepsEveryInvariantAfterEveryStepAndRepeatsExactly) {
     learner.Learn(models[i].observation);
     const std::string broken = BrokenInvariant(learner.memory(), options);
     ASSERT_EQ(broken, "") << "after step " << i + 1;
+    // Classification through the word index agrees with comparing every merged model.
+    const GraphOfViews& next = models[(i + 1) % models.size()].observation.graph;
+    for (const ClusterScore& s : Classify(next, learner.memory())) {
+      ASSERT_DOUBLE_EQ(s.inclusion, learner.memory().clusters().at(s.cluster).merged.Inclusion(next)) << "step " << i + 1;
+    }
   }
   for (const eval::SimulatedModel& m : models) again.Learn(m.observation);
   EXPECT_TRUE(learner.memory() == again.memory()) << "the same models in the same order gave another memory";
