@@ -13,15 +13,10 @@ namespace semap {
 
 std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid) {
   std::vector<Eigen::Vector2d> centres;
-  const float p = grid.options().free_probability;
-  const float free_below = std::log(p / (1.0f - p));
-  constexpr int kSide = OccupancyGrid::kTileSide;
-  for (const OccupancyGrid::TileKey& key : grid.TileKeys()) {
-    const OccupancyGrid::TileCells& cells = *grid.FindTile(key);
-    for (int i = 0; i < OccupancyGrid::kTileCells; ++i) {
-      if (cells[i] < free_below) centres.push_back(grid.CellCentre({key.tx * kSide + i % kSide, key.ty * kSide + i / kSide}));
-    }
-  }
+  const float free_below = grid.free_log_odds();
+  grid.ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
+    if (log_odds < free_below) centres.push_back(grid.CellCentre(cell));
+  });
   return centres;
 }
 

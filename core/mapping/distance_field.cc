@@ -27,19 +27,12 @@ bool DistanceField::Update(const OccupancyGrid& grid) {
   // distanceTransform measures to the nearest zero pixel: occupied cells are the zeros.
   cv::Mat free(height_, width_, CV_8UC1, cv::Scalar(255));
   bool any_occupied = false;
-  const float p = grid.options().occupied_probability;
-  const float occupied_above = std::log(p / (1.0f - p));
-  // Tile by tile rather than cell by cell: one look-up per 4096 cells.
-  constexpr int kSide = OccupancyGrid::kTileSide;
-  for (const OccupancyGrid::TileKey& key : grid.TileKeys()) {
-    const OccupancyGrid::TileCells& cells = *grid.FindTile(key);
-    for (int i = 0; i < OccupancyGrid::kTileCells; ++i) {
-      if (!(cells[i] > occupied_above)) continue;  // NaN (unobserved) is not occupied
-      const int32_t x = key.tx * kSide + i % kSide - min_.x, y = key.ty * kSide + i / kSide - min_.y;
-      free.at<uint8_t>(y, x) = 0;
-      any_occupied = true;
-    }
-  }
+  const float occupied_above = grid.occupied_log_odds();
+  grid.ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
+    if (!(log_odds > occupied_above)) return;  // NaN (unobserved) is not occupied
+    free.at<uint8_t>(cell.y - min_.y, cell.x - min_.x) = 0;
+    any_occupied = true;
+  });
   metres_.assign(static_cast<std::size_t>(width_) * height_, static_cast<float>(options_.max_distance_m));
   if (!any_occupied) return true;
   cv::Mat cells;

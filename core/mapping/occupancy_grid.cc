@@ -53,7 +53,8 @@ void TraverseCells(const Eigen::Vector2d& from, const Eigen::Vector2d& to, doubl
 
 OccupancyGrid::OccupancyGrid(const Options& options)
     : options_(options),
-      occupied_log_odds_(std::log(options.occupied_probability / (1.0f - options.occupied_probability))) {}
+      occupied_log_odds_(std::log(options.occupied_probability / (1.0f - options.occupied_probability))),
+      free_log_odds_(std::log(options.free_probability / (1.0f - options.free_probability))) {}
 
 OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
   if (cached_tile_ && cached_key_ == key) return *cached_tile_;

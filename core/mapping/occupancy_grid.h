@@ -107,6 +107,20 @@ class OccupancyGrid {
   Eigen::Vector2d CellCorner(const CellIndex& cell) const;
   Eigen::Vector2d CellCentre(const CellIndex& cell) const;
 
+  // The log-odds equivalents of occupied_probability and free_probability.
+  float occupied_log_odds() const { return occupied_log_odds_; }
+  float free_log_odds() const { return free_log_odds_; }
+  // Calls visit(cell, log_odds) for every stored cell, NaN (unobserved) ones included,
+  // tile by tile: one look-up per 4096 cells instead of one per cell.
+  template <typename Visit>
+  void ForEachStoredCell(Visit&& visit) const {
+    for (const auto& [key, tile] : tiles_) {
+      for (int i = 0; i < kTileCells; ++i) {
+        visit(CellIndex{key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide}, tile->log_odds[i]);
+      }
+    }
+  }
+
   // The smallest rectangle holding every observed cell, or nothing if none is.
   std::optional<CellBounds> ObservedBounds() const;
   std::size_t ObservedCellCount() const;
@@ -137,6 +151,7 @@ class OccupancyGrid {
 
   const Options options_;
   const float occupied_log_odds_;  // log-odds equivalent of occupied_probability
+  const float free_log_odds_;      // ...and of free_probability
   // Tiles are heap-allocated so that pointers to them stay valid as the map grows; the
   // last one touched is cached because consecutive cells of a beam share a tile.
   std::unordered_map<TileKey, std::unique_ptr<Tile>, TileKeyHash> tiles_;
