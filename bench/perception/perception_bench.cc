@@ -21,11 +21,7 @@ namespace {
 // The first day of the house mapped from true poses, and frames of the second day.
 struct House {
   House() {
-    sim::ScenarioOptions options;
-    options.kind = sim::ScenarioKind::kDays;
-    options.runs = 2;
-    options.laser_rate_hz = 8.0;
-    auto runner = *sim::ScenarioRunner::Create(options);
+    auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(1, 2));
     frames = sim::MapRunsFromTruth(*runner, 1, map);
     field.Update(map.grid());
   }

@@ -14,4 +14,13 @@ std::vector<SimFrame> MapRunsFromTruth(ScenarioRunner& runner, int first_kept_ru
   return kept;
 }
 
+ScenarioOptions HouseDays(uint64_t seed, int runs) {
+  ScenarioOptions options;
+  options.kind = ScenarioKind::kDays;
+  options.seed = seed;
+  options.runs = runs;
+  options.laser_rate_hz = 8.0;
+  return options;
+}
+
 }  // namespace semap::sim

@@ -13,6 +13,10 @@ namespace semap::sim {
 // perfectly localised robot), and returns the frames of the later runs.
 std::vector<SimFrame> MapRunsFromTruth(ScenarioRunner& runner, int first_kept_run, StaticMap& map);
 
+// Days in the house (objects moved between runs) at 8 scans a second, which keeps the
+// tests and benchmarks that use them quick; `runs` 0 is the scenario's default.
+ScenarioOptions HouseDays(uint64_t seed, int runs = 0);
+
 }  // namespace semap::sim
 
 #endif  // SEMAP_ROBOT_AGENT_SIM_TRUTH_MAPPING_H_

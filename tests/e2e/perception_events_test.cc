@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
@@ -20,11 +21,7 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("house", "", 0.0).ok());
-  sim::ScenarioOptions options;
-  options.kind = sim::ScenarioKind::kDays;
-  options.runs = 2;
-  options.seed = 4;
-  options.laser_rate_hz = 8.0;
+  sim::ScenarioOptions options = sim::HouseDays(4, 2);
   options.site_id = "house";
   auto runner = *sim::ScenarioRunner::Create(options);
   std::vector<std::vector<v1::SensorFrame>> days(2);

@@ -59,12 +59,7 @@ class LocalisationRun {
 // The house mapped on day one from the true poses; day two streamed with drifting odometry.
 struct HouseDays {
   HouseDays() {
-    sim::ScenarioOptions options;
-    options.kind = sim::ScenarioKind::kDays;
-    options.runs = 2;
-    options.seed = 5;
-    options.laser_rate_hz = 8.0;
-    auto runner = *sim::ScenarioRunner::Create(options);
+    auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(5, 2));
     day_two = sim::MapRunsFromTruth(*runner, 1, map);
   }
   StaticMap map{StaticMap::Options{}};

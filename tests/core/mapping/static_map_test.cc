@@ -24,11 +24,7 @@ namespace {
 // true poses: the static-map rule on its own, "assuming the pose of the robot is known".
 struct Days {
   Days() {
-    sim::ScenarioOptions options;
-    options.kind = sim::ScenarioKind::kDays;
-    options.seed = 7;
-    options.laser_rate_hz = 8.0;
-    runner = *sim::ScenarioRunner::Create(options);
+    runner = *sim::ScenarioRunner::Create(sim::HouseDays(7));
     sim::MapRunsFromTruth(*runner, static_cast<int>(runner->runs().size()), map);
   }
   std::unique_ptr<sim::ScenarioRunner> runner;

@@ -21,11 +21,7 @@ namespace {
 
 struct LastDay {
   LastDay() {
-    sim::ScenarioOptions options;
-    options.kind = sim::ScenarioKind::kDays;
-    options.seed = 11;
-    options.laser_rate_hz = 8.0;
-    auto runner = *sim::ScenarioRunner::Create(options);
+    auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(11));
     frames = sim::MapRunsFromTruth(*runner, static_cast<int>(runner->runs().size()) - 1, map);
     field.Update(map.grid());
   }

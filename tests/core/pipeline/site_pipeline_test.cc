@@ -8,6 +8,7 @@
 
 #include "robot-agent/sim/room_scenario.h"
 #include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
 namespace {
@@ -96,11 +97,7 @@ namespace {
 // Two days in the house: the first session defines the map frame; the second starts with
 // no placement, is localised in the map the first built, and only then maps and detects.
 TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
-  sim::ScenarioOptions options;
-  options.kind = sim::ScenarioKind::kDays;
-  options.runs = 2;
-  options.seed = 9;
-  options.laser_rate_hz = 8.0;
+  sim::ScenarioOptions options = sim::HouseDays(9, 2);
   // Exact odometry: the first session's frame, which becomes the map frame, is then the
   // true (dock) frame, so the second session's placements can be checked against truth.
   options.odometry = {0.0, 0.0, 0.0};
