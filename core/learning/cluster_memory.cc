@@ -175,7 +175,7 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
     if (!reused.contains(c)) RemoveCluster(c);
   }
   // Shrink the kept clusters first, so that a model moving between them is never counted
-  // in two merged models.
+  // in two merged models: afterwards a model is only ever in its own component's cluster.
   for (const auto& [id, component] : assigned) {
     if (!id) continue;
     std::set<ModelId> staying;
@@ -183,16 +183,10 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
                           component->end(), std::inserter(staying, staying.end()));
     SetMembers(id, staying);
   }
+  // Every model of a component is now in its component's kept cluster or in none.
   std::vector<ClusterId> result;
   for (const auto& [id, component] : assigned) {
     if (id) {
-      for (ModelId m : *component) {
-        if (const ClusterId c = ClusterOf(m); c && c != id) {
-          clusters_.at(c).members.erase(m);
-          RemoveFromMerged(c, models_.at(m).graph);
-          cluster_of_.erase(m);
-        }
-      }
       SetMembers(id, *component);
       result.push_back(id);
     } else {
