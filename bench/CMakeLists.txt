@@ -7,7 +7,8 @@ function(semap_bench name)
 endfunction()
 
 semap_bench(mapping_bench SOURCES mapping/occupancy_grid_bench.cc LIBS semap_core semap_sim)
-semap_bench(storage_bench SOURCES storage/map_tile_bench.cc LIBS semap_storage semap_sim)
+semap_bench(storage_bench SOURCES storage/map_tile_bench.cc storage/learner_bench.cc
+  LIBS semap_storage semap_sim semap_eval)
 semap_bench(sim_bench SOURCES sim/simulator_bench.cc LIBS semap_sim)
 semap_bench(perception_bench SOURCES perception/perception_bench.cc LIBS semap_core semap_sim)
 semap_bench(recognition_bench SOURCES recognition/recognition_bench.cc LIBS semap_core semap_eval)

@@ -75,35 +75,65 @@ absl::Status LearnerRepository::Save(absl::string_view site_id, absl::string_vie
       if (!s.ok()) return s;
       stored[id] = db_.LastInsertRowId();
     }
-    // Edges and memberships are small next to the models: rewritten whole.
-    if (absl::Status s = db_.Execute(absl::StrCat(
-            "DELETE FROM similarity_edges WHERE from_observation IN (SELECT observation_id FROM observations WHERE "
-            "site_id = '", site_id, "'); DELETE FROM object_members WHERE observation_id IN (SELECT observation_id "
-            "FROM observations WHERE site_id = '", site_id, "');"));
-        !s.ok()) {
-      return s;
+    // Edges: only those that appeared, went or changed weight are written (the edges of
+    // dropped models went with them above). Each undirected edge is stored once, from
+    // the model with the smaller id.
+    std::map<std::pair<int64_t, int64_t>, double> stored_edges;
+    {
+      absl::StatusOr<Statement> select = db_.Prepare(
+          "SELECT e.from_observation, e.to_observation, e.weight FROM similarity_edges e JOIN observations o ON "
+          "o.observation_id = e.from_observation WHERE o.site_id = ? AND e.similarity = ?");
+      if (!select.ok()) return select.status();
+      select->Bind(1, site_id).Bind(2, clusterer);
+      absl::Status read = EachRow(*select, [&] {
+        stored_edges[{select->ColumnInt(0), select->ColumnInt(1)}] = select->ColumnDouble(2);
+        return absl::OkStatus();
+      });
+      if (!read.ok()) return read;
     }
-    absl::StatusOr<Statement> edge = db_.Prepare(
-        "INSERT INTO similarity_edges (from_observation, to_observation, similarity, weight) VALUES (?, ?, ?, ?)");
-    if (!edge.ok()) return edge.status();
+    std::map<std::pair<int64_t, int64_t>, double> edges;
     for (const auto& [id, model] : memory.models()) {
       for (const auto& [other, weight] : memory.Edges(id)) {
-        if (other < id) continue;  // each undirected edge once
-        absl::Status s =
-            edge->Reset().Bind(1, stored.at(id)).Bind(2, stored.at(other)).Bind(3, clusterer).Bind(4, weight).Run();
-        if (!s.ok()) return s;
+        if (other > id) edges[{stored.at(id), stored.at(other)}] = weight;
       }
     }
-    // Clusters: objects kept by the learner's cluster id.
+    absl::StatusOr<Statement> drop_edge =
+        db_.Prepare("DELETE FROM similarity_edges WHERE from_observation = ? AND to_observation = ? AND similarity = ?");
+    absl::StatusOr<Statement> put_edge = db_.Prepare(
+        "INSERT OR REPLACE INTO similarity_edges (from_observation, to_observation, similarity, weight) "
+        "VALUES (?, ?, ?, ?)");
+    if (!drop_edge.ok()) return drop_edge.status();
+    if (!put_edge.ok()) return put_edge.status();
+    for (const auto& [pair, weight] : stored_edges) {
+      if (edges.contains(pair)) continue;
+      if (absl::Status s = drop_edge->Reset().Bind(1, pair.first).Bind(2, pair.second).Bind(3, clusterer).Run(); !s.ok()) {
+        return s;
+      }
+    }
+    for (const auto& [pair, weight] : edges) {
+      if (auto it = stored_edges.find(pair); it != stored_edges.end() && it->second == weight) continue;
+      absl::Status s = put_edge->Reset().Bind(1, pair.first).Bind(2, pair.second).Bind(3, clusterer).Bind(4, weight).Run();
+      if (!s.ok()) return s;
+    }
+
+    // Clusters: objects kept by the learner's cluster id. A cluster's merged model is a
+    // function of its members, so only clusters whose membership changed are rewritten.
     absl::StatusOr<std::map<uint64_t, int64_t>> stored_objects = IdPairs(
         db_, "SELECT cluster_id, object_id FROM objects WHERE site_id = ? AND cluster_id IS NOT NULL", site_id);
     if (!stored_objects.ok()) return stored_objects.status();
     const std::map<uint64_t, int64_t>& objects = *stored_objects;
+    absl::StatusOr<std::map<uint64_t, int64_t>> stored_members = IdPairs(
+        db_,
+        "SELECT m.observation_id, m.object_id FROM object_members m JOIN observations o ON "
+        "o.observation_id = m.observation_id WHERE o.site_id = ?",
+        site_id);
+    if (!stored_members.ok()) return stored_members.status();
     absl::StatusOr<Statement> drop_object = db_.Prepare("DELETE FROM objects WHERE object_id = ?");
     absl::StatusOr<Statement> new_object =
         db_.Prepare("INSERT INTO objects (site_id, created_at, merged_model, cluster_id) VALUES (?, ?, ?, ?)");
     absl::StatusOr<Statement> update_object = db_.Prepare("UPDATE objects SET merged_model = ? WHERE object_id = ?");
-    absl::StatusOr<Statement> member = db_.Prepare("INSERT INTO object_members (observation_id, object_id) VALUES (?, ?)");
+    absl::StatusOr<Statement> member =
+        db_.Prepare("INSERT OR REPLACE INTO object_members (observation_id, object_id) VALUES (?, ?)");
     for (const auto* st : {&drop_object, &new_object, &update_object, &member}) {
       if (!st->ok()) return st->status();
     }
@@ -111,19 +141,45 @@ absl::Status LearnerRepository::Save(absl::string_view site_id, absl::string_vie
       if (memory.clusters().contains(cluster)) continue;
       if (absl::Status s = drop_object->Reset().Bind(1, object).Run(); !s.ok()) return s;
     }
+    // Memberships that a dropped object took with it no longer count as stored.
+    std::set<int64_t> kept_objects;
+    for (const auto& [cluster, object] : objects) {
+      if (memory.clusters().contains(cluster)) kept_objects.insert(object);
+    }
+    std::map<int64_t, int64_t> members_now;  // observation row -> object row, as stored
+    std::map<int64_t, std::size_t> stored_sizes;  // object row -> members stored
+    for (const auto& [row, object] : *stored_members) {
+      if (!kept_objects.contains(object)) continue;
+      members_now[static_cast<int64_t>(row)] = object;
+      ++stored_sizes[object];
+    }
     for (const auto& [cluster_id, cluster] : memory.clusters()) {
-      const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
       int64_t object = 0;
+      bool changed = false;
       if (auto it = objects.find(cluster_id); it != objects.end()) {
         object = it->second;
-        if (absl::Status s = update_object->Reset().BindBlob(1, merged).Bind(2, object).Run(); !s.ok()) return s;
+        changed = stored_sizes[object] != cluster.members.size();
+        for (ModelId m : cluster.members) {
+          auto at = members_now.find(stored.at(m));
+          changed |= at == members_now.end() || at->second != object;
+        }
+        if (changed) {
+          const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
+          if (absl::Status s = update_object->Reset().BindBlob(1, merged).Bind(2, object).Run(); !s.ok()) return s;
+        }
       } else {
+        changed = true;
+        const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
         absl::Status s =
             new_object->Reset().Bind(1, site_id).Bind(2, now).BindBlob(3, merged).Bind(4, static_cast<int64_t>(cluster_id)).Run();
         if (!s.ok()) return s;
         object = db_.LastInsertRowId();
       }
+      if (!changed) continue;
+      // Every member of a cluster is in it, so a membership that moved is replaced here;
+      // none is left pointing at a cluster it left.
       for (ModelId m : cluster.members) {
+        if (auto at = members_now.find(stored.at(m)); at != members_now.end() && at->second == object) continue;
         if (absl::Status s = member->Reset().Bind(1, stored.at(m)).Bind(2, object).Run(); !s.ok()) return s;
       }
     }
