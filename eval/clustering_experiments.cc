@@ -79,14 +79,10 @@ void Headline(ExperimentOutput& out, const std::string& prefix, const Run& run) 
 
 }  // namespace
 
-ExperimentOutput ClusteringEvolution(const ClusteringSimulationOptions& simulation,
-                                     const GraphClusterer::Options& graph, const SequentialClusterer::Options& sequential) {
+ExperimentOutput ClusteringEvolution(const ClusteringSimulationOptions& simulation, const ClusteringLearners& learners) {
   const std::vector<SimulatedModel> models = SimulateModels(simulation);
-  GraphClusterer::Options literal = graph, consolidating = graph;
-  literal.consolidate = false;
-  consolidating.consolidate = true;
-  GraphClusterer literal_learner(literal), consolidating_learner(consolidating);
-  SequentialClusterer sequential_learner(sequential);
+  GraphClusterer literal_learner(learners.literal), consolidating_learner(learners.consolidating);
+  SequentialClusterer sequential_learner(learners.sequential);
   const Run graph_run = Learn(literal_learner, models, 10);
   const Run consolidating_run = Learn(consolidating_learner, models, 10);
   const Run sequential_run = Learn(sequential_learner, models, 10);
@@ -115,54 +111,101 @@ ExperimentOutput ClusteringEvolution(const ClusteringSimulationOptions& simulati
   return out;
 }
 
-ExperimentOutput ClusteringSweeps(const ClusteringSimulationOptions& base, const GraphClusterer::Options& graph,
+ExperimentOutput ClusteringWorlds(const ClusteringSimulationOptions& simulation, const ClusteringLearners& learners,
+                                  int worlds) {
+  ExperimentOutput out;
+  out.name = "clustering_sim_worlds";
+  out.table.header = {"world_seed", "most_shared_views", "learner"};
+  out.table.header.insert(out.table.header.end(), kCountsHeader.begin(), kCountsHeader.end());
+  std::map<std::string, std::map<std::string, double>> totals;  // learner -> what -> sum
+  for (int w = 0; w < worlds; ++w) {
+    ClusteringSimulationOptions o = simulation;
+    o.seed = simulation.seed + static_cast<uint64_t>(w);
+    const SimulatedWorld world = SimulateWorld(o);
+    const double shared = MostSharedViews(world.sequences);
+    GraphClusterer literal(learners.literal), consolidating(learners.consolidating);
+    SequentialClusterer sequential(learners.sequential);
+    for (const auto& [name, learner] : {std::pair<std::string, Clusterer*>{"graph", &literal},
+                                        {"graph_consolidating", &consolidating},
+                                        {"sequential", &sequential}}) {
+      const Run r = Learn(*learner, world.models, static_cast<int>(world.models.size()));
+      std::vector<std::string> row = {absl::StrCat(o.seed), absl::StrFormat("%.2f", shared), name};
+      const std::vector<std::string> rest = CountsRow(r.final);
+      row.insert(row.end(), rest.begin(), rest.end());
+      out.table.rows.push_back(std::move(row));
+      // The thesis's bar (6.4.2): every object learned, in one cluster each, none corrupted.
+      const bool at_bar = r.final.clusters == o.objects && r.final.corrupted == 0 && r.final.learned == o.objects;
+      totals[name]["worlds_at_bar"] += at_bar ? 1 : 0;
+      totals[name]["worlds_clusters"] += r.final.clusters;
+      totals[name]["worlds_corrupted"] += r.final.corrupted;
+      totals[name]["worlds_learned"] += r.final.learned;
+    }
+  }
+  for (const auto& [name, sums] : totals) {
+    for (const auto& [what, value] : sums) out.headline[name + "_" + what] = value;
+  }
+  out.headline["worlds"] = worlds;
+  return out;
+}
+
+ExperimentOutput ClusteringSweeps(const ClusteringSimulationOptions& base, const ClusteringLearners& learners,
                                   const std::vector<int>& objects) {
   ExperimentOutput out;
   out.name = "clustering_sim_sweeps";
-  out.table.header = {"sweep", "objects", "models_given", "max_partial", "noise"};
+  out.table.header = {"learner", "sweep", "objects", "models_given", "max_partial", "noise"};
   out.table.header.insert(out.table.header.end(), kCountsHeader.begin(), kCountsHeader.end());
   out.table.header.push_back("late_step_us");
-  auto run = [&](const std::string& sweep, ClusteringSimulationOptions o) {
-    GraphClusterer learner(graph);
-    const Run r = Learn(learner, SimulateModels(o), std::max(1, o.models / 10));
-    std::vector<std::string> row = {sweep, absl::StrCat(o.objects), absl::StrCat(o.models), absl::StrCat(o.max_partial),
-                                    absl::StrCat(o.noise)};
-    const std::vector<std::string> rest = CountsRow(r.final);
-    row.insert(row.end(), rest.begin(), rest.end());
-    row.push_back(absl::StrFormat("%.1f", r.late_step_us));
-    out.table.rows.push_back(std::move(row));
-    return r;
-  };
-  Curves time_curve{"time per learning step against objects", "objects", "microseconds", {"graph"}, {{}}, 0.0, false};
-  Curves memory_curve{"models kept against objects", "objects", "models", {"graph"}, {{}}, 0.0, false};
-  for (int n : objects) {
-    ClusteringSimulationOptions o = base;
-    o.objects = n;
-    o.models = std::max(base.models, 20 * n);  // enough models per object to learn it
-    const Run r = run("objects", o);
-    time_curve.lines[0].emplace_back(n, r.late_step_us);
-    memory_curve.lines[0].emplace_back(n, static_cast<double>(r.final.models));
-    out.headline[absl::StrCat("objects_", n, "_learned")] = r.final.learned;
-    out.headline[absl::StrCat("objects_", n, "_late_step_us")] = r.late_step_us;
-    out.headline[absl::StrCat("objects_", n, "_models_kept")] = static_cast<double>(r.final.models);
-  }
-  for (double partial : {0.1, 0.2, 0.3, 0.5}) {
-    ClusteringSimulationOptions o = base;
-    o.max_partial = partial;
-    out.headline[absl::StrCat("partial_", partial, "_learned")] = run("max_partial", o).final.learned;
-  }
-  for (double noise : {0.0, 0.05, 0.1, 0.2}) {
-    ClusteringSimulationOptions o = base;
-    o.noise = noise;
-    out.headline[absl::StrCat("noise_", noise, "_learned")] = run("noise", o).final.learned;
+  const std::vector<std::pair<std::string, const GraphClusterer::Options*>> graphs = {
+      {"graph", &learners.literal}, {"graph_consolidating", &learners.consolidating}};
+  Curves time_curve{"time per learning step against objects", "objects", "microseconds", {}, {}, 0.0, false};
+  Curves memory_curve{"models kept against objects", "objects", "models", {}, {}, 0.0, false};
+  for (const auto& [name, options] : graphs) {
+    // Headline keys keep the literal learner's names unprefixed.
+    const std::string prefix = name == "graph" ? "" : name + "_";
+    auto run = [&](const std::string& sweep, const ClusteringSimulationOptions& o) {
+      GraphClusterer learner(*options);
+      const Run r = Learn(learner, SimulateModels(o), std::max(1, o.models / 10));
+      std::vector<std::string> row = {name, sweep, absl::StrCat(o.objects), absl::StrCat(o.models),
+                                      absl::StrCat(o.max_partial), absl::StrCat(o.noise)};
+      const std::vector<std::string> rest = CountsRow(r.final);
+      row.insert(row.end(), rest.begin(), rest.end());
+      row.push_back(absl::StrFormat("%.1f", r.late_step_us));
+      out.table.rows.push_back(std::move(row));
+      return r;
+    };
+    time_curve.names.push_back(name);
+    memory_curve.names.push_back(name);
+    auto& time_line = time_curve.lines.emplace_back();
+    auto& memory_line = memory_curve.lines.emplace_back();
+    for (int n : objects) {
+      ClusteringSimulationOptions o = base;
+      o.objects = n;
+      o.models = std::max(base.models, 20 * n);  // enough models per object to learn it
+      const Run r = run("objects", o);
+      time_line.emplace_back(n, r.late_step_us);
+      memory_line.emplace_back(n, static_cast<double>(r.final.models));
+      out.headline[absl::StrCat(prefix, "objects_", n, "_learned")] = r.final.learned;
+      out.headline[absl::StrCat(prefix, "objects_", n, "_late_step_us")] = r.late_step_us;
+      out.headline[absl::StrCat(prefix, "objects_", n, "_models_kept")] = static_cast<double>(r.final.models);
+    }
+    for (double partial : {0.1, 0.2, 0.3, 0.5}) {
+      ClusteringSimulationOptions o = base;
+      o.max_partial = partial;
+      out.headline[absl::StrCat(prefix, "partial_", partial, "_learned")] = run("max_partial", o).final.learned;
+    }
+    for (double noise : {0.0, 0.05, 0.1, 0.2}) {
+      ClusteringSimulationOptions o = base;
+      o.noise = noise;
+      out.headline[absl::StrCat(prefix, "noise_", noise, "_learned")] = run("noise", o).final.learned;
+    }
   }
   out.curves.push_back(std::move(time_curve));
   out.curves.push_back(std::move(memory_curve));
   return out;
 }
 
-ExperimentOutput ClusteringOnApproachRuns(const std::vector<DescribedRun>& approach,
-                                          const GraphClusterer::Options& graph, uint64_t seed) {
+ExperimentOutput ClusteringOnApproachRuns(const std::vector<DescribedRun>& approach, const ClusteringLearners& learners,
+                                          uint64_t seed) {
   std::mt19937_64 rng(seed);
   const WordedRuns words = LearnWords(approach, {DescriptorType::kTld, DescriptorType::kSize}, {0.05, 0.0025}, rng);
   std::set<std::string> names;
@@ -186,7 +229,7 @@ ExperimentOutput ClusteringOnApproachRuns(const std::vector<DescribedRun>& appro
   // The label-by-cluster matrix (Figures 6.14 and 6.18): per object, how many of its
   // uncorrupted clusters have 1, 2, ... models, and how many corrupted clusters hold some.
   auto matrix = [&](const std::string& title, const ClusterMemory& memory, const ModelObjects& object_of) {
-    const std::size_t largest = graph.max_models_per_cluster;
+    const std::size_t largest = learners.literal.max_models_per_cluster;
     Confusion c(title, labels);
     for (std::size_t k = 1; k <= largest; ++k) c.column_labels.push_back(k < largest ? absl::StrCat(k) : absl::StrCat(k, "+"));
     c.column_labels.push_back("corrupted");
@@ -223,10 +266,7 @@ ExperimentOutput ClusteringOnApproachRuns(const std::vector<DescribedRun>& appro
     }
   }
   SequentialClusterer sequential(SequentialClusterer::Options{best_threshold});
-  GraphClusterer::Options literal = graph, consolidating = graph;
-  literal.consolidate = false;
-  consolidating.consolidate = true;
-  GraphClusterer graph_learner(literal), consolidating_learner(consolidating);
+  GraphClusterer graph_learner(learners.literal), consolidating_learner(learners.consolidating);
   const Run sequential_run = Learn(sequential, models, 5);
   const Run graph_run = Learn(graph_learner, models, 5);
   const Run consolidating_run = Learn(consolidating_learner, models, 5);

@@ -9,7 +9,7 @@
 
 namespace semap::eval {
 
-std::vector<SimulatedModel> SimulateModels(const ClusteringSimulationOptions& options) {
+SimulatedWorld SimulateWorld(const ClusteringSimulationOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int n = options.sequence_length;
   // Views 0 .. n-1 form the shared base sequence; each object's own views follow; noise
@@ -30,7 +30,8 @@ std::vector<SimulatedModel> SimulateModels(const ClusteringSimulationOptions& op
     }
   }
   int32_t noise_view = 1 << 28;
-  std::vector<SimulatedModel> models;
+  SimulatedWorld world;
+  std::vector<SimulatedModel>& models = world.models;
   models.reserve(options.models);
   std::uniform_int_distribution<int> object(0, options.objects - 1);
   std::uniform_int_distribution<int> start(0, n - 1);
@@ -51,7 +52,27 @@ std::vector<SimulatedModel> SimulateModels(const ClusteringSimulationOptions& op
     m.observation.length = count;
     models.push_back(std::move(m));
   }
-  return models;
+  world.sequences = std::move(sequences);
+  return world;
+}
+
+std::vector<SimulatedModel> SimulateModels(const ClusteringSimulationOptions& options) {
+  return SimulateWorld(options).models;
+}
+
+double MostSharedViews(const std::vector<std::vector<int32_t>>& sequences) {
+  std::vector<std::set<int32_t>> views;
+  for (const auto& s : sequences) views.emplace_back(s.begin(), s.end());
+  double most = 0.0;
+  for (std::size_t a = 0; a < views.size(); ++a) {
+    for (std::size_t b = a + 1; b < views.size(); ++b) {
+      std::size_t common = 0;
+      for (int32_t v : views[a]) common += views[b].contains(v);
+      const std::size_t smaller = std::min(views[a].size(), views[b].size());
+      if (smaller > 0) most = std::max(most, static_cast<double>(common) / static_cast<double>(smaller));
+    }
+  }
+  return most;
 }
 
 void TrackProvenance(const LearnResult& result, int object, ModelObjects& objects) {

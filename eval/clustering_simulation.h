@@ -30,7 +30,19 @@ struct SimulatedModel {
   Observation observation;
 };
 
+// The objects' view sequences and the partial models drawn from them.
+struct SimulatedWorld {
+  std::vector<std::vector<int32_t>> sequences;  // per object, its views all around it
+  std::vector<SimulatedModel> models;
+};
+SimulatedWorld SimulateWorld(const ClusteringSimulationOptions& options);
 std::vector<SimulatedModel> SimulateModels(const ClusteringSimulationOptions& options);
+
+// How alike the world's two most alike objects are: the largest share of one object's
+// views that another object also has. "Up to 50 % resemblance" lets this reach 0.45 in
+// some worlds and stay under 0.1 in others, and a partial model that lies wholly in
+// what two objects share cannot be told apart by any learner.
+double MostSharedViews(const std::vector<std::vector<int32_t>>& sequences);
 
 // The state of a memory against the ground truth, with the thesis's counts (Figure 6.15).
 struct ClusteringCounts {

@@ -32,9 +32,10 @@ is one JSON object of headline numbers.
 
 clustering-sim reproduces the simulated learning of thesis 6.4.2 (Figures 6.12, 6.15):
 objects as random view sequences sharing up to a resemblance, partial noisy stretches of
-them as graphs-of-views, learned one by one by graph clustering (and sequential clustering
-for comparison); then sweeps the number of objects, the partial length and the noise,
-with the time per learning step and the memory kept. clustering compares sequential and
+them as graphs-of-views, learned one by one by graph clustering as the thesis writes it,
+by our consolidating variant and by sequential clustering; then the same in several
+worlds, and sweeps of the number of objects, the partial length and the noise, with the
+time per learning step and the memory kept. clustering compares sequential and
 graph clustering on the approach-and-circle runs' models (thesis 6.4.3, Figures 6.16 to
 6.18), with label-by-cluster matrices.
 
@@ -53,10 +54,15 @@ options:
   --max-partial F      clustering-sim: longest partial model, share of a sequence (default: 0.3)
   --noise F            clustering-sim: share of a partial model's views replaced (default: 0.05)
   --sweep-objects LIST clustering-sim: objects of the sweep (default: 10,50,200,1000; none: skip sweeps)
-  --similarity NAME    clustering, clustering-sim: the edge weight of graph clustering
-                       (default: intersection_over_union)
-  --consolidate-min F  clustering, clustering-sim: the similarity at which consolidating
-                       graph clustering unites two models (default: 0.2)
+  --worlds N           clustering-sim: worlds (seeds from --seed on) learned for the
+                       table of final counts per world (default: 5)
+  --similarity NAME    clustering, clustering-sim: the edge weight of the thesis's graph
+                       clustering (default: intersection_over_union)
+  --consolidate-similarity NAME
+                       clustering, clustering-sim: the edge weight of consolidating graph
+                       clustering (default: overlap_coefficient)
+  --consolidate-min F  clustering, clustering-sim: the edge weight at which consolidating
+                       graph clustering unites two models (default: 0.5)
   --high-inclusion F   clustering, clustering-sim: the inclusion at which a model counts as
                        wholly included in another (default: 0.95, the thesis's)
   --help               show this text
@@ -87,16 +93,20 @@ bool ParseCount(const std::string& text, long low, long high, long& out) {
   }
 }
 
-// The graph clusterer's options from the flags; the problem with them, or "".
-std::string GraphOptions(const std::map<std::string, std::string>& values, semap::GraphClusterer::Options& graph) {
-  graph.similarity = values.at("similarity");
-  if (!semap::MakeGraphSimilarity(graph.similarity)) return "unknown --similarity " + graph.similarity;
-  if (!ParseFraction(values.at("consolidate-min"), graph.consolidate_min_similarity)) {
+// The learners' options from the flags; the problem with them, or "".
+std::string LearnerOptions(const std::map<std::string, std::string>& values, semap::eval::ClusteringLearners& learners) {
+  learners.literal.similarity = values.at("similarity");
+  if (!semap::MakeGraphSimilarity(learners.literal.similarity)) return "unknown --similarity " + learners.literal.similarity;
+  learners.consolidating.similarity = values.at("consolidate-similarity");
+  if (!semap::MakeGraphSimilarity(learners.consolidating.similarity)) {
+    return "unknown --consolidate-similarity " + learners.consolidating.similarity;
+  }
+  if (!ParseFraction(values.at("consolidate-min"), learners.consolidating.consolidate_min_similarity)) {
     return "--consolidate-min must be 0 to 1";
   }
-  if (!ParseFraction(values.at("high-inclusion"), graph.high_inclusion_threshold)) {
-    return "--high-inclusion must be 0 to 1";
-  }
+  double inclusion = 0.0;
+  if (!ParseFraction(values.at("high-inclusion"), inclusion)) return "--high-inclusion must be 0 to 1";
+  learners.literal.high_inclusion_threshold = learners.consolidating.high_inclusion_threshold = inclusion;
   return "";
 }
 
@@ -125,7 +135,9 @@ int main(int argc, char** argv) {
                                                {"resemblance", "0.5"},      {"max-partial", "0.3"},
                                                {"noise", "0.05"},           {"sweep-objects", "10,50,200,1000"},
                                                {"similarity", "intersection_over_union"},
-                                               {"consolidate-min", "0.2"},  {"high-inclusion", "0.95"}};
+                                               {"consolidate-min", "0.5"},  {"high-inclusion", "0.95"},
+                                               {"consolidate-similarity", "overlap_coefficient"},
+                                               {"worlds", "5"}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") {
@@ -201,22 +213,26 @@ int main(int argc, char** argv) {
     simulation.objects = static_cast<int>(sim_objects);
     simulation.models = static_cast<int>(models);
     simulation.seed = static_cast<uint64_t>(seed);
-    semap::GraphClusterer::Options graph;
-    if (std::string problem = GraphOptions(values, graph); !problem.empty()) return Usage(problem);
+    long worlds = 0;
+    if (!ParseCount(values["worlds"], 1, 1000, worlds)) return Usage("--worlds must be 1 to 1000");
+    semap::eval::ClusteringLearners learners;
+    if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);
     std::cerr << "learning " << simulation.models << " simulated models of " << simulation.objects << " objects...\n";
-    outputs.push_back(semap::eval::ClusteringEvolution(simulation, graph, semap::SequentialClusterer::Options{}));
+    outputs.push_back(semap::eval::ClusteringEvolution(simulation, learners));
+    std::cerr << "the same in " << worlds << " worlds...\n";
+    outputs.push_back(semap::eval::ClusteringWorlds(simulation, learners, static_cast<int>(worlds)));
     if (!sweep.empty()) {
       std::cerr << "sweeps: objects, partial length, noise...\n";
-      outputs.push_back(semap::eval::ClusteringSweeps(simulation, graph, sweep));
+      outputs.push_back(semap::eval::ClusteringSweeps(simulation, learners, sweep));
     }
   } else if (suite == "clustering") {
-    semap::GraphClusterer::Options graph;
-    if (std::string problem = GraphOptions(values, graph); !problem.empty()) return Usage(problem);
+    semap::eval::ClusteringLearners learners;
+    if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);
     auto approach = record(semap::sim::ScenarioKind::kApproach, approach_runs,
                            {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
     if (!approach.ok()) return Usage(std::string(approach.status().message()));
     std::cerr << "sequential against graph clustering...\n";
-    outputs.push_back(semap::eval::ClusteringOnApproachRuns(*approach, graph, static_cast<uint64_t>(seed)));
+    outputs.push_back(semap::eval::ClusteringOnApproachRuns(*approach, learners, static_cast<uint64_t>(seed)));
   } else if (experiments.find_first_of("ab") != std::string::npos) {
     auto spiral = record(semap::sim::ScenarioKind::kSpiral, spiral_runs,
                          {semap::DescriptorType::kPpld, semap::DescriptorType::kTld}, "spiral");

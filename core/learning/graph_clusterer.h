@@ -37,6 +37,18 @@ class GraphClusterer : public Clusterer {
     // and its memory keeps growing.
     bool consolidate = false;
     double consolidate_min_similarity = 0.2;
+
+    // Our consolidating variant as measured best on the simulation of 6.4.2 over five
+    // worlds (docs/results.md): edges weighed by the overlap coefficient, so that a
+    // partial model wholly inside a grown union stays strongly linked to it, and two
+    // models united once they overlap by half. Every other option is the thesis's.
+    static Options Consolidating() {
+      Options o;
+      o.consolidate = true;
+      o.similarity = "overlap_coefficient";
+      o.consolidate_min_similarity = 0.5;
+      return o;
+    }
   };
 
   explicit GraphClusterer(const Options& options);

@@ -84,7 +84,8 @@ class SitePipeline {
     TrackModeller::Options modeller;
     // The object learner: graph clustering as the thesis writes it. On the simulator's
     // approach runs it learns 22 of 23 objects with one corrupted cluster, where the
-    // consolidating variant corrupts most (docs/results.md).
+    // consolidating variant (GraphClusterer::Options::Consolidating) unites the models of
+    // different objects there and learns almost none (docs/results.md).
     GraphClusterer::Options learner;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     FrameLimits limits;

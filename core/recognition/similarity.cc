@@ -21,6 +21,11 @@ double IntersectionOverUnion(const GraphOfViews& i, const GraphOfViews& j) {
   return united <= 0.0 ? 0.0 : common / united;
 }
 
+double OverlapCoefficient(const GraphOfViews& i, const GraphOfViews& j) {
+  const std::size_t smaller = std::min(i.size(), j.size());
+  return smaller == 0 ? 0.0 : static_cast<double>(IntersectionSize(i, j)) / static_cast<double>(smaller);
+}
+
 double MaxComponent(const GraphOfViews& i, const GraphOfViews& j) {
   const std::vector<std::size_t> sizes = Intersection(i, j).ComponentSizes();
   return sizes.empty() ? 0.0 : static_cast<double>(*std::max_element(sizes.begin(), sizes.end()));
@@ -131,7 +136,7 @@ const std::vector<std::string>& GraphSimilarityNames() {
   static const std::vector<std::string> names = {
       "intersection_size", "inclusion_degree", "intersection_over_union", "max_component",
       "modalities_match",  "joint_modalities_intersection", "normalized_jmi", "per_modalities_inclusion",
-      "tf_idf",            "modalities_consensus", "nodes_only", "edges_only"};
+      "tf_idf",            "modalities_consensus", "nodes_only", "edges_only", "overlap_coefficient"};
   return names;
 }
 
@@ -140,6 +145,7 @@ std::unique_ptr<GraphSimilarity> MakeGraphSimilarity(std::string_view name, cons
   if (n == "intersection_size") return std::make_unique<OneToOne>(n, IntersectionSizeSimilarity);
   if (n == "inclusion_degree") return std::make_unique<OneToOne>(n, InclusionDegree);
   if (n == "intersection_over_union") return std::make_unique<OneToOne>(n, IntersectionOverUnion);
+  if (n == "overlap_coefficient") return std::make_unique<OneToOne>(n, OverlapCoefficient);
   if (n == "max_component") return std::make_unique<OneToOne>(n, MaxComponent);
   if (n == "modalities_match") return std::make_unique<OneToOne>(n, ModalitiesMatch);
   if (n == "joint_modalities_intersection") return std::make_unique<OneToOne>(n, JointModalitiesIntersection);

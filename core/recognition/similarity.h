@@ -27,6 +27,11 @@ double NormalizedJmi(const GraphOfViews& i, const GraphOfViews& j, int max_modal
 // 5.8, divided by the number of modalities of I: the formula as printed sums per-type
 // fractions (1.5 in the thesis's example) while the text quotes 0.5 for it.
 double PerModalitiesInclusion(const GraphOfViews& i, const GraphOfViews& j);
+// Not the thesis's: |I n J| / min(|I|, |J|), the larger of the two inclusion degrees, so
+// symmetric. A partial model wholly inside a longer one scores 1 whichever is the query,
+// where intersection over union falls as the longer one grows; the consolidating graph
+// clusterer weighs its edges with it (docs/results.md).
+double OverlapCoefficient(const GraphOfViews& i, const GraphOfViews& j);
 
 // A similarity chosen by name, scoring a query against every model of a gallery (higher
 // is more similar). One-to-one functions ignore the rest of the gallery; tf_idf (5.9 to
@@ -39,7 +44,8 @@ class GraphSimilarity {
 };
 
 // The names MakeGraphSimilarity knows: the thesis's ten, then "nodes_only" and
-// "edges_only" (the intersection counted over nodes or edges alone, Table 5.4).
+// "edges_only" (the intersection counted over nodes or edges alone, Table 5.4), then
+// "overlap_coefficient".
 const std::vector<std::string>& GraphSimilarityNames();
 // Nullptr for an unknown name.
 std::unique_ptr<GraphSimilarity> MakeGraphSimilarity(std::string_view name, const SimilarityOptions& options = {});

@@ -65,10 +65,11 @@ TEST(SemapEval, ClusteringSimWritesTheEvolutionOfBothLearnersAndLearnsTheObjects
   TempDir dir;
   const std::string out = dir.File("eval");
   const auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"clustering-sim", "--out", out, "--models", "400",
-                                                             "--sweep-objects", "none"});
+                                                             "--sweep-objects", "none", "--worlds", "2"});
   ASSERT_EQ(code, 0) << output;
   for (const char* file : {"clustering_sim_evolution.csv", "clustering_sim_evolution_1.png",
-                           "clustering_sim_evolution_2.png", "clustering_sim_evolution_3.png"}) {
+                           "clustering_sim_evolution_2.png", "clustering_sim_evolution_3.png",
+                           "clustering_sim_worlds.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
   const std::string json = LastLine(output);
@@ -78,6 +79,14 @@ TEST(SemapEval, ClusteringSimWritesTheEvolutionOfBothLearnersAndLearnsTheObjects
   EXPECT_EQ(JsonNumber(json, "graph_corrupted"), 0) << json;
   EXPECT_LE(JsonNumber(json, "graph_models_kept"), 400) << json;
   EXPECT_EQ(JsonNumber(json, "sequential_models_kept"), 400) << json;  // it never forgets
+  // Two worlds, each learned by all three learners.
+  EXPECT_EQ(JsonNumber(json, "worlds"), 2) << json;
+  EXPECT_EQ(JsonNumber(json, "graph_worlds_learned"), 20) << json;
+  std::ifstream worlds(out + "/clustering_sim_worlds.csv");
+  std::string line;
+  int rows = -1;  // the header
+  while (std::getline(worlds, line)) ++rows;
+  EXPECT_EQ(rows, 6);
 }
 
 TEST(SemapEval, ClusteringComparesTheLearnersOnApproachRunsWithLabelByClusterMatrices) {

@@ -22,8 +22,7 @@ std::vector<eval::SimulatedModel> Models(int n) {
 }
 
 GraphClusterer::Options Learner() {
-  GraphClusterer::Options options;
-  options.consolidate = true;
+  GraphClusterer::Options options = GraphClusterer::Options::Consolidating();
   options.max_singletons = 8;
   return options;
 }

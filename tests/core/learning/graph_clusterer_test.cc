@@ -195,8 +195,7 @@ TEST_P(LongRandomRun, KeepsEveryInvariantAfterEveryStepAndRepeatsExactly) {
   simulation.models = 600;
   simulation.seed = 5;
   const std::vector<eval::SimulatedModel> models = eval::SimulateModels(simulation);
-  GraphClusterer::Options options;
-  options.consolidate = GetParam();
+  GraphClusterer::Options options = GetParam() ? GraphClusterer::Options::Consolidating() : GraphClusterer::Options{};
   options.max_singletons = 10;  // reached early, so that singleton reduction runs
   GraphClusterer learner(options), again(options);
   for (std::size_t i = 0; i < models.size(); ++i) {
@@ -212,6 +211,29 @@ TEST_P(LongRandomRun, KeepsEveryInvariantAfterEveryStepAndRepeatsExactly) {
   for (const eval::SimulatedModel& m : models) again.Learn(m.observation);
   EXPECT_TRUE(learner.memory() == again.memory()) << "the same models in the same order gave another memory";
   EXPECT_GT(learner.memory().clusters().size(), 1u);
+}
+
+// Thesis 6.4.2: "the system perfectly learns the ten objects by producing ten
+// non-corrupted clusters". Graph clustering as written does not (it keeps a cluster per
+// stretch of an object it saw); the consolidating variant does, in this world.
+TEST(GraphClusterer, ConsolidatingLearnsTheTenSimulatedObjectsInTenCleanClustersWhereTheLiteralOneDuplicates) {
+  const eval::ClusteringSimulationOptions simulation;  // the thesis's: 10 objects, 2000 models, 30 %, 5 %
+  ASSERT_EQ(simulation.seed, 1u);
+  const std::vector<eval::SimulatedModel> models = eval::SimulateModels(simulation);
+  GraphClusterer literal(GraphClusterer::Options{}), consolidating(GraphClusterer::Options::Consolidating());
+  eval::ModelObjects literal_objects, consolidating_objects;
+  for (const eval::SimulatedModel& m : models) {
+    eval::TrackProvenance(literal.Learn(m.observation), m.object, literal_objects);
+    eval::TrackProvenance(consolidating.Learn(m.observation), m.object, consolidating_objects);
+  }
+  const eval::ClusteringCounts ours = eval::CountClusters(consolidating.memory(), consolidating_objects);
+  EXPECT_EQ(ours.learned, 10);
+  EXPECT_EQ(ours.corrupted, 0);
+  EXPECT_EQ(ours.clusters, 10);
+  EXPECT_LT(ours.models, 60u) << "memory should have converged to a few united models per object";
+  const eval::ClusteringCounts thesis_literal = eval::CountClusters(literal.memory(), literal_objects);
+  EXPECT_EQ(thesis_literal.learned, 10);
+  EXPECT_GT(thesis_literal.duplicates, 100);
 }
 
 INSTANTIATE_TEST_SUITE_P(LiteralAndConsolidating, LongRandomRun, ::testing::Bool(),

@@ -43,6 +43,26 @@ TEST(Similarity, IdenticalModelsScoreTheMaximumOfTheNormalisedMeasures) {
   EXPECT_DOUBLE_EQ(InclusionDegree(GraphOfViews{}, g), 0.0);
 }
 
+TEST(Similarity, OverlapCoefficientIsOneForAPartWhicheverSideItIsAndFallsWithWhatDiffers) {
+  GraphOfViews whole = Nodes(kShape, 0, 30);
+  for (int i = 0; i + 1 < 30; ++i) whole.AddEdge({kShape, i}, {kShape, i + 1});
+  GraphOfViews part = Nodes(kShape, 10, 15);
+  for (int i = 10; i + 1 < 15; ++i) part.AddEdge({kShape, i}, {kShape, i + 1});
+  EXPECT_DOUBLE_EQ(OverlapCoefficient(part, whole), 1.0);
+  EXPECT_DOUBLE_EQ(OverlapCoefficient(whole, part), 1.0);
+  // Intersection over union ranks the same pair low, because the whole is long.
+  EXPECT_NEAR(IntersectionOverUnion(part, whole), 9.0 / 59.0, 1e-12);
+  // One view of five replaced: 4 of its nodes and 3 of its edges are still in the whole.
+  GraphOfViews noisy = Nodes(kShape, 10, 14);
+  noisy.AddNode({kShape, 99});
+  for (int i = 10; i + 1 < 14; ++i) noisy.AddEdge({kShape, i}, {kShape, i + 1});
+  noisy.AddEdge({kShape, 13}, {kShape, 99});
+  EXPECT_NEAR(OverlapCoefficient(noisy, whole), 7.0 / 9.0, 1e-12);
+  EXPECT_DOUBLE_EQ(OverlapCoefficient(whole, noisy), OverlapCoefficient(noisy, whole));
+  EXPECT_DOUBLE_EQ(OverlapCoefficient(part, Nodes(kShape, 50, 60)), 0.0);
+  EXPECT_DOUBLE_EQ(OverlapCoefficient(GraphOfViews{}, whole), 0.0);
+}
+
 TEST(Similarity, TfIdfWeighsRareElementsOverCommonOnes) {
   // Word 0 is in every model and so weighs nothing; word 1 only in the second.
   const GraphOfViews common = Nodes(kShape, 0, 1);
