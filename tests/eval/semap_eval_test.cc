@@ -47,7 +47,7 @@ TEST(SemapEval, ASmallRecognitionRunWritesTablesFiguresAndAJsonLine) {
   EXPECT_EQ(header, "similarity,recognition_rate,thesis_rate,tests");
   int rows = 0;
   for (std::string line; std::getline(similarities, line);) rows += !line.empty();
-  EXPECT_EQ(rows, 12);  // the thesis's ten, nodes only and edges only
+  EXPECT_EQ(rows, 13);  // the thesis's ten, nodes only, edges only and the overlap coefficient
 
   const std::string json = LastLine(output);
   ASSERT_EQ(json.front(), '{') << json;
