@@ -38,10 +38,11 @@ class GraphClusterer : public Clusterer {
     bool consolidate = false;
     double consolidate_min_similarity = 0.2;
 
-    // Our consolidating variant as measured best on the simulation of 6.4.2 over five
-    // worlds (docs/results.md): edges weighed by the overlap coefficient, so that a
-    // partial model wholly inside a grown union stays strongly linked to it, and two
-    // models united once they overlap by half. Every other option is the thesis's.
+    // Our consolidating variant as chosen on the simulation of 6.4.2: edges weighed by the
+    // overlap coefficient, so that a partial model wholly inside a grown union stays
+    // strongly linked to it, and two models united once they overlap by half. Every other
+    // option is the thesis's. It reaches the thesis's result in world 1, and no other rule
+    // we measured keeps that while corrupting less in the other four (docs/results.md).
     static Options Consolidating() {
       Options o;
       o.consolidate = true;
