@@ -194,6 +194,13 @@ int main(int argc, char** argv) {
     return semap::eval::DescribeRuns(*recorded, types, [&](int d, int t) { Progress("describing " + name + " views", d, t); });
   };
 
+  // The approach-and-circle runs described with the laser's TLD and size, as chapter 5 and
+  // 6.4.3 use them.
+  auto record_approach = [&] {
+    return record(semap::sim::ScenarioKind::kApproach, approach_runs,
+                  {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
+  };
+
   if (suite == "clustering-sim") {
     long sim_objects = 0, models = 0;
     semap::eval::ClusteringSimulationOptions simulation;
@@ -228,8 +235,7 @@ int main(int argc, char** argv) {
   } else if (suite == "clustering") {
     semap::eval::ClusteringLearners learners;
     if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);
-    auto approach = record(semap::sim::ScenarioKind::kApproach, approach_runs,
-                           {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
+    auto approach = record_approach();
     if (!approach.ok()) return Usage(std::string(approach.status().message()));
     std::cerr << "sequential against graph clustering...\n";
     outputs.push_back(semap::eval::ClusteringOnApproachRuns(*approach, learners, static_cast<uint64_t>(seed)));
@@ -247,8 +253,7 @@ int main(int argc, char** argv) {
     }
   }
   if (suite == "recognition" && experiments.find_first_of("cde") != std::string::npos) {
-    auto approach = record(semap::sim::ScenarioKind::kApproach, approach_runs,
-                           {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
+    auto approach = record_approach();
     if (!approach.ok()) return Usage(std::string(approach.status().message()));
     if (experiments.find('c') != std::string::npos) {
       std::cerr << "(c) bag- against graph-of-views...\n";

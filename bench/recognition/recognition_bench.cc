@@ -36,29 +36,29 @@ void SetPointCounter(benchmark::State& state) {
   state.counters["points_per_view"] = points / static_cast<double>(Views().size());
 }
 
-void BM_Ppld(benchmark::State& state) {
+// Describes the recorded views one after another, round and round.
+template <typename Describe>
+void DescribeEachView(benchmark::State& state, Describe describe) {
   Views();  // recorded once, outside the timing
   std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(ComputePpld(Views()[i++ % Views().size()].points));
+  for (auto _ : state) benchmark::DoNotOptimize(describe(Views()[i++ % Views().size()].points));
   SetPointCounter(state);
+}
+
+void BM_Ppld(benchmark::State& state) {
+  DescribeEachView(state, [](const auto& points) { return ComputePpld(points); });
   ThesisRatio(state, 28.0);
 }
 BENCHMARK(BM_Ppld)->Unit(benchmark::kMillisecond);
 
 void BM_Tld(benchmark::State& state) {
-  Views();  // recorded once, outside the timing
-  std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(ComputeTld(Views()[i++ % Views().size()].points));
-  SetPointCounter(state);
+  DescribeEachView(state, [](const auto& points) { return ComputeTld(points); });
   ThesisRatio(state, 5.0);
 }
 BENCHMARK(BM_Tld)->Unit(benchmark::kMillisecond);
 
 void BM_Size(benchmark::State& state) {
-  Views();  // recorded once, outside the timing
-  std::size_t i = 0;
-  for (auto _ : state) benchmark::DoNotOptimize(ComputeSize(Views()[i++ % Views().size()].points));
-  SetPointCounter(state);
+  DescribeEachView(state, [](const auto& points) { return ComputeSize(points); });
 }
 BENCHMARK(BM_Size)->Unit(benchmark::kMicrosecond);
 
