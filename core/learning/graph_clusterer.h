@@ -36,7 +36,7 @@ class GraphClusterer : public Clusterer {
     // under a third of an object, the literal version keeps several clusters per object
     // and its memory keeps growing.
     bool consolidate = false;
-    double consolidate_min_similarity = 0.2;
+    double consolidate_min_similarity = 0.5;  // chosen with the overlap coefficient
 
     // Our consolidating variant as chosen on the simulation of 6.4.2: edges weighed by the
     // overlap coefficient, so that a partial model wholly inside a grown union stays
@@ -47,7 +47,6 @@ class GraphClusterer : public Clusterer {
       Options o;
       o.consolidate = true;
       o.similarity = "overlap_coefficient";
-      o.consolidate_min_similarity = 0.5;
       return o;
     }
   };
