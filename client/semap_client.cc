@@ -9,22 +9,11 @@
 #include <grpcpp/security/credentials.h>
 
 #include "absl/strings/str_cat.h"
+#include "client/call_status.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace semap::client {
 namespace {
-
-constexpr auto kCallTimeout = std::chrono::seconds(30);
-
-absl::Status FromGrpc(const grpc::Status& status, const std::string& address) {
-  if (status.ok()) return absl::OkStatus();
-  std::string message = status.error_message();
-  if (status.error_code() == grpc::StatusCode::UNAVAILABLE ||
-      status.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) {
-    message = absl::StrCat("semap-server at ", address, ": ", message);
-  }
-  return absl::Status(static_cast<absl::StatusCode>(status.error_code()), message);
-}
 
 void SetDeadline(grpc::ClientContext& context) {
   context.set_deadline(std::chrono::system_clock::now() + kCallTimeout);

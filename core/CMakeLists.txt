@@ -27,6 +27,10 @@ add_library(semap_core STATIC
   learning/classifier.cc
   learning/sequential_clusterer.cc
   learning/graph_clusterer.cc
+  memory/label_check.cc
+  memory/places.cc
+  memory/object_memory.cc
+  memory/object_queries.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core

@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "client/objects_client.h"
 #include "client/semap_client.h"
 #include "robot-agent/frame_to_proto.h"
 #include "robot-agent/replay/carmen_log.h"
@@ -148,7 +149,7 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
     };
     auto on_event = [&](const semap::v1::PerceptionEvent& event) {
       if (event.has_frame_accepted()) ++accepted;
-      if (event.has_recognition()) {
+      if (event.has_recognition() && !event.recognition().provisional()) {
         ++totals.learned;
         if (event.recognition().kept()) {
           totals.objects.insert(event.recognition().object_id());
@@ -203,7 +204,16 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
   }
   if (totals.learned > 0) {
     std::cout << "semap-agent: " << totals.learned << " observations learned (" << totals.discarded
-              << " added nothing new), into " << totals.objects.size() << " learned objects" << std::endl;
+              << " added nothing new), recognised as " << totals.objects.size() << " objects" << std::endl;
+  }
+  // What the memory holds now, after merges and forgetting, is the server's to say.
+  semap::client::ObjectsClient objects(client.channel(), client.address());
+  semap::v1::ListObjectsRequest everything;
+  everything.set_site_id(common.site);
+  if (absl::StatusOr<std::vector<semap::v1::ObjectSummary>> listed = objects.ListObjects(everything); listed.ok()) {
+    const auto named = std::count_if(listed->begin(), listed->end(), [](const auto& o) { return !o.label().empty(); });
+    std::cout << "semap-agent: site " << common.site << " now knows " << listed->size() << " objects (" << named
+              << " named)" << std::endl;
   }
   return totals.rejected == 0 ? 0 : 1;
 }

@@ -1,6 +1,8 @@
 # The gRPC services, per-site session management and the semap-server binary.
 add_library(semap_server_lib STATIC
   conversions.cc
+  object_conversions.cc
+  object_event_hub.cc
   site_registry.cc
   ingest_service.cc
   maps_service.cc

@@ -1,6 +1,8 @@
 #include "server/ingest_service.h"
 
+#include <algorithm>
 #include <iostream>
+#include <map>
 #include <set>
 
 #include "server/conversions.h"
@@ -19,7 +21,12 @@ v1::PerceptionEvent Rejection(uint64_t sequence, const absl::Status& status) {
 
 // What a frame caused, after its FrameAccepted: the tracks it started, its detections
 // (each on a track announced by then), and the tracks that ended.
-std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
+std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame,
+                                             const std::map<ObjectId, std::string>& labels) {
+  auto label_of = [&](ObjectId id) {
+    auto it = labels.find(id);
+    return it == labels.end() ? std::string() : it->second;
+  };
   std::vector<v1::PerceptionEvent> events;
   for (uint64_t id : frame.tracks_started) {
     v1::PerceptionEvent event;
@@ -55,16 +62,32 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame) {
     }
     events.push_back(std::move(event));
   }
-  // After the track ends, what learning made of it.
-  for (const auto& [track_id, learned] : frame.learned) {
+  for (const ProvisionalRecognition& p : frame.provisional) {
     v1::PerceptionEvent event;
     v1::Recognition* r = event.mutable_recognition();
-    r->set_track_id(track_id);
-    r->set_object_id(learned.cluster);
-    r->set_score(learned.score);
-    r->set_is_new(learned.is_new);
-    r->set_recognised_object_id(learned.recognised);
-    r->set_kept(learned.kept);
+    r->set_track_id(p.track_id);
+    r->set_object_id(p.object);
+    r->set_recognised_object_id(p.object);
+    r->set_score(p.score);
+    r->set_provisional(true);
+    r->set_views(static_cast<uint32_t>(p.views));
+    r->set_label(label_of(p.object));
+    events.push_back(std::move(event));
+  }
+  // After the track ends, what learning made of it.
+  for (const LearnedTrack& learned : frame.learned) {
+    v1::PerceptionEvent event;
+    v1::Recognition* r = event.mutable_recognition();
+    r->set_track_id(learned.track_id);
+    r->set_object_id(learned.object.object);
+    r->set_score(learned.object.score);
+    r->set_is_new(std::any_of(learned.object.events.begin(), learned.object.events.end(), [&](const ObjectEvent& e) {
+      return e.kind == ObjectEvent::Kind::kNew && e.object == learned.object.object;
+    }));
+    r->set_recognised_object_id(learned.object.recognised);
+    r->set_kept(learned.learned.kept);
+    r->set_cluster_id(learned.learned.cluster);
+    r->set_label(label_of(learned.object.object));
     events.push_back(std::move(event));
   }
   return events;
@@ -92,18 +115,29 @@ v1::PerceptionEvent Acceptance(const IngestResult& result) {
   return event;
 }
 
+// A stream's end is its sessions' end: their open tracks end and are learned, and the
+// robot, still reading, is told what became of them.
+void EndSessions(SiteRegistry& registry, const std::set<std::pair<std::string, std::string>>& sessions,
+                 grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>& stream) {
+  for (const auto& [site, session] : sessions) {
+    absl::StatusOr<IngestResult> ended = registry.EndSessionTracks(site, session);
+    if (!ended.ok()) {
+      std::cerr << "semap-server: ending the tracks of session '" << session << "' failed: " << ended.status()
+                << "\n";
+      continue;
+    }
+    for (const v1::PerceptionEvent& e : Perceptions(ended->frame, ended->labels)) {
+      if (!stream.Write(e)) break;
+    }
+  }
+}
+
 }  // namespace
 
 grpc::Status IngestService::StreamFrames(
     grpc::ServerContext* context, grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>* stream) {
   std::set<std::string> sites_fed;
-  auto flush_fed_sites = [&] {
-    for (const std::string& site : sites_fed) {
-      if (absl::Status s = registry_.Flush(site); !s.ok()) {
-        std::cerr << "semap-server: storing site '" << site << "' at stream end failed: " << s << "\n";
-      }
-    }
-  };
+  std::set<std::pair<std::string, std::string>> sessions_fed;  // site, session
   v1::SensorFrame wire;
   while (!stopping_ && stream->Read(&wire)) {
     std::vector<v1::PerceptionEvent> events;
@@ -115,8 +149,9 @@ grpc::Status IngestService::StreamFrames(
       absl::StatusOr<IngestResult> result = registry_.Ingest(*frame);
       if (result.ok()) {
         sites_fed.insert(frame->site_id);
+        sessions_fed.emplace(frame->site_id, frame->session_id);
         events.push_back(Acceptance(*result));
-        for (v1::PerceptionEvent& e : Perceptions(result->frame)) events.push_back(std::move(e));
+        for (v1::PerceptionEvent& e : Perceptions(result->frame, result->labels)) events.push_back(std::move(e));
       } else {
         events.push_back(Rejection(wire.sequence(), result.status()));
       }
@@ -125,9 +160,14 @@ grpc::Status IngestService::StreamFrames(
     for (const v1::PerceptionEvent& event : events) written = written && stream->Write(event);
     if (!written) break;  // the robot went away
   }
+  EndSessions(registry_, sessions_fed, *stream);
   // What a finished stream sent is stored before the call ends, so a robot that saw its
   // stream close cleanly can rely on it.
-  flush_fed_sites();
+  for (const std::string& site : sites_fed) {
+    if (absl::Status s = registry_.Flush(site); !s.ok()) {
+      std::cerr << "semap-server: storing site '" << site << "' at stream end failed: " << s << "\n";
+    }
+  }
   if (stopping_) {
     return grpc::Status(grpc::StatusCode::UNAVAILABLE,
                         "semap-server is shutting down; reconnect and resume after durable_sequence");

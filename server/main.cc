@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <thread>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
@@ -25,6 +26,9 @@
 namespace {
 
 using semap::server::ServerOptions;
+
+// How often sessions are checked for having gone silent with tracks open.
+constexpr std::chrono::milliseconds kIdleSweepPeriod{500};
 
 // The address clients should dial: the host part of --listen with the port actually bound.
 std::string BoundAddress(const std::string& listen, int port) {
@@ -53,12 +57,13 @@ int Serve(const ServerOptions& options) {
   }
   semap::server::SiteRegistry::Options registry_options;
   registry_options.flush_every_frames = options.flush_every_frames;
+  registry_options.watch_queue = static_cast<std::size_t>(options.watch_queue);
   semap::server::SiteRegistry registry(**db, registry_options);
 
   std::atomic<bool> stopping{false};
   semap::server::IngestService ingest(registry, stopping);
   semap::server::MapsService maps(registry);
-  semap::server::ObjectsService objects;
+  semap::server::ObjectsService objects(registry, stopping);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -82,6 +87,15 @@ int Serve(const ServerOptions& options) {
     return 2;
   }
 
+  // Robots that go silent without closing their stream still have their tracks ended and
+  // learned once the tracker's timeout has passed.
+  std::thread idle_sweeper([&] {
+    while (!stopping) {
+      std::this_thread::sleep_for(kIdleSweepPeriod);
+      registry.EndIdleTracks();
+    }
+  });
+
   // Signals were blocked in every thread before gRPC started its own, so they arrive here.
   sigset_t signals;
   sigemptyset(&signals);
@@ -96,6 +110,7 @@ int Serve(const ServerOptions& options) {
   server->GetHealthCheckService()->Shutdown();  // health now answers NOT_SERVING
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(options.shutdown_grace_ms));
   server->Wait();
+  idle_sweeper.join();
   int exit_code = 0;
   if (absl::Status flushed = registry.FlushAll(); !flushed.ok()) {
     std::cerr << "semap-server: storing the last changes failed: " << flushed << "\n";

@@ -1,42 +1,196 @@
 #include "server/objects_service.h"
 
+#include <cmath>
 #include <string>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "core/memory/object_queries.h"
+#include "core/sensors/frame_validation.h"
+#include "server/conversions.h"
+#include "server/object_conversions.h"
 
 namespace semap::server {
 namespace {
 
-grpc::Status NotBuilt(const std::string& method) {
-  return grpc::Status(grpc::StatusCode::UNIMPLEMENTED,
-                      "Objects." + method +
-                          " is not available yet: this server does not learn objects (tracking, "
-                          "view descriptors and graph clustering are still to be built)");
+constexpr uint32_t kDefaultPageSize = 100, kMaxPageSize = 1000;
+constexpr uint32_t kDefaultSightings = 20;
+constexpr uint32_t kDefaultPlaces = 5, kMaxPlaces = 50;
+constexpr double kMaxRadiusM = 1000.0;
+// How often a watcher looks whether its caller went away or the server is stopping.
+constexpr std::chrono::milliseconds kWatchPoll{200};
+
+// A count argument: 0 means the default, above the maximum is refused.
+absl::StatusOr<uint32_t> CountArgument(const char* field, uint32_t value, uint32_t fallback, uint32_t most) {
+  if (value > most) return absl::InvalidArgumentError(absl::StrCat(field, " is ", value, "; at most ", most));
+  return value == 0 ? fallback : value;
+}
+
+absl::Status CheckPoint(const char* field, const v1::Point2D& p) {
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) {
+    return absl::InvalidArgumentError(absl::StrCat(field, " must be finite"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ObjectFilter> FilterOf(const v1::ListObjectsRequest& request) {
+  ObjectFilter filter;
+  switch (request.label_filter()) {
+    case v1::ListObjectsRequest::LABEL_FILTER_LABELLED: filter.labels = ObjectFilter::Labels::kLabelled; break;
+    case v1::ListObjectsRequest::LABEL_FILTER_UNLABELLED: filter.labels = ObjectFilter::Labels::kUnlabelled; break;
+    case v1::ListObjectsRequest::LABEL_FILTER_ANY: break;
+    default: return absl::InvalidArgumentError(absl::StrCat("label_filter ", request.label_filter(), " is unknown"));
+  }
+  if (!std::isfinite(request.seen_since()) || request.seen_since() < 0) {
+    return absl::InvalidArgumentError("seen_since must be a finite Unix time, or 0 for any time");
+  }
+  filter.seen_since = request.seen_since();
+  if (request.has_region()) {
+    const v1::Region& r = request.region();
+    if (absl::Status s = CheckPoint("region.min", r.min()); !s.ok()) return s;
+    if (absl::Status s = CheckPoint("region.max", r.max()); !s.ok()) return s;
+    if (r.min().x() > r.max().x() || r.min().y() > r.max().y()) {
+      return absl::InvalidArgumentError("region.min must not exceed region.max on either axis");
+    }
+    filter.region = {{r.min().x(), r.min().y()}, {r.max().x(), r.max().y()}};
+  }
+  return filter;
+}
+
+absl::StatusOr<ObjectId> PageStart(const std::string& token) {
+  if (token.empty()) return ObjectId{0};
+  ObjectId after = 0;
+  if (!absl::SimpleAtoi(token, &after)) {
+    return absl::InvalidArgumentError(absl::StrCat("page_token '", token, "' is not one this server gave"));
+  }
+  return after;
+}
+
+absl::Status UnknownObject(const std::string& site_id, ObjectId id) {
+  return absl::NotFoundError(absl::StrCat("object ", id, " does not exist in site '", site_id, "'"));
 }
 
 }  // namespace
 
-grpc::Status ObjectsService::ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest*,
-                                         v1::ListObjectsResponse*) {
-  return NotBuilt("ListObjects");
+grpc::Status ObjectsService::ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
+                                         v1::ListObjectsResponse* response) {
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  absl::StatusOr<ObjectFilter> filter = FilterOf(*request);
+  if (!filter.ok()) return ToGrpcStatus(filter.status());
+  absl::StatusOr<uint32_t> size = CountArgument("page_size", request->page_size(), kDefaultPageSize, kMaxPageSize);
+  if (!size.ok()) return ToGrpcStatus(size.status());
+  absl::StatusOr<ObjectId> after = PageStart(request->page_token());
+  if (!after.ok()) return ToGrpcStatus(after.status());
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    const ObjectPage page = semap::ListObjects(site.objects(), *filter, *after, *size);
+    for (const LearnedObject* o : page.objects) *response->add_objects() = ToSummary(*o);
+    if (page.next_after) response->set_next_page_token(absl::StrCat(page.next_after));
+    return absl::OkStatus();
+  }));
 }
-grpc::Status ObjectsService::GetObject(grpc::ServerContext*, const v1::GetObjectRequest*,
-                                       v1::ObjectDetail*) {
-  return NotBuilt("GetObject");
+
+grpc::Status ObjectsService::GetObject(grpc::ServerContext*, const v1::GetObjectRequest* request,
+                                       v1::ObjectDetail* response) {
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  if (request->object_id() == 0) return ToGrpcStatus(absl::InvalidArgumentError("object_id must be set"));
+  const uint32_t most_sightings = 50;
+  absl::StatusOr<uint32_t> sightings =
+      CountArgument("max_sightings", request->max_sightings(), kDefaultSightings, most_sightings);
+  if (!sightings.ok()) return ToGrpcStatus(sightings.status());
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    const LearnedObject* object = site.objects().Find(request->object_id());
+    if (object == nullptr) return UnknownObject(request->site_id(), request->object_id());
+    *response = ToDetail(*object, site.objects(), site.learner_memory(), *sightings, UnixNow());
+    return absl::OkStatus();
+  }));
 }
-grpc::Status ObjectsService::WhereIs(grpc::ServerContext*, const v1::WhereIsRequest*,
-                                     v1::WhereIsResponse*) {
-  return NotBuilt("WhereIs");
+
+grpc::Status ObjectsService::WhereIs(grpc::ServerContext*, const v1::WhereIsRequest* request,
+                                     v1::WhereIsResponse* response) {
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  if (request->target_case() == v1::WhereIsRequest::TARGET_NOT_SET) {
+    return ToGrpcStatus(absl::InvalidArgumentError("say what to find: label or object_id"));
+  }
+  absl::StatusOr<uint32_t> limit = CountArgument("max_results", request->max_results(), kDefaultPlaces, kMaxPlaces);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    const ObjectMemory& objects = site.objects();
+    const LearnedObject* object = nullptr;
+    if (request->target_case() == v1::WhereIsRequest::kLabel) {
+      absl::StatusOr<std::string> name = objects.CheckLabel(request->label());
+      if (!name.ok()) return name.status();
+      if (name->empty()) return absl::InvalidArgumentError("label is empty; give a name or an object_id");
+      object = objects.FindByLabel(*name);
+      if (object == nullptr) {
+        return absl::NotFoundError(absl::StrCat("no object is named '", *name, "' in site '", request->site_id(), "'"));
+      }
+    } else {
+      if (request->object_id() == 0) return absl::InvalidArgumentError("object_id must not be 0");
+      object = objects.Find(request->object_id());
+      if (object == nullptr) return UnknownObject(request->site_id(), request->object_id());
+    }
+    *response->mutable_object() = ToSummary(*object);
+    for (const RankedPlace& p : RankPlaces(*object, UnixNow(), *limit, objects.options().places)) {
+      *response->add_places() = ToProto(p, object->id);
+    }
+    return absl::OkStatus();
+  }));
 }
-grpc::Status ObjectsService::ObjectsNear(grpc::ServerContext*, const v1::ObjectsNearRequest*,
-                                         v1::ListObjectsResponse*) {
-  return NotBuilt("ObjectsNear");
+
+grpc::Status ObjectsService::ObjectsNear(grpc::ServerContext*, const v1::ObjectsNearRequest* request,
+                                         v1::ListObjectsResponse* response) {
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  if (absl::Status s = CheckPoint("point", request->point()); !s.ok()) return ToGrpcStatus(s);
+  if (!(request->radius() > 0 && request->radius() <= kMaxRadiusM)) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("radius is ", request->radius(), "; it must be over 0 and at most ", kMaxRadiusM, " m")));
+  }
+  absl::StatusOr<uint32_t> limit = CountArgument("max_results", request->max_results(), kDefaultPageSize, kMaxPageSize);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  const Eigen::Vector2d point(request->point().x(), request->point().y());
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    for (const LearnedObject* o : semap::ObjectsNear(site.objects(), point, request->radius(), *limit)) {
+      *response->add_objects() = ToSummary(*o);
+    }
+    return absl::OkStatus();
+  }));
 }
-grpc::Status ObjectsService::LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest*,
-                                         v1::ObjectSummary*) {
-  return NotBuilt("LabelObject");
+
+grpc::Status ObjectsService::LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest* request,
+                                         v1::ObjectSummary* response) {
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  if (request->object_id() == 0) return ToGrpcStatus(absl::InvalidArgumentError("object_id must be set"));
+  absl::StatusOr<LearnedObject> object = registry_.LabelObject(request->site_id(), request->object_id(), request->label());
+  if (!object.ok()) return ToGrpcStatus(object.status());
+  *response = ToSummary(*object);
+  return grpc::Status::OK;
 }
-grpc::Status ObjectsService::WatchEvents(grpc::ServerContext*, const v1::WatchEventsRequest*,
-                                         grpc::ServerWriter<v1::ObjectEvent>*) {
-  return NotBuilt("WatchEvents");
+
+grpc::Status ObjectsService::WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,
+                                         grpc::ServerWriter<v1::ObjectEvent>* writer) {
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  // Loads the site, so an unknown one is NOT_FOUND before anything is watched.
+  if (absl::Status s = registry_.ReadSite(request->site_id(), [](const auto&, const auto&) { return absl::OkStatus(); });
+      !s.ok()) {
+    return ToGrpcStatus(s);
+  }
+  ObjectEventHub& hub = registry_.events();
+  std::shared_ptr<ObjectEventHub::Watcher> watcher = hub.Watch(request->site_id());
+  grpc::Status status = grpc::Status::OK;
+  v1::ObjectEvent event;
+  while (!context->IsCancelled() && !stopping_) {
+    if (watcher->Next(event, kWatchPoll)) {
+      if (!writer->Write(event)) break;
+    } else if (watcher->overflowed()) {
+      status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                            "this watcher fell too far behind the site's object events (see --watch-queue); "
+                            "call WatchEvents again and re-read with ListObjects");
+      break;
+    }
+  }
+  hub.Unwatch(request->site_id(), watcher);
+  if (stopping_) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "semap-server is shutting down");
+  return status;
 }
 
 }  // namespace semap::server

@@ -1,25 +1,37 @@
 #ifndef SEMAP_SERVER_OBJECTS_SERVICE_H_
 #define SEMAP_SERVER_OBJECTS_SERVICE_H_
 
+#include <atomic>
+
 #include "semap/v1/objects.grpc.pb.h"
+#include "server/site_registry.h"
 
 namespace semap::server {
 
-// Objects: the object memory is not built yet (it needs tracking, view descriptors and
-// graph clustering). Every method says so with UNIMPLEMENTED rather than answer with
-// nothing that could be mistaken for "no objects".
+// Objects: the object memory of each site, through the site registry. Arguments are
+// checked first (INVALID_ARGUMENT naming the field and rule); unknown sites and objects
+// are NOT_FOUND.
 class ObjectsService final : public v1::Objects::Service {
  public:
-  grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest*,
-                           v1::ListObjectsResponse*) override;
-  grpc::Status GetObject(grpc::ServerContext*, const v1::GetObjectRequest*, v1::ObjectDetail*) override;
-  grpc::Status WhereIs(grpc::ServerContext*, const v1::WhereIsRequest*, v1::WhereIsResponse*) override;
-  grpc::Status ObjectsNear(grpc::ServerContext*, const v1::ObjectsNearRequest*,
-                           v1::ListObjectsResponse*) override;
-  grpc::Status LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest*,
-                           v1::ObjectSummary*) override;
-  grpc::Status WatchEvents(grpc::ServerContext*, const v1::WatchEventsRequest*,
-                           grpc::ServerWriter<v1::ObjectEvent>*) override;
+  ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping)
+      : registry_(registry), stopping_(stopping) {}
+
+  grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
+                           v1::ListObjectsResponse* response) override;
+  grpc::Status GetObject(grpc::ServerContext*, const v1::GetObjectRequest* request,
+                         v1::ObjectDetail* response) override;
+  grpc::Status WhereIs(grpc::ServerContext*, const v1::WhereIsRequest* request,
+                       v1::WhereIsResponse* response) override;
+  grpc::Status ObjectsNear(grpc::ServerContext*, const v1::ObjectsNearRequest* request,
+                           v1::ListObjectsResponse* response) override;
+  grpc::Status LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest* request,
+                           v1::ObjectSummary* response) override;
+  grpc::Status WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,
+                           grpc::ServerWriter<v1::ObjectEvent>* writer) override;
+
+ private:
+  SiteRegistry& registry_;
+  const std::atomic<bool>& stopping_;
 };
 
 }  // namespace semap::server

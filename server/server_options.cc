@@ -39,6 +39,8 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetInt(key, value, 0, 600000, options.shutdown_grace_ms);
   } else if (key == "max-message-mb") {
     return SetInt(key, value, 1, 1024, options.max_message_mb);
+  } else if (key == "watch-queue") {
+    return SetInt(key, value, 1, 1000000, options.watch_queue);
   } else {
     return absl::InvalidArgumentError(absl::StrCat("unknown option '", key, "' (see --help)"));
   }
@@ -85,6 +87,8 @@ options:
   --flush-every N         store a site's map every N frames            [20]
   --shutdown-grace-ms MS  on SIGINT/SIGTERM, time open streams get     [2000]
   --max-message-mb MB     largest frame accepted                        [32]
+  --watch-queue N         object events a WatchEvents caller may fall
+                          behind before it is ended (RESOURCE_EXHAUSTED) [1024]
   --help                  show this text
 )";
 }

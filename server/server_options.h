@@ -15,6 +15,7 @@ struct ServerOptions {
   int flush_every_frames = 20;              // frames of a site between two stores
   int shutdown_grace_ms = 2000;             // how long open streams get to finish
   int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
+  int watch_queue = 1024;                   // object events a watcher may fall behind
   bool help = false;
 };
 

@@ -5,6 +5,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/sensors/frame_validation.h"
+#include "server/object_conversions.h"
 
 namespace semap::server {
 namespace {
@@ -20,7 +21,8 @@ double UnixNow() {
 }
 
 SiteRegistry::SiteRegistry(storage::Database& db, const Options& options)
-    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db), dictionaries_repo_(db), learner_repo_(db) {}
+    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db), dictionaries_repo_(db), learner_repo_(db),
+      object_repo_(db), events_(options.watch_queue) {}
 
 absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& site_id,
                                                              const std::string& display_name,
@@ -88,6 +90,9 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
                                                       "'; this server learns with '", LearnerName(options_.pipeline.learner), "'"));
   }
   site->pipeline->RestoreLearner(std::move(learner->memory));
+  if (absl::Status objects = object_repo_.Load(site_id, site->pipeline->mutable_objects()); !objects.ok()) {
+    return objects;
+  }
   absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site_id);
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
@@ -109,17 +114,85 @@ absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
   }
   absl::StatusOr<FrameResult> result = site.pipeline->ProcessFrame(frame, UnixNow());
   if (!result.ok()) return result.status();
+  return ConcludeLocked(site, std::move(*result), frame.session_id, /*counts_as_frame=*/true);
+}
+
+IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id,
+                                          bool counts_as_frame) {
   // A learning step is stored at once, with everything the frames before it changed, so
   // that what is durable stays consistent (thesis 6.3.3 learning is not idempotent).
-  if (!result->learned.empty()) site.learner_dirty = true;
-  if (++site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty) {
+  if (!frame.learned.empty()) site.learner_dirty = true;
+  if (counts_as_frame) ++site.frames_since_flush;
+  if (site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty ||
+      !site.pipeline->objects().dirty().empty()) {
     if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
       // The frame is applied in memory and stays dirty, so the next flush retries it; the
       // robot sees durable_sequence stand still meanwhile.
-      std::cerr << "semap-server: storing site '" << frame.site_id << "' failed: " << flushed << "\n";
+      std::cerr << "semap-server: storing site '" << site.record.site_id << "' failed: " << flushed << "\n";
     }
   }
-  return IngestResult{*result, site.durable[frame.session_id]};
+  IngestResult ingested;
+  const ObjectMemory& objects = site.pipeline->objects();
+  std::vector<ObjectEvent> events;
+  for (const LearnedTrack& learned : frame.learned) {
+    events.insert(events.end(), learned.object.events.begin(), learned.object.events.end());
+    if (const LearnedObject* o = objects.Find(learned.object.object)) ingested.labels[o->id] = o->label;
+  }
+  for (const ProvisionalRecognition& p : frame.provisional) {
+    if (const LearnedObject* o = objects.Find(p.object)) ingested.labels[o->id] = o->label;
+  }
+  PublishLocked(site, events);
+  ingested.frame = std::move(frame);
+  ingested.durable_sequence = site.durable[session_id];
+  return ingested;
+}
+
+void SiteRegistry::PublishLocked(Site& site, const std::vector<ObjectEvent>& events) {
+  if (events.empty() || !events_.HasWatchers(site.record.site_id)) return;
+  events_.Publish(site.record.site_id, ToProto(events, site.pipeline->objects()));
+}
+
+absl::StatusOr<IngestResult> SiteRegistry::EndSessionTracks(const std::string& site_id,
+                                                            const std::string& session_id) {
+  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
+  if (!found.ok()) return found.status();
+  Site& site = **found;
+  std::lock_guard<std::mutex> lock(site.mutex);
+  if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
+  FrameResult ended = site.pipeline->EndSessionTracks(session_id, UnixNow());
+  return ConcludeLocked(site, std::move(ended), session_id, /*counts_as_frame=*/false);
+}
+
+void SiteRegistry::EndIdleTracks() {
+  std::vector<std::shared_ptr<Site>> sites;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [id, site] : loaded_) sites.push_back(site);
+  }
+  for (const std::shared_ptr<Site>& site : sites) {
+    std::lock_guard<std::mutex> lock(site->mutex);
+    if (site->deleted) continue;
+    for (auto& [session_id, ended] : site->pipeline->EndIdleSessionTracks(UnixNow())) {
+      ConcludeLocked(*site, std::move(ended), session_id, /*counts_as_frame=*/false);
+    }
+  }
+}
+
+absl::StatusOr<LearnedObject> SiteRegistry::LabelObject(const std::string& site_id, ObjectId id,
+                                                        const std::string& label) {
+  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
+  if (!found.ok()) return found.status();
+  Site& site = **found;
+  std::lock_guard<std::mutex> lock(site.mutex);
+  if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
+  absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->LabelObject(id, label, UnixNow());
+  if (!events.ok()) return events.status();
+  if (absl::Status stored = FlushLocked(site); !stored.ok()) {
+    return absl::UnavailableError(absl::StrCat("the name is given but not yet stored (", stored.message(),
+                                               "); it is retried with the site's next store"));
+  }
+  PublishLocked(site, *events);
+  return *site.pipeline->objects().Find(id);
 }
 
 void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {
@@ -149,7 +222,10 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   const std::vector<OnlineDictionary*> dictionaries = site.pipeline->vocabulary().dictionaries();
   bool new_words = false;
   for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
-  if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty) return absl::OkStatus();
+  ObjectMemory& objects = site.pipeline->mutable_objects();
+  if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty && objects.dirty().empty()) {
+    return absl::OkStatus();
+  }
   const std::string& site_id = site.record.site_id;
   absl::Status stored = db_.WriteTransaction([&]() -> absl::Status {
     if (absl::Status s = tiles_repo_.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
@@ -161,9 +237,11 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
         return s;
       }
     }
+    if (absl::Status s = object_repo_.Save(site_id, objects); !s.ok()) return s;
     return sites_repo_.SaveSessions(site_id, sessions);
   });
   if (!stored.ok()) return stored;
+  objects.ClearDirty();
   for (OnlineDictionary* d : dictionaries) d->MarkStored();
   site.learner_dirty = false;
   grid.ClearDirtyTiles();

@@ -13,7 +13,9 @@
 #include "storage/database.h"
 #include "storage/dictionary_repository.h"
 #include "storage/learner_repository.h"
+#include "server/object_event_hub.h"
 #include "storage/map_tile_repository.h"
+#include "storage/object_repository.h"
 #include "storage/site_repository.h"
 
 namespace semap::server {
@@ -23,6 +25,8 @@ struct IngestResult {
   FrameResult frame;
   // Every accepted frame of the session up to here is stored.
   uint64_t durable_sequence = 0;
+  // The names of the objects the frame's recognitions mention.
+  std::map<ObjectId, std::string> labels;
 };
 
 // The sites the server knows, each with its own pipeline (loaded from storage on first
@@ -38,6 +42,7 @@ class SiteRegistry {
   struct Options {
     SitePipeline::Options pipeline;
     int flush_every_frames = 20;  // half a second of a 40 Hz laser
+    std::size_t watch_queue = 1024;  // object events a watcher may fall behind
   };
 
   SiteRegistry(storage::Database& db, const Options& options);
@@ -54,6 +59,20 @@ class SiteRegistry {
   // Processes one frame of its site; NOT_FOUND for an unknown site, or the pipeline's
   // rejection.
   absl::StatusOr<IngestResult> Ingest(const SensorFrame& frame);
+
+  // Ends a session's open tracks and learns them (its stream ended), storing what that
+  // changed. OK with nothing ended for an unknown site or session.
+  absl::StatusOr<IngestResult> EndSessionTracks(const std::string& site_id, const std::string& session_id);
+  // Ends the open tracks of every session, in every loaded site, that has sent nothing for
+  // longer than the tracker's timeout (a robot that went silent without closing).
+  void EndIdleTracks();
+
+  // Names an object (SitePipeline::LabelObject), stores it and tells the watchers;
+  // returns the object as it now is.
+  absl::StatusOr<LearnedObject> LabelObject(const std::string& site_id, ObjectId id, const std::string& label);
+
+  // The site's object events, for WatchEvents.
+  ObjectEventHub& events() { return events_; }
 
   // Counts a frame rejected before it could reach the pipeline (it could not even be
   // converted) against its session, if the site and session exist.
@@ -82,6 +101,10 @@ class SiteRegistry {
 
   absl::StatusOr<std::shared_ptr<Site>> Find(const std::string& site_id);
   absl::Status FlushLocked(Site& site);
+  // Stores what a processed frame (or ended session) changed when due, tells the
+  // watchers, and says what is durable.
+  IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);
+  void PublishLocked(Site& site, const std::vector<ObjectEvent>& events);
 
   storage::Database& db_;
   const Options options_;
@@ -89,6 +112,8 @@ class SiteRegistry {
   storage::MapTileRepository tiles_repo_;
   storage::DictionaryRepository dictionaries_repo_;
   storage::LearnerRepository learner_repo_;
+  storage::ObjectRepository object_repo_;
+  ObjectEventHub events_;
   std::mutex mutex_;                                   // guards loaded_
   std::map<std::string, std::shared_ptr<Site>> loaded_;
 };

@@ -8,6 +8,7 @@ add_library(semap_storage STATIC
   dictionary_repository.cc
   graph_codec.cc
   learner_repository.cc
+  object_repository.cc
 )
 target_include_directories(semap_storage PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_storage PUBLIC semap_core SQLite::SQLite3 absl::status absl::statusor)

@@ -10,16 +10,6 @@
 namespace semap::storage {
 namespace {
 
-// Steps a prepared, bound statement to its end, handing each row to `row`.
-absl::Status EachRow(Statement& statement, const std::function<absl::Status()>& row) {
-  for (;;) {
-    absl::StatusOr<bool> more = statement.Step();
-    if (!more.ok()) return more.status();
-    if (!*more) return absl::OkStatus();
-    if (absl::Status s = row(); !s.ok()) return s;
-  }
-}
-
 // The site's (learner id -> row id) pairs of a two-column query bound to the site.
 absl::StatusOr<std::map<uint64_t, int64_t>> IdPairs(Database& db, absl::string_view sql, absl::string_view site_id) {
   absl::StatusOr<Statement> select = db.Prepare(sql);
@@ -39,159 +29,195 @@ absl::StatusOr<std::map<uint64_t, int64_t>> IdPairs(Database& db, absl::string_v
 absl::Status LearnerRepository::Save(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory,
                                      double now) {
   return db_.WriteTransaction([&]() -> absl::Status {
-    // Models: which the store holds, by the learner's id (model id -> observation row).
-    absl::StatusOr<std::map<uint64_t, int64_t>> stored_models = IdPairs(
-        db_, "SELECT model_id, observation_id FROM observations WHERE site_id = ? AND model_id IS NOT NULL", site_id);
-    if (!stored_models.ok()) return stored_models.status();
-    std::map<uint64_t, int64_t>& stored = *stored_models;
-    absl::StatusOr<Statement> drop = db_.Prepare("DELETE FROM observations WHERE observation_id = ?");
-    if (!drop.ok()) return drop.status();
-    for (auto it = stored.begin(); it != stored.end();) {
-      if (memory.HasModel(it->first)) {
-        ++it;
-        continue;
-      }
-      if (absl::Status s = drop->Reset().Bind(1, it->second).Run(); !s.ok()) return s;
-      it = stored.erase(it);
-    }
-    absl::StatusOr<Statement> insert = db_.Prepare(
-        "INSERT INTO observations (site_id, session_id, track_id, started_at, ended_at, view_count, model, model_id, "
-        "length) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-    if (!insert.ok()) return insert.status();
-    for (const auto& [id, model] : memory.models()) {
-      if (stored.contains(id)) continue;
-      const std::vector<uint8_t> blob = EncodeGraph(model.graph);
-      absl::Status s = insert->Reset()
-                           .Bind(1, site_id)
-                           .Bind(2, model.session_id)
-                           .Bind(3, static_cast<int64_t>(model.track_id))
-                           .Bind(4, model.started_at)
-                           .Bind(5, model.ended_at)
-                           .Bind(6, static_cast<int64_t>(model.length))
-                           .BindBlob(7, blob)
-                           .Bind(8, static_cast<int64_t>(id))
-                           .Bind(9, model.length)
-                           .Run();
-      if (!s.ok()) return s;
-      stored[id] = db_.LastInsertRowId();
-    }
-    // Edges: only those that appeared, went or changed weight are written (the edges of
-    // dropped models went with them above). Each undirected edge is stored once, from
-    // the model with the smaller id.
-    std::map<std::pair<int64_t, int64_t>, double> stored_edges;
-    {
-      absl::StatusOr<Statement> select = db_.Prepare(
-          "SELECT e.from_observation, e.to_observation, e.weight FROM similarity_edges e JOIN observations o ON "
-          "o.observation_id = e.from_observation WHERE o.site_id = ? AND e.similarity = ?");
-      if (!select.ok()) return select.status();
-      select->Bind(1, site_id).Bind(2, clusterer);
-      absl::Status read = EachRow(*select, [&] {
-        stored_edges[{select->ColumnInt(0), select->ColumnInt(1)}] = select->ColumnDouble(2);
-        return absl::OkStatus();
-      });
-      if (!read.ok()) return read;
-    }
-    std::map<std::pair<int64_t, int64_t>, double> edges;
-    for (const auto& [id, model] : memory.models()) {
-      for (const auto& [other, weight] : memory.Edges(id)) {
-        if (other > id) edges[{stored.at(id), stored.at(other)}] = weight;
-      }
-    }
-    absl::StatusOr<Statement> drop_edge =
-        db_.Prepare("DELETE FROM similarity_edges WHERE from_observation = ? AND to_observation = ? AND similarity = ?");
-    absl::StatusOr<Statement> put_edge = db_.Prepare(
-        "INSERT OR REPLACE INTO similarity_edges (from_observation, to_observation, similarity, weight) "
-        "VALUES (?, ?, ?, ?)");
-    if (!drop_edge.ok()) return drop_edge.status();
-    if (!put_edge.ok()) return put_edge.status();
-    for (const auto& [pair, weight] : stored_edges) {
-      if (edges.contains(pair)) continue;
-      if (absl::Status s = drop_edge->Reset().Bind(1, pair.first).Bind(2, pair.second).Bind(3, clusterer).Run(); !s.ok()) {
-        return s;
-      }
-    }
-    for (const auto& [pair, weight] : edges) {
-      if (auto it = stored_edges.find(pair); it != stored_edges.end() && it->second == weight) continue;
-      absl::Status s = put_edge->Reset().Bind(1, pair.first).Bind(2, pair.second).Bind(3, clusterer).Bind(4, weight).Run();
-      if (!s.ok()) return s;
-    }
+    absl::StatusOr<std::map<uint64_t, int64_t>> rows = SaveModels(site_id, memory);
+    if (!rows.ok()) return rows.status();
+    if (absl::Status s = SaveEdges(site_id, clusterer, memory, *rows); !s.ok()) return s;
+    if (absl::Status s = SaveClusters(site_id, memory, *rows, now); !s.ok()) return s;
+    return SaveState(site_id, clusterer, memory);
+  });
+}
 
-    // Clusters: objects kept by the learner's cluster id. A cluster's merged model is a
-    // function of its members, so only clusters whose membership changed are rewritten.
-    absl::StatusOr<std::map<uint64_t, int64_t>> stored_objects = IdPairs(
-        db_, "SELECT cluster_id, object_id FROM objects WHERE site_id = ? AND cluster_id IS NOT NULL", site_id);
-    if (!stored_objects.ok()) return stored_objects.status();
-    const std::map<uint64_t, int64_t>& objects = *stored_objects;
-    absl::StatusOr<std::map<uint64_t, int64_t>> stored_members = IdPairs(
-        db_,
-        "SELECT m.observation_id, m.object_id FROM object_members m JOIN observations o ON "
-        "o.observation_id = m.observation_id WHERE o.site_id = ?",
-        site_id);
-    if (!stored_members.ok()) return stored_members.status();
-    absl::StatusOr<Statement> drop_object = db_.Prepare("DELETE FROM objects WHERE object_id = ?");
-    absl::StatusOr<Statement> new_object =
-        db_.Prepare("INSERT INTO objects (site_id, created_at, merged_model, cluster_id) VALUES (?, ?, ?, ?)");
-    absl::StatusOr<Statement> update_object = db_.Prepare("UPDATE objects SET merged_model = ? WHERE object_id = ?");
-    absl::StatusOr<Statement> member =
-        db_.Prepare("INSERT OR REPLACE INTO object_members (observation_id, object_id) VALUES (?, ?)");
-    for (const auto* st : {&drop_object, &new_object, &update_object, &member}) {
-      if (!st->ok()) return st->status();
+// Models: new ones are inserted and those the memory dropped deleted (their edges and
+// memberships go with them). Returns the row of every model (model id -> observation row).
+absl::StatusOr<std::map<uint64_t, int64_t>> LearnerRepository::SaveModels(absl::string_view site_id,
+                                                                          const ClusterMemory& memory) {
+  absl::StatusOr<std::map<uint64_t, int64_t>> stored_models = IdPairs(
+      db_, "SELECT model_id, observation_id FROM observations WHERE site_id = ? AND model_id IS NOT NULL", site_id);
+  if (!stored_models.ok()) return stored_models.status();
+  std::map<uint64_t, int64_t>& stored = *stored_models;
+  absl::StatusOr<Statement> drop = db_.Prepare("DELETE FROM observations WHERE observation_id = ?");
+  if (!drop.ok()) return drop.status();
+  for (auto it = stored.begin(); it != stored.end();) {
+    if (memory.HasModel(it->first)) {
+      ++it;
+      continue;
     }
-    for (const auto& [cluster, object] : objects) {
-      if (memory.clusters().contains(cluster)) continue;
-      if (absl::Status s = drop_object->Reset().Bind(1, object).Run(); !s.ok()) return s;
+    if (absl::Status s = drop->Reset().Bind(1, it->second).Run(); !s.ok()) return s;
+    it = stored.erase(it);
+  }
+  absl::StatusOr<Statement> insert = db_.Prepare(
+      "INSERT INTO observations (site_id, session_id, track_id, started_at, ended_at, view_count, model, model_id, "
+      "length) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  if (!insert.ok()) return insert.status();
+  for (const auto& [id, model] : memory.models()) {
+    if (stored.contains(id)) continue;
+    const std::vector<uint8_t> blob = EncodeGraph(model.graph);
+    absl::Status s = insert->Reset()
+                         .Bind(1, site_id)
+                         .Bind(2, model.session_id)
+                         .Bind(3, static_cast<int64_t>(model.track_id))
+                         .Bind(4, model.started_at)
+                         .Bind(5, model.ended_at)
+                         .Bind(6, static_cast<int64_t>(model.length))
+                         .BindBlob(7, blob)
+                         .Bind(8, static_cast<int64_t>(id))
+                         .Bind(9, model.length)
+                         .Run();
+    if (!s.ok()) return s;
+    stored[id] = db_.LastInsertRowId();
+  }
+  return stored;
+}
+
+absl::Status LearnerRepository::SaveEdges(absl::string_view site_id, absl::string_view clusterer,
+                                          const ClusterMemory& memory, const std::map<uint64_t, int64_t>& stored) {
+  // Edges: only those that appeared, went or changed weight are written (the edges of
+  // dropped models went with them above). Each undirected edge is stored once, from
+  // the model with the smaller id.
+  std::map<std::pair<int64_t, int64_t>, double> stored_edges;
+  {
+    absl::StatusOr<Statement> select = db_.Prepare(
+        "SELECT e.from_observation, e.to_observation, e.weight FROM similarity_edges e JOIN observations o ON "
+        "o.observation_id = e.from_observation WHERE o.site_id = ? AND e.similarity = ?");
+    if (!select.ok()) return select.status();
+    select->Bind(1, site_id).Bind(2, clusterer);
+    absl::Status read = EachRow(*select, [&] {
+      stored_edges[{select->ColumnInt(0), select->ColumnInt(1)}] = select->ColumnDouble(2);
+      return absl::OkStatus();
+    });
+    if (!read.ok()) return read;
+  }
+  std::map<std::pair<int64_t, int64_t>, double> edges;
+  for (const auto& [id, model] : memory.models()) {
+    for (const auto& [other, weight] : memory.Edges(id)) {
+      if (other > id) edges[{stored.at(id), stored.at(other)}] = weight;
     }
-    // Memberships that a dropped object took with it no longer count as stored.
-    std::set<int64_t> kept_objects;
-    for (const auto& [cluster, object] : objects) {
-      if (memory.clusters().contains(cluster)) kept_objects.insert(object);
+  }
+  absl::StatusOr<Statement> drop_edge =
+      db_.Prepare("DELETE FROM similarity_edges WHERE from_observation = ? AND to_observation = ? AND similarity = ?");
+  absl::StatusOr<Statement> put_edge = db_.Prepare(
+      "INSERT OR REPLACE INTO similarity_edges (from_observation, to_observation, similarity, weight) "
+      "VALUES (?, ?, ?, ?)");
+  if (!drop_edge.ok()) return drop_edge.status();
+  if (!put_edge.ok()) return put_edge.status();
+  for (const auto& [pair, weight] : stored_edges) {
+    if (edges.contains(pair)) continue;
+    if (absl::Status s = drop_edge->Reset().Bind(1, pair.first).Bind(2, pair.second).Bind(3, clusterer).Run(); !s.ok()) {
+      return s;
     }
-    std::map<int64_t, int64_t> members_now;  // observation row -> object row, as stored
-    std::map<int64_t, std::size_t> stored_sizes;  // object row -> members stored
-    for (const auto& [row, object] : *stored_members) {
-      if (!kept_objects.contains(object)) continue;
-      members_now[static_cast<int64_t>(row)] = object;
-      ++stored_sizes[object];
+  }
+  for (const auto& [pair, weight] : edges) {
+    if (auto it = stored_edges.find(pair); it != stored_edges.end() && it->second == weight) continue;
+    absl::Status s = put_edge->Reset().Bind(1, pair.first).Bind(2, pair.second).Bind(3, clusterer).Bind(4, weight).Run();
+    if (!s.ok()) return s;
+  }
+
+  return absl::OkStatus();
+}
+
+// Clusters are kept by the learner's cluster id. Those the memory no longer has are
+// deleted with their memberships; returns (observation row -> cluster row) for the
+// memberships that stay, and (learner id -> row) for the clusters that stay.
+absl::StatusOr<LearnerRepository::StoredClusters> LearnerRepository::DropRemovedClusters(absl::string_view site_id,
+                                                                                         const ClusterMemory& memory) {
+  absl::StatusOr<std::map<uint64_t, int64_t>> rows = IdPairs(
+      db_, "SELECT cluster_id, cluster_row FROM clusters WHERE site_id = ? AND cluster_id IS NOT NULL", site_id);
+  if (!rows.ok()) return rows.status();
+  absl::StatusOr<std::map<uint64_t, int64_t>> members = IdPairs(
+      db_,
+      "SELECT m.observation_id, m.cluster_row FROM cluster_members m JOIN observations o ON "
+      "o.observation_id = m.observation_id WHERE o.site_id = ?",
+      site_id);
+  if (!members.ok()) return members.status();
+  absl::StatusOr<Statement> drop = db_.Prepare("DELETE FROM clusters WHERE cluster_row = ?");
+  if (!drop.ok()) return drop.status();
+  StoredClusters stored;
+  for (const auto& [cluster, row] : *rows) {
+    if (memory.clusters().contains(cluster)) {
+      stored.rows[cluster] = row;
+    } else if (absl::Status s = drop->Reset().Bind(1, row).Run(); !s.ok()) {
+      return s;
     }
-    for (const auto& [cluster_id, cluster] : memory.clusters()) {
-      int64_t object = 0;
-      bool changed = false;
-      if (auto it = objects.find(cluster_id); it != objects.end()) {
-        object = it->second;
-        changed = stored_sizes[object] != cluster.members.size();
-        for (ModelId m : cluster.members) {
-          auto at = members_now.find(stored.at(m));
-          changed |= at == members_now.end() || at->second != object;
-        }
-        if (changed) {
-          const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
-          if (absl::Status s = update_object->Reset().BindBlob(1, merged).Bind(2, object).Run(); !s.ok()) return s;
-        }
-      } else {
-        changed = true;
-        const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
-        absl::Status s =
-            new_object->Reset().Bind(1, site_id).Bind(2, now).BindBlob(3, merged).Bind(4, static_cast<int64_t>(cluster_id)).Run();
-        if (!s.ok()) return s;
-        object = db_.LastInsertRowId();
+  }
+  std::set<int64_t> kept_rows;
+  for (const auto& [cluster, row] : stored.rows) kept_rows.insert(row);
+  for (const auto& [observation, row] : *members) {
+    if (!kept_rows.contains(row)) continue;  // went with its cluster
+    stored.members[static_cast<int64_t>(observation)] = row;
+    ++stored.sizes[row];
+  }
+  return stored;
+}
+
+// A cluster's merged model is a function of its members, so only clusters whose
+// membership changed are rewritten.
+absl::Status LearnerRepository::SaveClusters(absl::string_view site_id, const ClusterMemory& memory,
+                                             const std::map<uint64_t, int64_t>& model_rows, double now) {
+  absl::StatusOr<StoredClusters> stored = DropRemovedClusters(site_id, memory);
+  if (!stored.ok()) return stored.status();
+  absl::StatusOr<Statement> insert =
+      db_.Prepare("INSERT INTO clusters (site_id, created_at, merged_model, cluster_id) VALUES (?, ?, ?, ?)");
+  absl::StatusOr<Statement> update = db_.Prepare("UPDATE clusters SET merged_model = ? WHERE cluster_row = ?");
+  absl::StatusOr<Statement> member =
+      db_.Prepare("INSERT OR REPLACE INTO cluster_members (observation_id, cluster_row) VALUES (?, ?)");
+  for (const auto* st : {&insert, &update, &member}) {
+    if (!st->ok()) return st->status();
+  }
+  for (const auto& [cluster_id, cluster] : memory.clusters()) {
+    int64_t row = 0;
+    bool changed = true;
+    if (auto it = stored->rows.find(cluster_id); it != stored->rows.end()) {
+      row = it->second;
+      changed = stored->sizes[row] != cluster.members.size();
+      for (ModelId m : cluster.members) {
+        auto at = stored->members.find(model_rows.at(m));
+        changed |= at == stored->members.end() || at->second != row;
       }
       if (!changed) continue;
-      // Every member of a cluster is in it, so a membership that moved is replaced here;
-      // none is left pointing at a cluster it left.
-      for (ModelId m : cluster.members) {
-        if (auto at = members_now.find(stored.at(m)); at != members_now.end() && at->second == object) continue;
-        if (absl::Status s = member->Reset().Bind(1, stored.at(m)).Bind(2, object).Run(); !s.ok()) return s;
-      }
+      const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
+      if (absl::Status s = update->Reset().BindBlob(1, merged).Bind(2, row).Run(); !s.ok()) return s;
+    } else {
+      const std::vector<uint8_t> merged = EncodeGraph(cluster.merged.ToGraph());
+      absl::Status s = insert->Reset()
+                           .Bind(1, site_id)
+                           .Bind(2, now)
+                           .BindBlob(3, merged)
+                           .Bind(4, static_cast<int64_t>(cluster_id))
+                           .Run();
+      if (!s.ok()) return s;
+      row = db_.LastInsertRowId();
     }
-    absl::StatusOr<Statement> state = db_.Prepare(
-        "INSERT OR REPLACE INTO learner_state (site_id, clusterer, next_model_id, next_cluster_id) VALUES (?, ?, ?, ?)");
-    if (!state.ok()) return state.status();
-    return state->Bind(1, site_id)
-        .Bind(2, clusterer)
-        .Bind(3, static_cast<int64_t>(memory.next_model_id()))
-        .Bind(4, static_cast<int64_t>(memory.next_cluster_id()))
-        .Run();
-  });
+    // Every member of a cluster is in it, so a membership that moved is replaced here;
+    // none is left pointing at a cluster it left.
+    for (ModelId m : cluster.members) {
+      const int64_t observation = model_rows.at(m);
+      if (auto at = stored->members.find(observation); at != stored->members.end() && at->second == row) continue;
+      if (absl::Status s = member->Reset().Bind(1, observation).Bind(2, row).Run(); !s.ok()) return s;
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status LearnerRepository::SaveState(absl::string_view site_id, absl::string_view clusterer,
+                                          const ClusterMemory& memory) {
+  absl::StatusOr<Statement> state = db_.Prepare(
+      "INSERT OR REPLACE INTO learner_state (site_id, clusterer, next_model_id, next_cluster_id) VALUES (?, ?, ?, ?)");
+  if (!state.ok()) return state.status();
+  return state->Bind(1, site_id)
+      .Bind(2, clusterer)
+      .Bind(3, static_cast<int64_t>(memory.next_model_id()))
+      .Bind(4, static_cast<int64_t>(memory.next_cluster_id()))
+      .Run();
 }
 
 absl::StatusOr<LearnerRepository::Loaded> LearnerRepository::Load(absl::string_view site_id) {
@@ -241,14 +267,14 @@ absl::StatusOr<LearnerRepository::Loaded> LearnerRepository::Load(absl::string_v
     });
     if (!read_edges.ok()) return read_edges;
     absl::StatusOr<Statement> members = db_.Prepare(
-        "SELECT o.cluster_id, m.observation_id FROM objects o JOIN object_members m ON m.object_id = o.object_id "
-        "WHERE o.site_id = ? AND o.cluster_id IS NOT NULL ORDER BY o.cluster_id");
+        "SELECT c.cluster_id, m.observation_id FROM clusters c JOIN cluster_members m ON m.cluster_row = c.cluster_row "
+        "WHERE c.site_id = ? AND c.cluster_id IS NOT NULL ORDER BY c.cluster_id");
     if (!members.ok()) return members.status();
     members->Bind(1, site_id);
     std::map<ClusterId, std::set<ModelId>> clusters;
     absl::Status read_members = EachRow(*members, [&]() -> absl::Status {
       auto m = model_of.find(members->ColumnInt(1));
-      if (m == model_of.end()) return absl::DataLossError(absl::StrCat("site '", site_id, "': an object holds a non-model"));
+      if (m == model_of.end()) return absl::DataLossError(absl::StrCat("site '", site_id, "': a cluster holds a non-model"));
       clusters[static_cast<ClusterId>(members->ColumnInt(0))].insert(m->second);
       return absl::OkStatus();
     });

@@ -1,6 +1,8 @@
 #ifndef SEMAP_STORAGE_LEARNER_REPOSITORY_H_
 #define SEMAP_STORAGE_LEARNER_REPOSITORY_H_
 
+#include <cstdint>
+#include <map>
 #include <string>
 
 #include "absl/status/status.h"
@@ -11,7 +13,7 @@
 
 namespace semap::storage {
 
-// A site's learner memory (thesis 6.3.3): models as observations, clusters as objects,
+// A site's learner memory (thesis 6.3.3): models as observations, its clusters,
 // the similarity edges, and the ids the learner continues from. A save after each
 // learning step, in one transaction, makes a restarted learner continue exactly where it
 // stopped.
@@ -34,6 +36,20 @@ class LearnerRepository {
   absl::StatusOr<Loaded> Load(absl::string_view site_id);
 
  private:
+  // One save per part of the memory, each inside Save's transaction.
+  absl::StatusOr<std::map<uint64_t, int64_t>> SaveModels(absl::string_view site_id, const ClusterMemory& memory);
+  absl::Status SaveEdges(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory,
+                         const std::map<uint64_t, int64_t>& model_rows);
+  struct StoredClusters {
+    std::map<uint64_t, int64_t> rows;         // cluster id -> row
+    std::map<int64_t, int64_t> members;       // observation row -> cluster row
+    std::map<int64_t, std::size_t> sizes;     // cluster row -> members stored
+  };
+  absl::StatusOr<StoredClusters> DropRemovedClusters(absl::string_view site_id, const ClusterMemory& memory);
+  absl::Status SaveClusters(absl::string_view site_id, const ClusterMemory& memory,
+                            const std::map<uint64_t, int64_t>& model_rows, double now);
+  absl::Status SaveState(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory);
+
   Database& db_;
 };
 

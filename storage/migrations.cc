@@ -142,6 +142,96 @@ CREATE TABLE learner_state (
 ) STRICT;
 )sql";
 
+// Objects apart from the learner's clusters. The learner renumbers, cuts and drops
+// clusters as it learns; an object (what people name and ask about) is kept under its own
+// id, owns models rather than clusters, and keeps its name, lineage and sightings whatever
+// the learner does (core/memory/object_memory.h). The v1 objects table was the
+// learner's clusters: it becomes `clusters`, and the v1 labels and sightings, keyed by
+// cluster and never written, are replaced. Each existing cluster becomes one object that
+// owns its models.
+constexpr absl::string_view kSchemaV4 = R"sql(
+ALTER TABLE objects RENAME TO clusters;
+ALTER TABLE clusters RENAME COLUMN object_id TO cluster_row;
+ALTER TABLE object_members RENAME TO cluster_members;
+ALTER TABLE cluster_members RENAME COLUMN object_id TO cluster_row;
+DROP TABLE labels;
+DROP TABLE sightings;
+
+CREATE TABLE objects (
+  site_id        TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  object_id      INTEGER NOT NULL,
+  label          TEXT NOT NULL DEFAULT '',
+  labelled_at    REAL NOT NULL DEFAULT 0,
+  created_at     REAL NOT NULL,
+  merged_into    INTEGER NOT NULL DEFAULT 0,  -- 0: alive; else the object it became part of
+  split_from     INTEGER NOT NULL DEFAULT 0,
+  sighting_count INTEGER NOT NULL DEFAULT 0,
+  has_last       INTEGER NOT NULL DEFAULT 0,  -- 1: last_* hold where it was last seen
+  last_x         REAL NOT NULL DEFAULT 0,
+  last_y         REAL NOT NULL DEFAULT 0,
+  last_seen      REAL NOT NULL DEFAULT 0,
+  last_robot_time REAL NOT NULL DEFAULT 0,
+  last_session   TEXT NOT NULL DEFAULT '',
+  PRIMARY KEY (site_id, object_id)
+) STRICT;
+CREATE INDEX objects_by_label ON objects (site_id, label);
+
+-- Which object each of the learner's models belongs to.
+CREATE TABLE object_models (
+  site_id   TEXT NOT NULL,
+  model_id  INTEGER NOT NULL,
+  object_id INTEGER NOT NULL,
+  PRIMARY KEY (site_id, model_id),
+  FOREIGN KEY (site_id, object_id) REFERENCES objects (site_id, object_id) ON DELETE CASCADE
+) STRICT;
+CREATE INDEX object_models_by_object ON object_models (site_id, object_id);
+
+-- Where an object usually is: its sightings grouped by place.
+CREATE TABLE object_places (
+  site_id   TEXT NOT NULL,
+  object_id INTEGER NOT NULL,
+  place     INTEGER NOT NULL,
+  x         REAL NOT NULL,
+  y         REAL NOT NULL,
+  count     INTEGER NOT NULL,
+  last_seen REAL NOT NULL,
+  PRIMARY KEY (site_id, object_id, place),
+  FOREIGN KEY (site_id, object_id) REFERENCES objects (site_id, object_id) ON DELETE CASCADE
+) STRICT;
+
+-- Every learned observation of an object: where (map frame) and when.
+CREATE TABLE sightings (
+  sighting_id INTEGER PRIMARY KEY,
+  site_id     TEXT NOT NULL,
+  object_id   INTEGER NOT NULL,
+  session_id  TEXT NOT NULL,
+  track_id    INTEGER NOT NULL,
+  x           REAL NOT NULL,
+  y           REAL NOT NULL,
+  robot_time  REAL NOT NULL,
+  seen_at     REAL NOT NULL,
+  score       REAL NOT NULL,
+  moved       INTEGER NOT NULL,
+  FOREIGN KEY (site_id, object_id) REFERENCES objects (site_id, object_id) ON DELETE CASCADE
+) STRICT;
+CREATE INDEX sightings_by_object ON sightings (site_id, object_id, seen_at);
+
+CREATE TABLE object_state (
+  site_id        TEXT PRIMARY KEY REFERENCES sites (site_id) ON DELETE CASCADE,
+  next_object_id INTEGER NOT NULL
+) STRICT;
+
+INSERT INTO objects (site_id, object_id, created_at)
+  SELECT site_id, cluster_id, created_at FROM clusters WHERE cluster_id IS NOT NULL;
+INSERT INTO object_models (site_id, model_id, object_id)
+  SELECT c.site_id, o.model_id, c.cluster_id FROM cluster_members m
+  JOIN clusters c ON c.cluster_row = m.cluster_row
+  JOIN observations o ON o.observation_id = m.observation_id
+  WHERE c.cluster_id IS NOT NULL AND o.model_id IS NOT NULL;
+INSERT INTO object_state (site_id, next_object_id)
+  SELECT site_id, max(cluster_id) + 1 FROM clusters WHERE cluster_id IS NOT NULL GROUP BY site_id;
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -154,6 +244,7 @@ const std::vector<Migration>& AllMigrations() {
        kSchemaV1},
       {2, "indexes for per-site look-ups and cascading deletes", kSchemaV2},
       {3, "the learner's model and cluster ids, and where it continues from", kSchemaV3},
+      {4, "objects apart from the learner's clusters: labels, lineage, models, places, sightings", kSchemaV4},
   };
   return kMigrations;
 }

@@ -7,7 +7,7 @@
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
-#include "core/pipeline/site_pipeline.h"
+#include "core/pipeline/session_record.h"
 #include "storage/database.h"
 
 namespace semap::storage {

@@ -98,4 +98,13 @@ std::span<const uint8_t> Statement::ColumnBlob(int column) const {
   return {data, static_cast<std::size_t>(sqlite3_column_bytes(stmt_, column))};
 }
 
+absl::Status EachRow(Statement& statement, const std::function<absl::Status()>& row) {
+  for (;;) {
+    absl::StatusOr<bool> more = statement.Step();
+    if (!more.ok()) return more.status();
+    if (!*more) return absl::OkStatus();
+    if (absl::Status s = row(); !s.ok()) return s;
+  }
+}
+
 }  // namespace semap::storage

@@ -2,6 +2,7 @@
 #define SEMAP_STORAGE_STATEMENT_H_
 
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include "absl/strings/string_view.h"
@@ -48,6 +49,9 @@ class Statement {
   sqlite3* db_;
   sqlite3_stmt* stmt_;
 };
+
+// Steps a prepared, bound statement to its end, handing each row to `row`.
+absl::Status EachRow(Statement& statement, const std::function<absl::Status()>& row);
 
 // Maps an SQLite result code to the status a caller should see.
 absl::Status SqliteError(sqlite3* db, int code, absl::string_view context);

@@ -30,6 +30,10 @@ struct LearnResult {
     ModelId merged, first, second;
   };
   std::vector<Merge> merges;
+  // Discarded candidate (kept false): the model it was wholly included in, if any.
+  ModelId discarded_into = 0;
+  // Every change the step made to the clusters (graph clustering fills it).
+  ClusterChanges changes;
 };
 
 // The two learners share this interface, so that evaluations and the server choose one.

@@ -20,7 +20,9 @@ void ClusterMemory::RemoveModel(ModelId id) {
     for (const auto& [other, weight] : e->second) edges_[other].erase(id);
     edges_.erase(e);
   }
+  if (journal_.open && id < journal_.first_new_model) journal_.models_at_start_removed.insert(id);
   if (const ClusterId c = ClusterOf(id)) {
+    Touch(c);
     Cluster& cluster = clusters_.at(c);
     cluster.members.erase(id);
     RemoveFromMerged(c, it->second.graph);
@@ -66,12 +68,14 @@ ClusterId ClusterMemory::ClusterOf(ModelId id) const {
 
 ClusterId ClusterMemory::NewCluster(const std::set<ModelId>& members) {
   const ClusterId id = next_cluster_++;
+  Touch(id, /*created=*/true);
   clusters_[id];
   SetMembers(id, members);
   return id;
 }
 
 void ClusterMemory::AddToCluster(ClusterId cluster, ModelId model) {
+  Touch(cluster);
   Cluster& c = clusters_.at(cluster);
   if (!c.members.insert(model).second) return;
   AddToMerged(cluster, models_.at(model).graph);
@@ -79,6 +83,7 @@ void ClusterMemory::AddToCluster(ClusterId cluster, ModelId model) {
 }
 
 void ClusterMemory::SetMembers(ClusterId cluster, const std::set<ModelId>& members) {
+  Touch(cluster);
   Cluster& c = clusters_.at(cluster);
   std::vector<ModelId> leaving;
   std::set_difference(c.members.begin(), c.members.end(), members.begin(), members.end(), std::back_inserter(leaving));
@@ -96,6 +101,7 @@ void ClusterMemory::SetMembers(ClusterId cluster, const std::set<ModelId>& membe
 void ClusterMemory::RemoveCluster(ClusterId cluster) {
   auto it = clusters_.find(cluster);
   if (it == clusters_.end()) return;
+  Touch(cluster);
   for (ModelId m : it->second.members) {
     if (ClusterOf(m) == cluster) cluster_of_.erase(m);
   }
@@ -253,6 +259,20 @@ std::map<ClusterId, std::size_t> ClusterMemory::SharedCounts(const GraphOfViews&
   return shared;
 }
 
+std::vector<const std::set<ClusterId>*> ClusterMemory::Holders(const GraphOfViews& g) const {
+  std::vector<const std::set<ClusterId>*> holders;
+  holders.reserve(g.nodes().size() + g.edges().size());
+  for (const Word& n : g.nodes()) {
+    auto it = node_index_.find(n);
+    holders.push_back(it == node_index_.end() ? nullptr : &it->second);
+  }
+  for (const WordPair& e : g.edges()) {
+    auto it = edge_index_.find(e);
+    holders.push_back(it == edge_index_.end() ? nullptr : &it->second);
+  }
+  return holders;
+}
+
 absl::Status ClusterMemory::RestoreModel(ModelId id, Observation observation) {
   if (models_.contains(id)) return absl::DataLossError(absl::StrCat("model ", id, " restored twice"));
   models_.emplace(id, std::move(observation));
@@ -275,6 +295,67 @@ absl::Status ClusterMemory::RestoreCluster(ClusterId id, const std::set<ModelId>
 void ClusterMemory::RestoreNextIds(ModelId next_model, ClusterId next_cluster) {
   next_model_ = std::max(next_model_, next_model);
   next_cluster_ = std::max(next_cluster_, next_cluster);
+}
+
+void ClusterMemory::Touch(ClusterId cluster, bool created) {
+  if (!journal_.open || journal_.before.contains(cluster)) return;
+  auto it = clusters_.find(cluster);
+  journal_.before[cluster] = it == clusters_.end() ? std::set<ModelId>{} : it->second.members;
+  if (created) {
+    journal_.created.insert(cluster);
+    if (journal_.cutting) journal_.created_by_cut.insert(cluster);
+  }
+}
+
+void ClusterMemory::BeginStep() {
+  journal_ = Journal{};
+  journal_.open = true;
+  journal_.first_new_model = next_model_;
+}
+
+ClusterChanges ClusterMemory::TakeChanges() {
+  ClusterChanges changes;
+  changes.removed_models.assign(journal_.models_at_start_removed.begin(), journal_.models_at_start_removed.end());
+  // Where each model was before the step, for the models that were in a cluster.
+  std::map<ModelId, ClusterId> was_in;
+  for (const auto& [cluster, members] : journal_.before) {
+    for (ModelId m : members) was_in[m] = cluster;
+  }
+  auto most_common = [](const std::map<ClusterId, int>& votes) {
+    ClusterId best = 0;
+    int most = 0;
+    for (const auto& [c, n] : votes) {
+      if (n > most) {
+        best = c;
+        most = n;
+      }
+    }
+    return best;
+  };
+  for (const auto& [cluster, before] : journal_.before) {
+    ClusterChange change{cluster, ClusterChange::Kind::kKept, 0, 0, false, before};
+    auto now = clusters_.find(cluster);
+    if (now == clusters_.end()) {
+      if (journal_.created.contains(cluster)) continue;  // made and unmade within the step
+      std::map<ClusterId, int> went_to;
+      for (ModelId m : before) {
+        if (const ClusterId c = ClusterOf(m)) ++went_to[c];
+      }
+      change.into = most_common(went_to);
+      change.kind = change.into ? ClusterChange::Kind::kMergedInto : ClusterChange::Kind::kRemoved;
+    } else if (journal_.created.contains(cluster)) {
+      std::map<ClusterId, int> came_from;
+      for (ModelId m : now->second.members) {
+        if (auto w = was_in.find(m); w != was_in.end() && !journal_.created.contains(w->second)) ++came_from[w->second];
+      }
+      change.from = most_common(came_from);
+      change.kind = change.from ? ClusterChange::Kind::kSplitFrom : ClusterChange::Kind::kNew;
+      change.cut_for_size = journal_.created_by_cut.contains(cluster);
+    }
+    changes.clusters.push_back(std::move(change));
+  }
+  journal_ = Journal{};
+  return changes;
 }
 
 bool ClusterMemory::operator==(const ClusterMemory& other) const {

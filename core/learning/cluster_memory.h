@@ -33,6 +33,29 @@ struct Cluster {
   MergedModel merged;  // the union of the members' graphs, kept current
 };
 
+// How one cluster changed during a learning step, as the object memory needs to know it.
+struct ClusterChange {
+  enum class Kind {
+    kKept,        // it existed before and still does (its members may have changed)
+    kNew,         // made of models that were in no cluster before (a new candidate)
+    kSplitFrom,   // made of models that were in cluster `from` before
+    kRemoved,     // gone, its models dropped
+    kMergedInto,  // gone, most of its models now in cluster `into`
+  };
+  ClusterId cluster = 0;
+  Kind kind = Kind::kKept;
+  ClusterId from = 0;         // kSplitFrom
+  ClusterId into = 0;         // kMergedInto
+  bool cut_for_size = false;  // kSplitFrom: cut off to keep clusters within their size limit
+  std::set<ModelId> before;   // its members before the step
+};
+
+// Everything a learning step changed in the clusters, and the models it dropped.
+struct ClusterChanges {
+  std::vector<ClusterChange> clusters;
+  std::vector<ModelId> removed_models;  // existed before the step and are gone
+};
+
 // The learner's memory (thesis 6.3): the models kept, the weighted similarity edges
 // between them, and the clusters (the learned objects), each with its merged model. Both
 // clusterers work on it; storage persists it. Ids are never reused.
@@ -84,10 +107,21 @@ class ClusterMemory {
   // merged model holds: the numerator of the inclusion (6.2), from an index of which
   // clusters hold each word and word pair, so that clusters sharing nothing cost nothing.
   std::map<ClusterId, std::size_t> SharedCounts(const GraphOfViews& g) const;
+  // For each node and then each edge of g, the clusters whose merged model holds it (null
+  // for none): to count shared elements over groups of clusters, each element once.
+  std::vector<const std::set<ClusterId>*> Holders(const GraphOfViews& g) const;
 
   bool operator==(const ClusterMemory& other) const;
 
+  // The change journal of one learning step: BeginStep starts it, TakeChanges ends it and
+  // says what changed since. While `cutting` is set, new clusters count as cut for size.
+  void BeginStep();
+  void SetCutting(bool cutting) { journal_.cutting = cutting; }
+  ClusterChanges TakeChanges();
+
  private:
+  // Records a cluster's membership before its first change in the step.
+  void Touch(ClusterId cluster, bool created = false);
   // Every change to a cluster's merged model goes through these, to keep the index.
   void AddToMerged(ClusterId cluster, const GraphOfViews& graph);
   void RemoveFromMerged(ClusterId cluster, const GraphOfViews& graph);
@@ -101,6 +135,14 @@ class ClusterMemory {
   std::map<WordPair, std::set<ClusterId>> edge_index_;   // ...and a word pair
   ModelId next_model_ = 1;
   ClusterId next_cluster_ = 1;
+  struct Journal {
+    bool open = false;
+    bool cutting = false;
+    std::map<ClusterId, std::set<ModelId>> before;  // first-touch membership
+    std::set<ClusterId> created, created_by_cut;
+    std::set<ModelId> models_at_start_removed;
+    ModelId first_new_model = 0;  // models from here on were added in the step
+  } journal_;
 };
 
 }  // namespace semap

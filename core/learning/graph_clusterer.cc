@@ -35,19 +35,57 @@ void GraphClusterer::FilterEdges(ModelId m, std::set<ModelId>& touched) {
   touched.insert(m);
 }
 
+std::string GraphClusterer::ClassOf(ModelId m) const {
+  if (m == candidate_) return candidate_class_;
+  return class_of_ ? class_of_(m) : std::string();
+}
+
+bool GraphClusterer::MayLink(ModelId a, ModelId b) const {
+  if (!class_of_) return true;
+  const std::string ca = ClassOf(a), cb = ClassOf(b);
+  return ca.empty() || cb.empty() || ca == cb;
+}
+
+void GraphClusterer::NoteLink(ModelId a, ModelId b) {
+  if (!class_of_ || !candidate_class_.empty()) return;
+  if (a == candidate_) candidate_class_ = ClassOf(b);
+  if (b == candidate_) candidate_class_ = ClassOf(a);
+}
+
+std::vector<ModelId> GraphClusterer::CompareOrder(ModelId g, const std::set<ModelId>& compared) const {
+  std::vector<ModelId> order(compared.begin(), compared.end());
+  if (!class_of_) return order;
+  // Under name constraints the strongest link decides which name the candidate takes.
+  std::vector<std::pair<double, ModelId>> by_similarity;
+  for (ModelId m : order) {
+    if (m != g && memory_.HasModel(m)) by_similarity.emplace_back(-Similarity(g, m), m);
+  }
+  std::sort(by_similarity.begin(), by_similarity.end());
+  order.clear();
+  for (const auto& [negative, m] : by_similarity) order.push_back(m);
+  return order;
+}
+
+void GraphClusterer::MoveLinks(const std::map<ModelId, double>& links, ModelId to, ModelId gone) {
+  for (const auto& [x, weight] : links) {
+    if (x == to || x == gone || !MayLink(to, x)) continue;
+    memory_.SetEdge(to, x, Similarity(to, x));
+    NoteLink(to, x);
+  }
+}
+
 bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared, std::set<ModelId>& touched) {
   touched.insert(g);
-  for (ModelId m : compared) {
-    if (m == g || !memory_.HasModel(m)) continue;
+  for (ModelId m : CompareOrder(g, compared)) {
+    if (m == g || !memory_.HasModel(m) || !MayLink(g, m)) continue;
     if (Inclusion(g, m) > options_.high_inclusion_threshold) {
       // g tells nothing m does not: discard it, and give m the links g had made.
       const std::map<ModelId, double> links = memory_.Edges(g);
       memory_.RemoveModel(g);
       touched.erase(g);
-      for (const auto& [x, weight] : links) {
-        if (x != m) memory_.SetEdge(m, x, Similarity(m, x));
-        touched.insert(x);
-      }
+      discarded_into_ = m;
+      MoveLinks(links, m, g);
+      for (const auto& [x, weight] : links) touched.insert(x);
       FilterEdges(m, touched);
       return false;
     }
@@ -56,17 +94,17 @@ bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared
       for (const auto& [x, weight] : links) touched.insert(x);
       if (const ClusterId c = memory_.ClusterOf(m)) touched.insert(memory_.clusters().at(c).members.begin(),
                                                                    memory_.clusters().at(c).members.end());
+      NoteLink(g, m);
       memory_.RemoveModel(m);
       touched.erase(m);
-      for (const auto& [x, weight] : links) {
-        if (x != g) memory_.SetEdge(g, x, Similarity(g, x));
-      }
+      MoveLinks(links, g, m);
       FilterEdges(g, touched);
       continue;
     }
     const double s = Similarity(g, m);
     if (s > options_.low_similarity_threshold) {
       memory_.SetEdge(g, m, s);
+      NoteLink(g, m);
       FilterEdges(g, touched);
       FilterEdges(m, touched);
     }
@@ -118,7 +156,9 @@ void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters) {
     }
     if (a == 0) continue;  // no edge: cannot happen in a component of more than one model
     memory_.RemoveEdge(a, b);
+    memory_.SetCutting(true);
     for (ClusterId c : memory_.Recluster(members)) pending.push_back(c);
+    memory_.SetCutting(false);
   }
 }
 
@@ -141,6 +181,7 @@ ModelId GraphClusterer::MergeModels(ModelId a, ModelId b, std::set<ModelId>& tou
   memory_.RemoveModel(a);
   memory_.RemoveModel(b);
   for (ModelId n : neighbours) {
+    if (!MayLink(merged, n)) continue;
     const double s = Similarity(merged, n);
     if (s > options_.low_similarity_threshold) memory_.SetEdge(merged, n, s);
     touched.insert(n);
@@ -166,12 +207,16 @@ void GraphClusterer::ReduceSingletons() {
 LearnResult GraphClusterer::Learn(const Observation& candidate) {
   LearnResult result;
   merges_.clear();
+  discarded_into_ = 0;
+  candidate_class_.clear();
+  memory_.BeginStep();
   const std::vector<ClusterScore> ranked = Classify(candidate.graph, memory_);
   if (!ranked.empty()) {
     result.recognised = ranked.front().cluster;
     result.score = ranked.front().inclusion;
   }
   const ModelId g = memory_.AddModel(candidate);
+  candidate_ = g;
   result.model = g;
   std::set<ModelId> touched{g};
   bool kept = true;
@@ -195,10 +240,14 @@ LearnResult GraphClusterer::Learn(const Observation& candidate) {
   ReduceClusters(memory_.Recluster(touched));
   ReduceSingletons();
   // Follow the candidate into any union it became part of.
-  ModelId holder = g;
+  ModelId holder = g, explained_by = discarded_into_;
   for (const LearnResult::Merge& m : merges_) {
     if (m.first == holder || m.second == holder) holder = m.merged;
+    if (m.first == explained_by || m.second == explained_by) explained_by = m.merged;
   }
+  candidate_ = 0;
+  result.changes = memory_.TakeChanges();
+  if (!kept && memory_.HasModel(explained_by)) result.discarded_into = explained_by;
   result.merges = merges_;
   result.kept = kept && memory_.HasModel(holder);
   if (result.kept) {

@@ -1,9 +1,11 @@
 #ifndef SEMAP_CORE_LEARNING_GRAPH_CLUSTERER_H_
 #define SEMAP_CORE_LEARNING_GRAPH_CLUSTERER_H_
 
+#include <functional>
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "core/learning/classifier.h"
 #include "core/recognition/similarity.h"
@@ -54,6 +56,11 @@ class GraphClusterer : public Clusterer {
   explicit GraphClusterer(const Options& options);
 
   LearnResult Learn(const Observation& candidate) override;
+
+  // Names as constraints (thesis 6.5's semi-supervised direction): `class_of` gives a
+  // model's class (its object's name, or empty), and no edge is made between models of
+  // two different non-empty classes, nor through a candidate to both. Unset: none.
+  void SetModelClasses(std::function<std::string(ModelId)> class_of) { class_of_ = std::move(class_of); }
   const ClusterMemory& memory() const override { return memory_; }
   ClusterMemory& mutable_memory() override { return memory_; }
   const Options& options() const { return options_; }
@@ -77,12 +84,25 @@ class GraphClusterer : public Clusterer {
 
  private:
   double Similarity(ModelId a, ModelId b) const;
+  std::string ClassOf(ModelId m) const;
+  // Whether a and b may be linked under the name constraints; linking the candidate to a
+  // named model gives the candidate that name for the rest of the step.
+  bool MayLink(ModelId a, ModelId b) const;
+  void NoteLink(ModelId a, ModelId b);
+  // The compared models in the order the candidate is linked to them.
+  std::vector<ModelId> CompareOrder(ModelId g, const std::set<ModelId>& compared) const;
+  // Gives model `to` the links `gone` had (a discard), where the names allow.
+  void MoveLinks(const std::map<ModelId, double>& links, ModelId to, ModelId gone);
   double Inclusion(ModelId a, ModelId b) const;  // of a in b
 
   Options options_;
   std::unique_ptr<GraphSimilarity> similarity_;
   ClusterMemory memory_;
   std::vector<LearnResult::Merge> merges_;  // of the current step
+  ModelId discarded_into_ = 0;              // of the current step
+  std::function<std::string(ModelId)> class_of_;
+  ModelId candidate_ = 0;                   // of the current step
+  std::string candidate_class_;             // the name the candidate took by linking
 };
 
 }  // namespace semap

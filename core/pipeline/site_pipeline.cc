@@ -27,6 +27,28 @@ std::vector<Eigen::Vector2d> InScanOrder(const std::vector<Eigen::Vector2d>& map
   return outline;
 }
 
+Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& points) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  for (const Eigen::Vector2d& p : points) sum += p;
+  return points.empty() ? sum : Eigen::Vector2d(sum / static_cast<double>(points.size()));
+}
+
+// Where a track's thing was at its last views: the mean of their points.
+Eigen::Vector2d Footprint(const Track& track, int last_views) {
+  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+  std::size_t n = 0;
+  const std::size_t first = track.views.size() > static_cast<std::size_t>(std::max(1, last_views))
+                                ? track.views.size() - static_cast<std::size_t>(std::max(1, last_views))
+                                : 0;
+  for (std::size_t i = first; i < track.views.size(); ++i) {
+    for (const Eigen::Vector2d& p : track.views[i].detection.points) {
+      sum += p;
+      ++n;
+    }
+  }
+  return n ? Eigen::Vector2d(sum / static_cast<double>(n)) : track.centroid;
+}
+
 }  // namespace
 
 SitePipeline::SitePipeline(std::string site_id, const Options& options)
@@ -37,7 +59,15 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       novelty_(options.novelty),
       segmenter_(options.segmenter),
       vocabulary_(options.vocabulary),
-      learner_(options.learner) {}
+      learner_(options.learner),
+      objects_(options.objects) {
+  // Names are constraints: the learner never links models of differently named objects.
+  learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
+}
+
+absl::StatusOr<std::vector<ObjectEvent>> SitePipeline::LabelObject(ObjectId id, const std::string& label, double now) {
+  return objects_.Label(id, label, now);
+}
 
 void SitePipeline::CountRejection(const std::string& session_id) {
   auto it = sessions_.find(session_id);
@@ -47,31 +77,10 @@ void SitePipeline::CountRejection(const std::string& session_id) {
 }
 
 absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame, double now) {
-  auto session_it = sessions_.find(frame.session_id);
-  auto reject = [&](absl::Status status) {
+  if (absl::Status valid = CheckFrame(frame); !valid.ok()) {
     CountRejection(frame.session_id);
-    return status;
-  };
-
-  if (absl::Status valid = ValidateFrame(frame, options_.limits); !valid.ok()) return reject(valid);
-  if (frame.site_id != site_id_) {
-    return reject(absl::InvalidArgumentError(
-        absl::StrCat("site_id is '", frame.site_id, "' but this stream feeds site '", site_id_, "'")));
+    return valid;
   }
-  if (session_it != sessions_.end()) {
-    const SessionRecord& session = session_it->second;
-    if (frame.sequence <= session.last_sequence) {
-      return reject(absl::AlreadyExistsError(
-          absl::StrCat("sequence ", frame.sequence, " is not after the last accepted sequence ",
-                       session.last_sequence, " of session '", frame.session_id, "'")));
-    }
-    if (frame.timestamp < session.last_timestamp) {
-      return reject(absl::InvalidArgumentError(
-          absl::StrCat("timestamp ", frame.timestamp, " is before the previous frame's ",
-                       session.last_timestamp, "; time must not go backwards within a session")));
-    }
-  }
-
   FrameResult result;
   result.sequence = frame.sequence;
   auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
@@ -79,99 +88,189 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   // A session that begins on an empty map defines the map frame (thesis 3.4.2); any other
   // is localised in the static map before it may change it.
   if (first_frame && static_map_.grid().TileCount() == 0) perception.defines_map_frame = true;
+  Place(perception, frame, result);
+  std::vector<Detection> detections = Detect(frame, result);
+  std::vector<Track> ended = TrackAndDescribe(perception, std::move(detections), frame, result);
+  LearnEndedTracks(perception, frame.session_id, std::move(ended), now, result);
+  // The map changes only under a confident placement, and after detection: what this scan
+  // saw is compared with the map as it stood before it.
+  const bool confident = perception.defines_map_frame || (result.placement != Placement::kNotLocalised &&
+                                                          result.confidence >= options_.localiser.localised_score);
+  if (confident) static_map_.InsertScan(result.map_from_robot, frame.scan);
+  BookSession(frame, now);
+  return result;
+}
+
+absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
+  if (absl::Status valid = ValidateFrame(frame, options_.limits); !valid.ok()) return valid;
+  if (frame.site_id != site_id_) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("site_id is '", frame.site_id, "' but this stream feeds site '", site_id_, "'"));
+  }
+  auto session_it = sessions_.find(frame.session_id);
+  if (session_it == sessions_.end()) return absl::OkStatus();
+  const SessionRecord& session = session_it->second;
+  if (frame.sequence <= session.last_sequence) {
+    return absl::AlreadyExistsError(absl::StrCat("sequence ", frame.sequence,
+                                                 " is not after the last accepted sequence ", session.last_sequence,
+                                                 " of session '", frame.session_id, "'"));
+  }
+  if (frame.timestamp < session.last_timestamp) {
+    return absl::InvalidArgumentError(absl::StrCat("timestamp ", frame.timestamp, " is before the previous frame's ",
+                                                   session.last_timestamp,
+                                                   "; time must not go backwards within a session"));
+  }
+  return absl::OkStatus();
+}
+
+void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result) {
   distance_field_.Update(static_map_.grid());
   if (perception.defines_map_frame) {
     result.map_from_robot = frame.odometry;
     result.placement = Placement::kOdometryAsMapFrame;
     result.confidence = 1.0;
-  } else {
-    if (free_cells_version_ != static_map_.grid().occupied_version()) {
-      free_cells_ = FreeCellCentres(static_map_.grid());
-      free_cells_version_ = static_map_.grid().occupied_version();
-    }
-    const Localiser::Estimate estimate =
-        perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_);
-    result.confidence = estimate.score;
-    result.placement = estimate.localised ? Placement::kLocalised : Placement::kNotLocalised;
-    result.map_from_robot = estimate.map_from_odom * frame.odometry;
+    return;
   }
-  const Pose2 map_from_robot = result.map_from_robot;
-  const bool placed = result.placement != Placement::kNotLocalised;
-  // The map changes only under a confident placement.
-  const bool confident = perception.defines_map_frame ||
-                         (placed && result.confidence >= options_.localiser.localised_score);
+  if (free_cells_version_ != static_map_.grid().occupied_version()) {
+    free_cells_ = FreeCellCentres(static_map_.grid());
+    free_cells_version_ = static_map_.grid().occupied_version();
+  }
+  const Localiser::Estimate estimate =
+      perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_);
+  result.confidence = estimate.score;
+  result.placement = estimate.localised ? Placement::kLocalised : Placement::kNotLocalised;
+  result.map_from_robot = estimate.map_from_odom * frame.odometry;
+}
 
-  // Detection against the map as it stood before this scan.
+std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const FrameResult& result) {
   std::vector<Detection> detections;
+  if (result.placement == Placement::kNotLocalised) return detections;
   // Only where the map has seen something can a point contradict it: beyond the mapped
   // area everything would be "novel" (an empty map makes every point an outlier).
   std::vector<Eigen::Vector2d> endpoints;
-  if (placed) {
-    for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, map_from_robot)) {
-      if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
-    }
+  for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, result.map_from_robot)) {
+    if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
   }
-  auto centroid = [](const std::vector<Eigen::Vector2d>& points) {
-    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-    for (const Eigen::Vector2d& p : points) sum += p;
-    return points.empty() ? sum : Eigen::Vector2d(sum / static_cast<double>(points.size()));
-  };
   for (PointCluster& c : novelty_.Detect(distance_field_, endpoints)) {
-    const Eigen::Vector2d mean = centroid(c.points);
+    const Eigen::Vector2d mean = Centroid(c.points);
     detections.push_back({DetectionSource::kNovelty, std::move(c.points), mean});
   }
-  if (placed) {
-    for (ScanSegment& s : segmenter_.Segment(frame.scan, map_from_robot)) {
-      const Eigen::Vector2d mean = centroid(s.points);
-      detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
-    }
+  for (ScanSegment& s : segmenter_.Segment(frame.scan, result.map_from_robot)) {
+    const Eigen::Vector2d mean = Centroid(s.points);
+    detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
   }
-  Tracker::Update update = perception.tracker.Process(detections, map_from_robot, frame.timestamp, frame.sequence);
+  return detections;
+}
+
+std::vector<Track> SitePipeline::TrackAndDescribe(SessionPerception& perception, std::vector<Detection> detections,
+                                                  const SensorFrame& frame, FrameResult& result) {
+  Tracker::Update update =
+      perception.tracker.Process(detections, result.map_from_robot, frame.timestamp, frame.sequence);
   for (std::size_t i = 0; i < detections.size(); ++i) {
     result.detections.push_back({std::move(detections[i]), update.assigned[i]});
   }
   // Each track that got a view is described, and its graph-of-views grows (thesis 5.3).
-  const Pose2 robot_from_map = map_from_robot.Inverse();
+  const Pose2 robot_from_map = result.map_from_robot.Inverse();
   for (uint64_t id : update.updated) {
     const std::vector<Eigen::Vector2d> outline =
         InScanOrder(perception.tracker.live().at(id).views.back().detection.points, robot_from_map);
-    perception.modeller.AddView(id, vocabulary_.Learn(outline), centroid(outline));
+    perception.modeller.AddView(id, vocabulary_.Learn(outline), Centroid(outline));
   }
-  for (const Track& ended : update.ended) {
-    std::optional<TrackModel> model = perception.modeller.Finish(ended.id);
-    if (!model) continue;
-    // One learning step per ended track (thesis Algorithm 8).
-    if (model->views >= options_.min_views_to_learn) {
-      Observation observation;
-      observation.graph = model->graph;
-      observation.length = model->views;
-      observation.session_id = frame.session_id;
-      observation.track_id = ended.id;
-      observation.started_at = ended.views.empty() ? ended.last_time : ended.views.front().time;
-      observation.ended_at = ended.last_time;
-      result.learned.emplace_back(ended.id, learner_.Learn(observation));
+  RecogniseLiveTracks(perception, update.updated, result);
+  result.tracks_started = std::move(update.started);
+  return std::move(update.ended);
+}
+
+void SitePipeline::RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
+                                       FrameResult& result) const {
+  if (options_.provisional_every_views <= 0) return;
+  for (uint64_t id : updated) {
+    const int views = static_cast<int>(perception.tracker.live().at(id).views.size());
+    if (views % options_.provisional_every_views != 0) continue;
+    const GraphOfViews* graph = perception.modeller.Graph(id);
+    if (graph == nullptr) continue;
+    const std::vector<ObjectMemory::Match> best = objects_.Recognise(*graph, learner_.memory(), 1);
+    ProvisionalRecognition r{id, 0, 0.0, views};
+    if (!best.empty()) {
+      r.object = best.front().object;
+      r.score = best.front().inclusion;
     }
+    result.provisional.push_back(r);
+  }
+}
+
+void SitePipeline::LearnEndedTracks(SessionPerception& perception, const std::string& session_id,
+                                    std::vector<Track> ended, double now, FrameResult& result) {
+  for (const Track& track : ended) {
+    std::optional<TrackModel> model = perception.modeller.Finish(track.id);
+    if (!model) continue;
+    if (model->views >= options_.min_views_to_learn) result.learned.push_back(LearnTrack(track, *model, session_id, now));
     result.models_ended.push_back(std::move(*model));
   }
-  result.tracks_started = std::move(update.started);
-  result.tracks_ended = std::move(update.ended);
+  for (Track& track : ended) result.tracks_ended.push_back(std::move(track));
+}
 
-  if (confident) static_map_.InsertScan(map_from_robot, frame.scan);
+// One learning step per ended track (thesis Algorithm 8), then the object memory follows
+// what the learner changed and books the sighting.
+LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id,
+                                      double now) {
+  Observation observation;
+  observation.graph = model.graph;
+  observation.length = model.views;
+  observation.session_id = session_id;
+  observation.track_id = track.id;
+  observation.started_at = track.views.empty() ? track.last_time : track.views.front().time;
+  observation.ended_at = track.last_time;
+  const std::vector<ObjectMemory::Match> before = objects_.Recognise(model.graph, learner_.memory());
+  LearnedTrack learned;
+  learned.track_id = track.id;
+  learned.learned = learner_.Learn(observation);
+  ObjectMemory::Where where;
+  where.known = !track.views.empty();
+  where.position = Footprint(track, options_.footprint_views);
+  where.session_id = session_id;
+  where.track_id = track.id;
+  where.robot_time = track.last_time;
+  where.now = now;
+  learned.object = objects_.Apply(learned.learned, before, learner_.memory(), where);
+  return learned;
+}
 
-  if (session_it == sessions_.end()) {
-    SessionRecord fresh;
-    fresh.session_id = frame.session_id;
-    fresh.robot_id = frame.robot_id;
-    fresh.started_at = now;
-    session_it = sessions_.emplace(frame.session_id, std::move(fresh)).first;
+void SitePipeline::BookSession(const SensorFrame& frame, double now) {
+  auto [it, fresh] = sessions_.try_emplace(frame.session_id);
+  SessionRecord& session = it->second;
+  if (fresh) {
+    session.session_id = frame.session_id;
+    session.robot_id = frame.robot_id;
+    session.started_at = now;
   }
-  SessionRecord& session = session_it->second;
   ++session.frames_accepted;
   session.last_sequence = frame.sequence;
   session.last_timestamp = frame.timestamp;
   session.last_frame_at = now;
   dirty_sessions_.insert(frame.session_id);
+}
+
+FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double now) {
+  FrameResult result;
+  auto it = perception_.find(session_id);
+  if (it == perception_.end()) return result;
+  if (auto session = sessions_.find(session_id); session != sessions_.end()) {
+    result.sequence = session->second.last_sequence;
+  }
+  LearnEndedTracks(it->second, session_id, it->second.tracker.EndAll(), now, result);
   return result;
+}
+
+std::vector<std::pair<std::string, FrameResult>> SitePipeline::EndIdleSessionTracks(double now) {
+  std::vector<std::pair<std::string, FrameResult>> ended;
+  for (auto& [session_id, perception] : perception_) {
+    if (perception.tracker.live().empty()) continue;
+    auto session = sessions_.find(session_id);
+    if (session == sessions_.end() || now - session->second.last_frame_at <= options_.tracker.timeout_s) continue;
+    ended.emplace_back(session_id, EndSessionTracks(session_id, now));
+  }
+  return ended;
 }
 
 const GraphOfViews* SitePipeline::TrackGraph(const std::string& session_id, uint64_t track_id) const {

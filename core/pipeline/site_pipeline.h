@@ -2,7 +2,6 @@
 #define SEMAP_CORE_PIPELINE_SITE_PIPELINE_H_
 
 #include <cstdint>
-#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -18,24 +17,14 @@
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
 #include "core/learning/graph_clusterer.h"
+#include "core/memory/object_memory.h"
+#include "core/pipeline/session_record.h"
 #include "core/recognition/laser_vocabulary.h"
 #include "core/recognition/track_modeller.h"
 #include "core/sensors/frame_validation.h"
 #include "core/sensors/sensor_frame.h"
 
 namespace semap {
-
-// What the site knows of one robot run.
-struct SessionRecord {
-  std::string session_id;
-  std::string robot_id;
-  double started_at = 0.0;     // server clock, Unix seconds, first accepted frame
-  double last_frame_at = 0.0;  // server clock, last accepted frame
-  uint64_t frames_accepted = 0;
-  uint64_t frames_rejected = 0;
-  uint64_t last_sequence = 0;  // last accepted
-  double last_timestamp = -std::numeric_limits<double>::infinity();  // robot clock
-};
 
 // How a frame was placed in the map frame.
 enum class Placement {
@@ -55,6 +44,21 @@ struct FrameDetection {
   uint64_t track_id = 0;
 };
 
+// What learning made of one ended track: the learner's step, and the object it ended in.
+struct LearnedTrack {
+  uint64_t track_id = 0;
+  LearnResult learned;
+  ObjectMemory::StepResult object;
+};
+
+// A live track's recognition so far (thesis Figure 3.14), every few views.
+struct ProvisionalRecognition {
+  uint64_t track_id = 0;
+  ObjectId object = 0;  // 0: like nothing known yet
+  double score = 0.0;   // inclusion of the track's model so far in the object's clusters
+  int views = 0;
+};
+
 struct FrameResult {
   uint64_t sequence = 0;
   Pose2 map_from_robot;  // meaningful unless placement is kNotLocalised
@@ -64,8 +68,9 @@ struct FrameResult {
   std::vector<uint64_t> tracks_started;
   std::vector<Track> tracks_ended;
   std::vector<TrackModel> models_ended;  // the graph-of-views of each ended track that had one
-  // What learning made of each ended track's model, by track id.
-  std::vector<std::pair<uint64_t, LearnResult>> learned;
+  // What learning made of each ended track's model.
+  std::vector<LearnedTrack> learned;
+  std::vector<ProvisionalRecognition> provisional;
 };
 
 // The per-site processing of frames, in arrival order: one instance per site, called by
@@ -88,6 +93,11 @@ class SitePipeline {
     // different objects there and learns almost none (docs/results.md).
     GraphClusterer::Options learner;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
+    ObjectMemory::Options objects;
+    // A sighting's place is the footprint of the track's last views: where the thing was
+    // when the robot stopped seeing it, not smeared along a walking person's path.
+    int footprint_views = 5;
+    int provisional_every_views = 10;  // a live track is recognised this often
     FrameLimits limits;
   };
 
@@ -101,6 +111,13 @@ class SitePipeline {
   // nothing but its session's rejected count.
   // `now` is the server clock (Unix seconds).
   absl::StatusOr<FrameResult> ProcessFrame(const SensorFrame& frame, double now);
+
+  // Ends the session's open tracks and learns them, as when its stream ends. The result
+  // holds only tracks_ended, models_ended and learned. Nothing for an unknown session.
+  FrameResult EndSessionTracks(const std::string& session_id, double now);
+  // Ends the open tracks of every session that has sent nothing (server clock) for longer
+  // than the tracker's timeout: a robot that stopped talking must not keep them open.
+  std::vector<std::pair<std::string, FrameResult>> EndIdleSessionTracks(double now);
 
   // Counts a frame rejected before processing (e.g. unreadable on the wire) against its
   // session, if the session exists.
@@ -116,6 +133,11 @@ class SitePipeline {
   // The object learner's memory: to persist and restore.
   const ClusterMemory& learner_memory() const { return learner_.memory(); }
   void RestoreLearner(ClusterMemory memory) { learner_.mutable_memory() = std::move(memory); }
+  // The object memory: to query, name objects, persist and restore.
+  const ObjectMemory& objects() const { return objects_; }
+  ObjectMemory& mutable_objects() { return objects_; }
+  // Names an object (ObjectMemory::Label).
+  absl::StatusOr<std::vector<ObjectEvent>> LabelObject(ObjectId id, const std::string& label, double now);
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 
@@ -134,6 +156,7 @@ class SitePipeline {
   ScanSegmenter segmenter_;
   LaserVocabulary vocabulary_;  // shared by the sessions: a word means one thing site-wide
   GraphClusterer learner_;
+  ObjectMemory objects_;
   // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
   struct SessionPerception {
     explicit SessionPerception(const Options& options)
@@ -143,6 +166,19 @@ class SitePipeline {
     TrackModeller modeller;
     bool defines_map_frame = false;
   };
+  // The steps of ProcessFrame, in order.
+  absl::Status CheckFrame(const SensorFrame& frame) const;
+  void Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
+  std::vector<Detection> Detect(const SensorFrame& frame, const FrameResult& result);
+  std::vector<Track> TrackAndDescribe(SessionPerception& perception, std::vector<Detection> detections,
+                                      const SensorFrame& frame, FrameResult& result);
+  void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,
+                        double now, FrameResult& result);
+  void BookSession(const SensorFrame& frame, double now);
+  void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
+                           FrameResult& result) const;
+  LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id, double now);
+
   std::map<std::string, SessionPerception> perception_;
   std::vector<Eigen::Vector2d> free_cells_;  // for the localiser, as of free_cells_version_
   uint64_t free_cells_version_ = UINT64_MAX;

@@ -145,22 +145,5 @@ TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {
   EXPECT_GT(info->known_cells(), 5000u);
 }
 
-TEST(MapRoundTrip, ObjectMethodsSayTheyAreNotBuiltYet) {
-  TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"));
-  ASSERT_TRUE(server.ok());
-  client::SemapClient client((*server)->address());
-  auto objects = v1::Objects::NewStub(client.channel());
-  grpc::ClientContext context;
-  v1::WhereIsRequest request;
-  request.set_site_id("room");
-  request.set_label("red armchair");
-  v1::WhereIsResponse response;
-  const grpc::Status status = objects->WhereIs(&context, request, &response);
-  EXPECT_EQ(status.error_code(), grpc::StatusCode::UNIMPLEMENTED);
-  EXPECT_THAT(status.error_message(), HasSubstr("Objects.WhereIs is not available yet"));
-  EXPECT_EQ(response.places_size(), 0);
-}
-
 }  // namespace
 }  // namespace semap::testing

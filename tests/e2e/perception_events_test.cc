@@ -34,7 +34,7 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   }
   const Exchange second = StreamAll(client, days[1]);
   ASSERT_EQ(second.summary.frames_accepted, days[1].size());
-  int localised = 0, novelty = 0, ended = 0, modelled = 0, recognitions = 0;
+  int localised = 0, novelty = 0, ended = 0, modelled = 0, recognitions = 0, provisional = 0;
   std::set<uint64_t> ended_tracks, objects;
   std::set<uint64_t> announced, used;
   for (const v1::PerceptionEvent& e : second.events) {
@@ -51,7 +51,12 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
       EXPECT_GT(e.detection().points_size(), 0);
     }
     if (e.has_track_ended()) ended_tracks.insert(e.track_ended().track_id());
-    if (e.has_recognition()) {
+    if (e.has_recognition() && e.recognition().provisional()) {
+      // While a track is live it is recognised every few views (thesis Figure 3.14).
+      EXPECT_FALSE(ended_tracks.contains(e.recognition().track_id())) << "track " << e.recognition().track_id();
+      EXPECT_GT(e.recognition().views(), 0u);
+      ++provisional;
+    } else if (e.has_recognition()) {
       // Learning follows the track's end, one step per track.
       ++recognitions;
       EXPECT_TRUE(ended_tracks.contains(e.recognition().track_id())) << "track " << e.recognition().track_id();
@@ -75,6 +80,7 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   EXPECT_GE(ended, 5);
   EXPECT_GE(modelled, 0.9 * ended) << modelled << " of " << ended << " long tracks reported a model";
   EXPECT_GE(recognitions, ended) << "every long track should have been learned";
+  EXPECT_GT(provisional, 0) << "long tracks should be recognised while they are live";
   EXPECT_GE(objects.size(), 2u);
   EXPECT_LT(objects.size(), static_cast<std::size_t>(recognitions)) << "learning should group some observations";
 }

@@ -44,7 +44,8 @@ TEST(Database, AnEmptyFileIsMigratedToTheLatestSchemaInWalModeWithForeignKeys) {
   EXPECT_EQ(*QueryText(**db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(*QueryText(**db, "PRAGMA foreign_keys"), "1");
   for (const char* table : {"sites", "sessions", "map_tiles", "dictionaries", "words", "observations",
-                            "similarity_edges", "objects", "object_members", "labels", "sightings"}) {
+                            "similarity_edges", "clusters", "cluster_members", "learner_state", "objects",
+                            "object_models", "object_places", "sightings", "object_state"}) {
     EXPECT_EQ(CountRows(**db, table), 0) << table;
   }
 }
@@ -61,8 +62,9 @@ TEST(Database, MigratesForwardStepByStep) {
   }
   absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(dir.File("old.db"));
   ASSERT_TRUE(db.ok()) << db.status();
-  EXPECT_EQ(*SchemaVersion(**db), 3);
+  EXPECT_EQ(*SchemaVersion(**db), LatestSchemaVersion());
   EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'sightings_by_object'"), "1");
+  EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'objects_by_label'"), "1");
   EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'learner_state'"), "1");
   EXPECT_EQ(*QueryText(**db, "SELECT site_id FROM sites"), "kept");
 }

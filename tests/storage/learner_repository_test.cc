@@ -73,7 +73,7 @@ TEST(LearnerRepository, AResumedLearnerEndsInTheSameStateAsAnUninterruptedOne) {
   EXPECT_TRUE(final->memory == uninterrupted.memory());
 }
 
-TEST(LearnerRepository, AnEmptySiteLoadsEmptyAndObjectsKeepTheirNamesAcrossSaves) {
+TEST(LearnerRepository, AnEmptySiteLoadsEmptyAndAClusterKeepsItsRowAcrossSaves) {
   auto opened = Database::OpenInMemory();
   ASSERT_TRUE(opened.ok());
   Database& db = **opened;
@@ -88,25 +88,27 @@ TEST(LearnerRepository, AnEmptySiteLoadsEmptyAndObjectsKeepTheirNamesAcrossSaves
   const std::vector<eval::SimulatedModel> models = Models(60);
   const LearnResult first = learner.Learn(models[0].observation);
   ASSERT_TRUE(repo.Save("lab", "graph", learner.memory(), 1.0).ok());
-  ASSERT_TRUE(db.WriteTransaction([&] {
-    return db.Execute(absl::StrCat("INSERT INTO labels SELECT object_id, 'trash bin', 0 FROM objects WHERE cluster_id = ",
-                                   first.cluster));
-  }).ok());
+  auto row_of_first = [&]() -> int64_t {
+    int64_t row = -1;
+    EXPECT_TRUE(db.ReadTransaction([&]() -> absl::Status {
+      absl::StatusOr<Statement> select = db.Prepare("SELECT cluster_row FROM clusters WHERE cluster_id = ?");
+      if (!select.ok()) return select.status();
+      select->Bind(1, static_cast<int64_t>(first.cluster));
+      absl::StatusOr<bool> found = select->Step();
+      if (!found.ok()) return found.status();
+      if (*found) row = select->ColumnInt(0);
+      return absl::OkStatus();
+    }).ok());
+    return row;
+  };
+  const int64_t row = row_of_first();
+  ASSERT_GT(row, 0);
   for (std::size_t i = 1; i < models.size(); ++i) {
     learner.Learn(models[i].observation);
     ASSERT_TRUE(repo.Save("lab", "graph", learner.memory(), 1.0).ok());
   }
-  int labels = -1;
-  ASSERT_TRUE(db.ReadTransaction([&]() -> absl::Status {
-    absl::StatusOr<Statement> count = db.Prepare("SELECT COUNT(*) FROM labels");
-    if (!count.ok()) return count.status();
-    absl::StatusOr<bool> row = count->Step();
-    if (!row.ok()) return row.status();
-    labels = static_cast<int>(count->ColumnInt(0));
-    return absl::OkStatus();
-  }).ok());
-  // The label lives as long as its cluster does.
-  EXPECT_EQ(labels, learner.memory().clusters().contains(first.cluster) ? 1 : 0);
+  // A cluster is stored under one row for as long as the learner keeps it, and not after.
+  EXPECT_EQ(row_of_first(), learner.memory().clusters().contains(first.cluster) ? row : -1);
 }
 
 TEST(LearnerRepository, ACorruptModelIsReportedAsDataLoss) {

@@ -1,0 +1,332 @@
+#include "core/memory/object_memory.h"
+
+#include <algorithm>
+
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "core/memory/label_check.h"
+
+namespace semap {
+
+std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, const ClusterMemory& memory,
+                                                         std::size_t limit, ClusterId excluded) const {
+  if (g.size() == 0) return {};
+  // Each element counts once per object, however many of the object's clusters hold it.
+  std::map<ClusterId, ObjectId> object_of_cluster;
+  auto object_of = [&](ClusterId c) {
+    auto [it, fresh] = object_of_cluster.try_emplace(c, 0);
+    if (fresh) {
+      for (ModelId m : memory.clusters().at(c).members) {
+        if ((it->second = OwnerOf(m)) != 0) break;
+      }
+    }
+    return it->second;
+  };
+  std::map<ObjectId, std::size_t> shared;
+  std::vector<ObjectId> of_element;
+  for (const std::set<ClusterId>* holders : memory.Holders(g)) {
+    if (holders == nullptr) continue;
+    of_element.clear();
+    for (ClusterId c : *holders) {
+      if (c == excluded) continue;
+      if (const ObjectId o = object_of(c)) of_element.push_back(o);
+    }
+    std::sort(of_element.begin(), of_element.end());
+    of_element.erase(std::unique(of_element.begin(), of_element.end()), of_element.end());
+    for (ObjectId o : of_element) ++shared[o];
+  }
+  std::vector<Match> matches;
+  for (const auto& [object, count] : shared) {
+    matches.push_back({object, static_cast<double>(count) / static_cast<double>(g.size())});
+  }
+  std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
+    return a.inclusion != b.inclusion ? a.inclusion > b.inclusion : a.object < b.object;
+  });
+  if (matches.size() > limit) matches.resize(limit);
+  return matches;
+}
+
+ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const std::vector<Match>& before,
+                                             const ClusterMemory& memory, const Where& where) {
+  StepResult result;
+  result.score = before.empty() ? 0.0 : before.front().inclusion;
+  result.recognised = before.empty() ? 0 : before.front().object;
+  shrunk_.clear();
+  std::vector<std::pair<ObjectId, ObjectId>> linked;
+  FollowMerges(learned, linked);
+  for (ModelId m : learned.changes.removed_models) Disown(m);
+  for (const auto& [a, b] : linked) {
+    if (Find(a) && Find(b) && Find(a) != Find(b)) MergeObjects(Find(a)->id, Find(b)->id, where.now, result.events);
+  }
+  // Clusters that settle in an object by their models; the rest are recognised below.
+  std::vector<std::pair<ClusterId, ObjectId>> orphans;  // cluster, the object it left (or 0)
+  for (const ClusterChange& change : learned.changes.clusters) {
+    if (!memory.clusters().contains(change.cluster)) continue;
+    const ObjectId settled = SettleCluster(change.cluster, memory, where.now, result.events);
+    const bool separated = change.kind == ClusterChange::Kind::kSplitFrom && !change.cut_for_size;
+    if (settled == 0 || separated) orphans.emplace_back(change.cluster, settled);
+  }
+  const ModelId candidate = learned.kept ? learned.kept_as : 0;
+  for (const auto& [cluster, left] : orphans) {
+    const std::set<ModelId>& members = memory.clusters().at(cluster).members;
+    std::vector<Match> matches;
+    std::optional<Eigen::Vector2d> seen_at;
+    if (members.contains(candidate)) {
+      matches = before;
+      if (where.known) seen_at = where.position;
+    } else {
+      matches = Recognise(memory.clusters().at(cluster).merged.ToGraph(), memory, 3, cluster);
+    }
+    ObjectId target = Decide(matches, seen_at);
+    if (target == 0) {
+      target = NewObject(where.now, left);
+      result.events.push_back({left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
+                               left ? std::vector<ObjectId>{left} : std::vector<ObjectId>{}, where.now});
+    }
+    for (ModelId m : members) Own(m, target);
+  }
+  const ModelId holder = learned.kept ? learned.kept_as : learned.discarded_into;
+  result.object = OwnerOf(holder);
+  if (result.object != 0 && where.known) {
+    ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
+                            where.robot_time, where.now, result.score, false};
+    AddSighting(objects_.at(result.object), sighting, result.events);
+    result.sighting = objects_.at(result.object).last;
+  }
+  ForgetEmpty(shrunk_, where.now, result.events);
+  return result;
+}
+
+void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked) {
+  // A union of two models belongs where its parts did; parts of two objects link them.
+  for (const LearnResult::Merge& merge : learned.merges) {
+    const ObjectId a = OwnerOf(merge.first), b = OwnerOf(merge.second);
+    Disown(merge.first);
+    Disown(merge.second);
+    if (const ObjectId target = a ? a : b) Own(merge.merged, target);
+    if (a && b && a != b) linked.emplace_back(a, b);
+  }
+}
+
+ObjectId ObjectMemory::SettleCluster(ClusterId cluster, const ClusterMemory& memory, double now,
+                                     std::vector<ObjectEvent>& events) {
+  const std::set<ModelId>& members = memory.clusters().at(cluster).members;
+  // Objects whose models the learner links strongly within the cluster become one.
+  for (ModelId m : members) {
+    for (const auto& [n, weight] : memory.Edges(m)) {
+      if (weight < options_.merge_min_similarity || !members.contains(n)) continue;
+      const ObjectId a = OwnerOf(m), b = OwnerOf(n);
+      if (a && b && a != b) MergeObjects(a, b, now, events);
+    }
+  }
+  std::map<ObjectId, int> tally;
+  for (ModelId m : members) {
+    if (const ObjectId o = OwnerOf(m)) ++tally[o];
+  }
+  ObjectId winner = 0;
+  int most = 0;
+  for (const auto& [o, n] : tally) {
+    if (n > most) {
+      winner = o;
+      most = n;
+    }
+  }
+  if (winner == 0) return 0;
+  for (ModelId m : members) {
+    if (!OwnerOf(m)) Own(m, winner);
+  }
+  return winner;
+}
+
+ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const {
+  for (const Match& match : matches) {
+    const LearnedObject* object = Find(match.object);
+    if (object == nullptr) continue;
+    if (match.inclusion >= options_.join_inclusion) return object->id;
+    if (seen_at && match.inclusion >= options_.join_inclusion_near && NearUsualPlace(*object, *seen_at)) {
+      return object->id;
+    }
+  }
+  return 0;
+}
+
+bool ObjectMemory::NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const {
+  if (object.last && (object.last->position - position).norm() <= options_.near_distance_m) return true;
+  return std::any_of(object.places.begin(), object.places.end(), [&](const UsualPlace& p) {
+    return (p.position - position).norm() <= options_.near_distance_m;
+  });
+}
+
+ObjectId ObjectMemory::NewObject(double now, ObjectId split_from) {
+  const ObjectId id = next_id_++;
+  LearnedObject& object = objects_[id];
+  object.id = id;
+  object.created_at = now;
+  object.split_from = split_from;
+  if (const LearnedObject* from = Find(split_from)) {
+    // The part was seen where its object was: it starts from that place, with no
+    // sightings of its own.
+    object.last = from->last;
+    if (object.last) object.last->object = id;
+  }
+  dirty_.objects.insert(id);
+  return id;
+}
+
+void ObjectMemory::Own(ModelId model, ObjectId object) {
+  const ObjectId previous = OwnerOf(model);
+  if (previous == object) return;
+  if (previous) {
+    objects_.at(previous).models.erase(model);
+    shrunk_.insert(previous);
+    dirty_.objects.insert(previous);
+  }
+  owner_[model] = object;
+  objects_.at(object).models.insert(model);
+  dirty_.objects.insert(object);
+  dirty_.models.insert(model);
+}
+
+void ObjectMemory::Disown(ModelId model) {
+  auto it = owner_.find(model);
+  if (it == owner_.end()) return;
+  objects_.at(it->second).models.erase(model);
+  shrunk_.insert(it->second);
+  dirty_.objects.insert(it->second);
+  dirty_.models.insert(model);
+  owner_.erase(it);
+}
+
+ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events) {
+  LearnedObject* first = &objects_.at(a);
+  LearnedObject* second = &objects_.at(b);
+  if (!first->label.empty() && !second->label.empty() && first->label != second->label) return 0;
+  // The labelled one is kept, else the older.
+  const bool second_wins = (first->label.empty() && !second->label.empty()) ||
+                           (first->label.empty() == second->label.empty() &&
+                            std::make_pair(second->created_at, second->id) < std::make_pair(first->created_at, first->id));
+  LearnedObject& keeper = second_wins ? *second : *first;
+  LearnedObject& gone = second_wins ? *first : *second;
+  for (ModelId m : gone.models) {
+    owner_[m] = keeper.id;
+    keeper.models.insert(m);
+    dirty_.models.insert(m);
+  }
+  gone.models.clear();
+  keeper.sighting_count += gone.sighting_count;
+  if (gone.last && (!keeper.last || gone.last->seen_at > keeper.last->seen_at)) {
+    keeper.last = gone.last;
+    keeper.last->object = keeper.id;
+  }
+  for (ObjectSighting s : gone.recent) {
+    s.object = keeper.id;
+    keeper.recent.push_back(s);
+  }
+  std::stable_sort(keeper.recent.begin(), keeper.recent.end(),
+                   [](const ObjectSighting& x, const ObjectSighting& y) { return x.seen_at > y.seen_at; });
+  if (keeper.recent.size() > options_.recent_sightings) keeper.recent.resize(options_.recent_sightings);
+  MergePlaces(keeper.places, gone.places, options_.places);
+  if (!gone.label.empty() && by_label_[gone.label] == gone.id) by_label_[gone.label] = keeper.id;
+  gone.recent.clear();
+  gone.places.clear();
+  gone.merged_into = keeper.id;
+  dirty_.objects.insert(keeper.id);
+  dirty_.objects.insert(gone.id);
+  dirty_.moved_history.emplace_back(gone.id, keeper.id);
+  events.push_back({ObjectEvent::Kind::kMerged, keeper.id, {gone.id}, now});
+  return keeper.id;
+}
+
+void ObjectMemory::AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events) {
+  sighting.object = object.id;
+  if (object.last && (object.last->position - sighting.position).norm() > options_.moved_distance_m) {
+    sighting.moved = true;
+    events.push_back({ObjectEvent::Kind::kMoved, object.id, {}, sighting.seen_at});
+  }
+  object.last = sighting;
+  object.recent.push_front(sighting);
+  if (object.recent.size() > options_.recent_sightings) object.recent.pop_back();
+  AddToPlaces(object.places, sighting.position, sighting.seen_at, options_.places);
+  ++object.sighting_count;
+  dirty_.objects.insert(object.id);
+  dirty_.sightings.push_back(sighting);
+}
+
+void ObjectMemory::ForgetEmpty(const std::set<ObjectId>& candidates, double now, std::vector<ObjectEvent>& events) {
+  for (ObjectId id : candidates) {
+    auto it = objects_.find(id);
+    if (it == objects_.end() || !it->second.alive() || !it->second.models.empty() || !it->second.label.empty()) continue;
+    objects_.erase(it);
+    dirty_.objects.erase(id);
+    dirty_.forgotten.insert(id);
+    events.push_back({ObjectEvent::Kind::kForgotten, id, {}, now});
+  }
+}
+
+absl::StatusOr<std::string> ObjectMemory::CheckLabel(const std::string& label) const {
+  return CheckObjectLabel(label, options_.max_label_length);
+}
+
+absl::StatusOr<std::vector<ObjectEvent>> ObjectMemory::Label(ObjectId id, const std::string& label, double now) {
+  absl::StatusOr<std::string> name = CheckLabel(label);
+  if (!name.ok()) return name.status();
+  const LearnedObject* found = Find(id);
+  if (found == nullptr) return absl::NotFoundError(absl::StrCat("object ", id, " does not exist (or was forgotten) in this site"));
+  LearnedObject& object = objects_.at(found->id);
+  std::vector<ObjectEvent> events;
+  if (object.label == *name) return events;
+  if (!object.label.empty()) by_label_.erase(object.label);
+  object.label = *name;
+  object.labelled_at = now;
+  dirty_.objects.insert(object.id);
+  events.push_back({ObjectEvent::Kind::kLabelled, object.id, {}, now});
+  if (name->empty()) return events;
+  ObjectId keeper = object.id;
+  if (auto same = by_label_.find(*name); same != by_label_.end() && same->second != object.id) {
+    keeper = MergeObjects(object.id, same->second, now, events);
+  }
+  by_label_[*name] = keeper;
+  return events;
+}
+
+const LearnedObject* ObjectMemory::Find(ObjectId id) const {
+  // Follow the lineage; a chain cannot loop, since a merge always points at a live object.
+  for (auto it = objects_.find(id); it != objects_.end(); it = objects_.find(it->second.merged_into)) {
+    if (it->second.alive()) return &it->second;
+  }
+  return nullptr;
+}
+
+const LearnedObject* ObjectMemory::FindByLabel(const std::string& label) const {
+  auto it = by_label_.find(label);
+  return it == by_label_.end() ? nullptr : Find(it->second);
+}
+
+ObjectId ObjectMemory::OwnerOf(ModelId model) const {
+  auto it = owner_.find(model);
+  return it == owner_.end() ? 0 : it->second;
+}
+
+std::string ObjectMemory::ClassOf(ModelId model) const {
+  const ObjectId o = OwnerOf(model);
+  return o ? objects_.at(o).label : std::string();
+}
+
+absl::Status ObjectMemory::Restore(LearnedObject object) {
+  if (object.id == 0 || objects_.contains(object.id)) {
+    return absl::DataLossError(absl::StrCat("object ", object.id, " restored twice or with id 0"));
+  }
+  for (ModelId m : object.models) {
+    if (!object.alive()) return absl::DataLossError(absl::StrCat("merged object ", object.id, " owns models"));
+    if (!owner_.emplace(m, object.id).second) {
+      return absl::DataLossError(absl::StrCat("model ", m, " belongs to two objects"));
+    }
+  }
+  if (object.alive() && !object.label.empty()) by_label_[object.label] = object.id;
+  next_id_ = std::max(next_id_, object.id + 1);
+  const ObjectId id = object.id;
+  objects_.emplace(id, std::move(object));
+  return absl::OkStatus();
+}
+
+}  // namespace semap

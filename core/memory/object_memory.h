@@ -1,0 +1,158 @@
+#ifndef SEMAP_CORE_MEMORY_OBJECT_MEMORY_H_
+#define SEMAP_CORE_MEMORY_OBJECT_MEMORY_H_
+
+#include <cstddef>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "core/learning/classifier.h"
+#include "core/learning/cluster_memory.h"
+#include "core/memory/object.h"
+#include "core/memory/places.h"
+
+namespace semap {
+
+// The objects people and planners use, kept apart from the learner's clusters.
+//
+// How an object relates to clusters: an object owns models, and so normally one or more
+// whole clusters. Graph clustering caps clusters at a few models (thesis 6.3.3) and cuts
+// the ones that grow past it, so an object seen thirty times lies in several clusters:
+// a cut for size is the learner managing its memory, not evidence of two objects, and
+// both parts stay in the object.
+//
+// The rule every learning step is applied by (objects.proto documents it for clients):
+// - a cluster whose models belong to one object stays in it, and new models the learner
+//   put in that cluster join it: an object keeps its id where most of its models go;
+// - a cluster holding models of several objects linked at least `merge_min_similarity`
+//   merges them: the labelled (else the older) id is kept, the other is merged into it
+//   and remembered as such;
+// - a cluster of models that belong to no object (a new observation the learner left
+//   alone), or one separated from its object by losing its links (not by a cut for size),
+//   is recognised against the objects by appearance, where it was seen helping: it joins
+//   the object it matches, or becomes a new object (NEW; SPLIT when it left another);
+// - an object left with no models and no name is forgotten (the learner forgot its
+//   observations); a named one is kept. Nothing a user gave is deleted by re-clustering.
+class ObjectMemory {
+ public:
+  struct Options {
+    double moved_distance_m = 0.5;  // a sighting farther than this from the last one: moved
+    PlaceOptions places;
+    std::size_t recent_sightings = 50;  // kept per object for GetObject, newest first
+    // Recognition of observations the learner left alone: the share of the observation's
+    // words and word pairs the object's clusters hold (inclusion, thesis 6.2) needed to
+    // join it, and the lower share that suffices where the object was last seen or
+    // usually is (within near_distance_m). Chosen by measurement (docs/results.md).
+    double join_inclusion = 0.6;
+    double join_inclusion_near = 0.3;
+    double near_distance_m = 0.75;
+    // Two objects whose models the learner put in one cluster merge when linked at
+    // least this strongly; weaker links are often passing (a similarity edge needs only
+    // 0.01), and a merge cannot be undone.
+    double merge_min_similarity = 0.2;
+    std::size_t max_label_length = 128;
+  };
+
+  // Where and when an observation was made, for its sighting.
+  struct Where {
+    bool known = false;  // false: no position (nothing is booked as a sighting)
+    Eigen::Vector2d position = Eigen::Vector2d::Zero();
+    std::string session_id;
+    uint64_t track_id = 0;
+    double robot_time = 0.0;
+    double now = 0.0;  // server clock
+  };
+
+  // An object-level recognition: the objects whose clusters share most of a graph.
+  struct Match {
+    ObjectId object = 0;
+    double inclusion = 0.0;
+  };
+
+  struct StepResult {
+    ObjectId object = 0;  // the object the observation ended in (0: none)
+    double score = 0.0;   // its recognition score before learning
+    ObjectId recognised = 0;  // the object it looked most like before learning
+    std::optional<ObjectSighting> sighting;
+    std::vector<ObjectEvent> events;
+  };
+
+  explicit ObjectMemory(const Options& options) : options_(options) {}
+
+  // The live objects that share most of g's elements, best first (at most `limit`),
+  // ignoring cluster `excluded`.
+  std::vector<Match> Recognise(const GraphOfViews& g, const ClusterMemory& memory, std::size_t limit = 3,
+                               ClusterId excluded = 0) const;
+
+  // Applies one learning step. `before` is Recognise of the candidate before it was
+  // learned; `memory` the learner's memory after the step.
+  StepResult Apply(const LearnResult& learned, const std::vector<Match>& before, const ClusterMemory& memory,
+                   const Where& where);
+
+  // Names an object, renames it, or removes its name (empty). A name another object
+  // already has merges the two (MERGED): the user says they are one. INVALID_ARGUMENT
+  // for a bad name, NOT_FOUND for an unknown object.
+  absl::StatusOr<std::vector<ObjectEvent>> Label(ObjectId id, const std::string& label, double now);
+  // The name as it would be stored (trimmed), or INVALID_ARGUMENT saying what is wrong.
+  absl::StatusOr<std::string> CheckLabel(const std::string& label) const;
+
+  // The live object an id names now, following merges; null if unknown or forgotten.
+  const LearnedObject* Find(ObjectId id) const;
+  const std::map<ObjectId, LearnedObject>& objects() const { return objects_; }
+  // The live object with this name (CheckLabel's form), or null.
+  const LearnedObject* FindByLabel(const std::string& label) const;
+  ObjectId OwnerOf(ModelId model) const;
+  // A model's class for the learner's name constraints: its object's label.
+  std::string ClassOf(ModelId model) const;
+  const Options& options() const { return options_; }
+
+  // What changed since storage last caught up.
+  struct Dirty {
+    std::set<ObjectId> objects;                           // rewrite these rows (and places)
+    std::set<ObjectId> forgotten;                         // delete these
+    std::set<ModelId> models;                             // ownership changed or gone
+    std::vector<ObjectSighting> sightings;                // new
+    std::vector<std::pair<ObjectId, ObjectId>> moved_history;  // sightings of first now belong to second
+    bool empty() const {
+      return objects.empty() && forgotten.empty() && models.empty() && sightings.empty() && moved_history.empty();
+    }
+  };
+  const Dirty& dirty() const { return dirty_; }
+  void ClearDirty() { dirty_ = Dirty{}; }
+
+  // Restoring from storage.
+  absl::Status Restore(LearnedObject object);
+  void RestoreNextId(ObjectId next) { next_id_ = std::max(next_id_, next); }
+  ObjectId next_id() const { return next_id_; }
+
+ private:
+  ObjectId NewObject(double now, ObjectId split_from);
+  void Own(ModelId model, ObjectId object);
+  void Disown(ModelId model);
+  void FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked);
+  // The object a cluster's models go to, merging the objects it links; 0 if none owns any.
+  ObjectId SettleCluster(ClusterId cluster, const ClusterMemory& memory, double now, std::vector<ObjectEvent>& events);
+  ObjectId Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const;
+  bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
+  // Merges two live objects by the rule (labelled, else older, is kept); returns the id
+  // kept, or 0 when they have different names and so may not merge.
+  ObjectId MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);
+  void AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events);
+  void ForgetEmpty(const std::set<ObjectId>& candidates, double now, std::vector<ObjectEvent>& events);
+
+  Options options_;
+  std::map<ObjectId, LearnedObject> objects_;  // live and merged-away (lineage)
+  std::map<ModelId, ObjectId> owner_;
+  std::map<std::string, ObjectId> by_label_;   // live labelled objects
+  ObjectId next_id_ = 1;
+  Dirty dirty_;
+  std::set<ObjectId> shrunk_;  // objects that lost models in the current step
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_MEMORY_OBJECT_MEMORY_H_

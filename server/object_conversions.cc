@@ -1,0 +1,101 @@
+#include "server/object_conversions.h"
+
+namespace semap::server {
+
+v1::ObjectSummary ToSummary(const LearnedObject& object) {
+  v1::ObjectSummary s;
+  s.set_object_id(object.id);
+  s.set_label(object.label);
+  s.set_model_count(static_cast<uint32_t>(object.models.size()));
+  s.set_sighting_count(object.sighting_count);
+  s.set_created_at(object.created_at);
+  if (object.last) {
+    s.set_has_position(true);
+    s.mutable_last_position()->set_x(object.last->position.x());
+    s.mutable_last_position()->set_y(object.last->position.y());
+    s.set_last_seen(object.last->seen_at);
+  }
+  return s;
+}
+
+v1::Sighting ToProto(const ObjectSighting& sighting) {
+  v1::Sighting s;
+  s.mutable_position()->set_x(sighting.position.x());
+  s.mutable_position()->set_y(sighting.position.y());
+  s.set_seen_at(sighting.seen_at);
+  s.set_confidence(sighting.score);
+  s.set_session_id(sighting.session_id);
+  s.set_robot_time(sighting.robot_time);
+  s.set_track_id(sighting.track_id);
+  s.set_moved(sighting.moved);
+  return s;
+}
+
+v1::Place ToProto(const RankedPlace& place, ObjectId object) {
+  v1::Place p;
+  p.set_object_id(object);
+  p.mutable_position()->set_x(place.position.x());
+  p.mutable_position()->set_y(place.position.y());
+  p.set_last_seen(place.last_seen);
+  p.set_confidence(place.confidence);
+  p.set_sightings(place.sightings);
+  p.set_last_place(place.last_place);
+  return p;
+}
+
+v1::ObjectDetail ToDetail(const LearnedObject& object, const ObjectMemory& objects, const ClusterMemory& learner,
+                          std::size_t max_sightings, double now) {
+  v1::ObjectDetail d;
+  *d.mutable_summary() = ToSummary(object);
+  GraphOfViews united;
+  double views = 0;
+  std::set<ClusterId> clusters;
+  for (ModelId m : object.models) {
+    if (!learner.HasModel(m)) continue;
+    united = Union(united, learner.model(m).graph);
+    views += learner.model(m).length;
+    if (const ClusterId c = learner.ClusterOf(m)) clusters.insert(c);
+  }
+  d.set_view_count(static_cast<uint32_t>(views));
+  d.set_model_size(static_cast<uint32_t>(united.size()));
+  d.set_cluster_count(static_cast<uint32_t>(clusters.size()));
+  for (std::size_t k = 0; k < object.recent.size() && k < max_sightings; ++k) *d.add_sightings() = ToProto(object.recent[k]);
+  d.set_split_from(object.split_from);
+  for (const auto& [id, other] : objects.objects()) {
+    if (other.merged_into == object.id) d.add_merged_from(id);
+  }
+  for (const RankedPlace& p : RankPlaces(object, now, objects.options().places.max_places + 1, objects.options().places)) {
+    *d.add_places() = ToProto(p, object.id);
+  }
+  return d;
+}
+
+v1::ObjectEvent ToProto(const ObjectEvent& event, const ObjectMemory& objects) {
+  v1::ObjectEvent e;
+  switch (event.kind) {
+    case ObjectEvent::Kind::kNew: e.set_kind(v1::ObjectEvent::KIND_NEW); break;
+    case ObjectEvent::Kind::kMoved: e.set_kind(v1::ObjectEvent::KIND_MOVED); break;
+    case ObjectEvent::Kind::kLabelled: e.set_kind(v1::ObjectEvent::KIND_LABELLED); break;
+    case ObjectEvent::Kind::kMerged: e.set_kind(v1::ObjectEvent::KIND_MERGED); break;
+    case ObjectEvent::Kind::kSplit: e.set_kind(v1::ObjectEvent::KIND_SPLIT); break;
+    case ObjectEvent::Kind::kForgotten: e.set_kind(v1::ObjectEvent::KIND_FORGOTTEN); break;
+  }
+  auto it = objects.objects().find(event.object);
+  if (it != objects.objects().end()) {
+    *e.mutable_object() = ToSummary(it->second);
+  } else {
+    e.mutable_object()->set_object_id(event.object);
+  }
+  for (ObjectId r : event.related) e.add_related_object_ids(r);
+  e.set_at(event.at);
+  return e;
+}
+
+std::vector<v1::ObjectEvent> ToProto(const std::vector<ObjectEvent>& events, const ObjectMemory& objects) {
+  std::vector<v1::ObjectEvent> out;
+  out.reserve(events.size());
+  for (const ObjectEvent& e : events) out.push_back(ToProto(e, objects));
+  return out;
+}
+
+}  // namespace semap::server

@@ -1,0 +1,28 @@
+#ifndef SEMAP_SERVER_OBJECT_CONVERSIONS_H_
+#define SEMAP_SERVER_OBJECT_CONVERSIONS_H_
+
+// Object memory -> wire, for the Objects service and its events.
+
+#include <vector>
+
+#include "core/learning/cluster_memory.h"
+#include "core/memory/object_memory.h"
+#include "core/memory/object_queries.h"
+#include "semap/v1/objects.pb.h"
+
+namespace semap::server {
+
+v1::ObjectSummary ToSummary(const LearnedObject& object);
+v1::Sighting ToProto(const ObjectSighting& sighting);
+v1::Place ToProto(const RankedPlace& place, ObjectId object);
+// The detail of a live object: its summary, what its models hold, its newest sightings
+// (at most max_sightings) and its usual places as of `now`.
+v1::ObjectDetail ToDetail(const LearnedObject& object, const ObjectMemory& objects, const ClusterMemory& learner,
+                          std::size_t max_sightings, double now);
+// An event, with the object as it is now (a forgotten one: just its id).
+v1::ObjectEvent ToProto(const ObjectEvent& event, const ObjectMemory& objects);
+std::vector<v1::ObjectEvent> ToProto(const std::vector<ObjectEvent>& events, const ObjectMemory& objects);
+
+}  // namespace semap::server
+
+#endif  // SEMAP_SERVER_OBJECT_CONVERSIONS_H_
