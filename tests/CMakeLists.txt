@@ -46,12 +46,13 @@ semap_test(core_test
           core/localisation/localiser_test.cc core/description/laser_descriptors_test.cc
           core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc
           core/recognition/online_dictionary_test.cc core/learning/graph_clusterer_test.cc
+          core/memory/object_memory_test.cc core/memory/places_test.cc core/memory/object_queries_test.cc
   LIBS semap_core semap_sim semap_replay semap_eval opencv_core opencv_imgcodecs)
 
 semap_test(storage_test
   SOURCES storage/database_test.cc storage/site_repository_test.cc
           storage/map_tile_repository_test.cc storage/dictionary_repository_test.cc
-          storage/learner_repository_test.cc
+          storage/learner_repository_test.cc storage/object_repository_test.cc
   LIBS semap_storage semap_sim semap_eval SQLite::SQLite3)
 
 semap_test(server_test

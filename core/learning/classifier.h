@@ -30,6 +30,8 @@ struct LearnResult {
     ModelId merged, first, second;
   };
   std::vector<Merge> merges;
+  // Models the candidate wholly included and so replaced (Algorithm 5): {candidate, model}.
+  std::vector<std::pair<ModelId, ModelId>> replaced;
   // Discarded candidate (kept false): the model it was wholly included in, if any.
   ModelId discarded_into = 0;
   // Every change the step made to the clusters (graph clustering fills it).

@@ -95,6 +95,7 @@ bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared
       if (const ClusterId c = memory_.ClusterOf(m)) touched.insert(memory_.clusters().at(c).members.begin(),
                                                                    memory_.clusters().at(c).members.end());
       NoteLink(g, m);
+      replaced_.emplace_back(g, m);
       memory_.RemoveModel(m);
       touched.erase(m);
       MoveLinks(links, g, m);
@@ -208,6 +209,7 @@ LearnResult GraphClusterer::Learn(const Observation& candidate) {
   LearnResult result;
   merges_.clear();
   discarded_into_ = 0;
+  replaced_.clear();
   candidate_class_.clear();
   memory_.BeginStep();
   const std::vector<ClusterScore> ranked = Classify(candidate.graph, memory_);
@@ -249,6 +251,7 @@ LearnResult GraphClusterer::Learn(const Observation& candidate) {
   result.changes = memory_.TakeChanges();
   if (!kept && memory_.HasModel(explained_by)) result.discarded_into = explained_by;
   result.merges = merges_;
+  result.replaced = replaced_;
   result.kept = kept && memory_.HasModel(holder);
   if (result.kept) {
     result.kept_as = holder;

@@ -98,6 +98,13 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
 }
 
 void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked) {
+  // A candidate that replaced a model it wholly includes takes the model's place.
+  for (const auto& [candidate, model] : learned.replaced) {
+    const ObjectId a = OwnerOf(model), b = OwnerOf(candidate);
+    Disown(model);
+    if (a && !b) Own(candidate, a);
+    if (a && b && a != b) linked.emplace_back(a, b);
+  }
   // A union of two models belongs where its parts did; parts of two objects link them.
   for (const LearnResult::Merge& merge : learned.merges) {
     const ObjectId a = OwnerOf(merge.first), b = OwnerOf(merge.second);

@@ -1,0 +1,258 @@
+// The object memory's rule (core/memory/object_memory.h, objects.proto): ids that stay
+// through the learner's cuts, merges that keep the labelled (else older) id, splits that
+// give the part a new id, names as constraints, sightings and forgetting.
+
+#include "core/memory/object_memory.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/learning/graph_clusterer.h"
+
+namespace semap {
+namespace {
+
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
+
+GraphOfViews Words(int from, int to) {
+  GraphOfViews g;
+  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kTld, i});
+  return g;
+}
+
+GraphOfViews Join(const GraphOfViews& a, const GraphOfViews& b) { return Union(a, b); }
+
+std::vector<ObjectEvent::Kind> Kinds(const std::vector<ObjectEvent>& events) {
+  std::vector<ObjectEvent::Kind> kinds;
+  for (const ObjectEvent& e : events) kinds.push_back(e.kind);
+  return kinds;
+}
+
+// A learner and its object memory, stepped as the pipeline steps them.
+class Memory {
+ public:
+  explicit Memory(GraphClusterer::Options learner = {}, ObjectMemory::Options objects = {})
+      : learner_(learner), objects_(objects) {
+    learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
+  }
+
+  ObjectMemory::StepResult Learn(const GraphOfViews& graph, Eigen::Vector2d at = {0, 0}, double now = 0) {
+    Observation o;
+    o.graph = graph;
+    o.length = static_cast<double>(graph.size());
+    const std::vector<ObjectMemory::Match> before = objects_.Recognise(graph, learner_.memory());
+    last_ = learner_.Learn(o);
+    ObjectMemory::Where where;
+    where.known = true;
+    where.position = at;
+    where.now = now;
+    where.session_id = "s";
+    return objects_.Apply(last_, before, learner_.memory(), where);
+  }
+
+  std::size_t LiveObjects() const {
+    return std::count_if(objects_.objects().begin(), objects_.objects().end(),
+                         [](const auto& o) { return o.second.alive(); });
+  }
+
+  GraphClusterer learner_;
+  ObjectMemory objects_;
+  LearnResult last_;
+};
+
+TEST(ObjectMemory, AFirstObservationIsANewObjectSeenWhereItsTrackEnded) {
+  Memory m;
+  const ObjectMemory::StepResult step = m.Learn(Words(0, 20), {2.0, 3.0}, 100.0);
+  ASSERT_NE(step.object, 0u);
+  EXPECT_THAT(Kinds(step.events), ElementsAre(ObjectEvent::Kind::kNew));
+  ASSERT_TRUE(step.sighting.has_value());
+  EXPECT_EQ(step.sighting->position, Eigen::Vector2d(2.0, 3.0));
+  EXPECT_DOUBLE_EQ(step.sighting->seen_at, 100.0);
+  const LearnedObject* o = m.objects_.Find(step.object);
+  ASSERT_NE(o, nullptr);
+  EXPECT_EQ(o->sighting_count, 1u);
+  EXPECT_EQ(o->models.size(), 1u);
+}
+
+TEST(ObjectMemory, AnObjectSeenOftenKeepsOneIdThoughTheLearnerCutsItIntoSeveralClusters) {
+  GraphClusterer::Options learner;
+  learner.max_models_per_cluster = 2;
+  learner.max_edges_per_model = 1;
+  Memory m(learner);
+  const ObjectId first = m.Learn(Words(0, 30)).object;
+  // Partial views of one object, each mostly shared with what is known of it.
+  for (int k = 1; k <= 12; ++k) {
+    const ObjectMemory::StepResult step = m.Learn(Words(k * 2, 30 + k * 2));
+    EXPECT_EQ(step.object, first) << "observation " << k;
+  }
+  EXPECT_EQ(m.LiveObjects(), 1u);
+  EXPECT_GT(m.learner_.memory().clusters().size(), 1u) << "the test needs the learner to cut for size";
+  EXPECT_EQ(m.objects_.Find(first)->sighting_count, 13u);
+}
+
+TEST(ObjectMemory, TwoObjectsTheLearnerLinksStronglyMergeIntoTheOlderId) {
+  Memory m;
+  const ObjectId a = m.Learn(Words(0, 20)).object;
+  const ObjectId b = m.Learn(Words(100, 120)).object;
+  ASSERT_NE(a, b);
+  // An observation of both halves: it is most of each, so the learner links all three.
+  const ObjectMemory::StepResult bridge = m.Learn(Join(Words(0, 20), Words(100, 120)));
+  EXPECT_EQ(bridge.object, a);
+  EXPECT_EQ(m.LiveObjects(), 1u);
+  ASSERT_THAT(Kinds(bridge.events), testing::Contains(ObjectEvent::Kind::kMerged));
+  EXPECT_EQ(m.objects_.Find(b), m.objects_.Find(a)) << "the merged id answers with the object it joined";
+  EXPECT_EQ(m.objects_.objects().at(b).merged_into, a);
+}
+
+TEST(ObjectMemory, AMergeKeepsTheLabelledIdEvenWhenItIsTheYounger) {
+  Memory m;
+  const ObjectId a = m.Learn(Words(0, 20)).object;
+  const ObjectId b = m.Learn(Words(100, 120)).object;
+  ASSERT_TRUE(m.objects_.Label(b, "armchair", 1.0).ok());
+  m.Learn(Join(Words(0, 20), Words(100, 120)));
+  ASSERT_EQ(m.LiveObjects(), 1u);
+  EXPECT_EQ(m.objects_.Find(a)->id, b);
+  EXPECT_EQ(m.objects_.Find(a)->label, "armchair");
+}
+
+TEST(ObjectMemory, ObjectsWithDifferentNamesAreNeverPutInOneCluster) {
+  Memory m;
+  const ObjectId a = m.Learn(Words(0, 20)).object;
+  const ObjectId b = m.Learn(Words(100, 120)).object;
+  ASSERT_TRUE(m.objects_.Label(a, "chair", 1.0).ok());
+  ASSERT_TRUE(m.objects_.Label(b, "table", 1.0).ok());
+  for (int k = 0; k < 5; ++k) m.Learn(Join(Words(0, 20), Words(100, 120)));
+  EXPECT_NE(m.objects_.Find(a), m.objects_.Find(b));
+  EXPECT_EQ(m.objects_.Find(a)->label, "chair");
+  EXPECT_EQ(m.objects_.Find(b)->label, "table");
+  for (const auto& [id, cluster] : m.learner_.memory().clusters()) {
+    std::set<std::string> names;
+    for (ModelId model : cluster.members) {
+      if (!m.objects_.ClassOf(model).empty()) names.insert(m.objects_.ClassOf(model));
+    }
+    EXPECT_LE(names.size(), 1u) << "cluster " << id;
+  }
+}
+
+TEST(ObjectMemory, GivingTwoObjectsOneNameMergesThem) {
+  Memory m;
+  const ObjectId a = m.Learn(Words(0, 20)).object;
+  const ObjectId b = m.Learn(Words(100, 120), {5, 0}).object;
+  ASSERT_TRUE(m.objects_.Label(a, "bin", 1.0).ok());
+  absl::StatusOr<std::vector<ObjectEvent>> events = m.objects_.Label(b, "bin", 2.0);
+  ASSERT_TRUE(events.ok());
+  EXPECT_THAT(Kinds(*events), ElementsAre(ObjectEvent::Kind::kLabelled, ObjectEvent::Kind::kMerged));
+  EXPECT_EQ(m.LiveObjects(), 1u);
+  EXPECT_EQ(m.objects_.FindByLabel("bin")->id, a) << "both named: the older id stays";
+  EXPECT_EQ(m.objects_.Find(b)->id, a);
+  EXPECT_EQ(m.objects_.Find(a)->models.size(), 2u);
+}
+
+TEST(ObjectMemory, APartTheLearnerSeparatesGetsANewIdUnlessItStillLooksLikeItsObject) {
+  for (const bool still_alike : {false, true}) {
+    Memory m;
+    const ObjectId o = m.Learn(Words(0, 10)).object;
+    ASSERT_EQ(m.Learn(still_alike ? Words(3, 12) : Words(6, 40)).object, o);
+    ClusterMemory& memory = m.learner_.mutable_memory();
+    ASSERT_EQ(memory.clusters().size(), 1u);
+    const std::set<ModelId> members = memory.clusters().begin()->second.members;
+    ASSERT_EQ(members.size(), 2u);
+    // The learner drops the link (as FILTER_EDGES does), and the cluster falls apart.
+    LearnResult step;
+    memory.BeginStep();
+    memory.RemoveEdge(*members.begin(), *members.rbegin());
+    memory.Recluster(members);
+    step.kept = false;
+    step.changes = memory.TakeChanges();
+    ObjectMemory::Where nowhere;
+    const ObjectMemory::StepResult applied = m.objects_.Apply(step, {}, memory, nowhere);
+    if (still_alike) {
+      EXPECT_TRUE(applied.events.empty());
+      EXPECT_EQ(m.LiveObjects(), 1u);
+    } else {
+      ASSERT_THAT(Kinds(applied.events), ElementsAre(ObjectEvent::Kind::kSplit));
+      EXPECT_THAT(applied.events[0].related, ElementsAre(o));
+      EXPECT_EQ(m.LiveObjects(), 2u);
+      EXPECT_EQ(m.objects_.Find(o)->models.size(), 1u) << "the larger part keeps the id";
+      EXPECT_EQ(m.objects_.Find(applied.events[0].object)->split_from, o);
+    }
+  }
+}
+
+TEST(ObjectMemory, ASightingFarFromTheLastOneIsAMove) {
+  ObjectMemory::Options options;
+  Memory m({}, options);
+  const ObjectId o = m.Learn(Words(0, 20), {1, 1}, 10).object;
+  const ObjectMemory::StepResult near = m.Learn(Words(0, 20), {1.2, 1.1}, 20);
+  EXPECT_EQ(near.object, o);
+  EXPECT_FALSE(near.sighting->moved);
+  const ObjectMemory::StepResult far = m.Learn(Words(0, 20), {4, 1}, 30);
+  EXPECT_EQ(far.object, o);
+  EXPECT_TRUE(far.sighting->moved);
+  EXPECT_THAT(Kinds(far.events), ElementsAre(ObjectEvent::Kind::kMoved));
+  EXPECT_EQ(m.objects_.Find(o)->last->position, Eigen::Vector2d(4, 1));
+  EXPECT_EQ(m.objects_.Find(o)->recent.front().seen_at, 30.0) << "newest first";
+}
+
+TEST(ObjectMemory, AnObjectWhoseObservationsAreAllForgottenGoesUnlessItHasAName) {
+  GraphClusterer::Options learner;
+  learner.max_singletons = 2;
+  Memory m(learner);
+  const ObjectId named = m.Learn(Words(0, 10)).object;
+  const ObjectId unnamed = m.Learn(Words(100, 110)).object;
+  ASSERT_TRUE(m.objects_.Label(named, "lamp", 1.0).ok());
+  // Longer singletons push the two short ones out of the learner's memory.
+  std::vector<ObjectEvent> events;
+  for (int k = 0; k < 3; ++k) {
+    const ObjectMemory::StepResult step = m.Learn(Words(1000 + 100 * k, 1050 + 100 * k));
+    events.insert(events.end(), step.events.begin(), step.events.end());
+  }
+  EXPECT_EQ(m.objects_.Find(unnamed), nullptr);
+  EXPECT_THAT(Kinds(events), testing::Contains(ObjectEvent::Kind::kForgotten));
+  ASSERT_NE(m.objects_.Find(named), nullptr);
+  EXPECT_TRUE(m.objects_.Find(named)->models.empty());
+  EXPECT_EQ(m.objects_.Find(named)->label, "lamp");
+}
+
+TEST(ObjectMemory, NamesArePrintableTextOfAtMost128Characters) {
+  Memory m;
+  const ObjectId o = m.Learn(Words(0, 10)).object;
+  EXPECT_EQ(m.objects_.Label(o, std::string(129, 'a'), 0).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(m.objects_.Label(o, std::string(129, 'a'), 0).status().message()),
+              HasSubstr("at most 128"));
+  EXPECT_EQ(m.objects_.Label(o, "bad\nname", 0).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(m.objects_.Label(o, "\xff\xfe", 0).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(m.objects_.Label(o + 100, "x", 0).status().code(), absl::StatusCode::kNotFound);
+  // 128 characters of two bytes each are fine; white space around a name is dropped.
+  std::string accented;
+  for (int i = 0; i < 128; ++i) accented += "\xc3\xa9";
+  EXPECT_TRUE(m.objects_.Label(o, accented, 0).ok());
+  ASSERT_TRUE(m.objects_.Label(o, "  red armchair ", 0).ok());
+  EXPECT_EQ(m.objects_.Find(o)->label, "red armchair");
+  ASSERT_TRUE(m.objects_.Label(o, "", 0).ok());
+  EXPECT_EQ(m.objects_.Find(o)->label, "");
+  EXPECT_EQ(m.objects_.FindByLabel("red armchair"), nullptr);
+}
+
+TEST(ObjectMemory, ARestoredMemoryGoesOnAsTheOriginal) {
+  Memory original;
+  for (int k = 0; k < 6; ++k) original.Learn(Words(k * 50, k * 50 + 20), {double(k), 0}, k);
+  ASSERT_TRUE(original.objects_.Label(original.objects_.objects().begin()->first, "first", 0).ok());
+  Memory restored;
+  restored.learner_.mutable_memory() = original.learner_.memory();
+  for (const auto& [id, object] : original.objects_.objects()) ASSERT_TRUE(restored.objects_.Restore(object).ok());
+  restored.objects_.RestoreNextId(original.objects_.next_id());
+  for (Memory* m : {&original, &restored}) m->Learn(Join(Words(0, 20), Words(50, 70)), {0, 0}, 10);
+  ASSERT_EQ(original.objects_.objects().size(), restored.objects_.objects().size());
+  for (const auto& [id, object] : original.objects_.objects()) {
+    const LearnedObject& other = restored.objects_.objects().at(id);
+    EXPECT_EQ(other.models, object.models);
+    EXPECT_EQ(other.label, object.label);
+    EXPECT_EQ(other.merged_into, object.merged_into);
+  }
+  EXPECT_FALSE(restored.objects_.Restore(original.objects_.objects().begin()->second).ok()) << "twice";
+}
+
+}  // namespace
+}  // namespace semap

@@ -1,0 +1,139 @@
+// Objects, their names, lineage, models, places and sightings survive a restart; a
+// version 3 database (objects were the learner's clusters) migrates to objects.
+
+#include "storage/object_repository.h"
+
+#include <gtest/gtest.h>
+
+#include "core/learning/graph_clusterer.h"
+#include "storage/learner_repository.h"
+#include "storage/migrations.h"
+#include "storage/site_repository.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::storage {
+namespace {
+
+GraphOfViews Words(int from, int to) {
+  GraphOfViews g;
+  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kTld, i});
+  return g;
+}
+
+struct Site {
+  GraphClusterer learner{GraphClusterer::Options{}};
+  ObjectMemory objects{ObjectMemory::Options{}};
+
+  void Learn(const GraphOfViews& graph, Eigen::Vector2d at, double now) {
+    Observation o;
+    o.graph = graph;
+    o.length = static_cast<double>(graph.size());
+    const auto before = objects.Recognise(graph, learner.memory());
+    const LearnResult learned = learner.Learn(o);
+    ObjectMemory::Where where;
+    where.known = true;
+    where.position = at;
+    where.now = now;
+    where.session_id = "run";
+    objects.Apply(learned, before, learner.memory(), where);
+  }
+};
+
+absl::Status Store(Database& db, Site& site) {
+  absl::Status s = db.WriteTransaction([&]() -> absl::Status {
+    if (absl::Status l = LearnerRepository(db).Save("lab", "graph", site.learner.memory(), 0); !l.ok()) return l;
+    return ObjectRepository(db).Save("lab", site.objects);
+  });
+  if (s.ok()) site.objects.ClearDirty();
+  return s;
+}
+
+TEST(ObjectRepository, ObjectsComeBackAsTheyWereAfterNamesMergesAndMoves) {
+  auto opened = Database::OpenInMemory();
+  ASSERT_TRUE(opened.ok());
+  Database& db = **opened;
+  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  Site site;
+  for (int k = 0; k < 8; ++k) {
+    site.Learn(Words((k % 3) * 100, (k % 3) * 100 + 30), {double(k), 0.5 * k}, 10.0 * k);
+    ASSERT_TRUE(Store(db, site).ok());
+  }
+  const ObjectId first = site.objects.objects().begin()->first;
+  ASSERT_TRUE(site.objects.Label(first, "trash bin", 100).ok());
+  site.Learn(Words(0, 30), {9, 9}, 110);  // the bin again, moved
+  site.Learn(Union(Words(100, 130), Words(200, 230)), {3, 3}, 120);  // links the other two
+  ASSERT_TRUE(Store(db, site).ok());
+
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  EXPECT_EQ(loaded.next_id(), site.objects.next_id());
+  ASSERT_EQ(loaded.objects().size(), site.objects.objects().size());
+  for (const auto& [id, o] : site.objects.objects()) {
+    const LearnedObject& back = loaded.objects().at(id);
+    EXPECT_EQ(back.label, o.label) << id;
+    EXPECT_EQ(back.merged_into, o.merged_into) << id;
+    EXPECT_EQ(back.models, o.models) << id;
+    EXPECT_EQ(back.sighting_count, o.sighting_count) << id;
+    EXPECT_EQ(back.places.size(), o.places.size()) << id;
+    EXPECT_EQ(back.recent.size(), o.recent.size()) << id;
+    ASSERT_EQ(back.last.has_value(), o.last.has_value()) << id;
+    if (o.last) {
+      EXPECT_EQ(back.last->position, o.last->position) << id;
+    }
+  }
+  EXPECT_EQ(loaded.FindByLabel("trash bin")->id, first);
+  EXPECT_EQ(loaded.Find(first)->last->position, Eigen::Vector2d(9, 9));
+  // The history of a merged object is its keeper's, newest first.
+  const ObjectId keeper = loaded.Find(site.objects.OwnerOf(site.learner.memory().models().rbegin()->first))->id;
+  absl::StatusOr<std::vector<ObjectSighting>> history = ObjectRepository(db).Sightings("lab", keeper, 100);
+  ASSERT_TRUE(history.ok());
+  EXPECT_EQ(history->size(), site.objects.Find(keeper)->sighting_count);
+  for (std::size_t k = 1; k < history->size(); ++k) EXPECT_GE((*history)[k - 1].seen_at, (*history)[k].seen_at);
+}
+
+TEST(ObjectRepository, AVersion3DatabaseMigratesEachClusterToAnObjectOwningItsModels) {
+  testing::TempDir dir;
+  const std::string path = dir.File("v3.db");
+  Site site;
+  for (int k = 0; k < 6; ++k) site.Learn(Words((k % 2) * 100, (k % 2) * 100 + 20), {0, 0}, k);
+  {
+    absl::StatusOr<std::unique_ptr<Database>> db = Database::OpenUnmigrated(path);
+    ASSERT_TRUE(db.ok());
+    ASSERT_TRUE(Migrate(**db, 3).ok());
+    ASSERT_TRUE((*db)->Execute("INSERT INTO sites (site_id, resolution_m, created_at) VALUES ('lab', 0.05, 0)").ok());
+    // The v3 learner wrote clusters into `objects` and `object_members`.
+    ASSERT_TRUE((*db)->WriteTransaction([&]() -> absl::Status {
+      for (const auto& [id, model] : site.learner.memory().models()) {
+        absl::Status s = (*db)->Execute(absl::StrCat(
+            "INSERT INTO observations (site_id, session_id, track_id, started_at, ended_at, view_count, model, "
+            "model_id) VALUES ('lab', 'run', 1, 0, 0, 1, x'', ", id, ")"));
+        if (!s.ok()) return s;
+      }
+      for (const auto& [id, cluster] : site.learner.memory().clusters()) {
+        absl::Status s = (*db)->Execute(
+            absl::StrCat("INSERT INTO objects (site_id, created_at, cluster_id) VALUES ('lab', 5, ", id, ")"));
+        if (!s.ok()) return s;
+        for (ModelId m : cluster.members) {
+          s = (*db)->Execute(absl::StrCat(
+              "INSERT INTO object_members SELECT o.observation_id, c.object_id FROM observations o, objects c "
+              "WHERE o.model_id = ", m, " AND c.cluster_id = ", id));
+          if (!s.ok()) return s;
+        }
+      }
+      return absl::OkStatus();
+    }).ok());
+  }
+  absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(path);
+  ASSERT_TRUE(db.ok()) << db.status();
+  ObjectMemory migrated{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(**db).Load("lab", migrated).ok());
+  ASSERT_EQ(migrated.objects().size(), site.learner.memory().clusters().size());
+  for (const auto& [id, cluster] : site.learner.memory().clusters()) {
+    ASSERT_NE(migrated.Find(id), nullptr) << "cluster " << id << " keeps its number as an object id";
+    EXPECT_EQ(migrated.Find(id)->models, cluster.members);
+  }
+  EXPECT_GT(migrated.next_id(), site.learner.memory().clusters().rbegin()->first);
+}
+
+}  // namespace
+}  // namespace semap::storage
