@@ -4,6 +4,6 @@ target_include_directories(semap_client PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_client PUBLIC semap_proto gRPC::grpc++ absl::status absl::statusor)
 semap_warnings(semap_client)
 
-add_executable(semap semap_cli.cc)
+add_executable(semap semap_cli.cc object_commands.cc)
 target_link_libraries(semap PRIVATE semap_client)
 semap_warnings(semap)

@@ -10,9 +10,13 @@
 #include <google/protobuf/util/json_util.h>
 
 #include "absl/strings/str_cat.h"
+#include "client/object_commands.h"
 #include "client/semap_client.h"
 
 namespace {
+
+using semap::client::Fail;
+using semap::client::PrintJson;
 
 constexpr char kUsage[] = R"(usage: semap [--server HOST:PORT] [--json] COMMAND
 
@@ -22,9 +26,21 @@ commands:
   map create SITE [--name TEXT] [--resolution METRES]
                                  create an empty site (default resolution 0.05 m)
   map show SITE                  one site's metadata and sessions
-  map export SITE FILE           write the static map: FILE.pgm (and FILE.yaml beside
-                                 it, ROS map_server format) or FILE.png
+  map export SITE FILE [--objects]
+                                 write the static map: FILE.pgm (and FILE.yaml beside
+                                 it, ROS map_server format) or FILE.png; --objects (PNG)
+                                 draws the learned objects with their names
   map delete SITE                delete a site and everything it holds
+  objects SITE [--labelled|--unlabelled] [--near X Y R] [--since UNIXTIME]
+                                 the objects the site has learned: id, name, where and
+                                 when last seen (--near: within R m of X, Y, nearest first)
+  object SITE ID                 one object: its usual places and newest sightings
+  label SITE ID NAME             name an object ("trash bin"), or rename it; a name
+                                 another object has merges the two
+  label SITE ID --remove         remove its name
+  where-is SITE NAME|ID          where it was last seen, then where it usually is, each
+                                 with a confidence (a whole number is taken as an id)
+  watch SITE                     print the site's object events as they happen
 
 options:
   --server HOST:PORT   the server; default $SEMAP_SERVER, else 127.0.0.1:50051
@@ -37,28 +53,16 @@ exit status: 0 on success, 1 when the server answers with an error, 2 on bad usa
 struct Cli {
   std::string server;
   bool json = false;
+  semap::client::ObjectCommand objects;  // the object commands' options
+  bool draw_objects = false;              // map export --objects
   std::vector<std::string> words;  // command and its arguments, options removed
   std::string name;
   double resolution = 0.0;
 };
 
-int Fail(const absl::Status& status) {
-  std::cerr << "semap: " << absl::StatusCodeToString(status.code()) << ": " << status.message() << "\n";
-  return 1;
-}
-
 int Usage(const std::string& problem) {
   std::cerr << "semap: " << problem << "\n\n" << kUsage;
   return 2;
-}
-
-void PrintJson(const google::protobuf::Message& message) {
-  std::string json;
-  google::protobuf::util::JsonPrintOptions options;
-  options.add_whitespace = true;
-  options.preserve_proto_field_names = true;
-  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
-  std::cout << json;
 }
 
 std::string Extent(const semap::v1::MapInfo& map) {
@@ -98,7 +102,9 @@ int Export(semap::client::SemapClient& client, const Cli& cli, const std::string
   const bool pgm = EndsWith(file, ".pgm"), png = EndsWith(file, ".png");
   if (!pgm && !png) return Usage("map export: FILE must end in .pgm or .png");
   const std::string base = file.substr(file.find_last_of('/') + 1);
-  auto map = client.GetStaticMap(site, pgm ? semap::v1::MAP_FORMAT_PGM_YAML : semap::v1::MAP_FORMAT_PNG, base);
+  if (cli.draw_objects && !png) return Usage("map export: --objects needs a .png FILE");
+  auto map = client.GetStaticMap(site, pgm ? semap::v1::MAP_FORMAT_PGM_YAML : semap::v1::MAP_FORMAT_PNG, base,
+                                 cli.draw_objects);
   if (!map.ok()) return Fail(map.status());
   if (!WriteFile(file, map->data())) return Fail(absl::PermissionDeniedError(absl::StrCat("cannot write ", file)));
   std::string yaml_path;
@@ -122,6 +128,13 @@ int Export(semap::client::SemapClient& client, const Cli& cli, const std::string
 int Run(const Cli& cli) {
   const std::vector<std::string>& w = cli.words;
   semap::client::SemapClient client(semap::client::ResolveServerAddress(cli.server));
+  if (semap::client::IsObjectCommand(w[0])) {
+    semap::client::ObjectsClient objects(client.channel(), client.address());
+    semap::client::ObjectCommand command = cli.objects;
+    command.words = w;
+    command.json = cli.json;
+    return semap::client::RunObjectCommand(objects, command);
+  }
   if (w[0] == "health" && w.size() == 1) {
     auto health = client.Health();
     if (!health.ok()) return Fail(health.status());
@@ -193,6 +206,21 @@ int main(int argc, char** argv) {
       return 0;
     } else if (arg == "--json") {
       cli.json = true;
+    } else if (arg == "--labelled" || arg == "--unlabelled" || arg == "--remove") {
+      (arg == "--labelled" ? cli.objects.labelled : arg == "--unlabelled" ? cli.objects.unlabelled : cli.objects.remove) =
+          true;
+    } else if (arg == "--objects") {
+      cli.draw_objects = true;
+    } else if (arg == "--near") {
+      std::vector<double> near;
+      for (int k = 0; k < 3 && i + 1 < argc; ++k) near.push_back(std::strtod(argv[++i], nullptr));
+      if (near.size() != 3 || !(near[2] > 0)) return Usage("--near takes X Y RADIUS (metres, radius > 0)");
+      cli.objects.near = near;
+    } else if (arg == "--since") {
+      const char* v = value(arg);
+      char* end = nullptr;
+      if (v) cli.objects.since = std::strtod(v, &end);
+      if (!v || end == v || *end != '\0' || cli.objects.since < 0) return Usage("--since takes a Unix time");
     } else if (arg == "--server" || arg == "--name" || arg == "--resolution") {
       const char* v = value(arg);
       if (!v) return Usage(arg + " needs a value");

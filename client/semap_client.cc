@@ -80,13 +80,14 @@ absl::StatusOr<v1::MapInfo> SemapClient::GetMap(const std::string& site_id) {
 
 absl::StatusOr<v1::StaticMap> SemapClient::GetStaticMap(const std::string& site_id,
                                                         v1::MapFormat format,
-                                                        const std::string& image_name) {
+                                                        const std::string& image_name, bool draw_objects) {
   grpc::ClientContext context;
   SetDeadline(context);
   v1::GetStaticMapRequest request;
   request.set_site_id(site_id);
   request.set_format(format);
   request.set_image_name(image_name);
+  request.set_draw_objects(draw_objects);
   v1::StaticMap response;
   grpc::Status status = maps_->GetStaticMap(&context, request, &response);
   if (!status.ok()) return FromGrpc(status, address_);

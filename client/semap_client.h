@@ -34,7 +34,7 @@ class SemapClient {
   absl::StatusOr<v1::ListMapsResponse> ListMaps();
   absl::StatusOr<v1::MapInfo> GetMap(const std::string& site_id);
   absl::StatusOr<v1::StaticMap> GetStaticMap(const std::string& site_id, v1::MapFormat format,
-                                             const std::string& image_name = "");
+                                             const std::string& image_name = "", bool draw_objects = false);
   absl::Status DeleteMap(const std::string& site_id);
 
  private:

@@ -29,6 +29,7 @@ add_library(semap_core STATIC
   learning/graph_clusterer.cc
   memory/label_check.cc
   memory/places.cc
+  memory/object_index.cc
   memory/object_memory.cc
   memory/object_queries.cc
 )

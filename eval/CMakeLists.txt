@@ -6,9 +6,12 @@ add_library(semap_eval STATIC
   experiment_output.cc
   clustering_simulation.cc
   clustering_experiments.cc
+  live_truth.cc
+  live_experiment.cc
+  server_child.cc
 )
 target_include_directories(semap_eval PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(semap_eval PUBLIC semap_core semap_sim absl::strings absl::str_format_internal
+target_link_libraries(semap_eval PUBLIC semap_core semap_sim semap_client semap_agent_lib absl::strings absl::str_format_internal
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 semap_warnings(semap_eval)
 

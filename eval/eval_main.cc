@@ -13,6 +13,8 @@
 #include "absl/strings/str_split.h"
 #include "eval/clustering_experiments.h"
 #include "eval/described_runs.h"
+#include "eval/live_experiment.h"
+#include "eval/server_child.h"
 #include "eval/recognition_dataset.h"
 #include "eval/recognition_experiments.h"
 
@@ -21,6 +23,7 @@ namespace {
 constexpr char kUsage[] = R"(usage: semap-eval recognition [options]
        semap-eval clustering-sim [options]
        semap-eval clustering [options]
+       semap-eval live [options]
 
 Reproduces the laser recognition experiments of the thesis (chapters 4 and 5) on the
 simulator's lab: spiral runs for (a) dictionary thresholds, Table 4.1, and (b) recognition
@@ -38,6 +41,14 @@ worlds, and sweeps of the number of objects, the partial length and the noise, w
 time per learning step and the memory kept. clustering compares sequential and
 graph clustering on the approach-and-circle runs' models (thesis 6.4.3, Figures 6.16 to
 6.18), with label-by-cluster matrices.
+
+live streams the days scenario (thesis 3.5.2: runs of the house with objects moved
+between them) through a real semap-server over gRPC, one site per seed, and scores the
+object memory it builds against the simulator's truth: learned objects against distinct
+objects seen, corrupted objects, duplicates, how often a re-observation (a track of 20 or
+more views) joins its object, and the WhereIs error of every object seen after its last
+move. It starts its own server (beside this program, on a fresh database in the output
+folder) unless --server names one.
 
 options:
   --out DIR            output folder (default: eval-out), created if missing
@@ -65,6 +76,10 @@ options:
                        graph clustering unites two models (default: 0.5)
   --high-inclusion F   clustering, clustering-sim: the inclusion at which a model counts as
                        wholly included in another (default: 0.95, the thesis's)
+  --seeds N            live: seeds from --seed on, one site each (default: 5)
+  --runs N             live: days per seed (default: 8, the thesis's)
+  --server HOST:PORT   live: a running semap-server to use instead of starting one
+  --server-binary PATH live: the semap-server to start (default: the one beside semap-eval)
   --help               show this text
 )";
 
@@ -124,6 +139,29 @@ void Progress(const std::string& what, int done, int total) {
   if (done == total) std::cerr << "\n";
 }
 
+absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::map<std::string, std::string>& values, long seed,
+                                                     long rate) {
+  long seeds = 0, runs = 0;
+  if (!ParseCount(values.at("seeds"), 1, 1000, seeds)) return absl::InvalidArgumentError("--seeds must be 1 to 1000");
+  if (!ParseCount(values.at("runs"), 2, 100, runs)) return absl::InvalidArgumentError("--runs must be 2 to 100");
+  semap::eval::LiveOptions live;
+  live.first_seed = static_cast<uint64_t>(seed);
+  live.seeds = static_cast<int>(seeds);
+  live.runs = static_cast<int>(runs);
+  live.laser_rate_hz = static_cast<double>(rate);
+  live.server = values.at("server");
+  std::unique_ptr<semap::eval::ServerChild> child;
+  if (live.server.empty()) {
+    absl::StatusOr<std::unique_ptr<semap::eval::ServerChild>> started =
+        semap::eval::ServerChild::Start(values.at("server-binary"), values.at("out") + "/live-server");
+    if (!started.ok()) return started.status();
+    child = std::move(*started);
+    live.server = child->address();
+    std::cerr << "live: semap-server started on " << live.server << "\n";
+  }
+  return semap::eval::RunLiveExperiment(live, [](const std::string& line) { std::cerr << "live: " << line << "\n"; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,7 +175,9 @@ int main(int argc, char** argv) {
                                                {"similarity", "intersection_over_union"},
                                                {"consolidate-min", "0.5"},  {"high-inclusion", "0.95"},
                                                {"consolidate-similarity", "overlap_coefficient"},
-                                               {"worlds", "5"}};
+                                               {"worlds", "5"},            {"seeds", "5"},
+                                               {"runs", "8"},              {"server", ""},
+                                               {"server-binary", ""}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") {
@@ -153,8 +193,9 @@ int main(int argc, char** argv) {
       words.push_back(arg);
     }
   }
-  if (words.size() != 1 || (words[0] != "recognition" && words[0] != "clustering-sim" && words[0] != "clustering")) {
-    return Usage("name one suite: recognition, clustering-sim or clustering");
+  const std::set<std::string> suites{"recognition", "clustering-sim", "clustering", "live"};
+  if (words.size() != 1 || !suites.contains(words[0])) {
+    return Usage("name one suite: recognition, clustering-sim, clustering or live");
   }
   const std::string suite = words[0];
   long trials = 0, seed = 0, rate = 0, spiral_runs = 0, approach_runs = 0;
@@ -232,6 +273,13 @@ int main(int argc, char** argv) {
       std::cerr << "sweeps: objects, partial length, noise...\n";
       outputs.push_back(semap::eval::ClusteringSweeps(simulation, learners, sweep));
     }
+  } else if (suite == "live") {
+    absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> live = RunLive(values, seed, rate);
+    if (!live.ok()) {
+      std::cerr << "semap-eval: " << live.status().message() << "\n";
+      return live.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+    }
+    for (auto& o : *live) outputs.push_back(std::move(o));
   } else if (suite == "clustering") {
     semap::eval::ClusteringLearners learners;
     if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);

@@ -58,6 +58,8 @@ int Serve(const ServerOptions& options) {
   semap::server::SiteRegistry::Options registry_options;
   registry_options.flush_every_frames = options.flush_every_frames;
   registry_options.watch_queue = static_cast<std::size_t>(options.watch_queue);
+  registry_options.pipeline.objects = options.objects;
+  registry_options.pipeline.learner = options.learner;
   semap::server::SiteRegistry registry(**db, registry_options);
 
   std::atomic<bool> stopping{false};

@@ -55,6 +55,21 @@ grpc::Status MapsService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* 
   return ToGrpcStatus(DescribeSite(request->site_id(), response));
 }
 
+namespace {
+
+// Every live object seen somewhere, captioned with its name, else "#id".
+std::vector<MapMark> ObjectMarks(const ObjectMemory& objects) {
+  std::vector<MapMark> marks;
+  for (const auto& [id, object] : objects.objects()) {
+    if (!object.alive() || !object.last) continue;
+    marks.push_back({object.last->position, object.label.empty() ? absl::StrCat("#", id) : object.label,
+                     !object.label.empty()});
+  }
+  return marks;
+}
+
+}  // namespace
+
 grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStaticMapRequest* request,
                                        v1::StaticMap* response) {
   if (absl::Status valid = ValidateSiteId(request->site_id()); !valid.ok()) return ToGrpcStatus(valid);
@@ -65,9 +80,11 @@ grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStatic
         absl::StrCat("format is ", static_cast<int>(format), "; use PGM_YAML, PNG or RAW")));
   }
   std::optional<RasterMap> raster;
+  std::vector<MapMark> marks;
   absl::Status read = registry_.ReadSite(request->site_id(), [&](const storage::SiteRecord&,
                                                                  const SitePipeline& pipeline) {
     raster = Rasterise(pipeline.grid());
+    if (request->draw_objects()) marks = ObjectMarks(pipeline.objects());
     return absl::OkStatus();
   });
   if (!read.ok()) return ToGrpcStatus(read);
@@ -83,7 +100,7 @@ grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStatic
   response->mutable_origin()->set_y(raster->origin.y());
   absl::StatusOr<std::vector<uint8_t>> bytes;
   switch (format) {
-    case v1::MAP_FORMAT_PNG: bytes = EncodePng(*raster); break;
+    case v1::MAP_FORMAT_PNG: bytes = request->draw_objects() ? EncodeMarkedPng(*raster, marks) : EncodePng(*raster); break;
     case v1::MAP_FORMAT_RAW:
       bytes = std::vector<uint8_t>(raster->cells.begin(), raster->cells.end());
       break;

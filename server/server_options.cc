@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
 #include "absl/strings/ascii.h"
+#include "absl/strings/numbers.h"
 
 namespace semap::server {
 namespace {
@@ -17,6 +18,15 @@ absl::Status SetInt(const std::string& key, const std::string& value, int min, i
   if (error != std::errc() || end != value.data() + value.size() || parsed < min || parsed > max) {
     return absl::InvalidArgumentError(
         absl::StrCat(key, " is '", value, "'; it must be a whole number from ", min, " to ", max));
+  }
+  out = parsed;
+  return absl::OkStatus();
+}
+
+absl::Status SetFraction(const std::string& key, const std::string& value, double& out) {
+  double parsed = 0;
+  if (!absl::SimpleAtod(value, &parsed) || !(parsed >= 0.0 && parsed <= 1.0)) {
+    return absl::InvalidArgumentError(absl::StrCat(key, " is '", value, "'; it must be a number from 0 to 1"));
   }
   out = parsed;
   return absl::OkStatus();
@@ -41,6 +51,23 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetInt(key, value, 1, 1024, options.max_message_mb);
   } else if (key == "watch-queue") {
     return SetInt(key, value, 1, 1000000, options.watch_queue);
+  } else if (key == "learner") {
+    if (value == "graph") {
+      options.learner = GraphClusterer::Options{};
+    } else if (value == "graph-consolidating") {
+      options.learner = GraphClusterer::Options::Consolidating();
+    } else {
+      return absl::InvalidArgumentError(
+          absl::StrCat("learner is '", value, "'; it must be graph or graph-consolidating"));
+    }
+  } else if (key == "object-join-similarity") {
+    return SetFraction(key, value, options.objects.join_min_similarity);
+  } else if (key == "object-merge-similarity") {
+    return SetFraction(key, value, options.objects.merge_min_similarity);
+  } else if (key == "object-join-likeness") {
+    return SetFraction(key, value, options.objects.join_likeness);
+  } else if (key == "object-join-likeness-near") {
+    return SetFraction(key, value, options.objects.join_likeness_near);
   } else {
     return absl::InvalidArgumentError(absl::StrCat("unknown option '", key, "' (see --help)"));
   }
@@ -89,6 +116,17 @@ options:
   --max-message-mb MB     largest frame accepted                        [32]
   --watch-queue N         object events a WatchEvents caller may fall
                           behind before it is ended (RESOURCE_EXHAUSTED) [1024]
+  --learner NAME          the object learner of new sites: graph-consolidating
+                          (unites similar models of a full cluster) or graph
+                          (thesis 6.3.3 as written); a site goes on with the
+                          learner it was learned with     [graph-consolidating]
+  --object-join-similarity F   the link (learner's edge weight) a new observation
+                          needs to an object's observation to join it         [0]
+  --object-merge-similarity F  the link that merges two objects              [0.2]
+  --object-join-likeness F     how alike a new observation and an object must be
+                          for it to join the object (shared words over the
+                          geometric mean of their sizes)                      [0.35]
+  --object-join-likeness-near F  ...where the object was last or usually seen [0.2]
   --help                  show this text
 )";
 }

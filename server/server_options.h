@@ -5,6 +5,8 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/learning/graph_clusterer.h"
+#include "core/memory/object_memory.h"
 
 namespace semap::server {
 
@@ -16,6 +18,8 @@ struct ServerOptions {
   int shutdown_grace_ms = 2000;             // how long open streams get to finish
   int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
   int watch_queue = 1024;                   // object events a watcher may fall behind
+  ObjectMemory::Options objects;            // how observations become objects
+  GraphClusterer::Options learner = GraphClusterer::Options::Consolidating();  // the object learner
   bool help = false;
 };
 

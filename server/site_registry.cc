@@ -14,6 +14,13 @@ namespace {
 std::string LearnerName(const GraphClusterer::Options& options) {
   return options.consolidate ? "graph-consolidating" : "graph";
 }
+
+// The learner a stored name stands for, if this build knows it.
+std::optional<GraphClusterer::Options> LearnerNamed(const std::string& name) {
+  if (name == "graph") return GraphClusterer::Options{};
+  if (name == "graph-consolidating") return GraphClusterer::Options::Consolidating();
+  return std::nullopt;
+}
 }  // namespace
 
 double UnixNow() {
@@ -70,29 +77,9 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
     return record.status();
   }
   auto site = std::make_shared<Site>(*record);
-  SitePipeline::Options pipeline_options = options_.pipeline;
-  pipeline_options.static_map.resolution_m = record->resolution_m;
-  site->pipeline = std::make_unique<SitePipeline>(site_id, pipeline_options);
-  if (absl::Status loaded = tiles_repo_.LoadTiles(site_id, site->pipeline->mutable_grid()); !loaded.ok()) {
-    return loaded;
-  }
-  absl::StatusOr<std::vector<OnlineDictionary>> dictionaries = dictionaries_repo_.Load(site_id);
-  if (!dictionaries.ok()) return dictionaries.status();
-  for (OnlineDictionary& d : *dictionaries) {
-    if (absl::Status restored = site->pipeline->vocabulary().Restore(std::move(d)); !restored.ok()) {
-      return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "': ", restored.message()));
-    }
-  }
-  absl::StatusOr<storage::LearnerRepository::Loaded> learner = learner_repo_.Load(site_id);
-  if (!learner.ok()) return learner.status();
-  if (!learner->clusterer.empty() && learner->clusterer != LearnerName(options_.pipeline.learner)) {
-    return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "' was learned by '", learner->clusterer,
-                                                      "'; this server learns with '", LearnerName(options_.pipeline.learner), "'"));
-  }
-  site->pipeline->RestoreLearner(std::move(learner->memory));
-  if (absl::Status objects = object_repo_.Load(site_id, site->pipeline->mutable_objects()); !objects.ok()) {
-    return objects;
-  }
+  absl::StatusOr<std::unique_ptr<SitePipeline>> pipeline = LoadPipeline(*record);
+  if (!pipeline.ok()) return pipeline.status();
+  site->pipeline = std::move(*pipeline);
   absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site_id);
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
@@ -101,6 +88,37 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
   }
   loaded_.emplace(site_id, site);
   return site;
+}
+
+absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const storage::SiteRecord& record) {
+  const std::string& site_id = record.site_id;
+  absl::StatusOr<storage::LearnerRepository::Loaded> learner = learner_repo_.Load(site_id);
+  if (!learner.ok()) return learner.status();
+  SitePipeline::Options pipeline_options = options_.pipeline;
+  pipeline_options.static_map.resolution_m = record.resolution_m;
+  // A site goes on learning with the learner it was learned with: its memory holds that
+  // learner's clusters and edge weights.
+  if (!learner->clusterer.empty()) {
+    std::optional<GraphClusterer::Options> stored = LearnerNamed(learner->clusterer);
+    if (!stored) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("site '", site_id, "' was learned by '", learner->clusterer, "', which this build does not know"));
+    }
+    pipeline_options.learner = *stored;
+  }
+  auto pipeline = std::make_unique<SitePipeline>(site_id, pipeline_options);
+  if (absl::Status loaded = tiles_repo_.LoadTiles(site_id, pipeline->mutable_grid()); !loaded.ok()) return loaded;
+  absl::StatusOr<std::vector<OnlineDictionary>> dictionaries = dictionaries_repo_.Load(site_id);
+  if (!dictionaries.ok()) return dictionaries.status();
+  for (OnlineDictionary& d : *dictionaries) {
+    if (absl::Status restored = pipeline->vocabulary().Restore(std::move(d)); !restored.ok()) {
+      return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "': ", restored.message()));
+    }
+  }
+  pipeline->RestoreLearner(std::move(learner->memory));
+  if (absl::Status objects = object_repo_.Load(site_id, pipeline->mutable_objects()); !objects.ok()) return objects;
+  pipeline->mutable_objects().RebuildIndex(pipeline->learner_memory());
+  return pipeline;
 }
 
 absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
@@ -233,7 +251,8 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
       if (absl::Status s = dictionaries_repo_.Save(site_id, *d); !s.ok()) return s;
     }
     if (site.learner_dirty) {
-      if (absl::Status s = learner_repo_.Save(site_id, LearnerName(options_.pipeline.learner), site.pipeline->learner_memory(), UnixNow()); !s.ok()) {
+      if (absl::Status s = learner_repo_.Save(site_id, LearnerName(site.pipeline->learner_options()),
+                                                 site.pipeline->learner_memory(), UnixNow()); !s.ok()) {
         return s;
       }
     }

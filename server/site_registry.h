@@ -101,6 +101,8 @@ class SiteRegistry {
 
   absl::StatusOr<std::shared_ptr<Site>> Find(const std::string& site_id);
   absl::Status FlushLocked(Site& site);
+  // A site's pipeline with everything stored of it: map, dictionaries, learner, objects.
+  absl::StatusOr<std::unique_ptr<SitePipeline>> LoadPipeline(const storage::SiteRecord& record);
   // Stores what a processed frame (or ended session) changed when due, tells the
   // watchers, and says what is durable.
   IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);

@@ -66,6 +66,7 @@ semap_test(robot_agent_test
 
 semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc
+          e2e/objects_test.cc
   LIBS semap_client semap_agent_lib semap_sim opencv_core opencv_imgcodecs)
 add_dependencies(e2e_test semap semap-agent)
 

@@ -30,8 +30,13 @@ struct LearnResult {
     ModelId merged, first, second;
   };
   std::vector<Merge> merges;
-  // Models the candidate wholly included and so replaced (Algorithm 5): {candidate, model}.
-  std::vector<std::pair<ModelId, ModelId>> replaced;
+  // Models the candidate wholly included and so replaced (Algorithm 5), with the edge
+  // weight between the two (how alike they are, not just how included).
+  struct Replacement {
+    ModelId candidate, model;
+    double similarity;
+  };
+  std::vector<Replacement> replaced;
   // Discarded candidate (kept false): the model it was wholly included in, if any.
   ModelId discarded_into = 0;
   // Every change the step made to the clusters (graph clustering fills it).

@@ -95,7 +95,7 @@ bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared
       if (const ClusterId c = memory_.ClusterOf(m)) touched.insert(memory_.clusters().at(c).members.begin(),
                                                                    memory_.clusters().at(c).members.end());
       NoteLink(g, m);
-      replaced_.emplace_back(g, m);
+      replaced_.push_back({g, m, Similarity(g, m)});
       memory_.RemoveModel(m);
       touched.erase(m);
       MoveLinks(links, g, m);

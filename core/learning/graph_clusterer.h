@@ -100,7 +100,7 @@ class GraphClusterer : public Clusterer {
   ClusterMemory memory_;
   std::vector<LearnResult::Merge> merges_;  // of the current step
   ModelId discarded_into_ = 0;              // of the current step
-  std::vector<std::pair<ModelId, ModelId>> replaced_;  // of the current step
+  std::vector<LearnResult::Replacement> replaced_;  // of the current step
   std::function<std::string(ModelId)> class_of_;
   ModelId candidate_ = 0;                   // of the current step
   std::string candidate_class_;             // the name the candidate took by linking

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -14,13 +15,18 @@ constexpr uint8_t kShadeOccupied = 0;
 constexpr uint8_t kShadeFree = 254;
 constexpr uint8_t kShadeUnknown = 205;
 
-absl::StatusOr<std::vector<uint8_t>> Encode(const RasterMap& map, const std::string& extension) {
-  // Images run top-down; the raster runs bottom-up (y up).
+// Images run top-down; the raster runs bottom-up (y up).
+cv::Mat TopDown(const RasterMap& map) {
   cv::Mat image(map.height, map.width, CV_8UC1);
   for (int32_t row = 0; row < map.height; ++row) {
     const uint8_t* source = map.shades.data() + static_cast<std::size_t>(map.height - 1 - row) * map.width;
     std::copy(source, source + map.width, image.ptr<uint8_t>(row));
   }
+  return image;
+}
+
+absl::StatusOr<std::vector<uint8_t>> Encode(const RasterMap& map, const std::string& extension) {
+  const cv::Mat image = TopDown(map);
   std::vector<uint8_t> bytes;
   if (!cv::imencode(extension, image, bytes)) {
     return absl::InternalError(absl::StrCat("OpenCV could not encode the map as ", extension));
@@ -61,6 +67,26 @@ std::optional<RasterMap> Rasterise(const OccupancyGrid& grid) {
 absl::StatusOr<std::vector<uint8_t>> EncodePgm(const RasterMap& map) { return Encode(map, ".pgm"); }
 
 absl::StatusOr<std::vector<uint8_t>> EncodePng(const RasterMap& map) { return Encode(map, ".png"); }
+
+absl::StatusOr<std::vector<uint8_t>> EncodeMarkedPng(const RasterMap& map, const std::vector<MapMark>& marks,
+                                                     int scale) {
+  const cv::Scalar plain(200, 90, 30), highlighted(30, 30, 220);  // BGR: blue, red
+  const double font_scale = 0.4;
+  cv::Mat grey, image;
+  cv::resize(TopDown(map), grey, cv::Size(), scale, scale, cv::INTER_NEAREST);
+  cv::cvtColor(grey, image, cv::COLOR_GRAY2BGR);
+  for (const MapMark& mark : marks) {
+    const Eigen::Vector2d cell = (mark.position - map.origin) / map.resolution;
+    const cv::Point at(static_cast<int>(cell.x() * scale), static_cast<int>((map.height - cell.y()) * scale));
+    const cv::Scalar colour = mark.highlighted ? highlighted : plain;
+    cv::circle(image, at, 2 * scale, colour, cv::FILLED, cv::LINE_AA);
+    cv::putText(image, mark.caption, at + cv::Point(3 * scale, -2 * scale), cv::FONT_HERSHEY_SIMPLEX, font_scale,
+                colour, 1, cv::LINE_AA);
+  }
+  std::vector<uint8_t> bytes;
+  if (!cv::imencode(".png", image, bytes)) return absl::InternalError("OpenCV could not encode the marked map");
+  return bytes;
+}
 
 std::string MapServerYaml(const RasterMap& map, const std::string& image_name) {
   return absl::StrFormat(

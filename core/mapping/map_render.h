@@ -30,6 +30,16 @@ std::optional<RasterMap> Rasterise(const OccupancyGrid& grid);
 // Image encodings, row 0 at the top (highest y) as image viewers and map_server expect.
 absl::StatusOr<std::vector<uint8_t>> EncodePgm(const RasterMap& map);
 absl::StatusOr<std::vector<uint8_t>> EncodePng(const RasterMap& map);
+// A thing to draw on the map: a dot at a map-frame position, with a caption.
+struct MapMark {
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  std::string caption;
+  bool highlighted = false;  // drawn in a second colour (e.g. named objects)
+};
+// The map as a colour PNG with the marks drawn on it, scaled up `scale` times so that
+// captions stay readable.
+absl::StatusOr<std::vector<uint8_t>> EncodeMarkedPng(const RasterMap& map, const std::vector<MapMark>& marks,
+                                                     int scale = 2);
 // The map_server YAML that goes with the PGM; `image_name` is the file it points at.
 std::string MapServerYaml(const RasterMap& map, const std::string& image_name);
 

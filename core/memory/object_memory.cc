@@ -1,6 +1,7 @@
 #include "core/memory/object_memory.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
@@ -8,39 +9,15 @@
 
 namespace semap {
 
-std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, const ClusterMemory& memory,
-                                                         std::size_t limit, ClusterId excluded) const {
+std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, std::size_t limit) const {
   if (g.size() == 0) return {};
-  // Each element counts once per object, however many of the object's clusters hold it.
-  std::map<ClusterId, ObjectId> object_of_cluster;
-  auto object_of = [&](ClusterId c) {
-    auto [it, fresh] = object_of_cluster.try_emplace(c, 0);
-    if (fresh) {
-      for (ModelId m : memory.clusters().at(c).members) {
-        if ((it->second = OwnerOf(m)) != 0) break;
-      }
-    }
-    return it->second;
-  };
-  std::map<ObjectId, std::size_t> shared;
-  std::vector<ObjectId> of_element;
-  for (const std::set<ClusterId>* holders : memory.Holders(g)) {
-    if (holders == nullptr) continue;
-    of_element.clear();
-    for (ClusterId c : *holders) {
-      if (c == excluded) continue;
-      if (const ObjectId o = object_of(c)) of_element.push_back(o);
-    }
-    std::sort(of_element.begin(), of_element.end());
-    of_element.erase(std::unique(of_element.begin(), of_element.end()), of_element.end());
-    for (ObjectId o : of_element) ++shared[o];
-  }
   std::vector<Match> matches;
-  for (const auto& [object, count] : shared) {
-    matches.push_back({object, static_cast<double>(count) / static_cast<double>(g.size())});
+  for (const auto& [object, shared] : index_.Shared(g)) {
+    const double n = static_cast<double>(shared), size = static_cast<double>(index_.Size(object));
+    matches.push_back({object, n / static_cast<double>(g.size()), n / std::sqrt(static_cast<double>(g.size()) * size)});
   }
   std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
-    return a.inclusion != b.inclusion ? a.inclusion > b.inclusion : a.object < b.object;
+    return a.likeness != b.likeness ? a.likeness > b.likeness : a.object < b.object;
   });
   if (matches.size() > limit) matches.resize(limit);
   return matches;
@@ -49,6 +26,7 @@ std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, 
 ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const std::vector<Match>& before,
                                              const ClusterMemory& memory, const Where& where) {
   StepResult result;
+  memory_ = &memory;
   result.score = before.empty() ? 0.0 : before.front().inclusion;
   result.recognised = before.empty() ? 0 : before.front().object;
   shrunk_.clear();
@@ -58,34 +36,23 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   for (const auto& [a, b] : linked) {
     if (Find(a) && Find(b) && Find(a) != Find(b)) MergeObjects(Find(a)->id, Find(b)->id, where.now, result.events);
   }
-  // Clusters that settle in an object by their models; the rest are recognised below.
-  std::vector<std::pair<ClusterId, ObjectId>> orphans;  // cluster, the object it left (or 0)
+  // The new observation goes first where appearance and place say it belongs; only when
+  // they do not say does the learner's clustering decide.
+  const ModelId holder = learned.kept ? learned.kept_as : learned.discarded_into;
+  if (learned.kept && !OwnerOf(holder)) {
+    const std::optional<Eigen::Vector2d> seen_at =
+        where.known ? std::optional<Eigen::Vector2d>(where.position) : std::nullopt;
+    if (const ObjectId target = Decide(before, seen_at)) Own(holder, target);
+  }
+  // Clusters settle in an object by their models; what is left is recognised below.
+  std::vector<Orphan> orphans;
   for (const ClusterChange& change : learned.changes.clusters) {
     if (!memory.clusters().contains(change.cluster)) continue;
-    const ObjectId settled = SettleCluster(change.cluster, memory, where.now, result.events);
     const bool separated = change.kind == ClusterChange::Kind::kSplitFrom && !change.cut_for_size;
-    if (settled == 0 || separated) orphans.emplace_back(change.cluster, settled);
+    SettleCluster(change.cluster, separated, memory, where.now, orphans, result.events);
   }
   const ModelId candidate = learned.kept ? learned.kept_as : 0;
-  for (const auto& [cluster, left] : orphans) {
-    const std::set<ModelId>& members = memory.clusters().at(cluster).members;
-    std::vector<Match> matches;
-    std::optional<Eigen::Vector2d> seen_at;
-    if (members.contains(candidate)) {
-      matches = before;
-      if (where.known) seen_at = where.position;
-    } else {
-      matches = Recognise(memory.clusters().at(cluster).merged.ToGraph(), memory, 3, cluster);
-    }
-    ObjectId target = Decide(matches, seen_at);
-    if (target == 0) {
-      target = NewObject(where.now, left);
-      result.events.push_back({left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
-                               left ? std::vector<ObjectId>{left} : std::vector<ObjectId>{}, where.now});
-    }
-    for (ModelId m : members) Own(m, target);
-  }
-  const ModelId holder = learned.kept ? learned.kept_as : learned.discarded_into;
+  for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate, before, memory, where, result.events);
   result.object = OwnerOf(holder);
   if (result.object != 0 && where.known) {
     ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
@@ -94,16 +61,19 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
     result.sighting = objects_.at(result.object).last;
   }
   ForgetEmpty(shrunk_, where.now, result.events);
+  memory_ = nullptr;
   return result;
 }
 
 void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked) {
-  // A candidate that replaced a model it wholly includes takes the model's place.
-  for (const auto& [candidate, model] : learned.replaced) {
-    const ObjectId a = OwnerOf(model), b = OwnerOf(candidate);
-    Disown(model);
-    if (a && !b) Own(candidate, a);
-    if (a && b && a != b) linked.emplace_back(a, b);
+  // A candidate that replaced a model it wholly includes takes the model's place; one
+  // that replaced models of two objects links them only if it is also alike both (a
+  // long track can include a short view of anything).
+  for (const LearnResult::Replacement& r : learned.replaced) {
+    const ObjectId a = OwnerOf(r.model), b = OwnerOf(r.candidate);
+    Disown(r.model);
+    if (a && !b) Own(r.candidate, a);
+    if (a && b && a != b && r.similarity >= options_.merge_min_similarity) linked.emplace_back(a, b);
   }
   // A union of two models belongs where its parts did; parts of two objects link them.
   for (const LearnResult::Merge& merge : learned.merges) {
@@ -115,8 +85,8 @@ void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pai
   }
 }
 
-ObjectId ObjectMemory::SettleCluster(ClusterId cluster, const ClusterMemory& memory, double now,
-                                     std::vector<ObjectEvent>& events) {
+void ObjectMemory::SettleCluster(ClusterId cluster, bool separated, const ClusterMemory& memory, double now,
+                                 std::vector<Orphan>& orphans, std::vector<ObjectEvent>& events) {
   const std::set<ModelId>& members = memory.clusters().at(cluster).members;
   // Objects whose models the learner links strongly within the cluster become one.
   for (ModelId m : members) {
@@ -126,33 +96,71 @@ ObjectId ObjectMemory::SettleCluster(ClusterId cluster, const ClusterMemory& mem
       if (a && b && a != b) MergeObjects(a, b, now, events);
     }
   }
-  std::map<ObjectId, int> tally;
+  std::set<ObjectId> owners;
   for (ModelId m : members) {
-    if (const ObjectId o = OwnerOf(m)) ++tally[o];
+    if (const ObjectId o = OwnerOf(m)) owners.insert(o);
   }
-  ObjectId winner = 0;
-  int most = 0;
-  for (const auto& [o, n] : tally) {
-    if (n > most) {
-      winner = o;
-      most = n;
+  if (owners.empty() || (separated && owners.size() == 1)) {
+    orphans.push_back({cluster, owners.empty() ? 0 : *owners.begin(), members});
+    return;
+  }
+  // A new model joins the object of the model it is most alike, if alike enough: the
+  // learner links far weaker similarities (thesis: 0.01) than make two views one object.
+  std::set<ModelId> leftover;
+  for (ModelId m : members) {
+    if (OwnerOf(m)) continue;
+    ObjectId nearest = 0;
+    double strongest = 0.0;
+    for (const auto& [n, weight] : memory.Edges(m)) {
+      if (OwnerOf(n) && weight > strongest) {
+        strongest = weight;
+        nearest = OwnerOf(n);
+      }
+    }
+    if (nearest && strongest >= options_.join_min_similarity) {
+      Own(m, nearest);
+    } else {
+      leftover.insert(m);
     }
   }
-  if (winner == 0) return 0;
-  for (ModelId m : members) {
-    if (!OwnerOf(m)) Own(m, winner);
+  if (!leftover.empty()) orphans.push_back({cluster, 0, leftover});
+}
+
+void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const std::vector<Match>& before,
+                                 const ClusterMemory& memory, const Where& where, std::vector<ObjectEvent>& events) {
+  std::vector<Match> matches;
+  std::optional<Eigen::Vector2d> seen_at;
+  if (orphan.models.contains(candidate)) {
+    matches = before;
+    if (where.known) seen_at = where.position;
+  } else {
+    // A separated part is compared with what its object holds without it.
+    for (ModelId m : orphan.models) Disown(m);
+    matches = Recognise(memory.clusters().at(orphan.cluster).merged.ToGraph());
   }
-  return winner;
+  ObjectId target = Decide(matches, seen_at);
+  if (target == 0) {
+    target = NewObject(where.now, orphan.left);
+    events.push_back({orphan.left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
+                      orphan.left ? std::vector<ObjectId>{orphan.left} : std::vector<ObjectId>{}, where.now});
+  }
+  for (ModelId m : orphan.models) Own(m, target);
 }
 
 ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const {
+  // Most things stay where they were: an object seen here before needs less likeness
+  // than one that would have to have moved here.
+  if (seen_at) {
+    for (const Match& match : matches) {
+      const LearnedObject* object = Find(match.object);
+      if (object && match.likeness >= options_.join_likeness_near && NearUsualPlace(*object, *seen_at)) {
+        return object->id;
+      }
+    }
+  }
   for (const Match& match : matches) {
     const LearnedObject* object = Find(match.object);
-    if (object == nullptr) continue;
-    if (match.inclusion >= options_.join_inclusion) return object->id;
-    if (seen_at && match.inclusion >= options_.join_inclusion_near && NearUsualPlace(*object, *seen_at)) {
-      return object->id;
-    }
+    if (object && match.likeness >= options_.join_likeness) return object->id;
   }
   return 0;
 }
@@ -183,13 +191,15 @@ ObjectId ObjectMemory::NewObject(double now, ObjectId split_from) {
 void ObjectMemory::Own(ModelId model, ObjectId object) {
   const ObjectId previous = OwnerOf(model);
   if (previous == object) return;
-  if (previous) {
-    objects_.at(previous).models.erase(model);
-    shrunk_.insert(previous);
-    dirty_.objects.insert(previous);
+  if (previous) Disown(model);
+  auto graph = graphs_.find(model);
+  if (graph == graphs_.end()) {
+    if (memory_ == nullptr || !memory_->HasModel(model)) return;  // nothing to own
+    graph = graphs_.emplace(model, memory_->model(model).graph).first;
   }
   owner_[model] = object;
   objects_.at(object).models.insert(model);
+  index_.Add(object, graph->second);
   dirty_.objects.insert(object);
   dirty_.models.insert(model);
 }
@@ -197,9 +207,14 @@ void ObjectMemory::Own(ModelId model, ObjectId object) {
 void ObjectMemory::Disown(ModelId model) {
   auto it = owner_.find(model);
   if (it == owner_.end()) return;
-  objects_.at(it->second).models.erase(model);
-  shrunk_.insert(it->second);
-  dirty_.objects.insert(it->second);
+  const ObjectId object = it->second;
+  objects_.at(object).models.erase(model);
+  if (auto graph = graphs_.find(model); graph != graphs_.end()) {
+    index_.Remove(object, graph->second);
+    graphs_.erase(graph);
+  }
+  shrunk_.insert(object);
+  dirty_.objects.insert(object);
   dirty_.models.insert(model);
   owner_.erase(it);
 }
@@ -218,6 +233,10 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
     owner_[m] = keeper.id;
     keeper.models.insert(m);
     dirty_.models.insert(m);
+    if (auto graph = graphs_.find(m); graph != graphs_.end()) {
+      index_.Remove(gone.id, graph->second);
+      index_.Add(keeper.id, graph->second);
+    }
   }
   gone.models.clear();
   keeper.sighting_count += gone.sighting_count;
@@ -317,6 +336,22 @@ ObjectId ObjectMemory::OwnerOf(ModelId model) const {
 std::string ObjectMemory::ClassOf(ModelId model) const {
   const ObjectId o = OwnerOf(model);
   return o ? objects_.at(o).label : std::string();
+}
+
+void ObjectMemory::RebuildIndex(const ClusterMemory& memory) {
+  index_ = ObjectIndex{};
+  graphs_.clear();
+  std::vector<ModelId> gone;
+  for (const auto& [model, object] : owner_) {
+    if (!memory.HasModel(model)) {
+      gone.push_back(model);
+      continue;
+    }
+    graphs_.emplace(model, memory.model(model).graph);
+    index_.Add(object, memory.model(model).graph);
+  }
+  for (ModelId m : gone) Disown(m);
+  shrunk_.clear();
 }
 
 absl::Status ObjectMemory::Restore(LearnedObject object) {

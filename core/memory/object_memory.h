@@ -13,6 +13,7 @@
 #include "core/learning/classifier.h"
 #include "core/learning/cluster_memory.h"
 #include "core/memory/object.h"
+#include "core/memory/object_index.h"
 #include "core/memory/places.h"
 
 namespace semap {
@@ -43,17 +44,25 @@ class ObjectMemory {
     double moved_distance_m = 0.5;  // a sighting farther than this from the last one: moved
     PlaceOptions places;
     std::size_t recent_sightings = 50;  // kept per object for GetObject, newest first
-    // Recognition of observations the learner left alone: the share of the observation's
-    // words and word pairs the object's clusters hold (inclusion, thesis 6.2) needed to
-    // join it, and the lower share that suffices where the object was last seen or
-    // usually is (within near_distance_m). Chosen by measurement (docs/results.md).
-    double join_inclusion = 0.6;
-    double join_inclusion_near = 0.3;
+    // Recognition of a new observation against whole objects: the likeness (shared
+    // words and word pairs over the geometric mean of the observation's and the object's
+    // sizes, a cosine) needed to join an object anywhere, and the lower likeness that
+    // suffices where the object was last seen or usually is (within near_distance_m).
+    // Inclusion alone (thesis 6.2) would favour the objects that hold the most words: a
+    // walking person's model holds some of everything. Chosen by measurement
+    // (docs/results.md).
+    double join_likeness = 0.35;
+    double join_likeness_near = 0.2;
     double near_distance_m = 0.75;
     // Two objects whose models the learner put in one cluster merge when linked at
     // least this strongly; weaker links are often passing (a similarity edge needs only
     // 0.01), and a merge cannot be undone.
     double merge_min_similarity = 0.2;
+    // A new model the learner put in an object's cluster joins that object only if its
+    // strongest link to the object's models is at least this (the learner's edge weight).
+    // 0: it always does. With the consolidating learner, any gate measured (0.05 to 0.2)
+    // made more duplicates and no fewer corrupted objects (docs/results.md).
+    double join_min_similarity = 0.0;
     std::size_t max_label_length = 128;
   };
 
@@ -70,7 +79,8 @@ class ObjectMemory {
   // An object-level recognition: the objects whose clusters share most of a graph.
   struct Match {
     ObjectId object = 0;
-    double inclusion = 0.0;
+    double inclusion = 0.0;  // shared / |g|: how much of the observation the object holds
+    double likeness = 0.0;   // shared / sqrt(|g| |object|)
   };
 
   struct StepResult {
@@ -83,10 +93,8 @@ class ObjectMemory {
 
   explicit ObjectMemory(const Options& options) : options_(options) {}
 
-  // The live objects that share most of g's elements, best first (at most `limit`),
-  // ignoring cluster `excluded`.
-  std::vector<Match> Recognise(const GraphOfViews& g, const ClusterMemory& memory, std::size_t limit = 3,
-                               ClusterId excluded = 0) const;
+  // The live objects most like g, best first (at most `limit`).
+  std::vector<Match> Recognise(const GraphOfViews& g, std::size_t limit = 8) const;
 
   // Applies one learning step. `before` is Recognise of the candidate before it was
   // learned; `memory` the learner's memory after the step.
@@ -124,18 +132,32 @@ class ObjectMemory {
   const Dirty& dirty() const { return dirty_; }
   void ClearDirty() { dirty_ = Dirty{}; }
 
-  // Restoring from storage.
+  // Restoring from storage: the objects, then the index of what their models hold, from
+  // the learner's memory (models it no longer has are dropped from their objects).
   absl::Status Restore(LearnedObject object);
+  void RebuildIndex(const ClusterMemory& memory);
   void RestoreNextId(ObjectId next) { next_id_ = std::max(next_id_, next); }
   ObjectId next_id() const { return next_id_; }
 
  private:
   ObjectId NewObject(double now, ObjectId split_from);
+  // Gives a model (in `memory_`) to an object; takes it from its previous one.
   void Own(ModelId model, ObjectId object);
   void Disown(ModelId model);
   void FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked);
-  // The object a cluster's models go to, merging the objects it links; 0 if none owns any.
-  ObjectId SettleCluster(ClusterId cluster, const ClusterMemory& memory, double now, std::vector<ObjectEvent>& events);
+  // Models of a cluster that no object's model claims, to be recognised.
+  struct Orphan {
+    ClusterId cluster = 0;
+    ObjectId left = 0;  // the object a separated part came from
+    std::set<ModelId> models;
+  };
+  // Merges the objects a cluster links strongly, gives each new model the object of the
+  // model it is most alike, and lists what is left as orphans.
+  void SettleCluster(ClusterId cluster, bool separated, const ClusterMemory& memory, double now,
+                     std::vector<Orphan>& orphans, std::vector<ObjectEvent>& events);
+  // An orphan joins the object it is recognised as, else becomes one (NEW, or SPLIT).
+  void ResolveOrphan(const Orphan& orphan, ModelId candidate, const std::vector<Match>& before,
+                     const ClusterMemory& memory, const Where& where, std::vector<ObjectEvent>& events);
   ObjectId Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
   // Merges two live objects by the rule (labelled, else older, is kept); returns the id
@@ -151,6 +173,9 @@ class ObjectMemory {
   ObjectId next_id_ = 1;
   Dirty dirty_;
   std::set<ObjectId> shrunk_;  // objects that lost models in the current step
+  ObjectIndex index_;
+  std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
+  const ClusterMemory* memory_ = nullptr;   // the learner's, during Apply
 };
 
 }  // namespace semap

@@ -189,7 +189,7 @@ void SitePipeline::RecogniseLiveTracks(const SessionPerception& perception, cons
     if (views % options_.provisional_every_views != 0) continue;
     const GraphOfViews* graph = perception.modeller.Graph(id);
     if (graph == nullptr) continue;
-    const std::vector<ObjectMemory::Match> best = objects_.Recognise(*graph, learner_.memory(), 1);
+    const std::vector<ObjectMemory::Match> best = objects_.Recognise(*graph, 1);
     ProvisionalRecognition r{id, 0, 0.0, views};
     if (!best.empty()) {
       r.object = best.front().object;
@@ -221,7 +221,7 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   observation.track_id = track.id;
   observation.started_at = track.views.empty() ? track.last_time : track.views.front().time;
   observation.ended_at = track.last_time;
-  const std::vector<ObjectMemory::Match> before = objects_.Recognise(model.graph, learner_.memory());
+  const std::vector<ObjectMemory::Match> before = objects_.Recognise(model.graph);
   LearnedTrack learned;
   learned.track_id = track.id;
   learned.learned = learner_.Learn(observation);

@@ -87,11 +87,12 @@ class SitePipeline {
     Localiser::Options localiser;
     LaserVocabulary::Options vocabulary;
     TrackModeller::Options modeller;
-    // The object learner: graph clustering as the thesis writes it. On the simulator's
-    // approach runs it learns 22 of 23 objects with one corrupted cluster, where the
-    // consolidating variant (GraphClusterer::Options::Consolidating) unites the models of
-    // different objects there and learns almost none (docs/results.md).
-    GraphClusterer::Options learner;
+    // The object learner: our consolidating graph clustering. On the days scenario
+    // through the live service it keeps about one object per real one where the thesis's
+    // algorithm as written keeps one and a half, with a third of them corrupted and half
+    // the re-observations lost (semap-eval live, docs/results.md). (On the approach runs
+    // alone the literal one does better: that is not how a robot meets objects.)
+    GraphClusterer::Options learner = GraphClusterer::Options::Consolidating();
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     ObjectMemory::Options objects;
     // A sighting's place is the footprint of the track's last views: where the thing was
@@ -132,6 +133,7 @@ class SitePipeline {
   const LaserVocabulary& vocabulary() const { return vocabulary_; }
   // The object learner's memory: to persist and restore.
   const ClusterMemory& learner_memory() const { return learner_.memory(); }
+  const GraphClusterer::Options& learner_options() const { return learner_.options(); }
   void RestoreLearner(ClusterMemory memory) { learner_.mutable_memory() = std::move(memory); }
   // The object memory: to query, name objects, persist and restore.
   const ObjectMemory& objects() const { return objects_; }

@@ -28,7 +28,7 @@ struct Site {
     Observation o;
     o.graph = graph;
     o.length = static_cast<double>(graph.size());
-    const auto before = objects.Recognise(graph, learner.memory());
+    const auto before = objects.Recognise(graph);
     const LearnResult learned = learner.Learn(o);
     ObjectMemory::Where where;
     where.known = true;

@@ -41,7 +41,7 @@ class Memory {
     Observation o;
     o.graph = graph;
     o.length = static_cast<double>(graph.size());
-    const std::vector<ObjectMemory::Match> before = objects_.Recognise(graph, learner_.memory());
+    const std::vector<ObjectMemory::Match> before = objects_.Recognise(graph);
     last_ = learner_.Learn(o);
     ObjectMemory::Where where;
     where.known = true;
@@ -243,6 +243,7 @@ TEST(ObjectMemory, ARestoredMemoryGoesOnAsTheOriginal) {
   restored.learner_.mutable_memory() = original.learner_.memory();
   for (const auto& [id, object] : original.objects_.objects()) ASSERT_TRUE(restored.objects_.Restore(object).ok());
   restored.objects_.RestoreNextId(original.objects_.next_id());
+  restored.objects_.RebuildIndex(restored.learner_.memory());
   for (Memory* m : {&original, &restored}) m->Learn(Join(Words(0, 20), Words(50, 70)), {0, 0}, 10);
   ASSERT_EQ(original.objects_.objects().size(), restored.objects_.objects().size());
   for (const auto& [id, object] : original.objects_.objects()) {

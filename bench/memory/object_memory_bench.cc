@@ -1,0 +1,113 @@
+// The object memory's queries at 10^4 objects and 10^6 sightings (WhereIs, ListObjects,
+// ObjectsNear), and one learning step with the object memory following it at 10^4 models.
+
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include "absl/strings/str_cat.h"
+#include "core/learning/graph_clusterer.h"
+#include "core/memory/object_memory.h"
+#include "core/memory/object_queries.h"
+#include "eval/clustering_simulation.h"
+
+namespace semap {
+namespace {
+
+constexpr int kObjects = 10000;
+constexpr int kSightingsPerObject = 100;  // 10^6 in all
+constexpr double kSiteSize = 100.0;       // metres
+
+// 10^4 named objects, each seen 100 times around a few usual places of a 100 m site.
+const ObjectMemory& QueriedMemory() {
+  static const ObjectMemory* memory = [] {
+    auto* m = new ObjectMemory(ObjectMemory::Options{});
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> site(0, kSiteSize), jitter(-0.2, 0.2);
+    for (int id = 1; id <= kObjects; ++id) {
+      LearnedObject o;
+      o.id = static_cast<ObjectId>(id);
+      o.label = absl::StrCat("object ", id);
+      const Eigen::Vector2d homes[3] = {{site(rng), site(rng)}, {site(rng), site(rng)}, {site(rng), site(rng)}};
+      for (int k = 0; k < kSightingsPerObject; ++k) {
+        ObjectSighting s;
+        s.object = o.id;
+        s.position = homes[k % 3] + Eigen::Vector2d(jitter(rng), jitter(rng));
+        s.seen_at = 1000.0 + k;
+        AddToPlaces(o.places, s.position, s.seen_at, m->options().places);
+        o.recent.push_front(s);
+        if (o.recent.size() > m->options().recent_sightings) o.recent.pop_back();
+        o.last = s;
+        ++o.sighting_count;
+      }
+      (void)m->Restore(std::move(o));
+    }
+    return m;
+  }();
+  return *memory;
+}
+
+void BM_WhereIsByLabel(benchmark::State& state) {
+  const ObjectMemory& memory = QueriedMemory();
+  int i = 0;
+  for (auto _ : state) {
+    const LearnedObject* o = memory.FindByLabel(absl::StrCat("object ", 1 + (i++ * 7919) % kObjects));
+    benchmark::DoNotOptimize(RankPlaces(*o, 2000.0, 5, memory.options().places));
+  }
+  state.counters["objects"] = kObjects;
+  state.counters["sightings"] = kObjects * kSightingsPerObject;
+}
+BENCHMARK(BM_WhereIsByLabel)->Unit(benchmark::kMicrosecond);
+
+void BM_ListObjectsPage(benchmark::State& state) {
+  const ObjectMemory& memory = QueriedMemory();
+  ObjectFilter filter;
+  if (state.range(0)) filter.region = {{0, 0}, {kSiteSize / 10, kSiteSize / 10}};  // 1 % of the site
+  ObjectId after = 0;
+  for (auto _ : state) {
+    const ObjectPage page = ListObjects(memory, filter, after, 100);
+    after = page.next_after;
+    benchmark::DoNotOptimize(page);
+  }
+}
+BENCHMARK(BM_ListObjectsPage)->Arg(0)->Arg(1)->ArgNames({"region"})->Unit(benchmark::kMicrosecond);
+
+void BM_ObjectsNear(benchmark::State& state) {
+  const ObjectMemory& memory = QueriedMemory();
+  for (auto _ : state) benchmark::DoNotOptimize(ObjectsNear(memory, {50, 50}, 2.0, 100));
+}
+BENCHMARK(BM_ObjectsNear)->Unit(benchmark::kMicrosecond);
+
+// A learner and object memory that have learned `models` simulated observations of
+// models/20 objects; each iteration learns one more and applies it to the objects.
+void BM_LearnStepWithObjectMemory(benchmark::State& state) {
+  const int models = static_cast<int>(state.range(0));
+  eval::ClusteringSimulationOptions options;
+  options.objects = std::max(1, models / 20);
+  options.models = models + 512;
+  options.seed = 9;
+  const std::vector<eval::SimulatedModel> all = eval::SimulateModels(options);
+  GraphClusterer learner(GraphClusterer::Options::Consolidating());
+  ObjectMemory objects(ObjectMemory::Options{});
+  learner.SetModelClasses([&](ModelId m) { return objects.ClassOf(m); });
+  auto step = [&](const Observation& o) {
+    const std::vector<ObjectMemory::Match> before = objects.Recognise(o.graph);
+    const LearnResult learned = learner.Learn(o);
+    ObjectMemory::Where where;
+    where.known = true;
+    return objects.Apply(learned, before, learner.memory(), where);
+  };
+  for (int i = 0; i < models; ++i) step(all[i].observation);
+  objects.ClearDirty();
+  std::size_t i = models;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(step(all[i].observation));
+    if (++i == all.size()) i = models;
+  }
+  state.counters["models"] = static_cast<double>(learner.memory().models().size());
+  state.counters["objects"] = static_cast<double>(objects.objects().size());
+}
+BENCHMARK(BM_LearnStepWithObjectMemory)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Iterations(200);
+
+}  // namespace
+}  // namespace semap

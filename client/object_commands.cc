@@ -1,0 +1,234 @@
+#include "client/object_commands.h"
+
+#include <chrono>
+#include <cstdio>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#include <google/protobuf/util/json_util.h>
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+
+namespace semap::client {
+namespace {
+
+int BadUsage(const std::string& problem) {
+  std::cerr << "semap: " << problem << " (see semap --help)\n";
+  return 2;
+}
+
+double Now() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// "42 s ago", "3.5 h ago": how long since a server time.
+std::string Ago(double when) {
+  if (when <= 0) return "never";
+  const double s = std::max(0.0, Now() - when);
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(s < 60 ? 0 : 1);
+  if (s < 60) {
+    out << s << " s ago";
+  } else if (s < 3600) {
+    out << s / 60 << " min ago";
+  } else if (s < 86400) {
+    out << s / 3600 << " h ago";
+  } else {
+    out << s / 86400 << " days ago";
+  }
+  return out.str();
+}
+
+std::string At(const v1::Point2D& p) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2) << "(" << p.x() << ", " << p.y() << ")";
+  return out.str();
+}
+
+std::string Name(const std::string& label) { return label.empty() ? "-" : "\"" + label + "\""; }
+
+void PrintObjects(const std::vector<v1::ObjectSummary>& objects) {
+  if (objects.empty()) {
+    std::cout << "no objects\n";
+    return;
+  }
+  std::printf("%-8s %-24s %-18s %-16s %9s %7s\n", "ID", "LABEL", "LAST SEEN AT (m)", "WHEN", "SIGHTINGS", "MODELS");
+  for (const v1::ObjectSummary& o : objects) {
+    std::printf("%-8llu %-24s %-18s %-16s %9llu %7u\n", static_cast<unsigned long long>(o.object_id()),
+                Name(o.label()).c_str(), o.has_position() ? At(o.last_position()).c_str() : "-",
+                Ago(o.last_seen()).c_str(), static_cast<unsigned long long>(o.sighting_count()), o.model_count());
+  }
+}
+
+void PrintPlaces(const google::protobuf::RepeatedPtrField<v1::Place>& places) {
+  for (const v1::Place& p : places) {
+    std::cout << "  " << (p.last_place() ? "last seen " : "usually   ") << At(p.position()) << ", "
+              << Ago(p.last_seen()) << ", " << p.sightings() << " sighting(s), confidence " << std::fixed
+              << std::setprecision(2) << p.confidence() << "\n";
+  }
+}
+
+bool ParseId(const std::string& text, uint64_t& id) { return absl::SimpleAtoi(text, &id) && id > 0; }
+
+int ListCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  const std::string& site = c.words[1];
+  std::vector<v1::ObjectSummary> found;
+  if (c.near) {
+    v1::ObjectsNearRequest request;
+    request.set_site_id(site);
+    request.mutable_point()->set_x((*c.near)[0]);
+    request.mutable_point()->set_y((*c.near)[1]);
+    request.set_radius((*c.near)[2]);
+    absl::StatusOr<v1::ListObjectsResponse> near = objects.ObjectsNear(request);
+    if (!near.ok()) return Fail(near.status());
+    for (const v1::ObjectSummary& o : near->objects()) {
+      const bool passes = (!c.labelled || !o.label().empty()) && (!c.unlabelled || o.label().empty()) &&
+                          o.last_seen() >= c.since;
+      if (passes) found.push_back(o);
+    }
+  } else {
+    v1::ListObjectsRequest request;
+    request.set_site_id(site);
+    request.set_seen_since(c.since);
+    if (c.labelled) request.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_LABELLED);
+    if (c.unlabelled) request.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_UNLABELLED);
+    absl::StatusOr<std::vector<v1::ObjectSummary>> listed = objects.ListObjects(request);
+    if (!listed.ok()) return Fail(listed.status());
+    found = std::move(*listed);
+  }
+  if (c.json) {
+    v1::ListObjectsResponse all;
+    for (const v1::ObjectSummary& o : found) *all.add_objects() = o;
+    PrintJson(all);
+  } else {
+    PrintObjects(found);
+  }
+  return 0;
+}
+
+int ShowCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  uint64_t id = 0;
+  if (!ParseId(c.words[2], id)) return BadUsage("object: ID must be a positive whole number");
+  absl::StatusOr<v1::ObjectDetail> detail = objects.GetObject(c.words[1], id);
+  if (!detail.ok()) return Fail(detail.status());
+  if (c.json) {
+    PrintJson(*detail);
+    return 0;
+  }
+  const v1::ObjectSummary& s = detail->summary();
+  std::cout << "object " << s.object_id() << " " << Name(s.label()) << ": " << s.sighting_count() << " sighting(s), "
+            << s.model_count() << " observation(s) kept in " << detail->cluster_count() << " cluster(s), "
+            << detail->view_count() << " views, model size " << detail->model_size() << "\n";
+  if (s.object_id() != id) std::cout << "  (object " << id << " was merged into it)\n";
+  if (detail->split_from()) std::cout << "  split from object " << detail->split_from() << "\n";
+  PrintPlaces(detail->places());
+  std::cout << "newest sightings:\n";
+  for (const v1::Sighting& x : detail->sightings()) {
+    std::cout << "  " << At(x.position()) << " " << Ago(x.seen_at()) << ", session " << x.session_id() << " track "
+              << x.track_id() << ", score " << std::fixed << std::setprecision(2) << x.confidence()
+              << (x.moved() ? ", moved" : "") << "\n";
+  }
+  return 0;
+}
+
+int LabelCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  uint64_t id = 0;
+  if (!ParseId(c.words[2], id)) return BadUsage("label: ID must be a positive whole number");
+  if (c.remove == (c.words.size() == 4)) return BadUsage("label: give either NAME or --remove");
+  absl::StatusOr<v1::ObjectSummary> labelled = objects.LabelObject(c.words[1], id, c.remove ? "" : c.words[3]);
+  if (!labelled.ok()) return Fail(labelled.status());
+  if (c.json) {
+    PrintJson(*labelled);
+  } else if (labelled->label().empty()) {
+    std::cout << "object " << labelled->object_id() << " has no name now\n";
+  } else {
+    std::cout << "object " << labelled->object_id() << " is now " << Name(labelled->label()) << "\n";
+  }
+  return 0;
+}
+
+int WhereIsCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  v1::WhereIsRequest request;
+  request.set_site_id(c.words[1]);
+  uint64_t id = 0;
+  // A target that is a whole number is an object id; anything else a name.
+  if (ParseId(c.words[2], id)) {
+    request.set_object_id(id);
+  } else {
+    request.set_label(c.words[2]);
+  }
+  absl::StatusOr<v1::WhereIsResponse> answer = objects.WhereIs(request);
+  if (!answer.ok()) return Fail(answer.status());
+  if (c.json) {
+    PrintJson(*answer);
+    return 0;
+  }
+  std::cout << "object " << answer->object().object_id() << " " << Name(answer->object().label()) << ":\n";
+  if (answer->places().empty()) std::cout << "  not seen anywhere yet\n";
+  PrintPlaces(answer->places());
+  return 0;
+}
+
+const char* KindName(v1::ObjectEvent::Kind kind) {
+  switch (kind) {
+    case v1::ObjectEvent::KIND_NEW: return "NEW";
+    case v1::ObjectEvent::KIND_MOVED: return "MOVED";
+    case v1::ObjectEvent::KIND_LABELLED: return "LABELLED";
+    case v1::ObjectEvent::KIND_MERGED: return "MERGED";
+    case v1::ObjectEvent::KIND_SPLIT: return "SPLIT";
+    case v1::ObjectEvent::KIND_FORGOTTEN: return "FORGOTTEN";
+    default: return "?";
+  }
+}
+
+int WatchCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  if (!c.json) std::cerr << "watching " << c.words[1] << "'s objects; Ctrl-C stops\n";
+  absl::Status ended = objects.WatchEvents(c.words[1], [&](const v1::ObjectEvent& e) {
+    if (c.json) {
+      PrintJson(e);
+    } else {
+      std::cout << KindName(e.kind()) << " object " << e.object().object_id() << " " << Name(e.object().label());
+      if (e.object().has_position()) std::cout << " at " << At(e.object().last_position());
+      for (uint64_t r : e.related_object_ids()) std::cout << (e.kind() == v1::ObjectEvent::KIND_SPLIT ? " from " : " <- ") << r;
+      std::cout << std::endl;
+    }
+    return true;
+  });
+  return ended.ok() ? 0 : Fail(ended);
+}
+
+}  // namespace
+
+int Fail(const absl::Status& status) {
+  std::cerr << "semap: " << absl::StatusCodeToString(status.code()) << ": " << status.message() << "\n";
+  return 1;
+}
+
+void PrintJson(const google::protobuf::Message& message) {
+  std::string json;
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = true;
+  options.preserve_proto_field_names = true;
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  std::cout << json;
+}
+
+bool IsObjectCommand(const std::string& verb) {
+  return verb == "objects" || verb == "object" || verb == "label" || verb == "where-is" || verb == "watch";
+}
+
+int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  const std::string& verb = c.words[0];
+  const std::size_t n = c.words.size();
+  if (c.labelled && c.unlabelled) return BadUsage("--labelled and --unlabelled exclude each other");
+  if (verb == "objects" && n == 2) return ListCommand(objects, c);
+  if (verb == "object" && n == 3) return ShowCommand(objects, c);
+  if (verb == "label" && (n == 3 || n == 4)) return LabelCommand(objects, c);
+  if (verb == "where-is" && n == 3) return WhereIsCommand(objects, c);
+  if (verb == "watch" && n == 2) return WatchCommand(objects, c);
+  return BadUsage(absl::StrCat(verb, ": wrong arguments"));
+}
+
+}  // namespace semap::client

@@ -1,0 +1,35 @@
+#ifndef SEMAP_CLIENT_OBJECT_COMMANDS_H_
+#define SEMAP_CLIENT_OBJECT_COMMANDS_H_
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "client/objects_client.h"
+
+namespace semap::client {
+
+// The object commands of the `semap` CLI and their options.
+struct ObjectCommand {
+  std::vector<std::string> words;  // e.g. {"objects", "house"}
+  bool json = false;
+  bool labelled = false, unlabelled = false, remove = false;
+  std::optional<std::vector<double>> near;  // x, y, radius
+  double since = 0.0;
+};
+
+// Prints the server's refusal ("semap: NOT_FOUND: ...") and returns exit status 1.
+int Fail(const absl::Status& status);
+// Prints a response as JSON with the proto's field names.
+void PrintJson(const google::protobuf::Message& message);
+
+// Whether `verb` is one of them: objects, object, label, where-is, watch.
+bool IsObjectCommand(const std::string& verb);
+
+// Runs one; returns the exit status (0 ok, 1 the server said no, 2 bad usage), printing
+// a readable table or, with json, the responses as JSON.
+int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& command);
+
+}  // namespace semap::client
+
+#endif  // SEMAP_CLIENT_OBJECT_COMMANDS_H_

@@ -1,0 +1,266 @@
+#include "eval/live_experiment.h"
+
+#include <algorithm>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "client/objects_client.h"
+#include "client/semap_client.h"
+#include "eval/live_truth.h"
+#include "robot-agent/frame_to_proto.h"
+#include "robot-agent/sim/truth_mapping.h"
+
+namespace semap::eval {
+namespace {
+
+struct SeedResult {
+  LiveCounts counts;
+  int where_is_objects = 0, where_is_within = 0;
+  double where_is_worst_m = 0.0;
+  std::vector<std::pair<double, double>> learned_per_run;  // (run, live objects / distinct so far)
+  std::vector<LearnedObservation> observations;
+  std::vector<std::vector<std::string>> where_is_rows;  // object, type, truth, answer, error
+};
+
+// What a run's stream told: the tracks' views and what learning made of them.
+struct RunLog {
+  std::map<TrackKey, uint32_t> views;
+  std::vector<LearnedObservation> learned;
+};
+
+absl::Status StreamRun(client::SemapClient& client, const std::vector<sim::SimFrame>& frames, int run,
+                       TrackTruth& truth, RunLog& log) {
+  std::size_t next = 0;
+  const std::string session = frames.front().frame.session_id;
+  for (const sim::SimFrame& f : frames) truth.Frame(session, f.frame.sequence, f.truth);
+  const client::StreamSummary summary = client::StreamFrames(
+      *client.channel(),
+      [&]() -> std::optional<v1::SensorFrame> {
+        if (next >= frames.size()) return std::nullopt;
+        return agent::ToProto(frames[next++].frame);
+      },
+      [&](const v1::PerceptionEvent& e) {
+        if (e.has_detection()) {
+          truth.Detection(session, e.detection().sequence(), e.detection().track_id(),
+                          {e.detection().centroid().x(), e.detection().centroid().y()});
+        } else if (e.has_track_ended()) {
+          log.views[{session, e.track_ended().track_id()}] = e.track_ended().views();
+        } else if (e.has_recognition() && !e.recognition().provisional() && e.recognition().object_id() != 0) {
+          LearnedObservation o;
+          o.track = {session, e.recognition().track_id()};
+          o.run = run;
+          o.object = e.recognition().object_id();
+          o.is_new = e.recognition().is_new();
+          o.score = e.recognition().score();
+          o.recognised = e.recognition().recognised_object_id();
+          log.learned.push_back(o);
+        }
+      });
+  if (!summary.status.ok()) return summary.status;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<std::vector<v1::ObjectSummary>> LiveObjects(client::ObjectsClient& objects, const std::string& site) {
+  v1::ListObjectsRequest request;
+  request.set_site_id(site);
+  return objects.ListObjects(request);
+}
+
+// Each learned id resolved to the object it is part of now (0: forgotten).
+void ResolveObjects(client::ObjectsClient& objects, const std::string& site, std::vector<LearnedObservation>& learned) {
+  std::map<uint64_t, uint64_t> resolved;
+  for (LearnedObservation& o : learned) {
+    auto [it, fresh] = resolved.try_emplace(o.object, 0);
+    if (fresh) {
+      absl::StatusOr<v1::ObjectDetail> detail = objects.GetObject(site, o.object, 1);
+      if (detail.ok()) it->second = detail->summary().object_id();
+    }
+    o.live_object = it->second;
+  }
+}
+
+// The run from which each object stood where it stands in the last run.
+std::map<int32_t, int> LastMoveRuns(const sim::ScenarioRunner& runner) {
+  std::map<int32_t, int> since;
+  std::map<int32_t, Pose2> where;
+  const double moved_m = 0.05;
+  for (std::size_t r = 0; r < runner.runs().size(); ++r) {
+    for (const sim::Placed& p : runner.runs()[r].objects) {
+      auto it = where.find(p.id);
+      if (it == where.end() || std::hypot(it->second.x - p.pose.x, it->second.y - p.pose.y) > moved_m) {
+        since[p.id] = static_cast<int>(r);
+      }
+      where[p.id] = p.pose;
+    }
+  }
+  return since;
+}
+
+void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, const std::string& site,
+                  const sim::ScenarioRunner& runner, const std::vector<LearnedObservation>& learned, SeedResult& out) {
+  const std::map<int32_t, uint64_t> object_of = ObjectOfTruth(learned);
+  const std::map<int32_t, int> since = LastMoveRuns(runner);
+  // The truth is in the world frame; the map frame is the dock's (the first session's).
+  const Pose2 map_from_world = runner.world().dock.Inverse();
+  for (const sim::Placed& world_placed : runner.runs().back().objects) {
+    const sim::Placed p{world_placed.id, world_placed.type, map_from_world * world_placed.pose};
+    const bool seen_since_move = std::any_of(learned.begin(), learned.end(), [&](const LearnedObservation& o) {
+      return o.truth == p.id && o.run >= since.at(p.id);
+    });
+    if (!seen_since_move) continue;
+    ++out.where_is_objects;
+    auto it = object_of.find(p.id);
+    std::vector<std::string> row{absl::StrCat(p.id), p.type->name, absl::StrCat(p.pose.x), absl::StrCat(p.pose.y),
+                                 absl::StrCat(it == object_of.end() ? 0 : it->second), "", "", ""};
+    if (it == object_of.end()) {
+      out.where_is_rows.push_back(row);
+      continue;
+    }
+    v1::WhereIsRequest request;
+    request.set_site_id(site);
+    request.set_object_id(it->second);
+    absl::StatusOr<v1::WhereIsResponse> answer = objects.WhereIs(request);
+    if (!answer.ok() || answer->places_size() == 0) {
+      out.where_is_rows.push_back(row);
+      continue;
+    }
+    const double error =
+        std::hypot(answer->places(0).position().x() - p.pose.x, answer->places(0).position().y() - p.pose.y);
+    row[5] = absl::StrCat(answer->places(0).position().x());
+    row[6] = absl::StrCat(answer->places(0).position().y());
+    row[7] = absl::StrCat(error);
+    out.where_is_rows.push_back(row);
+    out.where_is_worst_m = std::max(out.where_is_worst_m, error);
+    out.where_is_within += error <= options.where_is_tolerance_m;
+  }
+}
+
+absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
+                                   const std::function<void(const std::string&)>& progress) {
+  const std::string site = absl::StrCat("live-s", seed);
+  client::SemapClient client(options.server);
+  client::ObjectsClient objects(client.channel(), options.server);
+  client.DeleteMap(site).IgnoreError();  // a site left by an earlier evaluation
+  if (absl::StatusOr<v1::MapInfo> created = client.CreateMap(site, "semap-eval live", 0.0); !created.ok()) {
+    return created.status();
+  }
+  sim::ScenarioOptions scenario = sim::HouseDays(seed, options.runs);
+  scenario.laser_rate_hz = options.laser_rate_hz;
+  scenario.site_id = site;
+  absl::StatusOr<std::unique_ptr<sim::ScenarioRunner>> runner = sim::ScenarioRunner::Create(scenario);
+  if (!runner.ok()) return runner.status();
+  TrackTruth truth({});
+  RunLog log;
+  SeedResult result;
+  std::optional<sim::SimFrame> pending = (*runner)->Next();
+  for (int run = 0; pending; ++run) {
+    std::vector<sim::SimFrame> frames;
+    while (pending && pending->truth.run == run) {
+      frames.push_back(std::move(*pending));
+      pending = (*runner)->Next();
+    }
+    if (absl::Status s = StreamRun(client, frames, run, truth, log); !s.ok()) return s;
+    absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
+    if (!live.ok()) return live.status();
+    std::set<int32_t> distinct;
+    for (const LearnedObservation& o : log.learned) {
+      if (truth.ObjectOf(o.track) >= 0) distinct.insert(truth.ObjectOf(o.track));
+    }
+    result.learned_per_run.emplace_back(run + 1, distinct.empty() ? 0.0 : double(live->size()) / distinct.size());
+    progress(absl::StrCat("seed ", seed, ": day ", run + 1, " of ", options.runs, ", ", live->size(),
+                          " objects known, ", distinct.size(), " distinct seen"));
+  }
+  for (LearnedObservation& o : log.learned) {
+    o.truth = truth.ObjectOf(o.track);
+    o.views = log.views[o.track];
+  }
+  ResolveObjects(objects, site, log.learned);
+  absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
+  if (!live.ok()) return live.status();
+  result.counts = CountLive(log.learned, static_cast<int>(live->size()), options.reobservation_views);
+  ScoreWhereIs(options, objects, site, **runner, log.learned, result);
+  result.observations = std::move(log.learned);
+  return result;
+}
+
+double Share(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
+
+void Summarise(const std::vector<SeedResult>& seeds, ExperimentOutput& out) {
+  auto minmean = [&](const std::string& name, const std::function<double(const SeedResult&)>& value) {
+    double low = 1e300, high = -1e300, sum = 0;
+    for (const SeedResult& s : seeds) {
+      low = std::min(low, value(s));
+      high = std::max(high, value(s));
+      sum += value(s);
+    }
+    out.headline["live_" + name + "_min"] = low;
+    out.headline["live_" + name + "_mean"] = sum / seeds.size();
+    out.headline["live_" + name + "_max"] = high;
+  };
+  minmean("learned_per_distinct", [](const SeedResult& s) { return Share(s.counts.learned, s.counts.distinct); });
+  minmean("corrupted_share", [](const SeedResult& s) { return Share(s.counts.corrupted, s.counts.learned); });
+  minmean("duplicates", [](const SeedResult& s) { return s.counts.duplicates; });
+  minmean("misattributed_share", [](const SeedResult& s) { return Share(s.counts.misattributed, s.counts.attributed); });
+  minmean("join_rate", [](const SeedResult& s) { return Share(s.counts.joined, s.counts.reobservations); });
+  minmean("where_is_within", [](const SeedResult& s) { return Share(s.where_is_within, s.where_is_objects); });
+  out.headline["live_seeds"] = static_cast<double>(seeds.size());
+}
+
+void AddObservations(uint64_t seed, const std::vector<LearnedObservation>& observations, Table& table) {
+  for (const LearnedObservation& o : observations) {
+    table.rows.push_back({absl::StrCat(seed), o.track.first, absl::StrCat(o.track.second), absl::StrCat(o.run + 1),
+                          absl::StrCat(o.views), absl::StrCat(o.truth), absl::StrCat(o.object),
+                          absl::StrCat(o.live_object), o.is_new ? "1" : "0", absl::StrCat(o.score),
+                          absl::StrCat(o.recognised)});
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
+    const LiveOptions& options, const std::function<void(const std::string&)>& progress) {
+  ExperimentOutput observations;
+  observations.name = "live_observations";
+  observations.table.header = {"seed",  "session", "track",  "day",     "views",
+                               "truth", "object",  "object_now", "is_new", "score", "recognised"};
+  ExperimentOutput where_is;
+  where_is.name = "live_where_is";
+  where_is.table.header = {"seed", "true_object", "type", "true_x", "true_y", "object", "answer_x", "answer_y",
+                           "error_m"};
+  ExperimentOutput out;
+  out.name = "live";
+  out.table.header = {"seed",       "observations", "distinct",       "learned",   "learned_per_distinct",
+                      "corrupted",  "duplicates",   "reobservations", "joined",    "join_rate",
+                      "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share"};
+  Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
+               false};
+  std::vector<SeedResult> seeds;
+  for (int k = 0; k < options.seeds; ++k) {
+    const uint64_t seed = options.first_seed + static_cast<uint64_t>(k);
+    absl::StatusOr<SeedResult> r = RunSeed(options, seed, progress);
+    if (!r.ok()) return r.status();
+    const LiveCounts& c = r->counts;
+    out.table.rows.push_back({absl::StrCat(seed), absl::StrCat(c.observations), absl::StrCat(c.distinct),
+                              absl::StrCat(c.learned), absl::StrCat(Share(c.learned, c.distinct)),
+                              absl::StrCat(c.corrupted), absl::StrCat(c.duplicates), absl::StrCat(c.reobservations),
+                              absl::StrCat(c.joined), absl::StrCat(Share(c.joined, c.reobservations)),
+                              absl::StrCat(r->where_is_objects), absl::StrCat(r->where_is_within),
+                              absl::StrCat(r->where_is_worst_m),
+                              absl::StrCat(Share(c.misattributed, c.attributed))});
+    curve.names.push_back(absl::StrCat("seed ", seed));
+    curve.lines.push_back(r->learned_per_run);
+    AddObservations(seed, r->observations, observations.table);
+    for (std::vector<std::string> row : r->where_is_rows) {
+      row.insert(row.begin(), absl::StrCat(seed));
+      where_is.table.rows.push_back(std::move(row));
+    }
+    seeds.push_back(std::move(*r));
+  }
+  out.curves.push_back(std::move(curve));
+  Summarise(seeds, out);
+  return std::vector<ExperimentOutput>{std::move(out), std::move(observations), std::move(where_is)};
+}
+
+}  // namespace semap::eval

@@ -1,0 +1,102 @@
+#include "eval/live_truth.h"
+
+#include <algorithm>
+#include <limits>
+
+namespace semap::eval {
+
+void TrackTruth::Frame(const std::string& session, uint64_t sequence, const sim::FrameTruth& truth) {
+  frames_[{session, sequence}] = truth.objects;
+}
+
+void TrackTruth::Detection(const std::string& session, uint64_t sequence, uint64_t track,
+                           const Eigen::Vector2d& centroid) {
+  auto frame = frames_.find({session, sequence});
+  if (frame == frames_.end() || track == 0) return;
+  int32_t nearest = -1;
+  double best = options_.max_match_m;
+  for (const sim::ObjectTruth& o : frame->second) {
+    const double d = (Eigen::Vector2d(o.pose.x, o.pose.y) - centroid).norm();
+    if (d < best) {
+      best = d;
+      nearest = o.id;
+    }
+  }
+  ++votes_[{session, track}][nearest];  // -1: clutter, a vote against every object
+}
+
+int32_t TrackTruth::ObjectOf(const TrackKey& track) const {
+  auto it = votes_.find(track);
+  if (it == votes_.end()) return -1;
+  int total = 0, most = 0;
+  int32_t winner = -1;
+  for (const auto& [object, n] : it->second) {
+    total += n;
+    if (object >= 0 && n > most) {
+      most = n;
+      winner = object;
+    }
+  }
+  return total > 0 && most >= options_.min_majority * total ? winner : -1;
+}
+
+LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views) {
+  LiveCounts counts;
+  counts.observations = static_cast<int>(observations.size());
+  counts.learned = live_objects;
+  std::map<uint64_t, std::set<int32_t>> truths_of;  // live object -> true objects
+  std::map<int32_t, uint64_t> first_object;         // true object -> live object of its first observation
+  for (const LearnedObservation& o : observations) {
+    if (o.truth < 0 || o.live_object == 0) continue;
+    truths_of[o.live_object].insert(o.truth);
+    auto [first, fresh] = first_object.try_emplace(o.truth, o.live_object);
+    if (!fresh && o.views >= min_views) {
+      ++counts.reobservations;
+      counts.joined += !o.is_new && o.live_object == first->second;
+    }
+  }
+  counts.distinct = static_cast<int>(first_object.size());
+  std::map<int32_t, int> clean_per_truth;
+  for (const auto& [object, truths] : truths_of) {
+    if (truths.size() > 1) {
+      ++counts.corrupted;
+    } else {
+      ++clean_per_truth[*truths.begin()];
+    }
+  }
+  for (const auto& [truth, n] : clean_per_truth) counts.duplicates += n - 1;
+  std::map<uint64_t, std::map<int32_t, int>> tally;
+  for (const LearnedObservation& o : observations) {
+    if (o.truth >= 0 && o.live_object != 0) ++tally[o.live_object][o.truth];
+  }
+  for (const auto& [object, truths] : tally) {
+    int total = 0, most = 0;
+    for (const auto& [truth, n] : truths) {
+      total += n;
+      most = std::max(most, n);
+    }
+    counts.attributed += total;
+    counts.misattributed += total - most;
+  }
+  return counts;
+}
+
+std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations) {
+  std::map<int32_t, std::map<uint64_t, int>> tally;
+  for (const LearnedObservation& o : observations) {
+    if (o.truth >= 0 && o.live_object != 0) ++tally[o.truth][o.live_object];
+  }
+  std::map<int32_t, uint64_t> best;
+  for (const auto& [truth, objects] : tally) {
+    int most = 0;
+    for (const auto& [object, n] : objects) {
+      if (n > most) {
+        most = n;
+        best[truth] = object;
+      }
+    }
+  }
+  return best;
+}
+
+}  // namespace semap::eval

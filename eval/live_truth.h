@@ -1,0 +1,74 @@
+#ifndef SEMAP_EVAL_LIVE_TRUTH_H_
+#define SEMAP_EVAL_LIVE_TRUTH_H_
+
+#include <cstdint>
+#include <map>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "robot-agent/sim/scenario.h"
+
+namespace semap::eval {
+
+// A session's track.
+using TrackKey = std::pair<std::string, uint64_t>;
+
+// Which real object each of the server's tracks followed, from the simulator's truth: each
+// detection votes for the true object nearest its centroid at its frame.
+class TrackTruth {
+ public:
+  struct Options {
+    double max_match_m = 1.0;        // a detection farther than this from every object is clutter
+    double min_majority = 0.7;       // a track is of an object if this share of its votes agree
+  };
+  explicit TrackTruth(const Options& options) : options_(options) {}
+
+  void Frame(const std::string& session, uint64_t sequence, const sim::FrameTruth& truth);
+  void Detection(const std::string& session, uint64_t sequence, uint64_t track, const Eigen::Vector2d& centroid);
+  // The track's true object, or -1 when its votes do not agree enough (or it had none).
+  int32_t ObjectOf(const TrackKey& track) const;
+
+ private:
+  Options options_;
+  std::map<std::pair<std::string, uint64_t>, std::vector<sim::ObjectTruth>> frames_;  // (session, seq)
+  std::map<TrackKey, std::map<int32_t, int>> votes_;
+};
+
+// What one learned observation became, as the server reported it and as the truth says.
+struct LearnedObservation {
+  TrackKey track;
+  int run = 0;
+  uint32_t views = 0;        // the track's views (TrackEnded)
+  uint64_t object = 0;       // Recognition.object_id when learned
+  uint64_t live_object = 0;  // that id resolved at the end (merges followed); 0: forgotten
+  bool is_new = false;
+  int32_t truth = -1;
+  double score = 0.0;        // Recognition.score: inclusion in the object it looked most like
+  uint64_t recognised = 0;   // that object
+};
+
+// The object memory against the truth.
+struct LiveCounts {
+  int observations = 0;
+  int distinct = 0;      // true objects with at least one learned observation of known truth
+  int learned = 0;       // live objects at the end
+  int corrupted = 0;     // live objects holding observations of more than one true object
+  int duplicates = 0;    // uncorrupted live objects of a true object beyond its first
+  int reobservations = 0, joined = 0;  // of tracks of >= min views of an object seen before
+  // Observations of known truth in a live object, and those of them not of the true
+  // object most of that object's observations are of: a corrupted object that swallowed
+  // ten others counts once above, and ten times here.
+  int attributed = 0, misattributed = 0;
+};
+LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views);
+
+// For each true object, the live object holding most of its observations (0: none).
+std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations);
+
+}  // namespace semap::eval
+
+#endif  // SEMAP_EVAL_LIVE_TRUTH_H_

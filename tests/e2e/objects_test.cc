@@ -1,0 +1,231 @@
+// The Objects service of a real server: objects learned from simulated days are listed,
+// found, named and followed; names survive a restart; watchers get events; bad queries
+// get clear statuses; tracks still open when a stream ends are learned.
+
+#include <atomic>
+#include <set>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "client/objects_client.h"
+#include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+using ::testing::HasSubstr;
+
+// The house's days at 8 scans a second, each day's frames on the wire.
+std::vector<std::vector<v1::SensorFrame>> Days(uint64_t seed, int days) {
+  sim::ScenarioOptions options = sim::HouseDays(seed, days);
+  options.site_id = "house";
+  auto runner = *sim::ScenarioRunner::Create(options);
+  std::vector<std::vector<v1::SensorFrame>> out(days);
+  while (std::optional<sim::SimFrame> f = runner->Next()) out[f->truth.run].push_back(agent::ToProto(f->frame));
+  return out;
+}
+
+std::vector<v1::ObjectSummary> All(client::ObjectsClient& objects, const std::string& site) {
+  v1::ListObjectsRequest request;
+  request.set_site_id(site);
+  request.set_page_size(3);  // several pages
+  absl::StatusOr<std::vector<v1::ObjectSummary>> listed = objects.ListObjects(request);
+  EXPECT_TRUE(listed.ok()) << listed.status();
+  return listed.ok() ? *listed : std::vector<v1::ObjectSummary>{};
+}
+
+class ObjectsService : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    server_ = std::move(*ServerProcess::Start(dir_.File("semap.db")));
+    client_ = std::make_unique<client::SemapClient>(server_->address());
+    objects_ = std::make_unique<client::ObjectsClient>(client_->channel(), server_->address());
+    ASSERT_TRUE(client_->CreateMap("house", "", 0.0).ok());
+  }
+  void Restart() {
+    ASSERT_EQ(server_->Stop(SIGTERM), 0);
+    server_ = std::move(*ServerProcess::Start(dir_.File("semap.db")));
+    client_ = std::make_unique<client::SemapClient>(server_->address());
+    objects_ = std::make_unique<client::ObjectsClient>(client_->channel(), server_->address());
+  }
+
+  TempDir dir_;
+  std::unique_ptr<ServerProcess> server_;
+  std::unique_ptr<client::SemapClient> client_;
+  std::unique_ptr<client::ObjectsClient> objects_;
+};
+
+TEST_F(ObjectsService, LearnedObjectsAreListedFoundNamedAndKeepTheirNameAcrossARestart) {
+  const auto days = Days(3, 2);
+  ASSERT_EQ(StreamAll(*client_, days[0]).summary.frames_accepted, days[0].size());
+  const std::vector<v1::ObjectSummary> listed = All(*objects_, "house");
+  ASSERT_GE(listed.size(), 3u);
+  std::set<uint64_t> ids;
+  uint64_t sightings = 0;
+  for (const v1::ObjectSummary& o : listed) {
+    EXPECT_TRUE(ids.insert(o.object_id()).second) << "pages must not repeat objects";
+    EXPECT_TRUE(o.has_position()) << "a split part starts where its object was";
+    EXPECT_GT(o.model_count(), 0u);
+    sightings += o.sighting_count();
+  }
+  EXPECT_GT(sightings, listed.size()) << "objects are seen more than once";
+  // The most seen object, named as a user would name it.
+  const v1::ObjectSummary most = *std::max_element(listed.begin(), listed.end(), [](const auto& a, const auto& b) {
+    return a.sighting_count() < b.sighting_count();
+  });
+  absl::StatusOr<v1::ObjectDetail> detail = objects_->GetObject("house", most.object_id(), 5);
+  ASSERT_TRUE(detail.ok()) << detail.status();
+  ASSERT_GT(detail->sightings_size(), 0);
+  EXPECT_LE(detail->sightings_size(), 5);
+  for (int k = 1; k < detail->sightings_size(); ++k) {
+    EXPECT_GE(detail->sightings(k - 1).seen_at(), detail->sightings(k).seen_at()) << "newest first";
+  }
+  EXPECT_GT(detail->view_count(), 0u);
+  EXPECT_GT(detail->model_size(), 0u);
+  ASSERT_TRUE(objects_->LabelObject("house", most.object_id(), "  storage box ").ok());
+
+  Restart();
+  v1::WhereIsRequest where;
+  where.set_site_id("house");
+  where.set_label("storage box");
+  absl::StatusOr<v1::WhereIsResponse> found = objects_->WhereIs(where);
+  ASSERT_TRUE(found.ok()) << found.status();
+  EXPECT_EQ(found->object().object_id(), most.object_id());
+  ASSERT_GT(found->places_size(), 0);
+  EXPECT_TRUE(found->places(0).last_place());
+  EXPECT_NEAR(found->places(0).position().x(), most.last_position().x(), 1e-9);
+  EXPECT_GT(found->places(0).confidence(), 0.9) << "seen seconds ago";
+
+  // A second day learns on from what was stored, and the name is still there.
+  ASSERT_EQ(StreamAll(*client_, days[1]).summary.frames_accepted, days[1].size());
+  absl::StatusOr<v1::WhereIsResponse> again = objects_->WhereIs(where);
+  ASSERT_TRUE(again.ok()) << again.status();
+  EXPECT_EQ(again->object().label(), "storage box");
+  v1::ListObjectsRequest labelled;
+  labelled.set_site_id("house");
+  labelled.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_LABELLED);
+  EXPECT_EQ(objects_->ListObjects(labelled)->size(), 1u);
+}
+
+TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {
+  const auto days = Days(5, 1);
+  // Stop half way round the house, with things in view.
+  std::vector<v1::SensorFrame> half(days[0].begin(), days[0].begin() + days[0].size() / 2);
+  const Exchange exchange = StreamAll(*client_, half);
+  std::set<uint64_t> started, ended;
+  std::size_t last_answer = 0;
+  for (std::size_t i = 0; i < exchange.events.size(); ++i) {
+    const v1::PerceptionEvent& e = exchange.events[i];
+    if (e.has_frame_accepted()) last_answer = i;
+    if (e.has_track_started()) started.insert(e.track_started().track_id());
+    if (e.has_track_ended()) ended.insert(e.track_ended().track_id());
+  }
+  EXPECT_EQ(ended, started) << "every track ends with its stream";
+  bool learned_after_last_frame = false;
+  for (std::size_t i = last_answer + 1; i < exchange.events.size(); ++i) {
+    learned_after_last_frame |= exchange.events[i].has_recognition();
+  }
+  EXPECT_TRUE(learned_after_last_frame) << "the tracks open at the end were learned and reported";
+}
+
+TEST_F(ObjectsService, AWatcherReceivesNewAndLabelledEvents) {
+  std::atomic<int> fresh{0}, labelled{0};
+  std::atomic<bool> done{false};
+  grpc::ClientContext context;
+  std::thread watcher([&] {
+    objects_->WatchEvents("house", [&](const v1::ObjectEvent& e) {
+      fresh += e.kind() == v1::ObjectEvent::KIND_NEW || e.kind() == v1::ObjectEvent::KIND_SPLIT;
+      labelled += e.kind() == v1::ObjectEvent::KIND_LABELLED;
+      return !done;
+    }, &context).IgnoreError();
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the watch is in place
+  const auto days = Days(3, 1);
+  StreamAll(*client_, days[0]);
+  const std::vector<v1::ObjectSummary> listed = All(*objects_, "house");
+  ASSERT_FALSE(listed.empty());
+  ASSERT_TRUE(objects_->LabelObject("house", listed.front().object_id(), "sofa").ok());
+  for (int wait = 0; wait < 50 && labelled == 0; ++wait) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  done = true;
+  context.TryCancel();
+  watcher.join();
+  EXPECT_GE(fresh.load(), static_cast<int>(listed.size())) << "each object still known was announced (NEW or SPLIT)";
+  EXPECT_EQ(labelled.load(), 1);
+}
+
+TEST(ObjectsServiceLimits, AWatcherThatFallsBehindIsEndedWithResourceExhausted) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("semap.db"), {"--watch-queue", "1"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  client::ObjectsClient objects(client.channel(), (*server)->address());
+  ASSERT_TRUE(client.CreateMap("house", "", 0.0).ok());
+  StreamAll(client, Days(3, 1)[0]);
+  const std::vector<v1::ObjectSummary> listed = All(objects, "house");
+  ASSERT_GE(listed.size(), 2u);
+  absl::Status ended;
+  std::thread watcher([&] { ended = objects.WatchEvents("house", [](const v1::ObjectEvent&) { return true; }); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // One name on two objects: LABELLED and MERGED at once, more than a queue of one holds.
+  ASSERT_TRUE(objects.LabelObject("house", listed[0].object_id(), "chair").ok());
+  ASSERT_TRUE(objects.LabelObject("house", listed[1].object_id(), "chair").ok());
+  watcher.join();
+  EXPECT_EQ(ended.code(), absl::StatusCode::kResourceExhausted) << ended;
+  EXPECT_THAT(std::string(ended.message()), HasSubstr("fell too far behind"));
+  EXPECT_EQ(All(objects, "house").size(), listed.size() - 1) << "and the merge happened regardless";
+}
+
+TEST_F(ObjectsService, BadQueriesGetClearStatuses) {
+  auto code = [](const absl::Status& s) { return s.code(); };
+  v1::ListObjectsRequest list;
+  list.set_site_id("nowhere");
+  EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kNotFound);
+  list.set_site_id("house");
+  list.set_page_size(5000);
+  EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument);
+  list.set_page_size(0);
+  list.set_page_token("not-a-token");
+  EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument);
+  list.clear_page_token();
+  list.mutable_region()->mutable_min()->set_x(5);
+  EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument);
+
+  absl::StatusOr<v1::ObjectDetail> unknown = objects_->GetObject("house", 12345);
+  EXPECT_EQ(code(unknown.status()), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(unknown.status().message()), HasSubstr("object 12345"));
+  EXPECT_EQ(code(objects_->GetObject("house", 0).status()), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(code(objects_->GetObject("nowhere", 1).status()), absl::StatusCode::kNotFound);
+
+  v1::WhereIsRequest where;
+  where.set_site_id("house");
+  EXPECT_EQ(code(objects_->WhereIs(where).status()), absl::StatusCode::kInvalidArgument);
+  where.set_label("red armchair");
+  absl::StatusOr<v1::WhereIsResponse> nameless = objects_->WhereIs(where);
+  EXPECT_EQ(code(nameless.status()), absl::StatusCode::kNotFound);
+  EXPECT_THAT(std::string(nameless.status().message()), HasSubstr("no object is named 'red armchair'"));
+
+  v1::ObjectsNearRequest near;
+  near.set_site_id("house");
+  EXPECT_EQ(code(objects_->ObjectsNear(near).status()), absl::StatusCode::kInvalidArgument) << "radius 0";
+  near.set_radius(2);
+  near.mutable_point()->set_x(std::nan(""));
+  EXPECT_EQ(code(objects_->ObjectsNear(near).status()), absl::StatusCode::kInvalidArgument);
+
+  EXPECT_EQ(code(objects_->LabelObject("house", 7, "x").status()), absl::StatusCode::kNotFound);
+  StreamAll(*client_, Days(3, 1)[0]);
+  const uint64_t some = All(*objects_, "house").front().object_id();
+  absl::StatusOr<v1::ObjectSummary> long_name = objects_->LabelObject("house", some, std::string(129, 'x'));
+  EXPECT_EQ(code(long_name.status()), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(long_name.status().message()), HasSubstr("at most 128"));
+  EXPECT_EQ(code(objects_->LabelObject("house", some, "tab\there").status()), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(code(objects_->WatchEvents("nowhere", [](const auto&) { return true; })), absl::StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace semap::testing
