@@ -116,13 +116,13 @@ options:
   --max-message-mb MB     largest frame accepted                        [32]
   --watch-queue N         object events a WatchEvents caller may fall
                           behind before it is ended (RESOURCE_EXHAUSTED) [1024]
-  --learner NAME          the object learner of new sites: graph-consolidating
-                          (unites similar models of a full cluster) or graph
-                          (thesis 6.3.3 as written); a site goes on with the
-                          learner it was learned with     [graph-consolidating]
+  --learner NAME          the object learner of new sites: graph (thesis 6.3.3
+                          as written) or graph-consolidating (unites similar
+                          models of a full cluster); a site goes on with the
+                          learner it was learned with                  [graph]
   --object-join-similarity F   the link (learner's edge weight) a new observation
                           needs to an object's observation to join it         [0]
-  --object-merge-similarity F  the link that merges two objects              [0.2]
+  --object-merge-similarity F  the link that merges two objects              [0.5]
   --object-join-likeness F     how alike a new observation and an object must be
                           for it to join the object (shared words over the
                           geometric mean of their sizes)                      [0.35]

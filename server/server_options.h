@@ -19,7 +19,7 @@ struct ServerOptions {
   int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
   int watch_queue = 1024;                   // object events a watcher may fall behind
   ObjectMemory::Options objects;            // how observations become objects
-  GraphClusterer::Options learner = GraphClusterer::Options::Consolidating();  // the object learner
+  GraphClusterer::Options learner;          // the object learner of new sites
   bool help = false;
 };
 

@@ -57,11 +57,11 @@ class ObjectMemory {
     // Two objects whose models the learner put in one cluster merge when linked at
     // least this strongly; weaker links are often passing (a similarity edge needs only
     // 0.01), and a merge cannot be undone.
-    double merge_min_similarity = 0.2;
+    double merge_min_similarity = 0.5;
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
-    // 0: it always does. With the consolidating learner, any gate measured (0.05 to 0.2)
-    // made more duplicates and no fewer corrupted objects (docs/results.md).
+    // 0: it always does. Gates of 0.05 to 0.2 made observations far purer and objects
+    // four to seven times as many (docs/results.md).
     double join_min_similarity = 0.0;
     std::size_t max_label_length = 128;
   };

@@ -87,12 +87,12 @@ class SitePipeline {
     Localiser::Options localiser;
     LaserVocabulary::Options vocabulary;
     TrackModeller::Options modeller;
-    // The object learner: our consolidating graph clustering. On the days scenario
-    // through the live service it keeps about one object per real one where the thesis's
-    // algorithm as written keeps one and a half, with a third of them corrupted and half
-    // the re-observations lost (semap-eval live, docs/results.md). (On the approach runs
-    // alone the literal one does better: that is not how a robot meets objects.)
-    GraphClusterer::Options learner = GraphClusterer::Options::Consolidating();
+    // The object learner: graph clustering as the thesis writes it. Through the live
+    // service on the days scenario the consolidating variant seems to converge (about one
+    // object per real one) only because it unites everything into a few objects; as
+    // written, fewer observations end in an object of another thing (semap-eval live,
+    // docs/results.md).
+    GraphClusterer::Options learner;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     ObjectMemory::Options objects;
     // A sighting's place is the footprint of the track's last views: where the thing was
