@@ -170,15 +170,25 @@ void SiteRegistry::PublishLocked(Site& site, const std::vector<ObjectEvent>& eve
   events_.Publish(site.record.site_id, ToProto(events, site.pipeline->objects()));
 }
 
-absl::StatusOr<IngestResult> SiteRegistry::EndSessionTracks(const std::string& site_id,
-                                                            const std::string& session_id) {
+absl::Status SiteRegistry::WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body) {
   absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
   if (!found.ok()) return found.status();
   Site& site = **found;
   std::lock_guard<std::mutex> lock(site.mutex);
   if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
-  FrameResult ended = site.pipeline->EndSessionTracks(session_id, UnixNow());
-  return ConcludeLocked(site, std::move(ended), session_id, /*counts_as_frame=*/false);
+  return body(site);
+}
+
+absl::StatusOr<IngestResult> SiteRegistry::EndSessionTracks(const std::string& site_id,
+                                                            const std::string& session_id) {
+  IngestResult result;
+  absl::Status status = WithSite(site_id, [&](Site& site) {
+    FrameResult ended = site.pipeline->EndSessionTracks(session_id, UnixNow());
+    result = ConcludeLocked(site, std::move(ended), session_id, /*counts_as_frame=*/false);
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return result;
 }
 
 void SiteRegistry::EndIdleTracks() {
@@ -198,19 +208,20 @@ void SiteRegistry::EndIdleTracks() {
 
 absl::StatusOr<LearnedObject> SiteRegistry::LabelObject(const std::string& site_id, ObjectId id,
                                                         const std::string& label) {
-  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
-  if (!found.ok()) return found.status();
-  Site& site = **found;
-  std::lock_guard<std::mutex> lock(site.mutex);
-  if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
-  absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->LabelObject(id, label, UnixNow());
-  if (!events.ok()) return events.status();
-  if (absl::Status stored = FlushLocked(site); !stored.ok()) {
-    return absl::UnavailableError(absl::StrCat("the name is given but not yet stored (", stored.message(),
-                                               "); it is retried with the site's next store"));
-  }
-  PublishLocked(site, *events);
-  return *site.pipeline->objects().Find(id);
+  LearnedObject labelled;
+  absl::Status status = WithSite(site_id, [&](Site& site) -> absl::Status {
+    absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->LabelObject(id, label, UnixNow());
+    if (!events.ok()) return events.status();
+    if (absl::Status stored = FlushLocked(site); !stored.ok()) {
+      return absl::UnavailableError(absl::StrCat("the name is given but not yet stored (", stored.message(),
+                                                 "); it is retried with the site's next store"));
+    }
+    PublishLocked(site, *events);
+    labelled = *site.pipeline->objects().Find(id);
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return labelled;
 }
 
 void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {

@@ -100,6 +100,8 @@ class SiteRegistry {
   };
 
   absl::StatusOr<std::shared_ptr<Site>> Find(const std::string& site_id);
+  // Runs `body` on the site under its lock; NOT_FOUND for an unknown or deleted site.
+  absl::Status WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body);
   absl::Status FlushLocked(Site& site);
   // A site's pipeline with everything stored of it: map, dictionaries, learner, objects.
   absl::StatusOr<std::unique_ptr<SitePipeline>> LoadPipeline(const storage::SiteRecord& record);

@@ -33,6 +33,7 @@ function(semap_test name)
     SEMAP_CLI_BINARY="$<TARGET_FILE:semap>"
     SEMAP_AGENT_BINARY="$<TARGET_FILE:semap-agent>"
     SEMAP_EVAL_BINARY="$<TARGET_FILE:semap-eval>"
+    SEMAP_SERVER_BINARY_PATH="$<TARGET_FILE:semap-server>"
     SEMAP_DATA_DIR="${SEMAP_DATA_DIR}")
   semap_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
@@ -73,4 +74,4 @@ add_dependencies(e2e_test semap semap-agent)
 semap_test(eval_test
   SOURCES eval/semap_eval_test.cc
   LIBS absl::status)
-add_dependencies(eval_test semap-eval)
+add_dependencies(eval_test semap-eval semap-server)

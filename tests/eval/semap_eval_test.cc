@@ -107,6 +107,28 @@ TEST(SemapEval, ClusteringComparesTheLearnersOnApproachRunsWithLabelByClusterMat
   EXPECT_GE(JsonNumber(json, "approach_graph_learned"), 3) << json;
 }
 
+TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
+  TempDir dir;
+  const std::string out = dir.File("eval");
+  const auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"live", "--out", out, "--seeds", "1", "--runs", "2",
+                                                             "--laser-rate", "4", "--server-binary",
+                                                             SEMAP_SERVER_BINARY_PATH});
+  ASSERT_EQ(code, 0) << output;
+  for (const char* file : {"live.csv", "live_1.png", "live_observations.csv", "live_where_is.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  const std::string json = LastLine(output);
+  EXPECT_EQ(JsonNumber(json, "live_seeds"), 1.0) << json;
+  // Two days of the house: objects were learned, and each is of at least one real thing.
+  EXPECT_GT(JsonNumber(json, "live_learned_per_distinct_mean"), 0.0) << json;
+  EXPECT_GE(JsonNumber(json, "live_join_rate_mean"), 0.0) << json;
+  std::ifstream observations(out + "/live_observations.csv");
+  std::string header, first;
+  std::getline(observations, header);
+  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised");
+  EXPECT_TRUE(static_cast<bool>(std::getline(observations, first))) << "observations were learned";
+}
+
 TEST(SemapEval, RefusesBadUsageNamingTheProblem) {
   auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--trials", "0"});
   EXPECT_EQ(code, 2);
