@@ -27,15 +27,18 @@ namespace semap {
 // both parts stay in the object.
 //
 // The rule every learning step is applied by (objects.proto documents it for clients):
-// - a cluster whose models belong to one object stays in it, and new models the learner
-//   put in that cluster join it: an object keeps its id where most of its models go;
+// - a new observation joins the object it is most like (Recognise: likeness to the whole
+//   object, with a lower bar where the object was last or usually seen); failing that,
+//   the object of the model the learner linked it to most strongly (if the link is at
+//   least `join_min_similarity`); failing that, it becomes a new object (NEW);
+// - a cluster whose models belong to one object stays in it: an object keeps its id where
+//   most of its models go, and a cut for size keeps both parts;
 // - a cluster holding models of several objects linked at least `merge_min_similarity`
 //   merges them: the labelled (else the older) id is kept, the other is merged into it
 //   and remembered as such;
-// - a cluster of models that belong to no object (a new observation the learner left
-//   alone), or one separated from its object by losing its links (not by a cut for size),
-//   is recognised against the objects by appearance, where it was seen helping: it joins
-//   the object it matches, or becomes a new object (NEW; SPLIT when it left another);
+// - a part the learner separates from its object by losing its links (not by a cut for
+//   size) is recognised as a new observation is, and becomes a new object (SPLIT) if it
+//   matches none;
 // - an object left with no models and no name is forgotten (the learner forgot its
 //   observations); a named one is kept. Nothing a user gave is deleted by re-clustering.
 class ObjectMemory {
