@@ -79,7 +79,8 @@ void BM_ObjectsNear(benchmark::State& state) {
 BENCHMARK(BM_ObjectsNear)->Unit(benchmark::kMicrosecond);
 
 // A learner and object memory that have learned `models` simulated observations of
-// models/20 objects; each iteration learns one more and applies it to the objects.
+// models/20 objects (the learner keeps fewer models: it discards and forgets); each
+// iteration learns one more and applies it to the objects.
 void BM_LearnStepWithObjectMemory(benchmark::State& state) {
   const int models = static_cast<int>(state.range(0));
   eval::ClusteringSimulationOptions options;
@@ -87,7 +88,7 @@ void BM_LearnStepWithObjectMemory(benchmark::State& state) {
   options.models = models + 512;
   options.seed = 9;
   const std::vector<eval::SimulatedModel> all = eval::SimulateModels(options);
-  GraphClusterer learner(GraphClusterer::Options::Consolidating());
+  GraphClusterer learner(GraphClusterer::Options{});  // the server's learner
   ObjectMemory objects(ObjectMemory::Options{});
   learner.SetModelClasses([&](ModelId m) { return objects.ClassOf(m); });
   auto step = [&](const Observation& o) {

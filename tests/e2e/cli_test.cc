@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
+#include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
@@ -72,6 +74,46 @@ TEST_F(CliTest, ReadsTheServerFromTheEnvironmentAndReportsBadUsage) {
   auto [unreachable, why] = RunProgram(SEMAP_CLI_BINARY, {"--server", "127.0.0.1:1", "maps"});
   EXPECT_EQ(unreachable, 1);
   EXPECT_THAT(why, HasSubstr("127.0.0.1:1"));
+}
+
+TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
+  ASSERT_EQ(Semap({"map", "create", "house"}).first, 0);
+  sim::ScenarioOptions options = sim::HouseDays(3, 1);
+  options.site_id = "house";
+  auto runner = *sim::ScenarioRunner::Create(options);
+  std::vector<v1::SensorFrame> day;
+  while (std::optional<sim::SimFrame> f = runner->Next()) day.push_back(agent::ToProto(f->frame));
+  client::SemapClient client(server_->address());
+  ASSERT_EQ(StreamAll(client, day).summary.frames_accepted, day.size());
+
+  auto [listed, table] = Semap({"objects", "house"});
+  ASSERT_EQ(listed, 0) << table;
+  EXPECT_THAT(table, HasSubstr("LAST SEEN AT (m)"));
+  auto [json_code, json] = Semap({"--json", "objects", "house"});
+  ASSERT_EQ(json_code, 0);
+  const std::size_t at = json.find("\"object_id\": \"");
+  ASSERT_NE(at, std::string::npos) << json;
+  const std::string id = json.substr(at + 14, json.find('"', at + 14) - at - 14);
+  auto [labelled, said] = Semap({"label", "house", id, "red armchair"});
+  EXPECT_EQ(labelled, 0) << said;
+  EXPECT_THAT(said, HasSubstr("is now \"red armchair\""));
+  auto [found, where] = Semap({"where-is", "house", "red armchair"});
+  EXPECT_EQ(found, 0) << where;
+  EXPECT_THAT(where, HasSubstr("last seen ("));
+  auto [shown, detail] = Semap({"object", "house", id});
+  EXPECT_EQ(shown, 0) << detail;
+  EXPECT_THAT(detail, HasSubstr("newest sightings:"));
+  EXPECT_THAT(Semap({"objects", "house", "--labelled"}).second, HasSubstr("red armchair"));
+  EXPECT_EQ(Semap({"objects", "house", "--near", "0", "0", "0"}).first, 2) << "radius must be over 0";
+  EXPECT_EQ(Semap({"where-is", "house", "nothing by this name"}).first, 1);
+  EXPECT_EQ(Semap({"label", "house", id}).first, 2) << "neither a name nor --remove";
+  ASSERT_EQ(Semap({"label", "house", id, "--remove"}).first, 0);
+  EXPECT_EQ(Semap({"where-is", "house", "red armchair"}).first, 1);
+  const std::string png = dir_.File("objects.png");
+  ASSERT_EQ(Semap({"map", "export", "house", png, "--objects"}).first, 0);
+  const cv::Mat image = cv::imread(png, cv::IMREAD_UNCHANGED);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.channels(), 3) << "the objects are drawn in colour";
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "core/pipeline/site_pipeline.h"
 
 #include <algorithm>
+#include <set>
 #include <iostream>
 
 #include <gmock/gmock.h>
@@ -152,6 +153,31 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
             << " with 20+ views have fewer TLD words than views\n";
   EXPECT_GE(long_models, 5);
   EXPECT_GE(recurring, 0.8 * long_models);
+}
+
+TEST(SitePipeline, ASessionSilentForLongerThanTheTrackTimeoutHasItsTracksEndedAndLearned) {
+  sim::ScenarioOptions options = sim::HouseDays(3, 1);
+  options.site_id = "lab";
+  auto runner = *sim::ScenarioRunner::Create(options);
+  SitePipeline pipeline("lab", SitePipeline::Options{});
+  const double now = 1000.0;
+  std::set<uint64_t> live;
+  for (int i = 0; i < 600; ++i) {
+    absl::StatusOr<FrameResult> r = pipeline.ProcessFrame(runner->Next()->frame, now);
+    ASSERT_TRUE(r.ok()) << r.status();
+    live.insert(r->tracks_started.begin(), r->tracks_started.end());
+    for (const Track& t : r->tracks_ended) live.erase(t.id);
+  }
+  ASSERT_FALSE(live.empty()) << "the test needs tracks open at its end";
+  const double timeout = SitePipeline::Options{}.tracker.timeout_s;
+  EXPECT_TRUE(pipeline.EndIdleSessionTracks(now + timeout / 2).empty()) << "not silent long enough";
+  const std::vector<std::pair<std::string, FrameResult>> ended = pipeline.EndIdleSessionTracks(now + 2 * timeout);
+  ASSERT_EQ(ended.size(), 1u);
+  std::set<uint64_t> closed;
+  for (const Track& t : ended[0].second.tracks_ended) closed.insert(t.id);
+  EXPECT_EQ(closed, live);
+  EXPECT_FALSE(ended[0].second.learned.empty()) << "long enough tracks are learned";
+  EXPECT_TRUE(pipeline.EndIdleSessionTracks(now + 3 * timeout).empty()) << "nothing is left open";
 }
 
 }  // namespace
