@@ -212,6 +212,7 @@ absl::StatusOr<LearnedObject> SiteRegistry::LabelObject(const std::string& site_
   absl::Status status = WithSite(site_id, [&](Site& site) -> absl::Status {
     absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->LabelObject(id, label, UnixNow());
     if (!events.ok()) return events.status();
+    if (site.pipeline->TakeLearnerChanged()) site.learner_dirty = true;
     if (absl::Status stored = FlushLocked(site); !stored.ok()) {
       return absl::UnavailableError(absl::StrCat("the name is given but not yet stored (", stored.message(),
                                                  "); it is retried with the site's next store"));

@@ -261,4 +261,25 @@ LearnResult GraphClusterer::Learn(const Observation& candidate) {
   return result;
 }
 
+LearnResult GraphClusterer::SeparateClasses() {
+  LearnResult result;
+  result.kept = false;
+  if (!class_of_) return result;
+  memory_.BeginStep();
+  std::set<ModelId> touched;
+  for (const auto& [id, model] : memory_.models()) {
+    const std::map<ModelId, double> edges = memory_.Edges(id);
+    for (const auto& [other, weight] : edges) {
+      if (other > id && !MayLink(id, other)) {
+        memory_.RemoveEdge(id, other);
+        touched.insert(id);
+        touched.insert(other);
+      }
+    }
+  }
+  if (!touched.empty()) memory_.Recluster(touched);
+  result.changes = memory_.TakeChanges();
+  return result;
+}
+
 }  // namespace semap

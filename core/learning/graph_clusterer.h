@@ -61,6 +61,10 @@ class GraphClusterer : public Clusterer {
   // model's class (its object's name, or empty), and no edge is made between models of
   // two different non-empty classes, nor through a candidate to both. Unset: none.
   void SetModelClasses(std::function<std::string(ModelId)> class_of) { class_of_ = std::move(class_of); }
+  // After names change: removes every edge between models of two different classes and
+  // re-clusters what that separates, so that no cluster holds two names. The result has
+  // only `changes` (and kept false).
+  LearnResult SeparateClasses();
   const ClusterMemory& memory() const override { return memory_; }
   ClusterMemory& mutable_memory() override { return memory_; }
   const Options& options() const { return options_; }

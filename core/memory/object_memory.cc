@@ -100,7 +100,13 @@ void ObjectMemory::SettleCluster(ClusterId cluster, bool separated, const Cluste
   for (ModelId m : members) {
     if (const ObjectId o = OwnerOf(m)) owners.insert(o);
   }
-  if (owners.empty() || (separated && owners.size() == 1)) {
+  // A part separated from the rest of its object is recognised afresh; a cluster that is
+  // all its object has is not a part of anything.
+  const bool part_of_more = separated && owners.size() == 1 &&
+                            std::any_of(objects_.at(*owners.begin()).models.begin(),
+                                        objects_.at(*owners.begin()).models.end(),
+                                        [&](ModelId m) { return !members.contains(m); });
+  if (owners.empty() || part_of_more) {
     orphans.push_back({cluster, owners.empty() ? 0 : *owners.begin(), members});
     return;
   }

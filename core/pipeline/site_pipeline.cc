@@ -66,7 +66,18 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
 }
 
 absl::StatusOr<std::vector<ObjectEvent>> SitePipeline::LabelObject(ObjectId id, const std::string& label, double now) {
-  return objects_.Label(id, label, now);
+  absl::StatusOr<std::vector<ObjectEvent>> events = objects_.Label(id, label, now);
+  if (!events.ok() || label.empty()) return events;
+  // A cluster the learner had made across objects that now have different names is cut
+  // between them: two names never share a cluster.
+  const LearnResult separated = learner_.SeparateClasses();
+  if (separated.changes.clusters.empty()) return events;
+  ObjectMemory::Where nowhere;
+  nowhere.now = now;
+  const ObjectMemory::StepResult applied = objects_.Apply(separated, {}, learner_.memory(), nowhere);
+  events->insert(events->end(), applied.events.begin(), applied.events.end());
+  learner_changed_ = true;
+  return events;
 }
 
 void SitePipeline::CountRejection(const std::string& session_id) {

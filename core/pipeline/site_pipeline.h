@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -138,8 +139,10 @@ class SitePipeline {
   // The object memory: to query, name objects, persist and restore.
   const ObjectMemory& objects() const { return objects_; }
   ObjectMemory& mutable_objects() { return objects_; }
-  // Names an object (ObjectMemory::Label).
+  // Names an object (ObjectMemory::Label), and cuts any cluster that now holds two names.
   absl::StatusOr<std::vector<ObjectEvent>> LabelObject(ObjectId id, const std::string& label, double now);
+  // Whether the learner's memory changed outside a frame (a naming) since last asked.
+  bool TakeLearnerChanged() { return std::exchange(learner_changed_, false); }
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 
@@ -159,6 +162,7 @@ class SitePipeline {
   LaserVocabulary vocabulary_;  // shared by the sessions: a word means one thing site-wide
   GraphClusterer learner_;
   ObjectMemory objects_;
+  bool learner_changed_ = false;
   // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
   struct SessionPerception {
     explicit SessionPerception(const Options& options)

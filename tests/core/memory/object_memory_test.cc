@@ -135,6 +135,40 @@ TEST(ObjectMemory, ObjectsWithDifferentNamesAreNeverPutInOneCluster) {
   }
 }
 
+// How many names the learner's most named cluster holds.
+std::size_t MostNamesInACluster(const Memory& m) {
+  std::size_t most = 0;
+  for (const auto& [id, cluster] : m.learner_.memory().clusters()) {
+    std::set<std::string> names;
+    for (ModelId model : cluster.members) {
+      if (!m.objects_.ClassOf(model).empty()) names.insert(m.objects_.ClassOf(model));
+    }
+    most = std::max(most, names.size());
+  }
+  return most;
+}
+
+TEST(ObjectMemory, NamingTwoObjectsThatShareAClusterCutsTheClusterBetweenThem) {
+  Memory m;
+  const ObjectId a = m.Learn(Words(0, 20)).object;
+  const ObjectId b = m.Learn(Words(100, 120)).object;
+  // A little of each: the learner links it weakly to both, and one cluster holds both
+  // objects without merging them.
+  m.Learn(Join(Words(0, 6), Words(100, 106)));
+  ASSERT_EQ(m.learner_.memory().clusters().size(), 1u);
+  ASSERT_NE(m.objects_.Find(a), m.objects_.Find(b));
+  ASSERT_TRUE(m.objects_.Label(a, "chair", 1.0).ok());
+  ASSERT_TRUE(m.objects_.Label(b, "table", 1.0).ok());
+  ASSERT_EQ(MostNamesInACluster(m), 2u) << "naming alone leaves them together";
+  const LearnResult separated = m.learner_.SeparateClasses();
+  m.objects_.Apply(separated, {}, m.learner_.memory(), {});
+  EXPECT_EQ(MostNamesInACluster(m), 1u);
+  EXPECT_EQ(m.objects_.Find(a)->label, "chair");
+  EXPECT_EQ(m.objects_.Find(b)->label, "table");
+  EXPECT_EQ(m.objects_.Find(b)->models.size(), 1u) << "the table keeps its observation";
+  EXPECT_EQ(m.LiveObjects(), 2u);
+}
+
 TEST(ObjectMemory, GivingTwoObjectsOneNameMergesThem) {
   Memory m;
   const ObjectId a = m.Learn(Words(0, 20)).object;
