@@ -93,11 +93,12 @@ grpc::Status ObjectsService::GetObject(grpc::ServerContext*, const v1::GetObject
                                        v1::ObjectDetail* response) {
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   if (request->object_id() == 0) return ToGrpcStatus(absl::InvalidArgumentError("object_id must be set"));
-  const uint32_t most_sightings = 50;
-  absl::StatusOr<uint32_t> sightings =
-      CountArgument("max_sightings", request->max_sightings(), kDefaultSightings, most_sightings);
-  if (!sightings.ok()) return ToGrpcStatus(sightings.status());
   return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    // As many as the memory keeps of each object.
+    const auto kept = static_cast<uint32_t>(site.objects().options().recent_sightings);
+    absl::StatusOr<uint32_t> sightings =
+        CountArgument("max_sightings", request->max_sightings(), std::min(kDefaultSightings, kept), kept);
+    if (!sightings.ok()) return sightings.status();
     const LearnedObject* object = site.objects().Find(request->object_id());
     if (object == nullptr) return UnknownObject(request->site_id(), request->object_id());
     *response = ToDetail(*object, site.objects(), site.learner_memory(), *sightings, UnixNow());

@@ -259,20 +259,6 @@ std::map<ClusterId, std::size_t> ClusterMemory::SharedCounts(const GraphOfViews&
   return shared;
 }
 
-std::vector<const std::set<ClusterId>*> ClusterMemory::Holders(const GraphOfViews& g) const {
-  std::vector<const std::set<ClusterId>*> holders;
-  holders.reserve(g.nodes().size() + g.edges().size());
-  for (const Word& n : g.nodes()) {
-    auto it = node_index_.find(n);
-    holders.push_back(it == node_index_.end() ? nullptr : &it->second);
-  }
-  for (const WordPair& e : g.edges()) {
-    auto it = edge_index_.find(e);
-    holders.push_back(it == edge_index_.end() ? nullptr : &it->second);
-  }
-  return holders;
-}
-
 absl::Status ClusterMemory::RestoreModel(ModelId id, Observation observation) {
   if (models_.contains(id)) return absl::DataLossError(absl::StrCat("model ", id, " restored twice"));
   models_.emplace(id, std::move(observation));
@@ -333,7 +319,7 @@ ClusterChanges ClusterMemory::TakeChanges() {
     return best;
   };
   for (const auto& [cluster, before] : journal_.before) {
-    ClusterChange change{cluster, ClusterChange::Kind::kKept, 0, 0, false, before};
+    ClusterChange change{cluster, ClusterChange::Kind::kKept, 0, 0, false};
     auto now = clusters_.find(cluster);
     if (now == clusters_.end()) {
       if (journal_.created.contains(cluster)) continue;  // made and unmade within the step

@@ -47,7 +47,6 @@ struct ClusterChange {
   ClusterId from = 0;         // kSplitFrom
   ClusterId into = 0;         // kMergedInto
   bool cut_for_size = false;  // kSplitFrom: cut off to keep clusters within their size limit
-  std::set<ModelId> before;   // its members before the step
 };
 
 // Everything a learning step changed in the clusters, and the models it dropped.
@@ -107,9 +106,6 @@ class ClusterMemory {
   // merged model holds: the numerator of the inclusion (6.2), from an index of which
   // clusters hold each word and word pair, so that clusters sharing nothing cost nothing.
   std::map<ClusterId, std::size_t> SharedCounts(const GraphOfViews& g) const;
-  // For each node and then each edge of g, the clusters whose merged model holds it (null
-  // for none): to count shared elements over groups of clusters, each element once.
-  std::vector<const std::set<ClusterId>*> Holders(const GraphOfViews& g) const;
 
   bool operator==(const ClusterMemory& other) const;
 

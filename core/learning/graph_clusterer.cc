@@ -52,17 +52,18 @@ void GraphClusterer::NoteLink(ModelId a, ModelId b) {
   if (b == candidate_) candidate_class_ = ClassOf(a);
 }
 
-std::vector<ModelId> GraphClusterer::CompareOrder(ModelId g, const std::set<ModelId>& compared) const {
-  std::vector<ModelId> order(compared.begin(), compared.end());
+std::vector<GraphClusterer::Compared> GraphClusterer::CompareOrder(ModelId g, const std::set<ModelId>& compared) const {
+  std::vector<Compared> order;
+  for (ModelId m : compared) {
+    if (m != g && memory_.HasModel(m)) order.push_back({m, std::nullopt});
+  }
   if (!class_of_) return order;
   // Under name constraints the strongest link decides which name the candidate takes.
-  std::vector<std::pair<double, ModelId>> by_similarity;
-  for (ModelId m : order) {
-    if (m != g && memory_.HasModel(m)) by_similarity.emplace_back(-Similarity(g, m), m);
-  }
-  std::sort(by_similarity.begin(), by_similarity.end());
-  order.clear();
-  for (const auto& [negative, m] : by_similarity) order.push_back(m);
+  // Models never change once kept, so the similarities stay valid for the whole step.
+  for (Compared& c : order) c.similarity = Similarity(g, c.model);
+  std::sort(order.begin(), order.end(), [](const Compared& a, const Compared& b) {
+    return *a.similarity != *b.similarity ? *a.similarity > *b.similarity : a.model < b.model;
+  });
   return order;
 }
 
@@ -76,8 +77,8 @@ void GraphClusterer::MoveLinks(const std::map<ModelId, double>& links, ModelId t
 
 bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared, std::set<ModelId>& touched) {
   touched.insert(g);
-  for (ModelId m : CompareOrder(g, compared)) {
-    if (m == g || !memory_.HasModel(m) || !MayLink(g, m)) continue;
+  for (const auto& [m, known_similarity] : CompareOrder(g, compared)) {
+    if (!memory_.HasModel(m) || !MayLink(g, m)) continue;
     if (Inclusion(g, m) > options_.high_inclusion_threshold) {
       // g tells nothing m does not: discard it, and give m the links g had made.
       const std::map<ModelId, double> links = memory_.Edges(g);
@@ -102,7 +103,7 @@ bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared
       FilterEdges(g, touched);
       continue;
     }
-    const double s = Similarity(g, m);
+    const double s = known_similarity ? *known_similarity : Similarity(g, m);
     if (s > options_.low_similarity_threshold) {
       memory_.SetEdge(g, m, s);
       NoteLink(g, m);

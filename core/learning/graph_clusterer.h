@@ -3,6 +3,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 #include <set>
 #include <string>
 #include <vector>
@@ -93,8 +94,13 @@ class GraphClusterer : public Clusterer {
   // named model gives the candidate that name for the rest of the step.
   bool MayLink(ModelId a, ModelId b) const;
   void NoteLink(ModelId a, ModelId b);
-  // The compared models in the order the candidate is linked to them.
-  std::vector<ModelId> CompareOrder(ModelId g, const std::set<ModelId>& compared) const;
+  // The compared models in the order the candidate is linked to them, with their
+  // similarity to it when the ordering needed it.
+  struct Compared {
+    ModelId model;
+    std::optional<double> similarity;
+  };
+  std::vector<Compared> CompareOrder(ModelId g, const std::set<ModelId>& compared) const;
   // Gives model `to` the links `gone` had (a discard), where the names allow.
   void MoveLinks(const std::map<ModelId, double>& links, ModelId to, ModelId gone);
   double Inclusion(ModelId a, ModelId b) const;  // of a in b
