@@ -8,13 +8,17 @@ add_library(semap_eval STATIC
   clustering_experiments.cc
   live_truth.cc
   live_experiment.cc
+  localisation_cases.cc
+  localisation_experiment.cc
   server_child.cc
 )
 target_include_directories(semap_eval PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(semap_eval PUBLIC semap_core semap_sim semap_client semap_agent_lib absl::strings absl::str_format_internal
+target_link_libraries(semap_eval PUBLIC semap_core semap_sim semap_replay semap_client semap_agent_lib absl::strings absl::str_format_internal
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 semap_warnings(semap_eval)
 
 add_executable(semap-eval eval_main.cc)
 target_link_libraries(semap-eval PRIVATE semap_eval)
+# Where `localisation` looks for the real logs unless --data or $SEMAP_DATA_DIR says.
+target_compile_definitions(semap-eval PRIVATE SEMAP_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 semap_warnings(semap-eval)

@@ -2,6 +2,7 @@
 // PNG figures into an output folder, and prints one JSON line of headline numbers last.
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <map>
@@ -14,6 +15,8 @@
 #include "eval/clustering_experiments.h"
 #include "eval/described_runs.h"
 #include "eval/live_experiment.h"
+#include "eval/localisation_experiment.h"
+#include "robot-agent/sim/scenario.h"
 #include "eval/server_child.h"
 #include "eval/recognition_dataset.h"
 #include "eval/recognition_experiments.h"
@@ -24,6 +27,7 @@ constexpr char kUsage[] = R"(usage: semap-eval recognition [options]
        semap-eval clustering-sim [options]
        semap-eval clustering [options]
        semap-eval live [options]
+       semap-eval localisation [options]
 
 Reproduces the laser recognition experiments of the thesis (chapters 4 and 5) on the
 simulator's lab: spiral runs for (a) dictionary thresholds, Table 4.1, and (b) recognition
@@ -49,6 +53,15 @@ objects seen, corrupted objects, duplicates, how often a re-observation (a track
 more views) joins its object, and the WhereIs error of every object seen after its last
 move. It starts its own server (beside this program, on a fresh database in the output
 folder) unless --server names one.
+
+localisation (perception in any building) maps each simulated world with a first session
+of exact odometry, then streams a second one from an unknown start, with each laser and
+each odometry error model, one site per case, and scores how the second is placed: the
+share of frames within 10 cm and 2 degrees after its first 50, when it was first
+localised, the worst error and frames localised more than 0.5 m off. Real logs are split
+into their even scans (the map, at corrected poses) and odd ones (odometry 3 % too long
+with 2 degrees of heading per metre). The same worlds with nothing movable in them count
+tracks of 20 or more views: there should be none.
 
 options:
   --out DIR            output folder (default: eval-out), created if missing
@@ -80,6 +93,17 @@ options:
   --runs N             live: days per seed (default: 8, the thesis's)
   --server HOST:PORT   live: a running semap-server to use instead of starting one
   --server-binary PATH live: the semap-server to start (default: the one beside semap-eval)
+  --seeds N            localisation: seeds from --seed on (default: 5)
+  --loc-worlds LIST    localisation: simulated worlds (default: house,hall,corridor,office)
+  --lasers LIST        localisation: hokuyo, sick (default: both)
+  --odometry LIST      localisation: exact, scale1, scale3, bias, default
+                       (default: exact,scale1,scale3,bias)
+  --logs LIST          localisation: dense logs in the data folder
+                       (default: csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz;
+                       none: skip)
+  --sparse-logs LIST   localisation: sparse logs (default: aces-corrected.log.gz,fhw-corrected.log.gz)
+  --data DIR           localisation: the real logs (default: $SEMAP_DATA_DIR, else ../shared/data
+                       beside the source tree)
   --help               show this text
 )";
 
@@ -162,6 +186,43 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   return semap::eval::RunLiveExperiment(live, [](const std::string& line) { std::cerr << "live: " << line << "\n"; });
 }
 
+std::vector<std::string> List(const std::string& text) {
+  if (text == "none") return {};
+  return absl::StrSplit(text, ',', absl::SkipEmpty());
+}
+
+absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLocalisation(const std::map<std::string, std::string>& values,
+                                                                           long seed, long rate) {
+  long seeds = 0;
+  if (!ParseCount(values.at("seeds"), 1, 1000, seeds)) return absl::InvalidArgumentError("--seeds must be 1 to 1000");
+  semap::eval::LocalisationOptions options;
+  options.first_seed = static_cast<uint64_t>(seed);
+  options.seeds = static_cast<int>(seeds);
+  options.laser_rate_hz = static_cast<double>(rate);
+  options.worlds = List(values.at("loc-worlds"));
+  options.lasers = List(values.at("lasers"));
+  options.odometry = List(values.at("odometry"));
+  options.dense_logs = List(values.at("logs"));
+  options.sparse_logs = List(values.at("sparse-logs"));
+  for (const std::string& laser : options.lasers) {
+    if (absl::StatusOr<semap::sim::LaserModel> l = semap::sim::LaserByName(laser); !l.ok()) return l.status();
+  }
+  for (const std::string& model : options.odometry) {
+    if (absl::StatusOr<semap::sim::OdometryModel> m = semap::sim::OdometryByName(model); !m.ok()) return m.status();
+  }
+  options.data_dir = values.at("data");
+  if (options.data_dir.empty()) {
+    const char* env = std::getenv("SEMAP_DATA_DIR");
+    options.data_dir = env != nullptr && *env != '\0' ? env : SEMAP_DEFAULT_DATA_DIR;
+  }
+  const std::size_t cases = static_cast<std::size_t>(seeds) *
+      (options.worlds.size() * options.lasers.size() * (options.odometry.size() + 1) + options.dense_logs.size() +
+       options.sparse_logs.size());
+  std::cerr << "localisation: " << cases << " cases on " << options.threads << " threads\n";
+  return semap::eval::RunLocalisationExperiment(options,
+                                                [](const std::string& line) { std::cerr << "localisation: " << line << "\n"; });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -177,7 +238,11 @@ int main(int argc, char** argv) {
                                                {"consolidate-similarity", "overlap_coefficient"},
                                                {"worlds", "5"},            {"seeds", "5"},
                                                {"runs", "8"},              {"server", ""},
-                                               {"server-binary", ""}};
+                                               {"server-binary", ""},    {"loc-worlds", "house,hall,corridor,office"},
+                                               {"lasers", "hokuyo,sick"},  {"odometry", "exact,scale1,scale3,bias"},
+                                               {"logs", "csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz"},
+                                               {"sparse-logs", "aces-corrected.log.gz,fhw-corrected.log.gz"},
+                                               {"data", ""}};
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "-h" || arg == "--help") {
@@ -193,9 +258,9 @@ int main(int argc, char** argv) {
       words.push_back(arg);
     }
   }
-  const std::set<std::string> suites{"recognition", "clustering-sim", "clustering", "live"};
+  const std::set<std::string> suites{"recognition", "clustering-sim", "clustering", "live", "localisation"};
   if (words.size() != 1 || !suites.contains(words[0])) {
-    return Usage("name one suite: recognition, clustering-sim, clustering or live");
+    return Usage("name one suite: recognition, clustering-sim, clustering, live or localisation");
   }
   const std::string suite = words[0];
   long trials = 0, seed = 0, rate = 0, spiral_runs = 0, approach_runs = 0;
@@ -280,6 +345,13 @@ int main(int argc, char** argv) {
       return live.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
     }
     for (auto& o : *live) outputs.push_back(std::move(o));
+  } else if (suite == "localisation") {
+    absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> localisation = RunLocalisation(values, seed, rate);
+    if (!localisation.ok()) {
+      std::cerr << "semap-eval: " << localisation.status().message() << "\n";
+      return localisation.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
+    }
+    for (auto& o : *localisation) outputs.push_back(std::move(o));
   } else if (suite == "clustering") {
     semap::eval::ClusteringLearners learners;
     if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);

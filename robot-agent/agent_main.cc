@@ -42,7 +42,8 @@ common options:
   --help               show this text
 
 sim options:
-  --world NAME|FILE    house or lab, or a world file (JSON)    [house; lab for approach/spiral]
+  --world NAME|FILE    house, lab, hall, corridor or office, or a world file (JSON)
+                                                              [house; lab for approach/spiral]
   --scenario KIND      exploration, days, approach or spiral    [exploration]
   --runs N             runs (days), trajectories per object (approach, spiral); 0 = default
   --seed N             the same seed gives the same frames, bit for bit  [1]
@@ -53,7 +54,11 @@ sim options:
   --laser-rate HZ      laser scans per second                 [40]
   --rgbd-rate HZ       RGB-D frames per second (0 = none)     [0]
   --rgbd-size WxH      RGB-D image size                       [640x480]
-  --no-drift           exact odometry
+  --laser NAME         hokuyo (270 degrees, 1081 beams, 30 m) or sick (180 degrees,
+                       361 beams, 80 m)                       [hokuyo]
+  --odometry MODEL     odometry error: default (2 % noise), exact, scale1 (1 %),
+                       scale3 (3 % too long), bias (2 degrees of heading per metre)  [default]
+  --no-drift           exact odometry (the same as --odometry exact)
   --render FILE.png    draw the world, objects, trajectories and one scan
   --render-only        draw and exit without streaming
 
@@ -265,7 +270,13 @@ int RunSim(const Args& args, Common common) {
   options.laser_rate_hz = *laser;
   options.rgbd_rate_hz = *rgbd;
   options.person = !args.Has("no-person");
-  if (args.Has("no-drift")) options.odometry = {0.0, 0.0, 0.0};
+  absl::StatusOr<semap::sim::LaserModel> laser_model = semap::sim::LaserByName(args.Get("laser", "hokuyo"));
+  if (!laser_model.ok()) return Usage(std::string(laser_model.status().message()));
+  options.laser = *laser_model;
+  absl::StatusOr<semap::sim::OdometryModel> odometry =
+      semap::sim::OdometryByName(args.Has("no-drift") ? "exact" : args.Get("odometry", "default"));
+  if (!odometry.ok()) return Usage(std::string(odometry.status().message()));
+  options.odometry = *odometry;
   if (args.values.contains("objects")) {
     options.object_types = absl::StrSplit(args.values.at("objects"), ',', absl::SkipEmpty());
   }
@@ -421,7 +432,8 @@ int main(int argc, char** argv) {
   if (args.words.empty()) return Usage("no source given (sim, replay FILE or room)");
   const std::vector<std::string> known = {"server", "site", "rate", "frames", "world", "scenario", "runs", "seed",
                                           "objects", "moved", "added", "removed", "laser-rate", "rgbd-rate",
-                                          "rgbd-size", "render", "session", "every", "width", "height"};
+                                          "rgbd-size", "render", "session", "every", "width", "height", "laser",
+                                          "odometry"};
   for (const auto& [name, value] : args.values) {
     if (std::find(known.begin(), known.end(), name) == known.end()) return Usage("unknown option --" + name);
   }

@@ -123,6 +123,9 @@ std::vector<ObjectType> Build() {
                            kWhite, kWhite),
                       Slab(0.72, 0.75, {Part::Rectangle(0, 0, 0.7, 1.2)}, kWhite, kWhite)}});
   furniture(Box("door_panel", 0.04, 0.8, 2.0, kWood));
+  // Building structure that stands in the open: a square column, an office screen.
+  furniture(Box("pillar", 0.4, 0.4, 2.5, kGrey));
+  furniture(Box("partition", 1.6, 0.05, 1.5, kGrey));
   return types;
 }
 

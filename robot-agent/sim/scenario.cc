@@ -68,7 +68,7 @@ void ScenarioRunner::PlanRuns() {
 
   if (options_.kind == ScenarioKind::kExploration || options_.kind == ScenarioKind::kDays) {
     const int runs = options_.runs > 0 ? options_.runs : (options_.kind == ScenarioKind::kDays ? 8 : 1);
-    std::vector<Placed> objects = world_.objects;
+    std::vector<Placed> objects = options_.objects ? world_.objects : std::vector<Placed>{};
     std::vector<Pose2> free_spots = world_.placements;
     const std::vector<std::string> movable = MovableTypeNames();
     for (int r = 0; r < runs; ++r) {
@@ -94,7 +94,7 @@ void ScenarioRunner::PlanRuns() {
         }
         free_spots.assign(spots.begin() + static_cast<long>(moved), spots.end());
         // Bring new ones onto free spots.
-        for (int k = 0; k < options_.added_per_run && !free_spots.empty(); ++k) {
+        for (int k = 0; options_.objects && k < options_.added_per_run && !free_spots.empty(); ++k) {
           std::string type;
           do {
             type = movable[static_cast<std::size_t>(unit(rng) * movable.size()) % movable.size()];
@@ -169,6 +169,11 @@ void ScenarioRunner::StartRun(std::size_t run) {
   next_rgbd_time_ = 0.0;
   step_ = 0;
   run_started_ = true;
+}
+
+void ScenarioRunner::SkipToRun(std::size_t run) {
+  run_ = run;
+  run_started_ = false;
 }
 
 std::optional<SimFrame> ScenarioRunner::Next() {

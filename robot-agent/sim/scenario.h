@@ -34,6 +34,9 @@ struct ScenarioOptions {
   int added_per_run = 1;    // days: objects brought in between runs
   int removed_per_run = 1;  // days: objects taken away between runs
   bool person = true;       // a person walks the world's person_path (exploration, days)
+  // false: the world's movable objects stay out and none is brought in, so that nothing
+  // but the person (if any) is not structure: an empty building (exploration, days).
+  bool objects = true;
   // approach and spiral: the objects recorded, each alone on the stage; empty = every
   // movable type but the person.
   std::vector<std::string> object_types;
@@ -90,6 +93,9 @@ class ScenarioRunner {
 
   // The next frame, or nothing when the scenario is over.
   std::optional<SimFrame> Next();
+  // Goes on from the start of run `run` (0-based); the runs before it are never made. A
+  // run's frames depend only on the options and its index, so they are the same either way.
+  void SkipToRun(std::size_t run);
 
  private:
   ScenarioRunner(const ScenarioOptions& options, World world) : options_(options), world_(std::move(world)) {}

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <optional>
+
+#include "absl/strings/str_cat.h"
 
 namespace semap::sim {
 
@@ -25,6 +28,26 @@ std::optional<double> SegmentWorld::CastRay(const Eigen::Vector2d& origin,
     if (t && *t <= max_range && (!nearest || *t < *nearest)) nearest = t;
   }
   return nearest;
+}
+
+LaserModel SickLmsLaser() {
+  constexpr double kHalfDegree = std::numbers::pi / 360.0;
+  LaserModel sick;
+  sick.beams = 361;
+  sick.angle_min = -std::numbers::pi / 2;
+  sick.angle_increment = kHalfDegree;
+  sick.range_min = 0.1;
+  sick.range_max = 80.0;
+  sick.noise_sigma_m = 0.01;
+  sick.far_noise_sigma_m = 0.03;
+  return sick;
+}
+
+absl::StatusOr<LaserModel> LaserByName(const std::string& name) {
+  if (name == "hokuyo") return LaserModel{};
+  if (name == "sick") return SickLmsLaser();
+  return absl::InvalidArgumentError(absl::StrCat("unknown laser '", name,
+                                                 "'; use hokuyo (270 degrees, 1081 beams) or sick (180 degrees, 361 beams)"));
 }
 
 }  // namespace semap::sim

@@ -4,10 +4,12 @@
 #include <cstdint>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "absl/status/statusor.h"
 #include "core/geometry/pose2.h"
 #include "core/sensors/sensor_frame.h"
 
@@ -50,6 +52,12 @@ struct LaserModel {
   double height_m = 0.2;            // the scan plane above the floor
   Pose2 sensor_pose;                // robot_from_sensor
 };
+
+// A SICK LMS 2xx as on most older robots (and in the Radish logs): 180 degrees in 0.5
+// degree steps, 361 beams, to 80 m, about 1 cm of noise.
+LaserModel SickLmsLaser();
+// "hokuyo" (the default LaserModel) or "sick"; INVALID_ARGUMENT naming both otherwise.
+absl::StatusOr<LaserModel> LaserByName(const std::string& name);
 
 
 }  // namespace semap::sim

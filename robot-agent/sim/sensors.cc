@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include "absl/strings/str_cat.h"
+
 namespace semap::sim {
 namespace {
 
@@ -142,11 +144,25 @@ Pose2 Odometry::Step(const Pose2& true_before, const Pose2& true_after) {
   const Pose2 delta = true_before.Inverse() * true_after;
   std::normal_distribution<double> unit(0.0, 1.0);
   const double distance = std::hypot(delta.x, delta.y);
-  const double scale = 1.0 + model_.translation_noise * unit(rng_);
+  const double scale = 1.0 + model_.scale_error + model_.translation_noise * unit(rng_);
   const double turn = delta.theta * (1.0 + model_.rotation_noise * unit(rng_)) +
-                      model_.rotation_per_metre * distance * unit(rng_);
+                      model_.rotation_per_metre * distance * unit(rng_) + model_.heading_bias_per_metre * distance;
   pose_ = pose_ * Pose2{delta.x * scale, delta.y * scale, turn};
   return pose_;
+}
+
+absl::StatusOr<OdometryModel> OdometryByName(const std::string& name) {
+  if (name == "default") return OdometryModel{};
+  if (name == "exact") return OdometryModel{0.0, 0.0, 0.0, 0.0, 0.0};
+  if (name == "scale1") return OdometryModel{0.01, 0.01, 0.01, 0.01, 0.0};
+  if (name == "scale3") return OdometryModel{0.03, 0.03, 0.01, 0.03, 0.0};
+  if (name == "bias") {
+    OdometryModel bias;
+    bias.heading_bias_per_metre = 2.0 * kDegree;
+    return bias;
+  }
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown odometry model '", name, "'; use exact, scale1, scale3, bias or default"));
 }
 
 }  // namespace semap::sim

@@ -3,7 +3,10 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
+
+#include "absl/status/statusor.h"
 
 #include "core/geometry/pose2.h"
 #include "core/sensors/sensor_frame.h"
@@ -40,12 +43,20 @@ struct CameraModel {
 RgbdImage SimulateCamera(const Scene& scene, const Pose2& map_from_robot, const CameraModel& camera,
                          double illumination, std::mt19937_64& rng, std::vector<int32_t>* pixel_ids);
 
-// Wheel odometry with drift: each motion increment is scaled by Gaussian noise.
+// Wheel odometry with drift: each motion increment is scaled by Gaussian noise, and by
+// the systematic errors of a wrong wheel radius or an uneven pair of wheels.
 struct OdometryModel {
   double translation_noise = 0.02;   // sigma of the relative error of a translation
   double rotation_noise = 0.02;      // sigma of the relative error of a rotation
   double rotation_per_metre = 0.01;  // sigma of heading error per metre driven, radians
+  double scale_error = 0.0;          // every translation reads this much too long (0.03: 3 %)
+  double heading_bias_per_metre = 0.0;  // radians of heading gained per metre driven
 };
+
+// The odometry error models the localisation experiments run: "exact"; "scale1" and
+// "scale3" (1 % and 3 % too long, with as much random noise); "bias" (2 degrees of
+// heading per metre, with the default noise); "default" (the OdometryModel defaults).
+absl::StatusOr<OdometryModel> OdometryByName(const std::string& name);
 
 class Odometry {
  public:
