@@ -8,6 +8,7 @@ add_library(semap_core STATIC
   mapping/static_map.cc
   mapping/distance_field.cc
   localisation/localiser.cc
+  localisation/scan_matcher.cc
   perception/novelty_detector.cc
   perception/scan_segmenter.cc
   perception/tracker.cc

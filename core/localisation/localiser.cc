@@ -20,7 +20,7 @@ std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid) {
   return centres;
 }
 
-Localiser::Localiser(const Options& options) : options_(options), rng_(options.seed) {}
+Localiser::Localiser(const Options& options) : options_(options), rng_(options.seed), matcher_(options.matcher) {}
 
 void Localiser::SetGuess(const Pose2& map_from_odom) {
   best_ = map_from_odom;
@@ -76,6 +76,72 @@ std::vector<Eigen::Vector2d> Localiser::DrawEndpoints(double within_path_m, doub
   return points;
 }
 
+std::pair<Pose2, double> Localiser::Refine(Pose2 start, double widest_m, double widest_rad, double prior_weight,
+                                          const Pose2& odom_from_robot, const std::vector<Eigen::Vector2d>& points,
+                                          const DistanceField& field) {
+  // Rounds of narrowing width: the first finds the basin, the last reaches the map's
+  // resolution. They perturb where `start` puts the robot now, turning about the robot:
+  // turning the transform about the odometry origin instead would swing the robot by
+  // metres when odometry reads hundreds of metres (mit-csail.clf starts at x = 576 m).
+  // Along a featureless corridor every offset scores alike, and without a prior the best
+  // of many random offsets walks away from what the odometry says.
+  std::normal_distribution<double> unit(0.0, 1.0);
+  const Pose2 robot_from_odom = odom_from_robot.Inverse();
+  const Pose2 predicted = start * odom_from_robot;
+  auto objective = [&](const Pose2& robot_in_map, double score) {
+    const double dx = (robot_in_map.translation() - predicted.translation()).norm() / widest_m;
+    const double dtheta = NormaliseAngle(robot_in_map.theta - predicted.theta) / widest_rad;
+    return score - prior_weight * 0.5 * (dx * dx + dtheta * dtheta);
+  };
+  double start_score = Score(start, points, field);
+  double start_objective = start_score;
+  const double finest_m = options_.gaussian_sigma_m / 16.0, finest_rad = options_.gaussian_sigma_rad / 16.0;
+  for (double scale = 1.0; scale * widest_m >= finest_m * 0.99 || scale * widest_rad >= finest_rad * 0.99; scale /= 4.0) {
+    const Pose2 robot_in_map = start * odom_from_robot;
+    // A round as wide as a sharp odometry turn holds more poses than the usual number of
+    // hypotheses can sample; it gets more, in proportion, up to a limit.
+    const double volume = std::max(1.0, scale * widest_rad / (options_.searching_scale * options_.gaussian_sigma_rad));
+    const auto hypotheses = static_cast<std::size_t>(options_.gaussian_particles * std::min(volume, options_.max_widening));
+    for (std::size_t k = 0; k < hypotheses; ++k) {
+      const Pose2 moved{robot_in_map.x + scale * widest_m * unit(rng_), robot_in_map.y + scale * widest_m * unit(rng_),
+                        NormaliseAngle(robot_in_map.theta + scale * widest_rad * unit(rng_))};
+      const Pose2 hypothesis = moved * robot_from_odom;
+      const double score = Score(hypothesis, points, field);
+      const double value = objective(moved, score);
+      if (value > start_objective) {
+        start_objective = value;
+        start_score = score;
+        start = hypothesis;
+      }
+    }
+  }
+  return {start, start_score};
+}
+
+std::optional<std::pair<Pose2, double>> Localiser::DrawUniform(std::size_t count, const Pose2& odom_from_robot,
+                                                               const std::vector<Eigen::Vector2d>& points,
+                                                               const DistanceField& field,
+                                                               const std::vector<Eigen::Vector2d>& free_cells) {
+  if (free_cells.empty() || count == 0) return std::nullopt;
+  const Pose2 robot_from_odom = odom_from_robot.Inverse();
+  std::uniform_int_distribution<std::size_t> cell(0, free_cells.size() - 1);
+  std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
+  std::optional<std::pair<Pose2, double>> best;
+  for (std::size_t k = 0; k < count; ++k) {
+    const Eigen::Vector2d at = free_cells[cell(rng_)];
+    const Pose2 hypothesis = Pose2{at.x(), at.y(), heading(rng_)} * robot_from_odom;
+    const double score = Score(hypothesis, points, field);
+    if (!best || score > best->second) best = std::pair{hypothesis, score};
+  }
+  return best;
+}
+
+bool Localiser::Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_robot) const {
+  const Pose2 robot_a = a * odom_from_robot, robot_b = b * odom_from_robot;
+  return (robot_a.translation() - robot_b.translation()).norm() > options_.distinct_m ||
+         std::abs(NormaliseAngle(robot_a.theta - robot_b.theta)) > options_.distinct_rad;
+}
+
 Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
                                       const std::vector<Eigen::Vector2d>& free_cells) {
   last_step_ = last_odom_ ? last_odom_->Inverse() * odom_from_robot : Pose2{};
@@ -86,111 +152,131 @@ Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserS
   while (scans_.size() > options_.scans_kept || path_m_ - scans_.front().path_m > options_.window_path_m) {
     scans_.pop_front();
   }
-  const std::vector<Eigen::Vector2d> points =
-      estimate_.localised ? DrawEndpoints(options_.tracking_window_path_m, options_.tracking_window_turn_rad)
-                          : DrawEndpoints(options_.window_path_m, std::numeric_limits<double>::infinity());
-
   ++updates_;
-  const Pose2 robot_from_odom = odom_from_robot.Inverse();
-  std::normal_distribution<double> unit(0.0, 1.0);
-  // Gaussian hypotheses around `start`, in rounds of narrowing width: the first finds the
-  // basin, the last reaches the map's resolution. They perturb where `start` puts the robot
-  // now, turning about the robot: turning the transform about the odometry origin instead
-  // would swing the robot by metres when odometry reads hundreds of metres (mit-csail.clf
-  // starts at x = 576 m).
-  // `prior_weight` > 0 keeps the search near where `start` puts the robot: along a
-  // featureless corridor every offset scores alike, and without a prior the best of many
-  // random offsets walks away from what the odometry says.
-  auto refine = [&](Pose2 start, double widest_m, double widest_rad, double prior_weight) {
-    const Pose2 predicted = start * odom_from_robot;
-    auto objective = [&](const Pose2& robot_in_map, double score) {
-      const double dx = (robot_in_map.translation() - predicted.translation()).norm() / widest_m;
-      const double dtheta = NormaliseAngle(robot_in_map.theta - predicted.theta) / widest_rad;
-      return score - prior_weight * 0.5 * (dx * dx + dtheta * dtheta);
-    };
-    double start_score = Score(start, points, field);
-    double start_objective = start_score;
-    // A wide first round (a big odometry step) takes more rounds to narrow to the finest.
-    const double finest_m = options_.gaussian_sigma_m / 16.0, finest_rad = options_.gaussian_sigma_rad / 16.0;
-    for (double scale = 1.0; scale * widest_m >= finest_m * 0.99 || scale * widest_rad >= finest_rad * 0.99; scale /= 4.0) {
-      const Pose2 robot_in_map = start * odom_from_robot;
-      // A round as wide as a sharp odometry turn holds more poses than the usual number
-      // of hypotheses can sample; it gets more, in proportion, up to a limit.
-      const double volume = std::max(1.0, scale * widest_rad / (options_.searching_scale * options_.gaussian_sigma_rad));
-      const auto hypotheses = static_cast<std::size_t>(options_.gaussian_particles * std::min(volume, options_.max_widening));
-      for (std::size_t k = 0; k < hypotheses; ++k) {
-        const Pose2 moved{robot_in_map.x + scale * widest_m * unit(rng_), robot_in_map.y + scale * widest_m * unit(rng_),
-                          NormaliseAngle(robot_in_map.theta + scale * widest_rad * unit(rng_))};
-        const Pose2 hypothesis = moved * robot_from_odom;
-        const double score = Score(hypothesis, points, field);
-        const double value = objective(moved, score);
-        if (value > start_objective) {
-          start_objective = value;
-          start_score = score;
-          start = hypothesis;
-        }
-      }
-    }
-    return std::pair{start, start_score};
-  };
-
-  // Uniform hypotheses: the robot at a random free cell with a random heading.
-  const bool trusting_guess = guessed_ && !estimate_.localised && updates_ <= options_.guess_patience;
-  const std::size_t uniform = trusting_guess ? 0
-                              : estimate_.localised ? options_.uniform_when_localised
-                                                    : options_.uniform_particles;
-  std::optional<Pose2> drawn;
-  double drawn_score = -1.0;
-  if (!free_cells.empty()) {
-    std::uniform_int_distribution<std::size_t> cell(0, free_cells.size() - 1);
-    std::uniform_real_distribution<double> heading(-std::numbers::pi, std::numbers::pi);
-    for (std::size_t k = 0; k < uniform; ++k) {
-      const Eigen::Vector2d at = free_cells[cell(rng_)];
-      const Pose2 hypothesis = Pose2{at.x(), at.y(), heading(rng_)} * robot_from_odom;
-      const double score = Score(hypothesis, points, field);
-      if (score > drawn_score) {
-        drawn_score = score;
-        drawn = hypothesis;
-      }
-    }
-  }
-
-  double best_score = -1.0;
   if (estimate_.localised) {
-    // Tracking: the odometry since the last update predicts the pose; the search around it
-    // widens with how far and how much the robot turned, since odometry errs in proportion.
-    const Pose2 step = last_step_;
-    const double widest_m = options_.gaussian_sigma_m + options_.sigma_per_metre * step.translation().norm();
-    const double widest_rad = options_.gaussian_sigma_rad + options_.sigma_per_radian * std::abs(step.theta);
-    std::tie(best_, best_score) = refine(*best_, widest_m, widest_rad, options_.prior_weight);
-    // A look-alike place drawn at random must beat the tracked pose by a margin: a short
-    // window of points often matches a repetitive building nearly as well somewhere else.
-    if (drawn && drawn_score > best_score + options_.switch_margin) {
-      std::tie(best_, best_score) = refine(*drawn, options_.gaussian_sigma_m, options_.gaussian_sigma_rad, 0.0);
-    }
+    Track(odom_from_robot, scan, field, free_cells);
   } else {
-    // Searching: the incumbent (the last tracked pose, when tracking was just lost) and the
-    // best uniform draw are each refined, and the better kept: comparing them before
-    // refining would favour whichever happened to land nearer its basin's floor.
-    const double scale = options_.searching_scale;
-    if (best_) {
-      std::tie(best_, best_score) =
-          refine(*best_, scale * options_.gaussian_sigma_m, scale * options_.gaussian_sigma_rad, 0.0);
-    }
-    if (drawn) {
-      const auto [pose, score] =
-          refine(*drawn, scale * options_.gaussian_sigma_m, scale * options_.gaussian_sigma_rad, 0.0);
-      if (score > best_score) {
-        best_ = pose;
-        best_score = score;
-      }
+    Search(odom_from_robot, field, free_cells);
+  }
+  return estimate_;
+}
+
+// Searching: the incumbent (the last tracked pose, when tracking was just lost), the rival
+// and the best uniform draw are each refined, and the best two distinct ones kept:
+// comparing them before refining would favour whichever happened to land nearer its
+// basin's floor.
+void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
+                       const std::vector<Eigen::Vector2d>& free_cells) {
+  const std::vector<Eigen::Vector2d> points = DrawEndpoints(options_.window_path_m, std::numeric_limits<double>::infinity());
+  const bool trusting_guess = guessed_ && updates_ <= options_.guess_patience;
+  const double wide_m = options_.searching_scale * options_.gaussian_sigma_m;
+  const double wide_rad = options_.searching_scale * options_.gaussian_sigma_rad;
+  std::vector<std::pair<Pose2, double>> candidates;
+  for (const std::optional<Pose2>& start : {best_, rival_}) {
+    if (start) candidates.push_back(Refine(*start, wide_m, wide_rad, 0.0, odom_from_robot, points, field));
+  }
+  if (!trusting_guess) {
+    if (auto drawn = DrawUniform(options_.uniform_particles, odom_from_robot, points, field, free_cells)) {
+      candidates.push_back(Refine(drawn->first, wide_m, wide_rad, 0.0, odom_from_robot, points, field));
     }
   }
-  if (!best_) return estimate_;
-  streak_ = best_score >= options_.localised_score ? streak_ + 1 : 0;
-  estimate_ = {*best_, best_score, estimate_.localised ? best_score >= options_.localised_score * 0.6
-                                                       : streak_ >= options_.confirmations};
-  return estimate_;
+  if (candidates.empty()) return;
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  best_ = candidates.front().first;
+  const double best_score = candidates.front().second;
+  rival_.reset();
+  double rival_score = -1.0;
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    if (Distinct(candidates[i].first, *best_, odom_from_robot)) {
+      rival_ = candidates[i].first;
+      rival_score = candidates[i].second;
+      break;
+    }
+  }
+  const bool ambiguous = rival_ && rival_score >= best_score - options_.ambiguity_margin;
+  streak_ = best_score >= options_.localised_score && !ambiguous ? streak_ + 1 : 0;
+  const bool localised = streak_ >= options_.confirmations;
+  estimate_ = {*best_, best_score, localised, ambiguous};
+  if (localised) {
+    rival_.reset();
+    challenger_.reset();
+    challenger_streak_ = poor_streak_ = 0;
+  }
+}
+
+std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot,
+                                                const LaserScan& scan, const DistanceField& field) {
+  const double step_m = last_step_.translation().norm(), step_rad = std::abs(last_step_.theta);
+  Pose2 start = map_from_odom;
+  if (step_m > options_.sampled_step_m || step_rad > options_.sampled_step_rad) {
+    // The search widens with how far and how much the robot moved, since odometry errs in
+    // proportion; a short window of scans, for older ones carry the odometry's error.
+    const std::vector<Eigen::Vector2d> window =
+        DrawEndpoints(options_.tracking_window_path_m, options_.tracking_window_turn_rad);
+    const double widest_m = options_.gaussian_sigma_m + options_.sigma_per_metre * step_m;
+    const double widest_rad = options_.gaussian_sigma_rad + options_.sigma_per_radian * step_rad;
+    start = Refine(start, widest_m, widest_rad, options_.prior_weight, odom_from_robot, window, field).first;
+  }
+  // The newest scan's endpoints in the robot frame, evenly thinned.
+  const std::vector<Eigen::Vector2d> all = ScanEndpoints(scan, Pose2{});
+  std::vector<Eigen::Vector2d> points;
+  const std::size_t stride = std::max<std::size_t>(1, (all.size() + options_.matched_points - 1) / options_.matched_points);
+  for (std::size_t i = 0; i < all.size(); i += stride) points.push_back(all[i]);
+  const double sigma_m = options_.prior_sigma_m + options_.prior_sigma_per_metre * step_m;
+  const double sigma_rad = options_.prior_sigma_rad + options_.prior_sigma_rad_per_rad * step_rad +
+                           options_.prior_sigma_rad_per_metre * step_m;
+  const Eigen::Matrix3d prior =
+      Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m), 1.0 / (sigma_rad * sigma_rad)).asDiagonal();
+  const ScanMatcher::Result matched = matcher_.Match(points, start * odom_from_robot, prior, field);
+  const Pose2 matched_transform = matched.robot_in_map * odom_from_robot.Inverse();
+  return {matched_transform, Score(matched_transform, scans_.back().endpoints, field)};
+}
+
+void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
+                      const std::vector<Eigen::Vector2d>& free_cells) {
+  double score = 0.0;
+  std::tie(best_, score) = MatchNewest(*best_, odom_from_robot, scan, field);
+  Challenge(odom_from_robot, field, free_cells);
+  if (challenger_ && challenger_streak_ >= options_.switch_confirmations) {
+    // Overwhelming evidence, over many updates that moved with the odometry: a jump.
+    std::tie(best_, score) = MatchNewest(*challenger_, odom_from_robot, scan, field);
+    challenger_.reset();
+    challenger_streak_ = 0;
+  }
+  poor_streak_ = score < options_.lost_score ? poor_streak_ + 1 : 0;
+  const bool lost = poor_streak_ >= options_.lost_updates;
+  if (lost) streak_ = 0;  // a kidnap: the search starts again from the last pose
+  estimate_ = {*best_, score, !lost, false};
+}
+
+void Localiser::Challenge(const Pose2& odom_from_robot, const DistanceField& field,
+                          const std::vector<Eigen::Vector2d>& free_cells) {
+  const std::vector<Eigen::Vector2d> points =
+      DrawEndpoints(options_.tracking_window_path_m, options_.tracking_window_turn_rad);
+  const double tracked = Score(*best_, points, field);
+  std::optional<std::pair<Pose2, double>> challenger;
+  if (challenger_) {
+    challenger = Refine(*challenger_, options_.gaussian_sigma_m, options_.gaussian_sigma_rad, 0.0, odom_from_robot,
+                        points, field);
+  }
+  if (auto drawn = DrawUniform(options_.uniform_when_localised, odom_from_robot, points, field, free_cells);
+      drawn && drawn->second > tracked + options_.switch_margin && (!challenger || drawn->second > challenger->second)) {
+    auto refined = Refine(drawn->first, options_.gaussian_sigma_m, options_.gaussian_sigma_rad, 0.0, odom_from_robot,
+                          points, field);
+    if (!challenger || refined.second > challenger->second) {
+      // A new challenger starts its count again unless it is where the old one was.
+      if (!challenger || Distinct(refined.first, challenger->first, odom_from_robot)) challenger_streak_ = 0;
+      challenger = refined;
+    }
+  }
+  if (!challenger || challenger->second <= tracked + options_.switch_margin ||
+      !Distinct(challenger->first, *best_, odom_from_robot)) {
+    challenger_.reset();
+    challenger_streak_ = 0;
+    return;
+  }
+  challenger_ = challenger->first;
+  ++challenger_streak_;
 }
 
 }  // namespace semap

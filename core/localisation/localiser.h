@@ -6,11 +6,13 @@
 #include <deque>
 #include <optional>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
 
 #include "core/geometry/pose2.h"
+#include "core/localisation/scan_matcher.h"
 #include "core/mapping/distance_field.h"
 #include "core/mapping/occupancy_grid.h"
 #include "core/sensors/sensor_frame.h"
@@ -24,12 +26,21 @@ std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid);
 // fixed number of endpoints drawn at random from the last several scans; hypotheses of
 // the map-from-odometry transform drawn uniformly over free space (to start and to escape
 // local minima) and normally around the current best; each scored with a likelihood
-// field on the map's distance transform (Thrun, Burgard and Fox 2005, 6.4); the best kept.
-// Once it has converged it goes on tracking, because raw odometry drifts (the thesis's
-// input was a local SLAM, whose frame holds still; ours may be wheel odometry): each
-// update then searches around the odometry's prediction, on a short window of scans,
-// with a mild prior toward the prediction, and a random look-alike must beat the
-// tracked pose by a margin to take over.
+// field on the map's distance transform (Thrun, Burgard and Fox 2005, 6.4). The best and
+// a rival (the best distinct hypothesis) are kept: while the rival scores about as well,
+// the place is ambiguous (a symmetric hall, look-alike rooms) and the session is not
+// localised, however well the best matches.
+//
+// Once localised it goes on tracking, because raw odometry drifts (the thesis's input was
+// a local SLAM, whose frame holds still; ours may be wheel odometry): each update predicts
+// the pose by the odometry, searches around it by sampling only when the step was too big
+// for the prediction to be near, and then matches the newest scan to the map by
+// Gauss-Newton (ScanMatcher) under a prior as wide as the odometry's error, so that
+// heading and position errors shrink rather than follow the odometry. Continuity: a
+// hypothesis drawn at random elsewhere must beat the tracked pose by a margin for many
+// consecutive updates, moving with the odometry all along, before the estimate jumps to
+// it; a tracked pose that matches poorly for many updates is lost (a kidnap), reported
+// as not localised, and the search starts again.
 class Localiser {
  public:
   struct Options {
@@ -62,8 +73,31 @@ class Localiser {
     // hypotheses, up to this many times gaussian_particles.
     double max_widening = 8.0;
     // Once localised, a hypothesis drawn at random replaces the tracked one only if it
-    // scores this much better.
+    // scores this much better for this many consecutive updates.
     double switch_margin = 0.15;
+    int switch_confirmations = 15;
+    // Tracking: the newest scan's endpoints matched to the map (at most this many, evenly
+    // spread over the beams), under a prior whose sigmas grow with the odometry step.
+    ScanMatcher::Options matcher;
+    std::size_t matched_points = 400;
+    double prior_sigma_m = 0.005;
+    double prior_sigma_per_metre = 0.1;
+    double prior_sigma_rad = 0.003;
+    double prior_sigma_rad_per_rad = 0.2;
+    double prior_sigma_rad_per_metre = 0.05;
+    // An odometry step longer or turning more than this (a robot that sends a frame every
+    // metre or two) is searched by sampling before it is matched: the prediction may be
+    // outside the matcher's basin.
+    double sampled_step_m = 0.25;
+    double sampled_step_rad = 0.1;
+    // A tracked pose scoring under lost_score for this many consecutive updates is lost.
+    double lost_score = 0.45;
+    int lost_updates = 10;
+    // Ambiguity: a rival more than distinct_m or distinct_rad from the best (robot poses)
+    // that scores within ambiguity_margin of it keeps the session from being localised.
+    double distinct_m = 1.0;
+    double distinct_rad = 0.5;
+    double ambiguity_margin = 0.05;
     // While tracking, a hypothesis one first-round width away from the odometry's
     // prediction pays this much score, half of it per unit of squared distance.
     double prior_weight = 0.05;
@@ -83,6 +117,7 @@ class Localiser {
     Pose2 map_from_odom;
     double score = 0.0;      // mean likelihood of the endpoints under the best hypothesis
     bool localised = false;
+    bool ambiguous = false;  // a distinct rival matches about as well
   };
 
   explicit Localiser(const Options& options);
@@ -105,6 +140,27 @@ class Localiser {
   // options_.endpoints drawn at random from the kept scans taken within this much odometry
   // travel and turning of the newest.
   std::vector<Eigen::Vector2d> DrawEndpoints(double within_path_m, double within_turn_rad);
+  // Gaussian hypotheses around `start`, in rounds of narrowing width; the best and its
+  // score. `prior_weight` > 0 keeps the search near where `start` puts the robot.
+  std::pair<Pose2, double> Refine(Pose2 start, double widest_m, double widest_rad, double prior_weight,
+                                  const Pose2& odom_from_robot, const std::vector<Eigen::Vector2d>& points,
+                                  const DistanceField& field);
+  // The best of `count` uniform hypotheses over free space, if any.
+  std::optional<std::pair<Pose2, double>> DrawUniform(std::size_t count, const Pose2& odom_from_robot,
+                                                      const std::vector<Eigen::Vector2d>& points,
+                                                      const DistanceField& field,
+                                                      const std::vector<Eigen::Vector2d>& free_cells);
+  // The two modes of Update.
+  void Search(const Pose2& odom_from_robot, const DistanceField& field, const std::vector<Eigen::Vector2d>& free_cells);
+  void Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
+             const std::vector<Eigen::Vector2d>& free_cells);
+  // Tracking's match of the newest scan, from the odometry's prediction.
+  std::pair<Pose2, double> MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot, const LaserScan& scan,
+                                       const DistanceField& field);
+  // A random hypothesis that keeps beating the tracked one, moving with the odometry.
+  void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
+                 const std::vector<Eigen::Vector2d>& free_cells);
+  bool Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_robot) const;
 
   Options options_;
   std::mt19937_64 rng_;
@@ -119,6 +175,11 @@ class Localiser {
   double path_m_ = 0.0;
   double turn_rad_ = 0.0;
   std::optional<Pose2> best_;
+  std::optional<Pose2> rival_;       // searching: the best hypothesis distinct from best_
+  std::optional<Pose2> challenger_;  // tracking: a hypothesis that beat the tracked one
+  int challenger_streak_ = 0;
+  int poor_streak_ = 0;              // tracking: consecutive updates under lost_score
+  ScanMatcher matcher_;
   Estimate estimate_;
   int streak_ = 0;
   int updates_ = 0;

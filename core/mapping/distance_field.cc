@@ -54,4 +54,21 @@ double DistanceField::Distance(const Eigen::Vector2d& point) const {
   return metres_[static_cast<std::size_t>(y) * width_ + x];
 }
 
+double DistanceField::Interpolated(const Eigen::Vector2d& point, Eigen::Vector2d* gradient) const {
+  // Cell (i, j)'s value sits at its centre, (i + 0.5, j + 0.5) cells.
+  const double gx = point.x() / resolution_ - 0.5 - min_.x, gy = point.y() / resolution_ - 0.5 - min_.y;
+  const double fx0 = std::floor(gx), fy0 = std::floor(gy);
+  const int32_t x0 = static_cast<int32_t>(fx0), y0 = static_cast<int32_t>(fy0);
+  if (gradient) gradient->setZero();
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= width_ || y0 + 1 >= height_) return options_.max_distance_m;
+  const double fx = gx - fx0, fy = gy - fy0;
+  const std::size_t i = static_cast<std::size_t>(y0) * width_ + x0;
+  const double v00 = metres_[i], v10 = metres_[i + 1], v01 = metres_[i + width_], v11 = metres_[i + width_ + 1];
+  if (gradient) {
+    *gradient = Eigen::Vector2d(((1 - fy) * (v10 - v00) + fy * (v11 - v01)) / resolution_,
+                                ((1 - fx) * (v01 - v00) + fx * (v11 - v10)) / resolution_);
+  }
+  return (1 - fx) * (1 - fy) * v00 + fx * (1 - fy) * v10 + (1 - fx) * fy * v01 + fx * fy * v11;
+}
+
 }  // namespace semap

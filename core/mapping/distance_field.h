@@ -29,6 +29,11 @@ class DistanceField {
   // when nothing is occupied.
   double Distance(const Eigen::Vector2d& point) const;
 
+  // The distance interpolated bilinearly between cell centres, and its gradient (per
+  // metre): smooth enough for a scan matcher to descend. Outside the field it is
+  // max_distance_m with a zero gradient.
+  double Interpolated(const Eigen::Vector2d& point, Eigen::Vector2d* gradient) const;
+
   uint64_t computations() const { return computations_; }
 
  private:

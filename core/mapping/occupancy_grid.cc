@@ -93,7 +93,7 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta) {
   if ((before > occupied_above) != (value > occupied_above)) ++occupied_version_;
 }
 
-void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan) {
+void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan, const Insertion& insertion) {
   ++scan_counter_;  // stamps start at 0, so the first scan is 1
   const Pose2 map_from_sensor = map_from_robot * scan.sensor_pose;
   const Eigen::Vector2d origin = map_from_sensor.translation();
@@ -124,15 +124,22 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
     if (!hit && reach <= 0.0) continue;
     const double a = scan.BeamAngle(i);
     const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * std::cos(a), reach * std::sin(a));
-    if (hit) Update(CellOf(end), options_.log_odds_hit);
+    if (hit) {
+      // A return the insertion may not apply still marks its cell as updated this scan,
+      // so that no crossing beam clears it.
+      const bool applies = insertion.returns_on_known_cells || std::isnan(LogOdds(CellOf(end)));
+      Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f);
+    }
     ends.push_back(end);
     is_return.push_back(hit);
   }
   for (std::size_t i = 0; i < ends.size(); ++i) {
-    TraverseCells(origin, ends[i], options_.resolution_m,
-                  [&](const CellIndex& cell) { Update(cell, options_.log_odds_miss); });
+    auto cross = [&](const CellIndex& cell) {
+      if (insertion.crossings_on_known_cells || std::isnan(LogOdds(cell))) Update(cell, options_.log_odds_miss);
+    };
+    TraverseCells(origin, ends[i], options_.resolution_m, cross);
     // A no-return beam also clears the cell it stops in.
-    if (!is_return[i]) Update(CellOf(ends[i]), options_.log_odds_miss);
+    if (!is_return[i]) cross(CellOf(ends[i]));
   }
 }
 

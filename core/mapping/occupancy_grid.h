@@ -91,11 +91,21 @@ class OccupancyGrid {
   const Options& options() const { return options_; }
   double resolution() const { return options_.resolution_m; }
 
+  // How much of what is known a scan may change.
+  struct Insertion {
+    // false: returns raise only cells never observed before (new ground), so that a pose
+    // off by a few centimetres cannot thicken or shift what is mapped.
+    bool returns_on_known_cells = true;
+    // false: crossings clear only cells never observed.
+    bool crossings_on_known_cells = true;
+  };
+
   // Casts every beam of the scan from the sensor, taken at map_from_robot: cells the beam
   // crossed become more free, the cell of its return more occupied. Each cell is updated
   // at most once per scan and a return wins over a crossing, so that grazing beams do not
   // erode walls.
-  void InsertScan(const Pose2& map_from_robot, const LaserScan& scan);
+  void InsertScan(const Pose2& map_from_robot, const LaserScan& scan) { InsertScan(map_from_robot, scan, Insertion{}); }
+  void InsertScan(const Pose2& map_from_robot, const LaserScan& scan, const Insertion& insertion);
 
   // NaN if never observed.
   float LogOdds(const CellIndex& cell) const;

@@ -12,6 +12,13 @@ OccupancyGrid::Options StaticMap::GridOptions(const Options& options) {
   return grid;
 }
 
+void StaticMap::InsertLocalisedScan(const Pose2& map_from_robot, const LaserScan& scan) {
+  OccupancyGrid::Insertion insertion;
+  insertion.returns_on_known_cells = false;
+  insertion.crossings_on_known_cells = false;
+  grid_.InsertScan(map_from_robot, scan, insertion);
+}
+
 bool StaticMap::IsLockedFree(const CellIndex& cell) const {
   const float l = grid_.LogOdds(cell);
   return !std::isnan(l) && l <= grid_.options().free_lock_log_odds;

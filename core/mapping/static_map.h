@@ -29,7 +29,16 @@ class StaticMap {
   StaticMap(const StaticMap&) = delete;
   StaticMap& operator=(const StaticMap&) = delete;
 
+  // A scan of the session that defines the map: everything it sees counts.
   void InsertScan(const Pose2& map_from_robot, const LaserScan& scan) { grid_.InsertScan(map_from_robot, scan); }
+  // A scan of a session placed by the localiser. Its pose errors must not feed back into
+  // the map it is localised in (a wall thickened, or its face worn away by grazing beams,
+  // by a few centimetres pulls the next placement as far, and so on): it only extends the
+  // map into ground never observed. What the map already knows stays as the session that
+  // defined it saw it, so a thing that stood there then and has gone since is kept as
+  // structure (semap-eval localisation measured both: clearing where beams passed 0.3 m
+  // beyond a cell still wore walls down enough to cost 2 % of frames in the house).
+  void InsertLocalisedScan(const Pose2& map_from_robot, const LaserScan& scan);
   CellState State(const CellIndex& cell) const { return grid_.State(cell); }
   // A cell is locked when it is free beyond the lock level.
   bool IsLockedFree(const CellIndex& cell) const;

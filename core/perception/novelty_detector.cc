@@ -2,12 +2,13 @@
 
 namespace semap {
 
-std::vector<PointCluster> NoveltyDetector::Detect(const DistanceField& static_map,
-                                                  const std::vector<Eigen::Vector2d>& endpoints) const {
+std::vector<PointCluster> NoveltyDetector::Detect(const DistanceField& static_map, const std::vector<Eigen::Vector2d>& endpoints,
+                                                  const std::function<bool(const Eigen::Vector2d&)>& evidence) const {
   // Lines 1-9.
   std::vector<Eigen::Vector2d> outliers, inliers;
   for (const Eigen::Vector2d& l : endpoints) {
-    (static_map.Distance(l) > options_.distance_threshold_m ? outliers : inliers).push_back(l);
+    const bool outlier = static_map.Distance(l) > options_.distance_threshold_m && (!evidence || evidence(l));
+    (outlier ? outliers : inliers).push_back(l);
   }
   // Lines 10-23: the first cluster whose centre is within the radius takes the point and
   // its centre moves to the mean of its points.

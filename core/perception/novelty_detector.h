@@ -2,6 +2,7 @@
 #define SEMAP_CORE_PERCEPTION_NOVELTY_DETECTOR_H_
 
 #include <cstddef>
+#include <functional>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,8 +31,10 @@ class NoveltyDetector {
 
   explicit NoveltyDetector(const Options& options) : options_(options) {}
 
-  std::vector<PointCluster> Detect(const DistanceField& static_map,
-                                   const std::vector<Eigen::Vector2d>& endpoints) const;
+  // `evidence(point)` says whether a far endpoint may count as an outlier (the pipeline:
+  // it lies on a cell the static map has seen free); one that may not is an inlier.
+  std::vector<PointCluster> Detect(const DistanceField& static_map, const std::vector<Eigen::Vector2d>& endpoints,
+                                   const std::function<bool(const Eigen::Vector2d&)>& evidence = nullptr) const;
 
  private:
   Options options_;

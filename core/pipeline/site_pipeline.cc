@@ -105,9 +105,13 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   LearnEndedTracks(perception, frame.session_id, std::move(ended), now, result);
   // The map changes only under a confident placement, and after detection: what this scan
   // saw is compared with the map as it stood before it.
-  const bool confident = perception.defines_map_frame || (result.placement != Placement::kNotLocalised &&
-                                                          result.confidence >= options_.localiser.localised_score);
-  if (confident) static_map_.InsertScan(result.map_from_robot, frame.scan);
+  const bool confident =
+      result.placement != Placement::kNotLocalised && result.confidence >= options_.localiser.localised_score;
+  if (perception.defines_map_frame) {
+    static_map_.InsertScan(result.map_from_robot, frame.scan);
+  } else if (confident) {
+    static_map_.InsertLocalisedScan(result.map_from_robot, frame.scan);
+  }
   BookSession(frame, now);
   return result;
 }
@@ -156,17 +160,28 @@ void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame
 std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const FrameResult& result) {
   std::vector<Detection> detections;
   if (result.placement == Placement::kNotLocalised) return detections;
-  // Only where the map has seen something can a point contradict it: beyond the mapped
-  // area everything would be "novel" (an empty map makes every point an outlier).
+  // Only what moved is novel. Algorithm 1 compares endpoints with the static map's
+  // occupied cells, and the thesis's static map holds as free the cells "seen at least
+  // one time as free": we read its outliers as the endpoints that fall on such cells. A
+  // cell the map has not observed (a wall seen for the first time, in the session that
+  // defines the map or on new ground) is no evidence of anything; it is structure until
+  // shown otherwise. The map is as it stood before this scan.
+  const OccupancyGrid& grid = static_map_.grid();
+  auto known_free = [&](const Eigen::Vector2d& p) { return grid.State(grid.CellOf(p)) == CellState::kFree; };
   std::vector<Eigen::Vector2d> endpoints;
   for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, result.map_from_robot)) {
-    if (!std::isnan(static_map_.grid().LogOdds(static_map_.grid().CellOf(end)))) endpoints.push_back(end);
+    if (!std::isnan(grid.LogOdds(grid.CellOf(end)))) endpoints.push_back(end);
   }
-  for (PointCluster& c : novelty_.Detect(distance_field_, endpoints)) {
+  for (PointCluster& c : novelty_.Detect(distance_field_, endpoints, known_free)) {
     const Eigen::Vector2d mean = Centroid(c.points);
     detections.push_back({DetectionSource::kNovelty, std::move(c.points), mean});
   }
+  // Segmentation finds things whatever the map holds (thesis 3.4.4), so it would take the
+  // map's own pillars and furniture for objects: a segment counts only where most of its
+  // points stand on cells known free.
   for (ScanSegment& s : segmenter_.Segment(frame.scan, result.map_from_robot)) {
+    const auto on_free = std::count_if(s.points.begin(), s.points.end(), known_free);
+    if (static_cast<double>(on_free) < options_.segment_min_free_share * static_cast<double>(s.points.size())) continue;
     const Eigen::Vector2d mean = Centroid(s.points);
     detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
   }

@@ -95,6 +95,9 @@ class SitePipeline {
     // docs/results.md).
     GraphClusterer::Options learner;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
+    // A laser segment is a detection only if at least this share of its points falls on
+    // cells the static map knows as free: the rest is the map's own structure.
+    double segment_min_free_share = 0.5;
     ObjectMemory::Options objects;
     // A sighting's place is the footprint of the track's last views: where the thing was
     // when the robot stopped seeing it, not smeared along a walking person's path.

@@ -1,0 +1,52 @@
+#ifndef SEMAP_CORE_LOCALISATION_SCAN_MATCHER_H_
+#define SEMAP_CORE_LOCALISATION_SCAN_MATCHER_H_
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/geometry/pose2.h"
+#include "core/mapping/distance_field.h"
+
+namespace semap {
+
+// Scan-to-map matching by Gauss-Newton on the map's distance field (as Hector SLAM and
+// Cartographer's ceres matcher descend a smoothed map): the robot pose that brings the
+// scan's endpoints onto the walls, held near a predicted pose by a prior whose weight is
+// the prediction's information. Unlike scoring random hypotheses, it converges to the
+// floor of the basin, so errors shrink from frame to frame instead of wandering; along a
+// direction the walls do not constrain (a corridor), the prior keeps the prediction.
+class ScanMatcher {
+ public:
+  struct Options {
+    int iterations = 12;
+    // The endpoints' distance to the wall is measured with this sigma: the likelihood
+    // field's width.
+    double sigma_m = 0.05;
+    // Robust weighting (Huber): endpoints further than this from the map count less, and
+    // beyond `outlier_m` (a person, a moved chair) not at all.
+    double huber_m = 0.05;
+    double outlier_m = 0.25;
+    double converged_m = 1e-4;  // a step this small ends the iterations
+    double converged_rad = 1e-5;
+  };
+
+  struct Result {
+    Pose2 robot_in_map;
+    int inliers = 0;  // endpoints within outlier_m of the map at the result
+  };
+
+  explicit ScanMatcher(const Options& options) : options_(options) {}
+
+  // `robot_points` are endpoints in the robot frame; `prior_information` (x, y, theta)
+  // weighs the distance from `predicted`.
+  Result Match(const std::vector<Eigen::Vector2d>& robot_points, const Pose2& predicted,
+               const Eigen::Matrix3d& prior_information, const DistanceField& field) const;
+
+ private:
+  Options options_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_LOCALISATION_SCAN_MATCHER_H_
