@@ -195,7 +195,10 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
   }
   const bool ambiguous = rival_ && rival_score >= best_score - options_.ambiguity_margin;
   streak_ = best_score >= options_.localised_score && !ambiguous ? streak_ + 1 : 0;
-  const bool localised = streak_ >= options_.confirmations;
+  if (streak_ == 1) streak_start_path_m_ = path_m_;
+  const bool localised = streak_ >= options_.confirmations ||
+                         (streak_ >= options_.min_confirmations &&
+                          path_m_ - streak_start_path_m_ >= options_.confirmation_path_m);
   estimate_ = {*best_, best_score, localised, ambiguous};
   if (localised) {
     rival_.reset();

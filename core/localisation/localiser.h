@@ -106,6 +106,10 @@ class Localiser {
     // partial matches in repetitive buildings 0.4 to 0.6.
     double localised_score = 0.75;
     int confirmations = 20;                   // consecutive updates above it to be localised
+    // ...or at least min_confirmations of them spread over this much odometry travel: a
+    // robot that sends a frame every metre or two matches across as much ground in a few.
+    double confirmation_path_m = 4.0;
+    int min_confirmations = 3;
     // With a guess, uniform hypotheses wait this many updates for the guess to match: a
     // robot that knows roughly where it is should not be pulled across the building by a
     // look-alike corridor.
@@ -182,6 +186,7 @@ class Localiser {
   ScanMatcher matcher_;
   Estimate estimate_;
   int streak_ = 0;
+  double streak_start_path_m_ = 0.0;
   int updates_ = 0;
   bool guessed_ = false;
 };

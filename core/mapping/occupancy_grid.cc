@@ -127,7 +127,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
     if (hit) {
       // A return the insertion may not apply still marks its cell as updated this scan,
       // so that no crossing beam clears it.
-      const bool applies = insertion.returns_on_known_cells || std::isnan(LogOdds(CellOf(end)));
+      const bool applies = insertion.returns_on_known_cells || State(CellOf(end)) == CellState::kUnknown;
       Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f);
     }
     ends.push_back(end);
@@ -135,7 +135,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   }
   for (std::size_t i = 0; i < ends.size(); ++i) {
     auto cross = [&](const CellIndex& cell) {
-      if (insertion.crossings_on_known_cells || std::isnan(LogOdds(cell))) Update(cell, options_.log_odds_miss);
+      if (insertion.crossings_on_known_cells || State(cell) == CellState::kUnknown) Update(cell, options_.log_odds_miss);
     };
     TraverseCells(origin, ends[i], options_.resolution_m, cross);
     // A no-return beam also clears the cell it stops in.

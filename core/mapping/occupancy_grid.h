@@ -93,10 +93,11 @@ class OccupancyGrid {
 
   // How much of what is known a scan may change.
   struct Insertion {
-    // false: returns raise only cells never observed before (new ground), so that a pose
-    // off by a few centimetres cannot thicken or shift what is mapped.
+    // Known cells are those already free or occupied. false: returns raise only the
+    // others (new ground, and cells not yet decided), so that a pose off by a few
+    // centimetres cannot thicken or shift what is mapped.
     bool returns_on_known_cells = true;
-    // false: crossings clear only cells never observed.
+    // false: crossings clear only cells that are not known.
     bool crossings_on_known_cells = true;
   };
 

@@ -34,7 +34,7 @@ class StaticMap {
   // A scan of a session placed by the localiser. Its pose errors must not feed back into
   // the map it is localised in (a wall thickened, or its face worn away by grazing beams,
   // by a few centimetres pulls the next placement as far, and so on): it only extends the
-  // map into ground never observed. What the map already knows stays as the session that
+  // map into ground not yet known (cells neither free nor occupied). What the map already knows stays as the session that
   // defined it saw it, so a thing that stood there then and has gone since is kept as
   // structure (semap-eval localisation measured both: clearing where beams passed 0.3 m
   // beyond a cell still wore walls down enough to cost 2 % of frames in the house).

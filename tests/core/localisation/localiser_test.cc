@@ -11,7 +11,9 @@
 
 #include "core/mapping/static_map.h"
 #include "robot-agent/replay/carmen_log.h"
+#include "robot-agent/sim/room_scenario.h"
 #include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/segment_world.h"
 #include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
@@ -137,6 +139,61 @@ TEST(Localiser, LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
   EXPECT_EQ(matched, 686);
   ASSERT_GE(e.first_localised, 0);
   EXPECT_GE(e.within, 0.95 * matched);
+}
+
+// A plain rectangle looks the same turned half round: the localiser must say it cannot
+// tell (not localised, ambiguous) rather than pick one of the two.
+TEST(Localiser, StaysAmbiguousInASymmetricRoom) {
+  sim::RoomScenario room;
+  room.width_m = 8.0;
+  room.height_m = 5.0;
+  room.frames = 300;
+  room.laser = sim::SickLmsLaser();
+  const std::vector<SensorFrame> frames = sim::RoomFrames(room, "room", "first");
+  StaticMap map{StaticMap::Options{}};
+  for (const SensorFrame& f : frames) map.InsertScan(f.odometry, f.scan);
+  LocalisationRun run(map.grid(), 0.10, 2.0 * kDegree);
+  const Pose2 unknown{12.0, -7.0, 2.0};  // the second session's odometry frame
+  int localised = 0, ambiguous = 0;
+  for (const SensorFrame& f : frames) {
+    run.Step(unknown * f.odometry, f.scan, std::nullopt);
+    localised += run.localiser().estimate().localised;
+    ambiguous += run.localiser().estimate().ambiguous;
+  }
+  EXPECT_EQ(localised, 0);
+  EXPECT_GT(ambiguous, 200) << "of 300 updates";
+}
+
+// Carried elsewhere without the odometry knowing (a kidnap), the localiser must not stay
+// confidently wrong: it reports the tracked pose with low confidence, gives it up, and
+// finds the robot again.
+TEST(Localiser, ReportsAKidnapAndRelocalises) {
+  const HouseDays& house = TheHouse();
+  LocalisationRun run(house.map.grid(), 0.10, 2.0 * kDegree);
+  const std::size_t kidnap = 300, resume = 1100;
+  ASSERT_GT(house.day_two.size(), resume + 600);
+  for (std::size_t i = 0; i < kidnap; ++i) run.Step(house.day_two[i].frame.odometry, house.day_two[i].frame.scan, std::nullopt);
+  ASSERT_TRUE(run.localiser().estimate().localised);
+  // From `resume` on, odometry goes on from where it was at the kidnap.
+  const Pose2 odom_at_kidnap = house.day_two[kidnap - 1].frame.odometry;
+  const Pose2 jump = odom_at_kidnap * house.day_two[resume].frame.odometry.Inverse();
+  int confident_and_wrong = 0, lost = 0, right_at_end = 0;
+  const double localised_score = Localiser::Options{}.localised_score;
+  for (std::size_t i = resume; i < resume + 600; ++i) {
+    const sim::SimFrame& f = house.day_two[i];
+    const Pose2 odom = jump * f.frame.odometry;
+    run.Step(odom, f.frame.scan, std::nullopt);
+    const Localiser::Estimate& e = run.localiser().estimate();
+    const double error = ((e.map_from_odom * odom).translation() - f.truth.robot_pose.translation()).norm();
+    confident_and_wrong += e.localised && e.score >= localised_score && error > 0.5;
+    lost += !e.localised;
+    if (i >= resume + 500) right_at_end += e.localised && error < 0.10;
+  }
+  std::cout << "kidnap: " << lost << " of 600 updates not localised, " << confident_and_wrong
+            << " confident and wrong, " << right_at_end << " of the last 100 placed within 10 cm\n";
+  EXPECT_GT(lost, 0) << "the kidnap went unnoticed";
+  EXPECT_EQ(confident_and_wrong, 0);
+  EXPECT_GE(right_at_end, 90);
 }
 
 }  // namespace

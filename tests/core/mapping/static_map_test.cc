@@ -189,5 +189,49 @@ TEST(DistanceField, MeasuresToTheNearestOccupiedCellAndRecomputesOnlyOnChange) {
   EXPECT_EQ(field.computations(), 2u);
 }
 
+TEST(DistanceField, InterpolatesBetweenCellCentresWithItsGradient) {
+  StaticMap map{StaticMap::Options{}};
+  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));  // occupied: cell (40, 0)
+  DistanceField field(DistanceField::Options{});
+  field.Update(map.grid());
+  // On the cell centres it agrees with the plain field; between them it is smooth.
+  EXPECT_NEAR(field.Interpolated({1.025, 0.025}, nullptr), field.Distance({1.025, 0.025}), 1e-6);
+  const double step = 1e-4;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.51, 0.03), Eigen::Vector2d(2.013, 0.41), Eigen::Vector2d(2.5, -0.3)}) {
+    Eigen::Vector2d gradient;
+    const double d = field.Interpolated(p, &gradient);
+    EXPECT_NEAR(d, (p - Eigen::Vector2d(2.025, 0.025)).norm(), 0.04) << p.transpose();
+    const double dx = (field.Interpolated(p + Eigen::Vector2d(step, 0), nullptr) - d) / step;
+    const double dy = (field.Interpolated(p + Eigen::Vector2d(0, step), nullptr) - d) / step;
+    EXPECT_NEAR(gradient.x(), dx, 1e-3) << p.transpose();
+    EXPECT_NEAR(gradient.y(), dy, 1e-3) << p.transpose();
+  }
+  Eigen::Vector2d outside;
+  EXPECT_DOUBLE_EQ(field.Interpolated({80.0, 80.0}, &outside), 3.0);
+  EXPECT_EQ(outside, Eigen::Vector2d::Zero());
+}
+
+TEST(StaticMap, ALocalisedSessionExtendsTheMapButNeverRewritesWhatItKnows) {
+  StaticMap map{StaticMap::Options{}};
+  const Pose2 robot{0.025, 0.025, 0.0};
+  for (int i = 0; i < 5; ++i) map.InsertScan(robot, testing::OneBeam(2.0f));  // wall at 2 m
+  ASSERT_EQ(map.State({40, 0}), CellState::kOccupied);
+  // Placed 10 cm short, a localised session sees the wall at 2.1 m: it must not thicken
+  // the wall into the cell behind it nor wear its face away.
+  for (int i = 0; i < 20; ++i) map.InsertLocalisedScan(robot, testing::OneBeam(2.1f));
+  EXPECT_EQ(map.State({40, 0}), CellState::kOccupied);
+  const float behind = map.grid().LogOdds({42, 0});
+  EXPECT_TRUE(std::isnan(behind) || behind > 0.0f) << "a cell not known may be extended, never cleared";
+  // A chair taken away: known cells stay as the defining session saw them...
+  StaticMap room{StaticMap::Options{}};
+  for (int i = 0; i < 5; ++i) room.InsertScan(robot, testing::OneBeam(1.0f));
+  ASSERT_EQ(room.State({20, 0}), CellState::kOccupied);
+  for (int i = 0; i < 5; ++i) room.InsertLocalisedScan(robot, testing::OneBeam(3.0f));
+  EXPECT_EQ(room.State({20, 0}), CellState::kOccupied);
+  // ...while ground not known before, beyond it, is mapped.
+  EXPECT_EQ(room.State({60, 0}), CellState::kOccupied);
+  EXPECT_EQ(room.State({40, 0}), CellState::kFree);
+}
+
 }  // namespace
 }  // namespace semap
