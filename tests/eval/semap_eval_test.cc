@@ -129,6 +129,32 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
   EXPECT_TRUE(static_cast<bool>(std::getline(observations, first))) << "observations were learned";
 }
 
+// The localisation suite on a slice of its matrix (the whole, and where it falls short
+// of issue 12's bar, is in docs/results.md): a second session in the hall, symmetric
+// but for one pillar, with the SICK laser and 3 % odometry scale error; the empty hall;
+// the sparse fhw log split in two. Seed 1 measured 0.94 of frames within 10 cm and 2
+// degrees in the hall and 0.99 of fhw's placed.
+TEST(SemapEval, LocalisationPlacesASecondSessionAndTracksNothingWhereNothingMoves) {
+  TempDir dir;
+  const std::string out = dir.File("eval");
+  const auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"localisation", "--out", out, "--seeds", "1",
+                                                             "--loc-worlds", "hall", "--lasers", "sick",
+                                                             "--odometry", "scale3", "--logs", "none",
+                                                             "--sparse-logs", "fhw-corrected.log.gz",
+                                                             "--laser-rate", "8"});
+  ASSERT_EQ(code, 0) << output;
+  for (const char* file : {"localisation.csv", "localisation_1.png", "localisation_summary.csv", "localisation_empty.csv"}) {
+    EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
+  }
+  const std::string json = LastLine(output);
+  ASSERT_EQ(json.front(), '{') << json;
+  EXPECT_EQ(JsonNumber(json, "cases"), 3) << json;
+  EXPECT_GE(JsonNumber(json, "worlds_within_min"), 0.8) << json;
+  EXPECT_EQ(JsonNumber(json, "wrong_frames"), 0) << json;
+  EXPECT_GE(JsonNumber(json, "sparse_logs_placed_min"), 0.85) << json;
+  EXPECT_EQ(JsonNumber(json, "empty_long_tracks_per_1000_max"), 0) << json;
+}
+
 TEST(SemapEval, RefusesBadUsageNamingTheProblem) {
   auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--trials", "0"});
   EXPECT_EQ(code, 2);

@@ -161,6 +161,32 @@ TEST(World, BundledWorldsLoadAndBadFilesAreExplained) {
   EXPECT_EQ(LoadWorld("atlantis").status().code(), absl::StatusCode::kNotFound);
 }
 
+// The worlds that are not the house: each loads, has a tour and a dock, and can be run
+// empty (nothing movable, no person).
+TEST(World, TheHallCorridorAndOfficeRunFullAndEmpty) {
+  for (const char* name : {"hall", "corridor", "office"}) {
+    absl::StatusOr<World> world = LoadWorld(name);
+    ASSERT_TRUE(world.ok()) << world.status();
+    EXPECT_GE(world->tour.size(), 5u) << name;
+    EXPECT_GE(world->objects.size(), 4u) << name;
+    ScenarioOptions options;
+    options.world = name;
+    options.kind = ScenarioKind::kDays;
+    options.runs = 2;
+    options.laser_rate_hz = 2.0;
+    options.objects = false;
+    options.person = false;
+    auto runner = Runner(options);
+    for (const RunPlan& plan : runner->runs()) {
+      EXPECT_TRUE(plan.objects.empty()) << name;
+      EXPECT_FALSE(plan.person) << name;
+    }
+    std::optional<SimFrame> frame = runner->Next();
+    ASSERT_TRUE(frame);
+    EXPECT_TRUE(frame->truth.objects.empty()) << name;
+  }
+}
+
 TEST(Render, DrawsAPicture) {
   ScenarioOptions options;
   auto runner = Runner(options);

@@ -201,5 +201,34 @@ TEST(SimulatedOdometry, DriftsWhenNoisyAndIsExactWithoutNoise) {
   EXPECT_LT(drift, 1.5);
 }
 
+TEST(SimulatedOdometry, ErrorModelsAreSystematicWhereTheySaySo) {
+  const std::vector<Eigen::Vector2d> line = {{10, 0}};
+  const std::vector<TimedPose> path = FollowWaypoints({0, 0, 0}, line, MotionLimits{});
+  auto drive = [&](const std::string& model) {
+    Odometry odometry(*OdometryByName(model), path.front().pose, 5);
+    for (std::size_t i = 1; i < path.size(); ++i) odometry.Step(path[i - 1].pose, path[i].pose);
+    return odometry.pose();
+  };
+  EXPECT_NEAR(drive("exact").x, 10.0, 1e-9);
+  EXPECT_NEAR(drive("scale3").x, 10.3, 0.05) << "3 % too long";
+  EXPECT_NEAR(drive("bias").theta, 20.0 * std::numbers::pi / 180.0, 0.05) << "2 degrees per metre";
+  EXPECT_EQ(OdometryByName("wobbly").status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+TEST(SimulatedLaser, TheSickLaserSeesHalfRoundInHalfDegrees) {
+  const LaserModel sick = *LaserByName("sick");
+  EXPECT_EQ(sick.beams, 361);
+  EXPECT_NEAR(sick.angle_min + sick.angle_increment * (sick.beams - 1), std::numbers::pi / 2, 1e-9);
+  EXPECT_EQ(LaserByName("hokuyo")->beams, 1081);
+  EXPECT_EQ(LaserByName("lidar9000").status().code(), absl::StatusCode::kInvalidArgument);
+  World world;
+  world.walls.AddRectangle({-5, -5}, {5, 5});
+  const Scene scene(world, 0.0);
+  std::mt19937_64 rng(1);
+  const LaserScan scan = SimulateLaser(scene, {0, 0, 0}, sick, rng, nullptr);
+  ASSERT_EQ(scan.ranges.size(), 361u);
+  EXPECT_NEAR(scan.ranges[180], 5.0 - world.wall_thickness / 2, 0.05);  // straight ahead
+}
+
 }  // namespace
 }  // namespace semap::sim
