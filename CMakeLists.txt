@@ -35,6 +35,21 @@ find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
 
+# The real sensor data of ../shared/data (see its SOURCES.md). A clone elsewhere finds it
+# through $SEMAP_DATA_DIR or the workplace's fixed location; without it the real-data tests
+# fail, saying where they looked, and `semap-eval localisation` needs --data.
+set(SEMAP_DATA_DIR "")
+foreach(candidate "$ENV{SEMAP_DATA_DIR}" "${PROJECT_SOURCE_DIR}/../shared/data" "/work/shared/data")
+  if(candidate AND EXISTS "${candidate}/SOURCES.md")
+    set(SEMAP_DATA_DIR "${candidate}")
+    break()
+  endif()
+endforeach()
+if(NOT SEMAP_DATA_DIR)
+  message(WARNING "shared/data not found ($SEMAP_DATA_DIR, ../shared/data, /work/shared/data): real-data tests will fail")
+  set(SEMAP_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
+endif()
+
 add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(storage)

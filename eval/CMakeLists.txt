@@ -19,6 +19,7 @@ semap_warnings(semap_eval)
 
 add_executable(semap-eval eval_main.cc)
 target_link_libraries(semap-eval PRIVATE semap_eval)
-# Where `localisation` looks for the real logs unless --data or $SEMAP_DATA_DIR says.
-target_compile_definitions(semap-eval PRIVATE SEMAP_DEFAULT_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+# Where `localisation` looks for the real logs unless --data or $SEMAP_DATA_DIR says: the
+# folder the build found (see the top CMakeLists.txt).
+target_compile_definitions(semap-eval PRIVATE SEMAP_DEFAULT_DATA_DIR="${SEMAP_DATA_DIR}")
 semap_warnings(semap-eval)

@@ -102,8 +102,8 @@ options:
                        (default: csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz;
                        none: skip)
   --sparse-logs LIST   localisation: sparse logs (default: aces-corrected.log.gz,fhw-corrected.log.gz)
-  --data DIR           localisation: the real logs (default: $SEMAP_DATA_DIR, else ../shared/data
-                       beside the source tree)
+  --data DIR           localisation: the real logs (default: $SEMAP_DATA_DIR, else the data
+                       folder found when semap-eval was built)
   --help               show this text
 )";
 

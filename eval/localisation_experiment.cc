@@ -151,7 +151,7 @@ ExperimentOutput SummaryTable(const std::vector<Case>& cases, const std::vector<
   out.table.header = {"kind", "place", "laser", "odometry", "seeds", "min_share", "mean_share",
                       "latest_first_localised", "never_localised", "worst_error_m", "wrong_frames"};
   std::map<CaseKind, std::vector<double>> by_kind;
-  int wrong_total = 0;
+  int wrong_in_worlds = 0, wrong_in_logs = 0;
   for (const auto& [key, g] : groups) {
     const double min = *std::min_element(g.shares.begin(), g.shares.end());
     double sum = 0.0;
@@ -162,7 +162,7 @@ ExperimentOutput SummaryTable(const std::vector<Case>& cases, const std::vector<
                            absl::StrCat(g.latest_first), absl::StrCat(g.never), Fixed(g.worst_m), absl::StrCat(g.wrong)});
     out.table.rows.push_back(std::move(row));
     by_kind[g.kind].insert(by_kind[g.kind].end(), g.shares.begin(), g.shares.end());
-    wrong_total += g.wrong;
+    (g.kind == CaseKind::kWorld ? wrong_in_worlds : wrong_in_logs) += g.wrong;
   }
   auto record = [&](CaseKind kind, const std::string& name) {
     const std::vector<double>& v = by_kind[kind];
@@ -175,7 +175,8 @@ ExperimentOutput SummaryTable(const std::vector<Case>& cases, const std::vector<
   record(CaseKind::kWorld, "worlds_within");
   record(CaseKind::kDenseLog, "dense_logs_within");
   record(CaseKind::kSparseLog, "sparse_logs_placed");
-  headline["wrong_frames"] = wrong_total;
+  headline["worlds_wrong_frames"] = wrong_in_worlds;
+  headline["logs_wrong_frames"] = wrong_in_logs;
   return out;
 }
 

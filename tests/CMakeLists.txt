@@ -1,20 +1,5 @@
 include(GoogleTest)
 
-# The real sensor data of ../shared/data (see its SOURCES.md). A clone elsewhere finds it
-# through $SEMAP_DATA_DIR or the workplace's fixed location; without it the real-data tests
-# fail, saying where they looked.
-set(SEMAP_DATA_DIR "")
-foreach(candidate "$ENV{SEMAP_DATA_DIR}" "${PROJECT_SOURCE_DIR}/../shared/data" "/work/shared/data")
-  if(candidate AND EXISTS "${candidate}/SOURCES.md")
-    set(SEMAP_DATA_DIR "${candidate}")
-    break()
-  endif()
-endforeach()
-if(NOT SEMAP_DATA_DIR)
-  message(WARNING "shared/data not found ($SEMAP_DATA_DIR, ../shared/data, /work/shared/data): real-data tests will fail")
-  set(SEMAP_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
-endif()
-
 # Helpers shared by tests: a temporary directory and a real semap-server process.
 add_library(semap_test_support STATIC support/temp_dir.cc support/server_process.cc)
 target_include_directories(semap_test_support PUBLIC "${PROJECT_SOURCE_DIR}")

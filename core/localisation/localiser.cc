@@ -230,7 +230,8 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
                            options_.prior_sigma_rad_per_metre * step_m;
   const Eigen::Matrix3d prior =
       Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m), 1.0 / (sigma_rad * sigma_rad)).asDiagonal();
-  const ScanMatcher::Result matched = matcher_.Match(points, start * odom_from_robot, prior, field);
+  const ScanMatcher::Result matched =
+      matcher_.Match(points, start * odom_from_robot, map_from_odom * odom_from_robot, prior, field);
   const Pose2 matched_transform = matched.robot_in_map * odom_from_robot.Inverse();
   return {matched_transform, Score(matched_transform, scans_.back().endpoints, field)};
 }

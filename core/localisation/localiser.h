@@ -97,7 +97,7 @@ class Localiser {
     // that scores within ambiguity_margin of it keeps the session from being localised.
     double distinct_m = 1.0;
     double distinct_rad = 0.5;
-    double ambiguity_margin = 0.05;
+    double ambiguity_margin = 0.02;
     // While tracking, a hypothesis one first-round width away from the odometry's
     // prediction pays this much score, half of it per unit of squared distance.
     double prior_weight = 0.05;
@@ -108,8 +108,8 @@ class Localiser {
     int confirmations = 20;                   // consecutive updates above it to be localised
     // ...or at least min_confirmations of them spread over this much odometry travel: a
     // robot that sends a frame every metre or two matches across as much ground in a few.
-    double confirmation_path_m = 4.0;
-    int min_confirmations = 3;
+    double confirmation_path_m = 6.0;
+    int min_confirmations = 4;
     // With a guess, uniform hypotheses wait this many updates for the guess to match: a
     // robot that knows roughly where it is should not be pulled across the building by a
     // look-alike corridor.

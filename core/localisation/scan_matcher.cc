@@ -6,10 +6,11 @@
 
 namespace semap {
 
-ScanMatcher::Result ScanMatcher::Match(const std::vector<Eigen::Vector2d>& robot_points, const Pose2& predicted,
-                                       const Eigen::Matrix3d& prior_information, const DistanceField& field) const {
-  Result result{predicted, 0};
-  Eigen::Vector3d x(predicted.x, predicted.y, predicted.theta);
+ScanMatcher::Result ScanMatcher::Match(const std::vector<Eigen::Vector2d>& robot_points, const Pose2& initial,
+                                       const Pose2& predicted, const Eigen::Matrix3d& prior_information,
+                                       const DistanceField& field) const {
+  Result result{initial, 0};
+  Eigen::Vector3d x(initial.x, initial.y, initial.theta);
   const double inverse_variance = 1.0 / (options_.sigma_m * options_.sigma_m);
   for (int iteration = 0; iteration < options_.iterations; ++iteration) {
     const double c = std::cos(x.z()), s = std::sin(x.z());

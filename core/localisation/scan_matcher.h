@@ -39,9 +39,15 @@ class ScanMatcher {
   explicit ScanMatcher(const Options& options) : options_(options) {}
 
   // `robot_points` are endpoints in the robot frame; `prior_information` (x, y, theta)
-  // weighs the distance from `predicted`.
-  Result Match(const std::vector<Eigen::Vector2d>& robot_points, const Pose2& predicted,
+  // weighs the distance from `predicted`. The descent starts at `initial` (a sampled
+  // search may have found the basin already); the prior stays on the prediction, so that
+  // what the walls do not constrain keeps to the odometry and cannot wander.
+  Result Match(const std::vector<Eigen::Vector2d>& robot_points, const Pose2& initial, const Pose2& predicted,
                const Eigen::Matrix3d& prior_information, const DistanceField& field) const;
+  Result Match(const std::vector<Eigen::Vector2d>& robot_points, const Pose2& predicted,
+               const Eigen::Matrix3d& prior_information, const DistanceField& field) const {
+    return Match(robot_points, predicted, predicted, prior_information, field);
+  }
 
  private:
   Options options_;

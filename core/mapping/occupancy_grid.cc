@@ -78,12 +78,16 @@ bool OccupancyGrid::HasOccupiedNeighbour(const CellIndex& cell) const {
   return false;
 }
 
-void OccupancyGrid::Update(const CellIndex& cell, float delta) {
+void OccupancyGrid::Update(const CellIndex& cell, float delta, bool counted) {
   const TileKey key = TileOf(cell);
   Tile& tile = TileFor(key);
   const int offset = OffsetInTile(cell, key);
   if (tile.last_scan[offset] == scan_counter_) return;
   tile.last_scan[offset] = scan_counter_;
+  if (counted) {
+    uint16_t& count = delta > 0 ? tile.returns[offset] : tile.crossings[offset];
+    if (count < UINT16_MAX) ++count;
+  }
   float& value = tile.log_odds[offset];
   const float before = std::isnan(value) ? 0.0f : value;
   // Locked free (thesis 3.4.2); the neighbour test comes last because it costs 8 look-ups.
@@ -94,6 +98,7 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta) {
 }
 
 void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan, const Insertion& insertion) {
+  const bool full = insertion.returns_on_known_cells && insertion.crossings_on_known_cells;
   ++scan_counter_;  // stamps start at 0, so the first scan is 1
   const Pose2 map_from_sensor = map_from_robot * scan.sensor_pose;
   const Eigen::Vector2d origin = map_from_sensor.translation();
@@ -128,14 +133,16 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
       // A return the insertion may not apply still marks its cell as updated this scan,
       // so that no crossing beam clears it.
       const bool applies = insertion.returns_on_known_cells || State(CellOf(end)) == CellState::kUnknown;
-      Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f);
+      Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f, full);
     }
     ends.push_back(end);
     is_return.push_back(hit);
   }
   for (std::size_t i = 0; i < ends.size(); ++i) {
     auto cross = [&](const CellIndex& cell) {
-      if (insertion.crossings_on_known_cells || State(cell) == CellState::kUnknown) Update(cell, options_.log_odds_miss);
+      if (insertion.crossings_on_known_cells || State(cell) == CellState::kUnknown) {
+        Update(cell, options_.log_odds_miss, full);
+      }
     };
     TraverseCells(origin, ends[i], options_.resolution_m, cross);
     // A no-return beam also clears the cell it stops in.
@@ -147,6 +154,15 @@ float OccupancyGrid::LogOdds(const CellIndex& cell) const {
   const TileKey key = TileOf(cell);
   const TileCells* tile = FindTile(key);
   return tile ? (*tile)[OffsetInTile(cell, key)] : kUnobserved;
+}
+
+double OccupancyGrid::ReturnShare(const CellIndex& cell) const {
+  const TileKey key = TileOf(cell);
+  auto it = tiles_.find(key);
+  if (it == tiles_.end()) return 0.0;
+  const int offset = OffsetInTile(cell, key);
+  const double returns = it->second->returns[offset], seen = returns + it->second->crossings[offset];
+  return seen > 0 ? returns / seen : 0.0;
 }
 
 CellState OccupancyGrid::State(const CellIndex& cell) const {

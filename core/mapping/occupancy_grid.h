@@ -110,6 +110,12 @@ class OccupancyGrid {
 
   // NaN if never observed.
   float LogOdds(const CellIndex& cell) const;
+  // Of the full insertions (InsertScan without restrictions) that saw the cell since it
+  // was created or restored, the share that had a return in it; 0 if none saw it. A thin
+  // panel seen edge-on by some scans and face-on by others is locked free by the static
+  // map's rule, yet returns in a large share of them: it is structure, where a person's
+  // path returns in a few scans out of hundreds.
+  double ReturnShare(const CellIndex& cell) const;
   CellState State(const CellIndex& cell) const;
   static float Probability(float log_odds) { return 1.0f - 1.0f / (1.0f + std::exp(log_odds)); }
 
@@ -153,12 +159,17 @@ class OccupancyGrid {
   struct Tile {
     TileCells log_odds;
     std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated each cell
+    // What full insertions saw of each cell: scans with a return in it, scans crossing
+    // it (saturating). Not persisted: a restored tile starts again from none.
+    std::array<uint16_t, kTileCells> returns{};
+    std::array<uint16_t, kTileCells> crossings{};
   };
   Tile& TileFor(const TileKey& key);
   bool HasOccupiedNeighbour(const CellIndex& cell) const;
   // Applies `delta` unless the cell was already updated during the current scan, or is
-  // locked free (see free_lock_log_odds).
-  void Update(const CellIndex& cell, float delta);
+  // locked free (see free_lock_log_odds). `counted`: the return or crossing counts in
+  // the cell's share of returns.
+  void Update(const CellIndex& cell, float delta, bool counted);
 
   const Options options_;
   const float occupied_log_odds_;  // log-odds equivalent of occupied_probability

@@ -165,9 +165,14 @@ std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const Fram
   // one time as free": we read its outliers as the endpoints that fall on such cells. A
   // cell the map has not observed (a wall seen for the first time, in the session that
   // defines the map or on new ground) is no evidence of anything; it is structure until
-  // shown otherwise. The map is as it stood before this scan.
+  // shown otherwise, and so is a cell locked free that returned in a good share of the
+  // scans that saw it (a thin panel, seen edge-on and face-on). The map is as it stood
+  // before this scan.
   const OccupancyGrid& grid = static_map_.grid();
-  auto known_free = [&](const Eigen::Vector2d& p) { return grid.State(grid.CellOf(p)) == CellState::kFree; };
+  auto known_free = [&](const Eigen::Vector2d& p) {
+    const CellIndex cell = grid.CellOf(p);
+    return grid.State(cell) == CellState::kFree && grid.ReturnShare(cell) < options_.structure_return_share;
+  };
   std::vector<Eigen::Vector2d> endpoints;
   for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, result.map_from_robot)) {
     if (!std::isnan(grid.LogOdds(grid.CellOf(end)))) endpoints.push_back(end);

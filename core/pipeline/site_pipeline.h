@@ -98,6 +98,9 @@ class SitePipeline {
     // A laser segment is a detection only if at least this share of its points falls on
     // cells the static map knows as free: the rest is the map's own structure.
     double segment_min_free_share = 0.5;
+    // A free cell that returned in at least this share of the map-defining scans that saw
+    // it is structure the free lock hid, not free space (OccupancyGrid::ReturnShare).
+    double structure_return_share = 0.1;
     ObjectMemory::Options objects;
     // A sighting's place is the footprint of the track's last views: where the thing was
     // when the robot stopped seeing it, not smeared along a walking person's path.

@@ -150,8 +150,9 @@ TEST(SemapEval, LocalisationPlacesASecondSessionAndTracksNothingWhereNothingMove
   ASSERT_EQ(json.front(), '{') << json;
   EXPECT_EQ(JsonNumber(json, "cases"), 3) << json;
   EXPECT_GE(JsonNumber(json, "worlds_within_min"), 0.8) << json;
-  EXPECT_EQ(JsonNumber(json, "wrong_frames"), 0) << json;
+  EXPECT_EQ(JsonNumber(json, "worlds_wrong_frames"), 0) << json;
   EXPECT_GE(JsonNumber(json, "sparse_logs_placed_min"), 0.85) << json;
+  EXPECT_LE(JsonNumber(json, "logs_wrong_frames"), 5) << json;  // of 244, a frame every 1.6 m
   EXPECT_EQ(JsonNumber(json, "empty_long_tracks_per_1000_max"), 0) << json;
 }
 
