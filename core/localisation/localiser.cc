@@ -143,7 +143,7 @@ bool Localiser::Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_
 }
 
 Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-                                      const std::vector<Eigen::Vector2d>& free_cells) {
+                                      const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
   last_step_ = last_odom_ ? last_odom_->Inverse() * odom_from_robot : Pose2{};
   path_m_ += last_step_.translation().norm();
   turn_rad_ += std::abs(last_step_.theta);
@@ -154,7 +154,7 @@ Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserS
   }
   ++updates_;
   if (estimate_.localised) {
-    Track(odom_from_robot, scan, field, free_cells);
+    Track(odom_from_robot, scan, field, free_cells, grid);
   } else {
     Search(odom_from_robot, field, free_cells);
   }
@@ -208,7 +208,8 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
 }
 
 std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot,
-                                                const LaserScan& scan, const DistanceField& field) {
+                                                const LaserScan& scan, const DistanceField& field,
+                                                const OccupancyGrid* grid) {
   const double step_m = last_step_.translation().norm(), step_rad = std::abs(last_step_.theta);
   Pose2 start = map_from_odom;
   if (step_m > options_.sampled_step_m || step_rad > options_.sampled_step_rad) {
@@ -224,7 +225,14 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
   const std::vector<Eigen::Vector2d> all = ScanEndpoints(scan, Pose2{});
   std::vector<Eigen::Vector2d> points;
   const std::size_t stride = std::max<std::size_t>(1, (all.size() + options_.matched_points - 1) / options_.matched_points);
-  for (std::size_t i = 0; i < all.size(); i += stride) points.push_back(all[i]);
+  const Pose2 robot_in_map = start * odom_from_robot;
+  for (std::size_t i = 0; i < all.size(); i += stride) {
+    if (grid) {
+      const Eigen::Vector2d m = robot_in_map * all[i];
+      if (grid->State(grid->CellOf(m)) == CellState::kFree && field.Distance(m) > options_.moving_clearance_m) continue;
+    }
+    points.push_back(all[i]);
+  }
   const double sigma_m = options_.prior_sigma_m + options_.prior_sigma_per_metre * step_m;
   const double sigma_rad = options_.prior_sigma_rad + options_.prior_sigma_rad_per_rad * step_rad +
                            options_.prior_sigma_rad_per_metre * step_m;
@@ -237,13 +245,13 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
 }
 
 void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-                      const std::vector<Eigen::Vector2d>& free_cells) {
+                      const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
   double score = 0.0;
-  std::tie(best_, score) = MatchNewest(*best_, odom_from_robot, scan, field);
+  std::tie(best_, score) = MatchNewest(*best_, odom_from_robot, scan, field, grid);
   Challenge(odom_from_robot, field, free_cells);
   if (challenger_ && challenger_streak_ >= options_.switch_confirmations) {
     // Overwhelming evidence, over many updates that moved with the odometry: a jump.
-    std::tie(best_, score) = MatchNewest(*challenger_, odom_from_robot, scan, field);
+    std::tie(best_, score) = MatchNewest(*challenger_, odom_from_robot, scan, field, grid);
     challenger_.reset();
     challenger_streak_ = 0;
   }

@@ -80,6 +80,9 @@ class Localiser {
     // spread over the beams), under a prior whose sigmas grow with the odometry step.
     ScanMatcher::Options matcher;
     std::size_t matched_points = 400;
+    // An endpoint on a cell known free and further than this from the walls is something
+    // that moved there, left out of the match (with a grid given to Update).
+    double moving_clearance_m = 0.1;
     double prior_sigma_m = 0.005;
     double prior_sigma_per_metre = 0.1;
     double prior_sigma_rad = 0.003;
@@ -130,9 +133,12 @@ class Localiser {
   void SetGuess(const Pose2& map_from_odom);
 
   // One update with a new scan taken at odom_from_robot. `free_cells` (from
-  // FreeCellCentres) are where uniform hypotheses are drawn.
+  // FreeCellCentres) are where uniform hypotheses are drawn. With `grid` (the map the
+  // field was made from), tracking leaves out of the match the endpoints that land on
+  // cells the map knows free, away from its walls: a person walking ahead of the robot
+  // would otherwise drag it along.
   Estimate Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-                  const std::vector<Eigen::Vector2d>& free_cells);
+                  const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid = nullptr);
 
   const Estimate& estimate() const { return estimate_; }
 
@@ -157,10 +163,10 @@ class Localiser {
   // The two modes of Update.
   void Search(const Pose2& odom_from_robot, const DistanceField& field, const std::vector<Eigen::Vector2d>& free_cells);
   void Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-             const std::vector<Eigen::Vector2d>& free_cells);
+             const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid);
   // Tracking's match of the newest scan, from the odometry's prediction.
   std::pair<Pose2, double> MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot, const LaserScan& scan,
-                                       const DistanceField& field);
+                                       const DistanceField& field, const OccupancyGrid* grid);
   // A random hypothesis that keeps beating the tracked one, moving with the odometry.
   void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
                  const std::vector<Eigen::Vector2d>& free_cells);

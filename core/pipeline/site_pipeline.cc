@@ -151,7 +151,7 @@ void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame
     free_cells_version_ = static_map_.grid().occupied_version();
   }
   const Localiser::Estimate estimate =
-      perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_);
+      perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_, &static_map_.grid());
   result.confidence = estimate.score;
   result.placement = estimate.localised ? Placement::kLocalised : Placement::kNotLocalised;
   result.map_from_robot = estimate.map_from_odom * frame.odometry;
