@@ -105,8 +105,9 @@ void BM_Tracking(benchmark::State& state) {
 }
 BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
 
-// One localiser update once localised (tracking: a few uniform hypotheses, three Gaussian
-// rounds) and one while searching (2000 uniform hypotheses), against the thesis's 50 ms.
+// One localiser update once localised (tracking: the newest scan matched by Gauss-Newton,
+// and a few uniform hypotheses refined as a challenger) and one while searching (2000
+// uniform hypotheses, the best and the rival refined), against the thesis's 50 ms.
 void LocaliserStep(benchmark::State& state, bool localised) {
   const House& house = TheHouse();
   const std::vector<Eigen::Vector2d> free = FreeCellCentres(house.map.grid());
@@ -122,7 +123,7 @@ void LocaliserStep(benchmark::State& state, bool localised) {
   std::size_t i = 40;
   for (auto _ : state) {
     const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
-    benchmark::DoNotOptimize(localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free));
+    benchmark::DoNotOptimize(localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free, &house.map.grid()));
     if (!localised) {
       state.PauseTiming();
       localiser = Localiser(Localiser::Options{});
