@@ -98,7 +98,7 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta, bool counted) {
 }
 
 void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan, const Insertion& insertion) {
-  const bool full = insertion.returns_on_known_cells && insertion.crossings_on_known_cells;
+  const bool full = insertion.rewrites_known_cells;
   ++scan_counter_;  // stamps start at 0, so the first scan is 1
   const Pose2 map_from_sensor = map_from_robot * scan.sensor_pose;
   const Eigen::Vector2d origin = map_from_sensor.translation();
@@ -132,7 +132,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
     if (hit) {
       // A return the insertion may not apply still marks its cell as updated this scan,
       // so that no crossing beam clears it.
-      const bool applies = insertion.returns_on_known_cells || State(CellOf(end)) == CellState::kUnknown;
+      const bool applies = full || State(CellOf(end)) == CellState::kUnknown;
       Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f, full);
     }
     ends.push_back(end);
@@ -140,7 +140,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   }
   for (std::size_t i = 0; i < ends.size(); ++i) {
     auto cross = [&](const CellIndex& cell) {
-      if (insertion.crossings_on_known_cells || State(cell) == CellState::kUnknown) {
+      if (full || State(cell) == CellState::kUnknown) {
         Update(cell, options_.log_odds_miss, full);
       }
     };

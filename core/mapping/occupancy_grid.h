@@ -93,12 +93,10 @@ class OccupancyGrid {
 
   // How much of what is known a scan may change.
   struct Insertion {
-    // Known cells are those already free or occupied. false: returns raise only the
-    // others (new ground, and cells not yet decided), so that a pose off by a few
-    // centimetres cannot thicken or shift what is mapped.
-    bool returns_on_known_cells = true;
-    // false: crossings clear only cells that are not known.
-    bool crossings_on_known_cells = true;
+    // Known cells are those already free or occupied. false: the scan's returns and
+    // crossings change only the others (new ground, and cells not yet decided), so that a
+    // pose off by a few centimetres cannot thicken, shift or wear away what is mapped.
+    bool rewrites_known_cells = true;
   };
 
   // Casts every beam of the scan from the sensor, taken at map_from_robot: cells the beam

@@ -14,8 +14,7 @@ OccupancyGrid::Options StaticMap::GridOptions(const Options& options) {
 
 void StaticMap::InsertLocalisedScan(const Pose2& map_from_robot, const LaserScan& scan) {
   OccupancyGrid::Insertion insertion;
-  insertion.returns_on_known_cells = false;
-  insertion.crossings_on_known_cells = false;
+  insertion.rewrites_known_cells = false;
   grid_.InsertScan(map_from_robot, scan, insertion);
 }
 
