@@ -12,6 +12,7 @@ add_library(semap_core STATIC
   perception/novelty_detector.cc
   perception/scan_segmenter.cc
   perception/tracker.cc
+  perception/footprint.cc
   pipeline/site_pipeline.cc
   description/descriptor.cc
   description/polyline.cc

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <map>
 #include <random>
 #include <set>
@@ -43,6 +44,25 @@ Run Learn(Clusterer& learner, const std::vector<SimulatedModel>& models, int eve
   run.object_of = std::move(object_of);
   run.late_step_us = late_steps ? 1e6 * late_seconds / late_steps : 0.0;
   return run;
+}
+
+// The server's learning: each model recognised against the objects, learned, and the
+// object memory following the learner (no positions here: appearance alone).
+ClusteringCounts LearnObjects(const GraphClusterer::Options& learner_options,
+                              const ObjectMemory::Options& object_options, const std::vector<SimulatedModel>& models) {
+  GraphClusterer learner(learner_options);
+  ObjectMemory objects(object_options);
+  learner.SetModelClasses([&objects](ModelId m) { return objects.ClassOf(m); });
+  ModelObjects object_of;
+  const ObjectMemory::Where nowhere;
+  for (const SimulatedModel& model : models) {
+    const std::vector<ObjectMemory::Match> before =
+        objects.Recognise(model.observation.graph, std::numeric_limits<std::size_t>::max());
+    const LearnResult r = learner.Learn(model.observation);
+    TrackProvenance(r, model.object, object_of);
+    objects.Apply(r, before, learner.memory(), nowhere);
+  }
+  return CountObjects(objects, learner.memory(), object_of);
 }
 
 std::vector<std::string> CountsRow(const ClusteringCounts& c) {
@@ -140,6 +160,16 @@ ExperimentOutput ClusteringWorlds(const ClusteringSimulationOptions& simulation,
       totals[name]["worlds_corrupted"] += r.final.corrupted;
       totals[name]["worlds_learned"] += r.final.learned;
     }
+    const ClusteringCounts objects = LearnObjects(learners.literal, learners.objects, world.models);
+    std::vector<std::string> row = {absl::StrCat(o.seed), absl::StrFormat("%.2f", shared), "graph_objects"};
+    const std::vector<std::string> rest = CountsRow(objects);
+    row.insert(row.end(), rest.begin(), rest.end());
+    out.table.rows.push_back(std::move(row));
+    totals["graph_objects"]["worlds_at_bar"] +=
+        objects.clusters == o.objects && objects.corrupted == 0 && objects.learned == o.objects ? 1 : 0;
+    totals["graph_objects"]["worlds_clusters"] += objects.clusters;
+    totals["graph_objects"]["worlds_corrupted"] += objects.corrupted;
+    totals["graph_objects"]["worlds_learned"] += objects.learned;
   }
   for (const auto& [name, sums] : totals) {
     for (const auto& [what, value] : sums) out.headline[name + "_" + what] = value;

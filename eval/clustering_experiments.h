@@ -5,6 +5,7 @@
 
 #include "core/learning/graph_clusterer.h"
 #include "core/learning/sequential_clusterer.h"
+#include "core/memory/object_memory.h"
 #include "eval/clustering_simulation.h"
 #include "eval/described_runs.h"
 #include "eval/experiment_output.h"
@@ -17,6 +18,8 @@ struct ClusteringLearners {
   GraphClusterer::Options literal;
   GraphClusterer::Options consolidating = GraphClusterer::Options::Consolidating();
   SequentialClusterer::Options sequential;
+  // The server's object memory, kept over the literal learner as SitePipeline runs it.
+  ObjectMemory::Options objects;
 };
 
 // The simulated learning of thesis 6.4.2 (Figures 6.12 and 6.15): the evolution of the

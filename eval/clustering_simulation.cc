@@ -84,22 +84,20 @@ void TrackProvenance(const LearnResult& result, int object, ModelObjects& object
   }
 }
 
-ClusteringCounts CountClusters(const ClusterMemory& memory, const ModelObjects& object_of) {
+ClusteringCounts CountGroups(const std::vector<const std::set<ModelId>*>& groups, const ModelObjects& object_of) {
   ClusteringCounts counts;
-  counts.models = memory.models().size();
-  counts.edges = memory.EdgeCount();
   std::map<int, int> uncorrupted_per_object;
   std::set<int> learned;
-  for (const auto& [id, cluster] : memory.clusters()) {
+  for (const std::set<ModelId>* members : groups) {
     ++counts.clusters;
     std::set<int> objects;
-    for (ModelId m : cluster.members) objects.insert(object_of.at(m).begin(), object_of.at(m).end());
+    for (ModelId m : *members) objects.insert(object_of.at(m).begin(), object_of.at(m).end());
     if (objects.size() > 1) {
       ++counts.corrupted;
       continue;
     }
     ++uncorrupted_per_object[*objects.begin()];
-    if (cluster.members.size() == 1) {
+    if (members->size() == 1) {
       ++counts.singletons;
     } else {
       ++counts.correct;
@@ -108,6 +106,26 @@ ClusteringCounts CountClusters(const ClusterMemory& memory, const ModelObjects& 
   }
   for (const auto& [object, n] : uncorrupted_per_object) counts.duplicates += n - 1;
   counts.learned = static_cast<int>(learned.size());
+  return counts;
+}
+
+ClusteringCounts CountClusters(const ClusterMemory& memory, const ModelObjects& object_of) {
+  std::vector<const std::set<ModelId>*> groups;
+  for (const auto& [id, cluster] : memory.clusters()) groups.push_back(&cluster.members);
+  ClusteringCounts counts = CountGroups(groups, object_of);
+  counts.models = memory.models().size();
+  counts.edges = memory.EdgeCount();
+  return counts;
+}
+
+ClusteringCounts CountObjects(const ObjectMemory& objects, const ClusterMemory& memory, const ModelObjects& object_of) {
+  std::vector<const std::set<ModelId>*> groups;
+  for (const auto& [id, object] : objects.objects()) {
+    if (object.alive() && !object.models.empty()) groups.push_back(&object.models);
+  }
+  ClusteringCounts counts = CountGroups(groups, object_of);
+  counts.models = memory.models().size();
+  counts.edges = memory.EdgeCount();
   return counts;
 }
 

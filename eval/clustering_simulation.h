@@ -8,6 +8,7 @@
 
 #include "core/learning/classifier.h"
 #include "core/learning/cluster_memory.h"
+#include "core/memory/object_memory.h"
 
 namespace semap::eval {
 
@@ -60,6 +61,9 @@ using ModelObjects = std::map<ModelId, std::set<int>>;
 // Records one learning step's provenance: the candidate's object, and unions.
 void TrackProvenance(const LearnResult& result, int object, ModelObjects& objects);
 ClusteringCounts CountClusters(const ClusterMemory& memory, const ModelObjects& objects);
+// The same counts for the objects of an object memory kept over the learner (a "cluster"
+// is then an object: the models it owns).
+ClusteringCounts CountObjects(const ObjectMemory& objects, const ClusterMemory& memory, const ModelObjects& object_of);
 
 }  // namespace semap::eval
 

@@ -12,6 +12,9 @@
 namespace semap::server {
 namespace {
 
+// Farther than this, "where an object was seen" would be most of a room.
+constexpr double kMaxNearDistanceM = 5.0;
+
 absl::Status SetInt(const std::string& key, const std::string& value, int min, int max, int& out) {
   int parsed = 0;
   auto [end, error] = std::from_chars(value.data(), value.data() + value.size(), parsed);
@@ -27,6 +30,16 @@ absl::Status SetFraction(const std::string& key, const std::string& value, doubl
   double parsed = 0;
   if (!absl::SimpleAtod(value, &parsed) || !(parsed >= 0.0 && parsed <= 1.0)) {
     return absl::InvalidArgumentError(absl::StrCat(key, " is '", value, "'; it must be a number from 0 to 1"));
+  }
+  out = parsed;
+  return absl::OkStatus();
+}
+
+absl::Status SetMetres(const std::string& key, const std::string& value, double max, double& out) {
+  double parsed = 0;
+  if (!absl::SimpleAtod(value, &parsed) || !(parsed >= 0.0 && parsed <= max)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(key, " is '", value, "'; it must be a distance in metres from 0 to ", max));
   }
   out = parsed;
   return absl::OkStatus();
@@ -68,6 +81,8 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetFraction(key, value, options.objects.join_likeness);
   } else if (key == "object-join-likeness-near") {
     return SetFraction(key, value, options.objects.join_likeness_near);
+  } else if (key == "object-near-distance") {
+    return SetMetres(key, value, kMaxNearDistanceM, options.objects.near_distance_m);
   } else {
     return absl::InvalidArgumentError(absl::StrCat("unknown option '", key, "' (see --help)"));
   }
@@ -121,12 +136,14 @@ options:
                           models of a full cluster); a site goes on with the
                           learner it was learned with                  [graph]
   --object-join-similarity F   the link (learner's edge weight) a new observation
-                          needs to an object's observation to join it         [0]
+                          needs to an object's observation to join it         [0.1]
   --object-merge-similarity F  the link that merges two objects              [0.5]
   --object-join-likeness F     how alike a new observation and an object must be
                           for it to join the object (shared words over the
-                          geometric mean of their sizes)                      [0.35]
-  --object-join-likeness-near F  ...where the object was last or usually seen [0.2]
+                          geometric mean of their sizes)                      [0.2]
+  --object-join-likeness-near F  ...where the object was last or usually seen [0.05]
+  --object-near-distance M  how near (metres) an object's last or usual place a
+                          new observation must be for the lower likeness     [0.75]
   --help                  show this text
 )";
 }

@@ -29,6 +29,7 @@ semap_test(core_test
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
           core/pipeline/site_pipeline_test.cc core/mapping/static_map_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
+          core/perception/footprint_test.cc
           core/localisation/localiser_test.cc core/localisation/scan_matcher_test.cc
           core/description/laser_descriptors_test.cc
           core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc

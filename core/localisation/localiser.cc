@@ -144,6 +144,39 @@ bool Localiser::Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_
 
 Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
                                       const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
+  Remember(odom_from_robot, scan);
+  if (estimate_.localised) {
+    Track(odom_from_robot, scan, field, free_cells, grid);
+  } else {
+    Search(odom_from_robot, field, free_cells);
+  }
+  return estimate_;
+}
+
+Localiser::Estimate Localiser::UpdateMapping(const Pose2& odom_from_robot, const LaserScan& scan,
+                                             const DistanceField& field, const OccupancyGrid* grid) {
+  Remember(odom_from_robot, scan);
+  if (!best_) best_ = Pose2{};
+  if (last_mapping_odom_) {
+    const Pose2 moved = last_mapping_odom_->Inverse() * odom_from_robot;
+    if (moved.translation().norm() < options_.mapping_step_m && std::abs(moved.theta) < options_.mapping_step_rad) {
+      return estimate_;
+    }
+  }
+  last_mapping_odom_ = odom_from_robot;
+  // A step too long for the matcher's basin (a robot sending a frame every metre or two)
+  // lands mostly on ground the map has not seen: the odometry's pose stands.
+  const bool long_step = last_step_.translation().norm() > options_.sampled_step_m ||
+                         std::abs(last_step_.theta) > options_.sampled_step_rad;
+  if (long_step) return estimate_ = {*best_, Score(*best_, scans_.back().endpoints, field), true, false};
+  const double predicted_score = Score(*best_, scans_.back().endpoints, field);
+  const auto [matched, score] = MatchNewest(*best_, odom_from_robot, scan, field, grid, /*may_sample=*/false);
+  if (score >= predicted_score + options_.mapping_min_gain) best_ = matched;
+  estimate_ = {*best_, std::max(score, predicted_score), true, false};
+  return estimate_;
+}
+
+void Localiser::Remember(const Pose2& odom_from_robot, const LaserScan& scan) {
   last_step_ = last_odom_ ? last_odom_->Inverse() * odom_from_robot : Pose2{};
   path_m_ += last_step_.translation().norm();
   turn_rad_ += std::abs(last_step_.theta);
@@ -153,12 +186,6 @@ Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserS
     scans_.pop_front();
   }
   ++updates_;
-  if (estimate_.localised) {
-    Track(odom_from_robot, scan, field, free_cells, grid);
-  } else {
-    Search(odom_from_robot, field, free_cells);
-  }
-  return estimate_;
 }
 
 // Searching: the incumbent (the last tracked pose, when tracking was just lost), the rival
@@ -209,10 +236,10 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
 
 std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot,
                                                 const LaserScan& scan, const DistanceField& field,
-                                                const OccupancyGrid* grid) {
+                                                const OccupancyGrid* grid, bool may_sample) {
   const double step_m = last_step_.translation().norm(), step_rad = std::abs(last_step_.theta);
   Pose2 start = map_from_odom;
-  if (step_m > options_.sampled_step_m || step_rad > options_.sampled_step_rad) {
+  if (may_sample && (step_m > options_.sampled_step_m || step_rad > options_.sampled_step_rad)) {
     // The search widens with how far and how much the robot moved, since odometry errs in
     // proportion; a short window of scans, for older ones carry the odometry's error.
     const std::vector<Eigen::Vector2d> window =

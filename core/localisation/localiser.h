@@ -93,6 +93,21 @@ class Localiser {
     // outside the matcher's basin.
     double sampled_step_m = 0.25;
     double sampled_step_rad = 0.1;
+    // The session that defines the map matches a scan only once the odometry has moved
+    // this far or turned this much since its last match (UpdateMapping): a robot standing
+    // still would otherwise random-walk away from its map a millimetre per frame, and
+    // carry its map along.
+    double mapping_step_m = 0.05;
+    double mapping_step_rad = 0.02;
+    // ...and takes the match only if the scan scores this much better there than where
+    // the odometry puts it: odometry that is exact, or poses already corrected by a SLAM,
+    // must not be moved by a map still half built (its walls end where the robot has not
+    // yet looked). Taking every match walked a SICK's 180 degrees along a plain hall
+    // (semap-eval localisation: 0.44 of the second session placed); 0.02 took almost
+    // none, and 2 degrees per metre of heading drift stayed 2.9 m; 0.002 cut it to 0.9 m
+    // and the house's 2 % noise from 5 to 3 cm. A step longer than sampled_step_m /
+    // sampled_step_rad is not matched: on a map half built it is the odometry's.
+    double mapping_min_gain = 0.002;
     // A tracked pose scoring under lost_score for this many consecutive updates is lost.
     double lost_score = 0.45;
     int lost_updates = 10;
@@ -140,6 +155,15 @@ class Localiser {
   Estimate Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
                   const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid = nullptr);
 
+  // One update of the session that defines the map: its odometry frame is the map frame
+  // at the start, and each scan is matched to the map built so far (`field`, `grid`) from
+  // the odometry's prediction, so that the odometry's drift is not written into the map
+  // (the thesis builds its static map with a SLAM limited to one run, 3.4.2). There is no
+  // search and no jump: where the map does not constrain the pose (an empty map, new
+  // ground, a corridor's length), the odometry's prediction stands.
+  Estimate UpdateMapping(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
+                         const OccupancyGrid* grid = nullptr);
+
   const Estimate& estimate() const { return estimate_; }
 
   // The mean likelihood of `points` (odometry frame) under map_from_odom.
@@ -160,13 +184,16 @@ class Localiser {
                                                       const std::vector<Eigen::Vector2d>& points,
                                                       const DistanceField& field,
                                                       const std::vector<Eigen::Vector2d>& free_cells);
+  // Keeps the scan (odometry frame) and the odometry step since the last update.
+  void Remember(const Pose2& odom_from_robot, const LaserScan& scan);
   // The two modes of Update.
   void Search(const Pose2& odom_from_robot, const DistanceField& field, const std::vector<Eigen::Vector2d>& free_cells);
   void Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
              const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid);
   // Tracking's match of the newest scan, from the odometry's prediction.
+  // `may_sample`: a big odometry step is searched by sampling first.
   std::pair<Pose2, double> MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot, const LaserScan& scan,
-                                       const DistanceField& field, const OccupancyGrid* grid);
+                                       const DistanceField& field, const OccupancyGrid* grid, bool may_sample = true);
   // A random hypothesis that keeps beating the tracked one, moving with the odometry.
   void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
                  const std::vector<Eigen::Vector2d>& free_cells);
@@ -181,6 +208,7 @@ class Localiser {
   };
   std::deque<KeptScan> scans_;
   std::optional<Pose2> last_odom_;
+  std::optional<Pose2> last_mapping_odom_;  // UpdateMapping: the odometry at its last match
   Pose2 last_step_;  // odometry motion between the last two updates, robot frame
   double path_m_ = 0.0;
   double turn_rad_ = 0.0;

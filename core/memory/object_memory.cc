@@ -154,14 +154,13 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
 }
 
 ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const {
-  // Most things stay where they were: an object seen here before needs less likeness
-  // than one that would have to have moved here.
+  // Most things stay where they were: an object seen here before needs far less likeness
+  // than one that would have to have moved here. Among the objects near, the most alike.
   if (seen_at) {
     for (const Match& match : matches) {
+      if (match.likeness < options_.join_likeness_near) break;  // best first
       const LearnedObject* object = Find(match.object);
-      if (object && match.likeness >= options_.join_likeness_near && NearUsualPlace(*object, *seen_at)) {
-        return object->id;
-      }
+      if (object && NearUsualPlace(*object, *seen_at)) return object->id;
     }
   }
   for (const Match& match : matches) {

@@ -27,8 +27,9 @@ namespace semap {
 // both parts stay in the object.
 //
 // The rule every learning step is applied by (objects.proto documents it for clients):
-// - a new observation joins the object it is most like (Recognise: likeness to the whole
-//   object, with a lower bar where the object was last or usually seen); failing that,
+// - a new observation joins, of the objects last or usually seen where it was, the one
+//   it is most like if it is a little alike (most things stay where they were); failing
+//   that, the object it is most like anywhere if it is clearly alike; failing that,
 //   the object of the model the learner linked it to most strongly (if the link is at
 //   least `join_min_similarity`); failing that, it becomes a new object (NEW);
 // - a cluster whose models belong to one object stays in it: an object keeps its id where
@@ -49,13 +50,15 @@ class ObjectMemory {
     std::size_t recent_sightings = 50;  // kept per object for GetObject, newest first
     // Recognition of a new observation against whole objects: the likeness (shared
     // words and word pairs over the geometric mean of the observation's and the object's
-    // sizes, a cosine) needed to join an object anywhere, and the lower likeness that
+    // sizes, a cosine) needed to join an object anywhere, and the far lower likeness that
     // suffices where the object was last seen or usually is (within near_distance_m).
     // Inclusion alone (thesis 6.2) would favour the objects that hold the most words: a
-    // walking person's model holds some of everything. Chosen by measurement
-    // (docs/results.md).
-    double join_likeness = 0.35;
-    double join_likeness_near = 0.2;
+    // walking person's model holds some of everything. Chosen by measurement on the days
+    // scenario (docs/results.md): within 0.75 m of an object's place, a likeness of 0.05
+    // told the same object from another in 30 of 31 cases; far away, laser views of
+    // different objects reach 0.1 to 0.2 about as often as those of the same one.
+    double join_likeness = 0.2;
+    double join_likeness_near = 0.05;
     double near_distance_m = 0.75;
     // Two objects whose models the learner put in one cluster merge when linked at
     // least this strongly; weaker links are often passing (a similarity edge needs only
@@ -63,9 +66,10 @@ class ObjectMemory {
     double merge_min_similarity = 0.5;
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
-    // 0: it always does. Gates of 0.05 to 0.2 made observations far purer and objects
-    // four to seven times as many (docs/results.md).
-    double join_min_similarity = 0.0;
+    // 0: it always does, and a third of the objects then held observations of several
+    // things (the learner links views that share a single word); with 0.1 about one in
+    // twenty observations is in another thing's object (docs/results.md).
+    double join_min_similarity = 0.1;
     std::size_t max_label_length = 128;
   };
 

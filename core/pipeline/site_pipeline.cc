@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/strings/str_cat.h"
@@ -31,22 +32,6 @@ Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& points) {
   Eigen::Vector2d sum = Eigen::Vector2d::Zero();
   for (const Eigen::Vector2d& p : points) sum += p;
   return points.empty() ? sum : Eigen::Vector2d(sum / static_cast<double>(points.size()));
-}
-
-// Where a track's thing was at its last views: the mean of their points.
-Eigen::Vector2d Footprint(const Track& track, int last_views) {
-  Eigen::Vector2d sum = Eigen::Vector2d::Zero();
-  std::size_t n = 0;
-  const std::size_t first = track.views.size() > static_cast<std::size_t>(std::max(1, last_views))
-                                ? track.views.size() - static_cast<std::size_t>(std::max(1, last_views))
-                                : 0;
-  for (std::size_t i = first; i < track.views.size(); ++i) {
-    for (const Eigen::Vector2d& p : track.views[i].detection.points) {
-      sum += p;
-      ++n;
-    }
-  }
-  return n ? Eigen::Vector2d(sum / static_cast<double>(n)) : track.centroid;
 }
 
 }  // namespace
@@ -142,6 +127,11 @@ void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame
   distance_field_.Update(static_map_.grid());
   if (perception.defines_map_frame) {
     result.map_from_robot = frame.odometry;
+    if (options_.match_defining_scans) {
+      const Localiser::Estimate estimate =
+          perception.localiser.UpdateMapping(frame.odometry, frame.scan, distance_field_, &static_map_.grid());
+      result.map_from_robot = estimate.map_from_odom * frame.odometry;
+    }
     result.placement = Placement::kOdometryAsMapFrame;
     result.confidence = 1.0;
     return;
@@ -252,13 +242,16 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   observation.track_id = track.id;
   observation.started_at = track.views.empty() ? track.last_time : track.views.front().time;
   observation.ended_at = track.last_time;
-  const std::vector<ObjectMemory::Match> before = objects_.Recognise(model.graph);
+  // Every object sharing a word: the object memory looks among them for the ones seen
+  // where this track was, however little alike.
+  const std::vector<ObjectMemory::Match> before =
+      objects_.Recognise(model.graph, std::numeric_limits<std::size_t>::max());
   LearnedTrack learned;
   learned.track_id = track.id;
   learned.learned = learner_.Learn(observation);
   ObjectMemory::Where where;
   where.known = !track.views.empty();
-  where.position = Footprint(track, options_.footprint_views);
+  where.position = Footprint(track, distance_field_, options_.footprint);
   where.session_id = session_id;
   where.track_id = track.id;
   where.robot_time = track.last_time;

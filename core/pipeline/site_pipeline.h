@@ -14,6 +14,7 @@
 #include "core/mapping/distance_field.h"
 #include "core/mapping/occupancy_grid.h"
 #include "core/mapping/static_map.h"
+#include "core/perception/footprint.h"
 #include "core/perception/novelty_detector.h"
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
@@ -30,7 +31,8 @@ namespace semap {
 // How a frame was placed in the map frame.
 enum class Placement {
   // The session defined the map frame (it began on an empty map): its odometry frame is
-  // the map frame.
+  // the map frame, and each scan is matched to the map built so far (unless
+  // SitePipeline::Options::match_defining_scans is off), correcting the odometry's drift.
   kOdometryAsMapFrame,
   // The localiser has placed the session's odometry frame in the static map.
   kLocalised,
@@ -94,6 +96,12 @@ class SitePipeline {
     // written, fewer observations end in an object of another thing (semap-eval live,
     // docs/results.md).
     GraphClusterer::Options learner;
+    // The session that defines the map matches each scan to the map built so far before
+    // inserting it (Localiser::UpdateMapping): wheel odometry drifts by a few per cent,
+    // and a map drawn along it doubles its walls and, where they are seen again off by a
+    // few centimetres, erases them (the free lock), so that later sessions see walls as
+    // objects. Off: the odometry is taken as it is (poses already corrected by a SLAM).
+    bool match_defining_scans = true;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     // A laser segment is a detection only if at least this share of its points falls on
     // cells the static map knows as free: the rest is the map's own structure.
@@ -102,9 +110,8 @@ class SitePipeline {
     // it is structure the free lock hid, not free space (OccupancyGrid::ReturnShare).
     double structure_return_share = 0.1;
     ObjectMemory::Options objects;
-    // A sighting's place is the footprint of the track's last views: where the thing was
-    // when the robot stopped seeing it, not smeared along a walking person's path.
-    int footprint_views = 5;
+    // A sighting's place: the footprint of the views since the thing last moved.
+    FootprintOptions footprint;
     int provisional_every_views = 10;  // a live track is recognised this often
     FrameLimits limits;
   };

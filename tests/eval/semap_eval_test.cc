@@ -79,14 +79,16 @@ TEST(SemapEval, ClusteringSimWritesTheEvolutionOfBothLearnersAndLearnsTheObjects
   EXPECT_EQ(JsonNumber(json, "graph_corrupted"), 0) << json;
   EXPECT_LE(JsonNumber(json, "graph_models_kept"), 400) << json;
   EXPECT_EQ(JsonNumber(json, "sequential_models_kept"), 400) << json;  // it never forgets
-  // Two worlds, each learned by all three learners.
+  // Two worlds, each learned by all three learners and by the server's learner with its
+  // object memory over it.
   EXPECT_EQ(JsonNumber(json, "worlds"), 2) << json;
   EXPECT_EQ(JsonNumber(json, "graph_worlds_learned"), 20) << json;
+  EXPECT_GE(JsonNumber(json, "graph_objects_worlds_clusters"), 2) << json;
   std::ifstream worlds(out + "/clustering_sim_worlds.csv");
   std::string line;
   int rows = -1;  // the header
   while (std::getline(worlds, line)) ++rows;
-  EXPECT_EQ(rows, 6);
+  EXPECT_EQ(rows, 8);
 }
 
 TEST(SemapEval, ClusteringComparesTheLearnersOnApproachRunsWithLabelByClusterMatrices) {

@@ -14,6 +14,7 @@
 #include "robot-agent/sim/room_scenario.h"
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/segment_world.h"
+#include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
@@ -194,6 +195,42 @@ TEST(Localiser, ReportsAKidnapAndRelocalises) {
   EXPECT_GT(lost, 0) << "the kidnap went unnoticed";
   EXPECT_EQ(confident_and_wrong, 0);
   EXPECT_GE(right_at_end, 90);
+}
+
+// The session that defines the map, with odometry that drifts (2 degrees of heading per
+// metre and 2 % noise): matching each scan to the map built so far keeps the robot, and
+// so the map, far nearer the truth than the odometry alone (not at it: there is no loop
+// closure, and a match must gain Options::mapping_min_gain to be taken). Five seeds.
+TEST(Localiser, MappingSessionCorrectsTheOdometrysDrift) {
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    sim::ScenarioOptions options = sim::HouseDays(seed, 1);
+    options.laser_rate_hz = 8.0;
+    options.odometry = *sim::OdometryByName("bias");
+    auto runner = *sim::ScenarioRunner::Create(options);
+    StaticMap map{StaticMap::Options{}};
+    DistanceField field{DistanceField::Options{}};
+    Localiser localiser{Localiser::Options{}};
+    double odometry_error = 0.0, mapping_error = 0.0, worst_mapping_error = 0.0;
+    int frames = 0;
+    while (std::optional<sim::SimFrame> f = runner->Next()) {
+      field.Update(map.grid());
+      const Localiser::Estimate e = localiser.UpdateMapping(f->frame.odometry, f->frame.scan, field, &map.grid());
+      const Pose2 placed = e.map_from_odom * f->frame.odometry;
+      map.InsertScan(placed, f->frame.scan);
+      const Eigen::Vector2d truth = f->truth.robot_pose.translation();
+      odometry_error += (f->frame.odometry.translation() - truth).norm();
+      const double error = (placed.translation() - truth).norm();
+      mapping_error += error;
+      worst_mapping_error = std::max(worst_mapping_error, error);
+      ++frames;
+    }
+    ASSERT_GT(frames, 500);
+    odometry_error /= frames;
+    mapping_error /= frames;
+    std::cout << "seed " << seed << ": mean error " << odometry_error << " m by odometry, " << mapping_error
+              << " m matched to the map being built (worst " << worst_mapping_error << " m)\n";
+    EXPECT_LT(mapping_error, 0.5 * odometry_error) << "seed " << seed;
+  }
 }
 
 }  // namespace

@@ -187,7 +187,7 @@ TEST(ObjectMemory, APartTheLearnerSeparatesGetsANewIdUnlessItStillLooksLikeItsOb
   for (const bool still_alike : {false, true}) {
     Memory m;
     const ObjectId o = m.Learn(Words(0, 10)).object;
-    ASSERT_EQ(m.Learn(still_alike ? Words(3, 12) : Words(6, 40)).object, o);
+    ASSERT_EQ(m.Learn(still_alike ? Words(3, 12) : Words(8, 40)).object, o);
     ClusterMemory& memory = m.learner_.mutable_memory();
     ASSERT_EQ(memory.clusters().size(), 1u);
     const std::set<ModelId> members = memory.clusters().begin()->second.members;
