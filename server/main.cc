@@ -60,6 +60,7 @@ int Serve(const ServerOptions& options) {
   registry_options.watch_queue = static_cast<std::size_t>(options.watch_queue);
   registry_options.pipeline.objects = options.objects;
   registry_options.pipeline.learner = options.learner;
+  registry_options.pipeline.match_defining_scans = options.match_defining_scans;
   semap::server::SiteRegistry registry(**db, registry_options);
 
   std::atomic<bool> stopping{false};

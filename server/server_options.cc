@@ -81,6 +81,11 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetFraction(key, value, options.objects.join_likeness);
   } else if (key == "object-join-likeness-near") {
     return SetFraction(key, value, options.objects.join_likeness_near);
+  } else if (key == "match-map-session") {
+    if (value != "on" && value != "off") {
+      return absl::InvalidArgumentError(absl::StrCat("match-map-session is '", value, "'; it must be on or off"));
+    }
+    options.match_defining_scans = value == "on";
   } else if (key == "object-near-distance") {
     return SetMetres(key, value, kMaxNearDistanceM, options.objects.near_distance_m);
   } else {
@@ -144,6 +149,10 @@ options:
   --object-join-likeness-near F  ...where the object was last or usually seen [0.05]
   --object-near-distance M  how near (metres) an object's last or usual place a
                           new observation must be for the lower likeness     [0.75]
+  --match-map-session on|off  the session that defines a site's map matches each
+                          scan to the map built so far, correcting odometry that
+                          drifts; off trusts the poses sent (exact or SLAM-corrected
+                          odometry: on, a corridor's map shrinks)            [off]
   --help                  show this text
 )";
 }

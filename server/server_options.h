@@ -20,6 +20,7 @@ struct ServerOptions {
   int watch_queue = 1024;                   // object events a watcher may fall behind
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
+  bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans
   bool help = false;
 };
 

@@ -155,19 +155,21 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
 
 ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const {
   // Most things stay where they were: an object seen here before needs far less likeness
-  // than one that would have to have moved here. Among the objects near, the most alike.
-  if (seen_at) {
-    for (const Match& match : matches) {
-      if (match.likeness < options_.join_likeness_near) break;  // best first
-      const LearnedObject* object = Find(match.object);
-      if (object && NearUsualPlace(*object, *seen_at)) return object->id;
-    }
-  }
-  for (const Match& match : matches) {
+  // than one that would have to have moved here. But objects are moved into the places
+  // of others: one clearly alike elsewhere beats one only a little alike here.
+  const LearnedObject* near = nullptr;   // the most alike seen here, a little alike
+  const LearnedObject* clear = nullptr;  // the most alike anywhere, clearly alike
+  for (const Match& match : matches) {   // best first
+    if (match.likeness < options_.join_likeness_near) break;
     const LearnedObject* object = Find(match.object);
-    if (object && match.likeness >= options_.join_likeness) return object->id;
+    if (!object) continue;
+    const bool here = seen_at && NearUsualPlace(*object, *seen_at);
+    if (here && match.likeness >= options_.join_likeness) return object->id;
+    if (!clear && match.likeness >= options_.join_likeness) clear = object;
+    if (!near && here) near = object;
   }
-  return 0;
+  if (clear) return clear->id;
+  return near ? near->id : 0;
 }
 
 bool ObjectMemory::NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const {

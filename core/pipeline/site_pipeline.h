@@ -31,8 +31,8 @@ namespace semap {
 // How a frame was placed in the map frame.
 enum class Placement {
   // The session defined the map frame (it began on an empty map): its odometry frame is
-  // the map frame, and each scan is matched to the map built so far (unless
-  // SitePipeline::Options::match_defining_scans is off), correcting the odometry's drift.
+  // the map frame (with SitePipeline::Options::match_defining_scans, each scan is
+  // matched to the map built so far, correcting the odometry's drift).
   kOdometryAsMapFrame,
   // The localiser has placed the session's odometry frame in the static map.
   kLocalised,
@@ -96,12 +96,16 @@ class SitePipeline {
     // written, fewer observations end in an object of another thing (semap-eval live,
     // docs/results.md).
     GraphClusterer::Options learner;
-    // The session that defines the map matches each scan to the map built so far before
-    // inserting it (Localiser::UpdateMapping): wheel odometry drifts by a few per cent,
-    // and a map drawn along it doubles its walls and, where they are seen again off by a
-    // few centimetres, erases them (the free lock), so that later sessions see walls as
-    // objects. Off: the odometry is taken as it is (poses already corrected by a SLAM).
-    bool match_defining_scans = true;
+    // On: the session that defines the map matches each scan to the map built so far
+    // before inserting it (Localiser::UpdateMapping). Wheel odometry drifts, and a map
+    // drawn along it doubles its walls and, where they are seen again a few centimetres
+    // off, erases them (the free lock): in the days scenario (2 % odometry noise) 2 m of
+    // a wall went missing, and later sessions took the gap's far side for objects. But
+    // with exact or SLAM-corrected poses the match on a half-built map does harm: wall
+    // ends pull new ground back, and semap-eval localisation's corridor fell from 0.99
+    // to 0.21 of frames placed, freiburg-079 to 0 (docs/results.md). Off by default, so
+    // the poses sent are trusted; on for robots with plain wheel odometry.
+    bool match_defining_scans = false;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     // A laser segment is a detection only if at least this share of its points falls on
     // cells the static map knows as free: the rest is the map's own structure.

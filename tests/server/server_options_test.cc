@@ -62,6 +62,27 @@ TEST(ServerOptions, ErrorsNameTheFlagOrTheConfigLine) {
             absl::StatusCode::kNotFound);
 }
 
+TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsDocumented) {
+  absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_FALSE(defaults->match_defining_scans);
+  EXPECT_DOUBLE_EQ(defaults->objects.near_distance_m, 0.75);
+  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness, 0.2);
+  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness_near, 0.05);
+  EXPECT_DOUBLE_EQ(defaults->objects.join_min_similarity, 0.1);
+  EXPECT_THAT(ServerUsage(), HasSubstr("[0.75]"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("[0.05]"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("[off]"));
+  absl::StatusOr<ServerOptions> set = ParseServerOptions({"--match-map-session", "on", "--object-near-distance", "1.5"});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_TRUE(set->match_defining_scans);
+  EXPECT_DOUBLE_EQ(set->objects.near_distance_m, 1.5);
+  EXPECT_THAT(std::string(ParseServerOptions({"--match-map-session", "yes"}).status().message()),
+              HasSubstr("must be on or off"));
+  EXPECT_THAT(std::string(ParseServerOptions({"--object-near-distance", "-1"}).status().message()),
+              HasSubstr("a distance in metres from 0 to 5"));
+}
+
 TEST(ServerOptions, HelpIsRecognised) {
   absl::StatusOr<ServerOptions> options = ParseServerOptions({"--db", "x", "--help"});
   ASSERT_TRUE(options.ok());
