@@ -69,6 +69,21 @@ std::vector<std::string> CountsRow(const ClusteringCounts& c) {
   return {absl::StrCat(c.clusters), absl::StrCat(c.correct),    absl::StrCat(c.corrupted), absl::StrCat(c.duplicates),
           absl::StrCat(c.singletons), absl::StrCat(c.learned), absl::StrCat(c.models),    absl::StrCat(c.edges)};
 }
+
+// One learner's row of a world, added to that learner's totals.
+std::vector<std::string> WorldRow(const ClusteringSimulationOptions& world, double shared, const std::string& learner,
+                                  const ClusteringCounts& counts, std::map<std::string, double>& totals) {
+  std::vector<std::string> row = {absl::StrCat(world.seed), absl::StrFormat("%.2f", shared), learner};
+  const std::vector<std::string> rest = CountsRow(counts);
+  row.insert(row.end(), rest.begin(), rest.end());
+  // The thesis's bar (6.4.2): every object learned, in one cluster each, none corrupted.
+  const bool at_bar = counts.clusters == world.objects && counts.corrupted == 0 && counts.learned == world.objects;
+  totals["worlds_at_bar"] += at_bar ? 1 : 0;
+  totals["worlds_clusters"] += counts.clusters;
+  totals["worlds_corrupted"] += counts.corrupted;
+  totals["worlds_learned"] += counts.learned;
+  return row;
+}
 const std::vector<std::string> kCountsHeader = {"clusters", "correct",  "corrupted", "duplicates",
                                                 "singletons", "learned", "models",    "edges"};
 
@@ -149,27 +164,10 @@ ExperimentOutput ClusteringWorlds(const ClusteringSimulationOptions& simulation,
                                         {"graph_consolidating", &consolidating},
                                         {"sequential", &sequential}}) {
       const Run r = Learn(*learner, world.models, static_cast<int>(world.models.size()));
-      std::vector<std::string> row = {absl::StrCat(o.seed), absl::StrFormat("%.2f", shared), name};
-      const std::vector<std::string> rest = CountsRow(r.final);
-      row.insert(row.end(), rest.begin(), rest.end());
-      out.table.rows.push_back(std::move(row));
-      // The thesis's bar (6.4.2): every object learned, in one cluster each, none corrupted.
-      const bool at_bar = r.final.clusters == o.objects && r.final.corrupted == 0 && r.final.learned == o.objects;
-      totals[name]["worlds_at_bar"] += at_bar ? 1 : 0;
-      totals[name]["worlds_clusters"] += r.final.clusters;
-      totals[name]["worlds_corrupted"] += r.final.corrupted;
-      totals[name]["worlds_learned"] += r.final.learned;
+      out.table.rows.push_back(WorldRow(o, shared, name, r.final, totals[name]));
     }
     const ClusteringCounts objects = LearnObjects(learners.literal, learners.objects, world.models);
-    std::vector<std::string> row = {absl::StrCat(o.seed), absl::StrFormat("%.2f", shared), "graph_objects"};
-    const std::vector<std::string> rest = CountsRow(objects);
-    row.insert(row.end(), rest.begin(), rest.end());
-    out.table.rows.push_back(std::move(row));
-    totals["graph_objects"]["worlds_at_bar"] +=
-        objects.clusters == o.objects && objects.corrupted == 0 && objects.learned == o.objects ? 1 : 0;
-    totals["graph_objects"]["worlds_clusters"] += objects.clusters;
-    totals["graph_objects"]["worlds_corrupted"] += objects.corrupted;
-    totals["graph_objects"]["worlds_learned"] += objects.learned;
+    out.table.rows.push_back(WorldRow(o, shared, "graph_objects", objects, totals["graph_objects"]));
   }
   for (const auto& [name, sums] : totals) {
     for (const auto& [what, value] : sums) out.headline[name + "_" + what] = value;

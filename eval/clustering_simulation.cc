@@ -84,8 +84,14 @@ void TrackProvenance(const LearnResult& result, int object, ModelObjects& object
   }
 }
 
-ClusteringCounts CountGroups(const std::vector<const std::set<ModelId>*>& groups, const ModelObjects& object_of) {
+namespace {
+
+// The counts for groups of the memory's models (clusters, or objects).
+ClusteringCounts CountGroups(const std::vector<const std::set<ModelId>*>& groups, const ClusterMemory& memory,
+                             const ModelObjects& object_of) {
   ClusteringCounts counts;
+  counts.models = memory.models().size();
+  counts.edges = memory.EdgeCount();
   std::map<int, int> uncorrupted_per_object;
   std::set<int> learned;
   for (const std::set<ModelId>* members : groups) {
@@ -109,13 +115,12 @@ ClusteringCounts CountGroups(const std::vector<const std::set<ModelId>*>& groups
   return counts;
 }
 
+}  // namespace
+
 ClusteringCounts CountClusters(const ClusterMemory& memory, const ModelObjects& object_of) {
   std::vector<const std::set<ModelId>*> groups;
   for (const auto& [id, cluster] : memory.clusters()) groups.push_back(&cluster.members);
-  ClusteringCounts counts = CountGroups(groups, object_of);
-  counts.models = memory.models().size();
-  counts.edges = memory.EdgeCount();
-  return counts;
+  return CountGroups(groups, memory, object_of);
 }
 
 ClusteringCounts CountObjects(const ObjectMemory& objects, const ClusterMemory& memory, const ModelObjects& object_of) {
@@ -123,10 +128,7 @@ ClusteringCounts CountObjects(const ObjectMemory& objects, const ClusterMemory& 
   for (const auto& [id, object] : objects.objects()) {
     if (object.alive() && !object.models.empty()) groups.push_back(&object.models);
   }
-  ClusteringCounts counts = CountGroups(groups, object_of);
-  counts.models = memory.models().size();
-  counts.edges = memory.EdgeCount();
-  return counts;
+  return CountGroups(groups, memory, object_of);
 }
 
 }  // namespace semap::eval

@@ -164,15 +164,18 @@ Localiser::Estimate Localiser::UpdateMapping(const Pose2& odom_from_robot, const
     }
   }
   last_mapping_odom_ = odom_from_robot;
+  const double predicted_score = Score(*best_, scans_.back().endpoints, field);
+  estimate_ = {*best_, predicted_score, true, false};
   // A step too long for the matcher's basin (a robot sending a frame every metre or two)
   // lands mostly on ground the map has not seen: the odometry's pose stands.
   const bool long_step = last_step_.translation().norm() > options_.sampled_step_m ||
                          std::abs(last_step_.theta) > options_.sampled_step_rad;
-  if (long_step) return estimate_ = {*best_, Score(*best_, scans_.back().endpoints, field), true, false};
-  const double predicted_score = Score(*best_, scans_.back().endpoints, field);
+  if (long_step) return estimate_;
   const auto [matched, score] = MatchNewest(*best_, odom_from_robot, scan, field, grid, /*may_sample=*/false);
-  if (score >= predicted_score + options_.mapping_min_gain) best_ = matched;
-  estimate_ = {*best_, std::max(score, predicted_score), true, false};
+  if (score >= predicted_score + options_.mapping_min_gain) {
+    best_ = matched;
+    estimate_ = {matched, score, true, false};
+  }
   return estimate_;
 }
 

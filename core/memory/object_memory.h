@@ -27,9 +27,10 @@ namespace semap {
 // both parts stay in the object.
 //
 // The rule every learning step is applied by (objects.proto documents it for clients):
-// - a new observation joins, of the objects last or usually seen where it was, the one
-//   it is most like if it is a little alike (most things stay where they were); failing
-//   that, the object it is most like anywhere if it is clearly alike; failing that,
+// - a new observation joins an object seen where it was (last or usually) if clearly
+//   alike; else the object it is most like anywhere if clearly alike (objects are moved
+//   into each other's places); else, of the objects seen where it was, the most alike if
+//   a little alike (most things stay where they were); failing that,
 //   the object of the model the learner linked it to most strongly (if the link is at
 //   least `join_min_similarity`); failing that, it becomes a new object (NEW);
 // - a cluster whose models belong to one object stays in it: an object keeps its id where
@@ -55,7 +56,7 @@ class ObjectMemory {
     // Inclusion alone (thesis 6.2) would favour the objects that hold the most words: a
     // walking person's model holds some of everything. Chosen by measurement on the days
     // scenario (docs/results.md): within 0.75 m of an object's place, a likeness of 0.05
-    // told the same object from another in 30 of 31 cases; far away, laser views of
+    // or more was the same object in 301 of 311 pairs; far away, laser views of
     // different objects reach 0.1 to 0.2 about as often as those of the same one.
     double join_likeness = 0.2;
     double join_likeness_near = 0.05;
