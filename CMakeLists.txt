@@ -34,6 +34,7 @@ find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(OpenSSL REQUIRED)
 
 # The real sensor data of ../shared/data (see its SOURCES.md). A clone elsewhere finds it
 # through $SEMAP_DATA_DIR or the workplace's fixed location; without it the real-data tests

@@ -1,12 +1,16 @@
 #include "client/semap_client.h"
 
 #include <chrono>
+#include <fstream>
+#include <iostream>
+#include <sstream>
 #include <cstdlib>
 #include <mutex>
 #include <thread>
 
 #include <grpcpp/create_channel.h>
 #include <grpcpp/security/credentials.h>
+#include <grpcpp/support/client_interceptor.h>
 
 #include "absl/strings/str_cat.h"
 #include "client/call_status.h"
@@ -21,16 +25,71 @@ void SetDeadline(grpc::ClientContext& context) {
 
 }  // namespace
 
+// Adds the bearer token to every call's metadata: the same on plain TCP (loopback tests)
+// and TLS, where gRPC's own call credentials refuse plain channels.
+class BearerInterceptor final : public grpc::experimental::Interceptor {
+ public:
+  explicit BearerInterceptor(std::string header) : header_(std::move(header)) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->emplace("authorization", header_);
+    }
+    methods->Proceed();
+  }
+
+ private:
+  const std::string header_;
+};
+
+class BearerInterceptorFactory final : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  explicit BearerInterceptorFactory(const std::string& token) : header_(absl::StrCat("Bearer ", token)) {}
+  grpc::experimental::Interceptor* CreateClientInterceptor(grpc::experimental::ClientRpcInfo*) override {
+    return new BearerInterceptor(header_);
+  }
+
+ private:
+  const std::string header_;
+};
+
+ChannelSecurity SecurityFromEnvironment() {
+  ChannelSecurity security;
+  if (const char* token = std::getenv("SEMAP_TOKEN"); token && *token) security.token = token;
+  if (const char* ca = std::getenv("SEMAP_TLS_CA"); ca && *ca) {
+    std::ifstream in(ca, std::ios::binary);
+    std::stringstream pem;
+    pem << in.rdbuf();
+    security.tls_root_pem = pem.str();
+    if (!in || security.tls_root_pem.empty()) {
+      std::cerr << "semap: SEMAP_TLS_CA=" << ca << " cannot be read; TLS connections will fail\n";
+      security.tls_root_pem = "unreadable";  // still TLS, never silently plain TCP
+    }
+  }
+  return security;
+}
+
+std::shared_ptr<grpc::Channel> OpenChannel(const std::string& address, const ChannelSecurity& security) {
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  if (!security.tls_root_pem.empty()) {
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = security.tls_root_pem;
+    credentials = grpc::SslCredentials(ssl);
+  }
+  if (security.token.empty()) return grpc::CreateChannel(address, credentials);
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<BearerInterceptorFactory>(security.token));
+  return grpc::experimental::CreateCustomChannelWithInterceptors(address, credentials, grpc::ChannelArguments(),
+                                                                 std::move(interceptors));
+}
+
 std::string ResolveServerAddress(const std::string& flag) {
   if (!flag.empty()) return flag;
   if (const char* env = std::getenv("SEMAP_SERVER"); env && *env) return env;
   return "127.0.0.1:50051";
 }
 
-SemapClient::SemapClient(const std::string& address)
-    : address_(address),
-      channel_(grpc::CreateChannel(address, grpc::InsecureChannelCredentials())),
-      maps_(v1::Maps::NewStub(channel_)) {}
+SemapClient::SemapClient(const std::string& address, const ChannelSecurity& security)
+    : address_(address), channel_(OpenChannel(address, security)), maps_(v1::Maps::NewStub(channel_)) {}
 
 absl::StatusOr<std::string> SemapClient::Health() {
   auto stub = grpc::health::v1::Health::NewStub(channel_);
@@ -81,13 +140,17 @@ absl::StatusOr<v1::MapInfo> SemapClient::GetMap(const std::string& site_id) {
 absl::StatusOr<v1::StaticMap> SemapClient::GetStaticMap(const std::string& site_id,
                                                         v1::MapFormat format,
                                                         const std::string& image_name, bool draw_objects) {
-  grpc::ClientContext context;
-  SetDeadline(context);
   v1::GetStaticMapRequest request;
   request.set_site_id(site_id);
   request.set_format(format);
   request.set_image_name(image_name);
   request.set_draw_objects(draw_objects);
+  return GetStaticMap(request);
+}
+
+absl::StatusOr<v1::StaticMap> SemapClient::GetStaticMap(const v1::GetStaticMapRequest& request) {
+  grpc::ClientContext context;
+  SetDeadline(context);
   v1::StaticMap response;
   grpc::Status status = maps_->GetStaticMap(&context, request, &response);
   if (!status.ok()) return FromGrpc(status, address_);

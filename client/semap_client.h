@@ -18,11 +18,26 @@ namespace semap::client {
 // The server address: `flag` if given, else $SEMAP_SERVER, else 127.0.0.1:50051.
 std::string ResolveServerAddress(const std::string& flag);
 
+// How to reach a server that protects itself (docs/security.md): TLS with these root
+// certificates (PEM text; empty: plain TCP), and a bearer token sent with every call
+// (empty: none).
+struct ChannelSecurity {
+  std::string tls_root_pem;
+  std::string token;
+};
+// From the environment: $SEMAP_TLS_CA (a PEM file of the CA that signed the server's
+// certificate) and $SEMAP_TOKEN. A CA file that cannot be read is reported on stderr, and
+// calls then fail the TLS handshake.
+ChannelSecurity SecurityFromEnvironment();
+// A channel to `address` with that security.
+std::shared_ptr<grpc::Channel> OpenChannel(const std::string& address, const ChannelSecurity& security);
+
 // A small synchronous client of the v1 API. Calls fail with the server's status, or
 // UNAVAILABLE / DEADLINE_EXCEEDED naming the address when the server cannot be reached.
 class SemapClient {
  public:
-  explicit SemapClient(const std::string& address);
+  explicit SemapClient(const std::string& address) : SemapClient(address, SecurityFromEnvironment()) {}
+  SemapClient(const std::string& address, const ChannelSecurity& security);
 
   const std::string& address() const { return address_; }
   std::shared_ptr<grpc::Channel> channel() const { return channel_; }
@@ -35,6 +50,8 @@ class SemapClient {
   absl::StatusOr<v1::MapInfo> GetMap(const std::string& site_id);
   absl::StatusOr<v1::StaticMap> GetStaticMap(const std::string& site_id, v1::MapFormat format,
                                              const std::string& image_name = "", bool draw_objects = false);
+  // Any request, e.g. one part of a large map (GetStaticMapRequest.region).
+  absl::StatusOr<v1::StaticMap> GetStaticMap(const v1::GetStaticMapRequest& request);
   absl::Status DeleteMap(const std::string& site_id);
 
  private:

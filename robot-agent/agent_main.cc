@@ -118,11 +118,25 @@ struct Common {
   uint64_t max_frames = 0;
 };
 
+// The site exists, or is created. A server with tokens lets only an admin create sites
+// (docs/security.md); an agent's token reads and streams.
+absl::Status EnsureSite(semap::client::SemapClient& client, const std::string& site) {
+  const absl::StatusOr<semap::v1::MapInfo> info = client.GetMap(site);
+  if (info.ok()) return absl::OkStatus();
+  if (!absl::IsNotFound(info.status())) return info.status();
+  const absl::StatusOr<semap::v1::MapInfo> created = client.CreateMap(site, "", 0.0);
+  if (created.ok() || absl::IsAlreadyExists(created.status())) return absl::OkStatus();
+  if (absl::IsPermissionDenied(created.status())) {
+    return absl::PermissionDeniedError(absl::StrCat("site ", site, " does not exist, and this token may not create it: ",
+                                                    "an admin creates it (semap map create ", site, ")"));
+  }
+  return created.status();
+}
+
 int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_t total_frames) {
   semap::client::SemapClient client(semap::client::ResolveServerAddress(common.server));
-  if (auto created = client.CreateMap(common.site, "", 0.0);
-      !created.ok() && !absl::IsAlreadyExists(created.status())) {
-    std::cerr << "semap-agent: cannot create site " << common.site << ": " << created.status() << "\n";
+  if (absl::Status site = EnsureSite(client, common.site); !site.ok()) {
+    std::cerr << "semap-agent: cannot use site " << common.site << ": " << site << "\n";
     return 1;
   }
   double hz = 0.0;

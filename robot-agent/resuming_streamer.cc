@@ -16,7 +16,8 @@ bool IsTransient(const absl::Status& status) {
          absl::IsAborted(status);
 }
 
-// The last sequence of the session the server has stored, once it answers again.
+// The last sequence of the session the server has stored, once it answers again: not
+// the last it accepted, which it may hold in memory only (a store that failed).
 absl::StatusOr<uint64_t> StoredSequence(client::SemapClient& client, const std::string& site_id,
                                         const std::string& session_id, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -25,7 +26,7 @@ absl::StatusOr<uint64_t> StoredSequence(client::SemapClient& client, const std::
     absl::StatusOr<v1::MapInfo> info = client.GetMap(site_id);
     if (info.ok()) {
       for (const v1::SessionInfo& s : info->sessions()) {
-        if (s.session_id() == session_id) return s.last_sequence();
+        if (s.session_id() == session_id) return s.durable_sequence();
       }
       return 0;  // nothing of this session was stored
     }

@@ -1,5 +1,6 @@
 # The gRPC services, per-site session management and the semap-server binary.
 add_library(semap_server_lib STATIC
+  access_policy.cc
   conversions.cc
   object_conversions.cc
   object_event_hub.cc
@@ -10,7 +11,7 @@ add_library(semap_server_lib STATIC
   server_options.cc
 )
 target_include_directories(semap_server_lib PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(semap_server_lib PUBLIC semap_core semap_storage semap_proto gRPC::grpc++)
+target_link_libraries(semap_server_lib PUBLIC semap_core semap_storage semap_proto gRPC::grpc++ OpenSSL::Crypto)
 semap_warnings(semap_server_lib)
 
 add_executable(semap-server main.cc)

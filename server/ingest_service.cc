@@ -5,6 +5,7 @@
 #include <map>
 #include <set>
 
+#include "absl/strings/str_cat.h"
 #include "server/conversions.h"
 
 namespace semap::server {
@@ -115,59 +116,87 @@ v1::PerceptionEvent Acceptance(const IngestResult& result) {
   return event;
 }
 
+// What a stream has fed, and the first failure to store it.
+struct Fed {
+  std::set<std::string> sites;
+  std::set<std::pair<std::string, std::string>> sessions;  // site, session
+  absl::Status storage;
+  void Failed(const absl::Status& status) {
+    if (storage.ok()) storage = status;
+  }
+};
+
 // A stream's end is its sessions' end: their open tracks end and are learned, and the
 // robot, still reading, is told what became of them.
-void EndSessions(SiteRegistry& registry, const std::set<std::pair<std::string, std::string>>& sessions,
-                 grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>& stream) {
-  for (const auto& [site, session] : sessions) {
+void EndSessions(SiteRegistry& registry, Fed& fed, grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>& stream) {
+  for (const auto& [site, session] : fed.sessions) {
     absl::StatusOr<IngestResult> ended = registry.EndSessionTracks(site, session);
     if (!ended.ok()) {
       std::cerr << "semap-server: ending the tracks of session '" << session << "' failed: " << ended.status()
                 << "\n";
       continue;
     }
+    if (!ended->storage.ok()) fed.Failed(ended->storage);
     for (const v1::PerceptionEvent& e : Perceptions(ended->frame, ended->labels)) {
       if (!stream.Write(e)) break;
     }
   }
 }
 
+// A store that failed ends the stream so that the robot keeps what it sent: everything
+// after durable_sequence, to send again once the server can store it.
+grpc::Status StorageFailure(const absl::Status& failure) {
+  return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                      absl::StrCat("semap-server could not store what this stream sent (", failure.message(),
+                                   "); frames after the last FrameAccepted.durable_sequence are not durable: keep "
+                                   "them and resume after durable_sequence"));
+}
+
+// One frame of a stream: converted, ingested, answered.
+std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::SensorFrame& wire, Fed& fed) {
+  std::vector<v1::PerceptionEvent> events;
+  absl::StatusOr<SensorFrame> frame = FromProto(wire);
+  if (!frame.ok()) {
+    registry.CountUnreadableFrame(wire.site_id(), wire.session_id());
+    events.push_back(Rejection(wire.sequence(), frame.status()));
+    return events;
+  }
+  absl::StatusOr<IngestResult> result = registry.Ingest(*frame);
+  if (!result.ok()) {
+    events.push_back(Rejection(wire.sequence(), result.status()));
+    return events;
+  }
+  fed.sites.insert(frame->site_id);
+  fed.sessions.emplace(frame->site_id, frame->session_id);
+  if (!result->storage.ok()) fed.Failed(result->storage);
+  events.push_back(Acceptance(*result));
+  for (v1::PerceptionEvent& e : Perceptions(result->frame, result->labels)) events.push_back(std::move(e));
+  return events;
+}
+
 }  // namespace
 
 grpc::Status IngestService::StreamFrames(
     grpc::ServerContext* context, grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>* stream) {
-  std::set<std::string> sites_fed;
-  std::set<std::pair<std::string, std::string>> sessions_fed;  // site, session
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kIngest); !denied.ok()) return denied;
+  Fed fed;
   v1::SensorFrame wire;
   while (!stopping_ && stream->Read(&wire)) {
-    std::vector<v1::PerceptionEvent> events;
-    absl::StatusOr<SensorFrame> frame = FromProto(wire);
-    if (!frame.ok()) {
-      registry_.CountUnreadableFrame(wire.site_id(), wire.session_id());
-      events.push_back(Rejection(wire.sequence(), frame.status()));
-    } else {
-      absl::StatusOr<IngestResult> result = registry_.Ingest(*frame);
-      if (result.ok()) {
-        sites_fed.insert(frame->site_id);
-        sessions_fed.emplace(frame->site_id, frame->session_id);
-        events.push_back(Acceptance(*result));
-        for (v1::PerceptionEvent& e : Perceptions(result->frame, result->labels)) events.push_back(std::move(e));
-      } else {
-        events.push_back(Rejection(wire.sequence(), result.status()));
-      }
-    }
     bool written = true;
-    for (const v1::PerceptionEvent& event : events) written = written && stream->Write(event);
-    if (!written) break;  // the robot went away
+    for (const v1::PerceptionEvent& event : HandleFrame(registry_, wire, fed)) written = written && stream->Write(event);
+    if (!written) break;           // the robot went away
+    if (!fed.storage.ok()) break;  // the robot must know at once that it has to keep its frames
   }
-  EndSessions(registry_, sessions_fed, *stream);
+  EndSessions(registry_, fed, *stream);
   // What a finished stream sent is stored before the call ends, so a robot that saw its
   // stream close cleanly can rely on it.
-  for (const std::string& site : sites_fed) {
+  for (const std::string& site : fed.sites) {
     if (absl::Status s = registry_.Flush(site); !s.ok()) {
       std::cerr << "semap-server: storing site '" << site << "' at stream end failed: " << s << "\n";
+      fed.Failed(s);
     }
   }
+  if (!fed.storage.ok()) return StorageFailure(fed.storage);
   if (stopping_) {
     return grpc::Status(grpc::StatusCode::UNAVAILABLE,
                         "semap-server is shutting down; reconnect and resume after durable_sequence");

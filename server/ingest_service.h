@@ -4,6 +4,7 @@
 #include <atomic>
 
 #include "semap/v1/ingest.grpc.pb.h"
+#include "server/access_policy.h"
 #include "server/site_registry.h"
 
 namespace semap::server {
@@ -17,8 +18,8 @@ namespace semap::server {
 // strict order, which is the ordering guarantee the pipeline needs.
 class IngestService final : public v1::Ingest::Service {
  public:
-  IngestService(SiteRegistry& registry, const std::atomic<bool>& stopping)
-      : registry_(registry), stopping_(stopping) {}
+  IngestService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth)
+      : registry_(registry), stopping_(stopping), auth_(auth) {}
 
   grpc::Status StreamFrames(
       grpc::ServerContext* context,
@@ -27,6 +28,7 @@ class IngestService final : public v1::Ingest::Service {
  private:
   SiteRegistry& registry_;
   const std::atomic<bool>& stopping_;
+  const CallAuthoriser& auth_;
 };
 
 }  // namespace semap::server

@@ -9,13 +9,18 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/server.h>
+#include <grpcpp/security/server_credentials.h>
 #include <grpcpp/server_builder.h>
 
+#include "absl/strings/str_cat.h"
+
+#include "server/access_policy.h"
 #include "server/ingest_service.h"
 #include "server/maps_service.h"
 #include "server/objects_service.h"
@@ -48,31 +53,72 @@ bool WriteReadyFile(const std::string& path, const std::string& address) {
   return !error;
 }
 
-int Serve(const ServerOptions& options) {
-  absl::StatusOr<std::unique_ptr<semap::storage::Database>> db =
-      semap::storage::Database::Open(options.db_path);
-  if (!db.ok()) {
-    std::cerr << "semap-server: cannot use database " << options.db_path << ": " << db.status() << "\n";
-    return 2;
+absl::StatusOr<std::string> ReadPem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat(path, " cannot be read"));
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// TLS when a certificate and key are given; plain TCP otherwise.
+absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& options) {
+  if (options.tls_cert.empty()) return grpc::InsecureServerCredentials();
+  absl::StatusOr<std::string> cert = ReadPem(options.tls_cert), key = ReadPem(options.tls_key);
+  if (!cert.ok()) return cert.status();
+  if (!key.ok()) return key.status();
+  grpc::SslServerCredentialsOptions ssl;
+  ssl.pem_key_cert_pairs.push_back({*key, *cert});
+  return grpc::SslServerCredentials(ssl);
+}
+
+// Beyond loopback anyone on the network can reach the port: without TLS and tokens that
+// needs saying so.
+absl::Status CheckExposure(const ServerOptions& options, const semap::server::CallAuthoriser& auth) {
+  if (semap::server::IsLoopback(options.listen)) return absl::OkStatus();
+  const bool protected_ = !options.tls_cert.empty() && auth.enabled();
+  if (protected_) return absl::OkStatus();
+  if (!options.allow_insecure_remote) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "listening on ", options.listen, " (beyond loopback) needs --tls-cert, --tls-key and --tokens; "
+        "--allow-insecure-remote on serves it unprotected"));
   }
+  std::cerr << "semap-server: WARNING: serving " << options.listen << " beyond loopback without "
+            << (options.tls_cert.empty() ? "TLS" : "tokens") << ": anyone who reaches the port can "
+            << (auth.enabled() ? "read the traffic" : "change or delete every map") << "\n";
+  return absl::OkStatus();
+}
+
+absl::StatusOr<semap::server::CallAuthoriser> Authoriser(const ServerOptions& options) {
+  if (options.tokens_file.empty()) return semap::server::CallAuthoriser();
+  return semap::server::CallAuthoriser::FromFile(options.tokens_file);
+}
+
+semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& options) {
   semap::server::SiteRegistry::Options registry_options;
   registry_options.flush_every_frames = options.flush_every_frames;
   registry_options.watch_queue = static_cast<std::size_t>(options.watch_queue);
   registry_options.pipeline.objects = options.objects;
   registry_options.pipeline.learner = options.learner;
   registry_options.pipeline.match_defining_scans = options.match_defining_scans;
-  semap::server::SiteRegistry registry(**db, registry_options);
+  registry_options.pipeline.static_map.max_side_m = options.max_map_side_m;
+  registry_options.pipeline.static_map.mapping_range_m = options.mapping_range_m;
+  return registry_options;
+}
 
+// Serves until SIGINT or SIGTERM; 2 if it cannot start.
+int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
+        const std::shared_ptr<grpc::ServerCredentials>& credentials, semap::server::SiteRegistry& registry) {
   std::atomic<bool> stopping{false};
-  semap::server::IngestService ingest(registry, stopping);
-  semap::server::MapsService maps(registry);
-  semap::server::ObjectsService objects(registry, stopping);
+  semap::server::IngestService ingest(registry, stopping, auth);
+  semap::server::MapsService maps(registry, {options.max_map_cells}, auth);
+  semap::server::ObjectsService objects(registry, stopping, auth);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort(options.listen, credentials, &port);
   builder.SetMaxReceiveMessageSize(options.max_message_mb * 1024 * 1024);
   builder.RegisterService(&ingest);
   builder.RegisterService(&maps);
@@ -83,7 +129,8 @@ int Serve(const ServerOptions& options) {
     return 2;
   }
   const std::string address = BoundAddress(options.listen, port);
-  std::cout << "semap-server: listening on " << address << ", database " << options.db_path << std::endl;
+  std::cout << "semap-server: listening on " << address << (options.tls_cert.empty() ? "" : " (TLS)")
+            << (auth.enabled() ? ", tokens required" : "") << ", database " << options.db_path << std::endl;
   if (!options.ready_file.empty() && !WriteReadyFile(options.ready_file, address)) {
     std::cerr << "semap-server: cannot write ready file " << options.ready_file << "\n";
     server->Shutdown();
@@ -114,6 +161,27 @@ int Serve(const ServerOptions& options) {
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(options.shutdown_grace_ms));
   server->Wait();
   idle_sweeper.join();
+  return 0;
+}
+
+
+int Serve(const ServerOptions& options) {
+  absl::StatusOr<semap::server::CallAuthoriser> auth = Authoriser(options);
+  absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options);
+  absl::Status security = !auth.ok() ? auth.status() : !credentials.ok() ? credentials.status() : CheckExposure(options, *auth);
+  if (!security.ok()) {
+    std::cerr << "semap-server: " << security.message() << "\n";
+    return 2;
+  }
+  absl::StatusOr<std::unique_ptr<semap::storage::Database>> db =
+      semap::storage::Database::Open(options.db_path);
+  if (!db.ok()) {
+    std::cerr << "semap-server: cannot use database " << options.db_path << ": " << db.status() << "\n";
+    return 2;
+  }
+  semap::server::SiteRegistry registry(**db, RegistryOptions(options));
+  const int served = Run(options, *auth, *credentials, registry);
+  if (served != 0) return served;
   int exit_code = 0;
   if (absl::Status flushed = registry.FlushAll(); !flushed.ok()) {
     std::cerr << "semap-server: storing the last changes failed: " << flushed << "\n";

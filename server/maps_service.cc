@@ -1,5 +1,7 @@
 #include "server/maps_service.h"
 
+#include <cmath>
+#include <map>
 #include <optional>
 
 #include "absl/strings/str_cat.h"
@@ -11,6 +13,8 @@ namespace semap::server {
 
 absl::Status MapsService::DescribeSite(const std::string& site_id, v1::MapInfo* info) {
   if (absl::Status valid = ValidateSiteId(site_id); !valid.ok()) return valid;
+  absl::StatusOr<std::map<std::string, uint64_t>> durable = registry_.DurableSequences(site_id);
+  if (!durable.ok()) return durable.status();
   return registry_.ReadSite(site_id, [&](const storage::SiteRecord& record, const SitePipeline& pipeline) {
     info->set_site_id(record.site_id);
     info->set_display_name(record.display_name);
@@ -25,21 +29,27 @@ absl::Status MapsService::DescribeSite(const std::string& site_id, v1::MapInfo* 
       info->mutable_origin()->set_y(origin.y());
     }
     info->set_known_cells(grid.ObservedCellCount());
-    for (const auto& [id, session] : pipeline.sessions()) *info->add_sessions() = ToProto(session);
+    for (const auto& [id, session] : pipeline.sessions()) {
+      v1::SessionInfo* out = info->add_sessions();
+      *out = ToProto(session);
+      if (auto stored = durable->find(id); stored != durable->end()) out->set_durable_sequence(stored->second);
+    }
     return absl::OkStatus();
   });
 }
 
-grpc::Status MapsService::CreateMap(grpc::ServerContext*, const v1::CreateMapRequest* request,
+grpc::Status MapsService::CreateMap(grpc::ServerContext* context, const v1::CreateMapRequest* request,
                                     v1::MapInfo* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kAdmin); !denied.ok()) return denied;
   absl::StatusOr<storage::SiteRecord> created =
       registry_.CreateSite(request->site_id(), request->display_name(), request->resolution());
   if (!created.ok()) return ToGrpcStatus(created.status());
   return ToGrpcStatus(DescribeSite(request->site_id(), response));
 }
 
-grpc::Status MapsService::ListMaps(grpc::ServerContext*, const v1::ListMapsRequest*,
+grpc::Status MapsService::ListMaps(grpc::ServerContext* context, const v1::ListMapsRequest*,
                                    v1::ListMapsResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   absl::StatusOr<std::vector<storage::SiteRecord>> sites = registry_.ListSites();
   if (!sites.ok()) return ToGrpcStatus(sites.status());
   for (const storage::SiteRecord& site : *sites) {
@@ -50,8 +60,9 @@ grpc::Status MapsService::ListMaps(grpc::ServerContext*, const v1::ListMapsReque
   return grpc::Status::OK;
 }
 
-grpc::Status MapsService::GetMap(grpc::ServerContext*, const v1::GetMapRequest* request,
+grpc::Status MapsService::GetMap(grpc::ServerContext* context, const v1::GetMapRequest* request,
                                  v1::MapInfo* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   return ToGrpcStatus(DescribeSite(request->site_id(), response));
 }
 
@@ -68,10 +79,56 @@ std::vector<MapMark> ObjectMarks(const ObjectMemory& objects) {
   return marks;
 }
 
+// Far beyond any map (StaticMap::Options::max_side_m), and small enough for cell indices.
+constexpr double kMaxRegionCoordinateM = 1.0e6;
+
+absl::StatusOr<CellBounds> RegionCells(const v1::Region& region, const OccupancyGrid& grid) {
+  for (auto [name, v] : {std::pair{"region.min.x", region.min().x()}, {"region.min.y", region.min().y()},
+                         {"region.max.x", region.max().x()}, {"region.max.y", region.max().y()}}) {
+    if (!std::isfinite(v) || std::abs(v) > kMaxRegionCoordinateM) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(name, " is ", v, "; it must be finite and at most ", kMaxRegionCoordinateM, " m in magnitude"));
+    }
+  }
+  if (!(region.min().x() < region.max().x() && region.min().y() < region.max().y())) {
+    return absl::InvalidArgumentError("region.min must be below region.max along both x and y");
+  }
+  const CellIndex min = grid.CellOf({region.min().x(), region.min().y()});
+  const CellIndex max = grid.CellOf({region.max().x(), region.max().y()});
+  return CellBounds{min, max};
+}
+
 }  // namespace
 
-grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStaticMapRequest* request,
+absl::StatusOr<std::optional<CellBounds>> MapsService::RequestedWindow(const v1::GetStaticMapRequest& request,
+                                                                      const OccupancyGrid& grid) const {
+  std::optional<CellBounds> window;
+  if (request.has_region()) {
+    absl::StatusOr<CellBounds> cells = RegionCells(request.region(), grid);
+    if (!cells.ok()) return cells.status();
+    window = *cells;
+  }
+  const std::optional<CellBounds> bounds = RasterBounds(grid, window);
+  if (!bounds) {
+    if (!grid.ObservedBounds()) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("site '", request.site_id(), "' has no mapped cells yet; stream frames to it first"));
+    }
+    return absl::OutOfRangeError(absl::StrCat("no mapped cell of site '", request.site_id(), "' lies in the region"));
+  }
+  const uint64_t scale = request.format() == v1::MAP_FORMAT_PNG && request.draw_objects() ? kMarkedMapScale : 1;
+  const uint64_t cells = static_cast<uint64_t>(bounds->width()) * bounds->height() * scale * scale;
+  if (cells > options_.max_response_cells) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "the map asked for is ", bounds->width(), " x ", bounds->height(), " cells", scale > 1 ? " drawn twice as large" : "",
+        " and an answer holds at most ", options_.max_response_cells, " cells; ask for a part with region"));
+  }
+  return bounds;
+}
+
+grpc::Status MapsService::GetStaticMap(grpc::ServerContext* context, const v1::GetStaticMapRequest* request,
                                        v1::StaticMap* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status valid = ValidateSiteId(request->site_id()); !valid.ok()) return ToGrpcStatus(valid);
   const v1::MapFormat format =
       request->format() == v1::MAP_FORMAT_UNSPECIFIED ? v1::MAP_FORMAT_PGM_YAML : request->format();
@@ -83,15 +140,13 @@ grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStatic
   std::vector<MapMark> marks;
   absl::Status read = registry_.ReadSite(request->site_id(), [&](const storage::SiteRecord&,
                                                                  const SitePipeline& pipeline) {
-    raster = Rasterise(pipeline.grid());
+    absl::StatusOr<std::optional<CellBounds>> window = RequestedWindow(*request, pipeline.grid());
+    if (!window.ok()) return window.status();
+    raster = Rasterise(pipeline.grid(), *window);
     if (request->draw_objects()) marks = ObjectMarks(pipeline.objects());
     return absl::OkStatus();
   });
   if (!read.ok()) return ToGrpcStatus(read);
-  if (!raster) {
-    return ToGrpcStatus(absl::FailedPreconditionError(
-        absl::StrCat("site '", request->site_id(), "' has no mapped cells yet; stream frames to it first")));
-  }
   response->set_format(format);
   response->set_resolution(raster->resolution);
   response->set_width(static_cast<uint32_t>(raster->width));
@@ -100,7 +155,7 @@ grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStatic
   response->mutable_origin()->set_y(raster->origin.y());
   absl::StatusOr<std::vector<uint8_t>> bytes;
   switch (format) {
-    case v1::MAP_FORMAT_PNG: bytes = request->draw_objects() ? EncodeMarkedPng(*raster, marks) : EncodePng(*raster); break;
+    case v1::MAP_FORMAT_PNG: bytes = request->draw_objects() ? EncodeMarkedPng(*raster, marks, kMarkedMapScale) : EncodePng(*raster); break;
     case v1::MAP_FORMAT_RAW:
       bytes = std::vector<uint8_t>(raster->cells.begin(), raster->cells.end());
       break;
@@ -119,8 +174,9 @@ grpc::Status MapsService::GetStaticMap(grpc::ServerContext*, const v1::GetStatic
   return grpc::Status::OK;
 }
 
-grpc::Status MapsService::DeleteMap(grpc::ServerContext*, const v1::DeleteMapRequest* request,
+grpc::Status MapsService::DeleteMap(grpc::ServerContext* context, const v1::DeleteMapRequest* request,
                                     v1::DeleteMapResponse*) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kAdmin); !denied.ok()) return denied;
   if (absl::Status valid = ValidateSiteId(request->site_id()); !valid.ok()) return ToGrpcStatus(valid);
   return ToGrpcStatus(registry_.DeleteSite(request->site_id()));
 }

@@ -2,6 +2,7 @@
 #define SEMAP_SERVER_MAPS_SERVICE_H_
 
 #include "semap/v1/maps.grpc.pb.h"
+#include "server/access_policy.h"
 #include "server/site_registry.h"
 
 namespace semap::server {
@@ -9,7 +10,13 @@ namespace semap::server {
 // Maps: thin handlers over the site registry.
 class MapsService final : public v1::Maps::Service {
  public:
-  explicit MapsService(SiteRegistry& registry) : registry_(registry) {}
+  struct Options {
+    // The most cells (pixels, for a drawn PNG) one GetStaticMap answer holds; a larger
+    // map is read by regions. 4096 x 4096: 200 x 200 m at 5 cm, 16 MB raw.
+    uint64_t max_response_cells = 4096ull * 4096ull;
+  };
+  MapsService(SiteRegistry& registry, const Options& options, const CallAuthoriser& auth)
+      : registry_(registry), options_(options), auth_(auth) {}
 
   grpc::Status CreateMap(grpc::ServerContext*, const v1::CreateMapRequest* request,
                          v1::MapInfo* response) override;
@@ -24,8 +31,13 @@ class MapsService final : public v1::Maps::Service {
 
  private:
   absl::Status DescribeSite(const std::string& site_id, v1::MapInfo* info);
+  // The part of the site's map a request asks for, within the response limit.
+  absl::StatusOr<std::optional<CellBounds>> RequestedWindow(const v1::GetStaticMapRequest& request,
+                                                           const OccupancyGrid& grid) const;
 
   SiteRegistry& registry_;
+  const Options options_;
+  const CallAuthoriser& auth_;
 };
 
 }  // namespace semap::server

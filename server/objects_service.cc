@@ -72,8 +72,9 @@ absl::Status UnknownObject(const std::string& site_id, ObjectId id) {
 
 }  // namespace
 
-grpc::Status ObjectsService::ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
+grpc::Status ObjectsService::ListObjects(grpc::ServerContext* context, const v1::ListObjectsRequest* request,
                                          v1::ListObjectsResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   absl::StatusOr<ObjectFilter> filter = FilterOf(*request);
   if (!filter.ok()) return ToGrpcStatus(filter.status());
@@ -89,8 +90,9 @@ grpc::Status ObjectsService::ListObjects(grpc::ServerContext*, const v1::ListObj
   }));
 }
 
-grpc::Status ObjectsService::GetObject(grpc::ServerContext*, const v1::GetObjectRequest* request,
+grpc::Status ObjectsService::GetObject(grpc::ServerContext* context, const v1::GetObjectRequest* request,
                                        v1::ObjectDetail* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   if (request->object_id() == 0) return ToGrpcStatus(absl::InvalidArgumentError("object_id must be set"));
   return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
@@ -106,8 +108,9 @@ grpc::Status ObjectsService::GetObject(grpc::ServerContext*, const v1::GetObject
   }));
 }
 
-grpc::Status ObjectsService::WhereIs(grpc::ServerContext*, const v1::WhereIsRequest* request,
+grpc::Status ObjectsService::WhereIs(grpc::ServerContext* context, const v1::WhereIsRequest* request,
                                      v1::WhereIsResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   if (request->target_case() == v1::WhereIsRequest::TARGET_NOT_SET) {
     return ToGrpcStatus(absl::InvalidArgumentError("say what to find: label or object_id"));
@@ -138,8 +141,9 @@ grpc::Status ObjectsService::WhereIs(grpc::ServerContext*, const v1::WhereIsRequ
   }));
 }
 
-grpc::Status ObjectsService::ObjectsNear(grpc::ServerContext*, const v1::ObjectsNearRequest* request,
+grpc::Status ObjectsService::ObjectsNear(grpc::ServerContext* context, const v1::ObjectsNearRequest* request,
                                          v1::ListObjectsResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   if (absl::Status s = CheckPoint("point", request->point()); !s.ok()) return ToGrpcStatus(s);
   if (!(request->radius() > 0 && request->radius() <= kMaxRadiusM)) {
@@ -157,8 +161,9 @@ grpc::Status ObjectsService::ObjectsNear(grpc::ServerContext*, const v1::Objects
   }));
 }
 
-grpc::Status ObjectsService::LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest* request,
+grpc::Status ObjectsService::LabelObject(grpc::ServerContext* context, const v1::LabelObjectRequest* request,
                                          v1::ObjectSummary* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kName); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   if (request->object_id() == 0) return ToGrpcStatus(absl::InvalidArgumentError("object_id must be set"));
   absl::StatusOr<LearnedObject> object = registry_.LabelObject(request->site_id(), request->object_id(), request->label());
@@ -169,6 +174,7 @@ grpc::Status ObjectsService::LabelObject(grpc::ServerContext*, const v1::LabelOb
 
 grpc::Status ObjectsService::WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,
                                          grpc::ServerWriter<v1::ObjectEvent>* writer) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
   // Loads the site, so an unknown one is NOT_FOUND before anything is watched.
   if (absl::Status s = registry_.ReadSite(request->site_id(), [](const auto&, const auto&) { return absl::OkStatus(); });

@@ -4,6 +4,7 @@
 #include <atomic>
 
 #include "semap/v1/objects.grpc.pb.h"
+#include "server/access_policy.h"
 #include "server/site_registry.h"
 
 namespace semap::server {
@@ -13,8 +14,8 @@ namespace semap::server {
 // are NOT_FOUND.
 class ObjectsService final : public v1::Objects::Service {
  public:
-  ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping)
-      : registry_(registry), stopping_(stopping) {}
+  ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth)
+      : registry_(registry), stopping_(stopping), auth_(auth) {}
 
   grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
                            v1::ListObjectsResponse* response) override;
@@ -32,6 +33,7 @@ class ObjectsService final : public v1::Objects::Service {
  private:
   SiteRegistry& registry_;
   const std::atomic<bool>& stopping_;
+  const CallAuthoriser& auth_;
 };
 
 }  // namespace semap::server

@@ -14,6 +14,15 @@ namespace {
 
 // Farther than this, "where an object was seen" would be most of a room.
 constexpr double kMaxNearDistanceM = 5.0;
+// A map side beyond this would need a distance field of tens of gigabytes.
+constexpr double kMaxMapSideM = 2000.0;
+// A map smaller than a room, or a laser that maps less than a metre, is a typo.
+constexpr double kMinMapSideM = 10.0;
+constexpr double kMinMappingRangeM = 1.0;
+// No laser reaches further.
+constexpr double kMaxMappingRangeM = 1000.0;
+// 64 Mi cells: an answer of 64 MB raw, about what gRPC can carry.
+constexpr int kMaxMapCellsLimit = 64 << 20;
 
 absl::Status SetInt(const std::string& key, const std::string& value, int min, int max, int& out) {
   int parsed = 0;
@@ -35,11 +44,12 @@ absl::Status SetFraction(const std::string& key, const std::string& value, doubl
   return absl::OkStatus();
 }
 
-absl::Status SetMetres(const std::string& key, const std::string& value, double max, double& out) {
+absl::Status SetMetres(const std::string& key, const std::string& value, double max, double& out,
+                       double min = 0.0) {
   double parsed = 0;
-  if (!absl::SimpleAtod(value, &parsed) || !(parsed >= 0.0 && parsed <= max)) {
+  if (!absl::SimpleAtod(value, &parsed) || !(parsed >= min && parsed <= max)) {
     return absl::InvalidArgumentError(
-        absl::StrCat(key, " is '", value, "'; it must be a distance in metres from 0 to ", max));
+        absl::StrCat(key, " is '", value, "'; it must be a distance in metres from ", min, " to ", max));
   }
   out = parsed;
   return absl::OkStatus();
@@ -88,6 +98,25 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     options.match_defining_scans = value == "on";
   } else if (key == "object-near-distance") {
     return SetMetres(key, value, kMaxNearDistanceM, options.objects.near_distance_m);
+  } else if (key == "tls-cert") {
+    options.tls_cert = value;
+  } else if (key == "tls-key") {
+    options.tls_key = value;
+  } else if (key == "tokens") {
+    options.tokens_file = value;
+  } else if (key == "allow-insecure-remote") {
+    if (value != "on" && value != "off") {
+      return absl::InvalidArgumentError(absl::StrCat("allow-insecure-remote is '", value, "'; it must be on or off"));
+    }
+    options.allow_insecure_remote = value == "on";
+  } else if (key == "max-map-side") {
+    return SetMetres(key, value, kMaxMapSideM, options.max_map_side_m, kMinMapSideM);
+  } else if (key == "mapping-range") {
+    return SetMetres(key, value, kMaxMappingRangeM, options.mapping_range_m, kMinMappingRangeM);
+  } else if (key == "max-map-cells") {
+    int cells = 0;
+    if (absl::Status s = SetInt(key, value, 1, kMaxMapCellsLimit, cells); !s.ok()) return s;
+    options.max_map_cells = static_cast<uint64_t>(cells);
   } else {
     return absl::InvalidArgumentError(absl::StrCat("unknown option '", key, "' (see --help)"));
   }
@@ -153,8 +182,27 @@ options:
                           scan to the map built so far, correcting odometry that
                           drifts; off trusts the poses sent (exact or SLAM-corrected
                           odometry: on, a corridor's map shrinks)            [off]
+  --max-map-side M        a site's map spans at most M metres along x and y;
+                          frames that would grow it further are rejected
+                          (OUT_OF_RANGE)                                    [500]
+  --mapping-range M       beams are mapped up to M metres; longer ones read
+                          as no return                                      [100]
+  --max-map-cells N       the most cells (pixels) a GetStaticMap answer holds;
+                          larger maps are read by region     [16777216]
+  --tls-cert PEM          serve TLS with this certificate (chain) ...
+  --tls-key PEM           ... and this private key; both or neither
+  --tokens FILE           per-call bearer tokens, "ROLE TOKEN" lines with ROLE
+                          agent, planner, user or admin (docs/security.md);
+                          none: every call is allowed
+  --allow-insecure-remote on|off  listen beyond loopback without TLS and tokens
+                          (refused otherwise; warned about)          [off]
   --help                  show this text
 )";
+}
+
+bool IsLoopback(const std::string& listen) {
+  const std::string host = listen.substr(0, listen.rfind(':'));
+  return host == "localhost" || host == "[::1]" || host == "::1" || host.rfind("127.", 0) == 0;
 }
 
 absl::StatusOr<ServerOptions> ParseServerOptions(const std::vector<std::string>& args) {
@@ -192,6 +240,9 @@ absl::StatusOr<ServerOptions> ParseServerOptions(const std::vector<std::string>&
     if (absl::Status s = Apply(key, value, options); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("--", s.message()));
     }
+  }
+  if (options.tls_cert.empty() != options.tls_key.empty()) {
+    return absl::InvalidArgumentError("--tls-cert and --tls-key go together: give both or neither");
   }
   return options;
 }

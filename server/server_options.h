@@ -6,7 +6,9 @@
 
 #include "absl/status/statusor.h"
 #include "core/learning/graph_clusterer.h"
+#include "core/mapping/static_map.h"
 #include "core/memory/object_memory.h"
+#include "server/maps_service.h"
 
 namespace semap::server {
 
@@ -21,8 +23,21 @@ struct ServerOptions {
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
   bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans
+  double max_map_side_m = StaticMap::Options{}.max_side_m;
+  double mapping_range_m = StaticMap::Options{}.mapping_range_m;
+  uint64_t max_map_cells = MapsService::Options{}.max_response_cells;
+  // Security (docs/security.md). TLS when both are set: PEM files.
+  std::string tls_cert;
+  std::string tls_key;
+  std::string tokens_file;                  // "ROLE TOKEN" lines; none: every call allowed
+  // A listen address other than loopback without TLS and tokens is refused unless this
+  // is set (and then warned about).
+  bool allow_insecure_remote = false;
   bool help = false;
 };
+
+// Whether `listen` (host:port) only accepts connections from this machine.
+bool IsLoopback(const std::string& listen);
 
 // The usage text `--help` prints.
 std::string ServerUsage();

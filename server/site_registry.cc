@@ -50,14 +50,18 @@ absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& 
 }
 
 absl::Status SiteRegistry::DeleteSite(const std::string& site_id) {
-  std::lock_guard<std::mutex> registry_lock(mutex_);
-  auto it = loaded_.find(site_id);
-  if (it == loaded_.end()) return sites_repo_.Delete(site_id);
-  std::shared_ptr<Site> site = it->second;
+  std::shared_ptr<Site> site;
+  {
+    std::lock_guard<std::mutex> registry_lock(mutex_);
+    auto it = loaded_.find(site_id);
+    if (it == loaded_.end()) return sites_repo_.Delete(site_id);
+    site = it->second;
+  }
   std::lock_guard<std::mutex> site_lock(site->mutex);
   if (absl::Status removed = sites_repo_.Delete(site_id); !removed.ok()) return removed;
   site->deleted = true;  // streams still holding it now get NOT_FOUND
-  loaded_.erase(it);
+  std::lock_guard<std::mutex> registry_lock(mutex_);
+  if (auto it = loaded_.find(site_id); it != loaded_.end() && it->second == site) loaded_.erase(it);
   return absl::OkStatus();
 }
 
@@ -66,28 +70,59 @@ absl::StatusOr<std::vector<storage::SiteRecord>> SiteRegistry::ListSites() {
 }
 
 absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std::string& site_id) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (auto it = loaded_.find(site_id); it != loaded_.end()) return it->second;
-  absl::StatusOr<storage::SiteRecord> record = sites_repo_.Get(site_id);
+  std::shared_ptr<Site> site;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto [it, fresh] = loaded_.try_emplace(site_id);
+    if (fresh) it->second = std::make_shared<Site>(site_id);
+    site = it->second;
+  }
+  std::lock_guard<std::mutex> lock(site->mutex);
+  if (site->pipeline || site->deleted) return site;
+  if (!site->load_error.ok() && UnixNow() - site->load_failed_at < options_.load_retry_s) return site->load_error;
+  absl::Status loaded = LoadLocked(*site);
+  if (loaded.ok()) return site;
+  if (absl::IsNotFound(loaded)) {
+    // Unknown ids leave nothing behind: a client cannot fill the registry with them.
+    std::lock_guard<std::mutex> registry_lock(mutex_);
+    if (auto it = loaded_.find(site_id); it != loaded_.end() && it->second == site) loaded_.erase(it);
+  } else {
+    std::cerr << "semap-server: loading site '" << site_id << "' failed (retried in " << options_.load_retry_s
+              << " s): " << loaded << "\n";
+    site->load_error = loaded;
+    site->load_failed_at = UnixNow();
+  }
+  return loaded;
+}
+
+absl::Status SiteRegistry::LoadLocked(Site& site) {
+  absl::StatusOr<storage::SiteRecord> record = sites_repo_.Get(site.site_id);
   if (!record.ok()) {
     if (absl::IsNotFound(record.status())) {
-      return absl::NotFoundError(absl::StrCat("site '", site_id,
-                                              "' does not exist; create it with Maps.CreateMap"));
+      return absl::NotFoundError(
+          absl::StrCat("site '", site.site_id, "' does not exist; create it with Maps.CreateMap"));
     }
     return record.status();
   }
-  auto site = std::make_shared<Site>(*record);
   absl::StatusOr<std::unique_ptr<SitePipeline>> pipeline = LoadPipeline(*record);
   if (!pipeline.ok()) return pipeline.status();
-  site->pipeline = std::move(*pipeline);
-  absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site_id);
+  absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site.site_id);
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
-    site->pipeline->RestoreSession(session);
-    site->durable[session.session_id] = session.last_sequence;
+    (*pipeline)->RestoreSession(session);
+    site.durable[session.session_id] = session.last_sequence;
   }
-  loaded_.emplace(site_id, site);
-  return site;
+  site.record = *record;
+  site.pipeline = std::move(*pipeline);
+  site.load_error = absl::OkStatus();
+  return absl::OkStatus();
+}
+
+std::vector<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::LoadedSites() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::shared_ptr<Site>> sites;
+  for (const auto& [id, site] : loaded_) sites.push_back(site);
+  return sites;
 }
 
 absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const storage::SiteRecord& record) {
@@ -141,15 +176,16 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   // that what is durable stays consistent (thesis 6.3.3 learning is not idempotent).
   if (!frame.learned.empty()) site.learner_dirty = true;
   if (counts_as_frame) ++site.frames_since_flush;
+  IngestResult ingested;
   if (site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty ||
       !site.pipeline->objects().dirty().empty()) {
     if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
       // The frame is applied in memory and stays dirty, so the next flush retries it; the
-      // robot sees durable_sequence stand still meanwhile.
-      std::cerr << "semap-server: storing site '" << site.record.site_id << "' failed: " << flushed << "\n";
+      // robot sees durable_sequence stand still meanwhile, and is told.
+      std::cerr << "semap-server: storing site '" << site.site_id << "' failed: " << flushed << "\n";
+      ingested.storage = flushed;
     }
   }
-  IngestResult ingested;
   const ObjectMemory& objects = site.pipeline->objects();
   std::vector<ObjectEvent> events;
   for (const LearnedTrack& learned : frame.learned) {
@@ -166,8 +202,8 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
 }
 
 void SiteRegistry::PublishLocked(Site& site, const std::vector<ObjectEvent>& events) {
-  if (events.empty() || !events_.HasWatchers(site.record.site_id)) return;
-  events_.Publish(site.record.site_id, ToProto(events, site.pipeline->objects()));
+  if (events.empty() || !events_.HasWatchers(site.site_id)) return;
+  events_.Publish(site.site_id, ToProto(events, site.pipeline->objects()));
 }
 
 absl::Status SiteRegistry::WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body) {
@@ -192,14 +228,9 @@ absl::StatusOr<IngestResult> SiteRegistry::EndSessionTracks(const std::string& s
 }
 
 void SiteRegistry::EndIdleTracks() {
-  std::vector<std::shared_ptr<Site>> sites;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [id, site] : loaded_) sites.push_back(site);
-  }
-  for (const std::shared_ptr<Site>& site : sites) {
+  for (const std::shared_ptr<Site>& site : LoadedSites()) {
     std::lock_guard<std::mutex> lock(site->mutex);
-    if (site->deleted) continue;
+    if (site->deleted || !site->pipeline) continue;
     for (auto& [session_id, ended] : site->pipeline->EndIdleSessionTracks(UnixNow())) {
       ConcludeLocked(*site, std::move(ended), session_id, /*counts_as_frame=*/false);
     }
@@ -245,7 +276,7 @@ absl::Status SiteRegistry::ReadSite(
 }
 
 absl::Status SiteRegistry::FlushLocked(Site& site) {
-  if (site.deleted) return absl::OkStatus();
+  if (site.deleted || !site.pipeline) return absl::OkStatus();  // nothing loaded, nothing changed
   OccupancyGrid& grid = site.pipeline->mutable_grid();
   const std::vector<OccupancyGrid::TileKey> tiles = grid.DirtyTiles();
   const std::vector<SessionRecord> sessions = site.pipeline->DirtySessions();
@@ -256,7 +287,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty && objects.dirty().empty()) {
     return absl::OkStatus();
   }
-  const std::string& site_id = site.record.site_id;
+  const std::string& site_id = site.site_id;
   absl::Status stored = db_.WriteTransaction([&]() -> absl::Status {
     if (absl::Status s = tiles_repo_.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
     for (const OnlineDictionary* d : dictionaries) {
@@ -282,6 +313,16 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   return absl::OkStatus();
 }
 
+absl::StatusOr<std::map<std::string, uint64_t>> SiteRegistry::DurableSequences(const std::string& site_id) {
+  std::map<std::string, uint64_t> durable;
+  absl::Status status = WithSite(site_id, [&](Site& site) {
+    durable = site.durable;
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return durable;
+}
+
 absl::Status SiteRegistry::Flush(const std::string& site_id) {
   std::shared_ptr<Site> site;
   {
@@ -295,14 +336,10 @@ absl::Status SiteRegistry::Flush(const std::string& site_id) {
 }
 
 absl::Status SiteRegistry::FlushAll() {
-  std::vector<std::string> ids;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    for (const auto& [id, site] : loaded_) ids.push_back(id);
-  }
   absl::Status first_error;
-  for (const std::string& id : ids) {
-    if (absl::Status s = Flush(id); !s.ok() && first_error.ok()) first_error = s;
+  for (const std::shared_ptr<Site>& site : LoadedSites()) {
+    std::lock_guard<std::mutex> lock(site->mutex);
+    if (absl::Status s = FlushLocked(*site); !s.ok() && first_error.ok()) first_error = s;
   }
   return first_error;
 }

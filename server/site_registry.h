@@ -27,6 +27,9 @@ struct IngestResult {
   uint64_t durable_sequence = 0;
   // The names of the objects the frame's recognitions mention.
   std::map<ObjectId, std::string> labels;
+  // Not OK when storing what was due failed: the frame is applied in memory and stored
+  // with the next store that succeeds; durable_sequence stands still until then.
+  absl::Status storage;
 };
 
 // The sites the server knows, each with its own pipeline (loaded from storage on first
@@ -43,6 +46,9 @@ class SiteRegistry {
     SitePipeline::Options pipeline;
     int flush_every_frames = 20;  // half a second of a 40 Hz laser
     std::size_t watch_queue = 1024;  // object events a watcher may fall behind
+    // A site whose stored state cannot be loaded is refused with the same error for this
+    // long before loading is tried again, rather than re-read from SQLite on every frame.
+    double load_retry_s = 30.0;
   };
 
   SiteRegistry(storage::Database& db, const Options& options);
@@ -83,23 +89,37 @@ class SiteRegistry {
                         const std::function<absl::Status(const storage::SiteRecord&,
                                                          const SitePipeline&)>& read);
 
+  // Per session of the site, the last sequence that is stored (FrameAccepted's
+  // durable_sequence); NOT_FOUND for an unknown site.
+  absl::StatusOr<std::map<std::string, uint64_t>> DurableSequences(const std::string& site_id);
+
   // Stores what changed in one site, or in all.
   absl::Status Flush(const std::string& site_id);
   absl::Status FlushAll();
 
  private:
+  // A site's slot, made on first use and loaded under its own lock: loading reads the
+  // whole site from SQLite, and frames of other sites must not wait for it.
   struct Site {
-    explicit Site(storage::SiteRecord r) : record(std::move(r)) {}
-    const storage::SiteRecord record;
+    explicit Site(std::string id) : site_id(std::move(id)) {}
+    const std::string site_id;
     std::mutex mutex;
-    std::unique_ptr<SitePipeline> pipeline;       // guarded by mutex
+    storage::SiteRecord record;                   // guarded by mutex; set once loaded
+    std::unique_ptr<SitePipeline> pipeline;       // guarded by mutex; null until loaded
+    absl::Status load_error;                      // guarded by mutex: the last failed load
+    double load_failed_at = 0.0;                  // guarded by mutex
     std::map<std::string, uint64_t> durable;      // guarded by mutex: session -> stored seq
     int frames_since_flush = 0;                   // guarded by mutex
     bool learner_dirty = false;                   // guarded by mutex: learned since stored
     bool deleted = false;                         // guarded by mutex
   };
 
+  // The site, loaded; NOT_FOUND for an unknown one (which leaves no slot behind).
   absl::StatusOr<std::shared_ptr<Site>> Find(const std::string& site_id);
+  // Reads the site's record, pipeline and sessions from storage into its slot.
+  absl::Status LoadLocked(Site& site);
+  // The loaded sites, for sweeps over all of them.
+  std::vector<std::shared_ptr<Site>> LoadedSites();
   // Runs `body` on the site under its lock; NOT_FOUND for an unknown or deleted site.
   absl::Status WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body);
   absl::Status FlushLocked(Site& site);
@@ -118,7 +138,9 @@ class SiteRegistry {
   storage::LearnerRepository learner_repo_;
   storage::ObjectRepository object_repo_;
   ObjectEventHub events_;
-  std::mutex mutex_;                                   // guards loaded_
+  // Guards loaded_. Lock order: a site's mutex, then this one, never the other way round
+  // (this one is only ever held briefly).
+  std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Site>> loaded_;
 };
 

@@ -2,6 +2,7 @@
 add_library(semap_storage STATIC
   database.cc
   statement.cc
+  write_faults.cc
   migrations.cc
   site_repository.cc
   map_tile_repository.cc

@@ -67,6 +67,10 @@ Database::~Database() {
   sqlite3_close_v2(db_);
 }
 
+namespace {
+constexpr absl::string_view kBeginWrite = "BEGIN IMMEDIATE";
+}  // namespace
+
 absl::Status Database::Transaction(absl::string_view begin,
                                    const std::function<absl::Status()>& body) {
   std::lock_guard<std::recursive_mutex> lock(mutex_);
@@ -80,6 +84,7 @@ absl::Status Database::Transaction(absl::string_view begin,
   depth_ = 1;
   absl::Status status = body();
   depth_ = 0;
+  if (status.ok() && begin == kBeginWrite) status = faults_.Check();
   if (status.ok()) {
     status = Execute("COMMIT");
     if (status.ok()) return status;
@@ -90,7 +95,7 @@ absl::Status Database::Transaction(absl::string_view begin,
 }
 
 absl::Status Database::WriteTransaction(const std::function<absl::Status()>& body) {
-  return Transaction("BEGIN IMMEDIATE", body);
+  return Transaction(kBeginWrite, body);
 }
 
 absl::Status Database::ReadTransaction(const std::function<absl::Status()>& body) {
@@ -101,7 +106,7 @@ absl::StatusOr<Statement> Database::Prepare(absl::string_view sql) {
   sqlite3_stmt* stmt = nullptr;
   const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
   if (rc != SQLITE_OK) return SqliteError(db_, rc, absl::StrCat("preparing ", sql));
-  return Statement(db_, stmt);
+  return Statement(db_, stmt, &faults_);
 }
 
 absl::Status Database::Execute(absl::string_view sql) {

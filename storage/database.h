@@ -10,6 +10,7 @@
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "storage/statement.h"
+#include "storage/write_faults.h"
 
 struct sqlite3;
 
@@ -60,6 +61,9 @@ class Database {
 
   const std::string& path() const { return path_; }
 
+  // The database's writes fail as these say: for tests of every write path's failure.
+  WriteFaults& write_faults() { return faults_; }
+
  private:
   Database(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
   static absl::StatusOr<std::unique_ptr<Database>> OpenConnection(const std::string& path,
@@ -70,6 +74,7 @@ class Database {
   const std::string path_;
   std::recursive_mutex mutex_;  // guards db_ and depth_: one transaction at a time
   int depth_ = 0;               // nesting of Transaction calls on the owning thread
+  WriteFaults faults_;
 };
 
 }  // namespace semap::storage

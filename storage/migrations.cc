@@ -232,6 +232,20 @@ INSERT INTO object_state (site_id, next_object_id)
   SELECT site_id, max(cluster_id) + 1 FROM clusters WHERE cluster_id IS NOT NULL GROUP BY site_id;
 )sql";
 
+// Databases from before this step did not store which session defined a site's map: it is
+// the one that began first (the first session on an empty map defines it).
+constexpr absl::string_view kSchemaV5 = R"sql(
+ALTER TABLE sessions ADD COLUMN defines_map_frame INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN placed INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN map_from_odom_x REAL NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN map_from_odom_y REAL NOT NULL DEFAULT 0;
+ALTER TABLE sessions ADD COLUMN map_from_odom_theta REAL NOT NULL DEFAULT 0;
+UPDATE sessions SET defines_map_frame = 1
+  WHERE rowid IN (SELECT (SELECT s.rowid FROM sessions s WHERE s.site_id = f.site_id
+                          ORDER BY s.started_at, s.session_id LIMIT 1)
+                  FROM (SELECT DISTINCT site_id FROM sessions) f);
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -245,6 +259,7 @@ const std::vector<Migration>& AllMigrations() {
       {2, "indexes for per-site look-ups and cascading deletes", kSchemaV2},
       {3, "the learner's model and cluster ids, and where it continues from", kSchemaV3},
       {4, "objects apart from the learner's clusters: labels, lineage, models, places, sightings", kSchemaV4},
+      {5, "what placing a session's next frame needs: its role and last placement", kSchemaV5},
   };
   return kMigrations;
 }

@@ -73,8 +73,9 @@ absl::Status SiteRepository::SaveSessions(absl::string_view site_id,
   return db_.WriteTransaction([&]() -> absl::Status {
     absl::StatusOr<Statement> upsert = db_.Prepare(
         "INSERT OR REPLACE INTO sessions (site_id, session_id, robot_id, started_at, last_frame_at, "
-        "frames_accepted, frames_rejected, last_sequence, last_timestamp) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "frames_accepted, frames_rejected, last_sequence, last_timestamp, defines_map_frame, placed, "
+        "map_from_odom_x, map_from_odom_y, map_from_odom_theta) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     if (!upsert.ok()) return upsert.status();
     for (const SessionRecord& s : sessions) {
       absl::Status written = upsert->Reset()
@@ -87,6 +88,11 @@ absl::Status SiteRepository::SaveSessions(absl::string_view site_id,
                                  .Bind(7, static_cast<int64_t>(s.frames_rejected))
                                  .Bind(8, static_cast<int64_t>(s.last_sequence))
                                  .Bind(9, s.last_timestamp)
+                                 .Bind(10, static_cast<int64_t>(s.defines_map_frame))
+                                 .Bind(11, static_cast<int64_t>(s.placed))
+                                 .Bind(12, s.map_from_odom.x)
+                                 .Bind(13, s.map_from_odom.y)
+                                 .Bind(14, s.map_from_odom.theta)
                                  .Run();
       if (!written.ok()) return written;
     }
@@ -99,7 +105,8 @@ absl::StatusOr<std::vector<SessionRecord>> SiteRepository::Sessions(absl::string
   absl::Status status = db_.ReadTransaction([&]() -> absl::Status {
     absl::StatusOr<Statement> select = db_.Prepare(
         "SELECT session_id, robot_id, started_at, last_frame_at, frames_accepted, frames_rejected, "
-        "last_sequence, last_timestamp FROM sessions WHERE site_id = ? ORDER BY started_at, session_id");
+        "last_sequence, last_timestamp, defines_map_frame, placed, map_from_odom_x, map_from_odom_y, "
+        "map_from_odom_theta FROM sessions WHERE site_id = ? ORDER BY started_at, session_id");
     if (!select.ok()) return select.status();
     select->Bind(1, site_id);
     for (;;) {
@@ -115,6 +122,9 @@ absl::StatusOr<std::vector<SessionRecord>> SiteRepository::Sessions(absl::string
       s.frames_rejected = static_cast<uint64_t>(select->ColumnInt(5));
       s.last_sequence = static_cast<uint64_t>(select->ColumnInt(6));
       s.last_timestamp = select->ColumnDouble(7);
+      s.defines_map_frame = select->ColumnInt(8) != 0;
+      s.placed = select->ColumnInt(9) != 0;
+      s.map_from_odom = Pose2{select->ColumnDouble(10), select->ColumnDouble(11), select->ColumnDouble(12)};
       sessions.push_back(std::move(s));
     }
   });

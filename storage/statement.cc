@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 
 #include "absl/strings/str_cat.h"
+#include "storage/write_faults.h"
 
 namespace semap::storage {
 
@@ -25,7 +26,7 @@ absl::Status SqliteError(sqlite3* db, int code, absl::string_view context) {
 }
 
 Statement::Statement(Statement&& other) noexcept
-    : bind_status_(std::move(other.bind_status_)), db_(other.db_), stmt_(other.stmt_) {
+    : bind_status_(std::move(other.bind_status_)), db_(other.db_), stmt_(other.stmt_), faults_(other.faults_) {
   other.stmt_ = nullptr;
 }
 
@@ -68,6 +69,9 @@ Statement& Statement::BindBlob(int index, std::span<const uint8_t> bytes) {
 
 absl::StatusOr<bool> Statement::Step() {
   if (!bind_status_.ok()) return bind_status_;
+  if (faults_ != nullptr && !sqlite3_stmt_readonly(stmt_)) {
+    if (absl::Status injected = faults_->Check(); !injected.ok()) return injected;
+  }
   const int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;

@@ -15,11 +15,14 @@ struct sqlite3_stmt;
 
 namespace semap::storage {
 
+class WriteFaults;
+
 // A prepared SQLite statement, finalised on destruction. Bind indices start at 1, column
 // indices at 0, as in SQLite itself.
 class Statement {
  public:
-  Statement(sqlite3* db, sqlite3_stmt* stmt) : db_(db), stmt_(stmt) {}
+  // `faults`, if given, is asked before each step of a statement that writes.
+  Statement(sqlite3* db, sqlite3_stmt* stmt, WriteFaults* faults = nullptr) : db_(db), stmt_(stmt), faults_(faults) {}
   Statement(Statement&& other) noexcept;
   Statement& operator=(Statement&&) = delete;
   Statement(const Statement&) = delete;
@@ -48,6 +51,7 @@ class Statement {
   absl::Status bind_status_;
   sqlite3* db_;
   sqlite3_stmt* stmt_;
+  WriteFaults* faults_;
 };
 
 // Steps a prepared, bound statement to its end, handing each row to `row`.

@@ -29,7 +29,7 @@ semap_test(core_test
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
           core/pipeline/site_pipeline_test.cc core/mapping/static_map_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
-          core/perception/footprint_test.cc
+          core/perception/footprint_test.cc core/perception/tracker_test.cc
           core/localisation/localiser_test.cc core/localisation/scan_matcher_test.cc
           core/description/laser_descriptors_test.cc
           core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc
@@ -44,8 +44,8 @@ semap_test(storage_test
   LIBS semap_storage semap_sim semap_eval SQLite::SQLite3)
 
 semap_test(server_test
-  SOURCES server/server_options_test.cc server/site_registry_test.cc
-  LIBS semap_server_lib semap_sim)
+  SOURCES server/server_options_test.cc server/site_registry_test.cc server/ingest_service_test.cc
+  LIBS semap_server_lib semap_sim semap_client semap_agent_lib)
 
 semap_test(robot_agent_test
   SOURCES robot-agent/sim/sensors_test.cc robot-agent/sim/scenario_test.cc
@@ -54,7 +54,7 @@ semap_test(robot_agent_test
 
 semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc
-          e2e/objects_test.cc
+          e2e/objects_test.cc e2e/security_test.cc
   LIBS semap_client semap_agent_lib semap_sim opencv_core opencv_imgcodecs)
 add_dependencies(e2e_test semap semap-agent)
 

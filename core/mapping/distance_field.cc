@@ -8,43 +8,52 @@ namespace semap {
 
 bool DistanceField::Update(const OccupancyGrid& grid) {
   if (grid_ == &grid && version_ == grid.occupied_version()) return false;
+  ++computations_;
+  const std::optional<CellBounds> bounds = grid.ObservedBounds();
+  // Everything is computed aside and swapped in at the end, so that a failed allocation
+  // (std::bad_alloc) leaves the field as it was, sizes and values consistent.
+  std::vector<float> metres;
+  CellIndex min;
+  int32_t width = 0, height = 0;
+  if (bounds) {
+    // A margin of max distance around the observed area, so points just outside it get
+    // their true distance rather than the saturation value.
+    const int32_t margin = static_cast<int32_t>(std::ceil(options_.max_distance_m / grid.resolution()));
+    min = {bounds->min.x - margin, bounds->min.y - margin};
+    width = bounds->width() + 2 * margin;
+    height = bounds->height() + 2 * margin;
+    metres = Compute(grid, min, width, height);
+  }
+  metres_.swap(metres);
+  min_ = min;
+  width_ = width;
+  height_ = height;
+  resolution_ = grid.resolution();
   grid_ = &grid;
   version_ = grid.occupied_version();
-  ++computations_;
-  resolution_ = grid.resolution();
-  const std::optional<CellBounds> bounds = grid.ObservedBounds();
-  if (!bounds) {
-    width_ = height_ = 0;
-    metres_.clear();
-    return true;
-  }
-  // A margin of max distance around the observed area, so points just outside it get
-  // their true distance rather than the saturation value.
-  const int32_t margin = static_cast<int32_t>(std::ceil(options_.max_distance_m / resolution_));
-  min_ = {bounds->min.x - margin, bounds->min.y - margin};
-  width_ = bounds->width() + 2 * margin;
-  height_ = bounds->height() + 2 * margin;
+  return true;
+}
+
+std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellIndex& min, int32_t width,
+                                          int32_t height) const {
+  const float saturated = static_cast<float>(options_.max_distance_m);
+  std::vector<float> metres(static_cast<std::size_t>(width) * height, saturated);
   // distanceTransform measures to the nearest zero pixel: occupied cells are the zeros.
-  cv::Mat free(height_, width_, CV_8UC1, cv::Scalar(255));
+  cv::Mat free(height, width, CV_8UC1, cv::Scalar(255));
   bool any_occupied = false;
   const float occupied_above = grid.occupied_log_odds();
   grid.ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
     if (!(log_odds > occupied_above)) return;  // NaN (unobserved) is not occupied
-    free.at<uint8_t>(cell.y - min_.y, cell.x - min_.x) = 0;
+    free.at<uint8_t>(cell.y - min.y, cell.x - min.x) = 0;
     any_occupied = true;
   });
-  metres_.assign(static_cast<std::size_t>(width_) * height_, static_cast<float>(options_.max_distance_m));
-  if (!any_occupied) return true;
-  cv::Mat cells;
+  if (!any_occupied) return metres;
+  // Written straight into the field's memory (in cells), then scaled in place.
+  cv::Mat cells(height, width, CV_32F, metres.data());
   cv::distanceTransform(free, cells, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  for (int32_t y = 0; y < height_; ++y) {
-    const float* row = cells.ptr<float>(y);
-    for (int32_t x = 0; x < width_; ++x) {
-      metres_[static_cast<std::size_t>(y) * width_ + x] =
-          std::min(static_cast<float>(options_.max_distance_m), static_cast<float>(row[x] * resolution_));
-    }
-  }
-  return true;
+  const float resolution = static_cast<float>(grid.resolution());
+  for (float& m : metres) m = std::min(saturated, m * resolution);
+  return metres;
 }
 
 double DistanceField::Distance(const Eigen::Vector2d& point) const {

@@ -37,6 +37,9 @@ class DistanceField {
   uint64_t computations() const { return computations_; }
 
  private:
+  // The field over width x height cells from `min`, in metres.
+  std::vector<float> Compute(const OccupancyGrid& grid, const CellIndex& min, int32_t width, int32_t height) const;
+
   Options options_;
   std::vector<float> metres_;  // row-major, row 0 at min.y
   CellIndex min_;

@@ -36,8 +36,17 @@ absl::StatusOr<std::vector<uint8_t>> Encode(const RasterMap& map, const std::str
 
 }  // namespace
 
-std::optional<RasterMap> Rasterise(const OccupancyGrid& grid) {
-  const std::optional<CellBounds> bounds = grid.ObservedBounds();
+std::optional<CellBounds> RasterBounds(const OccupancyGrid& grid, const std::optional<CellBounds>& window) {
+  std::optional<CellBounds> bounds = grid.ObservedBounds();
+  if (!bounds || !window) return bounds;
+  bounds->min = {std::max(bounds->min.x, window->min.x), std::max(bounds->min.y, window->min.y)};
+  bounds->max = {std::min(bounds->max.x, window->max.x), std::min(bounds->max.y, window->max.y)};
+  if (bounds->width() <= 0 || bounds->height() <= 0) return std::nullopt;
+  return bounds;
+}
+
+std::optional<RasterMap> Rasterise(const OccupancyGrid& grid, const std::optional<CellBounds>& window) {
+  const std::optional<CellBounds> bounds = RasterBounds(grid, window);
   if (!bounds) return std::nullopt;
   RasterMap map;
   map.width = bounds->width();

@@ -24,8 +24,11 @@ struct RasterMap {
   std::vector<uint8_t> shades;
 };
 
-// Nothing if no cell has been observed yet.
-std::optional<RasterMap> Rasterise(const OccupancyGrid& grid);
+// The observed cells' bounding rectangle, cut to `window` if given. Nothing if no cell
+// (in the window) has been observed.
+std::optional<CellBounds> RasterBounds(const OccupancyGrid& grid, const std::optional<CellBounds>& window = {});
+// The grid over those bounds (RasterBounds); nothing if there are none.
+std::optional<RasterMap> Rasterise(const OccupancyGrid& grid, const std::optional<CellBounds>& window = {});
 
 // Image encodings, row 0 at the top (highest y) as image viewers and map_server expect.
 absl::StatusOr<std::vector<uint8_t>> EncodePgm(const RasterMap& map);
@@ -36,10 +39,11 @@ struct MapMark {
   std::string caption;
   bool highlighted = false;  // drawn in a second colour (e.g. named objects)
 };
-// The map as a colour PNG with the marks drawn on it, scaled up `scale` times so that
-// captions stay readable.
+// How much larger than the map a marked PNG is drawn, so that captions stay readable.
+inline constexpr int kMarkedMapScale = 2;
+// The map as a colour PNG with the marks drawn on it, scaled up `scale` times.
 absl::StatusOr<std::vector<uint8_t>> EncodeMarkedPng(const RasterMap& map, const std::vector<MapMark>& marks,
-                                                     int scale = 2);
+                                                     int scale = kMarkedMapScale);
 // The map_server YAML that goes with the PGM; `image_name` is the file it points at.
 std::string MapServerYaml(const RasterMap& map, const std::string& image_name);
 

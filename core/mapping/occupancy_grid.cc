@@ -62,6 +62,7 @@ OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
   if (!tile) {
     tile = std::make_unique<Tile>();
     tile->log_odds.fill(kUnobserved);
+    ExtendTileExtent(key);
   }
   dirty_.insert(key);  // every caller is about to write
   cached_tile_ = tile.get();
@@ -187,17 +188,30 @@ Eigen::Vector2d OccupancyGrid::CellCentre(const CellIndex& cell) const {
   return CellCorner(cell) + Eigen::Vector2d::Constant(0.5 * options_.resolution_m);
 }
 
+CellBounds OccupancyGrid::TileCellsOf(const CellIndex& cell) {
+  const CellIndex first{FloorDiv(cell.x, kTileSide) * kTileSide, FloorDiv(cell.y, kTileSide) * kTileSide};
+  return {first, {first.x + kTileSide - 1, first.y + kTileSide - 1}};
+}
+
+void OccupancyGrid::ExtendTileExtent(const TileKey& key) {
+  const CellBounds tile = TileCellsOf({key.tx * kTileSide, key.ty * kTileSide});
+  if (tile_extent_) {
+    tile_extent_->Include(tile);
+  } else {
+    tile_extent_ = tile;
+  }
+}
+
 std::optional<CellBounds> OccupancyGrid::ObservedBounds() const {
   std::optional<CellBounds> bounds;
   for (const auto& [key, tile] : tiles_) {
     for (int i = 0; i < kTileCells; ++i) {
       if (std::isnan(tile->log_odds[i])) continue;
       const CellIndex c{key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide};
-      if (!bounds) {
-        bounds = CellBounds{c, c};
+      if (bounds) {
+        bounds->Include({c, c});
       } else {
-        bounds->min = {std::min(bounds->min.x, c.x), std::min(bounds->min.y, c.y)};
-        bounds->max = {std::max(bounds->max.x, c.x), std::max(bounds->max.y, c.y)};
+        bounds = CellBounds{c, c};
       }
     }
   }
@@ -231,7 +245,10 @@ const OccupancyGrid::TileCells* OccupancyGrid::FindTile(const TileKey& key) cons
 
 void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
   std::unique_ptr<Tile>& tile = tiles_[key];
-  if (!tile) tile = std::make_unique<Tile>();
+  if (!tile) {
+    tile = std::make_unique<Tile>();
+    ExtendTileExtent(key);
+  }
   tile->log_odds = cells;
   ++occupied_version_;
 }

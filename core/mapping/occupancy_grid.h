@@ -1,6 +1,7 @@
 #ifndef SEMAP_CORE_MAPPING_OCCUPANCY_GRID_H_
 #define SEMAP_CORE_MAPPING_OCCUPANCY_GRID_H_
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -31,6 +32,11 @@ struct CellBounds {
   CellIndex max;
   int32_t width() const { return max.x - min.x + 1; }
   int32_t height() const { return max.y - min.y + 1; }
+  // Grows to hold `other` too.
+  void Include(const CellBounds& other) {
+    min = {std::min(min.x, other.min.x), std::min(min.y, other.min.y)};
+    max = {std::max(max.x, other.max.x), std::max(max.y, other.max.y)};
+  }
 };
 
 enum class CellState : uint8_t { kUnknown, kFree, kOccupied };
@@ -138,6 +144,11 @@ class OccupancyGrid {
 
   // The smallest rectangle holding every observed cell, or nothing if none is.
   std::optional<CellBounds> ObservedBounds() const;
+  // The cells of every tile there is: the area the grid holds memory for, a superset of
+  // ObservedBounds kept up to date as tiles are made (nothing to compute).
+  std::optional<CellBounds> TileExtent() const { return tile_extent_; }
+  // The tile-aligned cells that hold `cell`.
+  static CellBounds TileCellsOf(const CellIndex& cell);
   std::size_t ObservedCellCount() const;
   // Changes whenever a cell becomes or stops being occupied: what a distance field over the
   // occupied cells depends on.
@@ -163,6 +174,7 @@ class OccupancyGrid {
     std::array<uint16_t, kTileCells> crossings{};
   };
   Tile& TileFor(const TileKey& key);
+  void ExtendTileExtent(const TileKey& key);
   bool HasOccupiedNeighbour(const CellIndex& cell) const;
   // Applies `delta` unless the cell was already updated during the current scan, or is
   // locked free (see free_lock_log_odds). `counted`: the return or crossing counts in
@@ -178,6 +190,7 @@ class OccupancyGrid {
   Tile* cached_tile_ = nullptr;
   TileKey cached_key_;
   std::unordered_set<TileKey, TileKeyHash> dirty_;
+  std::optional<CellBounds> tile_extent_;
   uint32_t scan_counter_ = 0;
   uint64_t occupied_version_ = 0;
 };

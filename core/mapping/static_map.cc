@@ -1,6 +1,9 @@
 #include "core/mapping/static_map.h"
 
+#include <algorithm>
 #include <cmath>
+
+#include "absl/strings/str_cat.h"
 
 namespace semap {
 
@@ -12,10 +15,62 @@ OccupancyGrid::Options StaticMap::GridOptions(const Options& options) {
   return grid;
 }
 
+LaserScan StaticMap::WithinMappingRange(const LaserScan& scan) const {
+  const float range = static_cast<float>(options_.mapping_range_m);
+  if (scan.range_max <= range) return scan;
+  LaserScan mapped = scan;
+  mapped.range_max = range;
+  for (float& r : mapped.ranges) r = std::min(r, range);
+  return mapped;
+}
+
+double StaticMap::Reach(const LaserScan& mapped, std::size_t i) const {
+  const float r = mapped.ranges[i];
+  if (r < mapped.range_min) return 0.0;
+  return mapped.IsReturn(r) ? r : std::min<double>(mapped.range_max, options_.no_return_clear_range_m);
+}
+
+absl::Status StaticMap::CheckExtent(const Pose2& map_from_robot, const LaserScan& scan,
+                                    absl::string_view pose_field) const {
+  const LaserScan mapped = WithinMappingRange(scan);
+  const Pose2 map_from_sensor = map_from_robot * mapped.sensor_pose;
+  const Eigen::Vector2d origin = map_from_sensor.translation();
+  CellBounds span = OccupancyGrid::TileCellsOf(grid_.CellOf(origin));
+  if (const std::optional<CellBounds> extent = grid_.TileExtent()) span.Include(*extent);
+  const double max_cells = options_.max_side_m / grid_.resolution();
+  auto too_wide = [&](const CellBounds& b) { return b.width() > max_cells || b.height() > max_cells; };
+  auto refusal = [&](absl::string_view what, const CellBounds& b) {
+    return absl::OutOfRangeError(absl::StrCat(
+        what, "; the map would then span ", b.width() * grid_.resolution(), " x ", b.height() * grid_.resolution(),
+        " m, and a site's map spans at most ", options_.max_side_m, " m along each axis"));
+  };
+  if (too_wide(span)) {
+    return refusal(absl::StrCat(pose_field, " puts the sensor at (", origin.x(), ", ", origin.y(), ") m"), span);
+  }
+  for (std::size_t i = 0; i < mapped.ranges.size(); ++i) {
+    const double reach = Reach(mapped, i), a = mapped.BeamAngle(i);
+    if (reach <= 0.0) continue;
+    const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * std::cos(a), reach * std::sin(a));
+    span.Include(OccupancyGrid::TileCellsOf(grid_.CellOf(end)));
+    if (too_wide(span)) {
+      return refusal(absl::StrCat("scan.ranges[", i, "] (", scan.ranges[i], " m) reaches (", end.x(), ", ", end.y(),
+                                  ") m"),
+                     span);
+    }
+  }
+  return absl::OkStatus();
+}
+
+void StaticMap::InsertScan(const Pose2& map_from_robot, const LaserScan& scan) {
+  if (!CheckExtent(map_from_robot, scan, "the pose").ok()) return;
+  grid_.InsertScan(map_from_robot, WithinMappingRange(scan));
+}
+
 void StaticMap::InsertLocalisedScan(const Pose2& map_from_robot, const LaserScan& scan) {
+  if (!CheckExtent(map_from_robot, scan, "the pose").ok()) return;
   OccupancyGrid::Insertion insertion;
   insertion.rewrites_known_cells = false;
-  grid_.InsertScan(map_from_robot, scan, insertion);
+  grid_.InsertScan(map_from_robot, WithinMappingRange(scan), insertion);
 }
 
 bool StaticMap::IsLockedFree(const CellIndex& cell) const {

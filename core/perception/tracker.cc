@@ -33,7 +33,7 @@ Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const
                                  double time, uint64_t sequence) {
   Update update;
   for (auto it = live_.begin(); it != live_.end();) {
-    if (time - it->second.last_time > options_.timeout_s) {
+    if (IsOver(it->second, time, sequence)) {
       update.ended.push_back(std::move(it->second));
       it = live_.erase(it);
     } else {
@@ -84,6 +84,12 @@ Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const
     update.assigned.push_back(nearest->id);
   }
   return update;
+}
+
+bool Tracker::IsOver(const Track& track, double time, uint64_t sequence) const {
+  if (time - track.last_time > options_.timeout_s) return true;
+  if (track.views.empty()) return false;
+  return sequence - track.views.back().sequence > options_.timeout_frames || track.views.size() >= options_.max_views;
 }
 
 std::vector<Track> Tracker::EndAll() {

@@ -60,6 +60,14 @@ class Tracker {
     // centroids within 0.35-0.5 m); a person walking 1 m/s moves 2.5 cm per 40 Hz scan.
     double max_distance_m = 0.5;
     double timeout_s = 2.0;       // gd_semnav: 2 s
+    // ... or for this many of the session's frames (sequence numbers), whatever the robot's
+    // clock says: a clock that stands still must not keep tracks open forever. At 40 Hz,
+    // 5 s; the timeout in seconds ends them first at any usual rate.
+    uint64_t timeout_frames = 200;
+    // A track ends once it has this many views (the thing, if still seen, starts a new
+    // one): a robot parked in front of a chair must not grow one track without bound.
+    // At 40 Hz, 75 s of views; the longest tracks of the days scenario have a few hundred.
+    std::size_t max_views = 3000;
   };
 
   struct Update {
@@ -71,7 +79,8 @@ class Tracker {
 
   explicit Tracker(const Options& options) : options_(options) {}
 
-  // Ends the tracks not seen within the timeout before `time`, then assigns detections.
+  // Ends the tracks not seen within the timeout (seconds or frames) before `time` and
+  // `sequence`, and the full ones (max_views), then assigns detections.
   Update Process(const std::vector<Detection>& detections, const Pose2& map_from_robot, double time,
                  uint64_t sequence);
   // Ends every live track (at the end of a session).
@@ -84,6 +93,8 @@ class Tracker {
   static double Gap(const Detection& a, const Eigen::Vector2d& shift, const Detection& b);
 
  private:
+  bool IsOver(const Track& track, double time, uint64_t sequence) const;
+
   Options options_;
   std::map<uint64_t, Track> live_;
   uint64_t next_id_ = 1;

@@ -5,6 +5,8 @@
 #include <limits>
 #include <string>
 
+#include "core/geometry/pose2.h"
+
 namespace semap {
 
 // What the site knows of one robot run.
@@ -17,6 +19,12 @@ struct SessionRecord {
   uint64_t frames_rejected = 0;
   uint64_t last_sequence = 0;  // last accepted
   double last_timestamp = -std::numeric_limits<double>::infinity();  // robot clock
+  // What placing its next frame needs, so that a session goes on where it was after a
+  // restart: whether it defined the map frame (then its odometry is the map frame), and
+  // its last placement of the odometry frame in the map, if it had one.
+  bool defines_map_frame = false;
+  bool placed = false;
+  Pose2 map_from_odom;
 };
 
 }  // namespace semap

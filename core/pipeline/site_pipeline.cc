@@ -77,13 +77,15 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     CountRejection(frame.session_id);
     return valid;
   }
+  if (absl::Status within = CheckMapExtent(frame); !within.ok()) {
+    CountRejection(frame.session_id);
+    return within;
+  }
   FrameResult result;
   result.sequence = frame.sequence;
   auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
   SessionPerception& perception = perception_it->second;
-  // A session that begins on an empty map defines the map frame (thesis 3.4.2); any other
-  // is localised in the static map before it may change it.
-  if (first_frame && static_map_.grid().TileCount() == 0) perception.defines_map_frame = true;
+  if (first_frame) StartPerception(frame.session_id, perception);
   Place(perception, frame, result);
   std::vector<Detection> detections = Detect(frame, result);
   std::vector<Track> ended = TrackAndDescribe(perception, std::move(detections), frame, result);
@@ -97,8 +99,23 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   } else if (confident) {
     static_map_.InsertLocalisedScan(result.map_from_robot, frame.scan);
   }
-  BookSession(frame, now);
+  BookSession(perception, frame, result, now);
   return result;
+}
+
+void SitePipeline::StartPerception(const std::string& session_id, SessionPerception& perception) {
+  auto known = sessions_.find(session_id);
+  if (known == sessions_.end()) {
+    // A session that begins on an empty map defines the map frame (thesis 3.4.2); any
+    // other is localised in the static map before it may change it.
+    perception.defines_map_frame = static_map_.grid().TileCount() == 0;
+    return;
+  }
+  // A session seen before (the server restarted, or its stream was cut) goes on as it
+  // was: the defining session keeps its role, a placed one starts from its last placement.
+  const SessionRecord& record = known->second;
+  perception.defines_map_frame = record.defines_map_frame;
+  if (record.placed) perception.localiser.SetGuess(record.map_from_odom);
 }
 
 absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
@@ -121,6 +138,20 @@ absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
                                                    "; time must not go backwards within a session"));
   }
   return absl::OkStatus();
+}
+
+absl::Status SitePipeline::CheckMapExtent(const SensorFrame& frame) const {
+  // Where the frame would be mapped, as its odometry and the session's placement so far
+  // predict it: a session not yet placed maps nothing. (A placement this frame corrects
+  // by a little can still not grow the map beyond its limit: StaticMap refuses that.)
+  auto it = perception_.find(frame.session_id);
+  if (it == perception_.end()) {
+    if (static_map_.grid().TileCount() != 0) return absl::OkStatus();
+    return static_map_.CheckExtent(frame.odometry, frame.scan, "odometry");
+  }
+  const Localiser::Estimate& estimate = it->second.localiser.estimate();
+  if (!it->second.defines_map_frame && !estimate.localised) return absl::OkStatus();
+  return static_map_.CheckExtent(estimate.map_from_odom * frame.odometry, frame.scan, "odometry");
 }
 
 void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result) {
@@ -260,7 +291,8 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   return learned;
 }
 
-void SitePipeline::BookSession(const SensorFrame& frame, double now) {
+void SitePipeline::BookSession(const SessionPerception& perception, const SensorFrame& frame,
+                               const FrameResult& result, double now) {
   auto [it, fresh] = sessions_.try_emplace(frame.session_id);
   SessionRecord& session = it->second;
   if (fresh) {
@@ -272,6 +304,11 @@ void SitePipeline::BookSession(const SensorFrame& frame, double now) {
   session.last_sequence = frame.sequence;
   session.last_timestamp = frame.timestamp;
   session.last_frame_at = now;
+  session.defines_map_frame = perception.defines_map_frame;
+  if (result.placement != Placement::kNotLocalised) {
+    session.placed = true;
+    session.map_from_odom = result.map_from_robot * frame.odometry.Inverse();
+  }
   dirty_sessions_.insert(frame.session_id);
 }
 

@@ -191,13 +191,18 @@ class SitePipeline {
   };
   // The steps of ProcessFrame, in order.
   absl::Status CheckFrame(const SensorFrame& frame) const;
+  // OUT_OF_RANGE if the frame would grow the map beyond StaticMap::Options::max_side_m.
+  absl::Status CheckMapExtent(const SensorFrame& frame) const;
   void Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
   std::vector<Detection> Detect(const SensorFrame& frame, const FrameResult& result);
   std::vector<Track> TrackAndDescribe(SessionPerception& perception, std::vector<Detection> detections,
                                       const SensorFrame& frame, FrameResult& result);
   void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,
                         double now, FrameResult& result);
-  void BookSession(const SensorFrame& frame, double now);
+  void BookSession(const SessionPerception& perception, const SensorFrame& frame, const FrameResult& result,
+                   double now);
+  // A session's first frame since the pipeline was made: its role and starting placement.
+  void StartPerception(const std::string& session_id, SessionPerception& perception);
   void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
                            FrameResult& result) const;
   LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id, double now);

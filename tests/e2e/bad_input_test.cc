@@ -143,6 +143,32 @@ TEST_F(BadInputTest, AnAbsurdBeamCount) {
   ExpectMapUnchangedByRejections();
 }
 
+TEST_F(BadInputTest, APoseThatWouldStretchTheMapOver200Km) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_odometry()->set_x(200000.0); }), grpc::StatusCode::OUT_OF_RANGE,
+                 "odometry puts the sensor at (200000");
+  ExpectMapUnchangedByRejections();
+  // The map is still served.
+  EXPECT_TRUE(client_->GetStaticMap(site_, v1::MAP_FORMAT_PNG).ok());
+}
+
+TEST_F(BadInputTest, ABeamOf999MetresIsMappedOnlyToTheMappingRange) {
+  v1::SensorFrame frame = Broken([](auto& f) {
+    f.mutable_scan()->set_range_max(1000.0f);
+    f.mutable_scan()->set_ranges(0, 999.0f);
+  });
+  ASSERT_EQ(StreamAll(*client_, {frame}).summary.frames_accepted, 1u);
+  // Cut at 100 m, the beam reads as no return (one alone clears nothing), as on a control
+  // site sent the same frame with that beam at no return; at 999 m it would have marked
+  // 20000 cells along its way through 300 tiles.
+  const std::string control = site_ + "-control";
+  ASSERT_TRUE(client_->CreateMap(control, "", 0.0).ok());
+  std::vector<v1::SensorFrame> control_frames = {good_[0], good_[1]};
+  control_frames[1].mutable_scan()->set_ranges(0, control_frames[1].scan().range_max());
+  for (auto& f : control_frames) f.set_site_id(control);
+  ASSERT_EQ(StreamAll(*client_, control_frames).summary.frames_accepted, 2u);
+  EXPECT_EQ(client_->GetMap(site_)->known_cells(), client_->GetMap(control)->known_cells());
+}
+
 TEST_F(BadInputTest, AnAbsurdImageSize) {
   ExpectRejected(Broken([](auto& f) {
                    f.mutable_rgbd()->set_width(100000);

@@ -5,6 +5,8 @@
 
 #include <thread>
 
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <grpcpp/client_context.h>
 #include <gtest/gtest.h>
@@ -107,6 +109,42 @@ TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
   ASSERT_EQ(resumed.answers.size(), 2u);
   EXPECT_EQ(resumed.answers[0].frame_rejected().code(), static_cast<int>(grpc::StatusCode::ALREADY_EXISTS));
   EXPECT_EQ(resumed.answers[1].frame_accepted().sequence(), 9u);
+}
+
+TEST(MapRoundTrip, AMapLargerThanAnAnswerIsReadByRegions) {
+  TempDir dir;
+  // The room's map is about 170 x 130 cells; an answer here holds at most 10000.
+  auto server = ServerProcess::Start(dir.File("semap.db"), {"--max-map-cells", "10000"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  ASSERT_TRUE(client.CreateMap("room", "", 0.0).ok());
+  ASSERT_EQ(StreamAll(client, RoomWireFrames(8, "room")).summary.frames_accepted, 8u);
+
+  const absl::StatusOr<v1::StaticMap> whole = client.GetStaticMap("room", v1::MAP_FORMAT_RAW);
+  EXPECT_EQ(whole.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(whole.status().message()), HasSubstr("ask for a part with region"));
+
+  v1::GetStaticMapRequest request;
+  request.set_site_id("room");
+  request.set_format(v1::MAP_FORMAT_RAW);
+  request.mutable_region()->mutable_min()->set_x(-1.0);
+  request.mutable_region()->mutable_min()->set_y(-1.0);
+  request.mutable_region()->mutable_max()->set_x(2.0);
+  request.mutable_region()->mutable_max()->set_y(2.0);
+  const absl::StatusOr<v1::StaticMap> part = client.GetStaticMap(request);
+  ASSERT_TRUE(part.ok()) << part.status();
+  EXPECT_LE(part->width() * part->height(), 10000u);
+  EXPECT_EQ(part->data().size(), part->width() * part->height());
+  EXPECT_GE(part->origin().x(), -1.05);
+  EXPECT_LE(part->origin().x() + part->width() * part->resolution(), 2.05 + 1e-9);
+
+  request.mutable_region()->mutable_min()->set_x(500.0);
+  request.mutable_region()->mutable_max()->set_x(501.0);
+  EXPECT_EQ(client.GetStaticMap(request).status().code(), absl::StatusCode::kOutOfRange);
+  request.mutable_region()->mutable_max()->set_x(std::nan(""));
+  const absl::Status nan = client.GetStaticMap(request).status();
+  EXPECT_EQ(nan.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(nan.message()), HasSubstr("region.max.x is nan"));
 }
 
 TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {

@@ -83,6 +83,26 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
               HasSubstr("a distance in metres from 0 to 5"));
 }
 
+TEST(ServerOptions, TheMapLimitsAreSetBoundedAndTheirDefaultsDocumented) {
+  absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_DOUBLE_EQ(defaults->max_map_side_m, 500.0);
+  EXPECT_DOUBLE_EQ(defaults->mapping_range_m, 100.0);
+  EXPECT_EQ(defaults->max_map_cells, 16777216u);
+  EXPECT_THAT(ServerUsage(), HasSubstr("(OUT_OF_RANGE)                                    [500]"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("[16777216]"));
+  absl::StatusOr<ServerOptions> set =
+      ParseServerOptions({"--max-map-side", "120", "--mapping-range", "30", "--max-map-cells", "1000"});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_DOUBLE_EQ(set->max_map_side_m, 120.0);
+  EXPECT_DOUBLE_EQ(set->mapping_range_m, 30.0);
+  EXPECT_EQ(set->max_map_cells, 1000u);
+  EXPECT_THAT(std::string(ParseServerOptions({"--max-map-side", "5000"}).status().message()),
+              HasSubstr("from 10 to 2000"));
+  EXPECT_THAT(std::string(ParseServerOptions({"--mapping-range", "0"}).status().message()), HasSubstr("from 1 to 1000"));
+  EXPECT_FALSE(ParseServerOptions({"--max-map-cells", "0"}).ok());
+}
+
 TEST(ServerOptions, HelpIsRecognised) {
   absl::StatusOr<ServerOptions> options = ParseServerOptions({"--db", "x", "--help"});
   ASSERT_TRUE(options.ok());

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/room_scenario.h"
@@ -107,6 +108,101 @@ TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
     }
     return absl::OkStatus();
   }).ok());
+}
+
+// Every write of a store that learns (map tiles, dictionaries, learner, objects, sessions)
+// is failed in turn: the frame stays applied in memory, the failure is reported, what is
+// durable stands still, and the next store that can write stores everything.
+TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) {
+  sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kExploration;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  std::vector<SensorFrame> frames;
+  for (int i = 0; i < 400; ++i) frames.push_back(runner->Next()->frame);
+  SiteRegistry::Options options;
+  options.flush_every_frames = 1000;  // only learning steps store, and the test's own flushes
+  // Where the first learning step comes, and how many writes its store makes.
+  std::size_t learning_frame = 0;
+  int64_t writes = 0;
+  {
+    auto db = storage::Database::OpenInMemory();
+    SiteRegistry registry(**db, options);
+    ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
+    for (; learning_frame < frames.size(); ++learning_frame) {
+      (*db)->write_faults().Arm(0, absl::OkStatus());  // count only
+      if (!registry.Ingest(frames[learning_frame])->frame.learned.empty()) break;
+    }
+    ASSERT_LT(learning_frame, frames.size()) << "nothing was learned";
+    writes = (*db)->write_faults().writes();
+  }
+  ASSERT_GT(writes, 5);
+  for (int64_t n = 1; n <= writes; ++n) {
+    auto db = storage::Database::OpenInMemory();
+    SiteRegistry registry(**db, options);
+    ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
+    for (std::size_t i = 0; i < learning_frame; ++i) ASSERT_TRUE(registry.Ingest(frames[i]).ok());
+    (*db)->write_faults().Arm(n, absl::ResourceExhaustedError("disk full (injected)"));
+    absl::StatusOr<IngestResult> failed = registry.Ingest(frames[learning_frame]);
+    ASSERT_TRUE(failed.ok()) << failed.status();  // applied in memory
+    EXPECT_EQ(failed->storage.code(), absl::StatusCode::kResourceExhausted) << "write " << n;
+    EXPECT_EQ(failed->durable_sequence, 0u) << "write " << n;
+    EXPECT_EQ((*registry.DurableSequences("sim"))["run"], 0u);
+    EXPECT_FALSE(registry.Flush("sim").ok());  // still failing
+    (*db)->write_faults().Disarm();
+    ASSERT_TRUE(registry.Flush("sim").ok()) << "write " << n;
+    EXPECT_EQ((*registry.DurableSequences("sim"))[frames[0].session_id], frames[learning_frame].sequence);
+    // Everything is stored: a registry that loads the site sees what the first one holds.
+    SiteRegistry reopened(**db, options);
+    ClusterMemory learned;
+    std::size_t objects = 0;
+    ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+      learned = p.learner_memory();
+      objects = p.objects().objects().size();
+      return absl::OkStatus();
+    }).ok());
+    ASSERT_TRUE(reopened.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+      EXPECT_TRUE(p.learner_memory() == learned) << "write " << n;
+      EXPECT_EQ(p.objects().objects().size(), objects) << "write " << n;
+      EXPECT_EQ(p.sessions().at(frames[0].session_id).last_sequence, frames[learning_frame].sequence);
+      return absl::OkStatus();
+    }).ok());
+  }
+}
+
+TEST(SiteRegistry, ASiteThatCannotBeLoadedIsRefusedWithoutReReadingItOnEveryFrameAndOthersGoOn) {
+  auto db = storage::Database::OpenInMemory();
+  ASSERT_TRUE(db.ok());
+  SiteRegistry::Options options;
+  options.load_retry_s = 3600.0;
+  {
+    SiteRegistry writer(**db, options);
+    ASSERT_TRUE(writer.CreateSite("broken", "", 0.0).ok());
+    ASSERT_TRUE(writer.CreateSite("fine", "", 0.0).ok());
+  }
+  // A learner this build does not know stands for any state that cannot be loaded.
+  ASSERT_TRUE((*db)->WriteTransaction([&] {
+    return (*db)->Execute(
+        "INSERT INTO learner_state (site_id, clusterer, next_model_id, next_cluster_id) "
+        "VALUES ('broken', 'from-the-future', 1, 1)");
+  }).ok());
+  SiteRegistry registry(**db, options);
+  const absl::Status refused = registry.Ingest(RoomFrames(1, "broken")[0]).status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(refused.message()), ::testing::HasSubstr("'from-the-future'"));
+  // Repaired behind the registry's back: the refusal stands until the retry time, so the
+  // site was not read again (had it been, it would now load).
+  ASSERT_TRUE((*db)->WriteTransaction([&] { return (*db)->Execute("DELETE FROM learner_state"); }).ok());
+  EXPECT_EQ(registry.Ingest(RoomFrames(1, "broken")[0]).status().code(), absl::StatusCode::kFailedPrecondition);
+  // Another site is served meanwhile, and an unknown one leaves no slot behind.
+  EXPECT_TRUE(registry.Ingest(RoomFrames(1, "fine")[0]).ok());
+  EXPECT_EQ(registry.Ingest(RoomFrames(1, "nowhere")[0]).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(registry.FlushAll().ok());
+  // With no wait, the next frame loads it again, and now it loads.
+  SiteRegistry::Options eager = options;
+  eager.load_retry_s = 0.0;
+  SiteRegistry retrying(**db, eager);
+  EXPECT_TRUE(retrying.Ingest(RoomFrames(1, "broken")[0]).ok());
 }
 
 TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {

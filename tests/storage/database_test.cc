@@ -59,6 +59,12 @@ TEST(Database, MigratesForwardStepByStep) {
     EXPECT_EQ(*SchemaVersion(**db), 1);
     EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'sightings_by_object'"), "0");
     ASSERT_TRUE((*db)->WriteTransaction([&] { return InsertSite(**db, "kept"); }).ok());
+    // Two sessions of a site stored before their roles were: the first defined the map.
+    ASSERT_TRUE((*db)->WriteTransaction([&] {
+      return (*db)->Execute(
+          "INSERT INTO sessions (site_id, session_id, started_at, last_frame_at, last_timestamp) VALUES "
+          "('kept', 'later', 20, 30, 0), ('kept', 'first', 10, 15, 0)");
+    }).ok());
   }
   absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(dir.File("old.db"));
   ASSERT_TRUE(db.ok()) << db.status();
@@ -67,6 +73,8 @@ TEST(Database, MigratesForwardStepByStep) {
   EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'objects_by_label'"), "1");
   EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sqlite_master WHERE name = 'learner_state'"), "1");
   EXPECT_EQ(*QueryText(**db, "SELECT site_id FROM sites"), "kept");
+  EXPECT_EQ(*QueryText(**db, "SELECT session_id FROM sessions WHERE defines_map_frame = 1"), "first");
+  EXPECT_EQ(*QueryText(**db, "SELECT count(*) FROM sessions WHERE defines_map_frame = 1"), "1");
 }
 
 TEST(Database, ReopeningKeepsCommittedData) {
@@ -113,6 +121,37 @@ TEST(Database, AStatementFailingMidTransactionRollsBackTheEarlierWrites) {
   // The connection is usable afterwards.
   EXPECT_TRUE((*db)->WriteTransaction([&] { return InsertSite(**db, "a"); }).ok());
   EXPECT_EQ(CountRows(**db, "sites"), 1);
+}
+
+TEST(Database, AnInjectedWriteFaultFailsTheNthWriteAndRollsBackItsTransaction) {
+  auto db = Database::OpenInMemory();
+  ASSERT_TRUE(db.ok());
+  auto insert_three = [&]() {
+    return (*db)->WriteTransaction([&]() -> absl::Status {
+      for (const char* id : {"a", "b", "c"}) {
+        if (absl::Status s = InsertSite(**db, id); !s.ok()) return s;
+      }
+      return absl::OkStatus();
+    });
+  };
+  // Three inserts and the COMMIT: four writes, each of which can fail.
+  for (int n = 1; n <= 4; ++n) {
+    (*db)->write_faults().Arm(n, absl::ResourceExhaustedError("disk full (injected)"));
+    const absl::Status status = insert_three();
+    EXPECT_EQ(status.code(), absl::StatusCode::kResourceExhausted) << "write " << n;
+    EXPECT_EQ(CountRows(**db, "sites"), 0) << "write " << n;
+  }
+  (*db)->write_faults().Arm(5, absl::ResourceExhaustedError("disk full (injected)"));
+  EXPECT_TRUE(insert_three().ok());
+  EXPECT_EQ((*db)->write_faults().writes(), 4);
+  EXPECT_EQ(CountRows(**db, "sites"), 3);
+  // One failure only, then writes go through again; reads are never failed.
+  (*db)->write_faults().Arm(1, absl::UnavailableError("I/O error (injected)"), /*only_one=*/true);
+  EXPECT_FALSE((*db)->WriteTransaction([&] { return InsertSite(**db, "d"); }).ok());
+  EXPECT_EQ(CountRows(**db, "sites"), 3);
+  EXPECT_TRUE((*db)->WriteTransaction([&] { return InsertSite(**db, "d"); }).ok());
+  EXPECT_EQ(CountRows(**db, "sites"), 4);
+  (*db)->write_faults().Disarm();
 }
 
 TEST(Database, NestedTransactionsJoinTheOuterOne) {

@@ -53,6 +53,9 @@ TEST_F(SiteRepositoryTest, SessionsRoundTripAndAreReplacedOnSave) {
   s.frames_rejected = 2;
   s.last_sequence = 41;
   s.last_timestamp = 123.25;
+  s.defines_map_frame = true;
+  s.placed = true;
+  s.map_from_odom = Pose2{1.5, -2.0, 0.25};
   ASSERT_TRUE(repo_->SaveSessions("lab", {s}).ok());
   s.frames_accepted = 41;
   s.last_sequence = 42;
@@ -65,6 +68,11 @@ TEST_F(SiteRepositoryTest, SessionsRoundTripAndAreReplacedOnSave) {
   EXPECT_EQ((*loaded)[0].frames_rejected, 2u);
   EXPECT_EQ((*loaded)[0].last_sequence, 42u);
   EXPECT_DOUBLE_EQ((*loaded)[0].last_timestamp, 123.25);
+  EXPECT_TRUE((*loaded)[0].defines_map_frame);
+  EXPECT_TRUE((*loaded)[0].placed);
+  EXPECT_DOUBLE_EQ((*loaded)[0].map_from_odom.x, 1.5);
+  EXPECT_DOUBLE_EQ((*loaded)[0].map_from_odom.y, -2.0);
+  EXPECT_DOUBLE_EQ((*loaded)[0].map_from_odom.theta, 0.25);
 }
 
 TEST_F(SiteRepositoryTest, SessionsOfAnUnknownSiteViolateTheForeignKey) {

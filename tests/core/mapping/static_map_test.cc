@@ -9,13 +9,14 @@
 #include <map>
 #include <set>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "core/mapping/distance_field.h"
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/shape.h"
-#include "robot-agent/sim/truth_mapping.h"
 #include "tests/support/scans.h"
+#include "robot-agent/sim/truth_mapping.h"
 
 namespace semap {
 namespace {
@@ -169,6 +170,43 @@ TEST(StaticMap, ALockedFreeCellIgnoresReturnsUnlessBesideAWall) {
   scan.ranges = {1.96f};  // ends at x = 1.985, in cell 39
   for (int i = 0; i < 10; ++i) map.InsertScan(robot, scan);
   EXPECT_EQ(map.State({39, 0}), CellState::kOccupied);
+}
+
+TEST(StaticMap, RefusesScansThatWouldMakeTheMapSpanMoreThanItsSide) {
+  StaticMap::Options options;
+  options.max_side_m = 50.0;
+  StaticMap map(options);
+  map.InsertScan(Pose2{}, testing::OneBeam(5.0f));
+  const std::size_t tiles = map.grid().TileCount();
+
+  const absl::Status far = map.CheckExtent(Pose2{200000.0, 0.0, 0.0}, testing::OneBeam(5.0f), "odometry");
+  EXPECT_EQ(far.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(far.message()), ::testing::HasSubstr("odometry puts the sensor at (200000, 0) m"));
+  map.InsertScan(Pose2{200000.0, 0.0, 0.0}, testing::OneBeam(5.0f));
+  EXPECT_EQ(map.grid().TileCount(), tiles);
+
+  // The robot stands inside the limit; its beam reaches out of it.
+  const absl::Status beam = map.CheckExtent(Pose2{10.0, 0.0, 0.0}, testing::OneBeam(60.0f, 80.0f), "odometry");
+  EXPECT_EQ(beam.code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(beam.message()), ::testing::HasSubstr("scan.ranges[0] (60 m) reaches (70, 0) m"));
+  EXPECT_TRUE(map.CheckExtent(Pose2{10.0, 0.0, 0.0}, testing::OneBeam(30.0f), "odometry").ok());
+  // One side at most: the limit holds along y too, and for a map that has grown to it.
+  map.InsertScan(Pose2{0.0, 20.0, 0.0}, testing::OneBeam(5.0f));
+  EXPECT_EQ(map.CheckExtent(Pose2{0.0, -40.0, 0.0}, testing::OneBeam(1.0f), "odometry").code(),
+            absl::StatusCode::kOutOfRange);
+}
+
+TEST(StaticMap, BeamsBeyondTheMappingRangeReadAsNoReturn) {
+  StaticMap::Options options;
+  options.mapping_range_m = 10.0;
+  StaticMap map(options);
+  LaserScan scan = testing::OneBeam(999.0f, 1000.0f);
+  scan.ranges.assign(5, 999.0f);  // a run of no returns: open space, cleared a little
+  scan.angle_increment = 0.001f;
+  for (int i = 0; i < 3; ++i) map.InsertScan(Pose2{}, scan);
+  EXPECT_EQ(map.State(map.grid().CellOf({3.0, 0.0})), CellState::kFree);
+  EXPECT_TRUE(std::isnan(map.grid().LogOdds(map.grid().CellOf({8.0, 0.0}))));  // beyond the 6 m clearing
+  EXPECT_LE(map.grid().TileCount(), 4u);  // not the 300 tiles a 999 m beam crosses
 }
 
 TEST(DistanceField, MeasuresToTheNearestOccupiedCellAndRecomputesOnlyOnChange) {

@@ -163,34 +163,5 @@ TEST(Tracker, OneTrackForAStillObjectAndOneForAWalkingPerson) {
   EXPECT_FALSE(tracks_of.contains(sim::kStaticStructure));
 }
 
-TEST(Tracker, ReportsStartsAndEndsWithTheirViews) {
-  Tracker tracker(Tracker::Options{});
-  auto at = [](double x, double y) { return Detection{DetectionSource::kSegmentation, {{x, y}}, {x, y}}; };
-  // A still box and a person walking 1 m/s past it, 40 frames a second for 2 s.
-  uint64_t box = 0, person = 0;
-  for (int k = 0; k < 80; ++k) {
-    const double t = k / 40.0;
-    const Tracker::Update u = tracker.Process({at(2.0, 0.0), at(-1.0 + t, 1.0)}, {}, t, k + 1);
-    if (k == 0) {
-      ASSERT_EQ(u.started.size(), 2u);
-      box = u.assigned[0];
-      person = u.assigned[1];
-    } else {
-      EXPECT_TRUE(u.started.empty());
-      EXPECT_EQ(u.assigned[0], box);
-      EXPECT_EQ(u.assigned[1], person);
-    }
-  }
-  // Both leave; 2 s later the tracks end with all their views.
-  const Tracker::Update later = tracker.Process({}, {}, 2.0 + 2.1, 81);
-  ASSERT_EQ(later.ended.size(), 2u);
-  EXPECT_EQ(later.ended[0].views.size(), 80u);
-  EXPECT_TRUE(tracker.live().empty());
-  // A detection far from every live track starts a new one.
-  const Tracker::Update again = tracker.Process({at(2.0, 0.0)}, {}, 4.2, 82);
-  EXPECT_EQ(again.started.size(), 1u);
-  EXPECT_NE(again.assigned[0], box);
-}
-
 }  // namespace
 }  // namespace semap

@@ -79,6 +79,48 @@ TEST(SitePipeline, RejectsInvalidFramesTimeGoingBackAndForeignSites) {
   EXPECT_TRUE(pipeline.ProcessFrame(frames[2], 0).ok());  // the stream goes on
 }
 
+TEST(SitePipeline, AFrameThatWouldGrowTheMapBeyondItsSideIsOutOfRangeAndChangesNothing) {
+  SitePipeline pipeline("lab", SitePipeline::Options{});
+  std::vector<SensorFrame> frames = Frames(3);
+  ASSERT_TRUE(pipeline.ProcessFrame(frames[0], 0).ok());
+  const std::size_t tiles = pipeline.grid().TileCount();
+  pipeline.mutable_grid().ClearDirtyTiles();
+
+  SensorFrame far_away = frames[1];
+  far_away.odometry.x = 200000.0;  // 200 km: a client's bug, not a building
+  const absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(far_away, 0);
+  EXPECT_EQ(result.status().code(), absl::StatusCode::kOutOfRange);
+  EXPECT_THAT(std::string(result.status().message()), HasSubstr("odometry puts the sensor at (200000"));
+  EXPECT_THAT(std::string(result.status().message()), HasSubstr("at most 500 m"));
+  EXPECT_EQ(pipeline.grid().TileCount(), tiles);
+  EXPECT_TRUE(pipeline.grid().DirtyTiles().empty());
+  EXPECT_EQ(pipeline.sessions().at("run").frames_rejected, 1u);
+  EXPECT_TRUE(pipeline.ProcessFrame(frames[2], 0).ok());  // the stream goes on
+}
+
+TEST(SitePipeline, TheSessionThatDefinedTheMapKeepsItsRoleAcrossARestart) {
+  std::vector<SensorFrame> frames = Frames(6);
+  SitePipeline before("lab", SitePipeline::Options{});
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(before.ProcessFrame(frames[i], 0).ok());
+  ASSERT_TRUE(before.sessions().at("run").defines_map_frame);
+  ASSERT_TRUE(before.sessions().at("run").placed);
+  // A restart: a new pipeline restores the map and the sessions as storage keeps them.
+  SitePipeline after("lab", SitePipeline::Options{});
+  for (const OccupancyGrid::TileKey& key : before.grid().TileKeys()) {
+    after.mutable_grid().RestoreTile(key, *before.grid().FindTile(key));
+  }
+  for (const auto& [id, record] : before.sessions()) after.RestoreSession(record);
+  absl::StatusOr<FrameResult> next = after.ProcessFrame(frames[3], 0);
+  ASSERT_TRUE(next.ok()) << next.status();
+  EXPECT_EQ(next->placement, Placement::kOdometryAsMapFrame);  // not a stranger to localise
+  EXPECT_DOUBLE_EQ(next->map_from_robot.x, frames[3].odometry.x);
+  EXPECT_DOUBLE_EQ(next->confidence, 1.0);
+  // A session that has not been seen yet is one to localise.
+  SensorFrame stranger = frames[4];
+  stranger.session_id = "other";
+  EXPECT_NE(after.ProcessFrame(stranger, 0)->placement, Placement::kOdometryAsMapFrame);
+}
+
 TEST(SitePipeline, AnInvalidFirstFrameCreatesNoSession) {
   SitePipeline pipeline("lab", SitePipeline::Options{});
   SensorFrame bad = Frames(1)[0];

@@ -1,0 +1,165 @@
+// TLS, bearer tokens and roles against a real server (docs/security.md). The tests make a
+// throw-away CA and server certificate with the openssl command.
+
+#include <cstdlib>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "client/objects_client.h"
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+
+constexpr char kAgentToken[] = "agent-0123456789abcdef";
+constexpr char kPlannerToken[] = "planner-0123456789abcdef";
+constexpr char kUserToken[] = "user-0123456789abcdef";
+constexpr char kAdminToken[] = "admin-0123456789abcdef";
+
+void Openssl(const std::vector<std::string>& args) {
+  const auto [code, output] = RunProgram("/usr/bin/openssl", args);
+  ASSERT_EQ(code, 0) << output;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A CA and a certificate for localhost and 127.0.0.1 that it signed, with their keys.
+void MakeCertificates(const TempDir& dir) {
+  const std::vector<std::string> ec = {"-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"};
+  std::vector<std::string> ca = {"req", "-x509", "-days", "1", "-subj", "/CN=semap test CA",
+                                 "-keyout", dir.File("ca.key"), "-out", dir.File("ca.pem")};
+  ca.insert(ca.begin() + 2, ec.begin(), ec.end());
+  Openssl(ca);
+  std::vector<std::string> request = {"req", "-subj", "/CN=localhost", "-keyout", dir.File("server.key"),
+                                      "-out", dir.File("server.csr")};
+  request.insert(request.begin() + 1, ec.begin(), ec.end());
+  Openssl(request);
+  std::ofstream(dir.File("san.cnf")) << "subjectAltName=DNS:localhost,IP:127.0.0.1\n";
+  Openssl({"x509", "-req", "-days", "1", "-in", dir.File("server.csr"), "-CA", dir.File("ca.pem"), "-CAkey",
+           dir.File("ca.key"), "-CAcreateserial", "-extfile", dir.File("san.cnf"), "-out", dir.File("server.pem")});
+}
+
+class SecurityTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    MakeCertificates(*dir_);
+    std::ofstream(dir_->File("tokens")) << "# role token\nagent " << kAgentToken << "\nplanner " << kPlannerToken
+                                        << "\nuser " << kUserToken << "\nadmin " << kAdminToken << "\n";
+    auto started = ServerProcess::Start(dir_->File("semap.db"),
+                                        {"--tls-cert", dir_->File("server.pem"), "--tls-key", dir_->File("server.key"),
+                                         "--tokens", dir_->File("tokens")});
+    ASSERT_TRUE(started.ok()) << started.status();
+    server_ = started->release();
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    delete dir_;
+  }
+  static client::SemapClient As(const std::string& token) {
+    return client::SemapClient(server_->address(), {ReadText(dir_->File("ca.pem")), token});
+  }
+  static TempDir* dir_;
+  static ServerProcess* server_;
+};
+
+TempDir* SecurityTest::dir_ = nullptr;
+ServerProcess* SecurityTest::server_ = nullptr;
+
+TEST_F(SecurityTest, HealthIsOpenAndEveryOtherCallNeedsAKnownToken) {
+  EXPECT_EQ(*As("").Health(), "SERVING");
+  const absl::Status none = As("").ListMaps().status();
+  EXPECT_EQ(none.code(), absl::StatusCode::kUnauthenticated) << none;
+  EXPECT_THAT(std::string(none.message()), HasSubstr("authorization: Bearer"));
+  EXPECT_EQ(As("guessed-0123456789abcdef").ListMaps().status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(As("").GetMap("any").status().code(), absl::StatusCode::kUnauthenticated);
+  client::SemapClient anonymous = As("");
+  const Exchange stream = StreamAll(anonymous, RoomWireFrames(1, "any"));
+  EXPECT_EQ(stream.summary.status.code(), absl::StatusCode::kUnauthenticated);
+}
+
+TEST_F(SecurityTest, EachRoleMakesItsCallsAndIsDeniedTheOthers) {
+  EXPECT_EQ(As(kUserToken).CreateMap("lab", "", 0.0).status().code(), absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(As(kAgentToken).CreateMap("lab", "", 0.0).status().code(), absl::StatusCode::kPermissionDenied);
+  ASSERT_TRUE(As(kAdminToken).CreateMap("lab", "", 0.0).ok());
+  // The agent streams and reads its session back; the planner may only read.
+  client::SemapClient agent = As(kAgentToken), planner = As(kPlannerToken);
+  EXPECT_EQ(StreamAll(agent, RoomWireFrames(3, "lab")).summary.frames_accepted, 3u);
+  EXPECT_EQ(agent.GetMap("lab")->sessions(0).durable_sequence(), 3u);
+  EXPECT_EQ(StreamAll(planner, RoomWireFrames(4, "lab")).summary.status.code(), absl::StatusCode::kPermissionDenied);
+  EXPECT_TRUE(As(kPlannerToken).GetStaticMap("lab", v1::MAP_FORMAT_PNG).ok());
+  // Naming: the user is let through (to an unknown object), the planner and agent are not.
+  auto label = [&](const std::string& token) {
+    client::SemapClient c = As(token);
+    return client::ObjectsClient(c.channel(), c.address()).LabelObject("lab", 999, "chair").status().code();
+  };
+  EXPECT_EQ(label(kUserToken), absl::StatusCode::kNotFound);
+  EXPECT_EQ(label(kPlannerToken), absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(label(kAgentToken), absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(As(kUserToken).DeleteMap("lab").code(), absl::StatusCode::kPermissionDenied);
+  EXPECT_TRUE(As(kAdminToken).DeleteMap("lab").ok());
+}
+
+TEST_F(SecurityTest, PlainTcpIsRefusedAndNoTokenIsEverLogged) {
+  client::SemapClient plain(server_->address(), {"", kAdminToken});
+  EXPECT_EQ(plain.Health().status().code(), absl::StatusCode::kUnavailable);
+  const std::string log = server_->Output();
+  EXPECT_THAT(log, HasSubstr("(TLS), tokens required"));
+  for (const char* token : {kAgentToken, kPlannerToken, kUserToken, kAdminToken}) {
+    EXPECT_THAT(log, Not(HasSubstr(token)));
+  }
+}
+
+TEST_F(SecurityTest, TheAgentBinaryStreamsWithItsTokenFromTheEnvironmentButCannotCreateSites) {
+  setenv("SEMAP_TLS_CA", dir_->File("ca.pem").c_str(), 1);
+  setenv("SEMAP_TOKEN", kAgentToken, 1);
+  const auto [refused, why] =
+      RunProgram(SEMAP_AGENT_BINARY, {"room", "--server", server_->address(), "--site", "unmade", "--rate", "max"});
+  EXPECT_EQ(refused, 1);
+  EXPECT_THAT(why, HasSubstr("an admin creates it (semap map create unmade)"));
+  ASSERT_TRUE(As(kAdminToken).CreateMap("made", "", 0.0).ok());
+  const auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"room", "--server", server_->address(), "--site", "made",
+                                                              "--rate", "max", "--frames", "20"});
+  EXPECT_EQ(code, 0) << output;
+  EXPECT_EQ(As(kPlannerToken).GetMap("made")->sessions(0).frames_accepted(), 20u);
+  unsetenv("SEMAP_TLS_CA");
+  unsetenv("SEMAP_TOKEN");
+}
+
+TEST(Exposure, BeyondLoopbackWithoutTlsAndTokensTheServerRefusesUnlessToldAndThenWarns) {
+  TempDir dir;
+  const auto [code, output] = RunServerToExit({"--db", dir.File("a.db"), "--listen", "0.0.0.0:0"});
+  EXPECT_EQ(code, 2);
+  EXPECT_THAT(output, HasSubstr("beyond loopback) needs --tls-cert, --tls-key and --tokens"));
+  auto server = ServerProcess::Start(dir.File("b.db"), {"--listen", "0.0.0.0:0", "--allow-insecure-remote", "on"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  EXPECT_THAT((*server)->Output(), HasSubstr("WARNING: serving 0.0.0.0:0 beyond loopback without TLS"));
+}
+
+TEST(Exposure, ABadTokensFileNamesTheLineButNeverTheToken) {
+  TempDir dir;
+  std::ofstream(dir.File("tokens")) << "agent short-secret\n";
+  const auto [code, output] = RunServerToExit({"--db", dir.File("a.db"), "--tokens", dir.File("tokens")});
+  EXPECT_EQ(code, 2);
+  EXPECT_THAT(output, HasSubstr("tokens:1: a token has 12 characters; it needs 16 to 256"));
+  EXPECT_THAT(output, Not(HasSubstr("short-secret")));
+  std::ofstream(dir.File("tokens")) << "root 0123456789abcdef0123\n";
+  EXPECT_THAT(RunServerToExit({"--db", dir.File("a.db"), "--tokens", dir.File("tokens")}).second,
+              HasSubstr("expected 'ROLE TOKEN' with ROLE agent, planner, user or admin"));
+  const auto [half, why] = RunServerToExit({"--db", dir.File("a.db"), "--tls-cert", dir.File("x.pem")});
+  EXPECT_EQ(half, 2);
+  EXPECT_THAT(why, HasSubstr("--tls-cert and --tls-key go together"));
+}
+
+}  // namespace
+}  // namespace semap::testing
