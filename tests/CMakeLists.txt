@@ -54,8 +54,8 @@ semap_test(robot_agent_test
 
 semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc
-          e2e/objects_test.cc e2e/security_test.cc
-  LIBS semap_client semap_agent_lib semap_sim opencv_core opencv_imgcodecs)
+          e2e/objects_test.cc e2e/security_test.cc e2e/crash_test.cc
+  LIBS semap_client semap_agent_lib semap_sim semap_server_lib opencv_core opencv_imgcodecs)
 add_dependencies(e2e_test semap semap-agent)
 
 semap_test(eval_test

@@ -1,0 +1,167 @@
+// Crash safety: the server is killed (SIGKILL) at random moments while a robot streams and
+// the learner learns, many times over with a fixed seed, and restarted on the same file.
+// After every kill the file must be a sound database, hold every frame and learning step
+// the server had acknowledged as durable, and load into a learner and an object memory
+// whose invariants hold; and learning must go on after the restarts.
+
+#include <chrono>
+#include <iostream>
+#include <random>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "robot-agent/frame_to_proto.h"
+#include "robot-agent/sim/scenario.h"
+#include "server/site_registry.h"
+#include "storage/database.h"
+#include "tests/e2e/e2e_support.h"
+#include "tests/support/server_process.h"
+#include "tests/support/temp_dir.h"
+
+namespace semap::testing {
+namespace {
+
+constexpr uint32_t kSeed = 20261216;  // the kill times; change it to try other moments
+constexpr int kKills = 8;
+constexpr int kFrames = 1600;
+
+// What the server acknowledged: the highest durable_sequence, and the learning steps that
+// kept a model in frames up to it.
+struct Acknowledged {
+  uint64_t durable = 0;
+  std::vector<std::pair<uint64_t, bool>> learned;  // (frame sequence, kept)
+  uint64_t current_frame = 0;
+  uint64_t KeptUpToDurable() const {
+    uint64_t n = 0;
+    for (const auto& [sequence, kept] : learned) n += kept && sequence <= durable;
+    return n;
+  }
+};
+
+std::vector<v1::SensorFrame> ExplorationFrames() {
+  sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kExploration;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  std::vector<v1::SensorFrame> frames;
+  while (frames.size() < kFrames) {
+    std::optional<sim::SimFrame> f = runner->Next();
+    if (!f) break;
+    f->frame.site_id = "sim";
+    frames.push_back(agent::ToProto(f->frame));
+  }
+  return frames;
+}
+
+// The learner's and the object memory's invariants, as loaded from the file.
+void ExpectInvariants(const SitePipeline& pipeline) {
+  const ClusterMemory& memory = pipeline.learner_memory();
+  std::set<ModelId> clustered;
+  for (const auto& [id, cluster] : memory.clusters()) {
+    EXPECT_LT(id, memory.next_cluster_id());
+    for (ModelId m : cluster.members) {
+      EXPECT_TRUE(memory.HasModel(m)) << "cluster " << id << " holds a model that is not there";
+      EXPECT_TRUE(clustered.insert(m).second) << "model " << m << " is in two clusters";
+    }
+  }
+  for (const auto& [id, model] : memory.models()) {
+    EXPECT_LT(id, memory.next_model_id());
+    for (const auto& [other, weight] : memory.Edges(id)) {
+      EXPECT_TRUE(memory.HasModel(other)) << "an edge of model " << id << " leads nowhere";
+      EXPECT_DOUBLE_EQ(memory.Edges(other).at(id), weight) << "edges must be symmetric";
+    }
+  }
+  std::set<ModelId> owned;
+  for (const auto& [id, object] : pipeline.objects().objects()) {
+    EXPECT_LT(id, pipeline.objects().next_id());
+    for (ModelId m : object.models) {
+      EXPECT_TRUE(memory.HasModel(m)) << "object " << id << " owns a model the learner does not hold";
+      EXPECT_TRUE(owned.insert(m).second) << "model " << m << " belongs to two objects";
+    }
+  }
+}
+
+// Opens the file as a restarted server would, and checks it against what was acknowledged.
+void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, uint64_t* stored_sequence,
+                            uint64_t* next_model_id) {
+  absl::StatusOr<std::unique_ptr<storage::Database>> db = storage::Database::Open(path);
+  ASSERT_TRUE(db.ok()) << db.status();
+  std::string integrity;
+  ASSERT_TRUE((*db)->ReadTransaction([&]() -> absl::Status {
+    absl::StatusOr<storage::Statement> check = (*db)->Prepare("PRAGMA integrity_check");
+    if (!check.ok()) return check.status();
+    if (absl::StatusOr<bool> row = check->Step(); !row.ok()) return row.status();
+    integrity = check->ColumnText(0);
+    return absl::OkStatus();
+  }).ok());
+  EXPECT_EQ(integrity, "ok");
+  server::SiteRegistry registry(**db, server::SiteRegistry::Options{});
+  ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    const uint64_t sequence = p.sessions().empty() ? 0 : p.sessions().begin()->second.last_sequence;
+    EXPECT_GE(sequence, acked.durable) << "an acknowledged frame was lost";
+    EXPECT_GE(p.learner_memory().next_model_id(), acked.KeptUpToDurable()) << "an acknowledged learning step was lost";
+    ExpectInvariants(p);
+    *stored_sequence = sequence;
+    *next_model_id = p.learner_memory().next_model_id();
+    return absl::OkStatus();
+  }).ok());
+}
+
+TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLearnsOn) {
+  TempDir dir;
+  const std::string db = dir.File("semap.db");
+  const std::vector<v1::SensorFrame> frames = ExplorationFrames();
+  auto server = ServerProcess::Start(db);
+  ASSERT_TRUE(server.ok()) << server.status();
+  const std::string address = (*server)->address();
+  ASSERT_TRUE(client::SemapClient(address).CreateMap("sim", "", 0.0).ok());
+  std::mt19937 rng(kSeed);
+  std::uniform_int_distribution<int> delay_ms(150, 700);
+  Acknowledged acked;
+  uint64_t resume_after = 0, models_made_by_first_kill = 0;
+  for (int kill = 0; kill <= kKills; ++kill) {
+    std::size_t next = resume_after;  // sequence n is frames[n - 1]
+    client::SemapClient client(address);
+    auto on_event = [&](const v1::PerceptionEvent& e) {
+      if (e.has_frame_accepted()) {
+        acked.current_frame = e.frame_accepted().sequence();
+        acked.durable = std::max(acked.durable, e.frame_accepted().durable_sequence());
+      }
+      if (e.has_recognition() && !e.recognition().provisional()) acked.learned.emplace_back(acked.current_frame, e.recognition().kept());
+    };
+    std::thread killer;
+    if (kill < kKills) {
+      killer = std::thread([&, wait = delay_ms(rng)] {
+        std::this_thread::sleep_for(std::chrono::milliseconds(wait));
+        (*server)->Stop(SIGKILL);
+      });
+    }
+    client::StreamFrames(*client.channel(), [&]() -> std::optional<v1::SensorFrame> {
+      if (next >= frames.size()) return std::nullopt;
+      return frames[next++];
+    }, on_event);
+    if (kill == kKills) {
+      (*server)->Stop(SIGTERM);
+    } else {
+      killer.join();
+    }
+    uint64_t next_model_id = 0;
+    ExpectSoundAndComplete(db, acked, &resume_after, &next_model_id);
+    if (kill == 0) models_made_by_first_kill = next_model_id;
+    std::cout << "crash " << kill << ": acknowledged durable " << acked.durable << ", stored " << resume_after
+              << ", acknowledged learning steps that kept a model " << acked.KeptUpToDurable() << ", next model id "
+              << next_model_id << "\n";
+    if (kill == kKills) {
+      EXPECT_EQ(resume_after, frames.size()) << "the last stream ran to its end";
+      EXPECT_GT(next_model_id, models_made_by_first_kill) << "learning did not go on after the restarts";
+      break;
+    }
+    server = ServerProcess::Start(db, {"--listen", address});
+    ASSERT_TRUE(server.ok()) << server.status();
+  }
+}
+
+}  // namespace
+}  // namespace semap::testing
