@@ -14,6 +14,7 @@ endif()
 option(SEMAP_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
 option(SEMAP_BUILD_TESTS "Build the test suite" ON)
 option(SEMAP_BUILD_BENCH "Build the benchmarks" ON)
+option(SEMAP_FUZZ "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 # Warnings as errors apply to our own targets only (generated protobuf code is exempt).
 set(SEMAP_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Werror)
@@ -58,6 +59,10 @@ add_subdirectory(server)
 add_subdirectory(client)
 add_subdirectory(robot-agent)
 add_subdirectory(eval)
+if(SEMAP_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
 
 if(SEMAP_BUILD_TESTS)
   enable_testing()

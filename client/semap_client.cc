@@ -126,11 +126,12 @@ absl::StatusOr<v1::ListMapsResponse> SemapClient::ListMaps() {
   return response;
 }
 
-absl::StatusOr<v1::MapInfo> SemapClient::GetMap(const std::string& site_id) {
+absl::StatusOr<v1::MapInfo> SemapClient::GetMap(const std::string& site_id, const std::string& session_id) {
   grpc::ClientContext context;
   SetDeadline(context);
   v1::GetMapRequest request;
   request.set_site_id(site_id);
+  request.set_session_id(session_id);
   v1::MapInfo response;
   grpc::Status status = maps_->GetMap(&context, request, &response);
   if (!status.ok()) return FromGrpc(status, address_);

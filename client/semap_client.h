@@ -47,7 +47,8 @@ class SemapClient {
   absl::StatusOr<v1::MapInfo> CreateMap(const std::string& site_id, const std::string& display_name,
                                         double resolution);
   absl::StatusOr<v1::ListMapsResponse> ListMaps();
-  absl::StatusOr<v1::MapInfo> GetMap(const std::string& site_id);
+  // The site with its newest sessions, or only `session_id`'s if given.
+  absl::StatusOr<v1::MapInfo> GetMap(const std::string& site_id, const std::string& session_id = "");
   absl::StatusOr<v1::StaticMap> GetStaticMap(const std::string& site_id, v1::MapFormat format,
                                              const std::string& image_name = "", bool draw_objects = false);
   // Any request, e.g. one part of a large map (GetStaticMapRequest.region).

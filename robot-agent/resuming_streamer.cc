@@ -23,7 +23,7 @@ absl::StatusOr<uint64_t> StoredSequence(client::SemapClient& client, const std::
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   absl::Status last;
   while (std::chrono::steady_clock::now() < deadline) {
-    absl::StatusOr<v1::MapInfo> info = client.GetMap(site_id);
+    absl::StatusOr<v1::MapInfo> info = client.GetMap(site_id, session_id);
     if (info.ok()) {
       for (const v1::SessionInfo& s : info->sessions()) {
         if (s.session_id() == session_id) return s.durable_sequence();

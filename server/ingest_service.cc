@@ -179,6 +179,8 @@ std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::S
 grpc::Status IngestService::StreamFrames(
     grpc::ServerContext* context, grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>* stream) {
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kIngest); !denied.ok()) return denied;
+  const std::optional<StreamSlots::Held> slot = slots_.Take();
+  if (!slot) return AllStreamsTaken(slots_.max());
   Fed fed;
   v1::SensorFrame wire;
   while (!stopping_ && stream->Read(&wire)) {

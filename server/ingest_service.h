@@ -6,6 +6,7 @@
 #include "semap/v1/ingest.grpc.pb.h"
 #include "server/access_policy.h"
 #include "server/site_registry.h"
+#include "server/stream_slots.h"
 
 namespace semap::server {
 
@@ -18,8 +19,9 @@ namespace semap::server {
 // strict order, which is the ordering guarantee the pipeline needs.
 class IngestService final : public v1::Ingest::Service {
  public:
-  IngestService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth)
-      : registry_(registry), stopping_(stopping), auth_(auth) {}
+  IngestService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth,
+                StreamSlots& slots)
+      : registry_(registry), stopping_(stopping), auth_(auth), slots_(slots) {}
 
   grpc::Status StreamFrames(
       grpc::ServerContext* context,
@@ -29,6 +31,7 @@ class IngestService final : public v1::Ingest::Service {
   SiteRegistry& registry_;
   const std::atomic<bool>& stopping_;
   const CallAuthoriser& auth_;
+  StreamSlots& slots_;
 };
 
 }  // namespace semap::server

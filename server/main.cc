@@ -16,6 +16,7 @@
 #include <grpcpp/health_check_service_interface.h>
 #include <grpcpp/server.h>
 #include <grpcpp/security/server_credentials.h>
+#include <grpcpp/resource_quota.h>
 #include <grpcpp/server_builder.h>
 
 #include "absl/strings/str_cat.h"
@@ -34,6 +35,11 @@ using semap::server::ServerOptions;
 
 // How often sessions are checked for having gone silent with tracks open.
 constexpr std::chrono::milliseconds kIdleSweepPeriod{500};
+// A peer that does not answer a ping within 20 s of a minute's silence is gone.
+constexpr int kKeepaliveTimeMs = 60000;
+constexpr int kKeepaliveTimeoutMs = 20000;
+constexpr int kMaxConnectionIdleMs = 10 * 60 * 1000;
+constexpr int kThreadsForShortCalls = 16;
 
 // The address clients should dial: the host part of --listen with the port actually bound.
 std::string BoundAddress(const std::string& listen, int port) {
@@ -106,13 +112,27 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   return registry_options;
 }
 
+// Dead peers are found by keepalive pings, idle connections closed, and the synchronous
+// server's threads bounded: streams, plus room for the short calls.
+void ConfigureConnections(const ServerOptions& options, grpc::ServerBuilder& builder) {
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, kKeepaliveTimeMs);
+  builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, kKeepaliveTimeoutMs);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, kMaxConnectionIdleMs);
+  grpc::ResourceQuota quota("semap-server");
+  quota.SetMaxThreads(options.max_streams + kThreadsForShortCalls);
+  builder.SetResourceQuota(quota);
+}
+
 // Serves until SIGINT or SIGTERM; 2 if it cannot start.
 int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
         const std::shared_ptr<grpc::ServerCredentials>& credentials, semap::server::SiteRegistry& registry) {
   std::atomic<bool> stopping{false};
-  semap::server::IngestService ingest(registry, stopping, auth);
-  semap::server::MapsService maps(registry, {options.max_map_cells}, auth);
-  semap::server::ObjectsService objects(registry, stopping, auth);
+  semap::server::StreamSlots slots(static_cast<std::size_t>(options.max_streams));
+  semap::server::IngestService ingest(registry, stopping, auth, slots);
+  semap::server::MapsService::Options maps_options;
+  maps_options.max_response_cells = options.max_map_cells;
+  semap::server::MapsService maps(registry, maps_options, auth);
+  semap::server::ObjectsService objects(registry, stopping, auth, slots);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -120,6 +140,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
   int port = 0;
   builder.AddListeningPort(options.listen, credentials, &port);
   builder.SetMaxReceiveMessageSize(options.max_message_mb * 1024 * 1024);
+  ConfigureConnections(options, builder);
   builder.RegisterService(&ingest);
   builder.RegisterService(&maps);
   builder.RegisterService(&objects);
@@ -143,6 +164,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
     while (!stopping) {
       std::this_thread::sleep_for(kIdleSweepPeriod);
       registry.EndIdleTracks();
+      registry.ReleaseIdleSites();
     }
   });
 

@@ -1,5 +1,6 @@
 #include "server/maps_service.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -11,7 +12,28 @@
 
 namespace semap::server {
 
-absl::Status MapsService::DescribeSite(const std::string& site_id, v1::MapInfo* info) {
+namespace {
+
+// The sessions to list: `only` if given (and known), else the newest `count` by last frame.
+std::vector<const SessionRecord*> SessionsToList(const std::map<std::string, SessionRecord>& sessions,
+                                                 std::size_t count, const std::string& only) {
+  std::vector<const SessionRecord*> listed;
+  if (!only.empty()) {
+    if (auto it = sessions.find(only); it != sessions.end()) listed.push_back(&it->second);
+    return listed;
+  }
+  for (const auto& [id, session] : sessions) listed.push_back(&session);
+  const std::size_t n = std::min(count, listed.size());
+  std::partial_sort(listed.begin(), listed.begin() + static_cast<std::ptrdiff_t>(n), listed.end(),
+                    [](const SessionRecord* a, const SessionRecord* b) { return a->last_frame_at > b->last_frame_at; });
+  listed.resize(n);
+  return listed;
+}
+
+}  // namespace
+
+absl::Status MapsService::DescribeSite(const std::string& site_id, std::size_t sessions,
+                                       const std::string& session_id, v1::MapInfo* info) {
   if (absl::Status valid = ValidateSiteId(site_id); !valid.ok()) return valid;
   absl::StatusOr<std::map<std::string, uint64_t>> durable = registry_.DurableSequences(site_id);
   if (!durable.ok()) return durable.status();
@@ -29,10 +51,13 @@ absl::Status MapsService::DescribeSite(const std::string& site_id, v1::MapInfo* 
       info->mutable_origin()->set_y(origin.y());
     }
     info->set_known_cells(grid.ObservedCellCount());
-    for (const auto& [id, session] : pipeline.sessions()) {
+    info->set_sessions_total(static_cast<uint32_t>(pipeline.sessions().size()));
+    for (const SessionRecord* session : SessionsToList(pipeline.sessions(), sessions, session_id)) {
       v1::SessionInfo* out = info->add_sessions();
-      *out = ToProto(session);
-      if (auto stored = durable->find(id); stored != durable->end()) out->set_durable_sequence(stored->second);
+      *out = ToProto(*session);
+      if (auto stored = durable->find(session->session_id); stored != durable->end()) {
+        out->set_durable_sequence(stored->second);
+      }
     }
     return absl::OkStatus();
   });
@@ -44,7 +69,7 @@ grpc::Status MapsService::CreateMap(grpc::ServerContext* context, const v1::Crea
   absl::StatusOr<storage::SiteRecord> created =
       registry_.CreateSite(request->site_id(), request->display_name(), request->resolution());
   if (!created.ok()) return ToGrpcStatus(created.status());
-  return ToGrpcStatus(DescribeSite(request->site_id(), response));
+  return ToGrpcStatus(DescribeSite(request->site_id(), options_.sessions_listed, "", response));
 }
 
 grpc::Status MapsService::ListMaps(grpc::ServerContext* context, const v1::ListMapsRequest*,
@@ -53,7 +78,8 @@ grpc::Status MapsService::ListMaps(grpc::ServerContext* context, const v1::ListM
   absl::StatusOr<std::vector<storage::SiteRecord>> sites = registry_.ListSites();
   if (!sites.ok()) return ToGrpcStatus(sites.status());
   for (const storage::SiteRecord& site : *sites) {
-    if (absl::Status s = DescribeSite(site.site_id, response->add_maps()); !s.ok()) {
+    if (absl::Status s = DescribeSite(site.site_id, options_.sessions_listed_by_list_maps, "", response->add_maps());
+        !s.ok()) {
       return ToGrpcStatus(s);
     }
   }
@@ -63,7 +89,11 @@ grpc::Status MapsService::ListMaps(grpc::ServerContext* context, const v1::ListM
 grpc::Status MapsService::GetMap(grpc::ServerContext* context, const v1::GetMapRequest* request,
                                  v1::MapInfo* response) {
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
-  return ToGrpcStatus(DescribeSite(request->site_id(), response));
+  if (request->session_id().size() > FrameLimits{}.max_id_length) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("session_id has ", request->session_id().size(), " characters; at most ", FrameLimits{}.max_id_length)));
+  }
+  return ToGrpcStatus(DescribeSite(request->site_id(), options_.sessions_listed, request->session_id(), response));
 }
 
 namespace {

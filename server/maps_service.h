@@ -14,6 +14,9 @@ class MapsService final : public v1::Maps::Service {
     // The most cells (pixels, for a drawn PNG) one GetStaticMap answer holds; a larger
     // map is read by regions. 4096 x 4096: 200 x 200 m at 5 cm, 16 MB raw.
     uint64_t max_response_cells = 4096ull * 4096ull;
+    // Sessions a MapInfo lists, newest first: a site fed for years has thousands.
+    std::size_t sessions_listed = 100;
+    std::size_t sessions_listed_by_list_maps = 10;
   };
   MapsService(SiteRegistry& registry, const Options& options, const CallAuthoriser& auth)
       : registry_(registry), options_(options), auth_(auth) {}
@@ -30,7 +33,9 @@ class MapsService final : public v1::Maps::Service {
                          v1::DeleteMapResponse* response) override;
 
  private:
-  absl::Status DescribeSite(const std::string& site_id, v1::MapInfo* info);
+  // The site's metadata, with its newest `sessions` sessions, or only `session_id`'s.
+  absl::Status DescribeSite(const std::string& site_id, std::size_t sessions, const std::string& session_id,
+                            v1::MapInfo* info);
   // The part of the site's map a request asks for, within the response limit.
   absl::StatusOr<std::optional<CellBounds>> RequestedWindow(const v1::GetStaticMapRequest& request,
                                                            const OccupancyGrid& grid) const;

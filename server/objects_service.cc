@@ -176,6 +176,8 @@ grpc::Status ObjectsService::WatchEvents(grpc::ServerContext* context, const v1:
                                          grpc::ServerWriter<v1::ObjectEvent>* writer) {
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  const std::optional<StreamSlots::Held> slot = slots_.Take();
+  if (!slot) return AllStreamsTaken(slots_.max());
   // Loads the site, so an unknown one is NOT_FOUND before anything is watched.
   if (absl::Status s = registry_.ReadSite(request->site_id(), [](const auto&, const auto&) { return absl::OkStatus(); });
       !s.ok()) {

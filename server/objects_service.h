@@ -6,6 +6,7 @@
 #include "semap/v1/objects.grpc.pb.h"
 #include "server/access_policy.h"
 #include "server/site_registry.h"
+#include "server/stream_slots.h"
 
 namespace semap::server {
 
@@ -14,8 +15,9 @@ namespace semap::server {
 // are NOT_FOUND.
 class ObjectsService final : public v1::Objects::Service {
  public:
-  ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth)
-      : registry_(registry), stopping_(stopping), auth_(auth) {}
+  ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth,
+                 StreamSlots& slots)
+      : registry_(registry), stopping_(stopping), auth_(auth), slots_(slots) {}
 
   grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
                            v1::ListObjectsResponse* response) override;
@@ -34,6 +36,7 @@ class ObjectsService final : public v1::Objects::Service {
   SiteRegistry& registry_;
   const std::atomic<bool>& stopping_;
   const CallAuthoriser& auth_;
+  StreamSlots& slots_;
 };
 
 }  // namespace semap::server

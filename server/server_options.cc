@@ -16,6 +16,8 @@ namespace {
 constexpr double kMaxNearDistanceM = 5.0;
 // A map side beyond this would need a distance field of tens of gigabytes.
 constexpr double kMaxMapSideM = 2000.0;
+// Each stream holds a thread of the synchronous server.
+constexpr int kMaxStreamsLimit = 4096;
 // A map smaller than a room, or a laser that maps less than a metre, is a typo.
 constexpr double kMinMapSideM = 10.0;
 constexpr double kMinMappingRangeM = 1.0;
@@ -72,6 +74,8 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetInt(key, value, 0, 600000, options.shutdown_grace_ms);
   } else if (key == "max-message-mb") {
     return SetInt(key, value, 1, 1024, options.max_message_mb);
+  } else if (key == "max-streams") {
+    return SetInt(key, value, 1, kMaxStreamsLimit, options.max_streams);
   } else if (key == "watch-queue") {
     return SetInt(key, value, 1, 1000000, options.watch_queue);
   } else if (key == "learner") {
@@ -163,6 +167,8 @@ options:
   --flush-every N         store a site's map every N frames            [20]
   --shutdown-grace-ms MS  on SIGINT/SIGTERM, time open streams get     [2000]
   --max-message-mb MB     largest frame accepted                        [32]
+  --max-streams N         StreamFrames and WatchEvents calls served at once;
+                          more are refused (RESOURCE_EXHAUSTED)        [64]
   --watch-queue N         object events a WatchEvents caller may fall
                           behind before it is ended (RESOURCE_EXHAUSTED) [1024]
   --learner NAME          the object learner of new sites: graph (thesis 6.3.3

@@ -20,6 +20,7 @@ struct ServerOptions {
   int shutdown_grace_ms = 2000;             // how long open streams get to finish
   int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
   int watch_queue = 1024;                   // object events a watcher may fall behind
+  int max_streams = 64;                     // StreamFrames and WatchEvents calls at once
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
   bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans

@@ -9,6 +9,9 @@
 
 namespace semap::server {
 namespace {
+// A site released while a call waited for it is found again at most this often.
+constexpr int kFindAttempts = 3;
+
 // The name the learner's state is stored under: a site learned by another variant is
 // refused at load rather than continued with other rules.
 std::string LearnerName(const GraphClusterer::Options& options) {
@@ -73,12 +76,19 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
   std::shared_ptr<Site> site;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    auto [it, fresh] = loaded_.try_emplace(site_id);
-    if (fresh) it->second = std::make_shared<Site>(site_id);
+    auto it = loaded_.find(site_id);
+    if (it == loaded_.end()) {
+      if (loaded_.size() >= options_.max_loaded_sites) {
+        return absl::ResourceExhaustedError(absl::StrCat(
+            "semap-server holds at most ", options_.max_loaded_sites, " sites in memory and all are in use; sites idle for ",
+            options_.release_idle_site_s, " s are released"));
+      }
+      it = loaded_.emplace(site_id, std::make_shared<Site>(site_id)).first;
+    }
     site = it->second;
   }
   std::lock_guard<std::mutex> lock(site->mutex);
-  if (site->pipeline || site->deleted) return site;
+  if (site->pipeline || site->deleted || site->released) return site;
   if (!site->load_error.ok() && UnixNow() - site->load_failed_at < options_.load_retry_s) return site->load_error;
   absl::Status loaded = LoadLocked(*site);
   if (loaded.ok()) return site;
@@ -158,16 +168,15 @@ absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const s
 
 absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
   if (absl::Status valid = ValidateSiteId(frame.site_id); !valid.ok()) return valid;
-  absl::StatusOr<std::shared_ptr<Site>> found = Find(frame.site_id);
-  if (!found.ok()) return found.status();
-  Site& site = **found;
-  std::lock_guard<std::mutex> lock(site.mutex);
-  if (site.deleted) {
-    return absl::NotFoundError(absl::StrCat("site '", frame.site_id, "' was deleted"));
-  }
-  absl::StatusOr<FrameResult> result = site.pipeline->ProcessFrame(frame, UnixNow());
-  if (!result.ok()) return result.status();
-  return ConcludeLocked(site, std::move(*result), frame.session_id, /*counts_as_frame=*/true);
+  IngestResult ingested;
+  absl::Status status = WithSite(frame.site_id, [&](Site& site) {
+    absl::StatusOr<FrameResult> result = site.pipeline->ProcessFrame(frame, UnixNow());
+    if (!result.ok()) return result.status();
+    ingested = ConcludeLocked(site, std::move(*result), frame.session_id, /*counts_as_frame=*/true);
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return ingested;
 }
 
 IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id,
@@ -207,12 +216,31 @@ void SiteRegistry::PublishLocked(Site& site, const std::vector<ObjectEvent>& eve
 }
 
 absl::Status SiteRegistry::WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body) {
-  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
-  if (!found.ok()) return found.status();
-  Site& site = **found;
-  std::lock_guard<std::mutex> lock(site.mutex);
-  if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
-  return body(site);
+  // A site released (ReleaseIdleSites) between finding and locking it is found again:
+  // loaded afresh from what it stored.
+  for (int attempt = 0; attempt < kFindAttempts; ++attempt) {
+    absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
+    if (!found.ok()) return found.status();
+    Site& site = **found;
+    std::lock_guard<std::mutex> lock(site.mutex);
+    if (site.released) continue;
+    if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
+    site.last_used = UnixNow();
+    return body(site);
+  }
+  return absl::UnavailableError(absl::StrCat("site '", site_id, "' was released while in use; try again"));
+}
+
+void SiteRegistry::ReleaseIdleSites() {
+  const double now = UnixNow();
+  for (const std::shared_ptr<Site>& site : LoadedSites()) {
+    std::lock_guard<std::mutex> lock(site->mutex);
+    if (!site->pipeline || site->deleted || now - site->last_used < options_.release_idle_site_s) continue;
+    if (!FlushLocked(*site).ok()) continue;  // kept until what it holds is stored
+    site->released = true;
+    std::lock_guard<std::mutex> registry_lock(mutex_);
+    if (auto it = loaded_.find(site->site_id); it != loaded_.end() && it->second == site) loaded_.erase(it);
+  }
 }
 
 absl::StatusOr<IngestResult> SiteRegistry::EndSessionTracks(const std::string& site_id,
@@ -258,21 +286,16 @@ absl::StatusOr<LearnedObject> SiteRegistry::LabelObject(const std::string& site_
 
 void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {
   if (!ValidateSiteId(site_id).ok()) return;
-  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
-  if (!found.ok()) return;
-  std::lock_guard<std::mutex> lock((*found)->mutex);
-  if (!(*found)->deleted) (*found)->pipeline->CountRejection(session_id);
+  WithSite(site_id, [&](Site& site) {
+    site.pipeline->CountRejection(session_id);
+    return absl::OkStatus();
+  }).IgnoreError();
 }
 
 absl::Status SiteRegistry::ReadSite(
     const std::string& site_id,
     const std::function<absl::Status(const storage::SiteRecord&, const SitePipeline&)>& read) {
-  absl::StatusOr<std::shared_ptr<Site>> found = Find(site_id);
-  if (!found.ok()) return found.status();
-  Site& site = **found;
-  std::lock_guard<std::mutex> lock(site.mutex);
-  if (site.deleted) return absl::NotFoundError(absl::StrCat("site '", site_id, "' was deleted"));
-  return read(site.record, *site.pipeline);
+  return WithSite(site_id, [&](Site& site) { return read(site.record, *site.pipeline); });
 }
 
 absl::Status SiteRegistry::FlushLocked(Site& site) {

@@ -49,6 +49,11 @@ class SiteRegistry {
     // A site whose stored state cannot be loaded is refused with the same error for this
     // long before loading is tried again, rather than re-read from SQLite on every frame.
     double load_retry_s = 30.0;
+    // A site unused this long is stored and released from memory (loaded again when next
+    // used); at most this many are held at once, beyond which a new one is refused
+    // (RESOURCE_EXHAUSTED).
+    double release_idle_site_s = 1800.0;
+    std::size_t max_loaded_sites = 256;
   };
 
   SiteRegistry(storage::Database& db, const Options& options);
@@ -72,6 +77,8 @@ class SiteRegistry {
   // Ends the open tracks of every session, in every loaded site, that has sent nothing for
   // longer than the tracker's timeout (a robot that went silent without closing).
   void EndIdleTracks();
+  // Stores and releases the sites unused for longer than release_idle_site_s.
+  void ReleaseIdleSites();
 
   // Names an object (SitePipeline::LabelObject), stores it and tells the watchers;
   // returns the object as it now is.
@@ -112,6 +119,8 @@ class SiteRegistry {
     int frames_since_flush = 0;                   // guarded by mutex
     bool learner_dirty = false;                   // guarded by mutex: learned since stored
     bool deleted = false;                         // guarded by mutex
+    bool released = false;                        // guarded by mutex: dropped from loaded_
+    double last_used = 0.0;                       // guarded by mutex: server clock
   };
 
   // The site, loaded; NOT_FOUND for an unknown one (which leaves no slot behind).

@@ -22,8 +22,10 @@ absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::st
   sqlite3_busy_timeout(raw, options.busy_timeout_ms);
   sqlite3_extended_result_codes(raw, 1);
 
-  // The first statement reads the header: a file that is not a database fails here.
+  // The first statement reads the header: a file that is not a database fails here, and
+  // one of another application is refused before anything is written to it.
   const bool in_memory = path == ":memory:";
+  if (absl::Status ours = db->CheckOursOrEmpty(); !ours.ok()) return ours;
   absl::Status setup = db->Execute(in_memory ? "PRAGMA foreign_keys = ON;"
                                              : "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; "
                                                "PRAGMA synchronous = FULL;");
@@ -43,6 +45,22 @@ absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::st
     }
   }
   return db;
+}
+
+absl::Status Database::CheckOursOrEmpty() {
+  absl::StatusOr<Statement> tables = Prepare(
+      "SELECT count(*), coalesce(sum(name = 'schema_version'), 0) FROM sqlite_master WHERE type = 'table'");
+  absl::StatusOr<bool> row = tables.ok() ? tables->Step() : absl::StatusOr<bool>(tables.status());
+  if (!row.ok()) {
+    return absl::Status(row.status().code(),
+                        absl::StrCat(path_, " cannot be used as a semap database: ", row.status().message()));
+  }
+  if (tables->ColumnInt(0) > 0 && tables->ColumnInt(1) == 0) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        path_, " is an SQLite database of another application (it has tables but no semap schema_version); "
+               "semap leaves it untouched: give another --db"));
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path,

@@ -30,8 +30,9 @@ class Database {
     bool check_integrity = true;       // PRAGMA quick_check on open
   };
 
-  // Opens or creates the file. A file that is not a SQLite database, is corrupt, or has a
-  // schema newer than this build gets DATA_LOSS / FAILED_PRECONDITION naming the file.
+  // Opens or creates the file. A file that is not a SQLite database, is corrupt, has a
+  // schema newer than this build, or is another application's database gets DATA_LOSS /
+  // FAILED_PRECONDITION naming the file, and is not written to.
   static absl::StatusOr<std::unique_ptr<Database>> Open(const std::string& path,
                                                        const Options& options);
   static absl::StatusOr<std::unique_ptr<Database>> Open(const std::string& path) {
@@ -69,6 +70,9 @@ class Database {
   static absl::StatusOr<std::unique_ptr<Database>> OpenConnection(const std::string& path,
                                                                   const Options& options);
   absl::Status Transaction(absl::string_view begin, const std::function<absl::Status()>& body);
+  // FAILED_PRECONDITION for a database of another application; the error reading it for
+  // a file that is not a database.
+  absl::Status CheckOursOrEmpty();
 
   sqlite3* db_;
   const std::string path_;

@@ -81,6 +81,12 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     CountRejection(frame.session_id);
     return within;
   }
+  if (!perception_.contains(frame.session_id) && perception_.size() >= options_.max_sessions_with_state) {
+    CountRejection(frame.session_id);
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "site '", site_id_, "' is perceiving for ", perception_.size(), " sessions, the most it holds at once; a session "
+        "silent for ", options_.forget_session_state_s, " s gives its place up"));
+  }
   FrameResult result;
   result.sequence = frame.sequence;
   auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
@@ -111,8 +117,9 @@ void SitePipeline::StartPerception(const std::string& session_id, SessionPercept
     perception.defines_map_frame = static_map_.grid().TileCount() == 0;
     return;
   }
-  // A session seen before (the server restarted, or its stream was cut) goes on as it
-  // was: the defining session keeps its role, a placed one starts from its last placement.
+  // A session seen before (the server restarted, its stream was cut, or its state was
+  // forgotten while it was silent) goes on as it was: the defining session keeps its
+  // role, a placed one starts from its last placement.
   const SessionRecord& record = known->second;
   perception.defines_map_frame = record.defines_map_frame;
   if (record.placed) perception.localiser.SetGuess(record.map_from_odom);
@@ -325,11 +332,17 @@ FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double
 
 std::vector<std::pair<std::string, FrameResult>> SitePipeline::EndIdleSessionTracks(double now) {
   std::vector<std::pair<std::string, FrameResult>> ended;
-  for (auto& [session_id, perception] : perception_) {
-    if (perception.tracker.live().empty()) continue;
-    auto session = sessions_.find(session_id);
-    if (session == sessions_.end() || now - session->second.last_frame_at <= options_.tracker.timeout_s) continue;
-    ended.emplace_back(session_id, EndSessionTracks(session_id, now));
+  for (auto it = perception_.begin(); it != perception_.end();) {
+    auto session = sessions_.find(it->first);
+    const double silent = session == sessions_.end() ? 0.0 : now - session->second.last_frame_at;
+    if (!it->second.tracker.live().empty() && silent > options_.tracker.timeout_s) {
+      ended.emplace_back(it->first, EndSessionTracks(it->first, now));
+    }
+    if (it->second.tracker.live().empty() && silent > options_.forget_session_state_s) {
+      it = perception_.erase(it);
+    } else {
+      ++it;
+    }
   }
   return ended;
 }

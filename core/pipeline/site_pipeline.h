@@ -117,6 +117,13 @@ class SitePipeline {
     // A sighting's place: the footprint of the views since the thing last moved.
     FootprintOptions footprint;
     int provisional_every_views = 10;  // a live track is recognised this often
+    // A session silent this long gives up its tracker, localiser and modeller (its tracks
+    // were ended long before); if it comes back it starts from its last placement.
+    double forget_session_state_s = 300.0;
+    // Sessions that may hold perception state at once (a localiser's particles are
+    // megabytes): a frame of one more is refused (RESOURCE_EXHAUSTED) until one is
+    // forgotten. A building has a fleet of robots, not hundreds.
+    std::size_t max_sessions_with_state = 64;
     FrameLimits limits;
   };
 
@@ -136,6 +143,7 @@ class SitePipeline {
   FrameResult EndSessionTracks(const std::string& session_id, double now);
   // Ends the open tracks of every session that has sent nothing (server clock) for longer
   // than the tracker's timeout: a robot that stopped talking must not keep them open.
+  // Sessions silent for forget_session_state_s also give up their perception state.
   std::vector<std::pair<std::string, FrameResult>> EndIdleSessionTracks(double now);
 
   // Counts a frame rejected before processing (e.g. unreadable on the wire) against its
@@ -146,6 +154,8 @@ class SitePipeline {
   const OccupancyGrid& grid() const { return static_map_.grid(); }
   OccupancyGrid& mutable_grid() { return static_map_.mutable_grid(); }
   const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
+  // Sessions holding perception state (tracker, localiser, modeller) now.
+  std::size_t sessions_with_state() const { return perception_.size(); }
   // The site's laser dictionaries: to persist and restore.
   LaserVocabulary& vocabulary() { return vocabulary_; }
   const LaserVocabulary& vocabulary() const { return vocabulary_; }

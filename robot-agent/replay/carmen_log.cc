@@ -188,6 +188,44 @@ absl::Status ParseRawLaser(Tokens& t, LogScan& out, const Pose2& last_odometry) 
 
 }  // namespace
 
+absl::Status ParseCarmenLine(const std::string& line, std::size_t number, Pose2& last_odometry, CarmenLog& log) {
+  const std::size_t first = line.find_first_not_of(" \t");
+  if (first == std::string::npos || line[first] == '#') {
+    ++log.other_lines;
+    return absl::OkStatus();
+  }
+  const std::string name = line.substr(first, line.find_first_of(" \t", first) - first);
+  Tokens tokens(line);
+  LogScan scan;
+  scan.message = name;
+  scan.line = number;
+  absl::Status parsed;
+  if (name == "FLASER") {
+    parsed = ParseFlaser(tokens, scan);
+    ++log.flaser;
+  } else if (name == "ROBOTLASER1") {
+    parsed = ParseRobotLaser(tokens, scan);
+    ++log.robotlaser;
+  } else if (name == "RAWLASER1") {
+    parsed = ParseRawLaser(tokens, scan, last_odometry);
+    ++log.rawlaser;
+  } else if (name == "ODOM") {
+    ++log.odom;
+    absl::StatusOr<Pose2> pose = ReadPose(tokens, "the odometry pose");
+    if (!pose.ok()) return absl::InvalidArgumentError(absl::StrCat(log.path, ":", number, ": ODOM: ", pose.status().message()));
+    last_odometry = *pose;
+    return absl::OkStatus();
+  } else {
+    ++log.other_lines;
+    return absl::OkStatus();
+  }
+  if (!parsed.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(log.path, ":", number, ": ", name, ": ", parsed.message()));
+  }
+  log.scans.push_back(std::move(scan));
+  return absl::OkStatus();
+}
+
 absl::StatusOr<CarmenLog> ReadCarmenLog(const std::string& path) {
   LineReader reader(path);
   if (!reader.ok()) return absl::NotFoundError(absl::StrCat("cannot open log ", path));
@@ -196,43 +234,21 @@ absl::StatusOr<CarmenLog> ReadCarmenLog(const std::string& path) {
   Pose2 last_odometry;
   std::string line;
   for (std::size_t number = 1; reader.Next(line); ++number) {
-    const std::size_t first = line.find_first_not_of(" \t");
-    if (first == std::string::npos || line[first] == '#') {
-      ++log.other_lines;
-      continue;
-    }
-    const std::string name = line.substr(first, line.find_first_of(" \t", first) - first);
-    Tokens tokens(line);
-    LogScan scan;
-    scan.message = name;
-    scan.line = number;
-    absl::Status parsed;
-    if (name == "FLASER") {
-      parsed = ParseFlaser(tokens, scan);
-      ++log.flaser;
-    } else if (name == "ROBOTLASER1") {
-      parsed = ParseRobotLaser(tokens, scan);
-      ++log.robotlaser;
-    } else if (name == "RAWLASER1") {
-      parsed = ParseRawLaser(tokens, scan, last_odometry);
-      ++log.rawlaser;
-    } else if (name == "ODOM") {
-      absl::StatusOr<Pose2> pose = ReadPose(tokens, "the odometry pose");
-      if (!pose.ok()) parsed = pose.status();
-      else last_odometry = *pose;
-      ++log.odom;
-      if (parsed.ok()) continue;
-    } else {
-      ++log.other_lines;
-      continue;
-    }
-    if (!parsed.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": ", name, ": ", parsed.message()));
-    }
-    log.scans.push_back(std::move(scan));
+    if (absl::Status s = ParseCarmenLine(line, number, last_odometry, log); !s.ok()) return s;
   }
   if (const std::string error = reader.Error(); !error.empty()) {
     return absl::DataLossError(absl::StrCat(path, ": ", error));
+  }
+  return log;
+}
+
+absl::StatusOr<CarmenLog> ParseCarmenText(absl::string_view text, const std::string& name) {
+  CarmenLog log;
+  log.path = name;
+  Pose2 last_odometry;
+  std::size_t number = 1;
+  for (absl::string_view line : absl::StrSplit(text, '\n')) {
+    if (absl::Status s = ParseCarmenLine(std::string(line), number++, last_odometry, log); !s.ok()) return s;
   }
   return log;
 }

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "core/geometry/pose2.h"
 #include "core/sensors/sensor_frame.h"
 
@@ -39,6 +40,11 @@ struct CarmenLog {
 // readings are the scanner's maximum (81.91, 50 and more, or 32.767 depending on the log);
 // semap's range_max for them is 50 m and the 32.767 sentinel is mapped to it too.
 absl::StatusOr<CarmenLog> ReadCarmenLog(const std::string& path);
+// The same for a log already in memory (`name` stands for the file in errors).
+absl::StatusOr<CarmenLog> ParseCarmenText(absl::string_view text, const std::string& name);
+// One line of a log: a scan, an odometry pose (kept for the RAWLASER1 lines after it), or
+// a line semap does not use; `number` is 1-based.
+absl::Status ParseCarmenLine(const std::string& line, std::size_t number, Pose2& last_odometry, CarmenLog& log);
 
 }  // namespace semap::replay
 

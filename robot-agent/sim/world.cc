@@ -41,12 +41,16 @@ absl::StatusOr<World> LoadWorld(const std::string& name_or_path) {
   }
   std::stringstream text;
   text << in.rdbuf();
+  return ParseWorld(text.str(), name_or_path, path);
+}
+
+absl::StatusOr<World> ParseWorld(const std::string& json, const std::string& default_name, const std::string& source) {
   v1::WorldFile file;
-  if (auto parsed = google::protobuf::util::JsonStringToMessage(text.str(), &file); !parsed.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", parsed.ToString()));
+  if (auto parsed = google::protobuf::util::JsonStringToMessage(json, &file); !parsed.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": ", parsed.ToString()));
   }
   World world;
-  world.name = file.name().empty() ? name_or_path : file.name();
+  world.name = file.name().empty() ? default_name : file.name();
   world.wall_height = file.wall_height() > 0 ? file.wall_height() : 2.5;
   world.wall_thickness = file.wall_thickness() > 0 ? file.wall_thickness() : 0.1;
   const double half = world.wall_thickness / 2;
@@ -65,7 +69,7 @@ absl::StatusOr<World> LoadWorld(const std::string& name_or_path) {
   for (int i = 0; i < file.walls_size(); ++i) {
     const v1::Polyline& line = file.walls(i);
     if (line.points_size() < 2) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": walls[", i, "] has ", line.points_size(),
+      return absl::InvalidArgumentError(absl::StrCat(source, ": walls[", i, "] has ", line.points_size(),
                                                      " points; a wall needs at least 2"));
     }
     for (int k = 0; k + 1 < line.points_size(); ++k) add_slab(FromFile(line.points(k)), FromFile(line.points(k + 1)));
@@ -74,9 +78,9 @@ absl::StatusOr<World> LoadWorld(const std::string& name_or_path) {
   auto type_of = [&](const std::string& field, int i, const std::string& name,
                      bool movable) -> absl::StatusOr<const ObjectType*> {
     absl::StatusOr<const ObjectType*> type = FindType(name);
-    if (!type.ok()) return absl::InvalidArgumentError(absl::StrCat(path, ": ", field, "[", i, "]: ", type.status().message()));
+    if (!type.ok()) return absl::InvalidArgumentError(absl::StrCat(source, ": ", field, "[", i, "]: ", type.status().message()));
     if ((*type)->movable != movable) {
-      return absl::InvalidArgumentError(absl::StrCat(path, ": ", field, "[", i, "]: '", name, "' is ",
+      return absl::InvalidArgumentError(absl::StrCat(source, ": ", field, "[", i, "]: '", name, "' is ",
                                                      movable ? "static furniture" : "a movable object",
                                                      "; it belongs in ", movable ? "furniture" : "objects"));
     }

@@ -52,6 +52,8 @@ struct World {
 // file path, or the name of a bundled world ("house", "lab"). Errors name the file and
 // the problem (unknown type, malformed JSON, too few points).
 absl::StatusOr<World> LoadWorld(const std::string& name_or_path);
+// The same for a world file's text; `default_name` if the file gives none, `source` in errors.
+absl::StatusOr<World> ParseWorld(const std::string& json, const std::string& default_name, const std::string& source);
 std::string BundledWorldDirectory();
 
 // One thing at one instant, ready for ray casting: its bands placed in the world.

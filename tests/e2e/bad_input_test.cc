@@ -6,6 +6,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "storage/database.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/support/server_process.h"
 #include "tests/support/temp_dir.h"
@@ -236,6 +237,30 @@ TEST_F(BadInputTest, MapsCallsWithBadArguments) {
   EXPECT_THAT(std::string(empty.message()), HasSubstr("no mapped cells yet"));
 }
 
+TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsAreServed) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("semap.db"), {"--max-streams", "1"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  ASSERT_TRUE(client.CreateMap("lab", "", 0.0).ok());
+  const std::vector<v1::SensorFrame> frames = RoomWireFrames(3, "lab");
+  auto stub = v1::Ingest::NewStub(client.channel());
+  grpc::ClientContext first_context;
+  auto first = stub->StreamFrames(&first_context);
+  ASSERT_TRUE(first->Write(frames[0]));
+  v1::PerceptionEvent event;
+  ASSERT_TRUE(first->Read(&event));  // the first stream is being served
+  const Exchange refused = StreamAll(client, {frames[1]});
+  EXPECT_EQ(refused.summary.status.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(refused.summary.status.message()), HasSubstr("at most 1 streams at once (--max-streams)"));
+  EXPECT_TRUE(client.GetMap("lab").ok());  // short calls are still served
+  first->WritesDone();
+  while (first->Read(&event)) {
+  }
+  EXPECT_TRUE(first->Finish().ok());
+  EXPECT_EQ(StreamAll(client, {frames[1]}).summary.frames_accepted, 1u);  // the slot is free again
+}
+
 TEST(CorruptDatabase, TheServerRefusesToStartAndNamesTheFile) {
   TempDir dir;
   const std::string path = dir.File("corrupt.db");
@@ -246,6 +271,37 @@ TEST(CorruptDatabase, TheServerRefusesToStartAndNamesTheFile) {
   EXPECT_THAT(output, HasSubstr(path));
   EXPECT_THAT(output, HasSubstr("DATA_LOSS"));
   EXPECT_EQ(ReadFileBytes(path), garbage);  // nothing was written into it
+}
+
+// Writes into a database file as another program would, without semap's migrations.
+void ExecuteSql(const std::string& path, const std::string& sql) {
+  absl::StatusOr<std::unique_ptr<storage::Database>> db = storage::Database::OpenUnmigrated(path);
+  ASSERT_TRUE(db.ok()) << db.status();
+  ASSERT_TRUE((*db)->WriteTransaction([&] { return (*db)->Execute(sql); }).ok());
+}
+
+TEST(CorruptDatabase, AnotherApplicationsDatabaseAndANewerSchemaAreRefusedAndLeftUntouched) {
+  TempDir dir;
+  // Another application's SQLite file.
+  const std::string foreign = dir.File("foreign.db");
+  ExecuteSql(foreign, "CREATE TABLE invoices (id INTEGER)");
+  const std::string before = ReadFileBytes(foreign);
+  const auto [code, output] = RunServerToExit({"--db", foreign});
+  EXPECT_EQ(code, 2);
+  EXPECT_THAT(output, HasSubstr("is an SQLite database of another application"));
+  EXPECT_EQ(ReadFileBytes(foreign), before);
+  // A semap file from a newer build.
+  const std::string newer = dir.File("newer.db");
+  {
+    auto server = ServerProcess::Start(newer);
+    ASSERT_TRUE(server.ok()) << server.status();
+  }
+  ExecuteSql(newer, "INSERT INTO schema_version VALUES (999, 'future', 0)");
+  const std::string stored = ReadFileBytes(newer);
+  const auto [refused, why] = RunServerToExit({"--db", newer});
+  EXPECT_EQ(refused, 2);
+  EXPECT_THAT(why, HasSubstr("schema version 999 but this build knows only up to"));
+  EXPECT_EQ(ReadFileBytes(newer), stored);
 }
 
 }  // namespace

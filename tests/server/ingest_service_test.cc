@@ -29,7 +29,7 @@ class IngestServiceTest : public ::testing::Test {
     options.flush_every_frames = 2;
     registry_ = std::make_unique<SiteRegistry>(*db_, options);
     ASSERT_TRUE(registry_->CreateSite("lab", "", 0.0).ok());
-    ingest_ = std::make_unique<IngestService>(*registry_, stopping_, open_);
+    ingest_ = std::make_unique<IngestService>(*registry_, stopping_, open_, slots_);
     maps_ = std::make_unique<MapsService>(*registry_, MapsService::Options{}, open_);
     grpc::ServerBuilder builder;
     builder.RegisterService(ingest_.get());
@@ -63,6 +63,7 @@ class IngestServiceTest : public ::testing::Test {
   std::unique_ptr<SiteRegistry> registry_;
   std::atomic<bool> stopping_{false};
   const CallAuthoriser open_;  // no tokens: every call allowed
+  StreamSlots slots_{4};
   std::unique_ptr<IngestService> ingest_;
   std::unique_ptr<MapsService> maps_;
   std::unique_ptr<grpc::Server> server_;

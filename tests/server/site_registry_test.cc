@@ -205,6 +205,35 @@ TEST(SiteRegistry, ASiteThatCannotBeLoadedIsRefusedWithoutReReadingItOnEveryFram
   EXPECT_TRUE(retrying.Ingest(RoomFrames(1, "broken")[0]).ok());
 }
 
+TEST(SiteRegistry, IdleSitesAreStoredAndReleasedAndComeBackWhenUsed) {
+  auto db = storage::Database::OpenInMemory();
+  ASSERT_TRUE(db.ok());
+  SiteRegistry::Options options;
+  options.release_idle_site_s = 0.0;  // any site not in use right now
+  options.max_loaded_sites = 1;
+  SiteRegistry registry(**db, options);
+  ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
+  ASSERT_TRUE(registry.CreateSite("hall", "", 0.0).ok());
+  const std::vector<SensorFrame> lab = RoomFrames(4, "lab");
+  for (int i = 0; i < 2; ++i) ASSERT_TRUE(registry.Ingest(lab[i]).ok());
+  // One site is all this registry holds: another is refused until the first is released.
+  const absl::Status full = registry.Ingest(RoomFrames(1, "hall")[0]).status();
+  EXPECT_EQ(full.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(full.message()), ::testing::HasSubstr("at most 1 sites in memory"));
+  registry.ReleaseIdleSites();  // stores lab's two frames, then lets it go
+  EXPECT_EQ((*registry.DurableSequences("hall")).size(), 0u);  // hall loads now
+  registry.ReleaseIdleSites();
+  // lab comes back from storage and goes on where it was.
+  absl::StatusOr<IngestResult> third = registry.Ingest(lab[2]);
+  ASSERT_TRUE(third.ok()) << third.status();
+  EXPECT_EQ(third->frame.placement, Placement::kOdometryAsMapFrame);
+  EXPECT_EQ(registry.Ingest(lab[1]).status().code(), absl::StatusCode::kAlreadyExists);
+  ASSERT_TRUE(registry.ReadSite("lab", [](const storage::SiteRecord&, const SitePipeline& p) {
+    EXPECT_EQ(p.sessions().at("run").frames_accepted, 3u);
+    return absl::OkStatus();
+  }).ok());
+}
+
 TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
   auto db = storage::Database::OpenInMemory();
   ASSERT_TRUE(db.ok());

@@ -121,6 +121,44 @@ TEST(SitePipeline, TheSessionThatDefinedTheMapKeepsItsRoleAcrossARestart) {
   EXPECT_NE(after.ProcessFrame(stranger, 0)->placement, Placement::kOdometryAsMapFrame);
 }
 
+TEST(SitePipeline, ASilentSessionGivesUpItsStateAndGoesOnWhereItWasWhenItComesBack) {
+  SitePipeline::Options options;
+  options.forget_session_state_s = 60.0;
+  SitePipeline pipeline("lab", options);
+  std::vector<SensorFrame> frames = Frames(4);
+  for (int i = 0; i < 3; ++i) ASSERT_TRUE(pipeline.ProcessFrame(frames[i], 1000.0).ok());
+  EXPECT_EQ(pipeline.sessions_with_state(), 1u);
+  pipeline.EndIdleSessionTracks(1030.0);
+  EXPECT_EQ(pipeline.sessions_with_state(), 1u);  // silent, not yet for long
+  pipeline.EndIdleSessionTracks(1061.0);
+  EXPECT_EQ(pipeline.sessions_with_state(), 0u);
+  absl::StatusOr<FrameResult> back = pipeline.ProcessFrame(frames[3], 1100.0);
+  ASSERT_TRUE(back.ok()) << back.status();
+  EXPECT_EQ(back->placement, Placement::kOdometryAsMapFrame);  // still the map-defining session
+  EXPECT_EQ(pipeline.sessions().at("run").frames_accepted, 4u);
+}
+
+TEST(SitePipeline, OneSessionMoreThanItHoldsStateForIsRefusedUntilOneIsForgotten) {
+  SitePipeline::Options options;
+  options.max_sessions_with_state = 2;
+  options.forget_session_state_s = 60.0;
+  SitePipeline pipeline("lab", options);
+  std::vector<SensorFrame> frames = Frames(3);
+  auto of_session = [&](int i, const std::string& session) {
+    SensorFrame f = frames[i];
+    f.session_id = session;
+    return f;
+  };
+  ASSERT_TRUE(pipeline.ProcessFrame(of_session(0, "a"), 1000.0).ok());
+  ASSERT_TRUE(pipeline.ProcessFrame(of_session(0, "b"), 1000.0).ok());
+  const absl::Status refused = pipeline.ProcessFrame(of_session(0, "c"), 1000.0).status();
+  EXPECT_EQ(refused.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(std::string(refused.message()), HasSubstr("perceiving for 2 sessions"));
+  EXPECT_TRUE(pipeline.ProcessFrame(of_session(1, "a"), 1001.0).ok());  // known sessions go on
+  pipeline.EndIdleSessionTracks(1070.0);  // both silent for over a minute
+  EXPECT_TRUE(pipeline.ProcessFrame(of_session(1, "c"), 1071.0).ok());
+}
+
 TEST(SitePipeline, AnInvalidFirstFrameCreatesNoSession) {
   SitePipeline pipeline("lab", SitePipeline::Options{});
   SensorFrame bad = Frames(1)[0];
