@@ -52,6 +52,7 @@ if(NOT SEMAP_DATA_DIR)
   set(SEMAP_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data")
 endif()
 
+add_subdirectory(flags)
 add_subdirectory(proto)
 add_subdirectory(core)
 add_subdirectory(storage)

@@ -38,5 +38,5 @@ target_include_directories(semap_agent_lib PUBLIC "${PROJECT_SOURCE_DIR}")
 semap_warnings(semap_agent_lib)
 
 add_executable(semap-agent agent_main.cc)
-target_link_libraries(semap-agent PRIVATE semap_agent_lib semap_sim semap_replay semap_client)
+target_link_libraries(semap-agent PRIVATE semap_agent_lib semap_sim semap_replay semap_client semap_flags)
 semap_warnings(semap-agent)

@@ -13,6 +13,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "client/objects_client.h"
+#include "flags/flag_set.h"
 #include "client/semap_client.h"
 #include "robot-agent/frame_to_proto.h"
 #include "robot-agent/replay/carmen_log.h"
@@ -23,52 +24,55 @@
 
 namespace {
 
-constexpr char kUsage[] = R"(usage: semap-agent SOURCE [options]
-
-sources:
-  sim      the seeded house/lab simulator (laser, optional RGB-D, odometry drift)
-  replay FILE
-           a real CARMEN log (FLASER, ROBOTLASER1, RAWLASER1, ODOM; plain or .gz),
-           with the poses the file carries
-  room     a robot looping in an empty rectangular room (the smallest known map)
-
-common options:
-  --server HOST:PORT   the server; default $SEMAP_SERVER, else 127.0.0.1:50051
-  --site ID            the site to feed, created if missing   [sim: sim, replay: log, room: room]
-  --rate realtime|max|HZ
-                       send at the recording's pace, as fast as the server takes
-                       frames, or at HZ frames per second      [realtime]
-  --frames N           stop after N frames in all (0 = everything)  [0]
-  --help               show this text
-
-sim options:
-  --world NAME|FILE    house, lab, hall, corridor or office, or a world file (JSON)
-                                                              [house; lab for approach/spiral]
-  --scenario KIND      exploration, days, approach or spiral    [exploration]
-  --runs N             runs (days), trajectories per object (approach, spiral); 0 = default
-  --seed N             the same seed gives the same frames, bit for bit  [1]
-  --objects A,B,...    approach/spiral: the object types recorded   [all movable types]
-  --moved N --added N --removed N
-                       days: objects moved / brought / taken away between runs  [8, 1, 1]
-  --no-person          no walking person
-  --laser-rate HZ      laser scans per second                 [40]
-  --rgbd-rate HZ       RGB-D frames per second (0 = none)     [0]
-  --rgbd-size WxH      RGB-D image size                       [640x480]
-  --laser NAME         hokuyo (270 degrees, 1081 beams, 30 m) or sick (180 degrees,
-                       361 beams, 80 m)                       [hokuyo]
-  --odometry MODEL     odometry error: default (2 % noise), exact, scale1 (1 %),
-                       scale3 (3 % too long), bias (2 degrees of heading per metre)  [default]
-  --no-drift           exact odometry (the same as --odometry exact)
-  --render FILE.png    draw the world, objects, trajectories and one scan
-  --render-only        draw and exit without streaming
-
-replay options:
-  --session ID         the session id                         [the file's name]
-  --every N            send every N-th scan                   [1]
-
-room options:
-  --session ID --width M --height M --seed N                  [room-<seed>, 6, 4, 1]
-)";
+// Every flag of semap-agent; --help is made from these.
+const semap::flags::FlagSet& AgentFlags() {
+  static const semap::flags::FlagSet* const kFlags = [] {
+    auto* f = new semap::flags::FlagSet(
+        "usage: semap-agent SOURCE [options]\n\n"
+        "sources:\n"
+        "  sim      the seeded house/lab simulator (laser, optional RGB-D, odometry drift)\n"
+        "  replay FILE\n"
+        "           a real CARMEN log (FLASER, ROBOTLASER1, RAWLASER1, ODOM; plain or .gz),\n"
+        "           with the poses the file carries\n"
+        "  room     a robot looping in an empty rectangular room (the smallest known map)\n");
+    f->Section("common options")
+        .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
+                                     "a token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""})
+        .Add({"site", "ID", "the site to feed, created if missing", "sim: sim, replay: log, room: room"})
+        .Add({"rate", "realtime|max|HZ", "send at the recording's pace, as fast as the server takes\n"
+                                         "frames, or at HZ frames per second", "realtime"})
+        .Add({"frames", "N", "stop after N frames in all (0 = everything; room: its frame count)", "0"})
+        .Add({"help", "", "show this text", ""})
+        .Section("sim options")
+        .Add({"world", "NAME|FILE", "house, lab, hall, corridor or office, or a world file (JSON)",
+              "house; lab for approach/spiral"})
+        .Add({"scenario", "KIND", "exploration, days, approach or spiral", "exploration"})
+        .Add({"runs", "N", "runs (days), trajectories per object (approach, spiral); 0 = default", ""})
+        .Add({"seed", "N", "the same seed gives the same frames, bit for bit (room too)", "1"})
+        .Add({"objects", "A,B,...", "approach/spiral: the object types recorded", "all movable types"})
+        .Add({"moved", "N", "days: objects moved between runs", "8"})
+        .Add({"added", "N", "days: objects brought between runs", "1"})
+        .Add({"removed", "N", "days: objects taken away between runs", "1"})
+        .Add({"no-person", "", "no walking person", ""})
+        .Add({"laser-rate", "HZ", "laser scans per second", "40"})
+        .Add({"rgbd-rate", "HZ", "RGB-D frames per second (0 = none)", "0"})
+        .Add({"rgbd-size", "WxH", "RGB-D image size", "640x480"})
+        .Add({"laser", "NAME", "hokuyo (270 degrees, 1081 beams, 30 m) or sick (180 degrees,\n"
+                               "361 beams, 80 m)", "hokuyo"})
+        .Add({"odometry", "MODEL", "odometry error: default (2 % noise), exact, scale1 (1 %),\n"
+                                   "scale3 (3 % too long), bias (2 degrees of heading per metre)", "default"})
+        .Add({"no-drift", "", "exact odometry (the same as --odometry exact)", ""})
+        .Add({"render", "FILE.png", "draw the world, objects, trajectories and one scan", ""})
+        .Add({"render-only", "", "draw and exit without streaming", ""})
+        .Section("replay and room options")
+        .Add({"session", "ID", "the session id", "replay: the file's name; room: room-<seed>"})
+        .Add({"every", "N", "replay: send every N-th scan", "1"})
+        .Add({"width", "M", "room: its width in metres", "6"})
+        .Add({"height", "M", "room: its depth in metres", "4"});
+    return f;
+  }();
+  return *kFlags;
+}
 
 int Usage(const std::string& problem) {
   std::cerr << "semap-agent: " << problem << "\n\nsee semap-agent --help\n";
@@ -237,16 +241,8 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
   return totals.rejected == 0 ? 0 : 1;
 }
 
-// Flag parsing: --name value pairs and bare switches, the positional words kept.
-struct Args {
-  std::map<std::string, std::string> values;
-  std::vector<std::string> switches, words;
-  bool Has(const std::string& s) const { return std::find(switches.begin(), switches.end(), s) != switches.end(); }
-  std::string Get(const std::string& k, const std::string& fallback) const {
-    auto it = values.find(k);
-    return it == values.end() ? fallback : it->second;
-  }
-};
+// What the command line said.
+using Args = semap::flags::ParsedFlags;
 
 bool ParseNumber(const std::string& text, double min, double max, double& out) {
   char* end = nullptr;
@@ -346,8 +342,8 @@ int RunSim(const Args& args, Common common) {
 }
 
 int RunReplay(const Args& args, Common common) {
-  if (args.words.size() != 2) return Usage("replay needs exactly one FILE");
-  const std::string path = args.words[1];
+  if (args.positional.size() != 2) return Usage("replay needs exactly one FILE");
+  const std::string path = args.positional[1];
   double every = 1;
   if (args.values.contains("every") && !ParseNumber(args.values.at("every"), 1, 1e6, every)) {
     return Usage("--every must be a whole number >= 1");
@@ -422,35 +418,14 @@ int RunRoom(const Args& args, Common common) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  Args args;
-  const std::vector<std::string> switches = {"no-person", "no-drift", "render-only", "help"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (arg.rfind("--", 0) != 0) {
-      args.words.push_back(arg);
-      continue;
-    }
-    const std::string name = arg.substr(2);
-    if (std::find(switches.begin(), switches.end(), name) != switches.end()) {
-      args.switches.push_back(name);
-    } else if (i + 1 < argc) {
-      args.values[name] = argv[++i];
-    } else {
-      return Usage(arg + " needs a value");
-    }
+  absl::StatusOr<Args> parsed = AgentFlags().Parse(std::vector<std::string>(argv + 1, argv + argc));
+  if (!parsed.ok()) return Usage(std::string(parsed.status().message()));
+  const Args& args = *parsed;
+  if (args.help) {
+    std::cout << AgentFlags().Help();
+    return 0;
   }
-  if (args.words.empty()) return Usage("no source given (sim, replay FILE or room)");
-  const std::vector<std::string> known = {"server", "site", "rate", "frames", "world", "scenario", "runs", "seed",
-                                          "objects", "moved", "added", "removed", "laser-rate", "rgbd-rate",
-                                          "rgbd-size", "render", "session", "every", "width", "height", "laser",
-                                          "odometry"};
-  for (const auto& [name, value] : args.values) {
-    if (std::find(known.begin(), known.end(), name) == known.end()) return Usage("unknown option --" + name);
-  }
+  if (args.positional.empty()) return Usage("no source given (sim, replay FILE or room)");
   Common common;
   common.server = args.Get("server", "");
   common.site = args.Get("site", "");
@@ -463,9 +438,9 @@ int main(int argc, char** argv) {
     if (!ParseNumber(args.values.at("frames"), 0, 1e12, v)) return Usage("--frames must be a non-negative number");
     common.max_frames = static_cast<uint64_t>(v);
   }
-  const std::string& source = args.words[0];
-  if (source == "sim" && args.words.size() == 1) return RunSim(args, common);
+  const std::string& source = args.positional[0];
+  if (source == "sim" && args.positional.size() == 1) return RunSim(args, common);
   if (source == "replay") return RunReplay(args, common);
-  if (source == "room" && args.words.size() == 1) return RunRoom(args, common);
+  if (source == "room" && args.positional.size() == 1) return RunRoom(args, common);
   return Usage("unknown source or extra arguments: " + source);
 }

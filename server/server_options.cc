@@ -8,9 +8,12 @@
 #include "absl/strings/strip.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
+#include "flags/flag_set.h"
 
 namespace semap::server {
 namespace {
+
+const flags::FlagSet& ServerFlags();
 
 // Farther than this, "where an object was seen" would be most of a room.
 constexpr double kMaxNearDistanceM = 5.0;
@@ -143,6 +146,9 @@ absl::Status ReadConfig(const std::string& path, ServerOptions& options) {
     std::string key = text.substr(0, eq), value = text.substr(eq + 1);
     absl::StripAsciiWhitespace(&key);
     absl::StripAsciiWhitespace(&value);
+    if (!ServerFlags().Knows(key) || ServerFlags().IsSwitch(key) || key == "config") {
+      return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": unknown option '", key, "' (see --help)"));
+    }
     if (absl::Status s = Apply(key, value, options); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat(path, ":", number, ": ", s.message()));
     }
@@ -150,61 +156,74 @@ absl::Status ReadConfig(const std::string& path, ServerOptions& options) {
   return absl::OkStatus();
 }
 
+
+
+const flags::FlagSet& ServerFlags() {
+  static const flags::FlagSet* const kFlags = [] {
+    auto* f = new flags::FlagSet(
+        "usage: semap-server [options]\n\n"
+        "Serves the semap v1 API (Ingest, Maps, Objects, grpc.health.v1, reflection) over gRPC,\n"
+        "keeping every site in one SQLite file.\n");
+    const ServerOptions d;
+    const auto number = [](auto v) { return absl::StrCat(v); };
+    f->Section("options")
+        .Add({"db", "PATH", "SQLite database file, created if missing", d.db_path})
+        .Add({"listen", "HOST:PORT", "address to serve on; port 0 = any free one", d.listen})
+        .Add({"config", "FILE", "read options from FILE (\"key = value\" lines, keys as the\n"
+                                "flags without dashes); command-line flags override it", ""})
+        .Add({"ready-file", "PATH", "once serving, write the bound address to PATH", ""})
+        .Add({"flush-every", "N", "store a site's map every N frames", number(d.flush_every_frames)})
+        .Add({"shutdown-grace-ms", "MS", "on SIGINT/SIGTERM, time open streams get", number(d.shutdown_grace_ms)})
+        .Add({"max-message-mb", "MB", "largest frame accepted", number(d.max_message_mb)})
+        .Add({"max-streams", "N", "StreamFrames and WatchEvents calls served at once;\n"
+                                  "more are refused (RESOURCE_EXHAUSTED)", number(d.max_streams)})
+        .Add({"watch-queue", "N", "object events a WatchEvents caller may fall behind\n"
+                                  "before it is ended (RESOURCE_EXHAUSTED)", number(d.watch_queue)})
+        .Section("learning")
+        .Add({"learner", "NAME", "the object learner of new sites: graph (thesis 6.3.3 as\n"
+                                 "written) or graph-consolidating (unites similar models of\n"
+                                 "a full cluster); a site goes on with the learner it was\n"
+                                 "learned with", "graph"})
+        .Add({"object-join-similarity", "F", "the link (learner's edge weight) a new observation\n"
+                                             "needs to an object's observation to join it",
+              number(d.objects.join_min_similarity)})
+        .Add({"object-merge-similarity", "F", "the link that merges two objects", number(d.objects.merge_min_similarity)})
+        .Add({"object-join-likeness", "F", "how alike a new observation and an object must be for it\n"
+                                           "to join the object (shared words over the geometric mean\n"
+                                           "of their sizes)", number(d.objects.join_likeness)})
+        .Add({"object-join-likeness-near", "F", "...where the object was last or usually seen",
+              number(d.objects.join_likeness_near)})
+        .Add({"object-near-distance", "M", "how near (metres) an object's last or usual place a new\n"
+                                           "observation must be for the lower likeness",
+              number(d.objects.near_distance_m)})
+        .Add({"match-map-session", "on|off", "the session that defines a site's map matches each scan\n"
+                                             "to the map built so far, correcting odometry that drifts;\n"
+                                             "off trusts the poses sent (exact or SLAM-corrected\n"
+                                             "odometry: on, a corridor's map shrinks)", "off"})
+        .Section("limits (docs/reliability.md)")
+        .Add({"max-map-side", "M", "a site's map spans at most M metres along x and y; frames\n"
+                                   "that would grow it further are rejected (OUT_OF_RANGE)",
+              number(d.max_map_side_m)})
+        .Add({"mapping-range", "M", "beams are mapped up to M metres; longer ones read as no\n"
+                                    "return", number(d.mapping_range_m)})
+        .Add({"max-map-cells", "N", "the most cells (pixels) a GetStaticMap answer holds; larger\n"
+                                    "maps are read by region", number(d.max_map_cells)})
+        .Section("security (docs/security.md)")
+        .Add({"tls-cert", "PEM", "serve TLS with this certificate (chain) ...", ""})
+        .Add({"tls-key", "PEM", "... and this private key; both or neither", ""})
+        .Add({"tokens", "FILE", "per-call bearer tokens, \"ROLE TOKEN\" lines with ROLE agent,\n"
+                                "planner, user or admin; none: every call is allowed", ""})
+        .Add({"allow-insecure-remote", "on|off", "listen beyond loopback without TLS and tokens (refused\n"
+                                                 "otherwise; warned about)", "off"})
+        .Add({"help", "", "show this text", ""});
+    return f;
+  }();
+  return *kFlags;
+}
+
 }  // namespace
 
-std::string ServerUsage() {
-  return R"(usage: semap-server [options]
-
-Serves the semap v1 API (Ingest, Maps, Objects, grpc.health.v1, reflection) over gRPC,
-keeping every site in one SQLite file.
-
-options:
-  --db PATH               SQLite database file, created if missing   [./semap.db]
-  --listen HOST:PORT      address to serve on; port 0 = any free one  [127.0.0.1:50051]
-  --config FILE           read options from FILE ("key = value" lines, keys as the
-                          flags without dashes); command-line flags override it
-  --ready-file PATH       once serving, write the bound address to PATH
-  --flush-every N         store a site's map every N frames            [20]
-  --shutdown-grace-ms MS  on SIGINT/SIGTERM, time open streams get     [2000]
-  --max-message-mb MB     largest frame accepted                        [32]
-  --max-streams N         StreamFrames and WatchEvents calls served at once;
-                          more are refused (RESOURCE_EXHAUSTED)        [64]
-  --watch-queue N         object events a WatchEvents caller may fall
-                          behind before it is ended (RESOURCE_EXHAUSTED) [1024]
-  --learner NAME          the object learner of new sites: graph (thesis 6.3.3
-                          as written) or graph-consolidating (unites similar
-                          models of a full cluster); a site goes on with the
-                          learner it was learned with                  [graph]
-  --object-join-similarity F   the link (learner's edge weight) a new observation
-                          needs to an object's observation to join it         [0.1]
-  --object-merge-similarity F  the link that merges two objects              [0.5]
-  --object-join-likeness F     how alike a new observation and an object must be
-                          for it to join the object (shared words over the
-                          geometric mean of their sizes)                      [0.2]
-  --object-join-likeness-near F  ...where the object was last or usually seen [0.05]
-  --object-near-distance M  how near (metres) an object's last or usual place a
-                          new observation must be for the lower likeness     [0.75]
-  --match-map-session on|off  the session that defines a site's map matches each
-                          scan to the map built so far, correcting odometry that
-                          drifts; off trusts the poses sent (exact or SLAM-corrected
-                          odometry: on, a corridor's map shrinks)            [off]
-  --max-map-side M        a site's map spans at most M metres along x and y;
-                          frames that would grow it further are rejected
-                          (OUT_OF_RANGE)                                    [500]
-  --mapping-range M       beams are mapped up to M metres; longer ones read
-                          as no return                                      [100]
-  --max-map-cells N       the most cells (pixels) a GetStaticMap answer holds;
-                          larger maps are read by region     [16777216]
-  --tls-cert PEM          serve TLS with this certificate (chain) ...
-  --tls-key PEM           ... and this private key; both or neither
-  --tokens FILE           per-call bearer tokens, "ROLE TOKEN" lines with ROLE
-                          agent, planner, user or admin (docs/security.md);
-                          none: every call is allowed
-  --allow-insecure-remote on|off  listen beyond loopback without TLS and tokens
-                          (refused otherwise; warned about)          [off]
-  --help                  show this text
-)";
-}
+std::string ServerUsage() { return ServerFlags().Help(); }
 
 bool IsLoopback(const std::string& listen) {
   const std::string host = listen.substr(0, listen.rfind(':'));
@@ -213,36 +232,20 @@ bool IsLoopback(const std::string& listen) {
 
 absl::StatusOr<ServerOptions> ParseServerOptions(const std::vector<std::string>& args) {
   ServerOptions options;
-  std::vector<std::pair<std::string, std::string>> flags;
-  std::string config_path;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    const std::string& arg = args[i];
-    if (arg == "--help" || arg == "-h") {
-      options.help = true;
-      return options;
-    }
-    if (arg.rfind("--", 0) != 0) {
-      return absl::InvalidArgumentError(absl::StrCat("unexpected argument '", arg, "' (see --help)"));
-    }
-    std::string key = arg.substr(2), value;
-    if (const std::size_t eq = key.find('='); eq != std::string::npos) {
-      value = key.substr(eq + 1);
-      key = key.substr(0, eq);
-    } else if (i + 1 < args.size()) {
-      value = args[++i];
-    } else {
-      return absl::InvalidArgumentError(absl::StrCat("--", key, " needs a value"));
-    }
-    if (key == "config") {
-      config_path = value;
-    } else {
-      flags.emplace_back(key, value);
-    }
+  absl::StatusOr<flags::ParsedFlags> parsed = ServerFlags().Parse(args);
+  if (!parsed.ok()) return parsed.status();
+  if (parsed->help) {
+    options.help = true;
+    return options;
   }
-  if (!config_path.empty()) {
-    if (absl::Status s = ReadConfig(config_path, options); !s.ok()) return s;
+  if (!parsed->positional.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("unexpected argument '", parsed->positional[0], "' (see --help)"));
   }
-  for (const auto& [key, value] : flags) {
+  if (parsed->values.contains("config")) {
+    if (absl::Status s = ReadConfig(parsed->values.at("config"), options); !s.ok()) return s;
+  }
+  for (const auto& [key, value] : parsed->values) {
+    if (key == "config") continue;
     if (absl::Status s = Apply(key, value, options); !s.ok()) {
       return absl::InvalidArgumentError(absl::StrCat("--", s.message()));
     }

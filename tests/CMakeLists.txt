@@ -43,6 +43,10 @@ semap_test(storage_test
           storage/learner_repository_test.cc storage/object_repository_test.cc
   LIBS semap_storage semap_sim semap_eval SQLite::SQLite3)
 
+semap_test(flags_test
+  SOURCES flags/flag_set_test.cc
+  LIBS semap_flags)
+
 semap_test(server_test
   SOURCES server/server_options_test.cc server/site_registry_test.cc server/ingest_service_test.cc
   LIBS semap_server_lib semap_sim semap_client semap_agent_lib)

@@ -47,7 +47,7 @@ TEST(ServerOptions, AConfigFileIsReadAndCommandLineFlagsOverrideIt) {
 
 TEST(ServerOptions, ErrorsNameTheFlagOrTheConfigLine) {
   EXPECT_THAT(std::string(ParseServerOptions({"--bogus", "1"}).status().message()),
-              HasSubstr("unknown option 'bogus'"));
+              HasSubstr("unknown option --bogus"));
   EXPECT_THAT(std::string(ParseServerOptions({"--flush-every", "zero"}).status().message()),
               HasSubstr("flush-every is 'zero'"));
   EXPECT_THAT(std::string(ParseServerOptions({"--listen", "nowhere"}).status().message()),
@@ -60,6 +60,20 @@ TEST(ServerOptions, ErrorsNameTheFlagOrTheConfigLine) {
   EXPECT_THAT(std::string(status.message()), HasSubstr("bad.conf:2: expected 'key = value'"));
   EXPECT_EQ(ParseServerOptions({"--config", dir.File("missing.conf")}).status().code(),
             absl::StatusCode::kNotFound);
+  testing::WriteFileBytes(dir.File("unknown.conf"), "# fine\nbogus = 1\n");
+  EXPECT_THAT(std::string(ParseServerOptions({"--config", dir.File("unknown.conf")}).status().message()),
+              HasSubstr("unknown.conf:2: unknown option 'bogus'"));
+}
+
+TEST(ServerOptions, TheHelpListsEveryFlagWithTheDefaultTheCodeHas) {
+  const std::string help = ServerUsage();
+  const ServerOptions defaults;
+  for (const std::string& shown : std::vector<std::string>{"--db PATH", "[" + defaults.db_path + "]", "[" + defaults.listen + "]",
+                                   "[" + std::to_string(defaults.flush_every_frames) + "]",
+                                   "[" + std::to_string(defaults.max_streams) + "]", "--tokens FILE",
+                                   "--allow-insecure-remote on|off"}) {
+    EXPECT_THAT(help, HasSubstr(shown));
+  }
 }
 
 TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsDocumented) {
@@ -89,7 +103,7 @@ TEST(ServerOptions, TheMapLimitsAreSetBoundedAndTheirDefaultsDocumented) {
   EXPECT_DOUBLE_EQ(defaults->max_map_side_m, 500.0);
   EXPECT_DOUBLE_EQ(defaults->mapping_range_m, 100.0);
   EXPECT_EQ(defaults->max_map_cells, 16777216u);
-  EXPECT_THAT(ServerUsage(), HasSubstr("(OUT_OF_RANGE)                                    [500]"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("(OUT_OF_RANGE)  [500]"));
   EXPECT_THAT(ServerUsage(), HasSubstr("[16777216]"));
   absl::StatusOr<ServerOptions> set =
       ParseServerOptions({"--max-map-side", "120", "--mapping-range", "30", "--max-map-cells", "1000"});
