@@ -9,16 +9,21 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "client/object_commands.h"
 #include "client/semap_client.h"
+#include "flags/flag_set.h"
 
 namespace {
 
 using semap::client::Fail;
 using semap::client::PrintJson;
 
-constexpr char kUsage[] = R"(usage: semap [--server HOST:PORT] [--json] COMMAND
+// Every flag of semap; --help is made from these.
+const semap::flags::FlagSet& CliFlags() {
+  static const semap::flags::FlagSet* const kFlags = [] {
+    auto* f = new semap::flags::FlagSet(R"(usage: semap [--server HOST:PORT] [--json] COMMAND
 
 commands:
   health                         is the server up and serving?
@@ -41,14 +46,26 @@ commands:
   where-is SITE NAME|ID          where it was last seen, then where it usually is, each
                                  with a confidence (a whole number is taken as an id)
   watch SITE                     print the site's object events as they happen
-
-options:
-  --server HOST:PORT   the server; default $SEMAP_SERVER, else 127.0.0.1:50051
-  --json               print results as JSON instead of text
-  --help               show this text
-
-exit status: 0 on success, 1 when the server answers with an error, 2 on bad usage.
-)";
+)");
+    f->Section("options")
+        .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
+                                     "a token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""})
+        .Add({"json", "", "print results as JSON instead of text", ""})
+        .Add({"help", "", "show this text", ""})
+        .Section("command options")
+        .Add({"name", "TEXT", "map create: the site's display name", ""})
+        .Add({"resolution", "METRES", "map create: the cell size", "0.05"})
+        .Add({"objects", "", "map export: draw the learned objects (PNG)", ""})
+        .Add({"labelled", "", "objects: only named ones", ""})
+        .Add({"unlabelled", "", "objects: only unnamed ones", ""})
+        .Add({"near", "X Y R", "objects: within R metres of X, Y, nearest first", "", 3})
+        .Add({"since", "UNIXTIME", "objects: seen since then", ""})
+        .Add({"remove", "", "label: remove the name", ""})
+        .Footer("exit status: 0 on success, 1 when the server answers with an error, 2 on bad usage.\n");
+    return f;
+  }();
+  return *kFlags;
+}
 
 struct Cli {
   std::string server;
@@ -61,7 +78,7 @@ struct Cli {
 };
 
 int Usage(const std::string& problem) {
-  std::cerr << "semap: " << problem << "\n\n" << kUsage;
+  std::cerr << "semap: " << problem << "\n\n" << CliFlags().Help();
   return 2;
 }
 
@@ -192,51 +209,43 @@ int Run(const Cli& cli) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  Cli cli;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    auto value = [&](const std::string& flag) -> const char* {
-      if (i + 1 >= argc) return nullptr;
-      (void)flag;
-      return argv[++i];
-    };
-    if (arg == "--help" || arg == "-h") {
-      std::cout << kUsage;
-      return 0;
-    } else if (arg == "--json") {
-      cli.json = true;
-    } else if (arg == "--labelled" || arg == "--unlabelled" || arg == "--remove") {
-      (arg == "--labelled" ? cli.objects.labelled : arg == "--unlabelled" ? cli.objects.unlabelled : cli.objects.remove) =
-          true;
-    } else if (arg == "--objects") {
-      cli.draw_objects = true;
-    } else if (arg == "--near") {
-      std::vector<double> near;
-      for (int k = 0; k < 3 && i + 1 < argc; ++k) near.push_back(std::strtod(argv[++i], nullptr));
-      if (near.size() != 3 || !(near[2] > 0)) return Usage("--near takes X Y RADIUS (metres, radius > 0)");
-      cli.objects.near = near;
-    } else if (arg == "--since") {
-      const char* v = value(arg);
-      char* end = nullptr;
-      if (v) cli.objects.since = std::strtod(v, &end);
-      if (!v || end == v || *end != '\0' || cli.objects.since < 0) return Usage("--since takes a Unix time");
-    } else if (arg == "--server" || arg == "--name" || arg == "--resolution") {
-      const char* v = value(arg);
-      if (!v) return Usage(arg + " needs a value");
-      if (arg == "--server") cli.server = v;
-      if (arg == "--name") cli.name = v;
-      if (arg == "--resolution") {
-        char* end = nullptr;
-        cli.resolution = std::strtod(v, &end);
-        if (end == v || *end != '\0') return Usage("--resolution must be a number of metres");
-      }
-    } else if (arg.rfind("--", 0) == 0) {
-      return Usage("unknown option " + arg);
-    } else {
-      cli.words.push_back(arg);
+// The command line as the CLI's options; 0 if they hold, else Usage's exit code.
+int ToCli(const semap::flags::ParsedFlags& flags, Cli& cli) {
+  cli.server = flags.Get("server", "");
+  cli.json = flags.Has("json");
+  cli.draw_objects = flags.Has("objects");
+  cli.objects.labelled = flags.Has("labelled");
+  cli.objects.unlabelled = flags.Has("unlabelled");
+  cli.objects.remove = flags.Has("remove");
+  cli.name = flags.Get("name", "");
+  cli.words = flags.positional;
+  if (flags.values.contains("near")) {
+    std::vector<double> near(3);
+    std::istringstream in(flags.values.at("near"));
+    if (!(in >> near[0] >> near[1] >> near[2]) || !(near[2] > 0)) {
+      return Usage("--near takes X Y RADIUS (metres, radius > 0)");
     }
+    cli.objects.near = near;
   }
+  if (flags.values.contains("since") &&
+      (!absl::SimpleAtod(flags.values.at("since"), &cli.objects.since) || cli.objects.since < 0)) {
+    return Usage("--since takes a Unix time");
+  }
+  if (flags.values.contains("resolution") && !absl::SimpleAtod(flags.values.at("resolution"), &cli.resolution)) {
+    return Usage("--resolution must be a number of metres");
+  }
+  return 0;
+}
+
+int main(int argc, char** argv) {
+  absl::StatusOr<semap::flags::ParsedFlags> flags = CliFlags().Parse(std::vector<std::string>(argv + 1, argv + argc));
+  if (!flags.ok()) return Usage(std::string(flags.status().message()));
+  if (flags->help) {
+    std::cout << CliFlags().Help();
+    return 0;
+  }
+  Cli cli;
+  if (int bad = ToCli(*flags, cli); bad != 0) return bad;
   if (cli.words.empty()) return Usage("no command given");
   return Run(cli);
 }

@@ -18,7 +18,7 @@ target_link_libraries(semap_eval PUBLIC semap_core semap_sim semap_replay semap_
 semap_warnings(semap_eval)
 
 add_executable(semap-eval eval_main.cc)
-target_link_libraries(semap-eval PRIVATE semap_eval)
+target_link_libraries(semap-eval PRIVATE semap_eval semap_flags)
 # Where `localisation` looks for the real logs unless --data or $SEMAP_DATA_DIR says: the
 # folder the build found (see the top CMakeLists.txt).
 target_compile_definitions(semap-eval PRIVATE SEMAP_DEFAULT_DATA_DIR="${SEMAP_DATA_DIR}")

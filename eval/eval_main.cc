@@ -12,6 +12,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "flags/flag_set.h"
 #include "eval/clustering_experiments.h"
 #include "eval/described_runs.h"
 #include "eval/live_experiment.h"
@@ -23,7 +24,7 @@
 
 namespace {
 
-constexpr char kUsage[] = R"(usage: semap-eval recognition [options]
+constexpr char kHead[] = R"(usage: semap-eval recognition [options]
        semap-eval clustering-sim [options]
        semap-eval clustering [options]
        semap-eval live [options]
@@ -62,50 +63,61 @@ localised, the worst error and frames localised more than 0.5 m off. Real logs a
 into their even scans (the map, at corrected poses) and odd ones (odometry 3 % too long
 with 2 degrees of heading per metre). The same worlds with nothing movable in them count
 tracks of 20 or more views: there should be none.
-
-options:
-  --out DIR            output folder (default: eval-out), created if missing
-  --trials N           random dictionaries and splits per experiment (default: 10)
-  --seed N             seed of the simulator and the trials (default: 1)
-  --laser-rate HZ      simulated laser rate (default: 10)
-  --spiral-runs N      spirals per object (default: 4)
-  --approach-runs N    approach-and-circle runs per object (default: 6)
-  --objects A,B,...    catalogue types to record (default: every movable type but the person)
-  --experiments LIST   recognition: letters of the experiments to run (default: abcde)
-  --sim-objects N      clustering-sim: objects (default: 10)
-  --models N           clustering-sim: partial models learned (default: 2000)
-  --resemblance F      clustering-sim: shared share of the sequences, 0-1 (default: 0.5)
-  --max-partial F      clustering-sim: longest partial model, share of a sequence (default: 0.3)
-  --noise F            clustering-sim: share of a partial model's views replaced (default: 0.05)
-  --sweep-objects LIST clustering-sim: objects of the sweep (default: 10,50,200,1000; none: skip sweeps)
-  --worlds N           clustering-sim: worlds (seeds from --seed on) learned for the
-                       table of final counts per world (default: 5)
-  --similarity NAME    clustering, clustering-sim: the edge weight of the thesis's graph
-                       clustering (default: intersection_over_union)
-  --consolidate-similarity NAME
-                       clustering, clustering-sim: the edge weight of consolidating graph
-                       clustering (default: overlap_coefficient)
-  --consolidate-min F  clustering, clustering-sim: the edge weight at which consolidating
-                       graph clustering unites two models (default: 0.5)
-  --high-inclusion F   clustering, clustering-sim: the inclusion at which a model counts as
-                       wholly included in another (default: 0.95, the thesis's)
-  --seeds N            live: seeds from --seed on, one site each (default: 5)
-  --runs N             live: days per seed (default: 8, the thesis's)
-  --server HOST:PORT   live: a running semap-server to use instead of starting one
-  --server-binary PATH live: the semap-server to start (default: the one beside semap-eval)
-  --seeds N            localisation: seeds from --seed on (default: 5)
-  --loc-worlds LIST    localisation: simulated worlds (default: house,hall,corridor,office)
-  --lasers LIST        localisation: hokuyo, sick (default: both)
-  --odometry LIST      localisation: exact, scale1, scale3, bias, default
-                       (default: exact,scale1,scale3,bias)
-  --logs LIST          localisation: dense logs in the data folder
-                       (default: csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz;
-                       none: skip)
-  --sparse-logs LIST   localisation: sparse logs (default: aces-corrected.log.gz,fhw-corrected.log.gz)
-  --data DIR           localisation: the real logs (default: $SEMAP_DATA_DIR, else the data
-                       folder found when semap-eval was built)
-  --help               show this text
 )";
+
+// Every flag with its default (what an unset flag reads as); --help is made from these.
+const std::vector<semap::flags::Flag>& EvalFlags() {
+  static const std::vector<semap::flags::Flag> kFlags = {
+      {"out", "DIR", "output folder, created if missing", "eval-out"},
+      {"trials", "N", "random dictionaries and splits per experiment", "10"},
+      {"seed", "N", "seed of the simulator and the trials", "1"},
+      {"laser-rate", "HZ", "simulated laser rate", "10"},
+      {"spiral-runs", "N", "spirals per object", "4"},
+      {"approach-runs", "N", "approach-and-circle runs per object", "6"},
+      {"objects", "A,B,...", "catalogue types to record (empty: every movable type but the person)", ""},
+      {"experiments", "LIST", "recognition: letters of the experiments to run", "abcde"},
+      {"sim-objects", "N", "clustering-sim: objects", "10"},
+      {"models", "N", "clustering-sim: partial models learned", "2000"},
+      {"resemblance", "F", "clustering-sim: shared share of the sequences, 0-1", "0.5"},
+      {"max-partial", "F", "clustering-sim: longest partial model, share of a sequence", "0.3"},
+      {"noise", "F", "clustering-sim: share of a partial model's views replaced", "0.05"},
+      {"sweep-objects", "LIST", "clustering-sim: objects of the sweep (none: skip sweeps)", "10,50,200,1000"},
+      {"worlds", "N", "clustering-sim: worlds (seeds from --seed on) learned for the table of\n"
+                      "final counts per world", "5"},
+      {"similarity", "NAME", "clustering, clustering-sim: the edge weight of the thesis's graph\nclustering",
+       "intersection_over_union"},
+      {"consolidate-similarity", "NAME", "clustering, clustering-sim: the edge weight of consolidating graph\n"
+                                         "clustering", "overlap_coefficient"},
+      {"consolidate-min", "F", "clustering, clustering-sim: the edge weight at which consolidating\n"
+                               "graph clustering unites two models", "0.5"},
+      {"high-inclusion", "F", "clustering, clustering-sim: the inclusion at which a model counts as\n"
+                              "wholly included in another (the thesis's)", "0.95"},
+      {"seeds", "N", "live, localisation: seeds from --seed on, one site each", "5"},
+      {"runs", "N", "live: days per seed (the thesis's)", "8"},
+      {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one", ""},
+      {"server-binary", "PATH", "live: the semap-server to start (empty: the one beside semap-eval)", ""},
+      {"loc-worlds", "LIST", "localisation: simulated worlds", "house,hall,corridor,office"},
+      {"lasers", "LIST", "localisation: hokuyo, sick", "hokuyo,sick"},
+      {"odometry", "LIST", "localisation: exact, scale1, scale3, bias, default", "exact,scale1,scale3,bias"},
+      {"logs", "LIST", "localisation: dense logs in the data folder (none: skip)",
+       "csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz"},
+      {"sparse-logs", "LIST", "localisation: sparse logs", "aces-corrected.log.gz,fhw-corrected.log.gz"},
+      {"data", "DIR", "localisation: the real logs (empty: $SEMAP_DATA_DIR, else the data folder\n"
+                      "found when semap-eval was built)", ""},
+      {"help", "", "show this text", ""},
+  };
+  return kFlags;
+}
+
+const semap::flags::FlagSet& EvalFlagSet() {
+  static const semap::flags::FlagSet* const kSet = [] {
+    auto* set = new semap::flags::FlagSet(kHead);
+    set->Section("options");
+    for (const semap::flags::Flag& f : EvalFlags()) set->Add(f);
+    return set;
+  }();
+  return *kSet;
+}
 
 int Usage(const std::string& problem) {
   std::cerr << "semap-eval: " << problem << "\n\nsee semap-eval --help\n";
@@ -226,38 +238,18 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLocalisation(const
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::vector<std::string> words;
-  std::map<std::string, std::string> values = {{"out", "eval-out"},         {"trials", "10"},      {"seed", "1"},
-                                               {"laser-rate", "10"},        {"spiral-runs", "4"},  {"approach-runs", "6"},
-                                               {"objects", ""},             {"experiments", "abcde"},
-                                               {"sim-objects", "10"},       {"models", "2000"},
-                                               {"resemblance", "0.5"},      {"max-partial", "0.3"},
-                                               {"noise", "0.05"},           {"sweep-objects", "10,50,200,1000"},
-                                               {"similarity", "intersection_over_union"},
-                                               {"consolidate-min", "0.5"},  {"high-inclusion", "0.95"},
-                                               {"consolidate-similarity", "overlap_coefficient"},
-                                               {"worlds", "5"},            {"seeds", "5"},
-                                               {"runs", "8"},              {"server", ""},
-                                               {"server-binary", ""},    {"loc-worlds", "house,hall,corridor,office"},
-                                               {"lasers", "hokuyo,sick"},  {"odometry", "exact,scale1,scale3,bias"},
-                                               {"logs", "csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz"},
-                                               {"sparse-logs", "aces-corrected.log.gz,fhw-corrected.log.gz"},
-                                               {"data", ""}};
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-h" || arg == "--help") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (arg.rfind("--", 0) == 0) {
-      const std::string name = arg.substr(2);
-      if (!values.contains(name)) return Usage("unknown option " + arg);
-      if (i + 1 >= argc) return Usage(arg + " needs a value");
-      values[name] = argv[++i];
-    } else {
-      words.push_back(arg);
-    }
+  absl::StatusOr<semap::flags::ParsedFlags> parsed =
+      EvalFlagSet().Parse(std::vector<std::string>(argv + 1, argv + argc));
+  if (!parsed.ok()) return Usage(std::string(parsed.status().message()));
+  if (parsed->help) {
+    std::cout << EvalFlagSet().Help();
+    return 0;
   }
+  std::map<std::string, std::string> values;
+  for (const semap::flags::Flag& f : EvalFlags()) {
+    if (!f.value.empty()) values[f.name] = parsed->Get(f.name, f.fallback);
+  }
+  const std::vector<std::string>& words = parsed->positional;
   const std::set<std::string> suites{"recognition", "clustering-sim", "clustering", "live", "localisation"};
   if (words.size() != 1 || !suites.contains(words[0])) {
     return Usage("name one suite: recognition, clustering-sim, clustering, live or localisation");

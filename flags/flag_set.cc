@@ -71,8 +71,12 @@ absl::StatusOr<ParsedFlags> FlagSet::Parse(const std::vector<std::string>& args)
       continue;
     }
     if (!inline_value) {
-      if (i + 1 >= args.size()) return absl::InvalidArgumentError(absl::StrCat("--", name, " needs a value"));
-      value = args[++i];
+      const int arity = entries_[index_.at(name)].flag.arity;
+      if (i + arity >= args.size()) {
+        return absl::InvalidArgumentError(
+            absl::StrCat("--", name, arity == 1 ? " needs a value" : absl::StrCat(" needs ", arity, " values")));
+      }
+      for (int k = 0; k < arity; ++k) absl::StrAppend(&value, k ? " " : "", args[++i]);
     }
     parsed.values[name] = value;
   }

@@ -16,6 +16,7 @@ struct Flag {
   std::string value;     // what the value is, e.g. "N" or "HOST:PORT"; empty: a switch
   std::string help;      // one or more lines ('\n')
   std::string fallback;  // the default, shown as [fallback]; empty: none shown
+  int arity = 1;         // words the value takes (`--near X Y R`: 3), kept joined by spaces
 };
 
 // What a command line said.
