@@ -235,6 +235,28 @@ TEST_F(BadInputTest, MapsCallsWithBadArguments) {
   const absl::Status empty = client_->GetStaticMap(site_ + "-empty", v1::MAP_FORMAT_PGM_YAML).status();
   EXPECT_EQ(empty.code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(empty.message()), HasSubstr("no mapped cells yet"));
+  const absl::Status long_name = client_->CreateMap(site_ + "-y", std::string(300, 'n'), 0.0).status();
+  EXPECT_EQ(long_name.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(long_name.message()), HasSubstr("display_name has 300 characters"));
+  v1::GetStaticMapRequest request;
+  request.set_site_id(site_);
+  request.set_format(static_cast<v1::MapFormat>(99));
+  const absl::Status bad_format = client_->GetStaticMap(request).status();
+  EXPECT_EQ(bad_format.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(bad_format.message()), HasSubstr("format is 99"));
+  request.set_format(v1::MAP_FORMAT_PGM_YAML);
+  request.set_image_name("map.pgm\nimage: /etc/passwd");
+  EXPECT_EQ(client_->GetStaticMap(request).status().code(), absl::StatusCode::kInvalidArgument);
+  const absl::Status long_session = client_->GetMap(site_, std::string(200, 's')).status();
+  EXPECT_EQ(long_session.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(long_session.message()), HasSubstr("session_id has 200 characters"));
+  // The site goes on: one session asked for by id, the count of all of them.
+  absl::StatusOr<v1::MapInfo> one = client_->GetMap(site_, "s");
+  ASSERT_TRUE(one.ok()) << one.status();
+  ASSERT_EQ(one->sessions_size(), 1);
+  EXPECT_EQ(one->sessions(0).durable_sequence(), 1u);
+  EXPECT_EQ(one->sessions_total(), 1u);
+  EXPECT_EQ(client_->GetMap(site_, "unknown")->sessions_size(), 0);
 }
 
 TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsAreServed) {
