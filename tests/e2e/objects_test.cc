@@ -193,6 +193,12 @@ TEST_F(ObjectsService, BadQueriesGetClearStatuses) {
   list.set_page_token("not-a-token");
   EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument);
   list.clear_page_token();
+  list.set_label_filter(static_cast<v1::ListObjectsRequest::LabelFilter>(9));
+  EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument) << "label_filter 9";
+  list.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_ANY);
+  list.set_seen_since(std::nan(""));
+  EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument) << "seen_since nan";
+  list.set_seen_since(0);
   list.mutable_region()->mutable_min()->set_x(5);
   EXPECT_EQ(code(objects_->ListObjects(list).status()), absl::StatusCode::kInvalidArgument);
 
@@ -206,6 +212,9 @@ TEST_F(ObjectsService, BadQueriesGetClearStatuses) {
   where.set_site_id("house");
   EXPECT_EQ(code(objects_->WhereIs(where).status()), absl::StatusCode::kInvalidArgument);
   where.set_label("red armchair");
+  where.set_max_results(51);
+  EXPECT_EQ(code(objects_->WhereIs(where).status()), absl::StatusCode::kInvalidArgument) << "max_results 51";
+  where.set_max_results(0);
   absl::StatusOr<v1::WhereIsResponse> nameless = objects_->WhereIs(where);
   EXPECT_EQ(code(nameless.status()), absl::StatusCode::kNotFound);
   EXPECT_THAT(std::string(nameless.status().message()), HasSubstr("no object is named 'red armchair'"));
@@ -216,6 +225,13 @@ TEST_F(ObjectsService, BadQueriesGetClearStatuses) {
   near.set_radius(2);
   near.mutable_point()->set_x(std::nan(""));
   EXPECT_EQ(code(objects_->ObjectsNear(near).status()), absl::StatusCode::kInvalidArgument);
+  near.mutable_point()->set_x(0);
+  near.set_radius(5000);
+  EXPECT_EQ(code(objects_->ObjectsNear(near).status()), absl::StatusCode::kInvalidArgument) << "radius 5000";
+  near.set_radius(2);
+  near.set_max_results(5000);
+  EXPECT_EQ(code(objects_->ObjectsNear(near).status()), absl::StatusCode::kInvalidArgument) << "max_results 5000";
+  EXPECT_EQ(code(objects_->LabelObject("house", 0, "x").status()), absl::StatusCode::kInvalidArgument);
 
   EXPECT_EQ(code(objects_->LabelObject("house", 7, "x").status()), absl::StatusCode::kNotFound);
   StreamAll(*client_, Days(3, 1)[0]);
