@@ -49,6 +49,18 @@ void BM_StaticMapUpdate(benchmark::State& state) {
 }
 BENCHMARK(BM_StaticMapUpdate)->Unit(benchmark::kMicrosecond);
 
+// The check every frame makes before it may grow the map (StaticMap::CheckExtent: the
+// tiles its beams reach against the map's side limit), on the mapped house.
+void BM_MapExtentCheck(benchmark::State& state) {
+  const House& house = TheHouse();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
+    benchmark::DoNotOptimize(house.map.CheckExtent(f.truth.robot_pose, f.frame.scan, "odometry"));
+  }
+}
+BENCHMARK(BM_MapExtentCheck)->Unit(benchmark::kMicrosecond);
+
 // A full recomputation, as after a change of the occupied cells.
 void BM_DistanceFieldUpdate(benchmark::State& state) {
   const House& house = TheHouse();

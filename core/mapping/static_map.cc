@@ -47,6 +47,14 @@ absl::Status StaticMap::CheckExtent(const Pose2& map_from_robot, const LaserScan
   if (too_wide(span)) {
     return refusal(absl::StrCat(pose_field, " puts the sensor at (", origin.x(), ", ", origin.y(), ") m"), span);
   }
+  // Most scans are far inside the limit: the farthest reach all round fits, and no beam
+  // needs placing (a tenth of the exact check's cost).
+  double farthest = 0.0;
+  for (std::size_t i = 0; i < mapped.ranges.size(); ++i) farthest = std::max(farthest, Reach(mapped, i));
+  CellBounds all_round = span;
+  all_round.Include(OccupancyGrid::TileCellsOf(grid_.CellOf(origin - Eigen::Vector2d::Constant(farthest))));
+  all_round.Include(OccupancyGrid::TileCellsOf(grid_.CellOf(origin + Eigen::Vector2d::Constant(farthest))));
+  if (!too_wide(all_round)) return absl::OkStatus();
   for (std::size_t i = 0; i < mapped.ranges.size(); ++i) {
     const double reach = Reach(mapped, i), a = mapped.BeamAngle(i);
     if (reach <= 0.0) continue;
