@@ -94,6 +94,10 @@ std::string Extent(const semap::v1::MapInfo& map) {
 void PrintMap(const semap::v1::MapInfo& map, bool with_sessions) {
   std::cout << map.site_id();
   if (!map.display_name().empty()) std::cout << " \"" << map.display_name() << "\"";
+  if (!map.unavailable().empty()) {
+    std::cout << ": " << map.resolution() << " m cells, not described now (" << map.unavailable() << ")\n";
+    return;
+  }
   std::cout << ": " << map.resolution() << " m cells, " << Extent(map) << ", " << map.known_cells()
             << " cells observed, " << map.sessions_size() << " session(s)\n";
   if (!with_sessions) return;

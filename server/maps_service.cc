@@ -77,10 +77,16 @@ grpc::Status MapsService::ListMaps(grpc::ServerContext* context, const v1::ListM
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
   absl::StatusOr<std::vector<storage::SiteRecord>> sites = registry_.ListSites();
   if (!sites.ok()) return ToGrpcStatus(sites.status());
+  // One site that cannot be loaded now does not hide the others: it is listed by its record.
   for (const storage::SiteRecord& site : *sites) {
-    if (absl::Status s = DescribeSite(site.site_id, options_.sessions_listed_by_list_maps, "", response->add_maps());
-        !s.ok()) {
-      return ToGrpcStatus(s);
+    v1::MapInfo* info = response->add_maps();
+    if (absl::Status s = DescribeSite(site.site_id, options_.sessions_listed_by_list_maps, "", info); !s.ok()) {
+      info->Clear();
+      info->set_site_id(site.site_id);
+      info->set_display_name(site.display_name);
+      info->set_resolution(site.resolution_m);
+      info->set_created_at(site.created_at);
+      info->set_unavailable(absl::StrCat(absl::StatusCodeToString(s.code()), ": ", s.message()));
     }
   }
   return grpc::Status::OK;

@@ -48,7 +48,7 @@ semap_test(flags_test
   LIBS semap_flags)
 
 semap_test(server_test
-  SOURCES server/server_options_test.cc server/site_registry_test.cc server/ingest_service_test.cc
+  SOURCES server/server_options_test.cc server/site_registry_test.cc server/ingest_service_test.cc server/maps_service_test.cc
   LIBS semap_server_lib semap_sim semap_client semap_agent_lib)
 
 semap_test(robot_agent_test
