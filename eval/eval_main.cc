@@ -94,7 +94,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                               "wholly included in another (the thesis's)", "0.95"},
       {"seeds", "N", "live, localisation: seeds from --seed on, one site each", "5"},
       {"runs", "N", "live: days per seed (the thesis's)", "8"},
-      {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one", ""},
+      {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one (TLS and a\n"
+                              "token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""},
       {"server-binary", "PATH", "live: the semap-server to start (empty: the one beside semap-eval)", ""},
       {"loc-worlds", "LIST", "localisation: simulated worlds", "house,hall,corridor,office"},
       {"lasers", "LIST", "localisation: hokuyo, sick", "hokuyo,sick"},
