@@ -136,8 +136,8 @@ absl::StatusOr<CellBounds> RegionCells(const v1::Region& region, const Occupancy
 
 }  // namespace
 
-absl::StatusOr<std::optional<CellBounds>> MapsService::RequestedWindow(const v1::GetStaticMapRequest& request,
-                                                                      const OccupancyGrid& grid) const {
+absl::StatusOr<CellBounds> MapsService::RequestedCells(const v1::GetStaticMapRequest& request,
+                                                       const OccupancyGrid& grid) const {
   std::optional<CellBounds> window;
   if (request.has_region()) {
     absl::StatusOr<CellBounds> cells = RegionCells(request.region(), grid);
@@ -159,7 +159,7 @@ absl::StatusOr<std::optional<CellBounds>> MapsService::RequestedWindow(const v1:
         "the map asked for is ", bounds->width(), " x ", bounds->height(), " cells", scale > 1 ? " drawn twice as large" : "",
         " and an answer holds at most ", options_.max_response_cells, " cells; ask for a part with region"));
   }
-  return bounds;
+  return *bounds;
 }
 
 grpc::Status MapsService::GetStaticMap(grpc::ServerContext* context, const v1::GetStaticMapRequest* request,
@@ -172,36 +172,36 @@ grpc::Status MapsService::GetStaticMap(grpc::ServerContext* context, const v1::G
     return ToGrpcStatus(absl::InvalidArgumentError(
         absl::StrCat("format is ", static_cast<int>(format), "; use PGM_YAML, PNG or RAW")));
   }
-  std::optional<RasterMap> raster;
+  RasterMap raster;
   std::vector<MapMark> marks;
   absl::Status read = registry_.ReadSite(request->site_id(), [&](const storage::SiteRecord&,
                                                                  const SitePipeline& pipeline) {
-    absl::StatusOr<std::optional<CellBounds>> window = RequestedWindow(*request, pipeline.grid());
-    if (!window.ok()) return window.status();
-    raster = Rasterise(pipeline.grid(), *window);
+    absl::StatusOr<CellBounds> cells = RequestedCells(*request, pipeline.grid());
+    if (!cells.ok()) return cells.status();
+    raster = RasteriseCells(pipeline.grid(), *cells);
     if (request->draw_objects()) marks = ObjectMarks(pipeline.objects());
     return absl::OkStatus();
   });
   if (!read.ok()) return ToGrpcStatus(read);
   response->set_format(format);
-  response->set_resolution(raster->resolution);
-  response->set_width(static_cast<uint32_t>(raster->width));
-  response->set_height(static_cast<uint32_t>(raster->height));
-  response->mutable_origin()->set_x(raster->origin.x());
-  response->mutable_origin()->set_y(raster->origin.y());
+  response->set_resolution(raster.resolution);
+  response->set_width(static_cast<uint32_t>(raster.width));
+  response->set_height(static_cast<uint32_t>(raster.height));
+  response->mutable_origin()->set_x(raster.origin.x());
+  response->mutable_origin()->set_y(raster.origin.y());
   absl::StatusOr<std::vector<uint8_t>> bytes;
   switch (format) {
-    case v1::MAP_FORMAT_PNG: bytes = request->draw_objects() ? EncodeMarkedPng(*raster, marks, kMarkedMapScale) : EncodePng(*raster); break;
+    case v1::MAP_FORMAT_PNG: bytes = request->draw_objects() ? EncodeMarkedPng(raster, marks, kMarkedMapScale) : EncodePng(raster); break;
     case v1::MAP_FORMAT_RAW:
-      bytes = std::vector<uint8_t>(raster->cells.begin(), raster->cells.end());
+      bytes = std::vector<uint8_t>(raster.cells.begin(), raster.cells.end());
       break;
     default: {
-      bytes = EncodePgm(*raster);
+      bytes = EncodePgm(raster);
       const std::string image = request->image_name().empty() ? "map.pgm" : request->image_name();
       if (image.find('\n') != std::string::npos || image.size() > 255) {
         return ToGrpcStatus(absl::InvalidArgumentError("image_name must be one line of at most 255 characters"));
       }
-      response->set_yaml(MapServerYaml(*raster, image));
+      response->set_yaml(MapServerYaml(raster, image));
       break;
     }
   }

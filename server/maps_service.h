@@ -36,9 +36,9 @@ class MapsService final : public v1::Maps::Service {
   // The site's metadata, with its newest `sessions` sessions, or only `session_id`'s.
   absl::Status DescribeSite(const std::string& site_id, std::size_t sessions, const std::string& session_id,
                             v1::MapInfo* info);
-  // The part of the site's map a request asks for, within the response limit.
-  absl::StatusOr<std::optional<CellBounds>> RequestedWindow(const v1::GetStaticMapRequest& request,
-                                                           const OccupancyGrid& grid) const;
+  // The mapped cells a request asks for (all, or those in its region), within the
+  // response limit.
+  absl::StatusOr<CellBounds> RequestedCells(const v1::GetStaticMapRequest& request, const OccupancyGrid& grid) const;
 
   SiteRegistry& registry_;
   const Options options_;

@@ -125,7 +125,9 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     if (absl::Status s = SetInt(key, value, 1, kMaxMapCellsLimit, cells); !s.ok()) return s;
     options.max_map_cells = static_cast<uint64_t>(cells);
   } else {
-    return absl::InvalidArgumentError(absl::StrCat("unknown option '", key, "' (see --help)"));
+    // Unknown keys are refused before this (ServerFlags); a declared one lands here only if
+    // it was given no setter.
+    return absl::InternalError(absl::StrCat("option '", key, "' is declared but not set by semap-server"));
   }
   return absl::OkStatus();
 }

@@ -48,17 +48,21 @@ std::optional<CellBounds> RasterBounds(const OccupancyGrid& grid, const std::opt
 std::optional<RasterMap> Rasterise(const OccupancyGrid& grid, const std::optional<CellBounds>& window) {
   const std::optional<CellBounds> bounds = RasterBounds(grid, window);
   if (!bounds) return std::nullopt;
+  return RasteriseCells(grid, *bounds);
+}
+
+RasterMap RasteriseCells(const OccupancyGrid& grid, const CellBounds& bounds) {
   RasterMap map;
-  map.width = bounds->width();
-  map.height = bounds->height();
+  map.width = bounds.width();
+  map.height = bounds.height();
   map.resolution = grid.resolution();
-  map.origin = grid.CellCorner(bounds->min);
+  map.origin = grid.CellCorner(bounds.min);
   const std::size_t n = static_cast<std::size_t>(map.width) * map.height;
   map.cells.assign(n, -1);
   map.shades.assign(n, kShadeUnknown);
   for (int32_t y = 0; y < map.height; ++y) {
     for (int32_t x = 0; x < map.width; ++x) {
-      const CellIndex cell{bounds->min.x + x, bounds->min.y + y};
+      const CellIndex cell{bounds.min.x + x, bounds.min.y + y};
       const float l = grid.LogOdds(cell);
       if (std::isnan(l)) continue;
       const std::size_t i = static_cast<std::size_t>(y) * map.width + x;

@@ -29,6 +29,8 @@ struct RasterMap {
 std::optional<CellBounds> RasterBounds(const OccupancyGrid& grid, const std::optional<CellBounds>& window = {});
 // The grid over those bounds (RasterBounds); nothing if there are none.
 std::optional<RasterMap> Rasterise(const OccupancyGrid& grid, const std::optional<CellBounds>& window = {});
+// The grid over exactly these cells (e.g. bounds RasterBounds gave).
+RasterMap RasteriseCells(const OccupancyGrid& grid, const CellBounds& bounds);
 
 // Image encodings, row 0 at the top (highest y) as image viewers and map_server expect.
 absl::StatusOr<std::vector<uint8_t>> EncodePgm(const RasterMap& map);

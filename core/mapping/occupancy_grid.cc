@@ -98,6 +98,24 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta, bool counted) {
   if ((before > occupied_above) != (value > occupied_above)) ++occupied_version_;
 }
 
+bool OccupancyGrid::InOpenSpace(const LaserScan& scan, std::size_t i) const {
+  const int half_run = options_.no_return_clear_min_run / 2;
+  for (int k = -half_run; k <= half_run; ++k) {
+    const long j = static_cast<long>(i) + k;
+    if (j < 0 || j >= static_cast<long>(scan.ranges.size())) return false;
+    if (scan.ranges[static_cast<std::size_t>(j)] < scan.range_max) return false;
+  }
+  return true;
+}
+
+double OccupancyGrid::BeamReach(const LaserScan& scan, std::size_t i) const {
+  const float r = scan.ranges[i];
+  if (r < scan.range_min) return 0.0;  // invalid reading: says nothing
+  if (scan.IsReturn(r)) return r;
+  if (!InOpenSpace(scan, i)) return 0.0;
+  return std::min<double>(scan.range_max, options_.no_return_clear_range_m);
+}
+
 void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& scan, const Insertion& insertion) {
   const bool full = insertion.rewrites_known_cells;
   ++scan_counter_;  // stamps start at 0, so the first scan is 1
@@ -110,23 +128,9 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   std::vector<bool> is_return;
   ends.reserve(scan.ranges.size());
   is_return.reserve(scan.ranges.size());
-  // Whether beam i sits in a run of no-return beams long enough to count as open space.
-  const int half_run = options_.no_return_clear_min_run / 2;
-  auto open_space = [&](std::size_t i) {
-    for (int k = -half_run; k <= half_run; ++k) {
-      const long j = static_cast<long>(i) + k;
-      if (j < 0 || j >= static_cast<long>(scan.ranges.size())) return false;
-      const float r = scan.ranges[static_cast<std::size_t>(j)];
-      if (r < scan.range_max) return false;
-    }
-    return true;
-  };
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const float r = scan.ranges[i];
-    if (r < scan.range_min) continue;  // invalid reading: says nothing
-    const bool hit = scan.IsReturn(r);
-    if (!hit && !open_space(i)) continue;
-    const double reach = hit ? r : std::min<double>(scan.range_max, options_.no_return_clear_range_m);
+    const bool hit = scan.IsReturn(scan.ranges[i]);
+    const double reach = BeamReach(scan, i);
     if (!hit && reach <= 0.0) continue;
     const double a = scan.BeamAngle(i);
     const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * std::cos(a), reach * std::sin(a));

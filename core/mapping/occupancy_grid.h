@@ -111,6 +111,9 @@ class OccupancyGrid {
   // erode walls.
   void InsertScan(const Pose2& map_from_robot, const LaserScan& scan) { InsertScan(map_from_robot, scan, Insertion{}); }
   void InsertScan(const Pose2& map_from_robot, const LaserScan& scan, const Insertion& insertion);
+  // How far along its beam beam i of `scan` changes cells when inserted: its range for a
+  // return, the clearing range for a no-return beam in open space, else 0.
+  double BeamReach(const LaserScan& scan, std::size_t i) const;
 
   // NaN if never observed.
   float LogOdds(const CellIndex& cell) const;
@@ -174,6 +177,8 @@ class OccupancyGrid {
     std::array<uint16_t, kTileCells> crossings{};
   };
   Tile& TileFor(const TileKey& key);
+  // Whether beam i sits in a run of no-return beams long enough to count as open space.
+  bool InOpenSpace(const LaserScan& scan, std::size_t i) const;
   void ExtendTileExtent(const TileKey& key);
   bool HasOccupiedNeighbour(const CellIndex& cell) const;
   // Applies `delta` unless the cell was already updated during the current scan, or is

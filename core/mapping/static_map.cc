@@ -24,12 +24,6 @@ LaserScan StaticMap::WithinMappingRange(const LaserScan& scan) const {
   return mapped;
 }
 
-double StaticMap::Reach(const LaserScan& mapped, std::size_t i) const {
-  const float r = mapped.ranges[i];
-  if (r < mapped.range_min) return 0.0;
-  return mapped.IsReturn(r) ? r : std::min<double>(mapped.range_max, options_.no_return_clear_range_m);
-}
-
 absl::Status StaticMap::CheckExtent(const Pose2& map_from_robot, const LaserScan& scan,
                                     absl::string_view pose_field) const {
   const LaserScan mapped = WithinMappingRange(scan);
@@ -50,13 +44,13 @@ absl::Status StaticMap::CheckExtent(const Pose2& map_from_robot, const LaserScan
   // Most scans are far inside the limit: the farthest reach all round fits, and no beam
   // needs placing (a tenth of the exact check's cost).
   double farthest = 0.0;
-  for (std::size_t i = 0; i < mapped.ranges.size(); ++i) farthest = std::max(farthest, Reach(mapped, i));
+  for (std::size_t i = 0; i < mapped.ranges.size(); ++i) farthest = std::max(farthest, grid_.BeamReach(mapped, i));
   CellBounds all_round = span;
   all_round.Include(OccupancyGrid::TileCellsOf(grid_.CellOf(origin - Eigen::Vector2d::Constant(farthest))));
   all_round.Include(OccupancyGrid::TileCellsOf(grid_.CellOf(origin + Eigen::Vector2d::Constant(farthest))));
   if (!too_wide(all_round)) return absl::OkStatus();
   for (std::size_t i = 0; i < mapped.ranges.size(); ++i) {
-    const double reach = Reach(mapped, i), a = mapped.BeamAngle(i);
+    const double reach = grid_.BeamReach(mapped, i), a = mapped.BeamAngle(i);
     if (reach <= 0.0) continue;
     const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * std::cos(a), reach * std::sin(a));
     span.Include(OccupancyGrid::TileCellsOf(grid_.CellOf(end)));

@@ -67,8 +67,6 @@ class StaticMap {
  private:
   // The scan as it is mapped: beams beyond mapping_range_m read as no return.
   LaserScan WithinMappingRange(const LaserScan& scan) const;
-  // How far along its beam beam i of the mapped scan changes cells.
-  double Reach(const LaserScan& mapped, std::size_t i) const;
 
   Options options_;
   OccupancyGrid grid_;

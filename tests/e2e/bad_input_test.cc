@@ -266,9 +266,9 @@ TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsA
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("lab", "", 0.0).ok());
   const std::vector<v1::SensorFrame> frames = RoomWireFrames(3, "lab");
-  auto stub = v1::Ingest::NewStub(client.channel());
+  auto ingest = v1::Ingest::NewStub(client.channel());
   grpc::ClientContext first_context;
-  auto first = stub->StreamFrames(&first_context);
+  auto first = ingest->StreamFrames(&first_context);
   ASSERT_TRUE(first->Write(frames[0]));
   v1::PerceptionEvent event;
   ASSERT_TRUE(first->Read(&event));  // the first stream is being served

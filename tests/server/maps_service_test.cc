@@ -26,10 +26,10 @@ TEST(MapsService, ListMapsListsEverySiteEvenWhenOneCannotBeLoadedNow) {
   grpc::ServerBuilder builder;
   builder.RegisterService(&maps);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
-  auto stub = v1::Maps::NewStub(server->InProcessChannel(grpc::ChannelArguments()));
+  auto maps_client = v1::Maps::NewStub(server->InProcessChannel(grpc::ChannelArguments()));
   grpc::ClientContext context;
   v1::ListMapsResponse listed;
-  ASSERT_TRUE(stub->ListMaps(&context, v1::ListMapsRequest(), &listed).ok());
+  ASSERT_TRUE(maps_client->ListMaps(&context, v1::ListMapsRequest(), &listed).ok());
   ASSERT_EQ(listed.maps_size(), 2);
   EXPECT_EQ(listed.maps(0).site_id(), "first");
   EXPECT_TRUE(listed.maps(0).unavailable().empty());
