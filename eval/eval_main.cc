@@ -103,6 +103,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
       {"logs", "LIST", "localisation: dense logs in the data folder (none: skip)",
        "csail.log,freiburg-079-corrected.log.gz,intel-corrected.log.gz"},
       {"sparse-logs", "LIST", "localisation: sparse logs", "aces-corrected.log.gz,fhw-corrected.log.gz"},
+      {"frames", "on|off", "localisation: also write localisation_frames.csv, every frame of every\n"
+                           "second session with its truth and where it was placed", "off"},
       {"data", "DIR", "localisation: the real logs (empty: $SEMAP_DATA_DIR, else the data folder\n"
                       "found when semap-eval was built)", ""},
       {"help", "", "show this text", ""},
@@ -217,6 +219,10 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLocalisation(const
   options.odometry = List(values.at("odometry"));
   options.dense_logs = List(values.at("logs"));
   options.sparse_logs = List(values.at("sparse-logs"));
+  if (values.at("frames") != "on" && values.at("frames") != "off") {
+    return absl::InvalidArgumentError("--frames must be on or off");
+  }
+  options.frame_table = values.at("frames") == "on";
   for (const std::string& laser : options.lasers) {
     if (absl::StatusOr<semap::sim::LaserModel> l = semap::sim::LaserByName(laser); !l.ok()) return l.status();
   }

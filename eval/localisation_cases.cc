@@ -139,6 +139,9 @@ absl::StatusOr<PlacementTrace> RunSessions(const SessionPair& sessions, const Ca
     absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f.frame, f.frame.timestamp);
     if (!result.ok()) return result.status();
     PlacementTrace::Frame placed;
+    placed.truth = f.truth;
+    placed.placed = result->map_from_robot;
+    placed.score = result->confidence;
     if (result->placement == Placement::kLocalised) {
       placed.localised = true;
       placed.error_m = (result->map_from_robot.translation() - f.truth.translation()).norm();

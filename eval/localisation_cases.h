@@ -31,6 +31,9 @@ struct PlacementTrace {
     bool localised = false;
     double error_m = 0.0;    // of the placed pose against the truth; 0 when not localised
     double error_rad = 0.0;
+    Pose2 truth;             // where the robot was
+    Pose2 placed;            // where the pipeline put it, localised or not
+    double score = 0.0;      // the localiser's match score
   };
   std::vector<Frame> frames;
   int long_tracks_first = 0;   // tracks of at least `long_track_views` views, first session

@@ -31,6 +31,7 @@ struct Score {
   double worst_m = 0.0;
   int long_first = 0, long_second = 0, frames_first = 0;
   std::vector<double> errors;  // of scored frames; infinity when not localised
+  std::vector<PlacementTrace::Frame> frames_traced;  // with LocalisationOptions::frame_table
 };
 
 std::vector<Case> Cases(const LocalisationOptions& o) {
@@ -86,6 +87,7 @@ absl::StatusOr<Score> RunCase(const Case& c, const LocalisationOptions& o) {
     return absl::Status(trace.status().code(), absl::StrCat(c.place, " seed ", c.seed, ": ", trace.status().message()));
   }
   Score score = ScoreTrace(*trace, o);
+  if (o.frame_table) score.frames_traced = std::move(trace->frames);
   score.frames_first = static_cast<int>(sessions->first.size());
   return score;
 }
@@ -202,6 +204,25 @@ ExperimentOutput EmptyTable(const std::vector<Case>& cases, const std::vector<Sc
   return out;
 }
 
+// Every traced frame of every case: where it was, where it was placed.
+ExperimentOutput FramesTable(const std::vector<Case>& cases, const std::vector<Score>& scores) {
+  ExperimentOutput out;
+  out.name = "localisation_frames";
+  out.table.header = {"kind", "place", "laser", "odometry", "seed", "frame", "localised", "score", "truth_x",
+                      "truth_y", "truth_theta", "placed_x", "placed_y", "placed_theta", "error_m", "error_rad"};
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const Case& c = cases[i];
+    for (std::size_t k = 0; k < scores[i].frames_traced.size(); ++k) {
+      const PlacementTrace::Frame& f = scores[i].frames_traced[k];
+      out.table.rows.push_back({KindName(c.kind), c.place, c.laser, c.odometry, absl::StrCat(c.seed),
+                                absl::StrCat(k), f.localised ? "1" : "0", Fixed(f.score), Fixed(f.truth.x),
+                                Fixed(f.truth.y), Fixed(f.truth.theta), Fixed(f.placed.x), Fixed(f.placed.y),
+                                Fixed(f.placed.theta), Fixed(f.error_m), Fixed(f.error_rad, 4)});
+    }
+  }
+  return out;
+}
+
 // The share of scored frames placed within x metres, per world and laser (every odometry
 // model and seed pooled) and per log.
 Curves ErrorCurves(const std::vector<Case>& cases, const std::vector<Score>& scores) {
@@ -270,6 +291,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLocalisationExperiment(
   outputs.back().curves.push_back(ErrorCurves(cases, scores));
   outputs.push_back(SummaryTable(cases, scores, headline));
   outputs.push_back(EmptyTable(cases, scores, headline));
+  if (options.frame_table) outputs.push_back(FramesTable(cases, scores));
   headline["cases"] = static_cast<double>(cases.size());
   outputs.front().headline = headline;
   return outputs;

@@ -33,11 +33,14 @@ struct LocalisationOptions {
   double wrong_m = 0.5;            // a localised frame further off is a wrong placement
   double placed_m = 0.5;           // sparse logs: localised within this counts as tracked
   int threads = 2;
+  // Also the table "localisation_frames": every frame of every case's second session,
+  // with its truth and where it was placed (for finding where a case goes wrong).
+  bool frame_table = false;
 };
 
 // Tables "localisation" (one row per case), "localisation_summary" (min and mean over
 // seeds per world, laser and odometry model, and per log) and "localisation_empty"
-// (long tracks where nothing moved); a plot of the error distribution per world and laser.
+// (long tracks where nothing moved), with `frame_table` "localisation_frames"; a plot of the error distribution per world and laser.
 absl::StatusOr<std::vector<ExperimentOutput>> RunLocalisationExperiment(
     const LocalisationOptions& options, const std::function<void(const std::string&)>& progress);
 

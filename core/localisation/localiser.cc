@@ -5,11 +5,26 @@
 #include <limits>
 #include <numbers>
 #include <tuple>
+#include <unordered_set>
 #include <utility>
 
 #include "core/sensors/scan_points.h"
 
 namespace semap {
+
+std::vector<Eigen::Vector2d> VoxelThinned(const std::vector<Eigen::Vector2d>& points, double voxel_m) {
+  if (voxel_m <= 0.0) return points;
+  std::unordered_set<uint64_t> taken;
+  std::vector<Eigen::Vector2d> kept;
+  for (const Eigen::Vector2d& p : points) {
+    const auto ix = static_cast<int32_t>(std::floor(p.x() / voxel_m));
+    const auto iy = static_cast<int32_t>(std::floor(p.y() / voxel_m));
+    if (taken.insert((static_cast<uint64_t>(static_cast<uint32_t>(ix)) << 32) | static_cast<uint32_t>(iy)).second) {
+      kept.push_back(p);
+    }
+  }
+  return kept;
+}
 
 std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid) {
   std::vector<Eigen::Vector2d> centres;
@@ -211,19 +226,18 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
     }
   }
   if (candidates.empty()) return;
-  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
-  best_ = candidates.front().first;
-  const double best_score = candidates.front().second;
-  rival_.reset();
-  double rival_score = -1.0;
-  for (std::size_t i = 1; i < candidates.size(); ++i) {
-    if (Distinct(candidates[i].first, *best_, odom_from_robot)) {
-      rival_ = candidates[i].first;
-      rival_score = candidates[i].second;
-      break;
+  const std::optional<Pose2> previous_best = best_;
+  auto [best_score, rival_score] = PickBestAndRival(candidates, odom_from_robot);
+  // Probing costs eleven refinements: only for a best that could be a match and that no
+  // rival already makes ambiguous.
+  if (best_score >= options_.localised_score && (!rival_ || best_score - rival_score >= options_.ambiguity_margin)) {
+    for (const Pose2& probe : Probes(*best_, odom_from_robot)) {
+      candidates.push_back(Refine(probe, wide_m, wide_rad, 0.0, odom_from_robot, points, field));
     }
+    std::tie(best_score, rival_score) = PickBestAndRival(candidates, odom_from_robot);
   }
-  const bool ambiguous = rival_ && rival_score >= best_score - options_.ambiguity_margin;
+  const bool same_best = previous_best && !Distinct(*best_, *previous_best, odom_from_robot);
+  const bool ambiguous = Ambiguous(rival_ ? best_score - rival_score : options_.ambiguity_margin, same_best);
   streak_ = best_score >= options_.localised_score && !ambiguous ? streak_ + 1 : 0;
   if (streak_ == 1) streak_start_path_m_ = path_m_;
   const bool localised = streak_ >= options_.confirmations ||
@@ -235,6 +249,47 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
     challenger_.reset();
     challenger_streak_ = poor_streak_ = 0;
   }
+}
+
+std::pair<double, double> Localiser::PickBestAndRival(std::vector<std::pair<Pose2, double>>& candidates,
+                                                      const Pose2& odom_from_robot) {
+  std::sort(candidates.begin(), candidates.end(), [](const auto& a, const auto& b) { return a.second > b.second; });
+  best_ = candidates.front().first;
+  rival_.reset();
+  for (std::size_t i = 1; i < candidates.size(); ++i) {
+    if (Distinct(candidates[i].first, *best_, odom_from_robot)) {
+      rival_ = candidates[i].first;
+      return {candidates.front().second, candidates[i].second};
+    }
+  }
+  return {candidates.front().second, -1.0};
+}
+
+std::vector<Pose2> Localiser::Probes(const Pose2& best, const Pose2& odom_from_robot) const {
+  const Pose2 robot = best * odom_from_robot;
+  const Pose2 robot_from_odom = odom_from_robot.Inverse();
+  std::vector<Pose2> probes;
+  for (int k = 0; k < options_.probes; ++k) {
+    const double bearing = robot.theta + 2.0 * std::numbers::pi * k / options_.probes;
+    const Pose2 moved{robot.x + options_.probe_m * std::cos(bearing), robot.y + options_.probe_m * std::sin(bearing),
+                      robot.theta};
+    probes.push_back(moved * robot_from_odom);
+  }
+  for (int k = 1; k < options_.turned_probes + 1; ++k) {
+    const double turn = 2.0 * std::numbers::pi * k / (options_.turned_probes + 1);
+    probes.push_back(Pose2{robot.x, robot.y, NormaliseAngle(robot.theta + turn)} * robot_from_odom);
+  }
+  return probes;
+}
+
+bool Localiser::Ambiguous(double lead, bool same_best) {
+  if (!same_best || lead <= 0.0) lead_updates_ = 0, lead_sum_ = 0.0;
+  if (lead > 0.0) {
+    ++lead_updates_;
+    lead_sum_ += std::min(lead, options_.ambiguity_margin);
+  }
+  if (lead >= options_.ambiguity_margin) return false;
+  return lead_updates_ < options_.lead_updates || lead_sum_ < options_.mean_lead * lead_updates_;
 }
 
 std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot,
@@ -251,8 +306,8 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
     const double widest_rad = options_.gaussian_sigma_rad + options_.sigma_per_radian * step_rad;
     start = Refine(start, widest_m, widest_rad, options_.prior_weight, odom_from_robot, window, field).first;
   }
-  // The newest scan's endpoints in the robot frame, evenly thinned.
-  const std::vector<Eigen::Vector2d> all = ScanEndpoints(scan, Pose2{});
+  // The newest scan's endpoints in the robot frame, one per voxel, evenly thinned.
+  const std::vector<Eigen::Vector2d> all = VoxelThinned(ScanEndpoints(scan, Pose2{}), options_.matched_voxel_m);
   std::vector<Eigen::Vector2d> points;
   const std::size_t stride = std::max<std::size_t>(1, (all.size() + options_.matched_points - 1) / options_.matched_points);
   const Pose2 robot_in_map = start * odom_from_robot;

@@ -19,6 +19,10 @@
 
 namespace semap {
 
+// The first of `points` in each square of side voxel_m (all of them when it is 0): a
+// surface then counts by its length, not by how many beams happen to hit it.
+std::vector<Eigen::Vector2d> VoxelThinned(const std::vector<Eigen::Vector2d>& points, double voxel_m);
+
 // The map-frame centres of a grid's free cells: where a robot can be.
 std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid);
 
@@ -80,6 +84,14 @@ class Localiser {
     // spread over the beams), under a prior whose sigmas grow with the odometry step.
     ScanMatcher::Options matcher;
     std::size_t matched_points = 400;
+    // ...one per square of this side first: a thing close to the laser is hit by many
+    // beams, and counted by beams it outvoted the walls around it (an armchair put where
+    // the map holds a box dragged a SICK's robot 0.2 m: office, seed 5, 0.92 of frames
+    // within 10 cm and 2 degrees unthinned, 0.98 with 5 cm squares, 1.0 with 10 cm). Wider
+    // squares also thin what little fixes a corridor's length (its end wall, door jambs),
+    // and 3 % of odometry scale error then carries the robot along it: 10 cm squares cost
+    // the corridor with a SICK 0.02 to 0.08 of its frames.
+    double matched_voxel_m = 0.05;
     // An endpoint on a cell known free and further than this from the walls is something
     // that moved there, left out of the match (with a grid given to Update).
     double moving_clearance_m = 0.1;
@@ -116,6 +128,26 @@ class Localiser {
     double distinct_m = 1.0;
     double distinct_rad = 0.5;
     double ambiguity_margin = 0.02;
+    // ...unless the same best has led the rival in each of the last lead_updates updates,
+    // by mean_lead on average (each lead counted up to ambiguity_margin): a hall that only
+    // one pillar tells from its mirror image leads by 0.01 to 0.05 (the pillar's share of
+    // the endpoints), never by 0.02 for twenty updates running, and stayed ambiguous for
+    // half a minute; a truly symmetric room leads by 0 (or by noise, which changes sign).
+    int lead_updates = 20;
+    double mean_lead = 0.01;
+    // A best that could be a match is also challenged by its neighbours: the robot put
+    // probe_m away in each of `probes` directions, each refined. Where the scans leave a
+    // direction unconstrained (a featureless corridor's length) a neighbour refines to a
+    // rival as good as the best, and the place is ambiguous: uniform draws alone rarely
+    // land in the same corridor, and a sparse robot in aces-corrected.log was placed in
+    // the wrong one, 16 m off, after four matches over 6 m.
+    int probes = 8;
+    double probe_m = 1.5;
+    // ...and by the robot turned where it stands, by each multiple of a turn over
+    // turned_probes + 1 (3: a quarter, a half, three quarters): a corridor looks the same
+    // driven either way, and the sparse robot of aces-corrected.log was placed facing
+    // backwards, 3 m off and running away from the truth.
+    int turned_probes = 3;
     // While tracking, a hypothesis one first-round width away from the odometry's
     // prediction pays this much score, half of it per unit of squared distance.
     double prior_weight = 0.05;
@@ -198,6 +230,17 @@ class Localiser {
   void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
                  const std::vector<Eigen::Vector2d>& free_cells);
   bool Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_robot) const;
+  // Sorts `candidates` (hypotheses and their scores), makes the first the best and the
+  // first distinct from it the rival (none: -1); their scores.
+  std::pair<double, double> PickBestAndRival(std::vector<std::pair<Pose2, double>>& candidates,
+                                             const Pose2& odom_from_robot);
+  // Searching: whether a rival `lead` behind the best (ambiguity_margin when there is
+  // none) leaves the place ambiguous, given the leads before; `same_best`: the best is
+  // the last update's best, refined.
+  bool Ambiguous(double lead, bool same_best);
+  // The hypotheses whose robot stands probe_m from where `best` puts it, one per probe,
+  // and those turned where it stands.
+  std::vector<Pose2> Probes(const Pose2& best, const Pose2& odom_from_robot) const;
 
   Options options_;
   std::mt19937_64 rng_;
@@ -220,6 +263,8 @@ class Localiser {
   ScanMatcher matcher_;
   Estimate estimate_;
   int streak_ = 0;
+  int lead_updates_ = 0;   // searching: consecutive updates the same best led its rival
+  double lead_sum_ = 0.0;  // ...and their leads, each up to ambiguity_margin
   double streak_start_path_m_ = 0.0;
   int updates_ = 0;
   bool guessed_ = false;

@@ -24,7 +24,8 @@ ScanMatcher::Result ScanMatcher::Match(const std::vector<Eigen::Vector2d>& robot
       const double d = field.Interpolated(m, &gradient);
       if (d > options_.outlier_m) continue;
       ++inliers;
-      const double weight = inverse_variance * (d <= options_.huber_m ? 1.0 : options_.huber_m / d);
+      const double relative = d / options_.cauchy_m;
+      const double weight = inverse_variance / (1.0 + relative * relative);
       // d(m)/d(theta) is the point turned a quarter about the robot.
       const Eigen::Vector3d jacobian(gradient.x(), gradient.y(),
                                      gradient.x() * (-s * p.x() - c * p.y()) + gradient.y() * (c * p.x() - s * p.y()));

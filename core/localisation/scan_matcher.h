@@ -23,9 +23,14 @@ class ScanMatcher {
     // The endpoints' distance to the wall is measured with this sigma: the likelihood
     // field's width.
     double sigma_m = 0.05;
-    // Robust weighting (Huber): endpoints further than this from the map count less, and
-    // beyond `outlier_m` (a person, a moved chair) not at all.
-    double huber_m = 0.05;
+    // Robust weighting (Cauchy): an endpoint d from the map counts 1 / (1 + (d/cauchy_m)^2),
+    // and beyond `outlier_m` (a person, a moved chair) not at all. Its pull falls as it
+    // lies further off, so the true pose stays a minimum of its own when a moved thing
+    // stands where the map holds another; with Huber weights (a pull that never falls) an
+    // armchair put where a box had been drew the robot 0.2 m onto it (semap-eval
+    // localisation, office, SICK, seed 5: 0.79 of frames within 10 cm and 2 degrees;
+    // Cauchy with the thinning of Localiser::Options::matched_voxel_m, 0.98).
+    double cauchy_m = 0.05;
     double outlier_m = 0.25;
     double converged_m = 1e-4;  // a step this small ends the iterations
     double converged_rad = 1e-5;

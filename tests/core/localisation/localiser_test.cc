@@ -16,6 +16,7 @@
 #include "robot-agent/sim/segment_world.h"
 #include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/truth_mapping.h"
+#include "robot-agent/sim/world.h"
 
 namespace semap {
 namespace {
@@ -115,8 +116,8 @@ TEST(Localiser, ConvergesOnTheIntelLabFromAWrongGuess) {
 // corrected poses. This b21's raw odometry errs by 5 degrees RMS between twins (up to 20),
 // stalls for four scans at 1581-1584 and then jumps 85 degrees, so this exercises the
 // tracking step: a short window, the newest scan's share, and the search that widens
-// with the odometry step. The default seed gives 670 of 686; seeds 2 to 4 gave 665, 661
-// and 651.
+// with the odometry step. The default seed gives 675 of 686 (670 before the matcher's
+// Cauchy weights and thinned scans); seeds 2 to 4 gave 665, 661 and 651 then.
 TEST(Localiser, LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
   absl::StatusOr<replay::CarmenLog> corrected = replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/csail.log");
   absl::StatusOr<replay::CarmenLog> raw = replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/mit-csail.clf");
@@ -163,6 +164,109 @@ TEST(Localiser, StaysAmbiguousInASymmetricRoom) {
   }
   EXPECT_EQ(localised, 0);
   EXPECT_GT(ambiguous, 200) << "of 300 updates";
+}
+
+// A 12 x 8 m hall that only a 10 cm post tells from its half-turned image: the post is a
+// percent or so of the endpoints, so the mirror pose scores a little below the true one,
+// update after update. That steady lead is evidence (a truly symmetric room leads by
+// nothing, above); without counting it (lead_updates out of reach) the hall stayed
+// ambiguous for all 400 updates of the robot's circling (with a 20 cm pillar, 65).
+struct PostHall {
+  PostHall() {
+    room.width_m = 12.0;
+    room.height_m = 8.0;
+    room.frames = 400;
+    world.walls = sim::MakeRoom(room);
+    world.walls.AddRectangle({8.55, 5.25}, {8.65, 5.35});
+    const sim::Scene scene(world, 0.0);
+    std::mt19937_64 rng(7);
+    for (const Pose2& pose : sim::RoomTrajectory(room)) {
+      scans.push_back(sim::SimulateLaser(scene, pose, sim::LaserModel{}, rng, nullptr));
+      truth.push_back(pose);
+      map.InsertScan(pose, scans.back());
+    }
+  }
+  sim::RoomScenario room;
+  sim::World world;
+  StaticMap map{StaticMap::Options{}};
+  std::vector<LaserScan> scans;
+  std::vector<Pose2> truth;
+};
+
+// The first update at which the second session is localised (-1: never), and how many
+// localised updates were more than 0.5 m off.
+std::pair<int, int> LocaliseInPostHall(const Localiser::Options& options) {
+  static const PostHall* hall = new PostHall();
+  DistanceField field{DistanceField::Options{}};
+  field.Update(hall->map.grid());
+  const std::vector<Eigen::Vector2d> free = FreeCellCentres(hall->map.grid());
+  Localiser localiser(options);
+  const Pose2 unknown{-20.0, 13.0, -2.5};
+  int first = -1, wrong = 0;
+  for (std::size_t i = 0; i < hall->scans.size(); ++i) {
+    const Pose2 odom = unknown * hall->truth[i];
+    const Localiser::Estimate e = localiser.Update(odom, hall->scans[i], field, free);
+    if (!e.localised) continue;
+    if (first < 0) first = static_cast<int>(i);
+    wrong += ((e.map_from_odom * odom).translation() - hall->truth[i].translation()).norm() > 0.5;
+  }
+  return {first, wrong};
+}
+
+TEST(Localiser, APostsSteadyLeadTellsAHallFromItsMirror) {
+  const auto [first, wrong] = LocaliseInPostHall(Localiser::Options{});
+  std::cout << "hall with a post: localised at update " << first << " of 400, " << wrong << " updates wrong\n";
+  ASSERT_GE(first, 0) << "never localised";
+  EXPECT_LT(first, 120);
+  EXPECT_EQ(wrong, 0);
+  Localiser::Options ignoring_leads;
+  ignoring_leads.lead_updates = 1000000;
+  const auto [first_ignoring, wrong_ignoring] = LocaliseInPostHall(ignoring_leads);
+  std::cout << "...counting no lead: localised at update " << first_ignoring << "\n";
+  EXPECT_TRUE(first_ignoring < 0 || first_ignoring > first + 40) << first_ignoring;
+}
+
+// A robot that sends a scan every 1.5 m (the odd scans of aces-corrected.log, with
+// odometry 3 % too long gaining 2 degrees of heading a metre, from an unknown start) in a
+// building of long look-alike corridors: it must not be placed in the wrong corridor
+// (before the probes it was, 16 to 20 m off in two seeds of five; before the turned
+// probes, in one seed here, facing backwards in the right corridor), and it must be placed.
+TEST(Localiser, ASparseRobotIsNotPlacedInALookAlikeCorridor) {
+  absl::StatusOr<replay::CarmenLog> log = replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/aces-corrected.log.gz");
+  ASSERT_TRUE(log.ok()) << log.status();
+  StaticMap map{StaticMap::Options{}};
+  for (std::size_t i = 0; i < log->scans.size(); i += 2) map.InsertScan(log->scans[i].robot_pose, log->scans[i].scan);
+  DistanceField field{DistanceField::Options{}};
+  field.Update(map.grid());
+  const std::vector<Eigen::Vector2d> free = FreeCellCentres(map.grid());
+  sim::OdometryModel drifting;
+  drifting.translation_noise = drifting.rotation_noise = 0.01;
+  drifting.rotation_per_metre = 0.0;
+  drifting.scale_error = 0.03;
+  drifting.heading_bias_per_metre = 2.0 * kDegree;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    Localiser::Options options;
+    options.seed = seed;
+    Localiser localiser(options);
+    const Pose2 unknown{-30.0 + 10.0 * seed, 25.0 - 8.0 * seed, 1.3 * seed};
+    sim::Odometry odometry(drifting, unknown * log->scans[1].robot_pose, seed);
+    int wrong = 0, scored = 0, placed = 0, frame = 0;
+    for (std::size_t i = 1; i < log->scans.size(); i += 2, ++frame) {
+      const Pose2 truth = log->scans[i].robot_pose;
+      const Pose2 odom = i == 1 ? odometry.pose() : odometry.Step(log->scans[i - 2].robot_pose, truth);
+      const Localiser::Estimate e = localiser.Update(odom, log->scans[i].scan, field, free, &map.grid());
+      const double error = ((e.map_from_odom * odom).translation() - truth.translation()).norm();
+      wrong += e.localised && error > 2.0;
+      if (frame < 60) continue;
+      ++scored;
+      placed += e.localised && error <= 0.5;
+    }
+    std::cout << "aces, seed " << seed << ": " << placed << " of " << scored << " frames after the 60th placed within 0.5 m, "
+              << wrong << " localised more than 2 m off\n";
+    EXPECT_EQ(wrong, 0) << "seed " << seed;
+    // Placed for 132, 159, 153, 151 and 156 of 160 frames.
+    EXPECT_GE(placed, 0.7 * scored) << "seed " << seed;
+  }
 }
 
 // Carried elsewhere without the odometry knowing (a kidnap), the localiser must not stay
@@ -231,6 +335,16 @@ TEST(Localiser, MappingSessionCorrectsTheOdometrysDrift) {
               << " m matched to the map being built (worst " << worst_mapping_error << " m)\n";
     EXPECT_LT(mapping_error, 0.5 * odometry_error) << "seed " << seed;
   }
+}
+
+TEST(VoxelThinned, KeepsOnePointPerSquare) {
+  std::vector<Eigen::Vector2d> line;
+  for (int k = 0; k < 100; ++k) line.emplace_back(0.005 + 0.01 * k, 0.05);  // 1 m, a point a centimetre
+  const std::vector<Eigen::Vector2d> thinned = VoxelThinned(line, 0.1);
+  ASSERT_EQ(thinned.size(), 10u);
+  for (std::size_t k = 0; k < thinned.size(); ++k) EXPECT_NEAR(thinned[k].x(), 0.005 + 0.1 * k, 1e-9);
+  EXPECT_EQ(VoxelThinned(line, 0.0).size(), line.size()) << "0: no thinning";
+  EXPECT_EQ(VoxelThinned({{-0.05, -0.05}, {0.05, 0.05}}, 0.1).size(), 2u) << "squares on either side of 0";
 }
 
 }  // namespace
