@@ -90,7 +90,7 @@ class Localiser {
     // within 10 cm and 2 degrees unthinned, 0.98 with 5 cm squares, 1.0 with 10 cm). Wider
     // squares also thin what little fixes a corridor's length (its end wall, door jambs),
     // and 3 % of odometry scale error then carries the robot along it: 10 cm squares cost
-    // the corridor with a SICK 0.02 to 0.08 of its frames.
+    // the corridor with a SICK 0.01 to 0.08 of its frames.
     double matched_voxel_m = 0.05;
     // An endpoint on a cell known free and further than this from the walls is something
     // that moved there, left out of the match (with a grid given to Update).
