@@ -3,7 +3,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -134,8 +136,9 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
 // The localisation suite on a slice of its matrix (the whole, and where it falls short
 // of issue 12's bar, is in docs/results.md): a second session in the hall, symmetric
 // but for one pillar, with the SICK laser and 3 % odometry scale error; the empty hall;
-// the sparse fhw log split in two. Seed 1 measured 0.94 of frames within 10 cm and 2
-// degrees in the hall and 0.99 of fhw's placed.
+// the sparse fhw log split in two. Seed 1 measured 1.0 of frames within 10 cm and 2
+// degrees in the hall and 1.0 of fhw's placed (0.94 and 0.99 before the Cauchy-weighted,
+// thinned matching and the lead evidence); the thresholds stay where other seeds reach.
 TEST(SemapEval, LocalisationPlacesASecondSessionAndTracksNothingWhereNothingMoves) {
   TempDir dir;
   const std::string out = dir.File("eval");
@@ -143,11 +146,23 @@ TEST(SemapEval, LocalisationPlacesASecondSessionAndTracksNothingWhereNothingMove
                                                              "--loc-worlds", "hall", "--lasers", "sick",
                                                              "--odometry", "scale3", "--logs", "none",
                                                              "--sparse-logs", "fhw-corrected.log.gz",
-                                                             "--laser-rate", "8"});
+                                                             "--laser-rate", "8", "--frames", "on"});
   ASSERT_EQ(code, 0) << output;
-  for (const char* file : {"localisation.csv", "localisation_1.png", "localisation_summary.csv", "localisation_empty.csv"}) {
+  for (const char* file : {"localisation.csv", "localisation_1.png", "localisation_summary.csv", "localisation_empty.csv",
+                           "localisation_frames.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
+  // Every second-session frame of every case, the empty hall's too, with its truth.
+  std::ifstream frames(out + "/localisation_frames.csv");
+  std::string line;
+  ASSERT_TRUE(static_cast<bool>(std::getline(frames, line)));
+  EXPECT_EQ(line, "kind,place,laser,odometry,seed,frame,localised,score,truth_x,truth_y,truth_theta,placed_x,placed_y,"
+                  "placed_theta,error_m,error_rad");
+  std::map<std::string, int> rows_by_kind;
+  while (std::getline(frames, line)) ++rows_by_kind[line.substr(0, line.find(','))];
+  EXPECT_GT(rows_by_kind["world"], 1000);
+  EXPECT_EQ(rows_by_kind["world"], rows_by_kind["empty-world"]) << "the same tour, with and without objects";
+  EXPECT_EQ(rows_by_kind["sparse-log"], 244);
   const std::string json = LastLine(output);
   ASSERT_EQ(json.front(), '{') << json;
   EXPECT_EQ(JsonNumber(json, "cases"), 3) << json;
@@ -168,6 +183,9 @@ TEST(SemapEval, RefusesBadUsageNamingTheProblem) {
   std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--objects", "unicorn", "--experiments", "c"});
   EXPECT_NE(code, 0);
   EXPECT_NE(output.find("unicorn"), std::string::npos) << output;
+  std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"localisation", "--frames", "maybe"});
+  EXPECT_NE(code, 0);
+  EXPECT_NE(output.find("--frames"), std::string::npos) << output;
   std::tie(code, output) = RunProgram(SEMAP_EVAL_BINARY, {"--help"});
   EXPECT_EQ(code, 0);
   EXPECT_NE(output.find("usage: semap-eval recognition"), std::string::npos);
