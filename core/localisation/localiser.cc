@@ -228,8 +228,8 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
   if (candidates.empty()) return;
   const std::optional<Pose2> previous_best = best_;
   auto [best_score, rival_score] = PickBestAndRival(candidates, odom_from_robot);
-  // Probing costs eleven refinements: only for a best that could be a match and that no
-  // rival already makes ambiguous.
+  // Probing costs a refinement per probe (eleven by default): only for a best that could
+  // be a match and that no rival already makes ambiguous.
   if (best_score >= options_.localised_score && (!rival_ || best_score - rival_score >= options_.ambiguity_margin)) {
     for (const Pose2& probe : Probes(*best_, odom_from_robot)) {
       candidates.push_back(Refine(probe, wide_m, wide_rad, 0.0, odom_from_robot, points, field));
@@ -283,7 +283,10 @@ std::vector<Pose2> Localiser::Probes(const Pose2& best, const Pose2& odom_from_r
 }
 
 bool Localiser::Ambiguous(double lead, bool same_best) {
-  if (!same_best || lead <= 0.0) lead_updates_ = 0, lead_sum_ = 0.0;
+  if (!same_best || lead <= 0.0) {
+    lead_updates_ = 0;
+    lead_sum_ = 0.0;
+  }
   if (lead > 0.0) {
     ++lead_updates_;
     lead_sum_ += std::min(lead, options_.ambiguity_margin);

@@ -33,7 +33,9 @@ std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid);
 // field on the map's distance transform (Thrun, Burgard and Fox 2005, 6.4). The best and
 // a rival (the best distinct hypothesis) are kept: while the rival scores about as well,
 // the place is ambiguous (a symmetric hall, look-alike rooms) and the session is not
-// localised, however well the best matches.
+// localised, however well the best matches; unless the same best has led it steadily for
+// many updates. A best that could be a match is also probed by its own neighbours, so that
+// a featureless corridor's length, or its other direction, counts as a rival.
 //
 // Once localised it goes on tracking, because raw odometry drifts (the thesis's input was
 // a local SLAM, whose frame holds still; ours may be wheel odometry): each update predicts
