@@ -328,6 +328,7 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
       Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m), 1.0 / (sigma_rad * sigma_rad)).asDiagonal();
   const ScanMatcher::Result matched =
       matcher_.Match(points, start * odom_from_robot, map_from_odom * odom_from_robot, prior, field);
+  last_information_ = matched.information;
   const Pose2 matched_transform = matched.robot_in_map * odom_from_robot.Inverse();
   return {matched_transform, Score(matched_transform, scans_.back().endpoints, field)};
 }
@@ -335,7 +336,11 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
 void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
                       const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
   double score = 0.0;
+  const Pose2 previous_robot = *best_ * (odom_from_robot * last_step_.Inverse());
+  const Pose2 scaled_step{odometry_scale_ * last_step_.x, odometry_scale_ * last_step_.y, last_step_.theta};
+  best_ = (previous_robot * scaled_step) * odom_from_robot.Inverse();
   std::tie(best_, score) = MatchNewest(*best_, odom_from_robot, scan, field, grid);
+  LearnOdometryScale(previous_robot, *best_ * odom_from_robot);
   Challenge(odom_from_robot, field, free_cells);
   if (challenger_ && challenger_streak_ >= options_.switch_confirmations) {
     // Overwhelming evidence, over many updates that moved with the odometry: a jump.
@@ -347,6 +352,28 @@ void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const
   const bool lost = poor_streak_ >= options_.lost_updates;
   if (lost) streak_ = 0;  // a kidnap: the search starts again from the last pose
   estimate_ = {*best_, score, !lost, false};
+}
+
+void Localiser::LearnOdometryScale(const Pose2& previous_robot, const Pose2& matched_robot) {
+  const Eigen::Vector2d step = last_step_.translation();
+  const double length = step.norm();
+  if (length < options_.scale_min_step_m || length > options_.sampled_step_m) return;
+  // Only where the scan fixes the pose along the step: in a corridor the matched step is
+  // the prediction's, and would only confirm the scale it was predicted with.
+  const double c = std::cos(previous_robot.theta), s = std::sin(previous_robot.theta);
+  const Eigen::Vector2d along = Eigen::Vector2d(c * step.x() - s * step.y(), s * step.x() + c * step.y()) / length;
+  const Eigen::Matrix2d xy = last_information_.topLeftCorner<2, 2>();
+  if (along.dot(xy * along) < options_.scale_min_share * xy.trace()) return;
+  const Eigen::Vector2d matched =
+      Eigen::Vector2d(c * (matched_robot.x - previous_robot.x) + s * (matched_robot.y - previous_robot.y),
+                      -s * (matched_robot.x - previous_robot.x) + c * (matched_robot.y - previous_robot.y));
+  const double forget = std::exp(-length / options_.scale_memory_m);
+  scale_moved_ = forget * scale_moved_ + matched.dot(step);
+  scale_odometry_ = forget * scale_odometry_ + length * length;
+  scale_path_m_ += length;
+  if (scale_path_m_ < options_.scale_min_path_m) return;
+  odometry_scale_ = std::clamp(scale_moved_ / scale_odometry_, 1.0 - options_.max_scale_error,
+                               1.0 + options_.max_scale_error);
 }
 
 void Localiser::Challenge(const Pose2& odom_from_robot, const DistanceField& field,

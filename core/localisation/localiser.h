@@ -122,6 +122,15 @@ class Localiser {
     // and the house's 2 % noise from 5 to 3 cm. A step longer than sampled_step_m /
     // sampled_step_rad is not matched: on a map half built it is the odometry's.
     double mapping_min_gain = 0.002;
+    // Tracking learns the odometry's scale from steps the scan fixes along their length
+    // (the scan's information along the step at least scale_min_share of its trace), with
+    // a memory of scale_memory_m of travel, once scale_min_path_m were sampled, within
+    // max_scale_error of 1; a corridor then carries the robot by the corrected odometry.
+    double scale_min_step_m = 0.02;
+    double scale_min_share = 0.2;
+    double scale_memory_m = 20.0;
+    double scale_min_path_m = 3.0;
+    double max_scale_error = 0.1;
     // A tracked pose scoring under lost_score for this many consecutive updates is lost.
     double lost_score = 0.45;
     int lost_updates = 10;
@@ -228,6 +237,8 @@ class Localiser {
   // `may_sample`: a big odometry step is searched by sampling first.
   std::pair<Pose2, double> MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot, const LaserScan& scan,
                                        const DistanceField& field, const OccupancyGrid* grid, bool may_sample = true);
+  // Tracking: one sample of the odometry's scale, from the robot's last pose and its match.
+  void LearnOdometryScale(const Pose2& previous_robot, const Pose2& matched_robot);
   // A random hypothesis that keeps beating the tracked one, moving with the odometry.
   void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
                  const std::vector<Eigen::Vector2d>& free_cells);
@@ -262,6 +273,9 @@ class Localiser {
   std::optional<Pose2> challenger_;  // tracking: a hypothesis that beat the tracked one
   int challenger_streak_ = 0;
   int poor_streak_ = 0;              // tracking: consecutive updates under lost_score
+  Eigen::Matrix3d last_information_ = Eigen::Matrix3d::Zero();  // of the last match
+  double odometry_scale_ = 1.0;      // tracking: what the odometry's metre really is
+  double scale_moved_ = 0.0, scale_odometry_ = 0.0, scale_path_m_ = 0.0;
   ScanMatcher matcher_;
   Estimate estimate_;
   int streak_ = 0;

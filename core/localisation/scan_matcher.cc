@@ -14,7 +14,7 @@ ScanMatcher::Result ScanMatcher::Match(const std::vector<Eigen::Vector2d>& robot
   const double inverse_variance = 1.0 / (options_.sigma_m * options_.sigma_m);
   for (int iteration = 0; iteration < options_.iterations; ++iteration) {
     const double c = std::cos(x.z()), s = std::sin(x.z());
-    Eigen::Matrix3d h = prior_information;
+    Eigen::Matrix3d scan_information = Eigen::Matrix3d::Zero();
     Eigen::Vector3d offset(x.x() - predicted.x, x.y() - predicted.y, NormaliseAngle(x.z() - predicted.theta));
     Eigen::Vector3d b = prior_information * offset;
     int inliers = 0;
@@ -29,10 +29,12 @@ ScanMatcher::Result ScanMatcher::Match(const std::vector<Eigen::Vector2d>& robot
       // d(m)/d(theta) is the point turned a quarter about the robot.
       const Eigen::Vector3d jacobian(gradient.x(), gradient.y(),
                                      gradient.x() * (-s * p.x() - c * p.y()) + gradient.y() * (c * p.x() - s * p.y()));
-      h += weight * jacobian * jacobian.transpose();
+      scan_information += weight * jacobian * jacobian.transpose();
       b += weight * d * jacobian;
     }
     result.inliers = inliers;
+    result.information = scan_information;
+    const Eigen::Matrix3d h = prior_information + scan_information;
     const Eigen::Vector3d step = h.ldlt().solve(-b);
     if (!step.allFinite()) break;
     x += step;

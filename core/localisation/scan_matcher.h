@@ -39,6 +39,9 @@ class ScanMatcher {
   struct Result {
     Pose2 robot_in_map;
     int inliers = 0;  // endpoints within outlier_m of the map at the result
+    // What the scan alone says about the pose (x, y, theta), without the prior: the last
+    // iteration's weighted normal matrix.
+    Eigen::Matrix3d information = Eigen::Matrix3d::Zero();
   };
 
   explicit ScanMatcher(const Options& options) : options_(options) {}

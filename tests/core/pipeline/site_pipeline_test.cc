@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <set>
 #include <iostream>
+#include <numbers>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -15,6 +16,8 @@ namespace semap {
 namespace {
 
 using ::testing::HasSubstr;
+
+constexpr double kDegree = std::numbers::pi / 180.0;
 
 std::vector<SensorFrame> Frames(int n) {
   sim::RoomScenario room;
@@ -233,6 +236,51 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
             << " with 20+ views have fewer TLD words than views\n";
   EXPECT_GE(long_models, 5);
   EXPECT_GE(recurring, 0.8 * long_models);
+}
+
+// Along a corridor only door jambs and the end walls fix the robot's place on its length,
+// so odometry that reads 3 % long carries a second session off between them, and, as the
+// session also extends the map, its error feeds back, unless tracking learns the scale
+// where the scan does fix the step (Localiser::Options::scale_*). As semap-eval
+// localisation runs it: the map-defining day with exact odometry, the next from an
+// unknown start, a SICK, objects moved between the days and a person walking.
+TEST(SitePipeline, ASecondSessionWithOdometryThreePercentLongHoldsAlongACorridor) {
+  sim::ScenarioOptions options;
+  options.world = "corridor";
+  options.kind = sim::ScenarioKind::kDays;
+  options.runs = 2;
+  options.laser_rate_hz = 8.0;
+  options.laser = sim::SickLmsLaser();
+  options.site_id = "sim";
+  for (uint64_t seed : {1u, 3u}) {
+    options.seed = seed;
+    SitePipeline pipeline("sim", SitePipeline::Options{});
+    options.odometry = *sim::OdometryByName("exact");
+    auto first = *sim::ScenarioRunner::Create(options);
+    while (std::optional<sim::SimFrame> f = first->Next()) {
+      if (f->truth.run != 0) break;
+      ASSERT_TRUE(pipeline.ProcessFrame(f->frame, 0.0).ok());
+    }
+    options.odometry = *sim::OdometryByName("scale3");
+    auto second = *sim::ScenarioRunner::Create(options);
+    second->SkipToRun(1);
+    const Pose2 unknown{7.0, -3.0, 0.8};
+    int frames = 0, localised = 0, within = 0;
+    while (std::optional<sim::SimFrame> f = second->Next()) {
+      f->frame.odometry = unknown * f->frame.odometry;
+      absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, 0.0);
+      ASSERT_TRUE(result.ok()) << result.status();
+      ++frames;
+      if (result->placement != Placement::kLocalised) continue;
+      ++localised;
+      within += (result->map_from_robot.translation() - f->truth.robot_pose.translation()).norm() <= 0.10 &&
+                std::abs(NormaliseAngle(result->map_from_robot.theta - f->truth.robot_pose.theta)) <= 2.0 * kDegree;
+    }
+    std::cout << "corridor, 3 % scale, seed " << seed << ": " << localised << " of " << frames << " frames localised, "
+              << within << " of them within 10 cm and 2 degrees\n";
+    EXPECT_GT(localised, 0.9 * frames);
+    EXPECT_GE(within, 0.95 * localised);
+  }
 }
 
 TEST(SitePipeline, ASessionSilentForLongerThanTheTrackTimeoutHasItsTracksEndedAndLearned) {
