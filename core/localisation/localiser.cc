@@ -238,8 +238,11 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
   }
   const bool same_best = previous_best && !Distinct(*best_, *previous_best, odom_from_robot);
   const bool ambiguous = Ambiguous(rival_ ? best_score - rival_score : options_.ambiguity_margin, same_best);
-  streak_ = best_score >= options_.localised_score && !ambiguous ? streak_ + 1 : 0;
-  if (streak_ == 1) streak_start_path_m_ = path_m_;
+  // The same best gathers confirmations; an update where it matches only partly (a
+  // sparse robot's two scans in a corridor score 0.6 to 0.9 at the truth) neither confirms
+  // nor breaks its run, and one where it fails, or where another place is as good, does.
+  if (!same_best || ambiguous || best_score < options_.lost_score) streak_ = 0;
+  if (best_score >= options_.localised_score && !ambiguous && ++streak_ == 1) streak_start_path_m_ = path_m_;
   const bool localised = streak_ >= options_.confirmations ||
                          (streak_ >= options_.min_confirmations &&
                           path_m_ - streak_start_path_m_ >= options_.confirmation_path_m);

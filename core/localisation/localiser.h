@@ -166,7 +166,11 @@ class Localiser {
     // Mean endpoint likelihood that counts as a match: a true match scores about 0.9,
     // partial matches in repetitive buildings 0.4 to 0.6.
     double localised_score = 0.75;
-    int confirmations = 20;                   // consecutive updates above it to be localised
+    // Updates above it to be localised, while the same best stays unambiguous and scores
+    // at least lost_score in between: a dip under localised_score neither counts nor breaks
+    // the run (a sparse robot found in aces-corrected.log scored 0.61 to 0.87 at its true
+    // place, and needing 4 in a row took it 30 updates, 45 m, to be localised).
+    int confirmations = 20;
     // ...or at least min_confirmations of them spread over this much odometry travel: a
     // robot that sends a frame every metre or two matches across as much ground in a few.
     double confirmation_path_m = 6.0;

@@ -264,7 +264,8 @@ TEST(Localiser, ASparseRobotIsNotPlacedInALookAlikeCorridor) {
     std::cout << "aces, seed " << seed << ": " << placed << " of " << scored << " frames after the 60th placed within 0.5 m, "
               << wrong << " localised more than 2 m off\n";
     EXPECT_EQ(wrong, 0) << "seed " << seed;
-    // Placed for 132, 159, 153, 151 and 156 of 160 frames.
+    // Placed for 125, 157, 159, 155 and 156 of 160 frames (seed 1 first tries its true
+    // place at frame 83: uniform draws seldom land in the right one of many corridors).
     EXPECT_GE(placed, 0.7 * scored) << "seed " << seed;
   }
 }
