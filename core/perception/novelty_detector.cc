@@ -29,6 +29,7 @@ std::vector<PointCluster> NoveltyDetector::Detect(const DistanceField& static_ma
   // Lines 24-34.
   std::vector<PointCluster> kept;
   for (PointCluster& c : clusters) {
+    if (c.points.size() < options_.min_outliers) continue;
     for (const Eigen::Vector2d& l : inliers) {
       if ((l - c.centre).squaredNorm() < r2) c.points.push_back(l);
     }

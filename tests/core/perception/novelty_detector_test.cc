@@ -3,12 +3,15 @@
 
 #include "core/perception/novelty_detector.h"
 
+#include <cmath>
 #include <iostream>
 #include <map>
 #include <set>
 
 #include <gtest/gtest.h>
 
+#include "core/mapping/distance_field.h"
+#include "core/mapping/occupancy_grid.h"
 #include "core/mapping/static_map.h"
 #include "core/perception/tracker.h"
 #include "robot-agent/sim/scenario.h"
@@ -111,6 +114,38 @@ TEST(NoveltyDetector, FindsMovedObjectsAndAlmostNeverWalls) {
   ASSERT_GT(seen, 500);
   EXPECT_GE(detected, 0.95 * seen) << detected << " of " << seen;
   EXPECT_LE(scans_with_wall_detection, 0.01 * scans) << scans_with_wall_detection << " of " << scans;
+}
+
+// A wall 2 m ahead of a robot at the origin, mapped from ten scans.
+DistanceField WallField() {
+  LaserScan scan;
+  scan.angle_min = -0.5f;
+  scan.angle_increment = 0.01f;
+  scan.range_max = 10.0f;
+  for (int i = 0; i <= 100; ++i) scan.ranges.push_back(static_cast<float>(2.0 / std::cos(scan.BeamAngle(i))));
+  OccupancyGrid grid{OccupancyGrid::Options{}};
+  for (int k = 0; k < 10; ++k) grid.InsertScan(Pose2{}, scan);
+  DistanceField field{DistanceField::Options{}};
+  field.Update(grid);
+  return field;
+}
+
+// The thesis adds inliers near a cluster's centre for the border of an object standing by
+// a wall: with ten endpoints on the wall, three endpoints off it make a detection and two
+// do not (Options::min_outliers), however many wall points they would gather.
+TEST(NoveltyDetector, AClusterThatIsMostlyWallIsNoDetection) {
+  const DistanceField field = WallField();
+  const NoveltyDetector detector(NoveltyDetector::Options{});
+  auto endpoints_with = [](int outliers) {
+    std::vector<Eigen::Vector2d> points;
+    for (int i = 0; i < 10; ++i) points.emplace_back(2.0, 0.04 * i);
+    for (int i = 0; i < outliers; ++i) points.emplace_back(1.7, 0.15 + 0.03 * i);
+    return points;
+  };
+  EXPECT_TRUE(detector.Detect(field, endpoints_with(2)).empty());
+  const std::vector<PointCluster> three = detector.Detect(field, endpoints_with(3));
+  ASSERT_EQ(three.size(), 1u);
+  EXPECT_EQ(three.front().points.size(), 13u);  // the three and the wall points they gathered
 }
 
 // A still robot in the lab (like the real demo_stationary log) watching a box that was

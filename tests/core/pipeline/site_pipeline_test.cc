@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
+#include <functional>
 #include <iostream>
 #include <numbers>
 
@@ -238,49 +240,101 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
   EXPECT_GE(recurring, 0.8 * long_models);
 }
 
+// The days scenario of `world` seen by a SICK, as semap-eval localisation runs it.
+sim::ScenarioOptions SickDays(const std::string& world, int runs, uint64_t seed) {
+  sim::ScenarioOptions options;
+  options.world = world;
+  options.kind = sim::ScenarioKind::kDays;
+  options.runs = runs;
+  options.laser_rate_hz = 8.0;
+  options.laser = sim::SickLmsLaser();
+  options.site_id = "sim";
+  options.seed = seed;
+  return options;
+}
+
+// Streams the first day with exact odometry (it defines the map frame, the dock's), then
+// every later day with odometry `odometry` moved to the unknown start `start(run)`, and
+// hands each later frame's result to `visit` with its truth.
+template <typename Visit>
+void StreamDays(SitePipeline& pipeline, sim::ScenarioOptions options, const std::string& odometry,
+                const std::function<Pose2(int)>& start, Visit visit) {
+  options.odometry = *sim::OdometryByName("exact");
+  auto first = *sim::ScenarioRunner::Create(options);
+  while (std::optional<sim::SimFrame> f = first->Next()) {
+    if (f->truth.run != 0) break;
+    ASSERT_TRUE(pipeline.ProcessFrame(f->frame, 0.0).ok());
+  }
+  options.odometry = *sim::OdometryByName(odometry);
+  auto later = *sim::ScenarioRunner::Create(options);
+  later->SkipToRun(1);
+  while (std::optional<sim::SimFrame> f = later->Next()) {
+    f->frame.odometry = start(f->truth.run) * f->frame.odometry;
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, 0.0);
+    ASSERT_TRUE(result.ok()) << result.status();
+    visit(*result, f->truth);
+  }
+}
+
+bool WithinTenCentimetresAndTwoDegrees(const FrameResult& result, const Pose2& truth) {
+  return result.placement == Placement::kLocalised &&
+         (result.map_from_robot.translation() - truth.translation()).norm() <= 0.10 &&
+         std::abs(NormaliseAngle(result.map_from_robot.theta - truth.theta)) <= 2.0 * kDegree;
+}
+
 // Along a corridor only door jambs and the end walls fix the robot's place on its length,
 // so odometry that reads 3 % long carries a second session off between them, and, as the
 // session also extends the map, its error feeds back, unless tracking learns the scale
 // where the scan does fix the step (Localiser::Options::scale_*). As semap-eval
-// localisation runs it: the map-defining day with exact odometry, the next from an
-// unknown start, a SICK, objects moved between the days and a person walking.
+// localisation runs it: objects moved between the days and a person walking.
 TEST(SitePipeline, ASecondSessionWithOdometryThreePercentLongHoldsAlongACorridor) {
-  sim::ScenarioOptions options;
-  options.world = "corridor";
-  options.kind = sim::ScenarioKind::kDays;
-  options.runs = 2;
-  options.laser_rate_hz = 8.0;
-  options.laser = sim::SickLmsLaser();
-  options.site_id = "sim";
   for (uint64_t seed : {1u, 3u}) {
-    options.seed = seed;
     SitePipeline pipeline("sim", SitePipeline::Options{});
-    options.odometry = *sim::OdometryByName("exact");
-    auto first = *sim::ScenarioRunner::Create(options);
-    while (std::optional<sim::SimFrame> f = first->Next()) {
-      if (f->truth.run != 0) break;
-      ASSERT_TRUE(pipeline.ProcessFrame(f->frame, 0.0).ok());
-    }
-    options.odometry = *sim::OdometryByName("scale3");
-    auto second = *sim::ScenarioRunner::Create(options);
-    second->SkipToRun(1);
-    const Pose2 unknown{7.0, -3.0, 0.8};
     int frames = 0, localised = 0, within = 0;
-    while (std::optional<sim::SimFrame> f = second->Next()) {
-      f->frame.odometry = unknown * f->frame.odometry;
-      absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, 0.0);
-      ASSERT_TRUE(result.ok()) << result.status();
-      ++frames;
-      if (result->placement != Placement::kLocalised) continue;
-      ++localised;
-      within += (result->map_from_robot.translation() - f->truth.robot_pose.translation()).norm() <= 0.10 &&
-                std::abs(NormaliseAngle(result->map_from_robot.theta - f->truth.robot_pose.theta)) <= 2.0 * kDegree;
-    }
+    StreamDays(pipeline, SickDays("corridor", 2, seed), "scale3", [](int) { return Pose2{7.0, -3.0, 0.8}; },
+               [&](const FrameResult& result, const sim::FrameTruth& truth) {
+                 ++frames;
+                 localised += result.placement == Placement::kLocalised;
+                 within += WithinTenCentimetresAndTwoDegrees(result, truth.robot_pose);
+               });
     std::cout << "corridor, 3 % scale, seed " << seed << ": " << localised << " of " << frames << " frames localised, "
               << within << " of them within 10 cm and 2 degrees\n";
     EXPECT_GT(localised, 0.9 * frames);
     EXPECT_GE(within, 0.95 * localised);
   }
+}
+
+// A localised session extends the map onto new ground but never rewrites what the map has
+// decided, so that its own errors cannot feed back: day after day the sessions are placed
+// as well as the first one after the map's. The office with the SICK and odometry 3 % too
+// long, the objects moved every day, the person walking, each day from its own unknown
+// start.
+TEST(SitePipeline, LaterSessionsAreHeldAsWellAsTheFirstOneAfterTheMaps) {
+  constexpr int kDays = 5;
+  constexpr int kSettleFrames = 50;  // as semap-eval localisation scores a session
+  SitePipeline pipeline("sim", SitePipeline::Options{});
+  std::vector<int> frames(kDays, 0), scored(kDays, 0), localised(kDays, 0), within(kDays, 0);
+  std::vector<double> error_sum(kDays, 0.0);
+  StreamDays(pipeline, SickDays("office", kDays, 2), "scale3",
+             [](int run) { return Pose2{3.0 * run - 7.0, 11.0 - 4.0 * run, 1.1 * run}; },
+             [&](const FrameResult& result, const sim::FrameTruth& truth) {
+               const int run = truth.run;
+               if (frames[run]++ < kSettleFrames) return;
+               ++scored[run];
+               within[run] += WithinTenCentimetresAndTwoDegrees(result, truth.robot_pose);
+               if (result.placement != Placement::kLocalised) return;
+               ++localised[run];
+               error_sum[run] += (result.map_from_robot.translation() - truth.robot_pose.translation()).norm();
+             });
+  std::vector<double> mean_error(kDays, 0.0);
+  for (int run = 1; run < kDays; ++run) {
+    mean_error[run] = error_sum[run] / std::max(localised[run], 1);
+    std::cout << "office, SICK, 3 % scale, day " << run + 1 << ": " << within[run] << " of " << scored[run]
+              << " frames within 10 cm and 2 degrees, mean error " << mean_error[run] << " m\n";
+    EXPECT_GE(within[run], 0.95 * scored[run]) << "day " << run + 1;
+  }
+  // Measured on seed 2: 3.4 cm on day 2, 3.6 cm on day 5.
+  EXPECT_LE(mean_error.back(), mean_error[1] + 0.01);
 }
 
 TEST(SitePipeline, ASessionSilentForLongerThanTheTrackTimeoutHasItsTracksEndedAndLearned) {
