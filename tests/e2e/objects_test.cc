@@ -114,9 +114,11 @@ TEST_F(ObjectsService, LearnedObjectsAreListedFoundNamedAndKeepTheirNameAcrossAR
 }
 
 TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {
-  const auto days = Days(5, 1);
-  // Stop half way round the house, with things in view.
-  std::vector<v1::SensorFrame> half(days[0].begin(), days[0].begin() + days[0].size() / 2);
+  const auto days = Days(5, 2);
+  ASSERT_EQ(StreamAll(*client_, days[0]).summary.frames_accepted, days[0].size());
+  // Stop the next day half way round the house, with moved things in view: on the day
+  // that makes the map nothing is new but the person.
+  std::vector<v1::SensorFrame> half(days[1].begin(), days[1].begin() + days[1].size() / 2);
   const Exchange exchange = StreamAll(*client_, half);
   std::set<uint64_t> started, ended;
   std::size_t last_answer = 0;
