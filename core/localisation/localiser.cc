@@ -186,7 +186,8 @@ Localiser::Estimate Localiser::UpdateMapping(const Pose2& odom_from_robot, const
   const bool long_step = last_step_.translation().norm() > options_.sampled_step_m ||
                          std::abs(last_step_.theta) > options_.sampled_step_rad;
   if (long_step) return estimate_;
-  const auto [matched, score] = MatchNewest(*best_, odom_from_robot, scan, field, grid, /*may_sample=*/false);
+  const auto [matched, score, information] =
+      MatchNewest(*best_, odom_from_robot, scan, field, grid, /*may_sample=*/false);
   if (score >= predicted_score + options_.mapping_min_gain) {
     best_ = matched;
     estimate_ = {matched, score, true, false};
@@ -298,9 +299,9 @@ bool Localiser::Ambiguous(double lead, bool same_best) {
   return lead_updates_ < options_.lead_updates || lead_sum_ < options_.mean_lead * lead_updates_;
 }
 
-std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot,
-                                                const LaserScan& scan, const DistanceField& field,
-                                                const OccupancyGrid* grid, bool may_sample) {
+Localiser::NewestMatch Localiser::MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot,
+                                              const LaserScan& scan, const DistanceField& field,
+                                              const OccupancyGrid* grid, bool may_sample) {
   const double step_m = last_step_.translation().norm(), step_rad = std::abs(last_step_.theta);
   Pose2 start = map_from_odom;
   if (may_sample && (step_m > options_.sampled_step_m || step_rad > options_.sampled_step_rad)) {
@@ -331,23 +332,26 @@ std::pair<Pose2, double> Localiser::MatchNewest(const Pose2& map_from_odom, cons
       Eigen::Vector3d(1.0 / (sigma_m * sigma_m), 1.0 / (sigma_m * sigma_m), 1.0 / (sigma_rad * sigma_rad)).asDiagonal();
   const ScanMatcher::Result matched =
       matcher_.Match(points, start * odom_from_robot, map_from_odom * odom_from_robot, prior, field);
-  last_information_ = matched.information;
   const Pose2 matched_transform = matched.robot_in_map * odom_from_robot.Inverse();
-  return {matched_transform, Score(matched_transform, scans_.back().endpoints, field)};
+  return {matched_transform, Score(matched_transform, scans_.back().endpoints, field), matched.information};
 }
 
 void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
                       const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
-  double score = 0.0;
+  // Predicted by the odometry's step at the scale its metre has been found to have.
   const Pose2 previous_robot = *best_ * (odom_from_robot * last_step_.Inverse());
   const Pose2 scaled_step{odometry_scale_ * last_step_.x, odometry_scale_ * last_step_.y, last_step_.theta};
-  best_ = (previous_robot * scaled_step) * odom_from_robot.Inverse();
-  std::tie(best_, score) = MatchNewest(*best_, odom_from_robot, scan, field, grid);
-  LearnOdometryScale(previous_robot, *best_ * odom_from_robot);
+  const Pose2 predicted = (previous_robot * scaled_step) * odom_from_robot.Inverse();
+  const NewestMatch matched = MatchNewest(predicted, odom_from_robot, scan, field, grid);
+  LearnOdometryScale(previous_robot, matched.map_from_odom * odom_from_robot, matched.information);
+  best_ = matched.map_from_odom;
+  double score = matched.score;
   Challenge(odom_from_robot, field, free_cells);
   if (challenger_ && challenger_streak_ >= options_.switch_confirmations) {
     // Overwhelming evidence, over many updates that moved with the odometry: a jump.
-    std::tie(best_, score) = MatchNewest(*challenger_, odom_from_robot, scan, field, grid);
+    const NewestMatch jumped = MatchNewest(*challenger_, odom_from_robot, scan, field, grid);
+    best_ = jumped.map_from_odom;
+    score = jumped.score;
     challenger_.reset();
     challenger_streak_ = 0;
   }
@@ -357,19 +361,18 @@ void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const
   estimate_ = {*best_, score, !lost, false};
 }
 
-void Localiser::LearnOdometryScale(const Pose2& previous_robot, const Pose2& matched_robot) {
-  const Eigen::Vector2d step = last_step_.translation();
+void Localiser::LearnOdometryScale(const Pose2& previous_robot, const Pose2& matched_robot,
+                                   const Eigen::Matrix3d& information) {
+  const Eigen::Vector2d step = last_step_.translation();  // robot frame
   const double length = step.norm();
   if (length < options_.scale_min_step_m || length > options_.sampled_step_m) return;
   // Only where the scan fixes the pose along the step: in a corridor the matched step is
-  // the prediction's, and would only confirm the scale it was predicted with.
-  const double c = std::cos(previous_robot.theta), s = std::sin(previous_robot.theta);
-  const Eigen::Vector2d along = Eigen::Vector2d(c * step.x() - s * step.y(), s * step.x() + c * step.y()) / length;
-  const Eigen::Matrix2d xy = last_information_.topLeftCorner<2, 2>();
+  // the prediction's, and would only confirm the scale it was predicted with. The
+  // information is the map frame's, so the step is turned into it.
+  const Eigen::Vector2d along = (previous_robot * step - previous_robot.translation()) / length;
+  const Eigen::Matrix2d xy = information.topLeftCorner<2, 2>();
   if (along.dot(xy * along) < options_.scale_min_share * xy.trace()) return;
-  const Eigen::Vector2d matched =
-      Eigen::Vector2d(c * (matched_robot.x - previous_robot.x) + s * (matched_robot.y - previous_robot.y),
-                      -s * (matched_robot.x - previous_robot.x) + c * (matched_robot.y - previous_robot.y));
+  const Eigen::Vector2d matched = (previous_robot.Inverse() * matched_robot).translation();  // robot frame
   const double forget = std::exp(-length / options_.scale_memory_m);
   scale_moved_ = forget * scale_moved_ + matched.dot(step);
   scale_odometry_ = forget * scale_odometry_ + length * length;

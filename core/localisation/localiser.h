@@ -239,10 +239,17 @@ class Localiser {
              const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid);
   // Tracking's match of the newest scan, from the odometry's prediction.
   // `may_sample`: a big odometry step is searched by sampling first.
-  std::pair<Pose2, double> MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot, const LaserScan& scan,
-                                       const DistanceField& field, const OccupancyGrid* grid, bool may_sample = true);
-  // Tracking: one sample of the odometry's scale, from the robot's last pose and its match.
-  void LearnOdometryScale(const Pose2& previous_robot, const Pose2& matched_robot);
+  struct NewestMatch {
+    Pose2 map_from_odom;
+    double score = 0.0;
+    Eigen::Matrix3d information;  // what the scan alone fixed (ScanMatcher::Result)
+  };
+  NewestMatch MatchNewest(const Pose2& map_from_odom, const Pose2& odom_from_robot, const LaserScan& scan,
+                          const DistanceField& field, const OccupancyGrid* grid, bool may_sample = true);
+  // Tracking: one sample of the odometry's scale, from the robot's last pose, its match and
+  // the match's information.
+  void LearnOdometryScale(const Pose2& previous_robot, const Pose2& matched_robot,
+                          const Eigen::Matrix3d& information);
   // A random hypothesis that keeps beating the tracked one, moving with the odometry.
   void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
                  const std::vector<Eigen::Vector2d>& free_cells);
@@ -277,7 +284,6 @@ class Localiser {
   std::optional<Pose2> challenger_;  // tracking: a hypothesis that beat the tracked one
   int challenger_streak_ = 0;
   int poor_streak_ = 0;              // tracking: consecutive updates under lost_score
-  Eigen::Matrix3d last_information_ = Eigen::Matrix3d::Zero();  // of the last match
   double odometry_scale_ = 1.0;      // tracking: what the odometry's metre really is
   double scale_moved_ = 0.0, scale_odometry_ = 0.0, scale_path_m_ = 0.0;
   ScanMatcher matcher_;
