@@ -40,3 +40,20 @@ target_link_libraries(semap_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
 semap_warnings(semap_core)
+
+# RGB-D segmentation and descriptors (thesis 3.3.2, 5.4.1). PCL stays inside these .cc
+# files: their headers speak Eigen and plain structs, so nothing that includes them pays
+# for PCL's headers.
+add_library(semap_rgbd STATIC
+  rgbd/coloured_cloud.cc
+  rgbd/rgbd_segmenter.cc
+  rgbd/rgbd_descriptors.cc
+  rgbd/pcd_file.cc
+)
+target_include_directories(semap_rgbd PUBLIC "${PROJECT_SOURCE_DIR}")
+target_include_directories(semap_rgbd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_compile_definitions(semap_rgbd PRIVATE ${PCL_DEFINITIONS})
+target_link_libraries(semap_rgbd
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
+  PRIVATE ${PCL_LIBRARIES})
+semap_warnings(semap_rgbd)

@@ -66,3 +66,7 @@ semap_test(eval_test
   SOURCES eval/semap_eval_test.cc
   LIBS absl::status)
 add_dependencies(eval_test semap-eval semap-server)
+
+semap_test(rgbd_test
+  SOURCES core/rgbd/rgbd_segmenter_test.cc
+  LIBS semap_rgbd semap_sim)

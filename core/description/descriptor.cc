@@ -21,7 +21,8 @@ std::optional<DescriptorType> ParseDescriptorType(const std::string& name) {
 }
 
 DescriptorMetric MetricOf(DescriptorType type) {
-  return type == DescriptorType::kSize ? DescriptorMetric::kAbsoluteDifference : DescriptorMetric::kSymmetricChiSquare;
+  return type == DescriptorType::kSize || type == DescriptorType::kColour ? DescriptorMetric::kAbsoluteDifference
+                                                                          : DescriptorMetric::kSymmetricChiSquare;
 }
 
 double SymmetricChiSquare(const std::vector<float>& a, const std::vector<float>& b) {

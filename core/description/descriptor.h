@@ -26,7 +26,9 @@ std::string DescriptorTypeName(DescriptorType type);
 std::optional<DescriptorType> ParseDescriptorType(const std::string& name);
 
 // How two descriptors of a type are compared: histograms with the symmetric chi-square
-// (4.1), the size by the absolute difference in metres (Table 5.2's thresholds).
+// (4.1); the size by the absolute difference in metres, and the colour-opponent
+// histogram by the sum of absolute differences (in [0, 2]), which is what Table 5.2's
+// colour thresholds of 0.5 and 1.5 can only mean: the chi-square never exceeds 1.
 enum class DescriptorMetric { kSymmetricChiSquare, kAbsoluteDifference };
 DescriptorMetric MetricOf(DescriptorType type);
 

@@ -1,0 +1,139 @@
+#include "core/rgbd/rgbd_descriptors.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <pcl/features/normal_3d.h>
+#include <pcl/features/pfh_tools.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+
+namespace semap {
+namespace {
+
+int Bin(double value, double low, double high, int bins) {
+  const int b = static_cast<int>(std::floor(bins * (value - low) / (high - low)));
+  return std::clamp(b, 0, bins - 1);
+}
+
+void Normalise(std::vector<float>& histogram) {
+  double sum = 0.0;
+  for (float v : histogram) sum += v;
+  if (sum <= 0.0) return;
+  for (float& v : histogram) v = static_cast<float>(v / sum);
+}
+
+pcl::PointCloud<pcl::PointNormal>::Ptr WithNormals(const ColouredCloud& view, const Eigen::Vector3f& viewpoint,
+                                                   double radius) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
+  points->reserve(view.size());
+  for (const ColouredPoint& p : view) points->push_back(pcl::PointXYZ(p.position.x(), p.position.y(), p.position.z()));
+  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
+  estimation.setInputCloud(points);
+  estimation.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
+  estimation.setRadiusSearch(radius);
+  estimation.setViewPoint(viewpoint.x(), viewpoint.y(), viewpoint.z());  // normals face the camera
+  pcl::PointCloud<pcl::Normal> normals;
+  estimation.compute(normals);
+  pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    if (!std::isfinite(normals[i].normal_x)) continue;  // too few neighbours
+    pcl::PointNormal p;
+    p.getVector3fMap() = (*points)[i].getVector3fMap();
+    p.getNormalVector3fMap() = normals[i].getNormalVector3fMap();
+    out->push_back(p);
+  }
+  return out;
+}
+
+struct PairFeatures {
+  std::array<float, 4> f;  // theta in [-pi, pi], two cosines in [-1, 1], distance
+};
+
+std::vector<PairFeatures> RandomPairs(const pcl::PointCloud<pcl::PointNormal>& cloud, const SurfletOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::uniform_int_distribution<std::size_t> pick(0, cloud.size() - 1);
+  std::vector<PairFeatures> pairs;
+  pairs.reserve(static_cast<std::size_t>(options.pairs));
+  for (int k = 0; k < options.pairs; ++k) {
+    const std::size_t i = pick(rng), j = pick(rng);
+    if (i == j) continue;
+    PairFeatures p;
+    if (pcl::computePairFeatures(cloud[i].getVector4fMap(), cloud[i].getNormalVector4fMap(), cloud[j].getVector4fMap(),
+                                 cloud[j].getNormalVector4fMap(), p.f[0], p.f[1], p.f[2], p.f[3])) {
+      pairs.push_back(p);
+    }
+  }
+  return pairs;
+}
+
+}  // namespace
+
+std::optional<Descriptor> Surflet(const ColouredCloud& view, const Eigen::Vector3f& viewpoint,
+                                  const SurfletOptions& options) {
+  if (view.size() < options.min_points || options.bins < 1) return std::nullopt;
+  const pcl::PointCloud<pcl::PointNormal>::Ptr cloud = WithNormals(view, viewpoint, options.normal_radius_m);
+  if (cloud->size() < options.min_points) return std::nullopt;
+  const std::vector<PairFeatures> pairs = RandomPairs(*cloud, options);
+  float longest = 0.0f;
+  for (const PairFeatures& p : pairs) longest = std::max(longest, p.f[3]);
+  if (pairs.empty() || longest <= 0.0f) return std::nullopt;
+  const int n = options.bins;
+  Descriptor d{DescriptorType::kSurflet, std::vector<float>(static_cast<std::size_t>(n * n * n * n), 0.0f)};
+  for (const PairFeatures& p : pairs) {
+    const int index = Bin(p.f[0], -std::numbers::pi, std::numbers::pi, n) +
+                      n * (Bin(p.f[1], -1.0, 1.0, n) + n * (Bin(p.f[2], -1.0, 1.0, n) + n * Bin(p.f[3], 0.0, longest, n)));
+    d.values[static_cast<std::size_t>(index)] += 1.0f;
+  }
+  Normalise(d.values);
+  return d;
+}
+
+std::optional<Descriptor> Tbgr(const ColouredCloud& view, const TbgrOptions& options) {
+  if (view.size() < options.min_points || options.bins < 1) return std::nullopt;
+  std::array<double, 3> mean{}, variance{};
+  for (const ColouredPoint& p : view) {
+    for (int c = 0; c < 3; ++c) mean[c] += p.rgb[c];
+  }
+  for (double& m : mean) m /= static_cast<double>(view.size());
+  for (const ColouredPoint& p : view) {
+    for (int c = 0; c < 3; ++c) variance[c] += (p.rgb[c] - mean[c]) * (p.rgb[c] - mean[c]);
+  }
+  std::array<double, 3> sigma{};
+  for (int c = 0; c < 3; ++c) {
+    // A flat channel has no contrast to describe: every point then sits at its mean.
+    sigma[c] = std::sqrt(variance[c] / static_cast<double>(view.size()));
+    if (sigma[c] < 1e-6) sigma[c] = 1.0;
+  }
+  const int n = options.bins;
+  Descriptor d{DescriptorType::kTbgr, std::vector<float>(static_cast<std::size_t>(3 * n), 0.0f)};
+  // Stored blue, green, red, as the name says.
+  for (const ColouredPoint& p : view) {
+    for (int c = 0; c < 3; ++c) {
+      const double z = (p.rgb[c] - mean[c]) / sigma[c];
+      d.values[static_cast<std::size_t>((2 - c) * n + Bin(z, -options.range, options.range, n))] += 1.0f;
+    }
+  }
+  Normalise(d.values);
+  return d;
+}
+
+std::optional<Descriptor> ColourOpponent(const ColouredCloud& view, const ColourOpponentOptions& options) {
+  if (view.size() < options.min_points || options.bins < 1) return std::nullopt;
+  const double o1_extent = 1.0 / std::numbers::sqrt2, o2_extent = 2.0 / std::sqrt(6.0);
+  const int n = options.bins;
+  Descriptor d{DescriptorType::kColour, std::vector<float>(static_cast<std::size_t>(n * n), 0.0f)};
+  for (const ColouredPoint& p : view) {
+    const double r = p.rgb[0] / 255.0, g = p.rgb[1] / 255.0, b = p.rgb[2] / 255.0;
+    const double o1 = (r - g) / std::numbers::sqrt2, o2 = (r + g - 2.0 * b) / std::sqrt(6.0);
+    d.values[static_cast<std::size_t>(Bin(o1, -o1_extent, o1_extent, n) + n * Bin(o2, -o2_extent, o2_extent, n))] += 1.0f;
+  }
+  Normalise(d.values);
+  return d;
+}
+
+}  // namespace semap

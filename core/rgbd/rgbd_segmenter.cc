@@ -1,0 +1,229 @@
+#include "core/rgbd/rgbd_segmenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+#include <pcl/search/kdtree.h>
+#include <pcl/segmentation/extract_clusters.h>
+#include <pcl/segmentation/sac_segmentation.h>
+
+namespace semap {
+namespace {
+
+using Point = pcl::PointXYZRGB;
+using Cloud = pcl::PointCloud<Point>;
+
+constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
+
+Cloud::Ptr ToPcl(const ColouredCloud& cloud) {
+  Cloud::Ptr out(new Cloud);
+  out->reserve(cloud.size());
+  for (const ColouredPoint& p : cloud) {
+    Point q(p.rgb[0], p.rgb[1], p.rgb[2]);
+    q.x = p.position.x();
+    q.y = p.position.y();
+    q.z = p.position.z();
+    out->push_back(q);
+  }
+  return out;
+}
+
+ColouredCloud FromPcl(const Cloud& cloud, const pcl::Indices& indices) {
+  ColouredCloud out;
+  out.reserve(indices.size());
+  for (int i : indices) {
+    const Point& p = cloud[static_cast<std::size_t>(i)];
+    out.push_back({Eigen::Vector3f(p.x, p.y, p.z), {p.r, p.g, p.b}});
+  }
+  return out;
+}
+
+Cloud::Ptr VoxelFilter(const Cloud::Ptr& cloud, double leaf) {
+  Cloud::Ptr out(new Cloud);
+  pcl::VoxelGrid<Point> grid;  // averages each voxel's points and colours
+  grid.setInputCloud(cloud);
+  const float l = static_cast<float>(leaf);
+  grid.setLeafSize(l, l, l);
+  grid.filter(*out);
+  return out;
+}
+
+struct Plane {
+  Eigen::Vector4f coefficients;
+  pcl::PointIndices::Ptr inliers;
+};
+
+// The largest plane whose normal is perpendicular (`model` SACMODEL_PERPENDICULAR_PLANE)
+// or parallel (SACMODEL_PARALLEL_PLANE: a vertical plane) to `axis`, within `eps`.
+std::optional<Plane> LargestPlane(const Cloud::Ptr& cloud, pcl::SacModel model, const Eigen::Vector3f& axis,
+                                  double eps_rad, const RgbdSegmenter::Options& options) {
+  if (cloud->size() < 3) return std::nullopt;
+  pcl::SACSegmentation<Point> ransac;
+  ransac.setOptimizeCoefficients(true);
+  ransac.setModelType(model);
+  ransac.setMethodType(pcl::SAC_RANSAC);
+  ransac.setAxis(axis);
+  ransac.setEpsAngle(eps_rad);
+  ransac.setDistanceThreshold(options.plane_distance_m);
+  ransac.setMaxIterations(options.plane_iterations);
+  ransac.setInputCloud(cloud);
+  Plane plane{Eigen::Vector4f::Zero(), pcl::PointIndices::Ptr(new pcl::PointIndices)};
+  pcl::ModelCoefficients coefficients;
+  ransac.segment(*plane.inliers, coefficients);
+  if (plane.inliers->indices.empty() || coefficients.values.size() != 4) return std::nullopt;
+  plane.coefficients = Eigen::Vector4f(coefficients.values[0], coefficients.values[1], coefficients.values[2],
+                                       coefficients.values[3]);
+  return plane;
+}
+
+// Keeps the points farther than `clearance` from the plane: above it only, or on
+// either side.
+Cloud::Ptr AwayFromPlane(const Cloud::Ptr& cloud, const Eigen::Vector4f& plane, double clearance, bool above_only) {
+  Cloud::Ptr out(new Cloud);
+  out->reserve(cloud->size());
+  for (const Point& p : *cloud) {
+    const float distance = plane.head<3>().dot(p.getVector3fMap()) + plane[3];
+    if (distance > clearance || (!above_only && distance < -clearance)) out->push_back(p);
+  }
+  return out;
+}
+
+// The plane's horizontal length: the longest run of its inliers along the horizontal
+// direction that lies in it without a gap wider than `max_gap`. Faces of things that
+// merely stand in a line (a box, a bin and a chair side by side) are no wall.
+double HorizontalLength(const Cloud& cloud, const pcl::Indices& inliers, const Eigen::Vector3f& normal,
+                        const Eigen::Vector3f& up, double max_gap) {
+  const Eigen::Vector3f along = up.cross(normal).normalized();
+  std::vector<float> s;
+  s.reserve(inliers.size());
+  for (int i : inliers) s.push_back(along.dot(cloud[static_cast<std::size_t>(i)].getVector3fMap()));
+  std::sort(s.begin(), s.end());
+  double longest = 0.0;
+  std::size_t start = 0;
+  for (std::size_t k = 1; k <= s.size(); ++k) {
+    if (k == s.size() || s[k] - s[k - 1] > max_gap) {
+      longest = std::max(longest, static_cast<double>(s[k - 1] - s[start]));
+      start = k;
+    }
+  }
+  return longest;
+}
+
+// A view's extent on the floor: its points along two horizontal axes.
+struct Footprint {
+  Eigen::Vector2f low, high;
+  bool Holds(const Eigen::Vector2f& p, float margin) const {
+    return (p.array() >= low.array() - margin).all() && (p.array() <= high.array() + margin).all();
+  }
+};
+
+class FloorAxes {
+ public:
+  explicit FloorAxes(const Eigen::Vector3f& up) {
+    const Eigen::Vector3f any = std::abs(up.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
+    a_ = up.cross(any).normalized();
+    b_ = up.cross(a_);
+  }
+  Eigen::Vector2f On(const Eigen::Vector3f& p) const { return {a_.dot(p), b_.dot(p)}; }
+  Footprint Of(const ColouredCloud& view) const {
+    Footprint f{On(view[0].position), On(view[0].position)};
+    for (const ColouredPoint& p : view) {
+      f.low = f.low.cwiseMin(On(p.position));
+      f.high = f.high.cwiseMax(On(p.position));
+    }
+    return f;
+  }
+
+ private:
+  Eigen::Vector3f a_, b_;
+};
+
+std::vector<pcl::PointIndices> EuclideanClusters(const Cloud::Ptr& cloud, double tolerance, std::size_t min_points,
+                                                 std::size_t max_points) {
+  pcl::search::KdTree<Point>::Ptr tree(new pcl::search::KdTree<Point>);
+  std::vector<pcl::PointIndices> clusters;
+  pcl::EuclideanClusterExtraction<Point> extraction;
+  extraction.setClusterTolerance(tolerance);
+  extraction.setMinClusterSize(static_cast<pcl::uindex_t>(min_points));
+  extraction.setMaxClusterSize(static_cast<pcl::uindex_t>(max_points));
+  extraction.setSearchMethod(tree);
+  extraction.setInputCloud(cloud);
+  extraction.extract(clusters);  // largest first
+  return clusters;
+}
+
+// The clusters as views, the small ones added to the view standing over them.
+std::vector<ColouredCloud> Views(const Cloud::Ptr& cloud, const Eigen::Vector3f& up,
+                                 const RgbdSegmenter::Options& options) {
+  std::vector<ColouredCloud> views, parts;
+  for (const pcl::PointIndices& c : EuclideanClusters(cloud, options.cluster_tolerance_m, options.min_part_points,
+                                                       options.max_cluster_points)) {
+    (c.indices.size() >= options.min_cluster_points ? views : parts).push_back(FromPcl(*cloud, c.indices));
+  }
+  const FloorAxes axes(up);
+  std::vector<Footprint> footprints;
+  for (const ColouredCloud& v : views) footprints.push_back(axes.Of(v));
+  for (const ColouredCloud& part : parts) {
+    const Footprint f = axes.Of(part);
+    const Eigen::Vector2f centre = 0.5f * (f.low + f.high);
+    for (std::size_t i = 0; i < views.size(); ++i) {
+      if (!footprints[i].Holds(centre, static_cast<float>(options.cluster_tolerance_m))) continue;
+      views[i].insert(views[i].end(), part.begin(), part.end());
+      break;
+    }
+  }
+  return views;
+}
+
+}  // namespace
+
+RgbdSegmenter::Result RgbdSegmenter::Segment(const ColouredCloud& input, const Eigen::Vector3f& up_in,
+                                             const StructureTest& is_structure) const {
+  Result result;
+  const Eigen::Vector3f up = up_in.normalized();
+  Cloud::Ptr cloud = VoxelFilter(ToPcl(input), options_.voxel_m);
+
+  if (std::optional<Plane> floor = LargestPlane(cloud, pcl::SACMODEL_PERPENDICULAR_PLANE, up,
+                                                options_.floor_max_tilt_deg * kRadiansPerDegree, options_);
+      floor && floor->inliers->indices.size() >= options_.floor_min_points) {
+    Eigen::Vector4f plane = floor->coefficients;
+    if (plane.head<3>().dot(up) < 0) plane = -plane;
+    result.floor = plane;
+    result.floor_points = floor->inliers->indices.size();
+    cloud = AwayFromPlane(cloud, plane, options_.floor_clearance_m, /*above_only=*/true);
+  }
+
+  if (is_structure) {
+    Cloud::Ptr kept(new Cloud);
+    for (const Point& p : *cloud) {
+      if (!is_structure(p.getVector3fMap())) kept->push_back(p);
+    }
+    result.structure_points = cloud->size() - kept->size();
+    cloud = kept;
+  }
+
+  // A vertical plane is a wall (tilt: 90 degrees from up, so SACMODEL_PARALLEL_PLANE, a
+  // plane parallel to the axis) when it is long; the first that is not ends the search.
+  for (int w = 0; w < options_.max_walls; ++w) {
+    std::optional<Plane> wall = LargestPlane(cloud, pcl::SACMODEL_PARALLEL_PLANE, up,
+                                             options_.wall_max_tilt_deg * kRadiansPerDegree, options_);
+    if (!wall || wall->inliers->indices.size() < options_.wall_min_points ||
+        HorizontalLength(*cloud, wall->inliers->indices, wall->coefficients.head<3>(), up, options_.wall_max_gap_m) <
+            options_.wall_min_length_m) {
+      break;
+    }
+    ++result.walls;
+    cloud = AwayFromPlane(cloud, wall->coefficients, options_.wall_clearance_m, /*above_only=*/false);
+  }
+
+  if (!cloud->empty()) result.views = Views(cloud, up, options_);
+  return result;
+}
+
+}  // namespace semap

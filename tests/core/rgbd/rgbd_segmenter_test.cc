@@ -1,0 +1,185 @@
+// RGB-D segmentation (thesis 3.3.2) on simulated frames with known truth and on PCL's
+// real Kinect and stereo clouds (../shared/data, SOURCES.md section B).
+
+#include "core/rgbd/rgbd_segmenter.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "core/rgbd/coloured_cloud.h"
+#include "core/rgbd/pcd_file.h"
+#include "robot-agent/sim/sensors.h"
+#include "robot-agent/sim/world.h"
+
+namespace semap {
+namespace {
+
+Eigen::Vector3f Centroid(const ColouredCloud& view) {
+  Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+  for (const ColouredPoint& p : view) sum += p.position;
+  return sum / static_cast<float>(view.size());
+}
+
+// --- simulated frames --------------------------------------------------------------------
+
+sim::World EmptyLab() {
+  absl::StatusOr<sim::World> lab = sim::LoadWorld("lab");
+  EXPECT_TRUE(lab.ok()) << lab.status();
+  lab->furniture.clear();  // the 8 x 8 m walls
+  return *lab;
+}
+
+struct SimulatedView {
+  RgbdImage image;
+  std::vector<int32_t> pixel_ids;
+};
+
+SimulatedView Look(const sim::World& world, const Pose2& robot, uint64_t seed) {
+  const sim::Scene scene(world, 0.0);
+  std::mt19937_64 rng(seed);
+  SimulatedView out;
+  out.image = sim::SimulateCamera(scene, robot, sim::CameraModel{}, 1.0, rng, &out.pixel_ids);
+  return out;
+}
+
+RgbdSegmenter::Result SegmentInRobotFrame(const RgbdImage& image) {
+  return RgbdSegmenter(RgbdSegmenter::Options{}).Segment(CloudFromImage(image, CloudOptions{}));
+}
+
+TEST(RgbdSegmenter, AnEmptyCornerGivesNoClusterOnTheFloorOrTheWalls) {
+  const sim::World lab = EmptyLab();
+  // Looking into the corner at (8, 8) from 2.5 m: floor and two walls in view.
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const SimulatedView view = Look(lab, Pose2{6.0, 6.0, std::numbers::pi / 4}, seed);
+    const RgbdSegmenter::Result result = SegmentInRobotFrame(view.image);
+    ASSERT_TRUE(result.floor.has_value());
+    EXPECT_NEAR((*result.floor)[3], 0.0, 0.03);  // the floor is z = 0 of the robot frame
+    EXPECT_GE(result.walls, 1);
+    EXPECT_TRUE(result.views.empty());
+  }
+}
+
+// Three things of different heights and colours 2 m ahead, apart from one another.
+TEST(RgbdSegmenter, EachObjectInViewBecomesOneCluster) {
+  sim::World lab = EmptyLab();
+  const std::vector<std::pair<std::string, Eigen::Vector2d>> placed = {
+      {"box_medium", {4.2, 3.3}}, {"chair_blue", {4.4, 4.1}}, {"bin_round", {4.1, 4.8}}};
+  for (const auto& [type, at] : placed) lab.AddObject(*sim::FindType(type), {at.x(), at.y(), 0.3});
+  const Pose2 robot{2.0, 4.0, 0.0};
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const RgbdSegmenter::Result result = SegmentInRobotFrame(Look(lab, robot, seed).image);
+    ASSERT_EQ(result.views.size(), placed.size()) << "seed " << seed;
+    std::vector<int> views_of(placed.size(), 0);
+    for (const ColouredCloud& v : result.views) {
+      const Eigen::Vector3f c = Centroid(v);
+      const Eigen::Vector2d in_map = robot * Eigen::Vector2d(c.x(), c.y());
+      for (std::size_t i = 0; i < placed.size(); ++i) views_of[i] += (in_map - placed[i].second).norm() < 0.3;
+    }
+    for (std::size_t i = 0; i < placed.size(); ++i) EXPECT_EQ(views_of[i], 1) << placed[i].first << ", seed " << seed;
+  }
+}
+
+// --- real clouds (camera frame: x right, y down, z forward) -----------------------------
+
+std::string DataFile(const std::string& name) { return std::string(SEMAP_DATA_DIR) + "/" + name; }
+
+ColouredCloud Load(const std::string& name) {
+  absl::StatusOr<ColouredCloud> cloud = LoadPcd(DataFile(name));
+  EXPECT_TRUE(cloud.ok()) << cloud.status();
+  return cloud.ok() ? *cloud : ColouredCloud{};
+}
+
+// PCD files carry no camera pose. These were taken by a camera looking forward and
+// tilted down by 30 to 50 degrees: up is -y turned towards the camera by 40 degrees, and
+// the floor's normal is looked for within 20 degrees of it.
+Eigen::Vector3f CameraUp(double tilt_deg) {
+  const double t = tilt_deg * std::numbers::pi / 180.0;
+  return Eigen::Vector3f(0.0f, static_cast<float>(-std::cos(t)), static_cast<float>(-std::sin(t)));
+}
+
+RgbdSegmenter::Options RealOptions() {
+  RgbdSegmenter::Options options;
+  options.floor_max_tilt_deg = 20.0;
+  return options;
+}
+
+Eigen::Vector3f Extent(const ColouredCloud& view) {
+  Eigen::Vector3f low = view[0].position, high = view[0].position;
+  for (const ColouredPoint& p : view) {
+    low = low.cwiseMin(p.position);
+    high = high.cwiseMax(p.position);
+  }
+  return high - low;
+}
+
+RgbdSegmenter::Result SegmentReal(const std::string& name) {
+  return RgbdSegmenter(RealOptions()).Segment(Load(name), CameraUp(40.0));
+}
+
+// A stereo camera over a table: the table is the floor here (the largest horizontal
+// plane); the wall behind it is larger but vertical. The mug is what stands on it.
+TEST(RgbdSegmenterOnRealClouds, TheTablePlaneIsFoundAndTheMugIsOneCluster) {
+  const RgbdSegmenter::Result result = SegmentReal("table_scene_mug_stereo_textured.pcd");
+  ASSERT_TRUE(result.floor.has_value());
+  EXPECT_GT(result.floor_points, 1000u);
+  ASSERT_EQ(result.views.size(), 1u);
+  const Eigen::Vector3f extent = Extent(result.views[0]);
+  for (int axis = 0; axis < 3; ++axis) {
+    EXPECT_GT(extent[axis], 0.06f) << axis;  // a mug: about 10 cm each way
+    EXPECT_LT(extent[axis], 0.18f) << axis;
+  }
+}
+
+// A Kinect over a carpet: the milk carton and two bottles stand 3 to 10 cm apart.
+TEST(RgbdSegmenterOnRealClouds, TheFloorIsRemovedAndTheCartonAndBottlesAreSeparate) {
+  const RgbdSegmenter::Result result = SegmentReal("milk_cartoon_all_small_clorox.pcd");
+  ASSERT_TRUE(result.floor.has_value());
+  EXPECT_GT(result.floor_points, 10000u);  // the carpet fills most of the image
+  std::vector<Eigen::Vector3f> near;
+  for (const ColouredCloud& v : result.views) {
+    const Eigen::Vector3f c = Centroid(v);
+    if (c.norm() > 1.0f) continue;  // the three stand within a metre; farther things are other things
+    near.push_back(c);
+    const Eigen::Vector3f extent = Extent(v);
+    EXPECT_LT(extent.maxCoeff(), 0.3f) << "one view holds more than one of them";
+  }
+  ASSERT_EQ(near.size(), 3u);
+  for (std::size_t i = 0; i < near.size(); ++i) {
+    for (std::size_t j = i + 1; j < near.size(); ++j) EXPECT_GT((near[i] - near[j]).norm(), 0.1f);
+  }
+}
+
+// Three frames a quarter of a second apart, the camera moving: each view has one in the
+// next frame within 5 cm, and no two views claim the same one. (The laptop and the box
+// beside it touch, and are one view.)
+TEST(RgbdSegmenterOnRealClouds, ViewsOfThreeConsecutiveFramesMatchOneToOne) {
+  std::vector<std::vector<Eigen::Vector3f>> frames;
+  for (const char* name : {"frame_20121214T142255.814212.pcd", "frame_20121214T142256.068683.pcd",
+                           "frame_20121214T142256.332395.pcd"}) {
+    std::vector<Eigen::Vector3f> centroids;
+    for (const ColouredCloud& v : SegmentReal(name).views) centroids.push_back(Centroid(v));
+    frames.push_back(centroids);
+  }
+  ASSERT_GE(frames[0].size(), 2u);
+  for (std::size_t f = 1; f < frames.size(); ++f) {
+    ASSERT_EQ(frames[f].size(), frames[0].size()) << "frame " << f + 1;
+    std::vector<bool> claimed(frames[f].size(), false);
+    for (const Eigen::Vector3f& c : frames[f - 1]) {
+      std::size_t nearest = 0;
+      for (std::size_t k = 1; k < frames[f].size(); ++k) {
+        if ((frames[f][k] - c).norm() < (frames[f][nearest] - c).norm()) nearest = k;
+      }
+      EXPECT_LT((frames[f][nearest] - c).norm(), 0.05f) << "frame " << f + 1;
+      EXPECT_FALSE(claimed[nearest]) << "frame " << f + 1;
+      claimed[nearest] = true;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace semap
