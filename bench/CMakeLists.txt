@@ -14,3 +14,4 @@ semap_bench(perception_bench SOURCES perception/perception_bench.cc LIBS semap_c
 semap_bench(recognition_bench SOURCES recognition/recognition_bench.cc LIBS semap_core semap_eval)
 semap_bench(learning_bench SOURCES learning/learning_bench.cc LIBS semap_core semap_eval)
 semap_bench(memory_bench SOURCES memory/object_memory_bench.cc LIBS semap_core semap_eval)
+semap_bench(rgbd_bench SOURCES rgbd/rgbd_bench.cc LIBS semap_rgbd semap_sim)

@@ -1,5 +1,7 @@
 #include "core/rgbd/coloured_cloud.h"
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 
 namespace semap {
@@ -18,7 +20,7 @@ Eigen::Vector3f CameraPosition(const CameraPose& pose) {
 ColouredCloud CloudFromImage(const RgbdImage& image, const CloudOptions& options) {
   const Eigen::Matrix3f rotation = CameraRotation(image.camera_pose);
   const Eigen::Vector3f position = CameraPosition(image.camera_pose);
-  const uint32_t step = std::max<uint32_t>(1, options.pixel_step);
+  const uint32_t step = std::max<uint32_t>(1, image.width / std::max<uint32_t>(1, options.row_pixels));
   const double min_mm = 1000.0 * options.min_depth_m, max_mm = 1000.0 * options.max_depth_m;
   ColouredCloud cloud;
   cloud.reserve(static_cast<std::size_t>(image.width / step + 1) * (image.height / step + 1));

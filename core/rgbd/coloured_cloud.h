@@ -20,9 +20,10 @@ struct ColouredPoint {
 using ColouredCloud = std::vector<ColouredPoint>;
 
 struct CloudOptions {
-  // Every `pixel_step`-th pixel of every `pixel_step`-th row: the voxel filter that follows
-  // keeps one point per centimetre anyway, and at 1 m a Kinect pixel is 1.6 mm wide.
-  uint32_t pixel_step = 2;
+  // At most this many pixels of a row, and as many rows in proportion (every k-th pixel of
+  // every k-th row, k = width / row_pixels): the voxel filter that follows keeps one point
+  // per centimetre, and 160 across a Kinect's 57 degrees are 1.3 cm apart at 2 m.
+  uint32_t row_pixels = 160;
   double min_depth_m = 0.4;  // nearer than the Kinect measures: noise
   double max_depth_m = 4.0;  // the thesis's segmentation range: farther, depth steps pass 5 cm
 };

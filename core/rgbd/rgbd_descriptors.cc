@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <random>
 
 #include <pcl/features/normal_3d.h>
@@ -27,24 +28,33 @@ void Normalise(std::vector<float>& histogram) {
   for (float& v : histogram) v = static_cast<float>(v / sum);
 }
 
+// Normals estimated over the whole view, at `sample_points` of its points drawn at
+// random: a normal costs a neighbourhood search, and the pairs need no more points.
 pcl::PointCloud<pcl::PointNormal>::Ptr WithNormals(const ColouredCloud& view, const Eigen::Vector3f& viewpoint,
-                                                   double radius) {
+                                                   const SurfletOptions& options) {
   pcl::PointCloud<pcl::PointXYZ>::Ptr points(new pcl::PointCloud<pcl::PointXYZ>);
   points->reserve(view.size());
   for (const ColouredPoint& p : view) points->push_back(pcl::PointXYZ(p.position.x(), p.position.y(), p.position.z()));
+  pcl::IndicesPtr sample(new pcl::Indices(points->size()));
+  std::iota(sample->begin(), sample->end(), 0);
+  std::mt19937_64 rng(options.seed);
+  std::shuffle(sample->begin(), sample->end(), rng);
+  sample->resize(std::min(sample->size(), options.sample_points));
   pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
   estimation.setInputCloud(points);
+  estimation.setIndices(sample);
   estimation.setSearchMethod(pcl::search::KdTree<pcl::PointXYZ>::Ptr(new pcl::search::KdTree<pcl::PointXYZ>));
-  estimation.setRadiusSearch(radius);
+  estimation.setRadiusSearch(options.normal_radius_m);
   estimation.setViewPoint(viewpoint.x(), viewpoint.y(), viewpoint.z());  // normals face the camera
   pcl::PointCloud<pcl::Normal> normals;
   estimation.compute(normals);
   pcl::PointCloud<pcl::PointNormal>::Ptr out(new pcl::PointCloud<pcl::PointNormal>);
-  for (std::size_t i = 0; i < points->size(); ++i) {
-    if (!std::isfinite(normals[i].normal_x)) continue;  // too few neighbours
+  for (std::size_t k = 0; k < sample->size(); ++k) {
+    const std::size_t i = static_cast<std::size_t>((*sample)[k]);
+    if (!std::isfinite(normals[k].normal_x)) continue;  // too few neighbours
     pcl::PointNormal p;
     p.getVector3fMap() = (*points)[i].getVector3fMap();
-    p.getNormalVector3fMap() = normals[i].getNormalVector3fMap();
+    p.getNormalVector3fMap() = normals[k].getNormalVector3fMap();
     out->push_back(p);
   }
   return out;
@@ -76,7 +86,7 @@ std::vector<PairFeatures> RandomPairs(const pcl::PointCloud<pcl::PointNormal>& c
 std::optional<Descriptor> Surflet(const ColouredCloud& view, const Eigen::Vector3f& viewpoint,
                                   const SurfletOptions& options) {
   if (view.size() < options.min_points || options.bins < 1) return std::nullopt;
-  const pcl::PointCloud<pcl::PointNormal>::Ptr cloud = WithNormals(view, viewpoint, options.normal_radius_m);
+  const pcl::PointCloud<pcl::PointNormal>::Ptr cloud = WithNormals(view, viewpoint, options);
   if (cloud->size() < options.min_points) return std::nullopt;
   const std::vector<PairFeatures> pairs = RandomPairs(*cloud, options);
   float longest = 0.0f;
@@ -105,9 +115,7 @@ std::optional<Descriptor> Tbgr(const ColouredCloud& view, const TbgrOptions& opt
   }
   std::array<double, 3> sigma{};
   for (int c = 0; c < 3; ++c) {
-    // A flat channel has no contrast to describe: every point then sits at its mean.
-    sigma[c] = std::sqrt(variance[c] / static_cast<double>(view.size()));
-    if (sigma[c] < 1e-6) sigma[c] = 1.0;
+    sigma[c] = std::max(options.min_spread, std::sqrt(variance[c] / static_cast<double>(view.size())));
   }
   const int n = options.bins;
   Descriptor d{DescriptorType::kTbgr, std::vector<float>(static_cast<std::size_t>(3 * n), 0.0f)};

@@ -21,7 +21,8 @@ namespace semap {
 // is of shape alone (the laser's size descriptor carries the scale).
 struct SurfletOptions {
   int bins = 5;                  // per feature: 5^4 = 625 values (the thesis author's code)
-  int pairs = 10000;             // random pairs per view
+  int pairs = 10000;             // random pairs per view (the thesis author's code),
+  std::size_t sample_points = 400;  // among this many random points, the only ones given normals
   double normal_radius_m = 0.03; // neighbourhood of a normal: three voxels of the segmentation
   std::size_t min_points = 30;   // fewer: no descriptor
   uint64_t seed = 1;             // the pairs are drawn from a fixed seed: one view, one descriptor
@@ -32,19 +33,23 @@ std::optional<Descriptor> Surflet(const ColouredCloud& view, const Eigen::Vector
 // TBGR, transformed blue-green-red (3.3.2): each channel normalised to zero mean and unit
 // variance over the view, then `bins` bins over [-range, range] per channel (values
 // beyond fall in the end bins). A global change of brightness or contrast leaves it as
-// it was.
+// it was. A channel whose spread is below `min_spread` is divided by that instead: the
+// spread of a plain surface is the camera's noise and 8-bit rounding, and dividing by it
+// would make its histogram a picture of that noise.
 struct TbgrOptions {
   int bins = 16;
   double range = 2.0;
+  double min_spread = 6.0;  // of 255: twice a Kinect's colour noise
   std::size_t min_points = 30;
 };
 std::optional<Descriptor> Tbgr(const ColouredCloud& view, const TbgrOptions& options);
 
 // Colour opponent (5.4.1): each point's colour in opponent space, O1 = (R - G)/sqrt 2 and
 // O2 = (R + G - 2B)/sqrt 6 (R, G, B in [0, 1]), in a bins x bins histogram over the
-// space's extent.
+// space's extent. 16 bins a side: with 8, a plain object's colour and all its shading
+// fall in one bin, and two views are either equal or disjoint.
 struct ColourOpponentOptions {
-  int bins = 8;
+  int bins = 16;
   std::size_t min_points = 30;
 };
 std::optional<Descriptor> ColourOpponent(const ColouredCloud& view, const ColourOpponentOptions& options);
