@@ -14,6 +14,8 @@ add_library(semap_core STATIC
   perception/tracker.cc
   perception/footprint.cc
   pipeline/site_pipeline.cc
+  pipeline/rgbd_worker.cc
+  pipeline/site_pipeline_rgbd.cc
   description/descriptor.cc
   description/polyline.cc
   description/laser_descriptors.cc
@@ -23,6 +25,7 @@ add_library(semap_core STATIC
   recognition/view_filter.cc
   recognition/similarity.cc
   recognition/laser_vocabulary.cc
+  recognition/rgbd_vocabulary.cc
   recognition/track_modeller.cc
   learning/merged_model.cc
   learning/cluster_memory.cc
@@ -38,7 +41,7 @@ add_library(semap_core STATIC
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs semap_rgbd Threads::Threads)
 semap_warnings(semap_core)
 
 # RGB-D segmentation and descriptors (thesis 3.3.2, 5.4.1). PCL stays inside these .cc
@@ -49,6 +52,7 @@ add_library(semap_rgbd STATIC
   rgbd/rgbd_segmenter.cc
   rgbd/rgbd_descriptors.cc
   rgbd/pcd_file.cc
+  rgbd/rgbd_views.cc
 )
 target_include_directories(semap_rgbd PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(semap_rgbd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

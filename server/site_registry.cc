@@ -156,7 +156,7 @@ absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const s
   absl::StatusOr<std::vector<OnlineDictionary>> dictionaries = dictionaries_repo_.Load(site_id);
   if (!dictionaries.ok()) return dictionaries.status();
   for (OnlineDictionary& d : *dictionaries) {
-    if (absl::Status restored = pipeline->vocabulary().Restore(std::move(d)); !restored.ok()) {
+    if (absl::Status restored = pipeline->RestoreDictionary(std::move(d)); !restored.ok()) {
       return absl::FailedPreconditionError(absl::StrCat("site '", site_id, "': ", restored.message()));
     }
   }
@@ -303,7 +303,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   OccupancyGrid& grid = site.pipeline->mutable_grid();
   const std::vector<OccupancyGrid::TileKey> tiles = grid.DirtyTiles();
   const std::vector<SessionRecord> sessions = site.pipeline->DirtySessions();
-  const std::vector<OnlineDictionary*> dictionaries = site.pipeline->vocabulary().dictionaries();
+  const std::vector<OnlineDictionary*> dictionaries = site.pipeline->dictionaries();
   bool new_words = false;
   for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
   ObjectMemory& objects = site.pipeline->mutable_objects();

@@ -86,6 +86,20 @@ Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const
   return update;
 }
 
+uint64_t Tracker::Attach(const Detection& detection, double time) const {
+  uint64_t nearest = 0;
+  double best = options_.max_distance_m;
+  for (const auto& [id, track] : live_) {
+    const TrackView& latest = track.views.back();
+    const double gap = Gap(latest.detection, track.velocity * (time - latest.time), detection);
+    if (gap <= best) {
+      best = gap;
+      nearest = id;
+    }
+  }
+  return nearest;
+}
+
 bool Tracker::IsOver(const Track& track, double time, uint64_t sequence) const {
   if (time - track.last_time > options_.timeout_s) return true;
   if (track.views.empty()) return false;

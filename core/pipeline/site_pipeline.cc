@@ -44,8 +44,10 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       novelty_(options.novelty),
       segmenter_(options.segmenter),
       vocabulary_(options.vocabulary),
+      rgbd_vocabulary_(options.rgbd_vocabulary),
       learner_(options.learner),
-      objects_(options.objects) {
+      objects_(options.objects),
+      rgbd_worker_(options.rgbd) {
   // Names are constraints: the learner never links models of differently named objects.
   learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
 }
@@ -93,9 +95,11 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   SessionPerception& perception = perception_it->second;
   if (first_frame) StartPerception(frame.session_id, perception);
   Place(perception, frame, result);
+  AttachRgbdViews(result);  // before the tracker ends tracks: late camera views still count
   std::vector<Detection> detections = Detect(frame, result);
   std::vector<Track> ended = TrackAndDescribe(perception, std::move(detections), frame, result);
   LearnEndedTracks(perception, frame.session_id, std::move(ended), now, result);
+  SubmitRgbd(perception, frame, result);
   // The map changes only under a confident placement, and after detection: what this scan
   // saw is compared with the map as it stood before it.
   const bool confident =
@@ -185,6 +189,12 @@ void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame
   result.map_from_robot = estimate.map_from_odom * frame.odometry;
 }
 
+bool SitePipeline::KnownFree(const Eigen::Vector2d& point) const {
+  const OccupancyGrid& grid = static_map_.grid();
+  const CellIndex cell = grid.CellOf(point);
+  return grid.State(cell) == CellState::kFree && grid.ReturnShare(cell) < options_.structure_return_share;
+}
+
 std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const FrameResult& result) {
   std::vector<Detection> detections;
   if (result.placement == Placement::kNotLocalised) return detections;
@@ -197,10 +207,7 @@ std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const Fram
   // scans that saw it (a thin panel, seen edge-on and face-on). The map is as it stood
   // before this scan.
   const OccupancyGrid& grid = static_map_.grid();
-  auto known_free = [&](const Eigen::Vector2d& p) {
-    const CellIndex cell = grid.CellOf(p);
-    return grid.State(cell) == CellState::kFree && grid.ReturnShare(cell) < options_.structure_return_share;
-  };
+  auto known_free = [this](const Eigen::Vector2d& p) { return KnownFree(p); };
   std::vector<Eigen::Vector2d> endpoints;
   for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, result.map_from_robot)) {
     if (!std::isnan(grid.LogOdds(grid.CellOf(end)))) endpoints.push_back(end);
@@ -326,6 +333,10 @@ FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double
   if (auto session = sessions_.find(session_id); session != sessions_.end()) {
     result.sequence = session->second.last_sequence;
   }
+  // The stream's last camera frames join their tracks before the tracks end.
+  rgbd_worker_.WaitIdle();
+  AttachRgbdViews(result);
+  result.detections.clear();  // reported with no frame to carry them
   LearnEndedTracks(it->second, session_id, it->second.tracker.EndAll(), now, result);
   return result;
 }

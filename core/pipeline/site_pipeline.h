@@ -2,6 +2,7 @@
 #define SEMAP_CORE_PIPELINE_SITE_PIPELINE_H_
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <set>
 #include <string>
@@ -20,8 +21,10 @@
 #include "core/perception/tracker.h"
 #include "core/learning/graph_clusterer.h"
 #include "core/memory/object_memory.h"
+#include "core/pipeline/rgbd_worker.h"
 #include "core/pipeline/session_record.h"
 #include "core/recognition/laser_vocabulary.h"
+#include "core/recognition/rgbd_vocabulary.h"
 #include "core/recognition/track_modeller.h"
 #include "core/sensors/frame_validation.h"
 #include "core/sensors/sensor_frame.h"
@@ -89,6 +92,13 @@ class SitePipeline {
     Tracker::Options tracker;
     Localiser::Options localiser;
     LaserVocabulary::Options vocabulary;
+    // RGB-D frames: segmented and described on the worker (off the laser's path), their
+    // views joined to the laser tracks they are of and their words to those tracks'
+    // models (thesis 5.3). A session's camera frames are taken at most this often; 0
+    // ignores them.
+    RgbdWorker::Options rgbd;
+    RgbdVocabulary::Options rgbd_vocabulary;
+    double rgbd_rate_hz = 2.0;
     TrackModeller::Options modeller;
     // The object learner: graph clustering as the thesis writes it. Through the live
     // service on the days scenario the consolidating variant seems to converge (about one
@@ -156,9 +166,16 @@ class SitePipeline {
   const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
   // Sessions holding perception state (tracker, localiser, modeller) now.
   std::size_t sessions_with_state() const { return perception_.size(); }
-  // The site's laser dictionaries: to persist and restore.
+  // The site's laser dictionaries.
   LaserVocabulary& vocabulary() { return vocabulary_; }
   const LaserVocabulary& vocabulary() const { return vocabulary_; }
+  RgbdVocabulary& rgbd_vocabulary() { return rgbd_vocabulary_; }
+  // Every dictionary of the site, laser then RGB-D: to persist.
+  std::vector<OnlineDictionary*> dictionaries();
+  // Puts back a stored dictionary of any type (LaserVocabulary::Restore's errors).
+  absl::Status RestoreDictionary(OnlineDictionary dictionary);
+  // Camera frames dropped because the RGB-D worker was still busy with earlier ones.
+  uint64_t rgbd_frames_dropped() const { return rgbd_worker_.dropped(); }
   // The object learner's memory: to persist and restore.
   const ClusterMemory& learner_memory() const { return learner_.memory(); }
   const GraphClusterer::Options& learner_options() const { return learner_.options(); }
@@ -187,6 +204,7 @@ class SitePipeline {
   NoveltyDetector novelty_;
   ScanSegmenter segmenter_;
   LaserVocabulary vocabulary_;  // shared by the sessions: a word means one thing site-wide
+  RgbdVocabulary rgbd_vocabulary_;
   GraphClusterer learner_;
   ObjectMemory objects_;
   bool learner_changed_ = false;
@@ -198,6 +216,7 @@ class SitePipeline {
     Localiser localiser;
     TrackModeller modeller;
     bool defines_map_frame = false;
+    double last_rgbd_time = -std::numeric_limits<double>::infinity();  // robot clock
   };
   // The steps of ProcessFrame, in order.
   absl::Status CheckFrame(const SensorFrame& frame) const;
@@ -207,6 +226,15 @@ class SitePipeline {
   std::vector<Detection> Detect(const SensorFrame& frame, const FrameResult& result);
   std::vector<Track> TrackAndDescribe(SessionPerception& perception, std::vector<Detection> detections,
                                       const SensorFrame& frame, FrameResult& result);
+  // RGB-D (site_pipeline_rgbd.cc): hands a camera frame to the worker when the session's
+  // rate allows; joins the views the worker has described to their tracks.
+  void SubmitRgbd(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result);
+  void AttachRgbdViews(FrameResult& result);
+  void AttachRgbdView(SessionPerception& perception, const RgbdWorker::Done& done, const DescribedRgbdView& view,
+                      FrameResult& result);
+  // A map point on a cell the static map knows as free (and that did not return in the
+  // defining scans): where something new can stand.
+  bool KnownFree(const Eigen::Vector2d& point) const;
   void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,
                         double now, FrameResult& result);
   void BookSession(const SessionPerception& perception, const SensorFrame& frame, const FrameResult& result,
@@ -218,6 +246,7 @@ class SitePipeline {
   LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id, double now);
 
   std::map<std::string, SessionPerception> perception_;
+  RgbdWorker rgbd_worker_;  // declared after perception_: destroyed (joined) first
   std::vector<Eigen::Vector2d> free_cells_;  // for the localiser, as of free_cells_version_
   uint64_t free_cells_version_ = UINT64_MAX;
   std::map<std::string, SessionRecord> sessions_;

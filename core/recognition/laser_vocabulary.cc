@@ -28,11 +28,7 @@ absl::Status LaserVocabulary::Restore(OnlineDictionary dictionary) {
   if (!target) {
     return absl::InvalidArgumentError(absl::StrCat("laser views use no ", DescriptorTypeName(type), " dictionary"));
   }
-  if (target->options().threshold != dictionary.options().threshold) {
-    return absl::FailedPreconditionError(absl::StrCat("the stored ", DescriptorTypeName(type), " dictionary has threshold ",
-                                                      dictionary.options().threshold, "; this server uses ",
-                                                      target->options().threshold));
-  }
+  if (absl::Status same = CheckRestorable(*target, dictionary); !same.ok()) return same;
   *target = std::move(dictionary);
   return absl::OkStatus();
 }

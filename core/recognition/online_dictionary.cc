@@ -52,4 +52,11 @@ absl::Status OnlineDictionary::Restore(int32_t id, std::vector<float> descriptor
   return absl::OkStatus();
 }
 
+absl::Status CheckRestorable(const OnlineDictionary& ours, const OnlineDictionary& stored) {
+  if (ours.options().threshold == stored.options().threshold) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat("the stored ", DescriptorTypeName(stored.options().type),
+                                                    " dictionary has threshold ", stored.options().threshold,
+                                                    "; this server uses ", ours.options().threshold));
+}
+
 }  // namespace semap

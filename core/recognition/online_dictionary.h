@@ -48,6 +48,10 @@ class OnlineDictionary {
   int32_t first_unstored_ = 0;
 };
 
+// Whether a stored dictionary may replace `ours`: FAILED_PRECONDITION when its threshold
+// differs (its words would mean something else).
+absl::Status CheckRestorable(const OnlineDictionary& ours, const OnlineDictionary& stored);
+
 }  // namespace semap
 
 #endif  // SEMAP_CORE_RECOGNITION_ONLINE_DICTIONARY_H_

@@ -5,8 +5,9 @@ namespace semap {
 bool TrackModeller::AddView(uint64_t track_id, const std::vector<Word>& words, const Eigen::Vector2d& centroid_in_robot,
                             int sensor) {
   if (words.empty()) return false;
-  Growing& track = tracks_.try_emplace(track_id, options_.filter).first->second;
-  if (!track.filter.Accept(words, centroid_in_robot)) return false;
+  Growing& track = tracks_[track_id];
+  ViewFilter& filter = track.filters.try_emplace(sensor, options_.filter).first->second;
+  if (!filter.Accept(words, centroid_in_robot)) return false;
   track.builder.AddFrame(sensor, words);
   ++track.views;
   return true;

@@ -21,13 +21,16 @@ struct TrackModel {
 };
 
 // Grows the graph-of-views of each live track of one session: views that pass the filter
-// of thesis 4.3.4 add their words.
+// of thesis 4.3.4 add their words. Each sensor's views are filtered against that sensor's
+// last view, and linked to it (5.3): a camera view says nothing of whether the laser's
+// next one repeats the laser's last.
 class TrackModeller {
  public:
   struct Options {
     ViewFilter::Options filter;
   };
   static constexpr int kLaserSensor = 0;
+  static constexpr int kRgbdSensor = 1;
 
   explicit TrackModeller(const Options& options) : options_(options) {}
 
@@ -42,8 +45,7 @@ class TrackModeller {
 
  private:
   struct Growing {
-    explicit Growing(const ViewFilter::Options& options) : filter(options) {}
-    ViewFilter filter;
+    std::map<int, ViewFilter> filters;  // by sensor
     GraphOfViewsBuilder builder;
     int views = 0;
   };

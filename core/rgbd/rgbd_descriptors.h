@@ -23,7 +23,7 @@ struct SurfletOptions {
   int bins = 5;                  // per feature: 5^4 = 625 values (the thesis author's code)
   int pairs = 10000;             // random pairs per view (the thesis author's code),
   std::size_t sample_points = 400;  // among this many random points, the only ones given normals
-  double normal_radius_m = 0.03; // neighbourhood of a normal: three voxels of the segmentation
+  double normal_radius_m = 0.05; // neighbourhood of a normal: two and a half voxels of the segmentation
   std::size_t min_points = 30;   // fewer: no descriptor
   uint64_t seed = 1;             // the pairs are drawn from a fixed seed: one view, one descriptor
 };

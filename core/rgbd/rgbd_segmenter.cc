@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include <pcl/ModelCoefficients.h>
+#include <pcl/console/print.h>
 #include <pcl/PointIndices.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_cloud.h>
@@ -162,9 +163,10 @@ std::vector<pcl::PointIndices> EuclideanClusters(const Cloud::Ptr& cloud, double
 std::vector<ColouredCloud> Views(const Cloud::Ptr& cloud, const Eigen::Vector3f& up,
                                  const RgbdSegmenter::Options& options) {
   std::vector<ColouredCloud> views, parts;
-  for (const pcl::PointIndices& c : EuclideanClusters(cloud, options.cluster_tolerance_m, options.min_part_points,
-                                                       options.max_cluster_points)) {
-    (c.indices.size() >= options.min_cluster_points ? views : parts).push_back(FromPcl(*cloud, c.indices));
+  for (const pcl::PointIndices& c : EuclideanClusters(cloud, options.cluster_tolerance_m,
+                                                       options.Voxels(options.min_part_area_m2),
+                                                       options.Voxels(options.max_view_area_m2))) {
+    (c.indices.size() >= options.Voxels(options.min_view_area_m2) ? views : parts).push_back(FromPcl(*cloud, c.indices));
   }
   const FloorAxes axes(up);
   std::vector<Footprint> footprints;
@@ -183,15 +185,18 @@ std::vector<ColouredCloud> Views(const Cloud::Ptr& cloud, const Eigen::Vector3f&
 
 }  // namespace
 
-RgbdSegmenter::Result RgbdSegmenter::Segment(const ColouredCloud& input, const Eigen::Vector3f& up_in,
-                                             const StructureTest& is_structure) const {
+RgbdSegmenter::RgbdSegmenter(const Options& options) : options_(options) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);
+}
+
+RgbdSegmenter::Result RgbdSegmenter::Segment(const ColouredCloud& input, const Eigen::Vector3f& up_in) const {
   Result result;
   const Eigen::Vector3f up = up_in.normalized();
   Cloud::Ptr cloud = VoxelFilter(ToPcl(input), options_.voxel_m);
 
   if (std::optional<Plane> floor = LargestPlane(cloud, pcl::SACMODEL_PERPENDICULAR_PLANE, up,
                                                 options_.floor_max_tilt_deg * kRadiansPerDegree, options_);
-      floor && floor->inliers->indices.size() >= options_.floor_min_points) {
+      floor && floor->inliers->indices.size() >= options_.Voxels(options_.floor_min_area_m2)) {
     Eigen::Vector4f plane = floor->coefficients;
     if (plane.head<3>().dot(up) < 0) plane = -plane;
     result.floor = plane;
@@ -199,21 +204,12 @@ RgbdSegmenter::Result RgbdSegmenter::Segment(const ColouredCloud& input, const E
     cloud = AwayFromPlane(cloud, plane, options_.floor_clearance_m, /*above_only=*/true);
   }
 
-  if (is_structure) {
-    Cloud::Ptr kept(new Cloud);
-    for (const Point& p : *cloud) {
-      if (!is_structure(p.getVector3fMap())) kept->push_back(p);
-    }
-    result.structure_points = cloud->size() - kept->size();
-    cloud = kept;
-  }
-
   // A vertical plane is a wall (tilt: 90 degrees from up, so SACMODEL_PARALLEL_PLANE, a
   // plane parallel to the axis) when it is long; the first that is not ends the search.
   for (int w = 0; w < options_.max_walls; ++w) {
     std::optional<Plane> wall = LargestPlane(cloud, pcl::SACMODEL_PARALLEL_PLANE, up,
                                              options_.wall_max_tilt_deg * kRadiansPerDegree, options_);
-    if (!wall || wall->inliers->indices.size() < options_.wall_min_points ||
+    if (!wall || wall->inliers->indices.size() < options_.Voxels(options_.wall_min_area_m2) ||
         HorizontalLength(*cloud, wall->inliers->indices, wall->coefficients.head<3>(), up, options_.wall_max_gap_m) <
             options_.wall_min_length_m) {
       break;

@@ -337,6 +337,50 @@ TEST(SitePipeline, LaterSessionsAreHeldAsWellAsTheFirstOneAfterTheMaps) {
   EXPECT_LE(mean_error.back(), mean_error[1] + 0.01);
 }
 
+// The house on two days with a Kinect at 2 Hz: on the second, moved things are new. Each
+// camera view that joins a track lies on a real thing (not the floor, a wall or the
+// map's furniture), and long tracks' models hold the camera's words beside the laser's:
+// not all of them, for the laser sees all round and the camera only 57 degrees ahead
+// (measured on seed 4: 17 of 40).
+TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
+  sim::ScenarioOptions options = sim::HouseDays(4, 2);
+  options.rgbd_rate_hz = 2.0;
+  options.camera.width = 160;  // the segmentation keeps 160 pixels a row at any size
+  options.camera.height = 120;
+  auto runner = *sim::ScenarioRunner::Create(options);
+  SitePipeline::Options pipeline_options;
+  pipeline_options.rgbd.threaded = false;  // the same result every time
+  SitePipeline pipeline("sim", pipeline_options);
+  int camera_views = 0, on_a_thing = 0, long_models = 0, with_camera_words = 0;
+  while (std::optional<sim::SimFrame> f = runner->Next()) {
+    // On the first day the movable things are part of the map (only the person is new),
+    // so its camera frames are left out: they would only cost time.
+    if (f->truth.run == 0) f->frame.rgbd.reset();
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, 0.0);
+    ASSERT_TRUE(result.ok()) << result.status();
+    for (const FrameDetection& d : result->detections) {
+      if (d.detection.source != DetectionSource::kRgbd) continue;
+      ++camera_views;
+      EXPECT_NE(d.track_id, 0u);
+      // Truth is in the map frame of the first day's odometry (2 %): within 0.5 m.
+      on_a_thing += std::any_of(f->truth.objects.begin(), f->truth.objects.end(), [&](const sim::ObjectTruth& o) {
+        return (Eigen::Vector2d(o.pose.x, o.pose.y) - d.detection.centroid).norm() < 0.5;
+      });
+    }
+    for (const TrackModel& m : result->models_ended) {
+      if (m.views < 20) continue;
+      ++long_models;
+      with_camera_words += std::any_of(m.graph.nodes().begin(), m.graph.nodes().end(),
+                                       [](const Word& w) { return w.type == DescriptorType::kSurflet; });
+    }
+  }
+  std::cout << camera_views << " camera views joined tracks, " << on_a_thing << " on a thing; " << with_camera_words
+            << " of " << long_models << " long models hold surflet words\n";
+  EXPECT_GT(camera_views, 50);
+  EXPECT_GT(on_a_thing, 0.9 * camera_views);
+  EXPECT_GT(with_camera_words, 0.25 * long_models);
+}
+
 TEST(SitePipeline, ASessionSilentForLongerThanTheTrackTimeoutHasItsTracksEndedAndLearned) {
   sim::ScenarioOptions options = sim::HouseDays(3, 1);
   options.site_id = "lab";

@@ -126,7 +126,7 @@ RgbdSegmenter::Result SegmentReal(const std::string& name) {
 TEST(RgbdSegmenterOnRealClouds, TheTablePlaneIsFoundAndTheMugIsOneCluster) {
   const RgbdSegmenter::Result result = SegmentReal("table_scene_mug_stereo_textured.pcd");
   ASSERT_TRUE(result.floor.has_value());
-  EXPECT_GT(result.floor_points, 1000u);
+  EXPECT_GT(result.floor_points * std::pow(RealOptions().voxel_m, 2), 0.1);  // m^2 of table in view
   ASSERT_EQ(result.views.size(), 1u);
   const Eigen::Vector3f extent = Extent(result.views[0]);
   for (int axis = 0; axis < 3; ++axis) {
@@ -139,7 +139,7 @@ TEST(RgbdSegmenterOnRealClouds, TheTablePlaneIsFoundAndTheMugIsOneCluster) {
 TEST(RgbdSegmenterOnRealClouds, TheFloorIsRemovedAndTheCartonAndBottlesAreSeparate) {
   const RgbdSegmenter::Result result = SegmentReal("milk_cartoon_all_small_clorox.pcd");
   ASSERT_TRUE(result.floor.has_value());
-  EXPECT_GT(result.floor_points, 10000u);  // the carpet fills most of the image
+  EXPECT_GT(result.floor_points * std::pow(RealOptions().voxel_m, 2), 1.5);  // m^2: the carpet fills most of the image
   std::vector<Eigen::Vector3f> near;
   for (const ColouredCloud& v : result.views) {
     const Eigen::Vector3f c = Centroid(v);

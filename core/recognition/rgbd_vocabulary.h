@@ -1,0 +1,47 @@
+#ifndef SEMAP_CORE_RECOGNITION_RGBD_VOCABULARY_H_
+#define SEMAP_CORE_RECOGNITION_RGBD_VOCABULARY_H_
+
+#include <vector>
+
+#include "absl/status/status.h"
+#include "core/description/descriptor.h"
+#include "core/recognition/online_dictionary.h"
+#include "core/recognition/word.h"
+
+namespace semap {
+
+// A site's words for RGB-D views: surflet, TBGR and colour-opponent descriptors (thesis
+// 5.4.1), each turned into a word by the site's on-line dictionary of its type. One per
+// site, beside the laser vocabulary.
+class RgbdVocabulary {
+ public:
+  struct Options {
+    // Table 5.2's precise thresholds, as for the laser.
+    double surflet_threshold = DefaultDictionaryThreshold(DescriptorType::kSurflet, DictionaryPrecision::kPrecise);
+    double tbgr_threshold = DefaultDictionaryThreshold(DescriptorType::kTbgr, DictionaryPrecision::kPrecise);
+    double colour_threshold = DefaultDictionaryThreshold(DescriptorType::kColour, DictionaryPrecision::kPrecise);
+  };
+  explicit RgbdVocabulary(const Options& options);
+
+  // The words of a view's descriptors, learning new ones; descriptors of other types are
+  // ignored.
+  std::vector<Word> Learn(const std::vector<Descriptor>& descriptors);
+
+  // Surflet, TBGR, colour: to persist.
+  std::vector<OnlineDictionary*> dictionaries() { return {&surflet_, &tbgr_, &colour_}; }
+  std::vector<const OnlineDictionary*> dictionaries() const { return {&surflet_, &tbgr_, &colour_}; }
+  // As LaserVocabulary::Restore: INVALID_ARGUMENT for a type not used here,
+  // FAILED_PRECONDITION for another threshold.
+  absl::Status Restore(OnlineDictionary dictionary);
+  bool Uses(DescriptorType type) const { return Find(type) != nullptr; }
+
+ private:
+  OnlineDictionary* Find(DescriptorType type);
+  const OnlineDictionary* Find(DescriptorType type) const;
+
+  OnlineDictionary surflet_, tbgr_, colour_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_RECOGNITION_RGBD_VOCABULARY_H_

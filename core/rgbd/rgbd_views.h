@@ -1,0 +1,50 @@
+#ifndef SEMAP_CORE_RGBD_RGBD_VIEWS_H_
+#define SEMAP_CORE_RGBD_RGBD_VIEWS_H_
+
+#include <cstddef>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "core/description/descriptor.h"
+#include "core/rgbd/coloured_cloud.h"
+#include "core/rgbd/rgbd_descriptors.h"
+#include "core/rgbd/rgbd_segmenter.h"
+#include "core/sensors/sensor_frame.h"
+
+namespace semap {
+
+// One object view of an RGB-D frame, ready for the tracker and the dictionaries: where it
+// stands on the floor (robot frame) and its descriptors (surflet, TBGR, colour opponent:
+// those the view had points enough for).
+struct DescribedRgbdView {
+  std::vector<Eigen::Vector2d> footprint;  // its points on the floor, robot frame, thinned
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
+  std::size_t points = 0;  // voxels of the view
+  std::vector<Descriptor> descriptors;
+};
+
+// An RGB-D frame to described views: segmentation (thesis 3.3.2) and the three RGB-D
+// descriptors (5.4.1). Const and without shared state, so any thread may run it.
+class RgbdViewExtractor {
+ public:
+  struct Options {
+    CloudOptions cloud;
+    RgbdSegmenter::Options segmenter;
+    SurfletOptions surflet;
+    TbgrOptions tbgr;
+    ColourOpponentOptions colour;
+    std::size_t max_footprint_points = 200;  // the tracker compares point sets pairwise
+  };
+  explicit RgbdViewExtractor(const Options& options) : options_(options), segmenter_(options.segmenter) {}
+
+  std::vector<DescribedRgbdView> Extract(const RgbdImage& image) const;
+
+ private:
+  Options options_;
+  RgbdSegmenter segmenter_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_RGBD_RGBD_VIEWS_H_
