@@ -94,6 +94,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                               "wholly included in another (the thesis's)", "0.95"},
       {"seeds", "N", "live, localisation: seeds from --seed on, one site each", "5"},
       {"runs", "N", "live: days per seed (the thesis's)", "8"},
+      {"rgbd", "on|off", "live: the robot also sends RGB-D frames (2 a second, 320 x 240), which the\n"
+                         "server segments, describes and adds to its models", "off"},
       {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one (TLS and a\n"
                               "token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""},
       {"server-binary", "PATH", "live: the semap-server to start (empty: the one beside semap-eval)", ""},
@@ -188,6 +190,8 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   live.seeds = static_cast<int>(seeds);
   live.runs = static_cast<int>(runs);
   live.laser_rate_hz = static_cast<double>(rate);
+  if (values.at("rgbd") != "on" && values.at("rgbd") != "off") return absl::InvalidArgumentError("--rgbd must be on or off");
+  if (values.at("rgbd") == "on") live.rgbd_rate_hz = semap::eval::LiveOptions::kCameraRateHz;
   live.server = values.at("server");
   std::unique_ptr<semap::eval::ServerChild> child;
   if (live.server.empty()) {

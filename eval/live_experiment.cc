@@ -148,6 +148,9 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   }
   sim::ScenarioOptions scenario = sim::HouseDays(seed, options.runs);
   scenario.laser_rate_hz = options.laser_rate_hz;
+  scenario.rgbd_rate_hz = options.rgbd_rate_hz;
+  scenario.camera.width = options.rgbd_width;
+  scenario.camera.height = options.rgbd_height;
   scenario.site_id = site;
   absl::StatusOr<std::unique_ptr<sim::ScenarioRunner>> runner = sim::ScenarioRunner::Create(scenario);
   if (!runner.ok()) return runner.status();
@@ -158,6 +161,7 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   for (int run = 0; pending; ++run) {
     std::vector<sim::SimFrame> frames;
     while (pending && pending->truth.run == run) {
+      pending->truth.pixel_ids.clear();  // scored by the laser's detections: not needed
       frames.push_back(std::move(*pending));
       pending = (*runner)->Next();
     }

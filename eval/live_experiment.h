@@ -20,6 +20,13 @@ struct LiveOptions {
   int seeds = 5;
   int runs = 8;
   double laser_rate_hz = 8.0;
+  // The robot's Kinect (thesis 5.4.1): frames per second sent beside the scans, 0 for
+  // none; 320 x 240, which the server's segmentation thins to the same cloud as 640 x 480
+  // (and a day of frames held for streaming stays a few hundred megabytes).
+  double rgbd_rate_hz = 0.0;
+  static constexpr double kCameraRateHz = 2.0;  // --rgbd on: as semap-server's --rgbd-rate
+  uint32_t rgbd_width = 320;
+  uint32_t rgbd_height = 240;
   uint32_t reobservation_views = 20;  // a re-observation is a track of at least this many views
   double where_is_tolerance_m = 0.3;
 };

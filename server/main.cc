@@ -107,6 +107,7 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   registry_options.pipeline.objects = options.objects;
   registry_options.pipeline.learner = options.learner;
   registry_options.pipeline.match_defining_scans = options.match_defining_scans;
+  registry_options.pipeline.rgbd_rate_hz = options.rgbd_rate_hz;
   registry_options.pipeline.static_map.max_side_m = options.max_map_side_m;
   registry_options.pipeline.static_map.mapping_range_m = options.mapping_range_m;
   return registry_options;

@@ -26,6 +26,8 @@ constexpr double kMinMapSideM = 10.0;
 constexpr double kMinMappingRangeM = 1.0;
 // No laser reaches further.
 constexpr double kMaxMappingRangeM = 1000.0;
+// A Kinect gives 30 frames a second; at 35 ms a frame the worker keeps up with no more.
+constexpr double kMaxRgbdRateHz = 30.0;
 // 64 Mi cells: an answer of 64 MB raw, about what gRPC can carry.
 constexpr int kMaxMapCellsLimit = 64 << 20;
 
@@ -103,6 +105,13 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
       return absl::InvalidArgumentError(absl::StrCat("match-map-session is '", value, "'; it must be on or off"));
     }
     options.match_defining_scans = value == "on";
+  } else if (key == "rgbd-rate") {
+    double parsed = 0;
+    if (!absl::SimpleAtod(value, &parsed) || !(parsed >= 0.0 && parsed <= kMaxRgbdRateHz)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("rgbd-rate is '", value, "'; it must be frames per second from 0 to ", kMaxRgbdRateHz));
+    }
+    options.rgbd_rate_hz = parsed;
   } else if (key == "object-near-distance") {
     return SetMetres(key, value, kMaxNearDistanceM, options.objects.near_distance_m);
   } else if (key == "tls-cert") {
@@ -202,6 +211,10 @@ const flags::FlagSet& ServerFlags() {
                                              "to the map built so far, correcting odometry that drifts;\n"
                                              "off trusts the poses sent (exact or SLAM-corrected\n"
                                              "odometry: on, a corridor's map shrinks)", "off"})
+        .Add({"rgbd-rate", "HZ", "RGB-D frames segmented and described per session per\n"
+                                 "second, on a worker of their own (0: camera frames are\n"
+                                 "ignored); frames beyond what the worker keeps up with are\n"
+                                 "dropped, never the laser's", number(d.rgbd_rate_hz)})
         .Section("limits (docs/reliability.md)")
         .Add({"max-map-side", "M", "a site's map spans at most M metres along x and y; frames\n"
                                    "that would grow it further are rejected (OUT_OF_RANGE)",

@@ -8,6 +8,7 @@
 #include "core/learning/graph_clusterer.h"
 #include "core/mapping/static_map.h"
 #include "core/memory/object_memory.h"
+#include "core/pipeline/site_pipeline.h"
 #include "server/maps_service.h"
 
 namespace semap::server {
@@ -24,6 +25,7 @@ struct ServerOptions {
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
   bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans
+  double rgbd_rate_hz = SitePipeline::Options{}.rgbd_rate_hz;  // camera frames per session per second
   double max_map_side_m = StaticMap::Options{}.max_side_m;
   double mapping_range_m = StaticMap::Options{}.mapping_range_m;
   uint64_t max_map_cells = MapsService::Options{}.max_response_cells;

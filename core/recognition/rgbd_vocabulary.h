@@ -16,10 +16,15 @@ namespace semap {
 class RgbdVocabulary {
  public:
   struct Options {
-    // Table 5.2's precise thresholds, as for the laser.
-    double surflet_threshold = DefaultDictionaryThreshold(DescriptorType::kSurflet, DictionaryPrecision::kPrecise);
-    double tbgr_threshold = DefaultDictionaryThreshold(DescriptorType::kTbgr, DictionaryPrecision::kPrecise);
-    double colour_threshold = DefaultDictionaryThreshold(DescriptorType::kColour, DictionaryPrecision::kPrecise);
+    // Re-tuned on our descriptors (docs/results.md, "RGB-D descriptors"): Table 5.2's
+    // precise thresholds were set for the thesis's implementations. With ours, two views
+    // of one object from within 17 degrees shared a surflet word at 0.04 in 18 % of
+    // pairs, so nearly every view made a word of its own. These are where about 1 pair in
+    // 20 of different objects falls within the threshold (colour: 12 %, the objects of
+    // one colour), on 12 types seen from 24 bearings in the simulator's lab.
+    double surflet_threshold = 0.13;  // Table 5.2: 0.04
+    double tbgr_threshold = 0.1;      // 0.05
+    double colour_threshold = 0.3;    // 0.5 (absolute differences, in [0, 2])
   };
   explicit RgbdVocabulary(const Options& options);
 
