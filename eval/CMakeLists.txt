@@ -2,7 +2,9 @@
 add_library(semap_eval STATIC
   recognition_dataset.cc
   described_runs.cc
+  recognition_support.cc
   recognition_experiments.cc
+  modality_experiment.cc
   experiment_output.cc
   clustering_simulation.cc
   clustering_experiments.cc
@@ -13,7 +15,7 @@ add_library(semap_eval STATIC
   server_child.cc
 )
 target_include_directories(semap_eval PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(semap_eval PUBLIC semap_core semap_sim semap_replay semap_client semap_agent_lib absl::strings absl::str_format_internal
+target_link_libraries(semap_eval PUBLIC semap_core semap_rgbd semap_sim semap_replay semap_client semap_agent_lib absl::strings absl::str_format_internal
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs Threads::Threads)
 semap_warnings(semap_eval)
 

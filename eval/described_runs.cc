@@ -2,12 +2,32 @@
 
 #include <algorithm>
 #include <atomic>
+#include <map>
 #include <thread>
 
 #include "core/description/laser_descriptors.h"
+#include "core/recognition/track_modeller.h"
 #include "core/recognition/view_filter.h"
 
 namespace semap::eval {
+namespace {
+
+bool IsLaserType(DescriptorType t) {
+  return t == DescriptorType::kPpld || t == DescriptorType::kTld || t == DescriptorType::kSize;
+}
+
+DescribedView CameraDescribed(const CameraView& camera, const std::vector<DescriptorType>& types) {
+  DescribedView d;
+  d.sensor = TrackModeller::kRgbdSensor;
+  d.centroid = camera.centroid;
+  d.odometer_m = camera.odometer_m;
+  for (const Descriptor& descriptor : camera.descriptors) {
+    if (std::find(types.begin(), types.end(), descriptor.type) != types.end()) d.descriptors.push_back(descriptor);
+  }
+  return d;
+}
+
+}  // namespace
 
 std::vector<DescribedRun> DescribeRuns(const std::vector<RecordedRun>& runs, const std::vector<DescriptorType>& types,
                                        const std::function<void(int, int)>& progress) {
@@ -16,17 +36,26 @@ std::vector<DescribedRun> DescribeRuns(const std::vector<RecordedRun>& runs, con
   auto work = [&] {
     for (std::size_t r = next++; r < runs.size(); r = next++) {
       out[r].subject = runs[r].subject;
-      for (const LaserView& v : runs[r].views) {
+      std::size_t camera = 0;
+      for (std::size_t k = 0; k < runs[r].views.size(); ++k) {
+        for (; camera < runs[r].camera_views.size() && runs[r].camera_views[camera].after_laser_views == k; ++camera) {
+          out[r].views.push_back(CameraDescribed(runs[r].camera_views[camera], types));
+        }
+        const LaserView& v = runs[r].views[k];
         DescribedView d;
         d.centroid = v.centroid;
         d.odometer_m = v.odometer_m;
         for (DescriptorType t : types) {
+          if (!IsLaserType(t)) continue;
           std::optional<Descriptor> descriptor = t == DescriptorType::kPpld  ? ComputePpld(v.points)
                                                  : t == DescriptorType::kTld ? ComputeTld(v.points)
                                                                              : ComputeSize(v.points);
           if (descriptor) d.descriptors.push_back(std::move(*descriptor));
         }
         out[r].views.push_back(std::move(d));
+      }
+      for (; camera < runs[r].camera_views.size(); ++camera) {
+        out[r].views.push_back(CameraDescribed(runs[r].camera_views[camera], types));
       }
       const std::size_t finished = ++done;
       if (progress && r % 8 == 0) progress(static_cast<int>(finished), static_cast<int>(runs.size()));
@@ -63,15 +92,15 @@ WordedRuns LearnWords(const std::vector<DescribedRun>& runs, const std::vector<D
 
 RunModels BuildModels(const DescribedRun& run, const std::vector<std::vector<Word>>& words, double from_m, double to_m) {
   RunModels models;
-  ViewFilter filter(ViewFilter::Options{});
+  std::map<int, ViewFilter> filters;  // per sensor, as the live modeller
   GraphOfViewsBuilder builder;
   for (std::size_t v = 0; v < run.views.size(); ++v) {
     const DescribedView& view = run.views[v];
     if (view.odometer_m < from_m || view.odometer_m > to_m || words[v].empty()) continue;
-    if (!filter.Accept(words[v], view.centroid)) continue;
+    if (!filters.try_emplace(view.sensor, ViewFilter::Options{}).first->second.Accept(words[v], view.centroid)) continue;
     ++models.views;
     for (const Word& w : words[v]) models.bag.Add(w);
-    builder.AddFrame(0, words[v]);
+    builder.AddFrame(view.sensor, words[v]);
   }
   models.graph = builder.graph();
   return models;

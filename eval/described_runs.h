@@ -15,8 +15,9 @@
 
 namespace semap::eval {
 
-// A laser view's descriptors, computed once; dictionaries are rebuilt from them per trial.
+// A view's descriptors, computed once; dictionaries are rebuilt from them per trial.
 struct DescribedView {
+  int sensor = 0;                       // TrackModeller::kLaserSensor or kRgbdSensor
   std::vector<Descriptor> descriptors;  // one per type asked for, when computable
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   double odometer_m = 0.0;
@@ -26,7 +27,9 @@ struct DescribedRun {
   std::vector<DescribedView> views;
 };
 
-// Describes every view with the given types (of kPpld, kTld, kSize), on both cores.
+// Describes every laser view with the given types of kPpld, kTld and kSize, on both
+// cores, and puts each camera view (its descriptors of the given types) in its place
+// among them.
 std::vector<DescribedRun> DescribeRuns(const std::vector<RecordedRun>& runs, const std::vector<DescriptorType>& types,
                                        const std::function<void(int, int)>& progress = {});
 

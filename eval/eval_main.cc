@@ -16,6 +16,7 @@
 #include "eval/clustering_experiments.h"
 #include "eval/described_runs.h"
 #include "eval/live_experiment.h"
+#include "eval/modality_experiment.h"
 #include "eval/localisation_experiment.h"
 #include "robot-agent/sim/scenario.h"
 #include "eval/server_child.h"
@@ -75,7 +76,10 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
       {"spiral-runs", "N", "spirals per object", "4"},
       {"approach-runs", "N", "approach-and-circle runs per object", "6"},
       {"objects", "A,B,...", "catalogue types to record (empty: every movable type but the person)", ""},
-      {"experiments", "LIST", "recognition: letters of the experiments to run", "abcde"},
+      {"experiments", "LIST", "recognition: letters of the experiments to run (f: Table 5.5, the\n"
+                              "descriptor types, with the camera)", "abcde"},
+      {"modalities", "laser|all", "recognition: all records the approach runs with the camera too (2 Hz,\n"
+                                  "320 x 240), describes them with the five types and adds (f)", "laser"},
       {"sim-objects", "N", "clustering-sim: objects", "10"},
       {"models", "N", "clustering-sim: partial models learned", "2000"},
       {"resemblance", "F", "clustering-sim: shared share of the sequences, 0-1", "0.5"},
@@ -273,8 +277,10 @@ int main(int argc, char** argv) {
   if (!ParseCount(values["spiral-runs"], 2, 20, spiral_runs)) return Usage("--spiral-runs must be 2 to 20");
   if (!ParseCount(values["approach-runs"], 2, 12, approach_runs)) return Usage("--approach-runs must be 2 to 12");
   const std::string experiments = values["experiments"];
-  if (experiments.empty() || experiments.find_first_not_of("abcde") != std::string::npos) {
-    return Usage("--experiments takes letters of abcde");
+  if (values["modalities"] != "laser" && values["modalities"] != "all") return Usage("--modalities must be laser or all");
+  const bool with_camera = values["modalities"] == "all" || experiments.find('f') != std::string::npos;
+  if (experiments.empty() || experiments.find_first_not_of("abcdef") != std::string::npos) {
+    return Usage("--experiments takes letters of abcdef");
   }
   std::error_code error;
   std::filesystem::create_directories(values["out"], error);
@@ -296,18 +302,29 @@ int main(int argc, char** argv) {
     absl::StatusOr<std::vector<semap::eval::RecordedRun>> recorded =
         semap::eval::RecordRuns(dataset, [&](int d, int t) { Progress("simulating " + name + " runs", d, t); });
     if (!recorded.ok()) return recorded.status();
-    std::size_t views = 0;
-    for (const auto& r : *recorded) views += r.views.size();
-    std::cerr << name << ": " << recorded->size() << " runs, " << views << " laser views\n";
+    std::size_t views = 0, camera_views = 0;
+    for (const auto& r : *recorded) {
+      views += r.views.size();
+      camera_views += r.camera_views.size();
+    }
+    std::cerr << name << ": " << recorded->size() << " runs, " << views << " laser views, " << camera_views
+              << " camera views\n";
     headline[name + "_views"] = static_cast<double>(views);
+    if (camera_views > 0) headline[name + "_camera_views"] = static_cast<double>(camera_views);
     return semap::eval::DescribeRuns(*recorded, types, [&](int d, int t) { Progress("describing " + name + " views", d, t); });
   };
 
   // The approach-and-circle runs described with the laser's TLD and size, as chapter 5 and
   // 6.4.3 use them.
   auto record_approach = [&] {
-    return record(semap::sim::ScenarioKind::kApproach, approach_runs,
-                  {semap::DescriptorType::kTld, semap::DescriptorType::kSize}, "approach");
+    std::vector<semap::DescriptorType> types = {semap::DescriptorType::kTld, semap::DescriptorType::kSize};
+    dataset.rgbd_rate_hz = 0.0;
+    if (with_camera) {
+      dataset.rgbd_rate_hz = semap::eval::DatasetOptions::kCameraRateHz;
+      types.insert(types.end(), {semap::DescriptorType::kSurflet, semap::DescriptorType::kTbgr,
+                                 semap::DescriptorType::kColour});
+    }
+    return record(semap::sim::ScenarioKind::kApproach, approach_runs, types, "approach");
   };
 
   if (suite == "clustering-sim") {
@@ -375,7 +392,7 @@ int main(int argc, char** argv) {
       outputs.push_back(semap::eval::TrajectoryLengthExperiment(*spiral, options));
     }
   }
-  if (suite == "recognition" && experiments.find_first_of("cde") != std::string::npos) {
+  if (suite == "recognition" && (experiments.find_first_of("cdef") != std::string::npos || with_camera)) {
     auto approach = record_approach();
     if (!approach.ok()) return Usage(std::string(approach.status().message()));
     if (experiments.find('c') != std::string::npos) {
@@ -389,6 +406,10 @@ int main(int argc, char** argv) {
     if (experiments.find('e') != std::string::npos) {
       std::cerr << "(e) merging labelled models...\n";
       outputs.push_back(semap::eval::MergingExperiment(*approach, options));
+    }
+    if (with_camera) {
+      std::cerr << "(f) descriptor types (Table 5.5)...\n";
+      outputs.push_back(semap::eval::ModalityExperiment(*approach, options));
     }
   }
   for (const semap::eval::ExperimentOutput& o : outputs) {

@@ -1,8 +1,29 @@
 #include "eval/recognition_dataset.h"
 
+#include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "core/rgbd/rgbd_views.h"
 
 namespace semap::eval {
+namespace {
+
+// The segmented view nearest the subject (robot frame), if near enough.
+std::optional<CameraView> CameraViewOf(const RgbdViewExtractor& extractor, const RgbdImage& image,
+                                       const Eigen::Vector2d& subject_in_robot, double match_m) {
+  std::optional<CameraView> best;
+  double nearest = match_m;
+  for (DescribedRgbdView& v : extractor.Extract(image)) {
+    const double d = (v.centroid - subject_in_robot).norm();
+    if (d >= nearest || v.descriptors.empty()) continue;
+    nearest = d;
+    best = CameraView{std::move(v.descriptors), v.centroid, 0.0, 0};
+  }
+  return best;
+}
+
+}  // namespace
 
 absl::StatusOr<std::vector<RecordedRun>> RecordRuns(const DatasetOptions& options,
                                                     const std::function<void(int, int)>& progress) {
@@ -13,6 +34,10 @@ absl::StatusOr<std::vector<RecordedRun>> RecordRuns(const DatasetOptions& option
   scenario.object_types = options.object_types;
   scenario.laser_rate_hz = options.laser_rate_hz;
   scenario.seed = options.seed;
+  scenario.rgbd_rate_hz = options.rgbd_rate_hz;
+  scenario.camera.width = options.camera_width;
+  scenario.camera.height = options.camera_height;
+  const RgbdViewExtractor extractor{RgbdViewExtractor::Options{}};
   absl::StatusOr<std::unique_ptr<sim::ScenarioRunner>> runner = sim::ScenarioRunner::Create(scenario);
   if (!runner.ok()) return runner.status();
   const std::vector<sim::RunPlan>& plans = (*runner)->runs();
@@ -43,6 +68,19 @@ absl::StatusOr<std::vector<RecordedRun>> RecordRuns(const DatasetOptions& option
       continue;
     }
     const int32_t subject_id = plans[run].objects.front().id;
+    if (f->frame.rgbd) {
+      // Truth poses are in the map (dock) frame, the plan's in the world's.
+      const auto subject = std::find_if(f->truth.objects.begin(), f->truth.objects.end(),
+                                        [&](const sim::ObjectTruth& o) { return o.id == subject_id; });
+      const Eigen::Vector2d at = subject == f->truth.objects.end() ? Eigen::Vector2d(1e9, 1e9)
+                                                                   : Eigen::Vector2d(subject->pose.x, subject->pose.y);
+      if (std::optional<CameraView> c =
+              CameraViewOf(extractor, *f->frame.rgbd, f->truth.robot_pose.Inverse() * at, options.camera_match_m)) {
+        c->odometer_m = odometer;
+        c->after_laser_views = runs[run].views.size();
+        runs[run].camera_views.push_back(std::move(*c));
+      }
+    }
     const LaserScan& scan = f->frame.scan;
     LaserView view;
     view.odometer_m = odometer;

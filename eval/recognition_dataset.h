@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include "absl/status/statusor.h"
+#include "core/description/descriptor.h"
 #include "robot-agent/sim/scenario.h"
 
 namespace semap::eval {
@@ -19,11 +20,21 @@ struct LaserView {
   double odometer_m = 0.0;  // how far the robot had driven in this run when it saw this
 };
 
+// One camera view of the recorded object: the segmentation's view of it (thesis 3.3.2,
+// the live service's own), described with surflet, TBGR and colour opponent.
+struct CameraView {
+  std::vector<Descriptor> descriptors;
+  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();  // robot frame, on the floor
+  double odometer_m = 0.0;
+  std::size_t after_laser_views = 0;  // laser views recorded before it in its run
+};
+
 // One run of a spiral or approach-and-circle scenario: one object alone on the stage.
 struct RecordedRun {
   std::string subject;  // the object's catalogue type: the label
   std::string session;
   std::vector<LaserView> views;
+  std::vector<CameraView> camera_views;  // empty unless DatasetOptions::rgbd_rate_hz > 0
 };
 
 struct DatasetOptions {
@@ -35,6 +46,13 @@ struct DatasetOptions {
   // A view needs this many returns on the object: the novelty detector's size threshold
   // (Algorithm 1).
   std::size_t min_points = 5;
+  // The camera (0: none). A camera view is the segmented view nearest the object, if
+  // within `camera_match_m` of it: the stage holds nothing else.
+  double rgbd_rate_hz = 0.0;
+  static constexpr double kCameraRateHz = 2.0;  // --modalities all: as semap-server's --rgbd-rate
+  uint32_t camera_width = 320;
+  uint32_t camera_height = 240;
+  double camera_match_m = 0.5;
 };
 
 // Runs the scenario and keeps, from each scan, the returns that hit the recorded object.

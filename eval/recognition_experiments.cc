@@ -1,5 +1,7 @@
 #include "eval/recognition_experiments.h"
 
+#include "eval/recognition_support.h"
+
 #include <algorithm>
 #include <array>
 #include <memory>
@@ -13,75 +15,6 @@
 #include "core/recognition/similarity.h"
 
 namespace semap::eval {
-namespace {
-
-std::string Percent(double rate) { return absl::StrFormat("%.1f", 100.0 * rate); }
-
-// The labels (sorted object types) and each run's label index.
-struct Labelled {
-  std::vector<std::string> labels;
-  std::vector<int> label_of;  // per run
-  std::vector<std::vector<std::size_t>> runs_of;  // per label
-};
-Labelled LabelRuns(const std::vector<DescribedRun>& runs) {
-  Labelled out;
-  std::set<std::string> names;
-  for (const DescribedRun& r : runs) names.insert(r.subject);
-  out.labels.assign(names.begin(), names.end());
-  out.runs_of.resize(out.labels.size());
-  for (std::size_t r = 0; r < runs.size(); ++r) {
-    const int label = static_cast<int>(std::lower_bound(out.labels.begin(), out.labels.end(), runs[r].subject) - out.labels.begin());
-    out.label_of.push_back(label);
-    out.runs_of[label].push_back(r);
-  }
-  return out;
-}
-
-// One run of each label drawn at random: the training models of a split.
-std::vector<std::size_t> OnePerLabel(const Labelled& labelled, std::mt19937_64& rng) {
-  std::vector<std::size_t> picked;
-  for (const auto& candidates : labelled.runs_of) {
-    picked.push_back(candidates[std::uniform_int_distribution<std::size_t>(0, candidates.size() - 1)(rng)]);
-  }
-  return picked;
-}
-
-std::vector<RunModels> AllModels(const std::vector<DescribedRun>& runs, const WordedRuns& words) {
-  std::vector<RunModels> models;
-  for (std::size_t r = 0; r < runs.size(); ++r) models.push_back(BuildModels(runs[r], words.words[r]));
-  return models;
-}
-
-// The answer for a scored gallery: the best model's label, -1 when nothing scored.
-int Answer(const std::vector<double>& scores, const std::vector<int>& gallery_labels) {
-  const int best = BestMatch(scores);
-  return best < 0 || scores[best] <= 0.0 ? -1 : gallery_labels[best];
-}
-
-std::vector<double> BagScores(const BagOfViews& query, const std::vector<const BagOfViews*>& gallery) {
-  std::vector<double> scores;
-  for (const BagOfViews* b : gallery) scores.push_back(HistogramIntersection(query, *b));
-  return scores;
-}
-
-// Whether `truth` is among the `k` best-scoring labels.
-bool InTopK(const std::vector<double>& scores, const std::vector<int>& gallery_labels, int truth, int k) {
-  std::vector<std::size_t> order(scores.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] > scores[b]; });
-  for (int i = 0; i < k && i < static_cast<int>(order.size()); ++i) {
-    if (scores[order[i]] > 0.0 && gallery_labels[order[i]] == truth) return true;
-  }
-  return false;
-}
-
-struct Setup {
-  std::string name;
-  std::vector<DescriptorType> types;
-  std::vector<double> thresholds;
-};
-
-}  // namespace
 
 ExperimentOutput ThresholdExperiment(const std::vector<DescribedRun>& spiral, const RecognitionOptions& options) {
   struct Row {
@@ -195,26 +128,6 @@ ExperimentOutput TrajectoryLengthExperiment(const std::vector<DescribedRun>& spi
 }
 
 namespace {
-
-// For one approach trial: per label the run with the most filtered views is the truth
-// model (thesis 5.4.2), the others are tests.
-struct TruthSplit {
-  std::vector<std::size_t> truth;  // per label
-  std::vector<std::size_t> tests;
-};
-TruthSplit SplitByMostViews(const Labelled& labelled, const std::vector<RunModels>& models) {
-  TruthSplit split;
-  for (const auto& runs : labelled.runs_of) {
-    const std::size_t best = *std::max_element(runs.begin(), runs.end(), [&](std::size_t a, std::size_t b) {
-      return models[a].views < models[b].views;
-    });
-    split.truth.push_back(best);
-    for (std::size_t r : runs) {
-      if (r != best) split.tests.push_back(r);
-    }
-  }
-  return split;
-}
 
 const Setup kTldOnly{"tld only", {DescriptorType::kTld}, {0.1}};
 const Setup kCoarse{"coarse", {DescriptorType::kTld, DescriptorType::kSize}, {0.1, 0.01}};
