@@ -46,7 +46,7 @@ std::vector<Rule> Rules() {
     }
     rules.push_back(r);
   }
-  rules.push_back({"laser only (tld, size)", {DescriptorType::kTld, DescriptorType::kSize}});
+  rules.push_back({"laser only (tld and size)", {DescriptorType::kTld, DescriptorType::kSize}});
   return rules;
 }
 

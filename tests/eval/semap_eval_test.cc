@@ -63,6 +63,35 @@ TEST(SemapEval, ASmallRecognitionRunWritesTablesFiguresAndAJsonLine) {
   EXPECT_GT(JsonNumber(json, "approach_views"), 100) << json;
 }
 
+// Table 5.5 with the camera: the approach runs' camera views are recorded and described,
+// and every rule is scored. Four objects, two of one shape: the camera's shape and
+// contrast words alone recognise them better than chance (25 %).
+TEST(SemapEval, ModalitiesAllScoresEachDescriptorTypeWithTheCamera) {
+  TempDir dir;
+  const std::string out = dir.File("eval");
+  const auto [code, output] =
+      RunProgram(SEMAP_EVAL_BINARY, {"recognition", "--out", out, "--trials", "2", "--objects",
+                                     "box_small,bin_round,armchair_red,armchair_black", "--approach-runs", "3",
+                                     "--laser-rate", "5", "--experiments", "f"});
+  ASSERT_EQ(code, 0) << output;
+  std::ifstream table(out + "/f_modalities.csv");
+  std::string header;
+  std::getline(table, header);
+  EXPECT_EQ(header, "rule,real_precision,apparent_precision,armchair_pair_precision,tests");
+  std::map<std::string, double> real;
+  for (std::string line; std::getline(table, line);) {
+    if (line.empty()) continue;
+    const std::size_t comma = line.find(',');
+    real[line.substr(0, comma)] = std::stod(line.substr(comma + 1));
+  }
+  EXPECT_EQ(real.size(), 12u);  // all five, each alone, all but each, the laser's two
+  EXPECT_GT(real["only surflet"], 40.0);  // measured 68.8
+  EXPECT_GT(real["only tbgr"], 40.0);     // 87.5
+  EXPECT_GE(real["complete graph-of-views"], 75.0);
+  const std::string json = LastLine(output);
+  EXPECT_GT(JsonNumber(json, "approach_camera_views"), 50) << json;  // 198
+}
+
 TEST(SemapEval, ClusteringSimWritesTheEvolutionOfBothLearnersAndLearnsTheObjects) {
   TempDir dir;
   const std::string out = dir.File("eval");
