@@ -53,6 +53,7 @@ add_library(semap_rgbd STATIC
   rgbd/rgbd_descriptors.cc
   rgbd/pcd_file.cc
   rgbd/rgbd_views.cc
+  rgbd/people_split.cc
 )
 target_include_directories(semap_rgbd PUBLIC "${PROJECT_SOURCE_DIR}")
 target_include_directories(semap_rgbd SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include <pcl/ModelCoefficients.h>
@@ -218,7 +219,17 @@ RgbdSegmenter::Result RgbdSegmenter::Segment(const ColouredCloud& input, const E
     cloud = AwayFromPlane(cloud, wall->coefficients, options_.wall_clearance_m, /*above_only=*/false);
   }
 
-  if (!cloud->empty()) result.views = Views(cloud, up, options_);
+  if (cloud->empty()) return result;
+  // Heights for the people split: above the floor found, else above the lowest point.
+  Eigen::Vector4f floor = result.floor.value_or(Eigen::Vector4f::Zero());
+  if (!result.floor) {
+    float lowest = std::numeric_limits<float>::max();
+    for (const Point& p : *cloud) lowest = std::min(lowest, up.dot(p.getVector3fMap()));
+    floor << up, -lowest;
+  }
+  for (const ColouredCloud& view : Views(cloud, up, options_)) {
+    for (ColouredCloud& part : SplitAtHeads(view, up, floor, options_.people)) result.views.push_back(std::move(part));
+  }
   return result;
 }
 

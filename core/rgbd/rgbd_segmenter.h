@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "core/rgbd/coloured_cloud.h"
+#include "core/rgbd/people_split.h"
 
 namespace semap {
 
@@ -43,10 +44,11 @@ class RgbdSegmenter {
     // A view has at least this much surface (the author's 100 points at 1 cm let a chair's
     // lone back leg, 0.3 m of 2 cm, be an object); a smaller part joins the view whose
     // footprint on the floor, widened by the cluster tolerance, holds its centre, else it
-    // is dropped. At most 2.5 m^2: a person or an armchair near the camera, not a room.
+    // is dropped. At most 4 m^2: two people side by side near the camera, not a room.
     double min_view_area_m2 = 0.015;
     double min_part_area_m2 = 0.002;
-    double max_view_area_m2 = 2.5;
+    double max_view_area_m2 = 4.0;
+    PeopleSplitOptions people;  // views of people side by side are cut between their heads
     std::size_t Voxels(double area_m2) const {
       return static_cast<std::size_t>(std::ceil(area_m2 / (voxel_m * voxel_m)));
     }

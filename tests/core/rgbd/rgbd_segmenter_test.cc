@@ -181,5 +181,25 @@ TEST(RgbdSegmenterOnRealClouds, ViewsOfThreeConsecutiveFramesMatchOneToOne) {
   }
 }
 
+// A Kinect held level in a corridor, five people walking away from it 1.8 to 2.7 m off;
+// the two in the middle touch at the shoulder, and are cut apart between their heads.
+TEST(RgbdSegmenterOnRealClouds, FivePeopleGiveFivePersonClusters) {
+  ColouredCloud near;
+  for (const ColouredPoint& p : Load("five_people.pcd")) {
+    if (p.position.norm() < CloudOptions{}.max_depth_m) near.push_back(p);
+  }
+  const RgbdSegmenter::Result result = RgbdSegmenter(RealOptions()).Segment(near, CameraUp(5.0));
+  ASSERT_TRUE(result.floor.has_value());
+  int people = 0;
+  for (const ColouredCloud& v : result.views) {
+    float top = 0.0f;
+    for (const ColouredPoint& p : v) top = std::max(top, result.floor->head<3>().dot(p.position) + (*result.floor)[3]);
+    const Eigen::Vector3f extent = Extent(v);
+    const bool person = top > 1.4f && std::max(extent.x(), extent.z()) < 0.7f;  // tall, one body wide
+    people += person;
+  }
+  EXPECT_EQ(people, 5);
+}
+
 }  // namespace
 }  // namespace semap
