@@ -68,5 +68,6 @@ semap_test(eval_test
 add_dependencies(eval_test semap-eval semap-server)
 
 semap_test(rgbd_test
-  SOURCES core/rgbd/rgbd_segmenter_test.cc core/rgbd/rgbd_descriptors_test.cc
+  SOURCES core/rgbd/rgbd_segmenter_test.cc core/rgbd/rgbd_descriptors_test.cc core/rgbd/people_split_test.cc
+          core/rgbd/pcd_file_test.cc core/rgbd/coloured_cloud_test.cc
   LIBS semap_rgbd semap_sim)

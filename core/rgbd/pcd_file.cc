@@ -5,6 +5,7 @@
 
 #include <pcl/PCLPointCloud2.h>
 #include <pcl/conversions.h>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -15,6 +16,7 @@
 namespace semap {
 
 absl::StatusOr<ColouredCloud> LoadPcd(const std::string& path, std::size_t max_points) {
+  pcl::console::setVerbosityLevel(pcl::console::L_ALWAYS);  // errors are ours to report
   std::error_code error;
   if (!std::filesystem::is_regular_file(path, error)) return absl::NotFoundError(absl::StrCat(path, ": no such file"));
   pcl::PCDReader reader;
@@ -29,6 +31,14 @@ absl::StatusOr<ColouredCloud> LoadPcd(const std::string& path, std::size_t max_p
   const std::size_t points = static_cast<std::size_t>(header_only.width) * header_only.height;
   if (points > max_points) {
     return absl::InvalidArgumentError(absl::StrCat(path, ": ", points, " points, more than the ", max_points, " allowed"));
+  }
+  auto has_field = [&](const char* name) {
+    return std::any_of(header_only.fields.begin(), header_only.fields.end(),
+                       [&](const pcl::PCLPointField& f) { return f.name == name; });
+  };
+  // PCL's reader crashes on a header that promises no points; refuse what it cannot use.
+  if (points == 0 || !has_field("x") || !has_field("y") || !has_field("z")) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": a PCD file needs points with x, y and z fields"));
   }
   const bool has_colour = std::any_of(header_only.fields.begin(), header_only.fields.end(),
                                       [](const pcl::PCLPointField& f) { return f.name == "rgb" || f.name == "rgba"; });

@@ -26,8 +26,8 @@ Eigen::Vector3f WidestHorizontal(const ColouredCloud& view, const Eigen::Vector3
   return major.x() * a + major.y() * b;
 }
 
-// The bins at which to cut a height profile: the lowest bin between two heads when it
-// lies min_dip below both.
+// The bins at which to cut a height profile: between two heads, the middle of the lowest
+// stretch when it lies min_dip below both.
 std::vector<int> CutsBetweenHeads(const std::vector<double>& height, const PeopleSplitOptions& options) {
   const int window = std::max(1, static_cast<int>(std::lround(0.5 * options.min_head_separation_m / options.bin_m)));
   const int n = static_cast<int>(height.size());
@@ -40,10 +40,14 @@ std::vector<int> CutsBetweenHeads(const std::vector<double>& height, const Peopl
   }
   std::vector<int> cuts;
   for (std::size_t k = 1; k < heads.size(); ++k) {
-    const auto lowest = std::min_element(height.begin() + heads[k - 1], height.begin() + heads[k] + 1);
-    if (std::min(height[heads[k - 1]], height[heads[k]]) - *lowest >= options.min_dip_m) {
-      cuts.push_back(static_cast<int>(lowest - height.begin()));
-    }
+    const auto from = height.begin() + heads[k - 1], to = height.begin() + heads[k] + 1;
+    const double lowest = *std::min_element(from, to);
+    if (std::min(height[heads[k - 1]], height[heads[k]]) - lowest < options.min_dip_m) continue;
+    // The middle of the lowest stretch: two people's shoulders are one level run.
+    const auto first = std::find(from, to, lowest);
+    const auto last = std::find(std::make_reverse_iterator(to), std::make_reverse_iterator(from), lowest);
+    const int a = static_cast<int>(first - height.begin()), b = static_cast<int>(height.rend() - last) - 1;
+    cuts.push_back((a + b) / 2);
   }
   return cuts;
 }
