@@ -18,8 +18,8 @@ class RgbdVocabulary {
   struct Options {
     // Re-tuned on our descriptors (docs/results.md, "RGB-D descriptors"): Table 5.2's
     // precise thresholds were set for the thesis's implementations. With ours, two views
-    // of one object from within 17 degrees shared a surflet word at 0.04 in 18 % of
-    // pairs, so nearly every view made a word of its own. These are where about 1 pair in
+    // of one object from within 17 degrees were within 0.05 of each other's surflet in
+    // 18 % of pairs (0.03: 9 %), so at 0.04 nearly every view made a word of its own. These are where about 1 pair in
     // 20 of different objects falls within the threshold (colour: 12 %, the objects of
     // one colour), on 12 types seen from 24 bearings in the simulator's lab.
     double surflet_threshold = 0.13;  // Table 5.2: 0.04
