@@ -1,6 +1,8 @@
 #ifndef SEMAP_CORE_DESCRIPTION_DESCRIPTOR_H_
 #define SEMAP_CORE_DESCRIPTION_DESCRIPTOR_H_
 
+#include <algorithm>
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -48,6 +50,22 @@ double DescriptorDistance(DescriptorType type, const std::vector<float>& a, cons
 // returns any value above it: the dictionary's nearest-word search needs no more.
 double DescriptorDistanceBounded(DescriptorType type, const std::vector<float>& a, const std::vector<float>& b,
                                  double bound);
+
+// Histogram helpers the descriptors share (inline: the RGB-D library uses them without
+// linking the core).
+// The bin of `value` among `bins` equal bins over [low, high]; values beyond fall in the
+// end bins.
+inline int HistogramBin(double value, double low, double high, int bins) {
+  const int b = static_cast<int>(std::floor((value - low) / (high - low) * bins));
+  return std::clamp(b, 0, bins - 1);
+}
+// Scales a histogram to sum 1 (an empty one stays as it is).
+inline void NormaliseToOne(std::vector<float>& histogram) {
+  double sum = 0.0;
+  for (float v : histogram) sum += v;
+  if (sum <= 0.0) return;
+  for (float& v : histogram) v = static_cast<float>(v / sum);
+}
 
 }  // namespace semap
 

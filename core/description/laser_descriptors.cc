@@ -11,18 +11,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-int Bin(double value, double low, double high, int bins) {
-  const int b = static_cast<int>(std::floor((value - low) / (high - low) * bins));
-  return std::clamp(b, 0, bins - 1);
-}
-
-void NormaliseToOne(std::vector<float>& histogram) {
-  double sum = 0.0;
-  for (float v : histogram) sum += v;
-  if (sum <= 0.0) return;
-  for (float& v : histogram) v = static_cast<float>(v / sum);
-}
-
 }  // namespace
 
 std::optional<Descriptor> ComputePpld(const std::vector<Eigen::Vector2d>& points, const PpldOptions& options) {
@@ -95,7 +83,7 @@ std::optional<Descriptor> ComputeTld(const std::vector<Eigen::Vector2d>& points,
         const double cosine = denominator > 0.0 ? std::clamp(u.dot(v) / denominator, -1.0, 1.0) : 1.0;
         const double angle = std::acos(cosine);
         const double opposite = (kept[k] - kept[i]).norm();
-        const int a = Bin(angle, 0.0, kPi, options.angle_bins);
+        const int a = HistogramBin(angle, 0.0, kPi, options.angle_bins);
         const int r = std::min(static_cast<int>(opposite / options.norm_bin_m), options.norm_bins - 1);
         if (!options.spread) {
           add(a, r, 1.0);

@@ -16,18 +16,6 @@
 namespace semap {
 namespace {
 
-int Bin(double value, double low, double high, int bins) {
-  const int b = static_cast<int>(std::floor(bins * (value - low) / (high - low)));
-  return std::clamp(b, 0, bins - 1);
-}
-
-void Normalise(std::vector<float>& histogram) {
-  double sum = 0.0;
-  for (float v : histogram) sum += v;
-  if (sum <= 0.0) return;
-  for (float& v : histogram) v = static_cast<float>(v / sum);
-}
-
 // Normals estimated over the whole view, at `sample_points` of its points drawn at
 // random: a normal costs a neighbourhood search, and the pairs need no more points.
 pcl::PointCloud<pcl::PointNormal>::Ptr WithNormals(const ColouredCloud& view, const Eigen::Vector3f& viewpoint,
@@ -95,11 +83,13 @@ std::optional<Descriptor> Surflet(const ColouredCloud& view, const Eigen::Vector
   const int n = options.bins;
   Descriptor d{DescriptorType::kSurflet, std::vector<float>(static_cast<std::size_t>(n * n * n * n), 0.0f)};
   for (const PairFeatures& p : pairs) {
-    const int index = Bin(p.f[0], -std::numbers::pi, std::numbers::pi, n) +
-                      n * (Bin(p.f[1], -1.0, 1.0, n) + n * (Bin(p.f[2], -1.0, 1.0, n) + n * Bin(p.f[3], 0.0, longest, n)));
+    const int theta = HistogramBin(p.f[0], -std::numbers::pi, std::numbers::pi, n);
+    const int alpha = HistogramBin(p.f[1], -1.0, 1.0, n), phi = HistogramBin(p.f[2], -1.0, 1.0, n);
+    const int distance = HistogramBin(p.f[3], 0.0, longest, n);
+    const int index = theta + n * (alpha + n * (phi + n * distance));
     d.values[static_cast<std::size_t>(index)] += 1.0f;
   }
-  Normalise(d.values);
+  NormaliseToOne(d.values);
   return d;
 }
 
@@ -123,10 +113,10 @@ std::optional<Descriptor> Tbgr(const ColouredCloud& view, const TbgrOptions& opt
   for (const ColouredPoint& p : view) {
     for (int c = 0; c < 3; ++c) {
       const double z = (p.rgb[c] - mean[c]) / sigma[c];
-      d.values[static_cast<std::size_t>((2 - c) * n + Bin(z, -options.range, options.range, n))] += 1.0f;
+      d.values[static_cast<std::size_t>((2 - c) * n + HistogramBin(z, -options.range, options.range, n))] += 1.0f;
     }
   }
-  Normalise(d.values);
+  NormaliseToOne(d.values);
   return d;
 }
 
@@ -138,9 +128,9 @@ std::optional<Descriptor> ColourOpponent(const ColouredCloud& view, const Colour
   for (const ColouredPoint& p : view) {
     const double r = p.rgb[0] / 255.0, g = p.rgb[1] / 255.0, b = p.rgb[2] / 255.0;
     const double o1 = (r - g) / std::numbers::sqrt2, o2 = (r + g - 2.0 * b) / std::sqrt(6.0);
-    d.values[static_cast<std::size_t>(Bin(o1, -o1_extent, o1_extent, n) + n * Bin(o2, -o2_extent, o2_extent, n))] += 1.0f;
+    d.values[static_cast<std::size_t>(HistogramBin(o1, -o1_extent, o1_extent, n) + n * HistogramBin(o2, -o2_extent, o2_extent, n))] += 1.0f;
   }
-  Normalise(d.values);
+  NormaliseToOne(d.values);
   return d;
 }
 
