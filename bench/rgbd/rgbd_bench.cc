@@ -3,6 +3,7 @@
 // (issue 14): a 640 x 480 frame segmented and described in 33 ms on one core.
 
 #include <random>
+#include <utility>
 
 #include <benchmark/benchmark.h>
 
@@ -69,11 +70,14 @@ void BM_RgbdDescription(benchmark::State& state) {
   state.counters["views"] = static_cast<double>(r.views.size());
   state.counters["points"] = static_cast<double>(points);
 }
-BENCHMARK(BM_RgbdDescription)
-    ->ArgsProduct({{640}, {480}, {static_cast<int>(DescriptorType::kSurflet), static_cast<int>(DescriptorType::kTbgr),
-                                  static_cast<int>(DescriptorType::kColour)}})
-    ->Args({320, 240, static_cast<int>(DescriptorType::kSurflet)})
-    ->Unit(benchmark::kMillisecond);
+void DescriptorArgs(benchmark::internal::Benchmark* b) {
+  for (auto [width, height] : {std::pair{640, 480}, std::pair{320, 240}}) {
+    for (DescriptorType type : {DescriptorType::kSurflet, DescriptorType::kTbgr, DescriptorType::kColour}) {
+      b->Args({width, height, static_cast<int>(type)});
+    }
+  }
+}
+BENCHMARK(BM_RgbdDescription)->Apply(DescriptorArgs)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace semap
