@@ -174,8 +174,7 @@ class SitePipeline {
   std::vector<OnlineDictionary*> dictionaries();
   // Puts back a stored dictionary of any type (LaserVocabulary::Restore's errors).
   absl::Status RestoreDictionary(OnlineDictionary dictionary);
-  // Camera frames dropped because the RGB-D worker was still busy with earlier ones.
-  uint64_t rgbd_frames_dropped() const { return rgbd_worker_.dropped(); }
+
   // The object learner's memory: to persist and restore.
   const ClusterMemory& learner_memory() const { return learner_.memory(); }
   const GraphClusterer::Options& learner_options() const { return learner_.options(); }

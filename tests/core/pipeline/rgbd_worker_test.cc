@@ -1,0 +1,67 @@
+// The RGB-D worker: frames described off the caller's thread, in order; a full queue
+// drops frames rather than making the caller wait.
+
+#include "core/pipeline/rgbd_worker.h"
+
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "robot-agent/sim/sensors.h"
+#include "robot-agent/sim/world.h"
+
+namespace semap {
+namespace {
+
+RgbdImage LabFrame() {
+  absl::StatusOr<sim::World> lab = sim::LoadWorld("lab");
+  EXPECT_TRUE(lab.ok()) << lab.status();
+  lab->furniture.clear();
+  lab->AddObject(*sim::FindType("box_large"), {4.0, 4.0, 0.0});
+  const sim::Scene scene(*lab, 0.0);
+  std::mt19937_64 rng(1);
+  std::vector<int32_t> ids;
+  sim::CameraModel camera;
+  camera.width = 320;
+  camera.height = 240;
+  return sim::SimulateCamera(scene, Pose2{2.0, 4.0, 0.0}, camera, 1.0, rng, &ids);
+}
+
+RgbdWorker::Job JobOf(const RgbdImage& image, uint64_t sequence) {
+  return {"s", sequence, 0.1 * static_cast<double>(sequence), Pose2{}, image};
+}
+
+TEST(RgbdWorker, WithoutAThreadEachFrameIsDescribedAtOnce) {
+  RgbdWorker::Options options;
+  options.threaded = false;
+  RgbdWorker worker(options);
+  const RgbdImage image = LabFrame();
+  for (uint64_t s = 1; s <= 3; ++s) EXPECT_TRUE(worker.Submit(JobOf(image, s)));
+  const std::vector<RgbdWorker::Done> done = worker.TakeDone();
+  ASSERT_EQ(done.size(), 3u);
+  for (std::size_t i = 0; i < done.size(); ++i) {
+    EXPECT_EQ(done[i].sequence, i + 1);
+    ASSERT_EQ(done[i].views.size(), 1u);  // the box
+    EXPECT_EQ(done[i].views[0].descriptors.size(), 3u);  // surflet, TBGR, colour
+  }
+  EXPECT_TRUE(worker.TakeDone().empty());
+  EXPECT_EQ(worker.dropped(), 0u);
+}
+
+// Ten frames at once: the two the queue holds (and the one in hand) are described, in
+// order; the rest are dropped and counted. Submit never waits for a description.
+TEST(RgbdWorker, AFullQueueDropsFramesAndTheRestComeInOrder) {
+  RgbdWorker worker(RgbdWorker::Options{});
+  const RgbdImage image = LabFrame();
+  int accepted = 0;
+  for (uint64_t s = 1; s <= 10; ++s) accepted += worker.Submit(JobOf(image, s));
+  worker.WaitIdle();
+  const std::vector<RgbdWorker::Done> done = worker.TakeDone();
+  EXPECT_EQ(static_cast<int>(done.size()), accepted);
+  EXPECT_EQ(worker.dropped() + done.size(), 10u);
+  EXPECT_GE(worker.dropped(), 1u);  // a description takes milliseconds, ten submits microseconds
+  for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LT(done[i - 1].sequence, done[i].sequence);
+}
+
+}  // namespace
+}  // namespace semap
