@@ -7,11 +7,13 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <set>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "core/rgbd/coloured_cloud.h"
+#include "core/perception/tracker.h"
 #include "core/rgbd/pcd_file.h"
 #include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/world.h"
@@ -154,30 +156,38 @@ TEST(RgbdSegmenterOnRealClouds, TheFloorIsRemovedAndTheCartonAndBottlesAreSepara
   }
 }
 
-// Three frames a quarter of a second apart, the camera moving: each view has one in the
-// next frame within 5 cm, and no two views claim the same one. (The laptop and the box
-// beside it touch, and are one view.)
-TEST(RgbdSegmenterOnRealClouds, ViewsOfThreeConsecutiveFramesMatchOneToOne) {
-  std::vector<std::vector<Eigen::Vector3f>> frames;
+// Three frames a quarter of a second apart, the camera moving, through the service's
+// tracker (each view on the floor plane of the camera frame: x across, z ahead): every
+// view of the later frames joins a track the first frame started. (The laptop and the
+// box beside it touch, and are one view.) The tracker's gap is 10 cm here: its default
+// half metre, meant for a room's laser views, makes one track of things 20 cm apart on a
+// floor, and these views move 2.4 cm at most from frame to frame.
+TEST(RgbdSegmenterOnRealClouds, TheSameObjectsKeepTheirTracksAcrossThreeFrames) {
+  Tracker::Options gated;
+  gated.max_distance_m = 0.1;
+  Tracker tracker(gated);
+  std::set<uint64_t> first_tracks;
+  uint64_t sequence = 0;
   for (const char* name : {"frame_20121214T142255.814212.pcd", "frame_20121214T142256.068683.pcd",
                            "frame_20121214T142256.332395.pcd"}) {
-    std::vector<Eigen::Vector3f> centroids;
-    for (const ColouredCloud& v : SegmentReal(name).views) centroids.push_back(Centroid(v));
-    frames.push_back(centroids);
-  }
-  ASSERT_GE(frames[0].size(), 2u);
-  for (std::size_t f = 1; f < frames.size(); ++f) {
-    ASSERT_EQ(frames[f].size(), frames[0].size()) << "frame " << f + 1;
-    std::vector<bool> claimed(frames[f].size(), false);
-    for (const Eigen::Vector3f& c : frames[f - 1]) {
-      std::size_t nearest = 0;
-      for (std::size_t k = 1; k < frames[f].size(); ++k) {
-        if ((frames[f][k] - c).norm() < (frames[f][nearest] - c).norm()) nearest = k;
-      }
-      EXPECT_LT((frames[f][nearest] - c).norm(), 0.05f) << "frame " << f + 1;
-      EXPECT_FALSE(claimed[nearest]) << "frame " << f + 1;
-      claimed[nearest] = true;
+    std::vector<Detection> detections;
+    for (const ColouredCloud& v : SegmentReal(name).views) {
+      Detection d{DetectionSource::kRgbd, {}, Eigen::Vector2d::Zero()};
+      for (const ColouredPoint& p : v) d.points.emplace_back(p.position.x(), p.position.z());
+      for (const Eigen::Vector2d& p : d.points) d.centroid += p / static_cast<double>(d.points.size());
+      detections.push_back(std::move(d));
     }
+    ++sequence;
+    const Tracker::Update update = tracker.Process(detections, Pose2{}, 0.25 * static_cast<double>(sequence), sequence);
+    if (sequence == 1) {
+      ASSERT_GE(update.started.size(), 2u);
+      first_tracks.insert(update.started.begin(), update.started.end());
+      continue;
+    }
+    EXPECT_TRUE(update.started.empty()) << name;
+    EXPECT_TRUE(update.ended.empty()) << name;
+    const std::set<uint64_t> assigned(update.assigned.begin(), update.assigned.end());
+    EXPECT_EQ(assigned, first_tracks) << name;
   }
 }
 
