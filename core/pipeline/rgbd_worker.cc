@@ -18,7 +18,7 @@ RgbdWorker::~RgbdWorker() {
 }
 
 RgbdWorker::Done RgbdWorker::Describe(Job job) const {
-  return {std::move(job.session_id), job.sequence, job.time, job.map_from_robot, extractor_.Extract(job.image)};
+  return {std::move(job.stamp), extractor_.Extract(job.image)};
 }
 
 bool RgbdWorker::Submit(Job job) {

@@ -16,7 +16,7 @@
 namespace semap {
 
 // Segments and describes RGB-D frames off the laser's path. A 640 x 480 frame costs about
-// 35 ms (bench/rgbd), more than a 40 Hz laser leaves between scans, so with `threaded` a
+// 25 ms (bench/rgbd), as much as a 40 Hz laser leaves between scans, so with `threaded` a
 // thread of its own does it and the site's frames never wait for the camera; without,
 // Submit does the work at once (tests, and replays that want the same result each time).
 // A frame that finds `max_pending` frames queued is dropped: a camera too fast for the
@@ -29,19 +29,19 @@ class RgbdWorker {
     RgbdViewExtractor::Options extractor;
   };
 
-  // A camera frame and where its robot stood.
-  struct Job {
+  // Which camera frame, and where its robot stood.
+  struct Stamp {
     std::string session_id;
     uint64_t sequence = 0;
     double time = 0.0;
     Pose2 map_from_robot;
+  };
+  struct Job {
+    Stamp stamp;
     RgbdImage image;
   };
   struct Done {
-    std::string session_id;
-    uint64_t sequence = 0;
-    double time = 0.0;
-    Pose2 map_from_robot;
+    Stamp stamp;
     std::vector<DescribedRgbdView> views;
   };
 

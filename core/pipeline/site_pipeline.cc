@@ -195,6 +195,11 @@ bool SitePipeline::KnownFree(const Eigen::Vector2d& point) const {
   return grid.State(cell) == CellState::kFree && grid.ReturnShare(cell) < options_.structure_return_share;
 }
 
+bool SitePipeline::MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points) const {
+  const auto on_free = std::count_if(points.begin(), points.end(), [this](const Eigen::Vector2d& p) { return KnownFree(p); });
+  return static_cast<double>(on_free) >= options_.segment_min_free_share * static_cast<double>(points.size());
+}
+
 std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const FrameResult& result) {
   std::vector<Detection> detections;
   if (result.placement == Placement::kNotLocalised) return detections;
@@ -220,8 +225,7 @@ std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const Fram
   // map's own pillars and furniture for objects: a segment counts only where most of its
   // points stand on cells known free.
   for (ScanSegment& s : segmenter_.Segment(frame.scan, result.map_from_robot)) {
-    const auto on_free = std::count_if(s.points.begin(), s.points.end(), known_free);
-    if (static_cast<double>(on_free) < options_.segment_min_free_share * static_cast<double>(s.points.size())) continue;
+    if (!MostlyOnKnownFree(s.points)) continue;
     const Eigen::Vector2d mean = Centroid(s.points);
     detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});
   }

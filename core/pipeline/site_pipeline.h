@@ -234,6 +234,9 @@ class SitePipeline {
   // A map point on a cell the static map knows as free (and that did not return in the
   // defining scans): where something new can stand.
   bool KnownFree(const Eigen::Vector2d& point) const;
+  // Whether at least segment_min_free_share of the points are KnownFree: a laser segment
+  // or camera view standing mostly on the map's structure is the map's, not a new thing.
+  bool MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points) const;
   void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,
                         double now, FrameResult& result);
   void BookSession(const SessionPerception& perception, const SensorFrame& frame, const FrameResult& result,

@@ -22,12 +22,12 @@ void SitePipeline::SubmitRgbd(SessionPerception& perception, const SensorFrame& 
   if (!frame.rgbd || options_.rgbd_rate_hz <= 0.0 || result.placement == Placement::kNotLocalised) return;
   if (frame.timestamp - perception.last_rgbd_time < 1.0 / options_.rgbd_rate_hz) return;
   perception.last_rgbd_time = frame.timestamp;
-  rgbd_worker_.Submit({frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot, *frame.rgbd});
+  rgbd_worker_.Submit({{frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot}, *frame.rgbd});
 }
 
 void SitePipeline::AttachRgbdViews(FrameResult& result) {
   for (const RgbdWorker::Done& done : rgbd_worker_.TakeDone()) {
-    auto it = perception_.find(done.session_id);
+    auto it = perception_.find(done.stamp.session_id);
     if (it == perception_.end()) continue;  // the session was forgotten meanwhile
     for (const DescribedRgbdView& view : done.views) AttachRgbdView(it->second, done, view, result);
   }
@@ -35,17 +35,11 @@ void SitePipeline::AttachRgbdViews(FrameResult& result) {
 
 void SitePipeline::AttachRgbdView(SessionPerception& perception, const RgbdWorker::Done& done,
                                   const DescribedRgbdView& view, FrameResult& result) {
-  Detection detection{DetectionSource::kRgbd, {}, done.map_from_robot * view.centroid};
+  Detection detection{DetectionSource::kRgbd, {}, done.stamp.map_from_robot * view.centroid};
   detection.points.reserve(view.footprint.size());
-  for (const Eigen::Vector2d& p : view.footprint) detection.points.push_back(done.map_from_robot * p);
-  // As for laser segments: a view standing mostly on what the map holds as structure
-  // (furniture, a wall's foot) is the map's, not a thing that moved.
-  const auto on_free = std::count_if(detection.points.begin(), detection.points.end(),
-                                     [this](const Eigen::Vector2d& p) { return KnownFree(p); });
-  if (static_cast<double>(on_free) < options_.segment_min_free_share * static_cast<double>(detection.points.size())) {
-    return;
-  }
-  const uint64_t track = perception.tracker.Attach(detection, done.time);
+  for (const Eigen::Vector2d& p : view.footprint) detection.points.push_back(done.stamp.map_from_robot * p);
+  if (!MostlyOnKnownFree(detection.points)) return;  // furniture, a wall's foot: the map's
+  const uint64_t track = perception.tracker.Attach(detection, done.stamp.time);
   if (track == 0) return;
   perception.modeller.AddView(track, rgbd_vocabulary_.Learn(view.descriptors), view.centroid, TrackModeller::kRgbdSensor);
   result.detections.push_back({std::move(detection), track});

@@ -2,6 +2,7 @@
 #define SEMAP_CORE_RGBD_COLOURED_CLOUD_H_
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -31,6 +32,23 @@ struct CloudOptions {
 // The image's pixels with a depth in range, back-projected through its intrinsics and
 // moved into the robot frame by its camera pose (robot_from_camera).
 ColouredCloud CloudFromImage(const RgbdImage& image, const CloudOptions& options);
+
+// Two horizontal axes for a frame whose upward direction is `up`: points' places on the
+// floor.
+class FloorAxes {
+ public:
+  explicit FloorAxes(const Eigen::Vector3f& up) {
+    const Eigen::Vector3f any = std::abs(up.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
+    a_ = up.cross(any).normalized();
+    b_ = up.cross(a_);
+  }
+  Eigen::Vector2f On(const Eigen::Vector3f& p) const { return {a_.dot(p), b_.dot(p)}; }
+  // The 3D direction of a direction on the floor.
+  Eigen::Vector3f Direction(const Eigen::Vector2f& d) const { return d.x() * a_ + d.y() * b_; }
+
+ private:
+  Eigen::Vector3f a_, b_;
+};
 
 // The camera's position and rotation in the robot frame, as a rigid transform.
 Eigen::Matrix3f CameraRotation(const CameraPose& pose);

@@ -11,19 +11,17 @@ namespace {
 
 // The view's widest horizontal direction: the major axis of its points on the floor.
 Eigen::Vector3f WidestHorizontal(const ColouredCloud& view, const Eigen::Vector3f& up) {
-  const Eigen::Vector3f any = std::abs(up.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
-  const Eigen::Vector3f a = up.cross(any).normalized(), b = up.cross(a);
+  const FloorAxes axes(up);
   Eigen::Vector2f mean = Eigen::Vector2f::Zero();
-  for (const ColouredPoint& p : view) mean += Eigen::Vector2f(a.dot(p.position), b.dot(p.position));
+  for (const ColouredPoint& p : view) mean += axes.On(p.position);
   mean /= static_cast<float>(view.size());
   Eigen::Matrix2f covariance = Eigen::Matrix2f::Zero();
   for (const ColouredPoint& p : view) {
-    const Eigen::Vector2f q = Eigen::Vector2f(a.dot(p.position), b.dot(p.position)) - mean;
+    const Eigen::Vector2f q = axes.On(p.position) - mean;
     covariance += q * q.transpose();
   }
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2f> solver(covariance);
-  const Eigen::Vector2f major = solver.eigenvectors().col(1);  // eigenvalues ascend
-  return major.x() * a + major.y() * b;
+  return axes.Direction(solver.eigenvectors().col(1));  // eigenvalues ascend: the major axis
 }
 
 // The bins at which to cut a height profile: between two heads, the middle of the lowest

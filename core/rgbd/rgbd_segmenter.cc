@@ -125,26 +125,14 @@ struct Footprint {
   }
 };
 
-class FloorAxes {
- public:
-  explicit FloorAxes(const Eigen::Vector3f& up) {
-    const Eigen::Vector3f any = std::abs(up.x()) < 0.9f ? Eigen::Vector3f::UnitX() : Eigen::Vector3f::UnitY();
-    a_ = up.cross(any).normalized();
-    b_ = up.cross(a_);
+Footprint FootprintOf(const FloorAxes& axes, const ColouredCloud& view) {
+  Footprint f{axes.On(view[0].position), axes.On(view[0].position)};
+  for (const ColouredPoint& p : view) {
+    f.low = f.low.cwiseMin(axes.On(p.position));
+    f.high = f.high.cwiseMax(axes.On(p.position));
   }
-  Eigen::Vector2f On(const Eigen::Vector3f& p) const { return {a_.dot(p), b_.dot(p)}; }
-  Footprint Of(const ColouredCloud& view) const {
-    Footprint f{On(view[0].position), On(view[0].position)};
-    for (const ColouredPoint& p : view) {
-      f.low = f.low.cwiseMin(On(p.position));
-      f.high = f.high.cwiseMax(On(p.position));
-    }
-    return f;
-  }
-
- private:
-  Eigen::Vector3f a_, b_;
-};
+  return f;
+}
 
 std::vector<pcl::PointIndices> EuclideanClusters(const Cloud::Ptr& cloud, double tolerance, std::size_t min_points,
                                                  std::size_t max_points) {
@@ -171,9 +159,9 @@ std::vector<ColouredCloud> Views(const Cloud::Ptr& cloud, const Eigen::Vector3f&
   }
   const FloorAxes axes(up);
   std::vector<Footprint> footprints;
-  for (const ColouredCloud& v : views) footprints.push_back(axes.Of(v));
+  for (const ColouredCloud& v : views) footprints.push_back(FootprintOf(axes, v));
   for (const ColouredCloud& part : parts) {
-    const Footprint f = axes.Of(part);
+    const Footprint f = FootprintOf(axes, part);
     const Eigen::Vector2f centre = 0.5f * (f.low + f.high);
     for (std::size_t i = 0; i < views.size(); ++i) {
       if (!footprints[i].Holds(centre, static_cast<float>(options.cluster_tolerance_m))) continue;

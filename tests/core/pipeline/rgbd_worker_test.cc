@@ -28,7 +28,7 @@ RgbdImage LabFrame() {
 }
 
 RgbdWorker::Job JobOf(const RgbdImage& image, uint64_t sequence) {
-  return {"s", sequence, 0.1 * static_cast<double>(sequence), Pose2{}, image};
+  return {{"s", sequence, 0.1 * static_cast<double>(sequence), Pose2{}}, image};
 }
 
 TEST(RgbdWorker, WithoutAThreadEachFrameIsDescribedAtOnce) {
@@ -40,7 +40,7 @@ TEST(RgbdWorker, WithoutAThreadEachFrameIsDescribedAtOnce) {
   const std::vector<RgbdWorker::Done> done = worker.TakeDone();
   ASSERT_EQ(done.size(), 3u);
   for (std::size_t i = 0; i < done.size(); ++i) {
-    EXPECT_EQ(done[i].sequence, i + 1);
+    EXPECT_EQ(done[i].stamp.sequence, i + 1);
     ASSERT_EQ(done[i].views.size(), 1u);  // the box
     EXPECT_EQ(done[i].views[0].descriptors.size(), 3u);  // surflet, TBGR, colour
   }
@@ -60,7 +60,7 @@ TEST(RgbdWorker, AFullQueueDropsFramesAndTheRestComeInOrder) {
   EXPECT_EQ(static_cast<int>(done.size()), accepted);
   EXPECT_EQ(worker.dropped() + done.size(), 10u);
   EXPECT_GE(worker.dropped(), 1u);  // a description takes milliseconds, ten submits microseconds
-  for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LT(done[i - 1].sequence, done[i].sequence);
+  for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LT(done[i - 1].stamp.sequence, done[i].stamp.sequence);
 }
 
 }  // namespace
