@@ -66,7 +66,7 @@ void PrintPlaces(const google::protobuf::RepeatedPtrField<v1::Place>& places) {
   for (const v1::Place& p : places) {
     std::cout << "  " << (p.last_place() ? "last seen " : "usually   ") << At(p.position()) << ", "
               << Ago(p.last_seen()) << ", " << p.sightings() << " sighting(s), confidence " << std::fixed
-              << std::setprecision(2) << p.confidence() << "\n";
+              << std::setprecision(2) << p.confidence() << (p.seen_gone() ? ", seen gone since" : "") << "\n";
   }
 }
 

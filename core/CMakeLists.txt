@@ -32,6 +32,7 @@ add_library(semap_core STATIC
   learning/classifier.cc
   learning/sequential_clusterer.cc
   learning/graph_clusterer.cc
+  memory/absence.cc
   memory/label_check.cc
   memory/places.cc
   memory/object_index.cc

@@ -40,6 +40,7 @@ v1::Place ToProto(const RankedPlace& place, ObjectId object) {
   p.set_confidence(place.confidence);
   p.set_sightings(place.sightings);
   p.set_last_place(place.last_place);
+  p.set_seen_gone(place.seen_gone);
   return p;
 }
 
@@ -64,7 +65,8 @@ v1::ObjectDetail ToDetail(const LearnedObject& object, const ObjectMemory& objec
   for (const auto& [id, other] : objects.objects()) {
     if (other.merged_into == object.id) d.add_merged_from(id);
   }
-  for (const RankedPlace& p : RankPlaces(object, now, objects.options().places.max_places + 1, objects.options().places)) {
+  for (const RankedPlace& p : RankPlaces(object, now, objects.options().places.max_places + 1, objects.options().places,
+                                         objects.Missing(object.id))) {
     *d.add_places() = ToProto(p, object.id);
   }
   return d;

@@ -134,7 +134,8 @@ grpc::Status ObjectsService::WhereIs(grpc::ServerContext* context, const v1::Whe
       if (object == nullptr) return UnknownObject(request->site_id(), request->object_id());
     }
     *response->mutable_object() = ToSummary(*object);
-    for (const RankedPlace& p : RankPlaces(*object, UnixNow(), *limit, objects.options().places)) {
+    for (const RankedPlace& p :
+         RankPlaces(*object, UnixNow(), *limit, objects.options().places, objects.Missing(object->id))) {
       *response->add_places() = ToProto(p, object->id);
     }
     return absl::OkStatus();

@@ -17,6 +17,7 @@ const flags::FlagSet& ServerFlags();
 
 // Farther than this, "where an object was seen" would be most of a room.
 constexpr double kMaxNearDistanceM = 5.0;
+constexpr int kMaxGoneScans = 1000;
 // A map side beyond this would need a distance field of tens of gigabytes.
 constexpr double kMaxMapSideM = 2000.0;
 // Each stream holds a thread of the synchronous server.
@@ -100,6 +101,10 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetFraction(key, value, options.objects.join_likeness);
   } else if (key == "object-join-likeness-near") {
     return SetFraction(key, value, options.objects.join_likeness_near);
+  } else if (key == "object-gone-scans") {
+    return SetInt(key, value, 0, kMaxGoneScans, options.objects.absence.scans_to_miss);
+  } else if (key == "object-join-likeness-gone") {
+    return SetFraction(key, value, options.objects.join_likeness_missing);
   } else if (key == "match-map-session") {
     if (value != "on" && value != "off") {
       return absl::InvalidArgumentError(absl::StrCat("match-map-session is '", value, "'; it must be on or off"));
@@ -199,11 +204,16 @@ const flags::FlagSet& ServerFlags() {
                                              "needs to an object's observation to join it",
               number(d.objects.join_min_similarity)})
         .Add({"object-merge-similarity", "F", "the link that merges two objects", number(d.objects.merge_min_similarity)})
-        .Add({"object-join-likeness", "F", "how alike a new observation and an object must be for it\n"
-                                           "to join the object (shared words over the geometric mean\n"
-                                           "of their sizes)", number(d.objects.join_likeness)})
-        .Add({"object-join-likeness-near", "F", "...where the object was last or usually seen",
+        .Add({"object-join-likeness", "F", "how alike a new observation and an object seen elsewhere\n"
+                                           "must be for it to join the object (shared words over the\n"
+                                           "geometric mean of their sizes)", number(d.objects.join_likeness)})
+        .Add({"object-join-likeness-near", "F", "...an object last or usually seen where it was",
               number(d.objects.join_likeness_near)})
+        .Add({"object-join-likeness-gone", "F", "...for an object seen to be gone from its last place",
+              number(d.objects.join_likeness_missing)})
+        .Add({"object-gone-scans", "N", "scans that must see through an object's last place before\n"
+                                        "it counts as gone (0: never)",
+              number(d.objects.absence.scans_to_miss)})
         .Add({"object-near-distance", "M", "how near (metres) an object's last or usual place a new\n"
                                            "observation must be for the lower likeness",
               number(d.objects.near_distance_m)})

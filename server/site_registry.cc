@@ -201,6 +201,7 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
     events.insert(events.end(), learned.object.events.begin(), learned.object.events.end());
     if (const LearnedObject* o = objects.Find(learned.object.object)) ingested.labels[o->id] = o->label;
   }
+  events.insert(events.end(), frame.object_events.begin(), frame.object_events.end());
   for (const ProvisionalRecognition& p : frame.provisional) {
     if (const LearnedObject* o = objects.Find(p.object)) ingested.labels[o->id] = o->label;
   }

@@ -1,5 +1,6 @@
 // The object memory's queries at 10^4 objects and 10^6 sightings (WhereIs, ListObjects,
-// ObjectsNear), and one learning step with the object memory following it at 10^4 models.
+// ObjectsNear), what looking for objects gone from their places costs a scan, and one
+// learning step with the object memory following it at 10^4 models.
 
 #include <random>
 
@@ -77,6 +78,21 @@ void BM_ObjectsNear(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(ObjectsNear(memory, {50, 50}, 2.0, 100));
 }
 BENCHMARK(BM_ObjectsNear)->Unit(benchmark::kMicrosecond);
+
+// What each scan costs the object memory: looking at the last place of every object
+// within 4 m (about 50 of the 10^4 here). The walls 1 m away hide them all, so nothing
+// is counted gone and every scan does the same work.
+void BM_LookAround(benchmark::State& state) {
+  ObjectMemory memory = QueriedMemory();
+  LaserScan scan;
+  scan.angle_min = -3.14159f;
+  scan.angle_increment = 2 * 3.14159f / 720;
+  scan.range_max = 30.0f;
+  scan.ranges.assign(720, 1.0f);
+  for (auto _ : state) benchmark::DoNotOptimize(memory.LookAround(scan, Pose2{50, 50, 0}, 3000.0));
+  state.counters["objects"] = kObjects;
+}
+BENCHMARK(BM_LookAround)->Unit(benchmark::kMicrosecond);
 
 // A learner and object memory that have learned `models` simulated observations of
 // models/20 objects (the learner keeps fewer models: it discards and forgets); each

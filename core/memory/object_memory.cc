@@ -42,7 +42,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   if (learned.kept && !OwnerOf(holder)) {
     const std::optional<Eigen::Vector2d> seen_at =
         where.known ? std::optional<Eigen::Vector2d>(where.position) : std::nullopt;
-    if (const ObjectId target = Decide(before, seen_at)) Own(holder, target);
+    if (const ObjectId target = Decide(before, seen_at, where.moving)) Own(holder, target);
   }
   // Clusters settle in an object by their models; what is left is recognised below.
   std::vector<Orphan> orphans;
@@ -54,6 +54,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   const ModelId candidate = learned.kept ? learned.kept_as : 0;
   for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate, before, memory, where, result.events);
   result.object = OwnerOf(holder);
+  if (result.object != 0 && where.moving) mobile_.insert(result.object);
   if (result.object != 0 && where.known) {
     ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
                             where.robot_time, where.now, result.score, false};
@@ -144,7 +145,7 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
     for (ModelId m : orphan.models) Disown(m);
     matches = Recognise(memory.clusters().at(orphan.cluster).merged.ToGraph());
   }
-  ObjectId target = Decide(matches, seen_at);
+  ObjectId target = Decide(matches, seen_at, orphan.models.contains(candidate) && where.moving);
   if (target == 0) {
     target = NewObject(where.now, orphan.left);
     events.push_back({orphan.left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
@@ -153,7 +154,8 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
   for (ModelId m : orphan.models) Own(m, target);
 }
 
-ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const {
+ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
+                              bool moving) const {
   // Most things stay where they were: an object seen here before needs far less likeness
   // than one that would have to have moved here. But objects are moved into the places
   // of others: one clearly alike elsewhere beats one only a little alike here.
@@ -163,13 +165,88 @@ ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::opti
     if (match.likeness < options_.join_likeness_near) break;
     const LearnedObject* object = Find(match.object);
     if (!object) continue;
-    const bool here = seen_at && NearUsualPlace(*object, *seen_at);
+    const bool here = seen_at && !Missing(object->id) && NearUsualPlace(*object, *seen_at);
     if (here && match.likeness >= options_.join_likeness) return object->id;
     if (!clear && match.likeness >= options_.join_likeness) clear = object;
     if (!near && here) near = object;
   }
   if (clear) return clear->id;
-  return near ? near->id : 0;
+  if (near) return near->id;
+  if (moving) return 0;
+  for (const Match& match : matches) {
+    if (match.likeness < options_.join_likeness_missing) break;
+    if (const LearnedObject* object = Find(match.object); object && Missing(object->id)) return object->id;
+  }
+  return 0;
+}
+
+std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look, double now) {
+  std::vector<ObjectEvent> events;
+  const LearnedObject* object = Find(id);
+  if (options_.absence.scans_to_miss <= 0 || object == nullptr || !object->last || mobile_.contains(object->id) ||
+      look == PlaceLook::kNotSeen || Missing(object->id)) {
+    return events;
+  }
+  PlaceWatch& watch = watched_[object->id];
+  if (look == PlaceLook::kSomethingThere) {
+    watch = {0, now};
+    return events;
+  }
+  if (++watch.seen_through != options_.absence.scans_to_miss) return events;
+  // Just found gone: if it turned up elsewhere since it was last known to be here, that
+  // thing is this one.
+  const auto [appeared, likeness] = MostAlikeAppearedSince(*object, std::max(object->last->seen_at, watch.last_there));
+  if (appeared != 0 && likeness >= options_.join_likeness_missing) {
+    MergeObjects(object->id, appeared, now, events);
+  }
+  return events;
+}
+
+std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const Pose2& map_from_robot, double now) {
+  std::vector<ObjectEvent> events;
+  const AbsenceOptions& absence = options_.absence;
+  if (absence.scans_to_miss <= 0) return events;
+  std::vector<std::pair<ObjectId, PlaceLook>> looks;
+  for (const auto& [id, object] : objects_) {
+    if (!object.alive() || !object.last || Missing(id) || mobile_.contains(id)) continue;
+    if ((object.last->position - map_from_robot.translation()).norm() > absence.max_distance_m) continue;
+    const PlaceLook look = LookAtPlace(scan, map_from_robot, object.last->position, absence);
+    if (look != PlaceLook::kNotSeen) looks.emplace_back(id, look);
+  }
+  // Apart from the loop above: a merge changes the objects it walks.
+  for (const auto& [id, look] : looks) {
+    std::vector<ObjectEvent> merged = LookedAtPlace(id, look, now);
+    events.insert(events.end(), merged.begin(), merged.end());
+  }
+  return events;
+}
+
+bool ObjectMemory::Missing(ObjectId id) const {
+  if (options_.absence.scans_to_miss <= 0 || mobile_.contains(id)) return false;
+  auto it = watched_.find(id);
+  return it != watched_.end() && it->second.seen_through >= options_.absence.scans_to_miss;
+}
+
+std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedObject& gone, double since) const {
+  GraphOfViews whole;
+  for (ModelId m : gone.models) {
+    if (auto graph = graphs_.find(m); graph != graphs_.end()) whole = Union(whole, graph->second);
+  }
+  std::pair<ObjectId, double> best{0, 0.0};
+  if (whole.size() == 0) return best;
+  for (const auto& [other, shared] : index_.Shared(whole)) {
+    const LearnedObject* candidate = Find(other);
+    // One that existed while `gone` was still in its place is another thing.
+    if (candidate == nullptr || candidate->id == gone.id || candidate->created_at <= since ||
+        mobile_.contains(candidate->id)) {
+      continue;
+    }
+    if (!candidate->label.empty() && !gone.label.empty() && candidate->label != gone.label) continue;
+    const double likeness = static_cast<double>(shared) /
+                            std::sqrt(static_cast<double>(whole.size()) * static_cast<double>(index_.Size(other)));
+    if (likeness > best.second) best = {candidate->id, likeness};
+  }
+  return best;
 }
 
 bool ObjectMemory::NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const {
@@ -250,7 +327,12 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   if (gone.last && (!keeper.last || gone.last->seen_at > keeper.last->seen_at)) {
     keeper.last = gone.last;
     keeper.last->object = keeper.id;
+    // Where it was last seen is now the other's place, which no scan has looked through.
+    watched_.erase(keeper.id);
+    if (auto watch = watched_.find(gone.id); watch != watched_.end()) watched_[keeper.id] = watch->second;
   }
+  watched_.erase(gone.id);
+  if (mobile_.erase(gone.id) != 0) mobile_.insert(keeper.id);
   for (ObjectSighting s : gone.recent) {
     s.object = keeper.id;
     keeper.recent.push_back(s);
@@ -272,6 +354,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
 
 void ObjectMemory::AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events) {
   sighting.object = object.id;
+  watched_.erase(object.id);  // seen again: wherever it is now, it is there
   if (object.last && (object.last->position - sighting.position).norm() > options_.moved_distance_m) {
     sighting.moved = true;
     events.push_back({ObjectEvent::Kind::kMoved, object.id, {}, sighting.seen_at});
@@ -290,6 +373,8 @@ void ObjectMemory::ForgetEmpty(const std::set<ObjectId>& candidates, double now,
     auto it = objects_.find(id);
     if (it == objects_.end() || !it->second.alive() || !it->second.models.empty() || !it->second.label.empty()) continue;
     objects_.erase(it);
+    watched_.erase(id);
+    mobile_.erase(id);
     dirty_.objects.erase(id);
     dirty_.forgotten.insert(id);
     events.push_back({ObjectEvent::Kind::kForgotten, id, {}, now});

@@ -12,6 +12,7 @@
 #include "absl/status/statusor.h"
 #include "core/learning/classifier.h"
 #include "core/learning/cluster_memory.h"
+#include "core/memory/absence.h"
 #include "core/memory/object.h"
 #include "core/memory/object_index.h"
 #include "core/memory/places.h"
@@ -27,12 +28,17 @@ namespace semap {
 // both parts stay in the object.
 //
 // The rule every learning step is applied by (objects.proto documents it for clients):
-// - a new observation joins an object seen where it was (last or usually) if clearly
-//   alike; else the object it is most like anywhere if clearly alike (objects are moved
-//   into each other's places); else, of the objects seen where it was, the most alike if
-//   a little alike (most things stay where they were); failing that,
-//   the object of the model the learner linked it to most strongly (if the link is at
-//   least `join_min_similarity`); failing that, it becomes a new object (NEW);
+// - a new observation joins the object seen where it was (last or usually), and not seen
+//   gone from there since, that it is most like, if a little alike (most things stay
+//   where they were); one clearly alike elsewhere beats it (objects are moved into each
+//   other's places); failing that, of the objects seen gone from their places (absence.h),
+//   the most alike if clearly alike for one that is gone; failing that, the object of the
+//   model the learner linked it to most strongly (if the link is at least
+//   `join_min_similarity`); failing that, it becomes a new object (NEW);
+// - an object seen gone from its place merges with the object most like it among those
+//   that first appeared while it was no longer known to be there, if as alike as one that
+//   is gone must be: the robot saw it in its new place before it saw the old one empty
+//   (MERGED, the older id kept);
 // - a cluster whose models belong to one object stays in it: an object keeps its id where
 //   most of its models go, and a cut for size keeps both parts;
 // - a cluster holding models of several objects linked at least `merge_min_similarity`
@@ -49,34 +55,45 @@ class ObjectMemory {
     double moved_distance_m = 0.5;  // a sighting farther than this from the last one: moved
     PlaceOptions places;
     std::size_t recent_sightings = 50;  // kept per object for GetObject, newest first
-    // Recognition of a new observation against whole objects: the likeness (shared
-    // words and word pairs over the geometric mean of the observation's and the object's
-    // sizes, a cosine) needed to join an object anywhere, and the far lower likeness that
-    // suffices where the object was last seen or usually is (within near_distance_m).
-    // Inclusion alone (thesis 6.2) would favour the objects that hold the most words: a
-    // walking person's model holds some of everything. Chosen by measurement on the days
-    // scenario (docs/results.md): within 0.75 m of an object's place, a likeness of 0.05
-    // or more was the same object in 301 of 311 pairs; far away, laser views of
-    // different objects reach 0.1 to 0.2 about as often as those of the same one.
-    double join_likeness = 0.2;
+    // Recognition of a new observation against whole objects by likeness (shared words
+    // and word pairs over the geometric mean of the observation's and the object's sizes,
+    // a cosine). Inclusion alone (thesis 6.2) would favour the objects that hold the most
+    // words: a walking person's model holds some of everything. Chosen by measurement on
+    // the days scenario (docs/results.md, 5 seeds of 8 days): where an object was last or
+    // usually seen (within near_distance_m), a little likeness (0.05) is evidence; away
+    // from its places, laser views of one object and of another reached every likeness
+    // up to 0.35 about equally often (and none reached 0.4), so only a likeness no
+    // laser view of another thing reached joins an object elsewhere. Joining a wrong
+    // object cannot be undone; a duplicate can (name both alike and they merge).
+    double join_likeness = 0.5;
     double join_likeness_near = 0.05;
     double near_distance_m = 0.75;
     // Two objects whose models the learner put in one cluster merge when linked at
     // least this strongly; weaker links are often passing (a similarity edge needs only
     // 0.01), and a merge cannot be undone.
     double merge_min_similarity = 0.5;
+    // When an object counts as gone from its place, and the likeness a new thing needs
+    // to be taken for an object that is gone. Being one of the few objects that left
+    // their places narrows what a new thing can be, but on the days scenario the laser's
+    // likeness did not tell among them either: at 0.1, 31 of 73 such joins and 16 of 52
+    // such merges were right. So it is as high as join_likeness; a site whose views tell
+    // objects apart (the camera's colour) may lower it.
+    AbsenceOptions absence;
+    double join_likeness_missing = 0.5;
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
     // 0: it always does, and a third of the objects then held observations of several
-    // things (the learner links views that share a single word); with 0.1 about one in
-    // twenty observations is in another thing's object (docs/results.md).
-    double join_min_similarity = 0.1;
+    // things (the learner links views that share a single word); at 0.1, 8 of 38 of the
+    // joins this rule made on the days scenario were right. At 0.5 it joins only where
+    // the link would merge two objects.
+    double join_min_similarity = 0.5;
     std::size_t max_label_length = 128;
   };
 
   // Where and when an observation was made, for its sighting.
   struct Where {
     bool known = false;  // false: no position (nothing is booked as a sighting)
+    bool moving = false;  // the track moved on its own (a person): its place says little
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
     std::string session_id;
     uint64_t track_id = 0;
@@ -108,6 +125,17 @@ class ObjectMemory {
   // learned; `memory` the learner's memory after the step.
   StepResult Apply(const LearnResult& learned, const std::vector<Match>& before, const ClusterMemory& memory,
                    const Where& where);
+
+  // What a scan showed of the place where the object was last seen (LookAtPlace). After
+  // absence.scans_to_miss scans in a row saw through it, the object counts as gone, and is
+  // reunited with a thing that appeared since, if one is alike (MERGED events). A return
+  // from the place starts the count again; once gone, only a sighting brings it back.
+  std::vector<ObjectEvent> LookedAtPlace(ObjectId id, PlaceLook look, double now);
+  // LookAtPlace for every live object last seen within absence.max_distance_m of the
+  // robot, and LookedAtPlace with what the scan showed.
+  std::vector<ObjectEvent> LookAround(const LaserScan& scan, const Pose2& map_from_robot, double now);
+  // Whether the live object has been seen to be gone from its last place since.
+  bool Missing(ObjectId id) const;
 
   // Names an object, renames it, or removes its name (empty). A name another object
   // already has merges the two (MERGED): the user says they are one. INVALID_ARGUMENT
@@ -166,13 +194,18 @@ class ObjectMemory {
   // An orphan joins the object it is recognised as, else becomes one (NEW, or SPLIT).
   void ResolveOrphan(const Orphan& orphan, ModelId candidate, const std::vector<Match>& before,
                      const ClusterMemory& memory, const Where& where, std::vector<ObjectEvent>& events);
-  ObjectId Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at) const;
+  // `moving`: the observation is of a thing that moved while tracked, which no object
+  // gone from its place is (things that move themselves are never counted as gone).
+  ObjectId Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
+                  bool moving) const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
   // Merges two live objects by the rule (labelled, else older, is kept); returns the id
   // kept, or 0 when they have different names and so may not merge.
   ObjectId MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);
   void AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events);
   void ForgetEmpty(const std::set<ObjectId>& candidates, double now, std::vector<ObjectEvent>& events);
+  // The most alike (likeness) live object that first appeared after `since`.
+  std::pair<ObjectId, double> MostAlikeAppearedSince(const LearnedObject& gone, double since) const;
 
   Options options_;
   std::map<ObjectId, LearnedObject> objects_;  // live and merged-away (lineage)
@@ -181,6 +214,16 @@ class ObjectMemory {
   ObjectId next_id_ = 1;
   Dirty dirty_;
   std::set<ObjectId> shrunk_;  // objects that lost models in the current step
+  // What scans showed of each object's last place since it was seen there. Not stored:
+  // after a restart every object is taken to be where it was until seen otherwise.
+  struct PlaceWatch {
+    int seen_through = 0;     // scans in a row that saw through it
+    double last_there = 0.0;  // server clock of the last scan that returned from it
+  };
+  std::map<ObjectId, PlaceWatch> watched_;
+  // Objects seen moving on their own (people, robots): being away from where they were
+  // last seen is what they do, not evidence that someone moved them.
+  std::set<ObjectId> mobile_;
   ObjectIndex index_;
   std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
   const ClusterMemory* memory_ = nullptr;   // the learner's, during Apply

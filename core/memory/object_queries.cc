@@ -51,7 +51,7 @@ std::vector<const LearnedObject*> ObjectsNear(const ObjectMemory& memory, const 
 }
 
 std::vector<RankedPlace> RankPlaces(const LearnedObject& object, double now, std::size_t limit,
-                                    const PlaceOptions& options) {
+                                    const PlaceOptions& options, bool seen_gone) {
   std::vector<RankedPlace> ranked;
   if (!object.last || limit == 0) return ranked;
   const Eigen::Vector2d last = object.last->position;
@@ -61,8 +61,9 @@ std::vector<RankedPlace> RankPlaces(const LearnedObject& object, double now, std
     total += p.count;
     if ((p.position - last).norm() <= options.radius_m) at_last = std::max(at_last, p.count);
   }
-  ranked.push_back({last, object.last->seen_at, PlaceConfidence(1.0, object.last->seen_at, now, options),
-                    std::max<uint32_t>(at_last, 1), true});
+  ranked.push_back({last, object.last->seen_at,
+                    seen_gone ? 0.0 : PlaceConfidence(1.0, object.last->seen_at, now, options),
+                    std::max<uint32_t>(at_last, 1), true, seen_gone});
   std::vector<RankedPlace> usual;
   for (const UsualPlace& p : object.places) {
     if ((p.position - last).norm() <= options.radius_m) continue;  // that is the last place

@@ -39,12 +39,15 @@ struct RankedPlace {
   double confidence = 0.0;
   uint32_t sightings = 0;
   bool last_place = false;
+  bool seen_gone = false;  // the last place, since looked at and found empty
 };
 
 // Where an object is likely to be `now`: where it was last seen, then its other usual
-// places by confidence (PlaceConfidence), at most `limit` in all.
+// places by confidence (PlaceConfidence), at most `limit` in all. An object `seen_gone`
+// (ObjectMemory::Missing) is not at its last place: that place keeps its rank, as what
+// is known, with confidence 0.
 std::vector<RankedPlace> RankPlaces(const LearnedObject& object, double now, std::size_t limit,
-                                    const PlaceOptions& options);
+                                    const PlaceOptions& options, bool seen_gone = false);
 
 }  // namespace semap
 

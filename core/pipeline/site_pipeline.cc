@@ -104,6 +104,9 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   // saw is compared with the map as it stood before it.
   const bool confident =
       result.placement != Placement::kNotLocalised && result.confidence >= options_.localiser.localised_score;
+  if (perception.defines_map_frame || confident) {
+    result.object_events = objects_.LookAround(frame.scan, result.map_from_robot, now);
+  }
   if (perception.defines_map_frame) {
     static_map_.InsertScan(result.map_from_robot, frame.scan);
   } else if (confident) {
@@ -301,6 +304,7 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   ObjectMemory::Where where;
   where.known = !track.views.empty();
   where.position = Footprint(track, distance_field_, options_.footprint);
+  where.moving = TrackTravel(track) > options_.moving_track_travel_m;
   where.session_id = session_id;
   where.track_id = track.id;
   where.robot_time = track.last_time;

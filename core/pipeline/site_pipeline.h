@@ -77,6 +77,9 @@ struct FrameResult {
   // What learning made of each ended track's model.
   std::vector<LearnedTrack> learned;
   std::vector<ProvisionalRecognition> provisional;
+  // What the scan showed the object memory besides learning: objects gone from their
+  // places and reunited with where they turned up (MERGED).
+  std::vector<ObjectEvent> object_events;
 };
 
 // The per-site processing of frames, in arrival order: one instance per site, called by
@@ -126,6 +129,9 @@ class SitePipeline {
     ObjectMemory::Options objects;
     // A sighting's place: the footprint of the views since the thing last moved.
     FootprintOptions footprint;
+    // A track whose views wandered farther than this (TrackTravel) is of a thing that
+    // moves on its own: a sofa seen from its two ends wanders by a metre or so.
+    double moving_track_travel_m = 1.5;
     int provisional_every_views = 10;  // a live track is recognised this often
     // A session silent this long gives up its tracker, localiser and modeller (its tracks
     // were ended long before); if it comes back it starts from its last placement.

@@ -81,9 +81,11 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
   ASSERT_TRUE(defaults.ok());
   EXPECT_FALSE(defaults->match_defining_scans);
   EXPECT_DOUBLE_EQ(defaults->objects.near_distance_m, 0.75);
-  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness, 0.2);
+  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness, 0.5);
   EXPECT_DOUBLE_EQ(defaults->objects.join_likeness_near, 0.05);
-  EXPECT_DOUBLE_EQ(defaults->objects.join_min_similarity, 0.1);
+  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness_missing, 0.5);
+  EXPECT_DOUBLE_EQ(defaults->objects.join_min_similarity, 0.5);
+  EXPECT_EQ(defaults->objects.absence.scans_to_miss, 10);
   EXPECT_THAT(ServerUsage(), HasSubstr("[0.75]"));
   EXPECT_THAT(ServerUsage(), HasSubstr("[0.05]"));
   EXPECT_THAT(ServerUsage(), HasSubstr("[off]"));
@@ -95,6 +97,12 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
               HasSubstr("must be on or off"));
   EXPECT_THAT(std::string(ParseServerOptions({"--object-near-distance", "-1"}).status().message()),
               HasSubstr("a distance in metres from 0 to 5"));
+  absl::StatusOr<ServerOptions> gone =
+      ParseServerOptions({"--object-gone-scans", "0", "--object-join-likeness-gone", "0.1"});
+  ASSERT_TRUE(gone.ok()) << gone.status();
+  EXPECT_EQ(gone->objects.absence.scans_to_miss, 0);
+  EXPECT_DOUBLE_EQ(gone->objects.join_likeness_missing, 0.1);
+  EXPECT_FALSE(ParseServerOptions({"--object-gone-scans", "-3"}).ok());
 }
 
 TEST(ServerOptions, TheMapLimitsAreSetBoundedAndTheirDefaultsDocumented) {

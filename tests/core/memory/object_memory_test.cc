@@ -37,7 +37,8 @@ class Memory {
     learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
   }
 
-  ObjectMemory::StepResult Learn(const GraphOfViews& graph, Eigen::Vector2d at = {0, 0}, double now = 0) {
+  ObjectMemory::StepResult Learn(const GraphOfViews& graph, Eigen::Vector2d at = {0, 0}, double now = 0,
+                                 bool moving = false) {
     Observation o;
     o.graph = graph;
     o.length = static_cast<double>(graph.size());
@@ -47,6 +48,7 @@ class Memory {
     where.known = true;
     where.position = at;
     where.now = now;
+    where.moving = moving;
     where.session_id = "s";
     return objects_.Apply(last_, before, learner_.memory(), where);
   }
@@ -227,6 +229,114 @@ TEST(ObjectMemory, ASightingFarFromTheLastOneIsAMove) {
   EXPECT_THAT(Kinds(far.events), ElementsAre(ObjectEvent::Kind::kMoved));
   EXPECT_EQ(m.objects_.Find(o)->last->position, Eigen::Vector2d(4, 1));
   EXPECT_EQ(m.objects_.Find(o)->recent.front().seen_at, 30.0) << "newest first";
+}
+
+// Two views far apart that share 3 of their 20 words: a likeness of 0.15, below what an
+// object seen elsewhere needs (0.5), above what a gone object needs where the site's views
+// tell things apart well enough to lower it to 0.1.
+const GraphOfViews kSeenFirst = Words(0, 20);
+const GraphOfViews kSomewhatAlike = Words(17, 37);
+const Eigen::Vector2d kFirstPlace(1, 1), kElsewhere(6, 4);
+
+ObjectMemory::Options GoneObjectsJoinAt(double likeness) {
+  ObjectMemory::Options options;
+  options.join_likeness_missing = likeness;
+  return options;
+}
+
+void SeeThrough(Memory& m, ObjectId o, double now) {
+  for (int i = 0; i < ObjectMemory::Options{}.absence.scans_to_miss; ++i) {
+    m.objects_.LookedAtPlace(o, PlaceLook::kSeenThrough, now);
+  }
+}
+
+TEST(ObjectMemory, AThingThatAppearsElsewhereIsTakenForOneSeenGoneIfSomewhatAlike) {
+  Memory control;
+  const ObjectId there = control.Learn(kSeenFirst, kFirstPlace, 10).object;
+  EXPECT_NE(control.Learn(kSomewhatAlike, kElsewhere, 30).object, there) << "as alike, but not known to be gone";
+
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId o = m.Learn(kSeenFirst, kFirstPlace, 10).object;
+  const int enough = ObjectMemory::Options{}.absence.scans_to_miss;
+  for (int i = 1; i < enough; ++i) m.objects_.LookedAtPlace(o, PlaceLook::kSeenThrough, 20);
+  m.objects_.LookedAtPlace(o, PlaceLook::kSomethingThere, 20);
+  m.objects_.LookedAtPlace(o, PlaceLook::kSeenThrough, 20);
+  EXPECT_FALSE(m.objects_.Missing(o)) << "a return from the place starts the count again";
+  for (int i = 0; i < enough; ++i) m.objects_.LookedAtPlace(o, PlaceLook::kNotSeen, 20);
+  EXPECT_FALSE(m.objects_.Missing(o)) << "scans that did not see the place say nothing";
+  SeeThrough(m, o, 20);
+  EXPECT_TRUE(m.objects_.Missing(o));
+  const ObjectMemory::StepResult moved = m.Learn(kSomewhatAlike, kElsewhere, 30);
+  EXPECT_EQ(moved.object, o);
+  EXPECT_THAT(Kinds(moved.events), ElementsAre(ObjectEvent::Kind::kMoved));
+  EXPECT_FALSE(m.objects_.Missing(o)) << "found again";
+  EXPECT_EQ(m.LiveObjects(), 1u);
+
+  Memory by_default;  // where laser views alone tell little (docs/results.md)
+  const ObjectId chair = by_default.Learn(kSeenFirst, kFirstPlace, 10).object;
+  SeeThrough(by_default, chair, 20);
+  EXPECT_NE(by_default.Learn(kSomewhatAlike, kElsewhere, 30).object, chair);
+  EXPECT_EQ(by_default.Learn(kSeenFirst, kElsewhere, 40).object, chair) << "seen just as it was";
+}
+
+TEST(ObjectMemory, ANewThingUnlikeEveryObjectGoneIsNewStill) {
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId o = m.Learn(kSeenFirst, kFirstPlace, 10).object;
+  SeeThrough(m, o, 20);
+  const ObjectMemory::StepResult other = m.Learn(Words(100, 120), kElsewhere, 30);
+  EXPECT_NE(other.object, o);
+  EXPECT_THAT(Kinds(other.events), ElementsAre(ObjectEvent::Kind::kNew));
+  EXPECT_TRUE(m.objects_.Missing(o));
+}
+
+TEST(ObjectMemory, AnObjectFoundGoneAfterItWasSeenElsewhereIsReunitedWithWhatAppeared) {
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId o = m.Learn(kSeenFirst, kFirstPlace, 10).object;
+  const ObjectId appeared = m.Learn(kSomewhatAlike, kElsewhere, 30).object;
+  ASSERT_NE(appeared, o);
+  std::vector<ObjectEvent> events;
+  for (int i = 0; i < ObjectMemory::Options{}.absence.scans_to_miss; ++i) {
+    EXPECT_TRUE(events.empty()) << "found gone only at the last scan";
+    events = m.objects_.LookedAtPlace(o, PlaceLook::kSeenThrough, 40);
+  }
+  ASSERT_THAT(Kinds(events), ElementsAre(ObjectEvent::Kind::kMerged));
+  EXPECT_EQ(events.front().object, o) << "the older id is kept";
+  EXPECT_EQ(m.objects_.Find(appeared)->id, o);
+  EXPECT_EQ(m.objects_.Find(o)->last->position, kElsewhere) << "it is where it was seen last";
+  EXPECT_FALSE(m.objects_.Missing(o)) << "no scan has looked through its new place";
+}
+
+TEST(ObjectMemory, AThingSeenWhileTheGoneObjectWasStillThereIsAnotherThing) {
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId beside = m.Learn(kSomewhatAlike, kElsewhere, 10).object;
+  const ObjectId o = m.Learn(kSeenFirst, kFirstPlace, 20).object;
+  SeeThrough(m, o, 40);
+  EXPECT_TRUE(m.objects_.Missing(o));
+  EXPECT_NE(m.objects_.Find(beside)->id, o) << "both existed at once";
+  EXPECT_EQ(m.LiveObjects(), 2u);
+}
+
+TEST(ObjectMemory, AThingThatAppearedWhileTheGoneObjectsPlaceStillReturnedIsAnotherThing) {
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId o = m.Learn(kSeenFirst, kFirstPlace, 10).object;
+  const ObjectId appeared = m.Learn(kSomewhatAlike, kElsewhere, 30).object;
+  m.objects_.LookedAtPlace(o, PlaceLook::kSomethingThere, 35);  // o was still there
+  SeeThrough(m, o, 40);
+  EXPECT_TRUE(m.objects_.Missing(o));
+  EXPECT_NE(m.objects_.Find(appeared)->id, o);
+}
+
+TEST(ObjectMemory, AThingThatMovesOnItsOwnIsNeverCountedGone) {
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId person = m.Learn(kSeenFirst, kFirstPlace, 10, /*moving=*/true).object;
+  SeeThrough(m, person, 20);
+  EXPECT_FALSE(m.objects_.Missing(person)) << "walking away is what it does";
+  EXPECT_NE(m.Learn(kSomewhatAlike, kElsewhere, 30).object, person);
+  // Nor is a moving thing taken for a static object that is gone.
+  Memory n({}, GoneObjectsJoinAt(0.1));
+  const ObjectId chair = n.Learn(kSeenFirst, kFirstPlace, 10).object;
+  SeeThrough(n, chair, 20);
+  EXPECT_NE(n.Learn(kSomewhatAlike, kElsewhere, 30, /*moving=*/true).object, chair);
 }
 
 TEST(ObjectMemory, AnObjectWhoseObservationsAreAllForgottenGoesUnlessItHasAName) {

@@ -81,5 +81,17 @@ TEST(ObjectQueries, WhereIsGivesTheLastPlaceThenTheUsualOnesByConfidence) {
   EXPECT_EQ(RankPlaces(o, 1000, 1, options).size(), 1u);
 }
 
+TEST(ObjectQueries, AnObjectSeenGoneIsNotBelievedAtItsLastPlace) {
+  LearnedObject o = Seen(1, {3, 3}, 1000);
+  o.places = {{{0, 0}, 5, 900}, {{3, 3}, 1, 1000}};
+  const std::vector<RankedPlace> ranked = RankPlaces(o, 1000, 5, PlaceOptions{}, /*seen_gone=*/true);
+  ASSERT_EQ(ranked.size(), 2u);
+  EXPECT_TRUE(ranked[0].last_place) << "still the last place known";
+  EXPECT_TRUE(ranked[0].seen_gone);
+  EXPECT_DOUBLE_EQ(ranked[0].confidence, 0.0);
+  EXPECT_FALSE(ranked[1].seen_gone);
+  EXPECT_GT(ranked[1].confidence, 0.0) << "it may be back where it usually is";
+}
+
 }  // namespace
 }  // namespace semap

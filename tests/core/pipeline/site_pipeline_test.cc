@@ -381,6 +381,33 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
   EXPECT_GT(with_camera_words, 0.25 * long_models);
 }
 
+// Objects are moved between the days of the days scenario (thesis 3.5.2). An object the
+// pipeline counts as gone from its last place must really have left it: at that moment
+// no true object stands within 0.4 m of where it was last seen.
+TEST(SitePipeline, AnObjectCountedGoneHasLeftThePlaceWhereItWasLastSeen) {
+  auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(2, 3));
+  SitePipeline pipeline("sim", SitePipeline::Options{});
+  std::set<ObjectId> judged;
+  int gone = 0, still_there = 0, reunited = 0;
+  while (std::optional<sim::SimFrame> f = runner->Next()) {
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, f->frame.timestamp);
+    ASSERT_TRUE(result.ok()) << result.status();
+    reunited += static_cast<int>(result->object_events.size());
+    for (const auto& [id, object] : pipeline.objects().objects()) {
+      if (!object.alive() || !pipeline.objects().Missing(id) || !judged.insert(id).second) continue;
+      const bool there = std::any_of(f->truth.objects.begin(), f->truth.objects.end(), [&](const sim::ObjectTruth& o) {
+        return (Eigen::Vector2d(o.pose.x, o.pose.y) - object.last->position).norm() < 0.4;
+      });
+      (there ? still_there : gone) += 1;
+    }
+  }
+  std::cout << gone << " objects counted gone had left, " << still_there << " were still there; " << reunited
+            << " reunited with where they turned up\n";
+  // Seeds 1 to 5: 5 to 8 counted gone, none still there.
+  EXPECT_GE(gone, 3);
+  EXPECT_LE(still_there, gone / 4);
+}
+
 TEST(SitePipeline, ASessionSilentForLongerThanTheTrackTimeoutHasItsTracksEndedAndLearned) {
   sim::ScenarioOptions options = sim::HouseDays(3, 1);
   options.site_id = "lab";
