@@ -206,11 +206,20 @@ std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const P
   std::vector<ObjectEvent> events;
   const AbsenceOptions& absence = options_.absence;
   if (absence.scans_to_miss <= 0) return events;
+  if (last_places_stale_) {
+    last_places_.clear();
+    for (const auto& [id, object] : objects_) {
+      if (object.alive() && object.last) last_places_.emplace_back(id, object.last->position);
+    }
+    last_places_stale_ = false;
+  }
   std::vector<std::pair<ObjectId, PlaceLook>> looks;
-  for (const auto& [id, object] : objects_) {
-    if (!object.alive() || !object.last || Missing(id) || mobile_.contains(id)) continue;
-    if ((object.last->position - map_from_robot.translation()).norm() > absence.max_distance_m) continue;
-    const PlaceLook look = LookAtPlace(scan, map_from_robot, object.last->position, absence);
+  for (const auto& [id, place] : last_places_) {
+    if ((place - map_from_robot.translation()).squaredNorm() > absence.max_distance_m * absence.max_distance_m) {
+      continue;
+    }
+    if (Missing(id) || mobile_.contains(id)) continue;
+    const PlaceLook look = LookAtPlace(scan, map_from_robot, place, absence);
     if (look != PlaceLook::kNotSeen) looks.emplace_back(id, look);
   }
   // Apart from the loop above: a merge changes the objects it walks.
@@ -266,6 +275,7 @@ ObjectId ObjectMemory::NewObject(double now, ObjectId split_from) {
     // The part was seen where its object was: it starts from that place, with no
     // sightings of its own.
     object.last = from->last;
+    last_places_stale_ = true;
     if (object.last) object.last->object = id;
   }
   dirty_.objects.insert(id);
@@ -326,6 +336,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   keeper.sighting_count += gone.sighting_count;
   if (gone.last && (!keeper.last || gone.last->seen_at > keeper.last->seen_at)) {
     keeper.last = gone.last;
+    last_places_stale_ = true;
     keeper.last->object = keeper.id;
     // Where it was last seen is now the other's place, which no scan has looked through.
     watched_.erase(keeper.id);
@@ -345,6 +356,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   gone.recent.clear();
   gone.places.clear();
   gone.merged_into = keeper.id;
+  last_places_stale_ = true;
   dirty_.objects.insert(keeper.id);
   dirty_.objects.insert(gone.id);
   dirty_.moved_history.emplace_back(gone.id, keeper.id);
@@ -360,6 +372,7 @@ void ObjectMemory::AddSighting(LearnedObject& object, ObjectSighting sighting, s
     events.push_back({ObjectEvent::Kind::kMoved, object.id, {}, sighting.seen_at});
   }
   object.last = sighting;
+  last_places_stale_ = true;
   object.recent.push_front(sighting);
   if (object.recent.size() > options_.recent_sightings) object.recent.pop_back();
   AddToPlaces(object.places, sighting.position, sighting.seen_at, options_.places);
@@ -373,6 +386,7 @@ void ObjectMemory::ForgetEmpty(const std::set<ObjectId>& candidates, double now,
     auto it = objects_.find(id);
     if (it == objects_.end() || !it->second.alive() || !it->second.models.empty() || !it->second.label.empty()) continue;
     objects_.erase(it);
+    last_places_stale_ = true;
     watched_.erase(id);
     mobile_.erase(id);
     dirty_.objects.erase(id);
@@ -460,6 +474,7 @@ absl::Status ObjectMemory::Restore(LearnedObject object) {
   next_id_ = std::max(next_id_, object.id + 1);
   const ObjectId id = object.id;
   objects_.emplace(id, std::move(object));
+  last_places_stale_ = true;
   return absl::OkStatus();
 }
 

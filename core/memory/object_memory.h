@@ -224,6 +224,10 @@ class ObjectMemory {
   // Objects seen moving on their own (people, robots): being away from where they were
   // last seen is what they do, not evidence that someone moved them.
   std::set<ObjectId> mobile_;
+  // The live objects' last places, flat, for LookAround to walk every scan (the objects'
+  // map is too slow to walk at 10^4); rebuilt after anything changed a last place.
+  std::vector<std::pair<ObjectId, Eigen::Vector2d>> last_places_;
+  bool last_places_stale_ = true;
   ObjectIndex index_;
   std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
   const ClusterMemory* memory_ = nullptr;   // the learner's, during Apply

@@ -403,7 +403,7 @@ TEST(SitePipeline, AnObjectCountedGoneHasLeftThePlaceWhereItWasLastSeen) {
   }
   std::cout << gone << " objects counted gone had left, " << still_there << " were still there; " << reunited
             << " reunited with where they turned up\n";
-  // Seeds 1 to 5: 5 to 8 counted gone, none still there.
+  // Seeds 1 to 5: 6 to 13 counted gone, none still there.
   EXPECT_GE(gone, 3);
   EXPECT_LE(still_there, gone / 4);
 }
