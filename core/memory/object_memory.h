@@ -75,7 +75,7 @@ class ObjectMemory {
     // When an object counts as gone from its place, and the likeness a new thing needs
     // to be taken for an object that is gone. Being one of the few objects that left
     // their places narrows what a new thing can be, but on the days scenario the laser's
-    // likeness did not tell among them either: at 0.1, 31 of 73 such joins and 16 of 52
+    // likeness did not tell among them either: at 0.1, 31 of 71 such joins and 16 of 52
     // such merges were right. So it is as high as join_likeness; a site whose views tell
     // objects apart (the camera's colour) may lower it.
     AbsenceOptions absence;
@@ -83,7 +83,7 @@ class ObjectMemory {
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
     // 0: it always does, and a third of the objects then held observations of several
-    // things (the learner links views that share a single word); at 0.1, 8 of 38 of the
+    // things (the learner links views that share a single word); at 0.1, 8 of 36 of the
     // joins this rule made on the days scenario were right. At 0.5 it joins only where
     // the link would merge two objects.
     double join_min_similarity = 0.5;
