@@ -206,15 +206,8 @@ std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const P
   std::vector<ObjectEvent> events;
   const AbsenceOptions& absence = options_.absence;
   if (absence.scans_to_miss <= 0) return events;
-  if (last_places_stale_) {
-    last_places_.clear();
-    for (const auto& [id, object] : objects_) {
-      if (object.alive() && object.last) last_places_.emplace_back(id, object.last->position);
-    }
-    last_places_stale_ = false;
-  }
   std::vector<std::pair<ObjectId, PlaceLook>> looks;
-  for (const auto& [id, place] : last_places_) {
+  for (const auto& [id, place] : LastPlaces()) {
     if ((place - map_from_robot.translation()).squaredNorm() > absence.max_distance_m * absence.max_distance_m) {
       continue;
     }
@@ -228,6 +221,17 @@ std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const P
     events.insert(events.end(), merged.begin(), merged.end());
   }
   return events;
+}
+
+const std::vector<std::pair<ObjectId, Eigen::Vector2d>>& ObjectMemory::LastPlaces() const {
+  if (last_places_stale_) {
+    last_places_.clear();
+    for (const auto& [id, object] : objects_) {
+      if (object.alive() && object.last) last_places_.emplace_back(id, object.last->position);
+    }
+    last_places_stale_ = false;
+  }
+  return last_places_;
 }
 
 bool ObjectMemory::Missing(ObjectId id) const {

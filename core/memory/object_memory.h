@@ -136,6 +136,9 @@ class ObjectMemory {
   std::vector<ObjectEvent> LookAround(const LaserScan& scan, const Pose2& map_from_robot, double now);
   // Whether the live object has been seen to be gone from its last place since.
   bool Missing(ObjectId id) const;
+  // Every live object's last place, flat: what ObjectsNear and LookAround (every scan)
+  // walk, for walking the objects' map costs 25 times as much at 10^4 objects.
+  const std::vector<std::pair<ObjectId, Eigen::Vector2d>>& LastPlaces() const;
 
   // Names an object, renames it, or removes its name (empty). A name another object
   // already has merges the two (MERGED): the user says they are one. INVALID_ARGUMENT
@@ -224,10 +227,10 @@ class ObjectMemory {
   // Objects seen moving on their own (people, robots): being away from where they were
   // last seen is what they do, not evidence that someone moved them.
   std::set<ObjectId> mobile_;
-  // The live objects' last places, flat, for LookAround to walk every scan (the objects'
-  // map is too slow to walk at 10^4); rebuilt after anything changed a last place.
-  std::vector<std::pair<ObjectId, Eigen::Vector2d>> last_places_;
-  bool last_places_stale_ = true;
+  // LastPlaces, rebuilt on the next call after anything changed a last place or which
+  // objects are live.
+  mutable std::vector<std::pair<ObjectId, Eigen::Vector2d>> last_places_;
+  mutable bool last_places_stale_ = true;
   ObjectIndex index_;
   std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
   const ClusterMemory* memory_ = nullptr;   // the learner's, during Apply

@@ -37,10 +37,9 @@ ObjectPage ListObjects(const ObjectMemory& memory, const ObjectFilter& filter, O
 std::vector<const LearnedObject*> ObjectsNear(const ObjectMemory& memory, const Eigen::Vector2d& point,
                                               double radius, std::size_t limit) {
   std::vector<std::pair<double, const LearnedObject*>> near;
-  for (const auto& [id, object] : memory.objects()) {
-    if (!object.alive() || !object.last) continue;
-    const double d = (object.last->position - point).norm();
-    if (d <= radius) near.emplace_back(d, &object);
+  for (const auto& [id, place] : memory.LastPlaces()) {
+    const double d = (place - point).norm();
+    if (d <= radius) near.emplace_back(d, &memory.objects().at(id));
   }
   std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first < b.first : a.second->id < b.second->id;
