@@ -27,9 +27,9 @@ target_link_libraries(semap_sim PUBLIC semap_core absl::strings PRIVATE semap_si
 target_compile_definitions(semap_sim PRIVATE SEMAP_WORLD_DIR="${CMAKE_CURRENT_SOURCE_DIR}/sim/worlds")
 semap_warnings(semap_sim)
 
-add_library(semap_replay STATIC replay/carmen_log.cc)
+add_library(semap_replay STATIC replay/carmen_log.cc replay/pcd_frames.cc)
 target_include_directories(semap_replay PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(semap_replay PUBLIC semap_core absl::strings PRIVATE ZLIB::ZLIB)
+target_link_libraries(semap_replay PUBLIC semap_core absl::strings absl::time PRIVATE semap_rgbd ZLIB::ZLIB)
 semap_warnings(semap_replay)
 
 add_library(semap_agent_lib STATIC frame_to_proto.cc resuming_streamer.cc)

@@ -17,6 +17,7 @@
 #include "client/semap_client.h"
 #include "robot-agent/frame_to_proto.h"
 #include "robot-agent/replay/carmen_log.h"
+#include "robot-agent/replay/pcd_frames.h"
 #include "robot-agent/resuming_streamer.h"
 #include "robot-agent/sim/render.h"
 #include "robot-agent/sim/room_scenario.h"
@@ -34,11 +35,14 @@ const semap::flags::FlagSet& AgentFlags() {
         "  replay FILE\n"
         "           a real CARMEN log (FLASER, ROBOTLASER1, RAWLASER1, ODOM; plain or .gz),\n"
         "           with the poses the file carries\n"
-        "  room     a robot looping in an empty rectangular room (the smallest known map)\n");
+        "  room     a robot looping in an empty rectangular room (the smallest known map)\n"
+        "  pcd DIR  a directory of organised PCD frames (a Kinect's, PCL's recorders), sent in\n"
+        "           name order as RGB-D frames from a robot standing still, each with a laser\n"
+        "           scan made from its points 0.05 to 1 m above the floor\n");
     f->Section("common options")
         .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
                                      "a token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""})
-        .Add({"site", "ID", "the site to feed, created if missing", "sim: sim, replay: log, room: room"})
+        .Add({"site", "ID", "the site to feed, created if missing", "sim: sim, replay: log, pcd: pcd, room: room"})
         .Add({"rate", "realtime|max|HZ", "send at the recording's pace, as fast as the server takes\n"
                                          "frames, or at HZ frames per second", "realtime"})
         .Add({"frames", "N", "stop after N frames in all (0 = everything; room: its frame count)", "0"})
@@ -64,11 +68,17 @@ const semap::flags::FlagSet& AgentFlags() {
         .Add({"no-drift", "", "exact odometry (the same as --odometry exact)", ""})
         .Add({"render", "FILE.png", "draw the world, objects, trajectories and one scan", ""})
         .Add({"render-only", "", "draw and exit without streaming", ""})
-        .Section("replay and room options")
-        .Add({"session", "ID", "the session id", "replay: the file's name; room: room-<seed>"})
+        .Section("replay, pcd and room options")
+        .Add({"session", "ID", "the session id", "replay: the file's name; pcd: the directory's; room: room-<seed>"})
         .Add({"every", "N", "replay: send every N-th scan", "1"})
         .Add({"width", "M", "room: its width in metres", "6"})
-        .Add({"height", "M", "room: its depth in metres", "4"});
+        .Add({"height", "M", "room: its depth in metres", "4"})
+        .Section("pcd options")
+        .Add({"camera-height", "M", "the camera's height above the floor (with --camera-tilt)",
+              "found from the floor in the first frame"})
+        .Add({"camera-tilt", "DEG", "how far the camera looks down from level", "as --camera-height"})
+        .Add({"interval", "S", "seconds between frames whose names hold no time (PCL's\n"
+                               "frame_YYYYMMDDTHHMMSS.ffffff.pcd do)", "0.5"});
     return f;
   }();
   return *kFlags;
@@ -341,6 +351,17 @@ int RunSim(const Args& args, Common common) {
   return Stream(common, std::move(sessions), runner->total_frames());
 }
 
+// --session, else the file's or directory's name, with what a session id may not hold
+// made '_'.
+std::string SessionId(const Args& args, std::string path) {
+  while (path.size() > 1 && path.back() == '/') path.pop_back();
+  std::string session = args.Get("session", path.substr(path.find_last_of('/') + 1));
+  for (char& c : session) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
+  }
+  return session;
+}
+
 int RunReplay(const Args& args, Common common) {
   if (args.positional.size() != 2) return Usage("replay needs exactly one FILE");
   const std::string path = args.positional[1];
@@ -353,11 +374,7 @@ int RunReplay(const Args& args, Common common) {
     std::cerr << "semap-agent: " << log.status().message() << "\n";
     return 2;
   }
-  const std::string base = path.substr(path.find_last_of('/') + 1);
-  std::string session = args.Get("session", base);
-  for (char& c : session) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '-' && c != '_' && c != '.') c = '_';
-  }
+  const std::string session = SessionId(args, path);
   if (common.site.empty()) common.site = "log";
   std::cerr << "semap-agent: " << path << ": " << log->scans.size() << " scans (" << log->flaser << " FLASER, "
             << log->robotlaser << " ROBOTLASER1, " << log->rawlaser << " RAWLASER1), " << log->odom << " ODOM\n";
@@ -385,6 +402,64 @@ int RunReplay(const Args& args, Common common) {
                        },
                        scans->size() / step};
   return Stream(common, {source}, scans->size() / step);
+}
+
+// --camera-height and --camera-tilt, both or neither (the mounting found from the floor).
+absl::StatusOr<std::optional<semap::CameraPose>> CameraMount(const Args& args) {
+  const bool height = args.values.contains("camera-height"), tilt = args.values.contains("camera-tilt");
+  if (!height && !tilt) return std::nullopt;
+  double h = 0, t = 0;
+  if (!height || !tilt) return absl::InvalidArgumentError("give --camera-height and --camera-tilt together");
+  if (!ParseNumber(args.values.at("camera-height"), 0.05, 5, h)) {
+    return absl::InvalidArgumentError("--camera-height must be 0.05 to 5 metres");
+  }
+  if (!ParseNumber(args.values.at("camera-tilt"), -30, 89, t)) {
+    return absl::InvalidArgumentError("--camera-tilt must be -30 to 89 degrees");
+  }
+  return semap::replay::MountAt(h, t);
+}
+
+int RunPcd(const Args& args, Common common) {
+  if (args.positional.size() != 2) return Usage("pcd needs exactly one DIR");
+  const std::string directory = args.positional[1];
+  semap::replay::PcdReplayOptions options;
+  absl::StatusOr<std::optional<semap::CameraPose>> mount = CameraMount(args);
+  if (!mount.ok()) return Usage(std::string(mount.status().message()));
+  options.mount = *mount;
+  if (args.values.contains("interval") && !ParseNumber(args.values.at("interval"), 0.001, 3600, options.frame_interval_s)) {
+    return Usage("--interval must be 0.001 to 3600 seconds");
+  }
+  absl::StatusOr<std::vector<std::string>> files = semap::replay::ListPcdFrames(directory, options);
+  if (!files.ok()) {
+    std::cerr << "semap-agent: " << files.status().message() << "\n";
+    return 2;
+  }
+  if (common.site.empty()) common.site = "pcd";
+  std::cerr << "semap-agent: " << directory << ": " << files->size() << " PCD frames\n";
+  auto reader = std::make_shared<semap::replay::PcdFrameReader>(std::move(*files), options);
+  auto failure = std::make_shared<absl::Status>();
+  SessionSource source{SessionId(args, directory),
+                       [reader, failure]() -> std::optional<semap::SensorFrame> {
+                         std::optional<absl::StatusOr<semap::SensorFrame>> next = reader->Next();
+                         if (!next) return std::nullopt;
+                         if (!next->ok()) {
+                           *failure = next->status();
+                           return std::nullopt;
+                         }
+                         return std::move(**next);
+                       },
+                       reader->size()};
+  const int streamed = Stream(common, {source}, reader->size());
+  if (!failure->ok()) {
+    std::cerr << "semap-agent: stopped at a frame it cannot send: " << failure->message() << "\n";
+    return 1;
+  }
+  if (reader->mount() && !options.mount) {
+    const semap::CameraPose& m = *reader->mount();
+    std::cerr << "semap-agent: from the floor it saw, the camera stood " << m.z << " m high, looking "
+              << semap::replay::TiltDegrees(m) << " degrees down\n";
+  }
+  return streamed;
 }
 
 int RunRoom(const Args& args, Common common) {
@@ -425,7 +500,7 @@ int main(int argc, char** argv) {
     std::cout << AgentFlags().Help();
     return 0;
   }
-  if (args.positional.empty()) return Usage("no source given (sim, replay FILE or room)");
+  if (args.positional.empty()) return Usage("no source given (sim, replay FILE, pcd DIR or room)");
   Common common;
   common.server = args.Get("server", "");
   common.site = args.Get("site", "");
@@ -441,6 +516,7 @@ int main(int argc, char** argv) {
   const std::string& source = args.positional[0];
   if (source == "sim" && args.positional.size() == 1) return RunSim(args, common);
   if (source == "replay") return RunReplay(args, common);
+  if (source == "pcd") return RunPcd(args, common);
   if (source == "room" && args.positional.size() == 1) return RunRoom(args, common);
   return Usage("unknown source or extra arguments: " + source);
 }

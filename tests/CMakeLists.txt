@@ -54,8 +54,9 @@ semap_test(server_test
 
 semap_test(robot_agent_test
   SOURCES robot-agent/sim/sensors_test.cc robot-agent/sim/scenario_test.cc
-          robot-agent/replay/carmen_log_test.cc robot-agent/real/stationary_people_test.cc
-  LIBS semap_sim semap_replay semap_agent_lib)
+          robot-agent/replay/carmen_log_test.cc robot-agent/replay/pcd_frames_test.cc
+          robot-agent/real/stationary_people_test.cc
+  LIBS semap_sim semap_replay semap_agent_lib semap_rgbd)
 
 semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc

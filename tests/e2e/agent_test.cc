@@ -4,6 +4,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <filesystem>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -56,6 +57,39 @@ TEST(Agent, ReplaysARealLog) {
   absl::StatusOr<v1::MapInfo> info = client.GetMap("intel");
   ASSERT_TRUE(info.ok()) << info.status();
   EXPECT_NEAR(info->width() * info->resolution(), 40, 15);
+}
+
+// PCL's three grabber frames, a quarter second apart: every one accepted, the camera's
+// mounting found from the floor, and the map made of what the made-up laser saw.
+TEST(Agent, ReplaysADirectoryOfRealPcdFrames) {
+  TempDir dir;
+  const std::string frames = dir.File("grabber");
+  std::filesystem::create_directory(frames);
+  for (const char* name : {"frame_20121214T142255.814212.pcd", "frame_20121214T142256.068683.pcd",
+                           "frame_20121214T142256.332395.pcd"}) {
+    std::filesystem::create_symlink(std::string(SEMAP_DATA_DIR) + "/" + name, frames + "/" + name);
+  }
+  auto server = ServerProcess::Start(dir.File("semap.db"));
+  ASSERT_TRUE(server.ok()) << server.status();
+  auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"pcd", frames, "--rate", "max", "--server", (*server)->address()});
+  EXPECT_EQ(code, 0) << output;
+  EXPECT_THAT(output, HasSubstr("3 frames sent, 3 accepted, 0 rejected"));
+  EXPECT_THAT(output, HasSubstr("from the floor it saw, the camera stood 0."));  // under a metre up
+  client::SemapClient client((*server)->address());
+  EXPECT_EQ(Accepted(client, "pcd"), 3u);
+  absl::StatusOr<v1::MapInfo> info = client.GetMap("pcd");
+  ASSERT_TRUE(info.ok()) << info.status();
+  EXPECT_GT(info->known_cells(), 50u);
+  ASSERT_EQ(info->sessions_size(), 1);
+  EXPECT_EQ(info->sessions(0).session_id(), "grabber");
+
+  auto [missing, missing_output] = RunProgram(SEMAP_AGENT_BINARY, {"pcd", dir.File("nothing-here"), "--server",
+                                                                    (*server)->address()});
+  EXPECT_EQ(missing, 2);
+  EXPECT_THAT(missing_output, HasSubstr("nothing-here: no such directory"));
+  auto [half, half_output] = RunProgram(SEMAP_AGENT_BINARY, {"pcd", frames, "--camera-height", "0.7"});
+  EXPECT_EQ(half, 2);
+  EXPECT_THAT(half_output, HasSubstr("give --camera-height and --camera-tilt together"));
 }
 
 TEST(Agent, ResumesAfterTheServerCrashesAndComesBack) {

@@ -2,6 +2,8 @@
 
 #include "core/rgbd/pcd_file.h"
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iterator>
 
@@ -16,6 +18,26 @@ TEST(PcdFile, ReadsAnOrganisedKinectCloudLeavingOutPointsWithoutDepth) {
   absl::StatusOr<ColouredCloud> cloud = LoadPcd(std::string(SEMAP_DATA_DIR) + "/milk_cartoon_all_small_clorox.pcd");
   ASSERT_TRUE(cloud.ok()) << cloud.status();
   EXPECT_EQ(cloud->size(), 241407u);  // SOURCES.md: 307200 pixels, 241407 with finite xyz
+}
+
+TEST(PcdFile, KeepsAnOrganisedCloudOnItsPixelGrid) {
+  absl::StatusOr<OrganisedCloud> cloud =
+      LoadOrganisedPcd(std::string(SEMAP_DATA_DIR) + "/milk_cartoon_all_small_clorox.pcd");
+  ASSERT_TRUE(cloud.ok()) << cloud.status();
+  EXPECT_EQ(cloud->width, 640u);
+  EXPECT_EQ(cloud->height, 480u);
+  ASSERT_EQ(cloud->points.size(), 307200u);
+  const auto with_depth = std::count_if(cloud->points.begin(), cloud->points.end(),
+                                        [](const ColouredPoint& p) { return std::isfinite(p.position.z()); });
+  EXPECT_EQ(with_depth, 241407);
+  // A pixel right of the centre of the image looks right of the camera's axis (+x).
+  const ColouredPoint& centre_right = cloud->points[240 * 640 + 600];
+  ASSERT_TRUE(std::isfinite(centre_right.position.z()));  // carpet
+  EXPECT_GT(centre_right.position.x(), 0.0f);
+  const absl::Status unorganised = LoadOrganisedPcd(std::string(SEMAP_DATA_DIR) + "/milk.pcd").status();
+  EXPECT_EQ(unorganised.code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(unorganised.message().find("unorganised cloud (HEIGHT 1, 13704 points)"), std::string_view::npos)
+      << unorganised;
 }
 
 TEST(PcdFile, NamesWhatIsWrongWithAFile) {
