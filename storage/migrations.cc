@@ -246,6 +246,13 @@ UPDATE sessions SET defines_map_frame = 1
                   FROM (SELECT DISTINCT site_id FROM sessions) f);
 )sql";
 
+// Which objects scans found gone from their places, and which move on their own, were
+// kept in memory only: a restart took every object to be where it was last seen.
+constexpr absl::string_view kSchemaV6 = R"sql(
+ALTER TABLE objects ADD COLUMN seen_gone_at REAL NOT NULL DEFAULT 0;  -- 0: not known to be gone
+ALTER TABLE objects ADD COLUMN moves_on_its_own INTEGER NOT NULL DEFAULT 0;
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -260,6 +267,7 @@ const std::vector<Migration>& AllMigrations() {
       {3, "the learner's model and cluster ids, and where it continues from", kSchemaV3},
       {4, "objects apart from the learner's clusters: labels, lineage, models, places, sightings", kSchemaV4},
       {5, "what placing a session's next frame needs: its role and last placement", kSchemaV5},
+      {6, "objects seen gone from their places, and objects that move on their own", kSchemaV6},
   };
   return kMigrations;
 }

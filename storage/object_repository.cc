@@ -45,12 +45,14 @@ absl::Status ObjectRepository::SaveObjects(absl::string_view site_id, const Obje
   // An upsert, never REPLACE: replacing a row would cascade away its sightings.
   absl::StatusOr<Statement> upsert = db_.Prepare(
       "INSERT INTO objects (site_id, object_id, label, labelled_at, created_at, merged_into, split_from, "
-      "sighting_count, has_last, last_x, last_y, last_seen, last_robot_time, last_session) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (site_id, object_id) DO UPDATE SET "
+      "sighting_count, has_last, last_x, last_y, last_seen, last_robot_time, last_session, seen_gone_at, "
+      "moves_on_its_own) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (site_id, object_id) DO UPDATE SET "
       "label = excluded.label, labelled_at = excluded.labelled_at, merged_into = excluded.merged_into, "
       "split_from = excluded.split_from, sighting_count = excluded.sighting_count, has_last = excluded.has_last, "
       "last_x = excluded.last_x, last_y = excluded.last_y, last_seen = excluded.last_seen, "
-      "last_robot_time = excluded.last_robot_time, last_session = excluded.last_session");
+      "last_robot_time = excluded.last_robot_time, last_session = excluded.last_session, "
+      "seen_gone_at = excluded.seen_gone_at, moves_on_its_own = excluded.moves_on_its_own");
   if (!upsert.ok()) return upsert.status();
   for (ObjectId id : memory.dirty().objects) {
     auto it = memory.objects().find(id);
@@ -72,6 +74,8 @@ absl::Status ObjectRepository::SaveObjects(absl::string_view site_id, const Obje
                          .Bind(12, last.seen_at)
                          .Bind(13, last.robot_time)
                          .Bind(14, last.session_id)
+                         .Bind(15, o.seen_gone_at)
+                         .Bind(16, static_cast<int64_t>(o.moves_on_its_own))
                          .Run();
     if (!s.ok()) return s;
   }
@@ -190,7 +194,8 @@ absl::Status ObjectRepository::Load(absl::string_view site_id, ObjectMemory& mem
 absl::StatusOr<std::map<ObjectId, LearnedObject>> ObjectRepository::LoadObjects(absl::string_view site_id) {
   absl::StatusOr<Statement> select = db_.Prepare(
       "SELECT object_id, label, labelled_at, created_at, merged_into, split_from, sighting_count, has_last, last_x, "
-      "last_y, last_seen, last_robot_time, last_session FROM objects WHERE site_id = ?");
+      "last_y, last_seen, last_robot_time, last_session, seen_gone_at, moves_on_its_own FROM objects "
+      "WHERE site_id = ?");
   if (!select.ok()) return select.status();
   select->Bind(1, site_id);
   std::map<ObjectId, LearnedObject> objects;
@@ -212,6 +217,8 @@ absl::StatusOr<std::map<ObjectId, LearnedObject>> ObjectRepository::LoadObjects(
       last.session_id = select->ColumnText(12);
       o.last = last;
     }
+    o.seen_gone_at = select->ColumnDouble(13);
+    o.moves_on_its_own = select->ColumnInt(14) != 0;
     objects.emplace(o.id, std::move(o));
     return absl::OkStatus();
   });

@@ -51,6 +51,12 @@ struct LearnedObject {
   std::optional<ObjectSighting> last;   // the latest sighting
   std::deque<ObjectSighting> recent;    // newest first, at most Options::recent_sightings
   std::vector<UsualPlace> places;       // at most Options::max_places
+  // Server clock when scans found its last place empty (core/memory/absence.h); 0 while
+  // it is not known to be gone. Its next sighting clears it.
+  double seen_gone_at = 0.0;
+  // Its track moved on its own (a person, a robot): being away from where it was last
+  // seen is what it does, not evidence that someone moved it, so it is never counted gone.
+  bool moves_on_its_own = false;
 
   bool alive() const { return merged_into == 0; }
 };

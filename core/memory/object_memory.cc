@@ -54,7 +54,10 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   const ModelId candidate = learned.kept ? learned.kept_as : 0;
   for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate, before, memory, where, result.events);
   result.object = OwnerOf(holder);
-  if (result.object != 0 && where.moving) mobile_.insert(result.object);
+  if (result.object != 0 && where.moving && !objects_.at(result.object).moves_on_its_own) {
+    objects_.at(result.object).moves_on_its_own = true;
+    dirty_.objects.insert(result.object);
+  }
   if (result.object != 0 && where.known) {
     ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
                             where.robot_time, where.now, result.score, false};
@@ -183,7 +186,7 @@ ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::opti
 std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look, double now) {
   std::vector<ObjectEvent> events;
   const LearnedObject* object = Find(id);
-  if (options_.absence.scans_to_miss <= 0 || object == nullptr || !object->last || mobile_.contains(object->id) ||
+  if (options_.absence.scans_to_miss <= 0 || object == nullptr || !object->last || object->moves_on_its_own ||
       look == PlaceLook::kNotSeen || Missing(object->id)) {
     return events;
   }
@@ -193,6 +196,8 @@ std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look
     return events;
   }
   if (++watch.seen_through != options_.absence.scans_to_miss) return events;
+  objects_.at(object->id).seen_gone_at = now;
+  dirty_.objects.insert(object->id);
   // Just found gone: if it turned up elsewhere since it was last known to be here, that
   // thing is this one.
   const auto [appeared, likeness] = MostAlikeAppearedSince(*object, std::max(object->last->seen_at, watch.last_there));
@@ -211,7 +216,7 @@ std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const P
     if ((place - map_from_robot.translation()).squaredNorm() > absence.max_distance_m * absence.max_distance_m) {
       continue;
     }
-    if (Missing(id) || mobile_.contains(id)) continue;
+    if (Missing(id) || MovesOnItsOwn(id)) continue;
     const PlaceLook look = LookAtPlace(scan, map_from_robot, place, absence);
     if (look != PlaceLook::kNotSeen) looks.emplace_back(id, look);
   }
@@ -235,9 +240,14 @@ const std::vector<std::pair<ObjectId, Eigen::Vector2d>>& ObjectMemory::LastPlace
 }
 
 bool ObjectMemory::Missing(ObjectId id) const {
-  if (options_.absence.scans_to_miss <= 0 || mobile_.contains(id)) return false;
-  auto it = watched_.find(id);
-  return it != watched_.end() && it->second.seen_through >= options_.absence.scans_to_miss;
+  if (options_.absence.scans_to_miss <= 0) return false;
+  const LearnedObject* object = Find(id);
+  return object != nullptr && !object->moves_on_its_own && object->seen_gone_at > 0.0;
+}
+
+bool ObjectMemory::MovesOnItsOwn(ObjectId id) const {
+  const LearnedObject* object = Find(id);
+  return object != nullptr && object->moves_on_its_own;
 }
 
 std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedObject& gone, double since) const {
@@ -251,7 +261,7 @@ std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedOb
     const LearnedObject* candidate = Find(other);
     // One that existed while `gone` was still in its place is another thing.
     if (candidate == nullptr || candidate->id == gone.id || candidate->created_at <= since ||
-        mobile_.contains(candidate->id)) {
+        candidate->moves_on_its_own) {
       continue;
     }
     if (!candidate->label.empty() && !gone.label.empty() && candidate->label != gone.label) continue;
@@ -342,12 +352,13 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
     keeper.last = gone.last;
     last_places_stale_ = true;
     keeper.last->object = keeper.id;
-    // Where it was last seen is now the other's place, which no scan has looked through.
+    // Where it was last seen is now the other's place, and what scans saw of it too.
+    keeper.seen_gone_at = gone.seen_gone_at;
     watched_.erase(keeper.id);
     if (auto watch = watched_.find(gone.id); watch != watched_.end()) watched_[keeper.id] = watch->second;
   }
   watched_.erase(gone.id);
-  if (mobile_.erase(gone.id) != 0) mobile_.insert(keeper.id);
+  keeper.moves_on_its_own = keeper.moves_on_its_own || gone.moves_on_its_own;
   for (ObjectSighting s : gone.recent) {
     s.object = keeper.id;
     keeper.recent.push_back(s);
@@ -371,6 +382,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
 void ObjectMemory::AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events) {
   sighting.object = object.id;
   watched_.erase(object.id);  // seen again: wherever it is now, it is there
+  object.seen_gone_at = 0.0;
   if (object.last && (object.last->position - sighting.position).norm() > options_.moved_distance_m) {
     sighting.moved = true;
     events.push_back({ObjectEvent::Kind::kMoved, object.id, {}, sighting.seen_at});
@@ -392,7 +404,6 @@ void ObjectMemory::ForgetEmpty(const std::set<ObjectId>& candidates, double now,
     objects_.erase(it);
     last_places_stale_ = true;
     watched_.erase(id);
-    mobile_.erase(id);
     dirty_.objects.erase(id);
     dirty_.forgotten.insert(id);
     events.push_back({ObjectEvent::Kind::kForgotten, id, {}, now});

@@ -136,6 +136,8 @@ class ObjectMemory {
   std::vector<ObjectEvent> LookAround(const LaserScan& scan, const Pose2& map_from_robot, double now);
   // Whether the live object has been seen to be gone from its last place since.
   bool Missing(ObjectId id) const;
+  // Whether the object's track moved on its own (LearnedObject::moves_on_its_own).
+  bool MovesOnItsOwn(ObjectId id) const;
   // Every live object's last place, flat: what ObjectsNear and LookAround (every scan)
   // walk, for walking the objects' map costs 25 times as much at 10^4 objects.
   const std::vector<std::pair<ObjectId, Eigen::Vector2d>>& LastPlaces() const;
@@ -217,16 +219,14 @@ class ObjectMemory {
   ObjectId next_id_ = 1;
   Dirty dirty_;
   std::set<ObjectId> shrunk_;  // objects that lost models in the current step
-  // What scans showed of each object's last place since it was seen there. Not stored:
-  // after a restart every object is taken to be where it was until seen otherwise.
+  // What scans showed of each object's last place since it was seen there, until it is
+  // counted gone (LearnedObject::seen_gone_at, which is stored). Not stored: after a
+  // restart the count starts again.
   struct PlaceWatch {
     int seen_through = 0;     // scans in a row that saw through it
     double last_there = 0.0;  // server clock of the last scan that returned from it
   };
   std::map<ObjectId, PlaceWatch> watched_;
-  // Objects seen moving on their own (people, robots): being away from where they were
-  // last seen is what they do, not evidence that someone moved them.
-  std::set<ObjectId> mobile_;
   // LastPlaces, rebuilt on the next call after anything changed a last place or which
   // objects are live.
   mutable std::vector<std::pair<ObjectId, Eigen::Vector2d>> last_places_;

@@ -91,6 +91,67 @@ TEST(ObjectRepository, ObjectsComeBackAsTheyWereAfterNamesMergesAndMoves) {
   for (std::size_t k = 1; k < history->size(); ++k) EXPECT_GE((*history)[k - 1].seen_at, (*history)[k].seen_at);
 }
 
+// An object scans found gone stays gone after a restart (WhereIs gives its last place
+// confidence 0), until it is seen again; one that moves on its own is never counted gone.
+TEST(ObjectRepository, AnObjectSeenGoneIsStillGoneAfterARestart) {
+  auto opened = Database::OpenInMemory();
+  ASSERT_TRUE(opened.ok());
+  Database& db = **opened;
+  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  Site site;
+  site.Learn(Words(0, 30), {1, 1}, 10);
+  site.Learn(Words(100, 130), {4, 1}, 20);
+  const ObjectId chair = site.objects.OwnerOf(site.learner.memory().models().begin()->first);
+  for (int i = 0; i < ObjectMemory::Options{}.absence.scans_to_miss; ++i) {
+    site.objects.LookedAtPlace(chair, PlaceLook::kSeenThrough, 30);
+  }
+  ASSERT_TRUE(site.objects.Missing(chair));
+  ASSERT_TRUE(Store(db, site).ok());
+
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  EXPECT_TRUE(loaded.Missing(chair));
+  EXPECT_EQ(loaded.Find(chair)->seen_gone_at, 30.0);
+  for (const auto& [id, o] : loaded.objects()) {
+    if (id != chair) {
+      EXPECT_FALSE(loaded.Missing(id)) << id;
+    }
+  }
+
+  site.Learn(Words(0, 30), {1.1, 1}, 40);  // back where it was
+  ASSERT_FALSE(site.objects.Missing(chair));
+  ASSERT_TRUE(Store(db, site).ok());
+  ObjectMemory again{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", again).ok());
+  EXPECT_FALSE(again.Missing(chair));
+}
+
+TEST(ObjectRepository, AnObjectThatMovesOnItsOwnIsRememberedAsSuch) {
+  auto opened = Database::OpenInMemory();
+  ASSERT_TRUE(opened.ok());
+  Database& db = **opened;
+  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  Site site;
+  Observation walk;
+  walk.graph = Words(0, 30);
+  walk.length = 30;
+  const LearnResult learned = site.learner.Learn(walk);
+  ObjectMemory::Where where;
+  where.known = true;
+  where.moving = true;
+  where.position = {2, 2};
+  where.now = 10;
+  const ObjectId person = site.objects.Apply(learned, {}, site.learner.memory(), where).object;
+  ASSERT_TRUE(Store(db, site).ok());
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  EXPECT_TRUE(loaded.MovesOnItsOwn(person));
+  for (int i = 0; i < 2 * ObjectMemory::Options{}.absence.scans_to_miss; ++i) {
+    loaded.LookedAtPlace(person, PlaceLook::kSeenThrough, 20);
+  }
+  EXPECT_FALSE(loaded.Missing(person));
+}
+
 TEST(ObjectRepository, AVersion3DatabaseMigratesEachClusterToAnObjectOwningItsModels) {
   testing::TempDir dir;
   const std::string path = dir.File("v3.db");
