@@ -72,7 +72,7 @@ bool IsArmchairPair(const std::string& label) { return label == "armchair_black"
 ExperimentOutput ModalityExperiment(const std::vector<DescribedRun>& approach, const RecognitionOptions& options) {
   const Labelled labelled = LabelRuns(approach);
   const std::vector<Rule> rules = Rules();
-  const std::unique_ptr<GraphSimilarity> similarity = MakeGraphSimilarity(getenv("SEMAP_SIM") ? getenv("SEMAP_SIM") : "intersection_size");  // as (c)
+  const std::unique_ptr<GraphSimilarity> similarity = MakeGraphSimilarity("intersection_size");  // as (c)
   std::vector<Tally> tallies(rules.size());
   for (int t = 0; t < options.trials; ++t) {
     std::mt19937_64 rng(options.seed * 6000 + t);
@@ -94,8 +94,6 @@ ExperimentOutput ModalityExperiment(const std::vector<DescribedRun>& approach, c
         tally.answered += answer >= 0;
         tally.correct += answer == truth;
         if (IsArmchairPair(labelled.labels[truth])) {
-          if (getenv("SEMAP_PAIR_DEBUG") && answer != truth && (k == 0 || k + 1 == rules.size()))
-            fprintf(stderr, "PAIR %s trial %d truth %s answer %s\n", rules[k].name.c_str(), t, labelled.labels[truth].c_str(), answer >= 0 ? labelled.labels[answer].c_str() : "none");
           ++tally.pair_tests;
           tally.pair_correct += answer == truth;
         }
