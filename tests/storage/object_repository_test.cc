@@ -39,6 +39,13 @@ struct Site {
   }
 };
 
+// An empty in-memory database with the site "lab"; null if either fails.
+std::unique_ptr<Database> LabDatabase() {
+  absl::StatusOr<std::unique_ptr<Database>> opened = Database::OpenInMemory();
+  if (!opened.ok() || !SiteRepository(**opened).Create({"lab", "", 0.05, 0}).ok()) return nullptr;
+  return std::move(*opened);
+}
+
 absl::Status Store(Database& db, Site& site) {
   absl::Status s = db.WriteTransaction([&]() -> absl::Status {
     if (absl::Status l = LearnerRepository(db).Save("lab", "graph", site.learner.memory(), 0); !l.ok()) return l;
@@ -49,10 +56,9 @@ absl::Status Store(Database& db, Site& site) {
 }
 
 TEST(ObjectRepository, ObjectsComeBackAsTheyWereAfterNamesMergesAndMoves) {
-  auto opened = Database::OpenInMemory();
-  ASSERT_TRUE(opened.ok());
-  Database& db = **opened;
-  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
   Site site;
   for (int k = 0; k < 8; ++k) {
     site.Learn(Words((k % 3) * 100, (k % 3) * 100 + 30), {double(k), 0.5 * k}, 10.0 * k);
@@ -94,10 +100,9 @@ TEST(ObjectRepository, ObjectsComeBackAsTheyWereAfterNamesMergesAndMoves) {
 // An object scans found gone stays gone after a restart (WhereIs gives its last place
 // confidence 0), until it is seen again; one that moves on its own is never counted gone.
 TEST(ObjectRepository, AnObjectSeenGoneIsStillGoneAfterARestart) {
-  auto opened = Database::OpenInMemory();
-  ASSERT_TRUE(opened.ok());
-  Database& db = **opened;
-  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
   Site site;
   site.Learn(Words(0, 30), {1, 1}, 10);
   site.Learn(Words(100, 130), {4, 1}, 20);
@@ -127,10 +132,9 @@ TEST(ObjectRepository, AnObjectSeenGoneIsStillGoneAfterARestart) {
 }
 
 TEST(ObjectRepository, AnObjectThatMovesOnItsOwnIsRememberedAsSuch) {
-  auto opened = Database::OpenInMemory();
-  ASSERT_TRUE(opened.ok());
-  Database& db = **opened;
-  ASSERT_TRUE(SiteRepository(db).Create({"lab", "", 0.05, 0}).ok());
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
   Site site;
   Observation walk;
   walk.graph = Words(0, 30);
