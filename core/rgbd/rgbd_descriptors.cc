@@ -122,13 +122,13 @@ std::optional<Descriptor> Tbgr(const ColouredCloud& view, const TbgrOptions& opt
 
 std::optional<Descriptor> ColourOpponent(const ColouredCloud& view, const ColourOpponentOptions& options) {
   if (view.size() < options.min_points || options.bins < 1) return std::nullopt;
-  const double o1_extent = 1.0 / std::numbers::sqrt2, o2_extent = 2.0 / std::sqrt(6.0);
   const int n = options.bins;
   Descriptor d{DescriptorType::kColour, std::vector<float>(static_cast<std::size_t>(n * n), 0.0f)};
   for (const ColouredPoint& p : view) {
     const double r = p.rgb[0] / 255.0, g = p.rgb[1] / 255.0, b = p.rgb[2] / 255.0;
-    const double o1 = (r - g) / std::numbers::sqrt2, o2 = (r + g - 2.0 * b) / std::sqrt(6.0);
-    d.values[static_cast<std::size_t>(HistogramBin(o1, -o1_extent, o1_extent, n) + n * HistogramBin(o2, -o2_extent, o2_extent, n))] += 1.0f;
+    const double intensity = std::max(r + g + b, options.min_intensity);
+    const double o1 = (r - g) / intensity, o2 = (r + g - 2.0 * b) / intensity;
+    d.values[static_cast<std::size_t>(HistogramBin(o1, -1.0, 1.0, n) + n * HistogramBin(o2, -2.0, 1.0, n))] += 1.0f;
   }
   NormaliseToOne(d.values);
   return d;

@@ -44,13 +44,20 @@ struct TbgrOptions {
 };
 std::optional<Descriptor> Tbgr(const ColouredCloud& view, const TbgrOptions& options);
 
-// Colour opponent (5.4.1): each point's colour in opponent space, O1 = (R - G)/sqrt 2 and
-// O2 = (R + G - 2B)/sqrt 6 (R, G, B in [0, 1]), in a bins x bins histogram over the
-// space's extent. 16 bins a side: with 8, a plain object's colour and all its shading
-// fall in one bin, and two views are either equal or disjoint.
+// Colour opponent (5.4.1): each point's colour in opponent space, O1 = R - G and
+// O2 = R + G - 2B, over its intensity R + G + B (R, G, B in [0, 1]), in a bins x bins
+// histogram over the space's extent (O1 in [-1, 1], O2 in [-2, 1]). Over the intensity:
+// the unscaled O1 and O2 grow with the light, and a red cover's lit and shaded faces (the
+// simulator's shading spans 0.44 to 1.2 of full light) fell bins apart, so that one
+// object's views made different words from run to run. An intensity under
+// `min_intensity` is divided by that instead: the hue of a near-black pixel is the
+// camera's noise, so black counts as neutral, as grey and white do.
+// 16 bins a side: with 8, a plain object's colour and all its shading fall in one bin,
+// and two views are either equal or disjoint.
 struct ColourOpponentOptions {
   int bins = 16;
   std::size_t min_points = 30;
+  double min_intensity = 0.3;  // R + G + B; a tenth of full light in each channel
 };
 std::optional<Descriptor> ColourOpponent(const ColouredCloud& view, const ColourOpponentOptions& options);
 

@@ -14,6 +14,7 @@
 #include "core/rgbd/pcd_file.h"
 #include "core/rgbd/rgbd_segmenter.h"
 #include "core/recognition/online_dictionary.h"
+#include "core/recognition/rgbd_vocabulary.h"
 #include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/world.h"
 
@@ -102,6 +103,25 @@ TEST(RgbdDescriptors, TbgrIsUnchangedUnderAGlobalBrightnessChange) {
     EXPECT_LT(to_dark, coarse) << seed;
     for (const char* other : {"box_large", "chair_blue", "bin_round"}) {
       EXPECT_LT(to_dark, Distance(bright, Tbgr(ViewOf(other, 1.0, 0.0, seed), TbgrOptions{}))) << other << " " << seed;
+    }
+  }
+}
+
+// Colour opponent divides by intensity: the simulator's brightest and dimmest runs leave a
+// plain cover's histogram within the dictionary's threshold (it was 2.0 apart, disjoint,
+// before the division). A plant, green leaves over an orange pot, moves farther as its
+// dark leaves near the camera's noise, but stays nearer itself than the black armchair.
+TEST(RgbdDescriptors, ColourOpponentIsUnchangedUnderADimmerLight) {
+  const double threshold = RgbdVocabulary::Options{}.colour_threshold;
+  const ColourOpponentOptions o;
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    for (const char* type : {"armchair_red", "chair_blue", "plant_pot"}) {
+      const std::optional<Descriptor> bright = ColourOpponent(ViewOf(type, 1.2, 0.0, seed), o);
+      const double to_dim = Distance(bright, ColourOpponent(ViewOf(type, 0.8, 0.0, seed), o));
+      if (std::string(type) != "plant_pot") {
+        EXPECT_LT(to_dim, threshold) << type << " " << seed;
+      }
+      EXPECT_LT(to_dim, 0.5 * Distance(bright, ColourOpponent(ViewOf("armchair_black", 1.2, 0.0, seed), o))) << type;
     }
   }
 }
