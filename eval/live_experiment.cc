@@ -55,6 +55,7 @@ absl::Status StreamRun(client::SemapClient& client, const std::vector<sim::SimFr
           o.is_new = e.recognition().is_new();
           o.score = e.recognition().score();
           o.recognised = e.recognition().recognised_object_id();
+          o.rule = e.recognition().rule();
           log.learned.push_back(o);
         }
       });
@@ -217,7 +218,14 @@ void AddObservations(uint64_t seed, const std::vector<LearnedObservation>& obser
     table.rows.push_back({absl::StrCat(seed), o.track.first, absl::StrCat(o.track.second), absl::StrCat(o.run + 1),
                           absl::StrCat(o.views), absl::StrCat(o.truth), absl::StrCat(o.object),
                           absl::StrCat(o.live_object), o.is_new ? "1" : "0", absl::StrCat(o.score),
-                          absl::StrCat(o.recognised)});
+                          absl::StrCat(o.recognised), o.rule});
+  }
+}
+
+void AddRules(uint64_t seed, const std::vector<LearnedObservation>& observations, Table& table) {
+  for (const auto& [rule, c] : CountRules(observations)) {
+    table.rows.push_back({absl::StrCat(seed), rule, absl::StrCat(c.decisions), absl::StrCat(c.right),
+                          absl::StrCat(c.wrong), absl::StrCat(c.unknown)});
   }
 }
 
@@ -228,7 +236,10 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   ExperimentOutput observations;
   observations.name = "live_observations";
   observations.table.header = {"seed",  "session", "track",  "day",     "views",
-                               "truth", "object",  "object_now", "is_new", "score", "recognised"};
+                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule"};
+  ExperimentOutput rules;
+  rules.name = "live_rules";
+  rules.table.header = {"seed", "rule", "decisions", "right", "wrong", "unknown"};
   ExperimentOutput where_is;
   where_is.name = "live_where_is";
   where_is.table.header = {"seed", "true_object", "type", "true_x", "true_y", "object", "answer_x", "answer_y",
@@ -256,6 +267,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
     curve.names.push_back(absl::StrCat("seed ", seed));
     curve.lines.push_back(r->learned_per_run);
     AddObservations(seed, r->observations, observations.table);
+    AddRules(seed, r->observations, rules.table);
     for (std::vector<std::string> row : r->where_is_rows) {
       row.insert(row.begin(), absl::StrCat(seed));
       where_is.table.rows.push_back(std::move(row));
@@ -264,7 +276,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   }
   out.curves.push_back(std::move(curve));
   Summarise(seeds, out);
-  return std::vector<ExperimentOutput>{std::move(out), std::move(observations), std::move(where_is)};
+  return std::vector<ExperimentOutput>{std::move(out), std::move(observations), std::move(where_is), std::move(rules)};
 }
 
 }  // namespace semap::eval

@@ -81,6 +81,48 @@ LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int li
   return counts;
 }
 
+namespace {
+
+// The true object most of these observations were of; -1 for none known.
+int32_t MostOf(const std::map<int32_t, int>& truths) {
+  int32_t best = -1;
+  int most = 0;
+  for (const auto& [truth, n] : truths) {
+    if (n > most) {
+      most = n;
+      best = truth;
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::map<std::string, RuleCounts> CountRules(const std::vector<LearnedObservation>& observations) {
+  std::map<std::string, RuleCounts> counts;
+  std::map<uint64_t, std::map<int32_t, int>> before;  // object id as reported -> truths of its observations
+  std::set<int32_t> learned;                           // true objects seen so far
+  for (const LearnedObservation& o : observations) {
+    if (o.rule.empty()) continue;
+    RuleCounts& c = counts[o.rule];
+    ++c.decisions;
+    if (o.truth < 0) {
+      ++c.unknown;
+      continue;
+    }
+    if (o.rule == "new") {
+      ++(learned.contains(o.truth) ? c.wrong : c.right);
+    } else if (const int32_t held = MostOf(before[o.object]); held < 0) {
+      ++c.unknown;
+    } else {
+      ++(held == o.truth ? c.right : c.wrong);
+    }
+    ++before[o.object][o.truth];
+    learned.insert(o.truth);
+  }
+  return counts;
+}
+
 std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations) {
   std::map<int32_t, std::map<uint64_t, int>> tally;
   for (const LearnedObservation& o : observations) {

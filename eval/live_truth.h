@@ -49,6 +49,7 @@ struct LearnedObservation {
   int32_t truth = -1;
   double score = 0.0;        // Recognition.score: inclusion in the object it looked most like
   uint64_t recognised = 0;   // that object
+  std::string rule;          // Recognition.rule: which part of the object rule chose `object`
 };
 
 // The object memory against the truth.
@@ -67,6 +68,17 @@ struct LiveCounts {
 LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views);
 
 // For each true object, the live object holding most of its observations (0: none).
+// How each part of the object rule did, judged by what the server had said before: a join
+// is right when the object it joined held mostly earlier observations of the same true
+// object, and "new" is right when the true object had not been learned before. Unknown:
+// the observation's truth, or every earlier observation's of that object, is unknown.
+// (Earlier observations count under the id the server gave them then: merges since are
+// not followed, as the decision could not see them.)
+struct RuleCounts {
+  int decisions = 0, right = 0, wrong = 0, unknown = 0;
+};
+std::map<std::string, RuleCounts> CountRules(const std::vector<LearnedObservation>& observations);
+
 std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations);
 
 }  // namespace semap::eval

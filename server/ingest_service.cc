@@ -88,6 +88,7 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame,
     r->set_recognised_object_id(learned.object.recognised);
     r->set_kept(learned.learned.kept);
     r->set_cluster_id(learned.learned.cluster);
+    r->set_rule(ObjectMemory::JoinRuleName(learned.object.rule));
     r->set_label(label_of(learned.object.object));
     events.push_back(std::move(event));
   }

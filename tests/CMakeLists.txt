@@ -65,8 +65,8 @@ semap_test(e2e_test
 add_dependencies(e2e_test semap semap-agent)
 
 semap_test(eval_test
-  SOURCES eval/semap_eval_test.cc
-  LIBS absl::status)
+  SOURCES eval/semap_eval_test.cc eval/live_truth_test.cc
+  LIBS absl::status semap_eval)
 add_dependencies(eval_test semap-eval semap-server)
 
 semap_test(rgbd_test

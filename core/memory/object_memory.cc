@@ -30,6 +30,8 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   result.score = before.empty() ? 0.0 : before.front().inclusion;
   result.recognised = before.empty() ? 0 : before.front().object;
   shrunk_.clear();
+  candidate_ = learned.kept ? learned.kept_as : 0;
+  candidate_rule_ = learned.kept ? JoinRule::kNone : JoinRule::kIncluded;
   std::vector<std::pair<ObjectId, ObjectId>> linked;
   FollowMerges(learned, linked);
   for (ModelId m : learned.changes.removed_models) Disown(m);
@@ -42,7 +44,10 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   if (learned.kept && !OwnerOf(holder)) {
     const std::optional<Eigen::Vector2d> seen_at =
         where.known ? std::optional<Eigen::Vector2d>(where.position) : std::nullopt;
-    if (const ObjectId target = Decide(before, seen_at, where.moving)) Own(holder, target);
+    if (const Decision decided = Decide(before, seen_at, where.moving); decided.object != 0) {
+      Own(holder, decided.object);
+      candidate_rule_ = decided.rule;
+    }
   }
   // Clusters settle in an object by their models; what is left is recognised below.
   std::vector<Orphan> orphans;
@@ -54,6 +59,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   const ModelId candidate = learned.kept ? learned.kept_as : 0;
   for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate, before, memory, where, result.events);
   result.object = OwnerOf(holder);
+  result.rule = result.object != 0 ? candidate_rule_ : JoinRule::kNone;
   if (result.object != 0 && where.moving && !objects_.at(result.object).moves_on_its_own) {
     objects_.at(result.object).moves_on_its_own = true;
     dirty_.objects.insert(result.object);
@@ -76,7 +82,10 @@ void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pai
   for (const LearnResult::Replacement& r : learned.replaced) {
     const ObjectId a = OwnerOf(r.model), b = OwnerOf(r.candidate);
     Disown(r.model);
-    if (a && !b) Own(r.candidate, a);
+    if (a && !b) {
+      Own(r.candidate, a);
+      if (r.candidate == candidate_) candidate_rule_ = JoinRule::kReplaced;
+    }
     if (a && b && a != b && r.similarity >= options_.merge_min_similarity) linked.emplace_back(a, b);
   }
   // A union of two models belongs where its parts did; parts of two objects link them.
@@ -84,7 +93,10 @@ void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pai
     const ObjectId a = OwnerOf(merge.first), b = OwnerOf(merge.second);
     Disown(merge.first);
     Disown(merge.second);
-    if (const ObjectId target = a ? a : b) Own(merge.merged, target);
+    if (const ObjectId target = a ? a : b) {
+      Own(merge.merged, target);
+      if (merge.merged == candidate_) candidate_rule_ = JoinRule::kReplaced;
+    }
     if (a && b && a != b) linked.emplace_back(a, b);
   }
 }
@@ -129,6 +141,7 @@ void ObjectMemory::SettleCluster(ClusterId cluster, bool separated, const Cluste
     }
     if (nearest && strongest >= options_.join_min_similarity) {
       Own(m, nearest);
+      if (m == candidate_) candidate_rule_ = JoinRule::kLearnerLink;
     } else {
       leftover.insert(m);
     }
@@ -148,7 +161,9 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
     for (ModelId m : orphan.models) Disown(m);
     matches = Recognise(memory.clusters().at(orphan.cluster).merged.ToGraph());
   }
-  ObjectId target = Decide(matches, seen_at, orphan.models.contains(candidate) && where.moving);
+  const Decision decided = Decide(matches, seen_at, orphan.models.contains(candidate) && where.moving);
+  ObjectId target = decided.object;
+  if (orphan.models.contains(candidate)) candidate_rule_ = target != 0 ? decided.rule : JoinRule::kNew;
   if (target == 0) {
     target = NewObject(where.now, orphan.left);
     events.push_back({orphan.left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
@@ -157,8 +172,8 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
   for (ModelId m : orphan.models) Own(m, target);
 }
 
-ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
-                              bool moving) const {
+ObjectMemory::Decision ObjectMemory::Decide(const std::vector<Match>& matches,
+                                            const std::optional<Eigen::Vector2d>& seen_at, bool moving) const {
   // Most things stay where they were: an object seen here before needs far less likeness
   // than one that would have to have moved here. But objects are moved into the places
   // of others: one clearly alike elsewhere beats one only a little alike here.
@@ -169,18 +184,35 @@ ObjectId ObjectMemory::Decide(const std::vector<Match>& matches, const std::opti
     const LearnedObject* object = Find(match.object);
     if (!object) continue;
     const bool here = seen_at && !Missing(object->id) && NearUsualPlace(*object, *seen_at);
-    if (here && match.likeness >= options_.join_likeness) return object->id;
+    if (here && match.likeness >= options_.join_likeness) return {object->id, JoinRule::kHereAndAlike};
     if (!clear && match.likeness >= options_.join_likeness) clear = object;
     if (!near && here) near = object;
   }
-  if (clear) return clear->id;
-  if (near) return near->id;
-  if (moving) return 0;
+  if (clear) return {clear->id, JoinRule::kAlike};
+  if (near) return {near->id, JoinRule::kNear};
+  if (moving) return {};
   for (const Match& match : matches) {
     if (match.likeness < options_.join_likeness_missing) break;
-    if (const LearnedObject* object = Find(match.object); object && Missing(object->id)) return object->id;
+    if (const LearnedObject* object = Find(match.object); object && Missing(object->id)) {
+      return {object->id, JoinRule::kGone};
+    }
   }
-  return 0;
+  return {};
+}
+
+const char* ObjectMemory::JoinRuleName(JoinRule rule) {
+  switch (rule) {
+    case JoinRule::kNone: return "";
+    case JoinRule::kHereAndAlike: return "here_and_alike";
+    case JoinRule::kAlike: return "alike";
+    case JoinRule::kNear: return "near";
+    case JoinRule::kGone: return "gone";
+    case JoinRule::kLearnerLink: return "learner_link";
+    case JoinRule::kIncluded: return "included";
+    case JoinRule::kReplaced: return "replaced";
+    case JoinRule::kNew: return "new";
+  }
+  return "";
 }
 
 std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look, double now) {

@@ -51,6 +51,21 @@ namespace semap {
 //   observations); a named one is kept. Nothing a user gave is deleted by re-clustering.
 class ObjectMemory {
  public:
+  // Which part of the rule above chose the object an observation ended in, so that each
+  // can be judged against the truth (semap-eval live) and a client can see why.
+  enum class JoinRule {
+    kNone,         // the observation ended in no object
+    kHereAndAlike, // seen where it was, and clearly alike
+    kAlike,        // clearly alike, elsewhere
+    kNear,         // seen where it was, a little alike
+    kGone,         // alike enough to an object seen gone from its place
+    kLearnerLink,  // the learner's strongest link from it, strong enough
+    kIncluded,     // wholly included in a model the learner keeps: that model's object
+    kReplaced,     // took the place of, or was merged with, a model of the object
+    kNew,          // matched none: a new object
+  };
+  static const char* JoinRuleName(JoinRule rule);
+
   struct Options {
     double moved_distance_m = 0.5;  // a sighting farther than this from the last one: moved
     PlaceOptions places;
@@ -110,6 +125,7 @@ class ObjectMemory {
 
   struct StepResult {
     ObjectId object = 0;  // the object the observation ended in (0: none)
+    JoinRule rule = JoinRule::kNone;  // how it was chosen
     double score = 0.0;   // its recognition score before learning
     ObjectId recognised = 0;  // the object it looked most like before learning
     std::optional<ObjectSighting> sighting;
@@ -201,7 +217,11 @@ class ObjectMemory {
                      const ClusterMemory& memory, const Where& where, std::vector<ObjectEvent>& events);
   // `moving`: the observation is of a thing that moved while tracked, which no object
   // gone from its place is (things that move themselves are never counted as gone).
-  ObjectId Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
+  struct Decision {
+    ObjectId object = 0;  // 0: none of them
+    JoinRule rule = JoinRule::kNone;
+  };
+  Decision Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
                   bool moving) const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
   // Merges two live objects by the rule (labelled, else older, is kept); returns the id
@@ -219,6 +239,9 @@ class ObjectMemory {
   ObjectId next_id_ = 1;
   Dirty dirty_;
   std::set<ObjectId> shrunk_;  // objects that lost models in the current step
+  // The current step's new model (0: it kept none), and the rule that gave it an object.
+  ModelId candidate_ = 0;
+  JoinRule candidate_rule_ = JoinRule::kNone;
   // What scans showed of each object's last place since it was seen there, until it is
   // counted gone (LearnedObject::seen_gone_at, which is stored). Not stored: after a
   // restart the count starts again.

@@ -147,7 +147,7 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
                                                              "--laser-rate", "4", "--server-binary",
                                                              SEMAP_SERVER_BINARY_PATH});
   ASSERT_EQ(code, 0) << output;
-  for (const char* file : {"live.csv", "live_1.png", "live_observations.csv", "live_where_is.csv"}) {
+  for (const char* file : {"live.csv", "live_1.png", "live_observations.csv", "live_where_is.csv", "live_rules.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
   }
   const std::string json = LastLine(output);
@@ -158,8 +158,17 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
   std::ifstream observations(out + "/live_observations.csv");
   std::string header, first;
   std::getline(observations, header);
-  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised");
+  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule");
   EXPECT_TRUE(static_cast<bool>(std::getline(observations, first))) << "observations were learned";
+  // Every learned observation names the rule that chose its object; the first is new.
+  EXPECT_EQ(first.substr(first.rfind(',') + 1), "new") << first;
+  std::ifstream rules(out + "/live_rules.csv");
+  std::string rules_header, rule_row;
+  std::getline(rules, rules_header);
+  EXPECT_EQ(rules_header, "seed,rule,decisions,right,wrong,unknown");
+  int rows = 0;
+  while (std::getline(rules, rule_row)) ++rows;
+  EXPECT_GE(rows, 2) << "new, and at least one rule that joined";
 }
 
 // The localisation suite on a slice of its matrix (the whole, and where it falls short

@@ -339,6 +339,31 @@ TEST(ObjectMemory, AThingThatMovesOnItsOwnIsNeverCountedGone) {
   EXPECT_NE(n.Learn(kSomewhatAlike, kElsewhere, 30, /*moving=*/true).object, chair);
 }
 
+// Each decision says which part of the rule made it, for clients and for semap-eval's
+// judging of each part against the truth.
+TEST(ObjectMemory, EachObservationSaysWhichPartOfTheRuleChoseItsObject) {
+  using Rule = ObjectMemory::JoinRule;
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectMemory::StepResult first = m.Learn(Words(0, 40), {1, 1}, 10);
+  EXPECT_EQ(first.rule, Rule::kNew);
+  EXPECT_STREQ(ObjectMemory::JoinRuleName(first.rule), "new");
+  EXPECT_EQ(m.Learn(Words(0, 40), {1.1, 1}, 20).rule, Rule::kIncluded);  // nothing new in it
+  const ObjectMemory::StepResult here = m.Learn(Words(10, 50), {1, 1.1}, 30);
+  EXPECT_EQ(here.object, first.object);
+  EXPECT_EQ(here.rule, Rule::kHereAndAlike);
+  const ObjectMemory::StepResult near = m.Learn(Words(45, 85), {1, 1}, 40);  // 5 words of 40 shared
+  EXPECT_EQ(near.object, first.object);
+  EXPECT_EQ(near.rule, Rule::kNear);
+  const ObjectMemory::StepResult elsewhere = m.Learn(Words(20, 60), {6, 6}, 50);
+  EXPECT_EQ(elsewhere.object, first.object);
+  EXPECT_EQ(elsewhere.rule, Rule::kAlike);
+  const ObjectId chair = m.Learn(Words(500, 520), {3, 3}, 60).object;
+  SeeThrough(m, chair, 70);
+  const ObjectMemory::StepResult gone = m.Learn(Words(517, 537), {8, 1}, 80);
+  EXPECT_EQ(gone.object, chair);
+  EXPECT_EQ(gone.rule, Rule::kGone);
+}
+
 TEST(ObjectMemory, AnObjectWhoseObservationsAreAllForgottenGoesUnlessItHasAName) {
   GraphClusterer::Options learner;
   learner.max_singletons = 2;
