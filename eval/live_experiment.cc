@@ -27,6 +27,7 @@ struct SeedResult {
 // What a run's stream told: the tracks' views and what learning made of them.
 struct RunLog {
   std::map<TrackKey, uint32_t> views;
+  std::map<TrackKey, Eigen::Vector2d> last_detection;  // map frame
   std::vector<LearnedObservation> learned;
 };
 
@@ -43,8 +44,9 @@ absl::Status StreamRun(client::SemapClient& client, const std::vector<sim::SimFr
       },
       [&](const v1::PerceptionEvent& e) {
         if (e.has_detection()) {
-          truth.Detection(session, e.detection().sequence(), e.detection().track_id(),
-                          {e.detection().centroid().x(), e.detection().centroid().y()});
+          const Eigen::Vector2d centroid(e.detection().centroid().x(), e.detection().centroid().y());
+          truth.Detection(session, e.detection().sequence(), e.detection().track_id(), centroid);
+          log.last_detection[{session, e.detection().track_id()}] = centroid;
         } else if (e.has_track_ended()) {
           log.views[{session, e.track_ended().track_id()}] = e.track_ended().views();
         } else if (e.has_recognition() && !e.recognition().provisional() && e.recognition().object_id() != 0) {
@@ -180,6 +182,7 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   for (LearnedObservation& o : log.learned) {
     o.truth = truth.ObjectOf(o.track);
     o.views = log.views[o.track];
+    o.last_detection = log.last_detection[o.track];
   }
   ResolveObjects(objects, site, log.learned);
   absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
@@ -218,7 +221,8 @@ void AddObservations(uint64_t seed, const std::vector<LearnedObservation>& obser
     table.rows.push_back({absl::StrCat(seed), o.track.first, absl::StrCat(o.track.second), absl::StrCat(o.run + 1),
                           absl::StrCat(o.views), absl::StrCat(o.truth), absl::StrCat(o.object),
                           absl::StrCat(o.live_object), o.is_new ? "1" : "0", absl::StrCat(o.score),
-                          absl::StrCat(o.recognised), o.rule});
+                          absl::StrCat(o.recognised), o.rule, absl::StrCat(o.last_detection.x()),
+                          absl::StrCat(o.last_detection.y())});
   }
 }
 
@@ -236,7 +240,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   ExperimentOutput observations;
   observations.name = "live_observations";
   observations.table.header = {"seed",  "session", "track",  "day",     "views",
-                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule"};
+                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule", "x", "y"};
   ExperimentOutput rules;
   rules.name = "live_rules";
   rules.table.header = {"seed", "rule", "decisions", "right", "wrong", "unknown"};

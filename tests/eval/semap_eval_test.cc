@@ -158,10 +158,10 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
   std::ifstream observations(out + "/live_observations.csv");
   std::string header, first;
   std::getline(observations, header);
-  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule");
+  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule,x,y");
   EXPECT_TRUE(static_cast<bool>(std::getline(observations, first))) << "observations were learned";
   // Every learned observation names the rule that chose its object; the first is new.
-  EXPECT_EQ(first.substr(first.rfind(',') + 1), "new") << first;
+  EXPECT_NE(first.find(",new,"), std::string::npos) << first;
   std::ifstream rules(out + "/live_rules.csv");
   std::string rules_header, rule_row;
   std::getline(rules, rules_header);
