@@ -437,9 +437,22 @@ int RunPcd(const Args& args, Common common) {
   if (common.site.empty()) common.site = "pcd";
   std::cerr << "semap-agent: " << directory << ": " << files->size() << " PCD frames\n";
   auto reader = std::make_shared<semap::replay::PcdFrameReader>(std::move(*files), options);
+  // The first frame is read before the server is asked for anything: a directory whose
+  // first file cannot be a frame leaves no empty site behind.
+  absl::StatusOr<semap::SensorFrame> first = *reader->Next();
+  if (!first.ok()) {
+    std::cerr << "semap-agent: " << first.status().message() << "\n";
+    return 2;
+  }
+  auto pending = std::make_shared<std::optional<semap::SensorFrame>>(std::move(*first));
   auto failure = std::make_shared<absl::Status>();
   SessionSource source{SessionId(args, directory),
-                       [reader, failure]() -> std::optional<semap::SensorFrame> {
+                       [reader, pending, failure]() -> std::optional<semap::SensorFrame> {
+                         if (pending->has_value()) {
+                           std::optional<semap::SensorFrame> frame = std::move(*pending);
+                           pending->reset();
+                           return frame;
+                         }
                          std::optional<absl::StatusOr<semap::SensorFrame>> next = reader->Next();
                          if (!next) return std::nullopt;
                          if (!next->ok()) {

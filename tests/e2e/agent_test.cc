@@ -87,6 +87,15 @@ TEST(Agent, ReplaysADirectoryOfRealPcdFrames) {
                                                                     (*server)->address()});
   EXPECT_EQ(missing, 2);
   EXPECT_THAT(missing_output, HasSubstr("nothing-here: no such directory"));
+  // A directory whose first file is no camera frame: refused before the site is made.
+  const std::string unorganised = dir.File("model");
+  std::filesystem::create_directory(unorganised);
+  std::filesystem::create_symlink(std::string(SEMAP_DATA_DIR) + "/milk.pcd", unorganised + "/milk.pcd");
+  auto [refused, refused_output] = RunProgram(SEMAP_AGENT_BINARY, {"pcd", unorganised, "--site", "model", "--server",
+                                                                    (*server)->address()});
+  EXPECT_EQ(refused, 2);
+  EXPECT_THAT(refused_output, HasSubstr("milk.pcd: an unorganised cloud"));
+  EXPECT_EQ(client.GetMap("model").status().code(), absl::StatusCode::kNotFound);
   auto [half, half_output] = RunProgram(SEMAP_AGENT_BINARY, {"pcd", frames, "--camera-height", "0.7"});
   EXPECT_EQ(half, 2);
   EXPECT_THAT(half_output, HasSubstr("give --camera-height and --camera-tilt together"));
