@@ -52,8 +52,9 @@ live streams the days scenario (thesis 3.5.2: runs of the house with objects mov
 between them) through a real semap-server over gRPC, one site per seed, and scores the
 object memory it builds against the simulator's truth: learned objects against distinct
 objects seen, corrupted objects, duplicates, how often a re-observation (a track of 20 or
-more views) joins its object, and the WhereIs error of every object seen after its last
-move. It starts its own server (beside this program, on a fresh database in the output
+more views) joins its object, the WhereIs error of every object seen after its last
+move, and how often each part of the object rule (Recognition.rule) chose right. It
+starts its own server (beside this program, on a fresh database in the output
 folder) unless --server names one.
 
 localisation (perception in any building) maps each simulated world with a first session
