@@ -68,7 +68,6 @@ struct LiveCounts {
 };
 LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views);
 
-// For each true object, the live object holding most of its observations (0: none).
 // How each part of the object rule did, judged by what the server had said before: a join
 // is right when the object it joined held mostly earlier observations of the same true
 // object, and "new" is right when the true object had not been learned before. Unknown:
@@ -80,6 +79,7 @@ struct RuleCounts {
 };
 std::map<std::string, RuleCounts> CountRules(const std::vector<LearnedObservation>& observations);
 
+// For each true object, the live object holding most of its observations (0: none).
 std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations);
 
 }  // namespace semap::eval

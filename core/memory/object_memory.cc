@@ -56,8 +56,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
     const bool separated = change.kind == ClusterChange::Kind::kSplitFrom && !change.cut_for_size;
     SettleCluster(change.cluster, separated, memory, where.now, orphans, result.events);
   }
-  const ModelId candidate = learned.kept ? learned.kept_as : 0;
-  for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate, before, memory, where, result.events);
+  for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate_, before, memory, where, result.events);
   result.object = OwnerOf(holder);
   result.rule = result.object != 0 ? candidate_rule_ : JoinRule::kNone;
   if (result.object != 0 && where.moving && !objects_.at(result.object).moves_on_its_own) {
@@ -248,7 +247,9 @@ std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const P
     if ((place - map_from_robot.translation()).squaredNorm() > absence.max_distance_m * absence.max_distance_m) {
       continue;
     }
-    if (Missing(id) || MovesOnItsOwn(id)) continue;
+    // Gone already, or never counted gone (one look-up: this runs for every scan).
+    const LearnedObject& object = objects_.at(id);
+    if (object.seen_gone_at > 0.0 || object.moves_on_its_own) continue;
     const PlaceLook look = LookAtPlace(scan, map_from_robot, place, absence);
     if (look != PlaceLook::kNotSeen) looks.emplace_back(id, look);
   }

@@ -46,6 +46,11 @@ struct RgbdImage {
     const std::size_t i = 2 * (static_cast<std::size_t>(v) * width + u);
     return static_cast<uint16_t>(depth_le16[i] | (depth_le16[i + 1] << 8));
   }
+  // Writes pixel `pixel`'s (v * width + u) depth, as DepthMm reads it.
+  void SetDepthMm(std::size_t pixel, uint16_t mm) {
+    depth_le16[2 * pixel] = static_cast<uint8_t>(mm & 0xff);
+    depth_le16[2 * pixel + 1] = static_cast<uint8_t>(mm >> 8);
+  }
   double fx = 0, fy = 0, cx = 0, cy = 0;
   CameraPose camera_pose;          // robot_from_camera
 };

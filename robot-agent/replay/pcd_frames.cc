@@ -56,8 +56,9 @@ double ReprojectionRms(const OrganisedCloud& cloud, const RgbdImage& image) {
   std::size_t n = 0;
   for (uint32_t v = 0; v < cloud.height; ++v) {
     for (uint32_t u = 0; u < cloud.width; ++u) {
-      const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(v) * cloud.width + u].position;
-      if (!std::isfinite(p.z()) || p.z() <= 0.0f) continue;
+      const ColouredPoint& point = cloud.points[static_cast<std::size_t>(v) * cloud.width + u];
+      if (!HasDepth(point)) continue;
+      const Eigen::Vector3f& p = point.position;
       const double du = image.fx * p.x() / p.z() + image.cx - u, dv = image.fy * p.y() / p.z() + image.cy - v;
       sum += du * du + dv * dv;
       ++n;
@@ -167,8 +168,7 @@ absl::StatusOr<RgbdImage> ImageFromCloud(const OrganisedCloud& cloud, const PcdR
     std::copy(p.rgb.begin(), p.rgb.end(), image.rgb.begin() + 3 * i);
     if (!HasDepth(p)) continue;
     const uint16_t mm = DepthMillimetres(p.position.z());
-    image.depth_le16[2 * i] = static_cast<uint8_t>(mm & 0xff);
-    image.depth_le16[2 * i + 1] = static_cast<uint8_t>(mm >> 8);
+    image.SetDepthMm(i, mm);
     across.Add(p.position.x() / p.position.z(), static_cast<double>(i % cloud.width));
     down.Add(p.position.y() / p.position.z(), static_cast<double>(i / cloud.width));
   }

@@ -117,8 +117,7 @@ RgbdImage SimulateCamera(const Scene& scene, const Pose2& map_from_robot, const 
         if (depth >= camera.min_depth_m && depth <= camera.max_depth_m) {
           const double noisy = depth + camera.depth_noise_per_m2 * depth * depth * depth_noise;
           const auto mm = static_cast<uint16_t>(std::clamp(std::lround(noisy * 1000.0), 1l, 65535l));
-          image.depth_le16[2 * i] = static_cast<uint8_t>(mm & 0xff);
-          image.depth_le16[2 * i + 1] = static_cast<uint8_t>(mm >> 8);
+          image.SetDepthMm(i, mm);
         }
         const double shade = illumination * (0.55 + 0.45 * std::abs(hit->normal.dot(light)));
         image.rgb[3 * i] = Channel(hit->colour.r * shade + camera.colour_noise * nr);

@@ -21,8 +21,7 @@ RgbdImage WallAhead(uint16_t depth_mm) {
   image.depth_le16.assign(2 * 16, 0);
   image.rgb.assign(3 * 16, 0);
   for (std::size_t i = 0; i < 16; ++i) {
-    image.depth_le16[2 * i] = static_cast<uint8_t>(depth_mm & 0xff);
-    image.depth_le16[2 * i + 1] = static_cast<uint8_t>(depth_mm >> 8);
+    image.SetDepthMm(i, depth_mm);
     image.rgb[3 * i] = 200;  // red
   }
   Eigen::Matrix3d axes;

@@ -161,10 +161,8 @@ RgbdImage PlaneAhead() {
   image.cy = 59.5;
   constexpr uint16_t kMillimetres = 2000;
   image.rgb.assign(3 * 160 * 120, 90);
-  for (std::size_t i = 0; i < 160 * 120; ++i) {
-    image.depth_le16.push_back(kMillimetres & 0xff);
-    image.depth_le16.push_back(kMillimetres >> 8);
-  }
+  image.depth_le16.assign(2 * 160 * 120, 0);
+  for (std::size_t i = 0; i < 160 * 120; ++i) image.SetDepthMm(i, kMillimetres);
   return image;
 }
 
