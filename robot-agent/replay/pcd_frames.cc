@@ -167,8 +167,7 @@ absl::StatusOr<RgbdImage> ImageFromCloud(const OrganisedCloud& cloud, const PcdR
     const ColouredPoint& p = cloud.points[i];
     std::copy(p.rgb.begin(), p.rgb.end(), image.rgb.begin() + 3 * i);
     if (!HasDepth(p)) continue;
-    const uint16_t mm = DepthMillimetres(p.position.z());
-    image.SetDepthMm(i, mm);
+    image.SetDepthMm(i, DepthMillimetres(p.position.z()));
     across.Add(p.position.x() / p.position.z(), static_cast<double>(i % cloud.width));
     down.Add(p.position.y() / p.position.z(), static_cast<double>(i / cloud.width));
   }
