@@ -81,6 +81,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                               "descriptor types, with the camera)", "abcde"},
       {"modalities", "laser|all", "recognition: all records the approach runs with the camera too (2 Hz,\n"
                                   "320 x 240), describes them with the five types and adds (f)", "laser"},
+      {"modality-similarity", "NAME", "recognition (f): the similarity function a test model is compared\n"
+                                      "with the gallery by (core/recognition/similarity.h)", "intersection_size"},
       {"sim-objects", "N", "clustering-sim: objects", "10"},
       {"models", "N", "clustering-sim: partial models learned", "2000"},
       {"resemblance", "F", "clustering-sim: shared share of the sequences, 0-1", "0.5"},
@@ -292,7 +294,11 @@ int main(int argc, char** argv) {
   dataset.laser_rate_hz = static_cast<double>(rate);
   dataset.seed = static_cast<uint64_t>(seed);
   if (!values["objects"].empty()) dataset.object_types = absl::StrSplit(values["objects"], ',');
-  const semap::eval::RecognitionOptions options{static_cast<int>(trials), static_cast<uint64_t>(seed)};
+  const semap::eval::RecognitionOptions options{static_cast<int>(trials), static_cast<uint64_t>(seed),
+                                                values["modality-similarity"]};
+  if (!semap::MakeGraphSimilarity(options.modality_similarity)) {
+    return Usage("unknown --modality-similarity " + options.modality_similarity);
+  }
   std::map<std::string, double> headline;
   std::vector<semap::eval::ExperimentOutput> outputs;
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/objects_client.h"
 #include "client/semap_client.h"
 #include "eval/live_truth.h"
@@ -23,6 +24,14 @@ struct SeedResult {
   std::vector<LearnedObservation> observations;
   std::vector<std::vector<std::string>> where_is_rows;  // object, type, truth, answer, error
 };
+
+std::string CandidatesText(const v1::Recognition& recognition) {
+  std::vector<std::string> parts;
+  for (const v1::RecognitionCandidate& c : recognition.candidates()) {
+    parts.push_back(absl::StrCat(c.object_id(), ":", c.likeness(), ":", c.where_it_was() ? 1 : 0, ":", c.colour_likeness()));
+  }
+  return absl::StrJoin(parts, ";");
+}
 
 // What a run's stream told: the tracks' views and what learning made of them.
 struct RunLog {
@@ -58,6 +67,7 @@ absl::Status StreamRun(client::SemapClient& client, const std::vector<sim::SimFr
           o.score = e.recognition().score();
           o.recognised = e.recognition().recognised_object_id();
           o.rule = e.recognition().rule();
+          o.candidates = CandidatesText(e.recognition());
           log.learned.push_back(o);
         }
       });
@@ -222,7 +232,7 @@ void AddObservations(uint64_t seed, const std::vector<LearnedObservation>& obser
                           absl::StrCat(o.views), absl::StrCat(o.truth), absl::StrCat(o.object),
                           absl::StrCat(o.live_object), o.is_new ? "1" : "0", absl::StrCat(o.score),
                           absl::StrCat(o.recognised), o.rule, absl::StrCat(o.last_detection.x()),
-                          absl::StrCat(o.last_detection.y())});
+                          absl::StrCat(o.last_detection.y()), o.candidates});
   }
 }
 
@@ -240,7 +250,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   ExperimentOutput observations;
   observations.name = "live_observations";
   observations.table.header = {"seed",  "session", "track",  "day",     "views",
-                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule", "x", "y"};
+                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule", "x", "y", "candidates"};
   ExperimentOutput rules;
   rules.name = "live_rules";
   rules.table.header = {"seed", "rule", "decisions", "right", "wrong", "unknown"};

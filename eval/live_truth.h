@@ -50,6 +50,7 @@ struct LearnedObservation {
   double score = 0.0;        // Recognition.score: inclusion in the object it looked most like
   uint64_t recognised = 0;   // that object
   std::string rule;          // Recognition.rule: which part of the object rule chose `object`
+  std::string candidates;    // Recognition.candidates as "id:likeness:here:colour" (here 1 or 0), ';' between
   Eigen::Vector2d last_detection = Eigen::Vector2d::Zero();  // the track's last detection, map frame
 };
 

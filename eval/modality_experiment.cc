@@ -72,7 +72,7 @@ bool IsArmchairPair(const std::string& label) { return label == "armchair_black"
 ExperimentOutput ModalityExperiment(const std::vector<DescribedRun>& approach, const RecognitionOptions& options) {
   const Labelled labelled = LabelRuns(approach);
   const std::vector<Rule> rules = Rules();
-  const std::unique_ptr<GraphSimilarity> similarity = MakeGraphSimilarity("intersection_size");  // as (c)
+  const std::unique_ptr<GraphSimilarity> similarity = MakeGraphSimilarity(options.modality_similarity);
   std::vector<Tally> tallies(rules.size());
   for (int t = 0; t < options.trials; ++t) {
     std::mt19937_64 rng(options.seed * 6000 + t);

@@ -2,6 +2,7 @@
 #define SEMAP_EVAL_RECOGNITION_EXPERIMENTS_H_
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "eval/described_runs.h"
@@ -12,6 +13,8 @@ namespace semap::eval {
 struct RecognitionOptions {
   int trials = 10;  // random dictionaries and splits; the thesis averages over ten
   uint64_t seed = 1;
+  // (f): how a test model is compared with the gallery (core/recognition/similarity.h).
+  std::string modality_similarity = "intersection_size";
 };
 
 // The thesis's laser recognition experiments, on simulated runs described beforehand.

@@ -89,6 +89,13 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame,
     r->set_kept(learned.learned.kept);
     r->set_cluster_id(learned.learned.cluster);
     r->set_rule(ObjectMemory::JoinRuleName(learned.object.rule));
+    for (const ObjectMemory::Candidate& c : learned.object.candidates) {
+      v1::RecognitionCandidate* candidate = r->add_candidates();
+      candidate->set_object_id(c.object);
+      candidate->set_likeness(c.likeness);
+      candidate->set_where_it_was(c.where_it_was);
+      candidate->set_colour_likeness(c.colour_likeness);
+    }
     r->set_label(label_of(learned.object.object));
     events.push_back(std::move(event));
   }

@@ -20,11 +20,15 @@ class ObjectIndex {
   std::map<ObjectId, std::size_t> Shared(const GraphOfViews& g) const;
   // |N| + |E| of the object's union.
   std::size_t Size(ObjectId object) const;
+  // The same for the nodes (words) of one descriptor type alone.
+  std::map<ObjectId, std::size_t> SharedWords(const GraphOfViews& g, DescriptorType type) const;
+  std::size_t Words(ObjectId object, DescriptorType type) const;
 
  private:
   std::map<Word, std::map<ObjectId, int>> words_;
   std::map<WordPair, std::map<ObjectId, int>> pairs_;
   std::map<ObjectId, std::size_t> sizes_;
+  std::map<std::pair<ObjectId, DescriptorType>, std::size_t> words_of_type_;
 };
 
 }  // namespace semap

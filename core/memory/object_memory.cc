@@ -12,9 +12,17 @@ namespace semap {
 std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, std::size_t limit) const {
   if (g.size() == 0) return {};
   std::vector<Match> matches;
+  const std::map<ObjectId, std::size_t> colour = index_.SharedWords(g, DescriptorType::kColour);
+  const auto colour_words = static_cast<double>(std::count_if(
+      g.nodes().begin(), g.nodes().end(), [](const Word& w) { return w.type == DescriptorType::kColour; }));
   for (const auto& [object, shared] : index_.Shared(g)) {
     const double n = static_cast<double>(shared), size = static_cast<double>(index_.Size(object));
-    matches.push_back({object, n / static_cast<double>(g.size()), n / std::sqrt(static_cast<double>(g.size()) * size)});
+    Match match{object, n / static_cast<double>(g.size()), n / std::sqrt(static_cast<double>(g.size()) * size)};
+    if (auto c = colour.find(object); c != colour.end()) {
+      match.colour_likeness = static_cast<double>(c->second) /
+                              std::sqrt(colour_words * static_cast<double>(index_.Words(object, DescriptorType::kColour)));
+    }
+    matches.push_back(match);
   }
   std::sort(matches.begin(), matches.end(), [](const Match& a, const Match& b) {
     return a.likeness != b.likeness ? a.likeness > b.likeness : a.object < b.object;
@@ -29,6 +37,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   memory_ = &memory;
   result.score = before.empty() ? 0.0 : before.front().inclusion;
   result.recognised = before.empty() ? 0 : before.front().object;
+  result.candidates = Candidates(before, where);
   shrunk_.clear();
   candidate_ = learned.kept ? learned.kept_as : 0;
   candidate_rule_ = learned.kept ? JoinRule::kNone : JoinRule::kIncluded;
@@ -303,6 +312,19 @@ std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedOb
     if (likeness > best.second) best = {candidate->id, likeness};
   }
   return best;
+}
+
+std::vector<ObjectMemory::Candidate> ObjectMemory::Candidates(const std::vector<Match>& before,
+                                                              const Where& where) const {
+  std::vector<Candidate> candidates;
+  for (const Match& match : before) {
+    if (candidates.size() >= options_.reported_candidates) break;
+    const LearnedObject* object = Find(match.object);
+    if (object == nullptr) continue;
+    const bool here = where.known && !Missing(object->id) && NearUsualPlace(*object, where.position);
+    candidates.push_back({match.object, match.likeness, match.colour_likeness, here});
+  }
+  return candidates;
 }
 
 bool ObjectMemory::NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const {

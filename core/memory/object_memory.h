@@ -103,6 +103,7 @@ class ObjectMemory {
     // the link would merge two objects.
     double join_min_similarity = 0.5;
     std::size_t max_label_length = 128;
+    std::size_t reported_candidates = 5;  // StepResult::candidates
   };
 
   // Where and when an observation was made, for its sighting.
@@ -121,6 +122,17 @@ class ObjectMemory {
     ObjectId object = 0;
     double inclusion = 0.0;  // shared / |g|: how much of the observation the object holds
     double likeness = 0.0;   // shared / sqrt(|g| |object|)
+    // The same over colour-opponent words alone (the camera's; 0 when either has none):
+    // colour is what a thing shows from every side, where the laser's outline changes.
+    double colour_likeness = 0.0;
+  };
+
+  // One of the objects an observation looked most like, for clients to see the choice.
+  struct Candidate {
+    ObjectId object = 0;
+    double likeness = 0.0;
+    double colour_likeness = 0.0;
+    bool where_it_was = false;  // seen where the object was, and it was not seen gone
   };
 
   struct StepResult {
@@ -128,6 +140,7 @@ class ObjectMemory {
     JoinRule rule = JoinRule::kNone;  // how it was chosen
     double score = 0.0;   // its recognition score before learning
     ObjectId recognised = 0;  // the object it looked most like before learning
+    std::vector<Candidate> candidates;  // the most alike before learning, best first
     std::optional<ObjectSighting> sighting;
     std::vector<ObjectEvent> events;
   };
@@ -224,6 +237,7 @@ class ObjectMemory {
   Decision Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
                   bool moving) const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
+  std::vector<Candidate> Candidates(const std::vector<Match>& before, const Where& where) const;
   // Merges two live objects by the rule (labelled, else older, is kept); returns the id
   // kept, or 0 when they have different names and so may not merge.
   ObjectId MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);

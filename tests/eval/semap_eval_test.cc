@@ -1,6 +1,7 @@
 // semap-eval as a user runs it: a small recognition suite writes its tables and figures
 // and ends with one JSON line of rates; bad usage is refused with a reason.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -158,10 +159,18 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
   std::ifstream observations(out + "/live_observations.csv");
   std::string header, first;
   std::getline(observations, header);
-  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule,x,y");
+  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule,x,y,candidates");
   EXPECT_TRUE(static_cast<bool>(std::getline(observations, first))) << "observations were learned";
   // Every learned observation names the rule that chose its object; the first is new.
   EXPECT_NE(first.find(",new,"), std::string::npos) << first;
+  EXPECT_EQ(first.back(), ',') << "the first was like nothing known: no candidates";
+  // Later ones list what they looked like: "id:likeness:here:colour".
+  int with_candidates = 0;
+  for (std::string row; std::getline(observations, row);) {
+    const std::string last = row.substr(row.rfind(',') + 1);
+    if (std::count(last.begin(), last.end(), ':') >= 3) ++with_candidates;
+  }
+  EXPECT_GT(with_candidates, 0);
   std::ifstream rules(out + "/live_rules.csv");
   std::string rules_header, rule_row;
   std::getline(rules, rules_header);

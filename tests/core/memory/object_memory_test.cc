@@ -4,6 +4,8 @@
 
 #include "core/memory/object_memory.h"
 
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -362,6 +364,37 @@ TEST(ObjectMemory, EachObservationSaysWhichPartOfTheRuleChoseItsObject) {
   const ObjectMemory::StepResult gone = m.Learn(Words(517, 537), {8, 1}, 80);
   EXPECT_EQ(gone.object, chair);
   EXPECT_EQ(gone.rule, Rule::kGone);
+}
+
+GraphOfViews ColourWords(int from, int to) {
+  GraphOfViews g;
+  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kColour, i});
+  return g;
+}
+
+TEST(ObjectMemory, EachObservationListsTheObjectsItLookedMostLikeWithTheirLikeness) {
+  Memory m;
+  const ObjectId chair = m.Learn(Join(Words(0, 40), ColourWords(0, 10)), {1, 1}, 10).object;
+  const ObjectId box = m.Learn(Words(100, 140), {5, 5}, 20).object;
+  // 10 of the chair's 50 words, 5 of the box's 40; 5 of the chair's 10 colours.
+  const GraphOfViews seen = Join(Join(Words(30, 70), Words(135, 140)), ColourWords(0, 5));
+  const ObjectMemory::StepResult step = m.Learn(seen, {1.2, 1}, 30);
+  ASSERT_EQ(step.candidates.size(), 2u);
+  EXPECT_EQ(step.candidates[0].object, chair);
+  EXPECT_NEAR(step.candidates[0].likeness, 15.0 / std::sqrt(50.0 * 50.0), 1e-9);
+  EXPECT_NEAR(step.candidates[0].colour_likeness, 5.0 / std::sqrt(5.0 * 10.0), 1e-9);
+  EXPECT_TRUE(step.candidates[0].where_it_was);
+  EXPECT_EQ(step.candidates[1].object, box);
+  EXPECT_NEAR(step.candidates[1].likeness, 5.0 / std::sqrt(50.0 * 40.0), 1e-9);
+  EXPECT_EQ(step.candidates[1].colour_likeness, 0.0) << "the box has no colour words";
+  EXPECT_FALSE(step.candidates[1].where_it_was) << "it was seen 5 m away";
+
+  ObjectMemory::Options fewer;
+  fewer.reported_candidates = 1;
+  Memory one({}, fewer);
+  one.Learn(Words(0, 40), {1, 1}, 10);
+  one.Learn(Words(100, 140), {5, 5}, 20);
+  EXPECT_EQ(one.Learn(seen, {1.2, 1}, 30).candidates.size(), 1u);
 }
 
 TEST(ObjectMemory, AnObjectWhoseObservationsAreAllForgottenGoesUnlessItHasAName) {
