@@ -30,6 +30,18 @@ void CountOfType(std::map<std::pair<ObjectId, DescriptorType>, std::size_t>& cou
   if (n == 0) counts.erase({object, type});
 }
 
+// Adds one to `shared` for each object holding each key `keep` accepts.
+template <typename Key, typename Keys, typename Keep>
+void CountHolders(const std::map<Key, std::map<ObjectId, int>>& index, const Keys& keys, Keep keep,
+                  std::map<ObjectId, std::size_t>& shared) {
+  for (const Key& key : keys) {
+    if (!keep(key)) continue;
+    if (auto it = index.find(key); it != index.end()) {
+      for (const auto& [object, count] : it->second) ++shared[object];
+    }
+  }
+}
+
 }  // namespace
 
 void ObjectIndex::Add(ObjectId object, const GraphOfViews& graph) {
@@ -44,27 +56,14 @@ void ObjectIndex::Remove(ObjectId object, const GraphOfViews& graph) {
 
 std::map<ObjectId, std::size_t> ObjectIndex::Shared(const GraphOfViews& g) const {
   std::map<ObjectId, std::size_t> shared;
-  for (const Word& n : g.nodes()) {
-    if (auto it = words_.find(n); it != words_.end()) {
-      for (const auto& [object, count] : it->second) ++shared[object];
-    }
-  }
-  for (const WordPair& e : g.edges()) {
-    if (auto it = pairs_.find(e); it != pairs_.end()) {
-      for (const auto& [object, count] : it->second) ++shared[object];
-    }
-  }
+  CountHolders(words_, g.nodes(), [](const Word&) { return true; }, shared);
+  CountHolders(pairs_, g.edges(), [](const WordPair&) { return true; }, shared);
   return shared;
 }
 
 std::map<ObjectId, std::size_t> ObjectIndex::SharedWords(const GraphOfViews& g, DescriptorType type) const {
   std::map<ObjectId, std::size_t> shared;
-  for (const Word& n : g.nodes()) {
-    if (n.type != type) continue;
-    if (auto it = words_.find(n); it != words_.end()) {
-      for (const auto& [object, count] : it->second) ++shared[object];
-    }
-  }
+  CountHolders(words_, g.nodes(), [type](const Word& w) { return w.type == type; }, shared);
   return shared;
 }
 

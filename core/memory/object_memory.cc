@@ -8,13 +8,23 @@
 #include "core/memory/label_check.h"
 
 namespace semap {
+namespace {
+
+// Where the observation was made, if that is known.
+std::optional<Eigen::Vector2d> SeenAt(const ObjectMemory::Where& where) {
+  return where.known ? std::optional<Eigen::Vector2d>(where.position) : std::nullopt;
+}
+
+}  // namespace
 
 std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, std::size_t limit) const {
   if (g.size() == 0) return {};
   std::vector<Match> matches;
-  const std::map<ObjectId, std::size_t> colour = index_.SharedWords(g, DescriptorType::kColour);
+  // Most observations have no camera words: the colour index is asked only when they do.
   const auto colour_words = static_cast<double>(std::count_if(
       g.nodes().begin(), g.nodes().end(), [](const Word& w) { return w.type == DescriptorType::kColour; }));
+  const std::map<ObjectId, std::size_t> colour =
+      colour_words > 0 ? index_.SharedWords(g, DescriptorType::kColour) : std::map<ObjectId, std::size_t>{};
   for (const auto& [object, shared] : index_.Shared(g)) {
     const double n = static_cast<double>(shared), size = static_cast<double>(index_.Size(object));
     Match match{object, n / static_cast<double>(g.size()), n / std::sqrt(static_cast<double>(g.size()) * size)};
@@ -51,9 +61,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   // they do not say does the learner's clustering decide.
   const ModelId holder = learned.kept ? learned.kept_as : learned.discarded_into;
   if (learned.kept && !OwnerOf(holder)) {
-    const std::optional<Eigen::Vector2d> seen_at =
-        where.known ? std::optional<Eigen::Vector2d>(where.position) : std::nullopt;
-    if (const Decision decided = Decide(before, seen_at, where.moving); decided.object != 0) {
+    if (const Decision decided = Decide(before, SeenAt(where), where.moving); decided.object != 0) {
       Own(holder, decided.object);
       candidate_rule_ = decided.rule;
     }
@@ -163,7 +171,7 @@ void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const 
   std::optional<Eigen::Vector2d> seen_at;
   if (orphan.models.contains(candidate)) {
     matches = before;
-    if (where.known) seen_at = where.position;
+    seen_at = SeenAt(where);
   } else {
     // A separated part is compared with what its object holds without it.
     for (ModelId m : orphan.models) Disown(m);
@@ -191,7 +199,7 @@ ObjectMemory::Decision ObjectMemory::Decide(const std::vector<Match>& matches,
     if (match.likeness < options_.join_likeness_near) break;
     const LearnedObject* object = Find(match.object);
     if (!object) continue;
-    const bool here = seen_at && !Missing(object->id) && NearUsualPlace(*object, *seen_at);
+    const bool here = SeenWhereItWas(*object, seen_at);
     if (here && match.likeness >= options_.join_likeness) return {object->id, JoinRule::kHereAndAlike};
     if (!clear && match.likeness >= options_.join_likeness) clear = object;
     if (!near && here) near = object;
@@ -316,15 +324,19 @@ std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedOb
 
 std::vector<ObjectMemory::Candidate> ObjectMemory::Candidates(const std::vector<Match>& before,
                                                               const Where& where) const {
+  const std::optional<Eigen::Vector2d> seen_at = SeenAt(where);
   std::vector<Candidate> candidates;
   for (const Match& match : before) {
     if (candidates.size() >= options_.reported_candidates) break;
     const LearnedObject* object = Find(match.object);
     if (object == nullptr) continue;
-    const bool here = where.known && !Missing(object->id) && NearUsualPlace(*object, where.position);
-    candidates.push_back({match.object, match.likeness, match.colour_likeness, here});
+    candidates.push_back({match.object, match.likeness, match.colour_likeness, SeenWhereItWas(*object, seen_at)});
   }
   return candidates;
+}
+
+bool ObjectMemory::SeenWhereItWas(const LearnedObject& object, const std::optional<Eigen::Vector2d>& seen_at) const {
+  return seen_at && !Missing(object.id) && NearUsualPlace(object, *seen_at);
 }
 
 bool ObjectMemory::NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const {

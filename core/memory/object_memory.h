@@ -237,6 +237,8 @@ class ObjectMemory {
   Decision Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
                   bool moving) const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
+  // Seen (at `seen_at`) where the object was last or usually seen, and not seen gone.
+  bool SeenWhereItWas(const LearnedObject& object, const std::optional<Eigen::Vector2d>& seen_at) const;
   std::vector<Candidate> Candidates(const std::vector<Match>& before, const Where& where) const;
   // Merges two live objects by the rule (labelled, else older, is kept); returns the id
   // kept, or 0 when they have different names and so may not merge.

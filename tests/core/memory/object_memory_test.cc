@@ -17,9 +17,9 @@ namespace {
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
-GraphOfViews Words(int from, int to) {
+GraphOfViews Words(int from, int to, DescriptorType type = DescriptorType::kTld) {
   GraphOfViews g;
-  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kTld, i});
+  for (int i = from; i < to; ++i) g.AddNode({type, i});
   return g;
 }
 
@@ -366,11 +366,7 @@ TEST(ObjectMemory, EachObservationSaysWhichPartOfTheRuleChoseItsObject) {
   EXPECT_EQ(gone.rule, Rule::kGone);
 }
 
-GraphOfViews ColourWords(int from, int to) {
-  GraphOfViews g;
-  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kColour, i});
-  return g;
-}
+GraphOfViews ColourWords(int from, int to) { return Words(from, to, DescriptorType::kColour); }
 
 TEST(ObjectMemory, EachObservationListsTheObjectsItLookedMostLikeWithTheirLikeness) {
   Memory m;
