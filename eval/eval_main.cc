@@ -253,6 +253,194 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLocalisation(const
                                                 [](const std::string& line) { std::cerr << "localisation: " << line << "\n"; });
 }
 
+using Outputs = std::vector<semap::eval::ExperimentOutput>;
+
+// The flags every suite reads, checked.
+struct CommonArgs {
+  long trials = 0, seed = 0, rate = 0, spiral_runs = 0, approach_runs = 0;
+  std::string experiments;
+  bool with_camera = false;  // the approach runs record the camera (--modalities all, or experiment f)
+};
+
+absl::StatusOr<CommonArgs> ParseCommon(const std::map<std::string, std::string>& values) {
+  CommonArgs a;
+  auto bad = [](const std::string& problem) { return absl::InvalidArgumentError(problem); };
+  if (!ParseCount(values.at("trials"), 1, 1000, a.trials)) return bad("--trials must be 1 to 1000");
+  if (!ParseCount(values.at("seed"), 0, 1L << 40, a.seed)) return bad("--seed must be a non-negative number");
+  if (!ParseCount(values.at("laser-rate"), 1, 100, a.rate)) return bad("--laser-rate must be 1 to 100 Hz");
+  if (!ParseCount(values.at("spiral-runs"), 2, 20, a.spiral_runs)) return bad("--spiral-runs must be 2 to 20");
+  if (!ParseCount(values.at("approach-runs"), 2, 12, a.approach_runs)) return bad("--approach-runs must be 2 to 12");
+  a.experiments = values.at("experiments");
+  const std::string& modalities = values.at("modalities");
+  if (modalities != "laser" && modalities != "all") return bad("--modalities must be laser or all");
+  a.with_camera = modalities == "all" || a.experiments.find('f') != std::string::npos;
+  if (a.experiments.empty() || a.experiments.find_first_not_of("abcdef") != std::string::npos) {
+    return bad("--experiments takes letters of abcdef");
+  }
+  return a;
+}
+
+// Records simulated runs of the lab and describes them, with progress on stderr; their
+// view counts go into the headline.
+class RunRecorder {
+ public:
+  RunRecorder(const std::map<std::string, std::string>& values, const CommonArgs& args,
+              std::map<std::string, double>& headline)
+      : args_(args), headline_(headline) {
+    dataset_.laser_rate_hz = static_cast<double>(args.rate);
+    dataset_.seed = static_cast<uint64_t>(args.seed);
+    if (!values.at("objects").empty()) dataset_.object_types = absl::StrSplit(values.at("objects"), ',');
+  }
+
+  absl::StatusOr<std::vector<semap::eval::DescribedRun>> Record(semap::sim::ScenarioKind kind, long runs,
+                                                                 const std::vector<semap::DescriptorType>& types,
+                                                                 const std::string& name) {
+    dataset_.kind = kind;
+    dataset_.runs_per_object = static_cast<int>(runs);
+    absl::StatusOr<std::vector<semap::eval::RecordedRun>> recorded =
+        semap::eval::RecordRuns(dataset_, [&](int d, int t) { Progress("simulating " + name + " runs", d, t); });
+    if (!recorded.ok()) return recorded.status();
+    std::size_t views = 0, camera_views = 0;
+    for (const auto& r : *recorded) {
+      views += r.views.size();
+      camera_views += r.camera_views.size();
+    }
+    std::cerr << name << ": " << recorded->size() << " runs, " << views << " laser views, " << camera_views
+              << " camera views\n";
+    headline_[name + "_views"] = static_cast<double>(views);
+    if (camera_views > 0) headline_[name + "_camera_views"] = static_cast<double>(camera_views);
+    return semap::eval::DescribeRuns(*recorded, types, [&](int d, int t) { Progress("describing " + name + " views", d, t); });
+  }
+
+  // The approach-and-circle runs described with the laser's TLD and size, as chapter 5 and
+  // 6.4.3 use them, and with the camera's three descriptors when it records.
+  absl::StatusOr<std::vector<semap::eval::DescribedRun>> Approach() {
+    std::vector<semap::DescriptorType> types = {semap::DescriptorType::kTld, semap::DescriptorType::kSize};
+    dataset_.rgbd_rate_hz = 0.0;
+    if (args_.with_camera) {
+      dataset_.rgbd_rate_hz = semap::eval::DatasetOptions::kCameraRateHz;
+      types.insert(types.end(), {semap::DescriptorType::kSurflet, semap::DescriptorType::kTbgr,
+                                 semap::DescriptorType::kColour});
+    }
+    return Record(semap::sim::ScenarioKind::kApproach, args_.approach_runs, types, "approach");
+  }
+
+ private:
+  const CommonArgs& args_;
+  std::map<std::string, double>& headline_;
+  semap::eval::DatasetOptions dataset_;
+};
+
+absl::StatusOr<Outputs> RunClusteringSim(const std::map<std::string, std::string>& values, long seed) {
+  auto bad = [](const std::string& problem) { return absl::InvalidArgumentError(problem); };
+  long sim_objects = 0, models = 0, worlds = 0;
+  semap::eval::ClusteringSimulationOptions simulation;
+  if (!ParseCount(values.at("sim-objects"), 1, 100000, sim_objects)) return bad("--sim-objects must be 1 to 100000");
+  if (!ParseCount(values.at("models"), 1, 10000000, models)) return bad("--models must be 1 to 10^7");
+  if (!ParseFraction(values.at("resemblance"), simulation.resemblance)) return bad("--resemblance must be 0 to 1");
+  if (!ParseFraction(values.at("max-partial"), simulation.max_partial)) return bad("--max-partial must be 0 to 1");
+  if (!ParseFraction(values.at("noise"), simulation.noise)) return bad("--noise must be 0 to 1");
+  if (!ParseCount(values.at("worlds"), 1, 1000, worlds)) return bad("--worlds must be 1 to 1000");
+  std::vector<int> sweep;
+  if (values.at("sweep-objects") != "none") {
+    for (absl::string_view part : absl::StrSplit(values.at("sweep-objects"), ',')) {
+      long n = 0;
+      if (!ParseCount(std::string(part), 1, 100000, n)) return bad("--sweep-objects takes counts like 10,50 or none");
+      sweep.push_back(static_cast<int>(n));
+    }
+  }
+  simulation.objects = static_cast<int>(sim_objects);
+  simulation.models = static_cast<int>(models);
+  simulation.seed = static_cast<uint64_t>(seed);
+  semap::eval::ClusteringLearners learners;
+  if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return bad(problem);
+  Outputs outputs;
+  std::cerr << "learning " << simulation.models << " simulated models of " << simulation.objects << " objects...\n";
+  outputs.push_back(semap::eval::ClusteringEvolution(simulation, learners));
+  std::cerr << "the same in " << worlds << " worlds...\n";
+  outputs.push_back(semap::eval::ClusteringWorlds(simulation, learners, static_cast<int>(worlds)));
+  if (!sweep.empty()) {
+    std::cerr << "sweeps: objects, partial length, noise...\n";
+    outputs.push_back(semap::eval::ClusteringSweeps(simulation, learners, sweep));
+  }
+  return outputs;
+}
+
+absl::StatusOr<Outputs> RunClustering(const std::map<std::string, std::string>& values, const CommonArgs& args,
+                                      RunRecorder& recorder) {
+  semap::eval::ClusteringLearners learners;
+  if (std::string problem = LearnerOptions(values, learners); !problem.empty()) {
+    return absl::InvalidArgumentError(problem);
+  }
+  absl::StatusOr<std::vector<semap::eval::DescribedRun>> approach = recorder.Approach();
+  if (!approach.ok()) return approach.status();
+  std::cerr << "sequential against graph clustering...\n";
+  return Outputs{semap::eval::ClusteringOnApproachRuns(*approach, learners, static_cast<uint64_t>(args.seed))};
+}
+
+bool Wants(const CommonArgs& args, char experiment) { return args.experiments.find(experiment) != std::string::npos; }
+
+// Experiments a and b on the spiral runs, c to f on the approach runs.
+absl::StatusOr<Outputs> RunRecognition(const std::map<std::string, std::string>& values, const CommonArgs& args,
+                                       RunRecorder& recorder) {
+  const semap::eval::RecognitionOptions options{static_cast<int>(args.trials), static_cast<uint64_t>(args.seed),
+                                                values.at("modality-similarity")};
+  if (!semap::MakeGraphSimilarity(options.modality_similarity)) {
+    return absl::InvalidArgumentError("unknown --modality-similarity " + options.modality_similarity);
+  }
+  Outputs outputs;
+  if (Wants(args, 'a') || Wants(args, 'b')) {
+    auto spiral = recorder.Record(semap::sim::ScenarioKind::kSpiral, args.spiral_runs,
+                                  {semap::DescriptorType::kPpld, semap::DescriptorType::kTld}, "spiral");
+    if (!spiral.ok()) return spiral.status();
+    if (Wants(args, 'a')) {
+      std::cerr << "(a) dictionary thresholds...\n";
+      outputs.push_back(semap::eval::ThresholdExperiment(*spiral, options));
+    }
+    if (Wants(args, 'b')) {
+      std::cerr << "(b) trajectory length...\n";
+      outputs.push_back(semap::eval::TrajectoryLengthExperiment(*spiral, options));
+    }
+  }
+  if (!Wants(args, 'c') && !Wants(args, 'd') && !Wants(args, 'e') && !args.with_camera) return outputs;
+  auto approach = recorder.Approach();
+  if (!approach.ok()) return approach.status();
+  if (Wants(args, 'c')) {
+    std::cerr << "(c) bag- against graph-of-views...\n";
+    outputs.push_back(semap::eval::ModelExperiment(*approach, options));
+  }
+  if (Wants(args, 'd')) {
+    std::cerr << "(d) similarity functions...\n";
+    outputs.push_back(semap::eval::SimilarityExperiment(*approach, options));
+  }
+  if (Wants(args, 'e')) {
+    std::cerr << "(e) merging labelled models...\n";
+    outputs.push_back(semap::eval::MergingExperiment(*approach, options));
+  }
+  if (args.with_camera) {
+    std::cerr << "(f) descriptor types (Table 5.5)...\n";
+    outputs.push_back(semap::eval::ModalityExperiment(*approach, options));
+  }
+  return outputs;
+}
+
+absl::StatusOr<Outputs> RunSuite(const std::string& suite, const std::map<std::string, std::string>& values,
+                                 const CommonArgs& args, std::map<std::string, double>& headline) {
+  RunRecorder recorder(values, args, headline);
+  if (suite == "clustering-sim") return RunClusteringSim(values, args.seed);
+  if (suite == "live") return RunLive(values, args.seed, args.rate);
+  if (suite == "localisation") return RunLocalisation(values, args.seed, args.rate);
+  if (suite == "clustering") return RunClustering(values, args, recorder);
+  return RunRecognition(values, args, recorder);
+}
+
+// A bad argument is a usage error (2); anything else failed while running (1).
+int Failure(const absl::Status& status) {
+  if (status.code() == absl::StatusCode::kInvalidArgument) return Usage(std::string(status.message()));
+  std::cerr << "semap-eval: " << status.message() << "\n";
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -272,154 +460,17 @@ int main(int argc, char** argv) {
   if (words.size() != 1 || !suites.contains(words[0])) {
     return Usage("name one suite: recognition, clustering-sim, clustering, live or localisation");
   }
-  const std::string suite = words[0];
-  long trials = 0, seed = 0, rate = 0, spiral_runs = 0, approach_runs = 0;
-  if (!ParseCount(values["trials"], 1, 1000, trials)) return Usage("--trials must be 1 to 1000");
-  if (!ParseCount(values["seed"], 0, 1L << 40, seed)) return Usage("--seed must be a non-negative number");
-  if (!ParseCount(values["laser-rate"], 1, 100, rate)) return Usage("--laser-rate must be 1 to 100 Hz");
-  if (!ParseCount(values["spiral-runs"], 2, 20, spiral_runs)) return Usage("--spiral-runs must be 2 to 20");
-  if (!ParseCount(values["approach-runs"], 2, 12, approach_runs)) return Usage("--approach-runs must be 2 to 12");
-  const std::string experiments = values["experiments"];
-  if (values["modalities"] != "laser" && values["modalities"] != "all") return Usage("--modalities must be laser or all");
-  const bool with_camera = values["modalities"] == "all" || experiments.find('f') != std::string::npos;
-  if (experiments.empty() || experiments.find_first_not_of("abcdef") != std::string::npos) {
-    return Usage("--experiments takes letters of abcdef");
-  }
+  absl::StatusOr<CommonArgs> args = ParseCommon(values);
+  if (!args.ok()) return Usage(std::string(args.status().message()));
   std::error_code error;
   std::filesystem::create_directories(values["out"], error);
   if (error) return Usage("cannot create " + values["out"] + ": " + error.message());
 
   const auto start = std::chrono::steady_clock::now();
-  semap::eval::DatasetOptions dataset;
-  dataset.laser_rate_hz = static_cast<double>(rate);
-  dataset.seed = static_cast<uint64_t>(seed);
-  if (!values["objects"].empty()) dataset.object_types = absl::StrSplit(values["objects"], ',');
-  const semap::eval::RecognitionOptions options{static_cast<int>(trials), static_cast<uint64_t>(seed),
-                                                values["modality-similarity"]};
-  if (!semap::MakeGraphSimilarity(options.modality_similarity)) {
-    return Usage("unknown --modality-similarity " + options.modality_similarity);
-  }
   std::map<std::string, double> headline;
-  std::vector<semap::eval::ExperimentOutput> outputs;
-
-  auto record = [&](semap::sim::ScenarioKind kind, long runs, const std::vector<semap::DescriptorType>& types,
-                    const std::string& name) -> absl::StatusOr<std::vector<semap::eval::DescribedRun>> {
-    dataset.kind = kind;
-    dataset.runs_per_object = static_cast<int>(runs);
-    absl::StatusOr<std::vector<semap::eval::RecordedRun>> recorded =
-        semap::eval::RecordRuns(dataset, [&](int d, int t) { Progress("simulating " + name + " runs", d, t); });
-    if (!recorded.ok()) return recorded.status();
-    std::size_t views = 0, camera_views = 0;
-    for (const auto& r : *recorded) {
-      views += r.views.size();
-      camera_views += r.camera_views.size();
-    }
-    std::cerr << name << ": " << recorded->size() << " runs, " << views << " laser views, " << camera_views
-              << " camera views\n";
-    headline[name + "_views"] = static_cast<double>(views);
-    if (camera_views > 0) headline[name + "_camera_views"] = static_cast<double>(camera_views);
-    return semap::eval::DescribeRuns(*recorded, types, [&](int d, int t) { Progress("describing " + name + " views", d, t); });
-  };
-
-  // The approach-and-circle runs described with the laser's TLD and size, as chapter 5 and
-  // 6.4.3 use them.
-  auto record_approach = [&] {
-    std::vector<semap::DescriptorType> types = {semap::DescriptorType::kTld, semap::DescriptorType::kSize};
-    dataset.rgbd_rate_hz = 0.0;
-    if (with_camera) {
-      dataset.rgbd_rate_hz = semap::eval::DatasetOptions::kCameraRateHz;
-      types.insert(types.end(), {semap::DescriptorType::kSurflet, semap::DescriptorType::kTbgr,
-                                 semap::DescriptorType::kColour});
-    }
-    return record(semap::sim::ScenarioKind::kApproach, approach_runs, types, "approach");
-  };
-
-  if (suite == "clustering-sim") {
-    long sim_objects = 0, models = 0;
-    semap::eval::ClusteringSimulationOptions simulation;
-    if (!ParseCount(values["sim-objects"], 1, 100000, sim_objects)) return Usage("--sim-objects must be 1 to 100000");
-    if (!ParseCount(values["models"], 1, 10000000, models)) return Usage("--models must be 1 to 10^7");
-    if (!ParseFraction(values["resemblance"], simulation.resemblance)) return Usage("--resemblance must be 0 to 1");
-    if (!ParseFraction(values["max-partial"], simulation.max_partial)) return Usage("--max-partial must be 0 to 1");
-    if (!ParseFraction(values["noise"], simulation.noise)) return Usage("--noise must be 0 to 1");
-    std::vector<int> sweep;
-    if (values["sweep-objects"] != "none") {
-      for (absl::string_view part : absl::StrSplit(values["sweep-objects"], ',')) {
-        long n = 0;
-        if (!ParseCount(std::string(part), 1, 100000, n)) return Usage("--sweep-objects takes counts like 10,50 or none");
-        sweep.push_back(static_cast<int>(n));
-      }
-    }
-    simulation.objects = static_cast<int>(sim_objects);
-    simulation.models = static_cast<int>(models);
-    simulation.seed = static_cast<uint64_t>(seed);
-    long worlds = 0;
-    if (!ParseCount(values["worlds"], 1, 1000, worlds)) return Usage("--worlds must be 1 to 1000");
-    semap::eval::ClusteringLearners learners;
-    if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);
-    std::cerr << "learning " << simulation.models << " simulated models of " << simulation.objects << " objects...\n";
-    outputs.push_back(semap::eval::ClusteringEvolution(simulation, learners));
-    std::cerr << "the same in " << worlds << " worlds...\n";
-    outputs.push_back(semap::eval::ClusteringWorlds(simulation, learners, static_cast<int>(worlds)));
-    if (!sweep.empty()) {
-      std::cerr << "sweeps: objects, partial length, noise...\n";
-      outputs.push_back(semap::eval::ClusteringSweeps(simulation, learners, sweep));
-    }
-  } else if (suite == "live") {
-    absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> live = RunLive(values, seed, rate);
-    if (!live.ok()) {
-      std::cerr << "semap-eval: " << live.status().message() << "\n";
-      return live.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
-    }
-    for (auto& o : *live) outputs.push_back(std::move(o));
-  } else if (suite == "localisation") {
-    absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> localisation = RunLocalisation(values, seed, rate);
-    if (!localisation.ok()) {
-      std::cerr << "semap-eval: " << localisation.status().message() << "\n";
-      return localisation.status().code() == absl::StatusCode::kInvalidArgument ? 2 : 1;
-    }
-    for (auto& o : *localisation) outputs.push_back(std::move(o));
-  } else if (suite == "clustering") {
-    semap::eval::ClusteringLearners learners;
-    if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return Usage(problem);
-    auto approach = record_approach();
-    if (!approach.ok()) return Usage(std::string(approach.status().message()));
-    std::cerr << "sequential against graph clustering...\n";
-    outputs.push_back(semap::eval::ClusteringOnApproachRuns(*approach, learners, static_cast<uint64_t>(seed)));
-  } else if (experiments.find_first_of("ab") != std::string::npos) {
-    auto spiral = record(semap::sim::ScenarioKind::kSpiral, spiral_runs,
-                         {semap::DescriptorType::kPpld, semap::DescriptorType::kTld}, "spiral");
-    if (!spiral.ok()) return Usage(std::string(spiral.status().message()));
-    if (experiments.find('a') != std::string::npos) {
-      std::cerr << "(a) dictionary thresholds...\n";
-      outputs.push_back(semap::eval::ThresholdExperiment(*spiral, options));
-    }
-    if (experiments.find('b') != std::string::npos) {
-      std::cerr << "(b) trajectory length...\n";
-      outputs.push_back(semap::eval::TrajectoryLengthExperiment(*spiral, options));
-    }
-  }
-  if (suite == "recognition" && (experiments.find_first_of("cdef") != std::string::npos || with_camera)) {
-    auto approach = record_approach();
-    if (!approach.ok()) return Usage(std::string(approach.status().message()));
-    if (experiments.find('c') != std::string::npos) {
-      std::cerr << "(c) bag- against graph-of-views...\n";
-      outputs.push_back(semap::eval::ModelExperiment(*approach, options));
-    }
-    if (experiments.find('d') != std::string::npos) {
-      std::cerr << "(d) similarity functions...\n";
-      outputs.push_back(semap::eval::SimilarityExperiment(*approach, options));
-    }
-    if (experiments.find('e') != std::string::npos) {
-      std::cerr << "(e) merging labelled models...\n";
-      outputs.push_back(semap::eval::MergingExperiment(*approach, options));
-    }
-    if (with_camera) {
-      std::cerr << "(f) descriptor types (Table 5.5)...\n";
-      outputs.push_back(semap::eval::ModalityExperiment(*approach, options));
-    }
-  }
-  for (const semap::eval::ExperimentOutput& o : outputs) {
+  absl::StatusOr<Outputs> outputs = RunSuite(words[0], values, *args, headline);
+  if (!outputs.ok()) return Failure(outputs.status());
+  for (const semap::eval::ExperimentOutput& o : *outputs) {
     if (absl::Status s = semap::eval::WriteExperiment(o, values["out"]); !s.ok()) {
       std::cerr << "semap-eval: " << s.message() << "\n";
       return 1;
@@ -427,7 +478,7 @@ int main(int argc, char** argv) {
     for (const auto& [key, value] : o.headline) headline[key] = value;
     std::cerr << "wrote " << values["out"] << "/" << o.name << ".csv\n";
   }
-  headline["trials"] = static_cast<double>(trials);
+  headline["trials"] = static_cast<double>(args->trials);
   headline["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << Json(headline) << std::endl;
   return 0;
