@@ -147,80 +147,85 @@ absl::Status EnsureSite(semap::client::SemapClient& client, const std::string& s
   return created.status();
 }
 
-int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_t total_frames) {
-  semap::client::SemapClient client(semap::client::ResolveServerAddress(common.server));
-  if (absl::Status site = EnsureSite(client, common.site); !site.ok()) {
-    std::cerr << "semap-agent: cannot use site " << common.site << ": " << site << "\n";
-    return 1;
-  }
+// How fast frames go: as recorded (realtime), at a fixed rate (hz > 0), or as fast as the
+// server takes them (max).
+struct Pace {
+  bool realtime = true;
   double hz = 0.0;
-  const bool realtime = common.rate == "realtime";
-  if (!realtime && common.rate != "max") hz = std::stod(common.rate);
-  Totals totals;
-  Progress progress(total_frames);
-  uint64_t budget = common.max_frames ? common.max_frames : UINT64_MAX;
-  for (SessionSource& session : sessions) {
-    if (budget == 0) break;
-    const auto start = std::chrono::steady_clock::now();
-    double first_stamp = NAN;
-    uint64_t index = 0, accepted = 0, rejected = 0;
-    auto source = [&]() -> std::optional<semap::v1::SensorFrame> {
-      if (budget == 0) return std::nullopt;
-      std::optional<semap::SensorFrame> frame = session.next();
-      if (!frame) return std::nullopt;
-      --budget;
-      if (std::isnan(first_stamp)) first_stamp = frame->timestamp;
-      if (realtime) {
-        std::this_thread::sleep_until(start + std::chrono::duration<double>(frame->timestamp - first_stamp));
-      } else if (hz > 0) {
-        std::this_thread::sleep_until(start + std::chrono::duration<double>(index / hz));
-      }
-      ++index;
-      frame->site_id = common.site;
-      frame->session_id = session.session_id;
-      return semap::agent::ToProto(*frame);
-    };
-    auto on_event = [&](const semap::v1::PerceptionEvent& event) {
-      if (event.has_frame_accepted()) ++accepted;
-      if (event.has_recognition() && !event.recognition().provisional()) {
-        ++totals.learned;
-        if (event.recognition().kept()) {
-          totals.objects.insert(event.recognition().object_id());
-        } else {
-          ++totals.discarded;
-        }
-      }
-      if (event.has_track_ended()) {
-        ++totals.tracks_ended;
-        if (event.track_ended().model_nodes() > 0) {
-          ++totals.models;
-          totals.model_nodes += event.track_ended().model_nodes();
-          totals.model_edges += event.track_ended().model_edges();
-        }
-      }
-      if (event.has_frame_rejected()) {
-        ++rejected;
-        std::cerr << "\nsemap-agent: " << session.session_id << " frame " << event.frame_rejected().sequence()
-                  << " rejected: " << event.frame_rejected().reason() << "\n";
-      }
-      progress.Update(session.session_id, accepted, rejected);
-    };
-    const semap::agent::SessionStreamSummary s =
-        semap::agent::StreamSession(client, common.site, session.session_id, source, on_event);
-    progress.Update(session.session_id, accepted, rejected, true);
-    totals.sent += s.frames_sent;
-    totals.accepted += s.frames_accepted;
-    totals.rejected += s.frames_rejected;
-    totals.events += s.events_received;
-    totals.reconnects += s.reconnects;
-    ++totals.sessions;
-    if (!s.status.ok()) {
-      progress.Done();
-      std::cerr << "semap-agent: session " << session.session_id << " failed: " << s.status << "\n";
-      return 1;
+};
+
+// A session's frames as the server's messages, paced, each counted against the budget
+// that --max-frames leaves.
+std::function<std::optional<semap::v1::SensorFrame>()> PacedFrames(const Common& common, SessionSource& session,
+                                                                   Pace pace, uint64_t& budget) {
+  const auto start = std::chrono::steady_clock::now();
+  auto first_stamp = std::make_shared<double>(NAN);
+  auto index = std::make_shared<uint64_t>(0);
+  return [&common, &session, &budget, pace, start, first_stamp, index]() -> std::optional<semap::v1::SensorFrame> {
+    if (budget == 0) return std::nullopt;
+    std::optional<semap::SensorFrame> frame = session.next();
+    if (!frame) return std::nullopt;
+    --budget;
+    if (std::isnan(*first_stamp)) *first_stamp = frame->timestamp;
+    if (pace.realtime) {
+      std::this_thread::sleep_until(start + std::chrono::duration<double>(frame->timestamp - *first_stamp));
+    } else if (pace.hz > 0) {
+      std::this_thread::sleep_until(start + std::chrono::duration<double>(*index / pace.hz));
+    }
+    ++*index;
+    frame->site_id = common.site;
+    frame->session_id = session.session_id;
+    return semap::agent::ToProto(*frame);
+  };
+}
+
+// What one event adds to the totals: learning steps, the objects they named, ended tracks.
+void CountEvent(const semap::v1::PerceptionEvent& event, Totals& totals) {
+  if (event.has_recognition() && !event.recognition().provisional()) {
+    ++totals.learned;
+    if (event.recognition().kept()) {
+      totals.objects.insert(event.recognition().object_id());
+    } else {
+      ++totals.discarded;
     }
   }
-  progress.Done();
+  if (event.has_track_ended()) {
+    ++totals.tracks_ended;
+    if (event.track_ended().model_nodes() > 0) {
+      ++totals.models;
+      totals.model_nodes += event.track_ended().model_nodes();
+      totals.model_edges += event.track_ended().model_edges();
+    }
+  }
+}
+
+// Streams one session to its end, with progress and each rejected frame on stderr.
+absl::Status StreamOne(semap::client::SemapClient& client, const Common& common, SessionSource& session, Pace pace,
+                       uint64_t& budget, Totals& totals, Progress& progress) {
+  uint64_t accepted = 0, rejected = 0;
+  auto on_event = [&](const semap::v1::PerceptionEvent& event) {
+    if (event.has_frame_accepted()) ++accepted;
+    CountEvent(event, totals);
+    if (event.has_frame_rejected()) {
+      ++rejected;
+      std::cerr << "\nsemap-agent: " << session.session_id << " frame " << event.frame_rejected().sequence()
+                << " rejected: " << event.frame_rejected().reason() << "\n";
+    }
+    progress.Update(session.session_id, accepted, rejected);
+  };
+  const semap::agent::SessionStreamSummary s = semap::agent::StreamSession(
+      client, common.site, session.session_id, PacedFrames(common, session, pace, budget), on_event);
+  progress.Update(session.session_id, accepted, rejected, true);
+  totals.sent += s.frames_sent;
+  totals.accepted += s.frames_accepted;
+  totals.rejected += s.frames_rejected;
+  totals.events += s.events_received;
+  totals.reconnects += s.reconnects;
+  ++totals.sessions;
+  return s.status;
+}
+
+void PrintTotals(const Common& common, const Totals& totals) {
   std::cout << "semap-agent: site " << common.site << ": " << totals.sessions << " session(s), " << totals.sent
             << " frames sent, " << totals.accepted << " accepted, " << totals.rejected << " rejected, "
             << totals.events << " events received";
@@ -239,15 +244,43 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
     std::cout << "semap-agent: " << totals.learned << " observations learned (" << totals.discarded
               << " added nothing new), recognised as " << totals.objects.size() << " objects" << std::endl;
   }
-  // What the memory holds now, after merges and forgetting, is the server's to say.
+}
+
+// What the memory holds now, after merges and forgetting, is the server's to say.
+void PrintObjectsKnown(semap::client::SemapClient& client, const std::string& site) {
   semap::client::ObjectsClient objects(client.channel(), client.address());
   semap::v1::ListObjectsRequest everything;
-  everything.set_site_id(common.site);
+  everything.set_site_id(site);
   if (absl::StatusOr<std::vector<semap::v1::ObjectSummary>> listed = objects.ListObjects(everything); listed.ok()) {
     const auto named = std::count_if(listed->begin(), listed->end(), [](const auto& o) { return !o.label().empty(); });
-    std::cout << "semap-agent: site " << common.site << " now knows " << listed->size() << " objects (" << named
+    std::cout << "semap-agent: site " << site << " now knows " << listed->size() << " objects (" << named
               << " named)" << std::endl;
   }
+}
+
+int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_t total_frames) {
+  semap::client::SemapClient client(semap::client::ResolveServerAddress(common.server));
+  if (absl::Status site = EnsureSite(client, common.site); !site.ok()) {
+    std::cerr << "semap-agent: cannot use site " << common.site << ": " << site << "\n";
+    return 1;
+  }
+  Pace pace;
+  pace.realtime = common.rate == "realtime";
+  if (!pace.realtime && common.rate != "max") pace.hz = std::stod(common.rate);
+  Totals totals;
+  Progress progress(total_frames);
+  uint64_t budget = common.max_frames ? common.max_frames : UINT64_MAX;
+  for (SessionSource& session : sessions) {
+    if (budget == 0) break;
+    if (absl::Status streamed = StreamOne(client, common, session, pace, budget, totals, progress); !streamed.ok()) {
+      progress.Done();
+      std::cerr << "semap-agent: session " << session.session_id << " failed: " << streamed << "\n";
+      return 1;
+    }
+  }
+  progress.Done();
+  PrintTotals(common, totals);
+  PrintObjectsKnown(client, common.site);
   return totals.rejected == 0 ? 0 : 1;
 }
 
@@ -262,10 +295,11 @@ bool ParseNumber(const std::string& text, double min, double max, double& out) {
   return true;
 }
 
-int RunSim(const Args& args, Common common) {
+// The scenario the sim flags describe; INVALID_ARGUMENT names a flag out of range.
+absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   semap::sim::ScenarioOptions options;
   absl::StatusOr<semap::sim::ScenarioKind> kind = semap::sim::ParseScenarioKind(args.Get("scenario", "exploration"));
-  if (!kind.ok()) return Usage(std::string(kind.status().message()));
+  if (!kind.ok()) return absl::InvalidArgumentError(kind.status().message());
   options.kind = *kind;
   const bool single_object = *kind == semap::sim::ScenarioKind::kApproach || *kind == semap::sim::ScenarioKind::kSpiral;
   options.world = args.Get("world", single_object ? "lab" : "house");
@@ -280,7 +314,7 @@ int RunSim(const Args& args, Common common) {
              removed = number("removed", 0, 1000, 1), laser = number("laser-rate", 0.1, 1000, 40),
              rgbd = number("rgbd-rate", 0, 60, 0);
   if (!runs || !seed || !moved || !added || !removed || !laser || !rgbd) {
-    return Usage("a numeric sim option is out of range (see --help)");
+    return absl::InvalidArgumentError("a numeric sim option is out of range (see --help)");
   }
   options.runs = static_cast<int>(*runs);
   options.seed = static_cast<uint64_t>(*seed);
@@ -291,11 +325,11 @@ int RunSim(const Args& args, Common common) {
   options.rgbd_rate_hz = *rgbd;
   options.person = !args.Has("no-person");
   absl::StatusOr<semap::sim::LaserModel> laser_model = semap::sim::LaserByName(args.Get("laser", "hokuyo"));
-  if (!laser_model.ok()) return Usage(std::string(laser_model.status().message()));
+  if (!laser_model.ok()) return absl::InvalidArgumentError(laser_model.status().message());
   options.laser = *laser_model;
   absl::StatusOr<semap::sim::OdometryModel> odometry =
       semap::sim::OdometryByName(args.Has("no-drift") ? "exact" : args.Get("odometry", "default"));
-  if (!odometry.ok()) return Usage(std::string(odometry.status().message()));
+  if (!odometry.ok()) return absl::InvalidArgumentError(odometry.status().message());
   options.odometry = *odometry;
   if (args.values.contains("objects")) {
     options.object_types = absl::StrSplit(args.values.at("objects"), ',', absl::SkipEmpty());
@@ -304,36 +338,28 @@ int RunSim(const Args& args, Common common) {
     std::vector<std::string> wh = absl::StrSplit(args.values.at("rgbd-size"), 'x');
     double w = 0, h = 0;
     if (wh.size() != 2 || !ParseNumber(wh[0], 8, 4096, w) || !ParseNumber(wh[1], 8, 4096, h)) {
-      return Usage("--rgbd-size must be WIDTHxHEIGHT, e.g. 160x120");
+      return absl::InvalidArgumentError("--rgbd-size must be WIDTHxHEIGHT, e.g. 160x120");
     }
     options.camera.width = static_cast<uint32_t>(w);
     options.camera.height = static_cast<uint32_t>(h);
   }
-  if (common.site.empty()) common.site = "sim";
-  options.site_id = common.site;
-  absl::StatusOr<std::unique_ptr<semap::sim::ScenarioRunner>> created = semap::sim::ScenarioRunner::Create(options);
-  if (!created.ok()) {
-    std::cerr << "semap-agent: " << created.status().message() << "\n";
-    return 2;
-  }
-  std::shared_ptr<semap::sim::ScenarioRunner> runner = std::move(*created);
-  std::cerr << "semap-agent: " << semap::sim::ScenarioKindName(options.kind) << " in " << runner->world().name
-            << ", seed " << options.seed << ": " << runner->runs().size() << " run(s), " << runner->total_frames()
-            << " frames\n";
-  if (args.values.contains("render")) {
-    // Render from a throwaway runner so the streamed frames start at the beginning.
-    auto preview = semap::sim::ScenarioRunner::Create(options);
-    std::optional<semap::sim::SimFrame> sample;
-    const std::size_t wanted = std::min<std::size_t>(runner->runs().front().trajectory.size() / 3, 2000);
-    for (std::size_t i = 0; i <= wanted; ++i) sample = (*preview)->Next();
-    if (absl::Status drawn = semap::sim::RenderScenario(**preview, *sample, args.values.at("render")); !drawn.ok()) {
-      std::cerr << "semap-agent: " << drawn.message() << "\n";
-      return 1;
-    }
-    std::cerr << "semap-agent: drew " << args.values.at("render") << "\n";
-    if (args.Has("render-only")) return 0;
-  }
-  // One session per run; frames come from the shared runner in order.
+  return options;
+}
+
+// Draws the scenario a third into its first run (--render), from a throwaway runner so
+// that the streamed frames start at the beginning.
+absl::Status RenderPreview(const semap::sim::ScenarioOptions& options, const semap::sim::ScenarioRunner& runner,
+                           const std::string& path) {
+  absl::StatusOr<std::unique_ptr<semap::sim::ScenarioRunner>> preview = semap::sim::ScenarioRunner::Create(options);
+  if (!preview.ok()) return preview.status();
+  std::optional<semap::sim::SimFrame> sample;
+  const std::size_t wanted = std::min<std::size_t>(runner.runs().front().trajectory.size() / 3, 2000);
+  for (std::size_t i = 0; i <= wanted; ++i) sample = (*preview)->Next();
+  return semap::sim::RenderScenario(**preview, *sample, path);
+}
+
+// One session per run; frames come from the shared runner in order.
+std::vector<SessionSource> SimSessions(const std::shared_ptr<semap::sim::ScenarioRunner>& runner) {
   std::vector<SessionSource> sessions;
   auto pending = std::make_shared<std::optional<semap::sim::SimFrame>>();
   for (std::size_t r = 0; r < runner->runs().size(); ++r) {
@@ -348,7 +374,32 @@ int RunSim(const Args& args, Common common) {
                         },
                         runner->runs()[r].trajectory.size()});
   }
-  return Stream(common, std::move(sessions), runner->total_frames());
+  return sessions;
+}
+
+int RunSim(const Args& args, Common common) {
+  absl::StatusOr<semap::sim::ScenarioOptions> options = SimOptions(args);
+  if (!options.ok()) return Usage(std::string(options.status().message()));
+  if (common.site.empty()) common.site = "sim";
+  options->site_id = common.site;
+  absl::StatusOr<std::unique_ptr<semap::sim::ScenarioRunner>> created = semap::sim::ScenarioRunner::Create(*options);
+  if (!created.ok()) {
+    std::cerr << "semap-agent: " << created.status().message() << "\n";
+    return 2;
+  }
+  std::shared_ptr<semap::sim::ScenarioRunner> runner = std::move(*created);
+  std::cerr << "semap-agent: " << semap::sim::ScenarioKindName(options->kind) << " in " << runner->world().name
+            << ", seed " << options->seed << ": " << runner->runs().size() << " run(s), " << runner->total_frames()
+            << " frames\n";
+  if (args.values.contains("render")) {
+    if (absl::Status drawn = RenderPreview(*options, *runner, args.values.at("render")); !drawn.ok()) {
+      std::cerr << "semap-agent: " << drawn.message() << "\n";
+      return 1;
+    }
+    std::cerr << "semap-agent: drew " << args.values.at("render") << "\n";
+    if (args.Has("render-only")) return 0;
+  }
+  return Stream(common, SimSessions(runner), runner->total_frames());
 }
 
 // --session, else the file's or directory's name, with what a session id may not hold
