@@ -59,97 +59,132 @@ absl::StatusOr<std::unique_ptr<ScenarioRunner>> ScenarioRunner::Create(const Sce
   return runner;
 }
 
-void ScenarioRunner::PlanRuns() {
-  MotionLimits motion = options_.motion;
-  motion.rate_hz = options_.laser_rate_hz;
-  std::mt19937_64 rng(RunSeed(options_.seed, 999983));
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  const std::string prefix = absl::StrCat(world_.name, "-", ScenarioKindName(options_.kind), "-s", options_.seed);
+namespace {
 
-  if (options_.kind == ScenarioKind::kExploration || options_.kind == ScenarioKind::kDays) {
-    const int runs = options_.runs > 0 ? options_.runs : (options_.kind == ScenarioKind::kDays ? 8 : 1);
-    std::vector<Placed> objects = options_.objects ? world_.objects : std::vector<Placed>{};
-    std::vector<Pose2> free_spots = world_.placements;
-    const std::vector<std::string> movable = MovableTypeNames();
-    for (int r = 0; r < runs; ++r) {
-      if (r > 0 && options_.kind == ScenarioKind::kDays) {
-        // Take some away, freeing their spots.
-        for (int k = 0; k < options_.removed_per_run && objects.size() > 1; ++k) {
-          const std::size_t victim = static_cast<std::size_t>(unit(rng) * objects.size()) % objects.size();
-          free_spots.push_back(objects[victim].pose);
-          objects.erase(objects.begin() + static_cast<long>(victim));
-        }
-        // Move some: they and the free spots are shuffled together.
-        std::vector<std::size_t> order(objects.size());
-        for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-        std::shuffle(order.begin(), order.end(), rng);
-        const std::size_t moved = std::min<std::size_t>(options_.moved_per_run, objects.size());
-        std::vector<Pose2> spots = free_spots;
-        for (std::size_t k = 0; k < moved; ++k) spots.push_back(objects[order[k]].pose);
-        std::shuffle(spots.begin(), spots.end(), rng);
-        for (std::size_t k = 0; k < moved; ++k) {
-          Pose2 spot = spots[k];
-          spot.theta = NormaliseAngle(2 * std::numbers::pi * unit(rng));
-          objects[order[k]].pose = spot;
-        }
-        free_spots.assign(spots.begin() + static_cast<long>(moved), spots.end());
-        // Bring new ones onto free spots.
-        for (int k = 0; options_.objects && k < options_.added_per_run && !free_spots.empty(); ++k) {
-          std::string type;
-          do {
-            type = movable[static_cast<std::size_t>(unit(rng) * movable.size()) % movable.size()];
-          } while (type == "person");
-          int32_t id = 1;
-          for (const Placed& o : objects) id = std::max(id, o.id + 1);
-          for (const RunPlan& plan : runs_) {
-            for (const Placed& o : plan.objects) id = std::max(id, o.id + 1);
-          }
-          Pose2 spot = free_spots.back();
-          free_spots.pop_back();
-          spot.theta = NormaliseAngle(2 * std::numbers::pi * unit(rng));
-          objects.push_back({id, *FindType(type), spot});
-        }
-      }
-      RunPlan plan;
-      plan.session_id = absl::StrCat(prefix, "-run", r + 1);
-      plan.trajectory = FollowWaypoints(world_.dock, world_.tour, motion);
-      plan.objects = objects;
-      plan.person = options_.person && world_.person_path.size() >= 2;
-      plan.person_phase_s = 30.0 * unit(rng);
-      plan.illumination = 0.8 + 0.4 * unit(rng);
-      runs_.push_back(std::move(plan));
-    }
-    return;
+using Rng = std::mt19937_64;
+
+double Unit(Rng& rng) { return std::uniform_real_distribution<double>(0.0, 1.0)(rng); }
+
+double RandomHeading(Rng& rng) { return NormaliseAngle(2 * std::numbers::pi * Unit(rng)); }
+
+// A day's changes (thesis 3.5.2). Takes some things away, freeing their spots.
+void RemoveSome(int count, std::vector<Placed>& objects, std::vector<Pose2>& free_spots, Rng& rng) {
+  for (int k = 0; k < count && objects.size() > 1; ++k) {
+    const std::size_t victim = static_cast<std::size_t>(Unit(rng) * objects.size()) % objects.size();
+    free_spots.push_back(objects[victim].pose);
+    objects.erase(objects.begin() + static_cast<long>(victim));
   }
+}
 
-  std::vector<std::string> subjects = options_.object_types;
+// Moves some: they and the free spots are shuffled together, and each lands turned anyhow.
+void MoveSome(int count, std::vector<Placed>& objects, std::vector<Pose2>& free_spots, Rng& rng) {
+  std::vector<std::size_t> order(objects.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  const std::size_t moved = std::min<std::size_t>(count, objects.size());
+  std::vector<Pose2> spots = free_spots;
+  for (std::size_t k = 0; k < moved; ++k) spots.push_back(objects[order[k]].pose);
+  std::shuffle(spots.begin(), spots.end(), rng);
+  for (std::size_t k = 0; k < moved; ++k) {
+    Pose2 spot = spots[k];
+    spot.theta = RandomHeading(rng);
+    objects[order[k]].pose = spot;
+  }
+  free_spots.assign(spots.begin() + static_cast<long>(moved), spots.end());
+}
+
+// Brings things of random movable types (never a second person) onto free spots, each
+// under an id no earlier run used.
+void AddSome(int count, const std::vector<RunPlan>& planned, std::vector<Placed>& objects,
+             std::vector<Pose2>& free_spots, Rng& rng) {
+  const std::vector<std::string> movable = MovableTypeNames();
+  for (int k = 0; k < count && !free_spots.empty(); ++k) {
+    std::string type;
+    do {
+      type = movable[static_cast<std::size_t>(Unit(rng) * movable.size()) % movable.size()];
+    } while (type == "person");
+    int32_t id = 1;
+    for (const Placed& o : objects) id = std::max(id, o.id + 1);
+    for (const RunPlan& plan : planned) {
+      for (const Placed& o : plan.objects) id = std::max(id, o.id + 1);
+    }
+    Pose2 spot = free_spots.back();
+    free_spots.pop_back();
+    spot.theta = RandomHeading(rng);
+    objects.push_back({id, *FindType(type), spot});
+  }
+}
+
+// Exploration and days: the world's tour, run after run, the things changed between runs
+// in the days scenario.
+std::vector<RunPlan> PlanTours(const ScenarioOptions& options, const World& world, const MotionLimits& motion,
+                               const std::string& prefix, Rng& rng) {
+  const bool days = options.kind == ScenarioKind::kDays;
+  const int runs = options.runs > 0 ? options.runs : (days ? 8 : 1);
+  std::vector<Placed> objects = options.objects ? world.objects : std::vector<Placed>{};
+  std::vector<Pose2> free_spots = world.placements;
+  std::vector<RunPlan> plans;
+  for (int r = 0; r < runs; ++r) {
+    if (r > 0 && days) {
+      RemoveSome(options.removed_per_run, objects, free_spots, rng);
+      MoveSome(options.moved_per_run, objects, free_spots, rng);
+      if (options.objects) AddSome(options.added_per_run, plans, objects, free_spots, rng);
+    }
+    RunPlan plan;
+    plan.session_id = absl::StrCat(prefix, "-run", r + 1);
+    plan.trajectory = FollowWaypoints(world.dock, world.tour, motion);
+    plan.objects = objects;
+    plan.person = options.person && world.person_path.size() >= 2;
+    plan.person_phase_s = 30.0 * Unit(rng);
+    plan.illumination = 0.8 + 0.4 * Unit(rng);
+    plans.push_back(std::move(plan));
+  }
+  return plans;
+}
+
+// Approach and spiral: each subject alone on the stage, run after run from around it.
+std::vector<RunPlan> PlanStagedRuns(const ScenarioOptions& options, const World& world, const MotionLimits& motion,
+                                    const std::string& prefix, Rng& rng) {
+  std::vector<std::string> subjects = options.object_types;
   if (subjects.empty()) {
     for (const std::string& t : MovableTypeNames()) {
       if (t != "person") subjects.push_back(t);
     }
   }
-  const bool approach = options_.kind == ScenarioKind::kApproach;
-  const int per_object = options_.runs > 0 ? options_.runs : (approach ? 6 : 2);
+  const bool approach = options.kind == ScenarioKind::kApproach;
+  const int per_object = options.runs > 0 ? options.runs : (approach ? 6 : 2);
+  std::vector<RunPlan> plans;
   for (const std::string& subject : subjects) {
     for (int r = 0; r < per_object; ++r) {
       RunPlan plan;
       plan.session_id = absl::StrCat(prefix, "-", subject, "-", r + 1);
       plan.subject = subject;
-      const double jitter = (unit(rng) - 0.5) * 0.3;
+      const double jitter = (Unit(rng) - 0.5) * 0.3;
       if (approach) {
         // Six directions, 60 degrees apart; then round the object, either way.
         const double bearing = 2 * std::numbers::pi * r / per_object + jitter;
-        const double arc = (unit(rng) < 0.5 ? 1.0 : -1.0) * (std::numbers::pi / 2 + unit(rng) * std::numbers::pi / 2);
-        plan.trajectory = ApproachAndCircle(world_.stage, bearing, 3.0, 1.0, arc, motion);
+        const double arc = (Unit(rng) < 0.5 ? 1.0 : -1.0) * (std::numbers::pi / 2 + Unit(rng) * std::numbers::pi / 2);
+        plan.trajectory = ApproachAndCircle(world.stage, bearing, 3.0, 1.0, arc, motion);
       } else {
-        plan.trajectory = Spiral(world_.stage, 2.5, 0.7, 2.0, 2 * std::numbers::pi * unit(rng), r % 2 == 0, motion);
+        plan.trajectory = Spiral(world.stage, 2.5, 0.7, 2.0, 2 * std::numbers::pi * Unit(rng), r % 2 == 0, motion);
       }
-      plan.objects = {{1, *FindType(subject), {world_.stage.x(), world_.stage.y(),
-                                               NormaliseAngle(2 * std::numbers::pi * unit(rng))}}};
-      plan.illumination = 0.8 + 0.4 * unit(rng);
-      runs_.push_back(std::move(plan));
+      plan.objects = {{1, *FindType(subject), {world.stage.x(), world.stage.y(), RandomHeading(rng)}}};
+      plan.illumination = 0.8 + 0.4 * Unit(rng);
+      plans.push_back(std::move(plan));
     }
   }
+  return plans;
+}
+
+}  // namespace
+
+void ScenarioRunner::PlanRuns() {
+  MotionLimits motion = options_.motion;
+  motion.rate_hz = options_.laser_rate_hz;
+  Rng rng(RunSeed(options_.seed, 999983));
+  const std::string prefix = absl::StrCat(world_.name, "-", ScenarioKindName(options_.kind), "-s", options_.seed);
+  const bool tours = options_.kind == ScenarioKind::kExploration || options_.kind == ScenarioKind::kDays;
+  runs_ = tours ? PlanTours(options_, world_, motion, prefix, rng) : PlanStagedRuns(options_, world_, motion, prefix, rng);
 }
 
 std::size_t ScenarioRunner::total_frames() const {
