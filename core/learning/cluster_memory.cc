@@ -129,7 +129,8 @@ std::vector<std::set<ModelId>> ClusterMemory::Components(const std::set<ModelId>
   return components;
 }
 
-std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched) {
+std::vector<std::set<ModelId>> ClusterMemory::InvolvedComponents(const std::set<ModelId>& touched,
+                                                                 std::set<ClusterId>& old) const {
   // Close the set over old cluster membership: a cluster a touched model was in may now
   // fall apart, and a component may reach into other clusters through a new edge.
   std::set<ModelId> involved;
@@ -151,15 +152,18 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
       components.push_back(component);
     }
   }
-  std::set<ClusterId> old;
   for (ModelId m : involved) {
     if (const ClusterId c = ClusterOf(m)) old.insert(c);
   }
+  return components;
+}
+
+ClusterMemory::Assignment ClusterMemory::AssignIds(std::vector<std::set<ModelId>>& components) const {
   // Each component keeps the old id it overlaps most, biggest components choosing first.
   std::sort(components.begin(), components.end(), [](const auto& a, const auto& b) {
     return a.size() != b.size() ? a.size() > b.size() : *a.begin() < *b.begin();
   });
-  std::vector<std::pair<ClusterId, const std::set<ModelId>*>> assigned;
+  Assignment assigned;
   std::set<ClusterId> reused;
   for (const std::set<ModelId>& component : components) {
     std::map<ClusterId, int> overlap;
@@ -176,6 +180,14 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
     }
     if (best) reused.insert(best);
     assigned.emplace_back(best, &component);
+  }
+  return assigned;
+}
+
+std::vector<ClusterId> ClusterMemory::ApplyAssignment(const Assignment& assigned, const std::set<ClusterId>& old) {
+  std::set<ClusterId> reused;
+  for (const auto& [id, component] : assigned) {
+    if (id) reused.insert(id);
   }
   for (ClusterId c : old) {
     if (!reused.contains(c)) RemoveCluster(c);
@@ -200,6 +212,13 @@ std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched
     }
   }
   return result;
+}
+
+std::vector<ClusterId> ClusterMemory::Recluster(const std::set<ModelId>& touched) {
+  std::set<ClusterId> old;
+  std::vector<std::set<ModelId>> components = InvolvedComponents(touched, old);
+  const Assignment assigned = AssignIds(components);
+  return ApplyAssignment(assigned, old);
 }
 
 void ClusterMemory::AddToMerged(ClusterId cluster, const GraphOfViews& graph) {

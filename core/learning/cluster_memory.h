@@ -122,6 +122,15 @@ class ClusterMemory {
   void AddToMerged(ClusterId cluster, const GraphOfViews& graph);
   void RemoveFromMerged(ClusterId cluster, const GraphOfViews& graph);
   void EraseCluster(ClusterId cluster);
+  // Recluster's steps. The components of the touched models, closed over the old clusters
+  // their models were in, and those old clusters.
+  std::vector<std::set<ModelId>> InvolvedComponents(const std::set<ModelId>& touched,
+                                                    std::set<ClusterId>& old) const;
+  // The old id each component keeps (0: a new cluster), biggest components choosing first.
+  using Assignment = std::vector<std::pair<ClusterId, const std::set<ModelId>*>>;
+  Assignment AssignIds(std::vector<std::set<ModelId>>& components) const;
+  // Removes the old clusters no component kept and sets every component's members.
+  std::vector<ClusterId> ApplyAssignment(const Assignment& assigned, const std::set<ClusterId>& old);
 
   std::map<ModelId, Observation> models_;
   std::map<ModelId, std::map<ModelId, double>> edges_;  // symmetric
