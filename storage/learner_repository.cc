@@ -220,6 +220,69 @@ absl::Status LearnerRepository::SaveState(absl::string_view site_id, absl::strin
       .Run();
 }
 
+absl::StatusOr<LearnerRepository::ModelOfRow> LearnerRepository::LoadModels(absl::string_view site_id,
+                                                                           ClusterMemory& memory) {
+  ModelOfRow model_of;
+  absl::StatusOr<Statement> models = db_.Prepare(
+      "SELECT observation_id, model_id, model, length, session_id, track_id, started_at, ended_at FROM observations "
+      "WHERE site_id = ? AND model_id IS NOT NULL ORDER BY model_id");
+  if (!models.ok()) return models.status();
+  models->Bind(1, site_id);
+  absl::Status read = EachRow(*models, [&]() -> absl::Status {
+    const auto id = static_cast<ModelId>(models->ColumnInt(1));
+    absl::StatusOr<GraphOfViews> graph = DecodeGraph(models->ColumnBlob(2));
+    if (!graph.ok()) {
+      return absl::DataLossError(absl::StrCat("site '", site_id, "', model ", id, ": ", graph.status().message()));
+    }
+    Observation o{std::move(*graph), models->ColumnDouble(3), models->ColumnText(4),
+                  static_cast<uint64_t>(models->ColumnInt(5)), models->ColumnDouble(6), models->ColumnDouble(7)};
+    if (absl::Status s = memory.RestoreModel(id, std::move(o)); !s.ok()) return s;
+    model_of[models->ColumnInt(0)] = id;
+    return absl::OkStatus();
+  });
+  if (!read.ok()) return read;
+  return model_of;
+}
+
+absl::Status LearnerRepository::LoadEdges(absl::string_view site_id, const ModelOfRow& model_of, ClusterMemory& memory) {
+  absl::StatusOr<Statement> edges = db_.Prepare(
+      "SELECT from_observation, to_observation, weight FROM similarity_edges WHERE from_observation IN "
+      "(SELECT observation_id FROM observations WHERE site_id = ?)");
+  if (!edges.ok()) return edges.status();
+  edges->Bind(1, site_id);
+  return EachRow(*edges, [&]() -> absl::Status {
+    auto a = model_of.find(edges->ColumnInt(0)), b = model_of.find(edges->ColumnInt(1));
+    if (a == model_of.end() || b == model_of.end()) {
+      return absl::DataLossError(absl::StrCat("site '", site_id, "': a similarity edge joins a non-model observation"));
+    }
+    memory.SetEdge(a->second, b->second, edges->ColumnDouble(2));
+    return absl::OkStatus();
+  });
+}
+
+absl::Status LearnerRepository::LoadClusters(absl::string_view site_id, const ModelOfRow& model_of,
+                                             ClusterMemory& memory) {
+  absl::StatusOr<Statement> members = db_.Prepare(
+      "SELECT c.cluster_id, m.observation_id FROM clusters c JOIN cluster_members m ON m.cluster_row = c.cluster_row "
+      "WHERE c.site_id = ? AND c.cluster_id IS NOT NULL ORDER BY c.cluster_id");
+  if (!members.ok()) return members.status();
+  members->Bind(1, site_id);
+  std::map<ClusterId, std::set<ModelId>> clusters;
+  absl::Status read = EachRow(*members, [&]() -> absl::Status {
+    auto m = model_of.find(members->ColumnInt(1));
+    if (m == model_of.end()) return absl::DataLossError(absl::StrCat("site '", site_id, "': a cluster holds a non-model"));
+    clusters[static_cast<ClusterId>(members->ColumnInt(0))].insert(m->second);
+    return absl::OkStatus();
+  });
+  if (!read.ok()) return read;
+  for (const auto& [id, set] : clusters) {
+    if (absl::Status s = memory.RestoreCluster(id, set); !s.ok()) {
+      return absl::DataLossError(absl::StrCat("site '", site_id, "': ", s.message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<LearnerRepository::Loaded> LearnerRepository::Load(absl::string_view site_id) {
   Loaded loaded;
   absl::Status status = db_.ReadTransaction([&]() -> absl::Status {
@@ -233,57 +296,10 @@ absl::StatusOr<LearnerRepository::Loaded> LearnerRepository::Load(absl::string_v
     loaded.clusterer = state->ColumnText(0);
     const auto next_model = static_cast<ModelId>(state->ColumnInt(1));
     const auto next_cluster = static_cast<ClusterId>(state->ColumnInt(2));
-    std::map<int64_t, ModelId> model_of;  // observation row -> model id
-    absl::StatusOr<Statement> models = db_.Prepare(
-        "SELECT observation_id, model_id, model, length, session_id, track_id, started_at, ended_at FROM observations "
-        "WHERE site_id = ? AND model_id IS NOT NULL ORDER BY model_id");
-    if (!models.ok()) return models.status();
-    models->Bind(1, site_id);
-    absl::Status read_models = EachRow(*models, [&]() -> absl::Status {
-      const auto id = static_cast<ModelId>(models->ColumnInt(1));
-      absl::StatusOr<GraphOfViews> graph = DecodeGraph(models->ColumnBlob(2));
-      if (!graph.ok()) {
-        return absl::DataLossError(absl::StrCat("site '", site_id, "', model ", id, ": ", graph.status().message()));
-      }
-      Observation o{std::move(*graph), models->ColumnDouble(3), models->ColumnText(4),
-                    static_cast<uint64_t>(models->ColumnInt(5)), models->ColumnDouble(6), models->ColumnDouble(7)};
-      if (absl::Status s = loaded.memory.RestoreModel(id, std::move(o)); !s.ok()) return s;
-      model_of[models->ColumnInt(0)] = id;
-      return absl::OkStatus();
-    });
-    if (!read_models.ok()) return read_models;
-    absl::StatusOr<Statement> edges = db_.Prepare(
-        "SELECT from_observation, to_observation, weight FROM similarity_edges WHERE from_observation IN "
-        "(SELECT observation_id FROM observations WHERE site_id = ?)");
-    if (!edges.ok()) return edges.status();
-    edges->Bind(1, site_id);
-    absl::Status read_edges = EachRow(*edges, [&]() -> absl::Status {
-      auto a = model_of.find(edges->ColumnInt(0)), b = model_of.find(edges->ColumnInt(1));
-      if (a == model_of.end() || b == model_of.end()) {
-        return absl::DataLossError(absl::StrCat("site '", site_id, "': a similarity edge joins a non-model observation"));
-      }
-      loaded.memory.SetEdge(a->second, b->second, edges->ColumnDouble(2));
-      return absl::OkStatus();
-    });
-    if (!read_edges.ok()) return read_edges;
-    absl::StatusOr<Statement> members = db_.Prepare(
-        "SELECT c.cluster_id, m.observation_id FROM clusters c JOIN cluster_members m ON m.cluster_row = c.cluster_row "
-        "WHERE c.site_id = ? AND c.cluster_id IS NOT NULL ORDER BY c.cluster_id");
-    if (!members.ok()) return members.status();
-    members->Bind(1, site_id);
-    std::map<ClusterId, std::set<ModelId>> clusters;
-    absl::Status read_members = EachRow(*members, [&]() -> absl::Status {
-      auto m = model_of.find(members->ColumnInt(1));
-      if (m == model_of.end()) return absl::DataLossError(absl::StrCat("site '", site_id, "': a cluster holds a non-model"));
-      clusters[static_cast<ClusterId>(members->ColumnInt(0))].insert(m->second);
-      return absl::OkStatus();
-    });
-    if (!read_members.ok()) return read_members;
-    for (const auto& [id, set] : clusters) {
-      if (absl::Status s = loaded.memory.RestoreCluster(id, set); !s.ok()) {
-        return absl::DataLossError(absl::StrCat("site '", site_id, "': ", s.message()));
-      }
-    }
+    absl::StatusOr<ModelOfRow> model_of = LoadModels(site_id, loaded.memory);
+    if (!model_of.ok()) return model_of.status();
+    if (absl::Status s = LoadEdges(site_id, *model_of, loaded.memory); !s.ok()) return s;
+    if (absl::Status s = LoadClusters(site_id, *model_of, loaded.memory); !s.ok()) return s;
     loaded.memory.RestoreNextIds(next_model, next_cluster);
     return absl::OkStatus();
   });

@@ -49,6 +49,12 @@ class LearnerRepository {
   absl::Status SaveClusters(absl::string_view site_id, const ClusterMemory& memory,
                             const std::map<uint64_t, int64_t>& model_rows, double now);
   absl::Status SaveState(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory);
+  // One load per part, each inside Load's transaction. `model_of` maps observation rows to
+  // the model ids LoadModels restored.
+  using ModelOfRow = std::map<int64_t, ModelId>;
+  absl::StatusOr<ModelOfRow> LoadModels(absl::string_view site_id, ClusterMemory& memory);
+  absl::Status LoadEdges(absl::string_view site_id, const ModelOfRow& model_of, ClusterMemory& memory);
+  absl::Status LoadClusters(absl::string_view site_id, const ModelOfRow& model_of, ClusterMemory& memory);
 
   Database& db_;
 };
