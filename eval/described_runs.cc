@@ -58,7 +58,10 @@ std::vector<DescribedRun> DescribeRuns(const std::vector<RecordedRun>& runs, con
         out[r].views.push_back(CameraDescribed(runs[r].camera_views[camera], types));
       }
       const std::size_t finished = ++done;
-      if (progress && r % 8 == 0) progress(static_cast<int>(finished), static_cast<int>(runs.size()));
+      // Every eighth run, and the last to finish, so that the progress line ends.
+      if (progress && (r % 8 == 0 || finished == runs.size())) {
+        progress(static_cast<int>(finished), static_cast<int>(runs.size()));
+      }
     }
   };
   std::thread helper(work);

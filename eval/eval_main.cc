@@ -380,6 +380,26 @@ absl::StatusOr<Outputs> RunClustering(const std::map<std::string, std::string>& 
 
 bool Wants(const CommonArgs& args, char experiment) { return args.experiments.find(experiment) != std::string::npos; }
 
+// One of the recognition experiments, by its letter.
+struct Experiment {
+  char letter;
+  const char* title;
+  semap::eval::ExperimentOutput (*run)(const std::vector<semap::eval::DescribedRun>&,
+                                       const semap::eval::RecognitionOptions&);
+};
+
+// Runs the wanted ones of `experiments` on the runs.
+void RunWanted(const std::vector<Experiment>& experiments, const CommonArgs& args,
+               const std::vector<semap::eval::DescribedRun>& runs, const semap::eval::RecognitionOptions& options,
+               Outputs& outputs) {
+  for (const Experiment& e : experiments) {
+    // f, Table 5.5, runs whenever the camera records (--modalities all).
+    if (!Wants(args, e.letter) && !(e.letter == 'f' && args.with_camera)) continue;
+    std::cerr << "(" << e.letter << ") " << e.title << "...\n";
+    outputs.push_back(e.run(runs, options));
+  }
+}
+
 // Experiments a and b on the spiral runs, c to f on the approach runs.
 absl::StatusOr<Outputs> RunRecognition(const std::map<std::string, std::string>& values, const CommonArgs& args,
                                        RunRecorder& recorder) {
@@ -393,34 +413,18 @@ absl::StatusOr<Outputs> RunRecognition(const std::map<std::string, std::string>&
     auto spiral = recorder.Record(semap::sim::ScenarioKind::kSpiral, args.spiral_runs,
                                   {semap::DescriptorType::kPpld, semap::DescriptorType::kTld}, "spiral");
     if (!spiral.ok()) return spiral.status();
-    if (Wants(args, 'a')) {
-      std::cerr << "(a) dictionary thresholds...\n";
-      outputs.push_back(semap::eval::ThresholdExperiment(*spiral, options));
-    }
-    if (Wants(args, 'b')) {
-      std::cerr << "(b) trajectory length...\n";
-      outputs.push_back(semap::eval::TrajectoryLengthExperiment(*spiral, options));
-    }
+    RunWanted({{'a', "dictionary thresholds", semap::eval::ThresholdExperiment},
+               {'b', "trajectory length", semap::eval::TrajectoryLengthExperiment}},
+              args, *spiral, options, outputs);
   }
   if (!Wants(args, 'c') && !Wants(args, 'd') && !Wants(args, 'e') && !args.with_camera) return outputs;
   auto approach = recorder.Approach();
   if (!approach.ok()) return approach.status();
-  if (Wants(args, 'c')) {
-    std::cerr << "(c) bag- against graph-of-views...\n";
-    outputs.push_back(semap::eval::ModelExperiment(*approach, options));
-  }
-  if (Wants(args, 'd')) {
-    std::cerr << "(d) similarity functions...\n";
-    outputs.push_back(semap::eval::SimilarityExperiment(*approach, options));
-  }
-  if (Wants(args, 'e')) {
-    std::cerr << "(e) merging labelled models...\n";
-    outputs.push_back(semap::eval::MergingExperiment(*approach, options));
-  }
-  if (args.with_camera) {
-    std::cerr << "(f) descriptor types (Table 5.5)...\n";
-    outputs.push_back(semap::eval::ModalityExperiment(*approach, options));
-  }
+  RunWanted({{'c', "bag- against graph-of-views", semap::eval::ModelExperiment},
+             {'d', "similarity functions", semap::eval::SimilarityExperiment},
+             {'e', "merging labelled models", semap::eval::MergingExperiment},
+             {'f', "descriptor types (Table 5.5)", semap::eval::ModalityExperiment}},
+            args, *approach, options, outputs);
   return outputs;
 }
 
