@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -11,6 +12,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "client/object_commands.h"
 #include "client/semap_client.h"
 #include "flags/flag_set.h"
@@ -146,6 +148,60 @@ int Export(semap::client::SemapClient& client, const Cli& cli, const std::string
   return 0;
 }
 
+int Health(semap::client::SemapClient& client, const Cli& cli) {
+  auto health = client.Health();
+  if (!health.ok()) return Fail(health.status());
+  if (cli.json) {
+    std::cout << "{\"server\": \"" << client.address() << "\", \"status\": \"" << *health << "\"}\n";
+  } else {
+    std::cout << client.address() << ": " << *health << "\n";
+  }
+  return *health == "SERVING" ? 0 : 1;
+}
+
+int Maps(semap::client::SemapClient& client, const Cli& cli) {
+  auto maps = client.ListMaps();
+  if (!maps.ok()) return Fail(maps.status());
+  if (cli.json) {
+    PrintJson(*maps);
+  } else if (maps->maps().empty()) {
+    std::cout << "no maps yet; create one with: semap map create SITE\n";
+  } else {
+    for (const auto& map : maps->maps()) PrintMap(map, false);
+  }
+  return 0;
+}
+
+// `map VERB SITE [FILE]`; nullopt when the words are not a map command.
+std::optional<int> MapCommand(semap::client::SemapClient& client, const Cli& cli) {
+  const std::vector<std::string>& w = cli.words;
+  const std::string& verb = w[1];
+  const std::string& site = w[2];
+  if (verb == "create" && w.size() == 3) {
+    auto map = client.CreateMap(site, cli.name, cli.resolution);
+    if (!map.ok()) return Fail(map.status());
+    cli.json ? PrintJson(*map) : PrintMap(*map, true);
+    return 0;
+  }
+  if (verb == "show" && w.size() == 3) {
+    auto map = client.GetMap(site);
+    if (!map.ok()) return Fail(map.status());
+    cli.json ? PrintJson(*map) : PrintMap(*map, true);
+    return 0;
+  }
+  if (verb == "delete" && w.size() == 3) {
+    if (absl::Status deleted = client.DeleteMap(site); !deleted.ok()) return Fail(deleted);
+    if (cli.json) {
+      std::cout << "{\"deleted\": \"" << site << "\"}\n";
+    } else {
+      std::cout << "deleted " << site << "\n";
+    }
+    return 0;
+  }
+  if (verb == "export" && w.size() == 4) return Export(client, cli, site, w[3]);
+  return std::nullopt;
+}
+
 int Run(const Cli& cli) {
   const std::vector<std::string>& w = cli.words;
   semap::client::SemapClient client(semap::client::ResolveServerAddress(cli.server));
@@ -156,59 +212,12 @@ int Run(const Cli& cli) {
     command.json = cli.json;
     return semap::client::RunObjectCommand(objects, command);
   }
-  if (w[0] == "health" && w.size() == 1) {
-    auto health = client.Health();
-    if (!health.ok()) return Fail(health.status());
-    if (cli.json) {
-      std::cout << "{\"server\": \"" << client.address() << "\", \"status\": \"" << *health << "\"}\n";
-    } else {
-      std::cout << client.address() << ": " << *health << "\n";
-    }
-    return *health == "SERVING" ? 0 : 1;
-  }
-  if (w[0] == "maps" && w.size() == 1) {
-    auto maps = client.ListMaps();
-    if (!maps.ok()) return Fail(maps.status());
-    if (cli.json) {
-      PrintJson(*maps);
-    } else if (maps->maps().empty()) {
-      std::cout << "no maps yet; create one with: semap map create SITE\n";
-    } else {
-      for (const auto& map : maps->maps()) PrintMap(map, false);
-    }
-    return 0;
-  }
+  if (w[0] == "health" && w.size() == 1) return Health(client, cli);
+  if (w[0] == "maps" && w.size() == 1) return Maps(client, cli);
   if (w[0] == "map" && w.size() >= 3) {
-    const std::string& verb = w[1];
-    const std::string& site = w[2];
-    if (verb == "create" && w.size() == 3) {
-      auto map = client.CreateMap(site, cli.name, cli.resolution);
-      if (!map.ok()) return Fail(map.status());
-      cli.json ? PrintJson(*map) : PrintMap(*map, true);
-      return 0;
-    }
-    if (verb == "show" && w.size() == 3) {
-      auto map = client.GetMap(site);
-      if (!map.ok()) return Fail(map.status());
-      cli.json ? PrintJson(*map) : PrintMap(*map, true);
-      return 0;
-    }
-    if (verb == "delete" && w.size() == 3) {
-      if (absl::Status deleted = client.DeleteMap(site); !deleted.ok()) return Fail(deleted);
-      if (cli.json) {
-        std::cout << "{\"deleted\": \"" << site << "\"}\n";
-      } else {
-        std::cout << "deleted " << site << "\n";
-      }
-      return 0;
-    }
-    if (verb == "export" && w.size() == 4) return Export(client, cli, site, w[3]);
+    if (std::optional<int> done = MapCommand(client, cli)) return *done;
   }
-  return Usage("unknown command or wrong arguments: " + [&] {
-    std::string joined;
-    for (const auto& word : w) joined += (joined.empty() ? "" : " ") + word;
-    return joined;
-  }());
+  return Usage("unknown command or wrong arguments: " + absl::StrJoin(w, " "));
 }
 
 }  // namespace
