@@ -66,63 +66,81 @@ ExperimentOutput ThresholdExperiment(const std::vector<DescribedRun>& spiral, co
   return out;
 }
 
+namespace {
+
+// Per trajectory length: test windows of that length ranked first, ranked in the top 3, and
+// tested, over every trial with one descriptor type.
+using LengthCounts = std::map<double, std::array<int, 3>>;
+
+LengthCounts CountByLength(const std::vector<DescribedRun>& spiral, const Labelled& labelled, DescriptorType type,
+                           double threshold, const std::vector<double>& lengths, const RecognitionOptions& options) {
+  constexpr int kWindowsPerRun = 5;
+  LengthCounts counts;
+  for (int t = 0; t < options.trials; ++t) {
+    std::mt19937_64 rng(options.seed * 2000 + t);
+    const WordedRuns words = LearnWords(spiral, {type}, {threshold}, rng);
+    const std::vector<std::size_t> picked = OnePerLabel(labelled, rng);
+    const std::set<std::size_t> trained(picked.begin(), picked.end());
+    std::vector<BagOfViews> training;
+    std::vector<int> gallery_labels;
+    for (std::size_t label = 0; label < picked.size(); ++label) {
+      training.push_back(BuildModels(spiral[picked[label]], words.words[picked[label]]).bag);
+      gallery_labels.push_back(static_cast<int>(label));
+    }
+    std::vector<const BagOfViews*> gallery;
+    for (const BagOfViews& b : training) gallery.push_back(&b);
+    for (std::size_t r = 0; r < spiral.size(); ++r) {
+      if (trained.contains(r) || spiral[r].views.empty()) continue;
+      const double run_length = spiral[r].views.back().odometer_m;
+      for (double length : lengths) {
+        if (length > run_length) continue;
+        for (int w = 0; w < kWindowsPerRun; ++w) {
+          const double from = std::uniform_real_distribution<double>(0.0, run_length - length)(rng);
+          const RunModels test = BuildModels(spiral[r], words.words[r], from, from + length);
+          const std::vector<double> scores = BagScores(test.bag, gallery);
+          std::array<int, 3>& c = counts[length];
+          c[0] += InTopK(scores, gallery_labels, labelled.label_of[r], 1);
+          c[1] += InTopK(scores, gallery_labels, labelled.label_of[r], 3);
+          ++c[2];
+        }
+      }
+    }
+  }
+  return counts;
+}
+
+// The type's rows, its two curves and its 4 m headline.
+void AddLengthResults(DescriptorType type, const LengthCounts& counts, ExperimentOutput& out) {
+  std::vector<std::pair<double, double>> top1, top3;
+  for (const auto& [length, c] : counts) {
+    const double r1 = static_cast<double>(c[0]) / c[2], r3 = static_cast<double>(c[1]) / c[2];
+    out.table.rows.push_back({DescriptorTypeName(type), absl::StrCat(length), Percent(r1), Percent(r3), absl::StrCat(c[2])});
+    top1.emplace_back(length, r1);
+    top3.emplace_back(length, r3);
+    if (length == 4.0) {
+      out.headline[DescriptorTypeName(type) + "_4m_top1"] = r1;
+      out.headline[DescriptorTypeName(type) + "_4m_top3"] = r3;
+    }
+  }
+  out.curves[0].names.push_back(DescriptorTypeName(type) + " top-1");
+  out.curves[0].lines.push_back(top1);
+  out.curves[0].names.push_back(DescriptorTypeName(type) + " top-3");
+  out.curves[0].lines.push_back(top3);
+}
+
+}  // namespace
+
 ExperimentOutput TrajectoryLengthExperiment(const std::vector<DescribedRun>& spiral, const RecognitionOptions& options) {
   const Labelled labelled = LabelRuns(spiral);
   const std::vector<std::pair<DescriptorType, double>> descriptors = {{DescriptorType::kPpld, 0.03},
                                                                       {DescriptorType::kTld, 0.1}};
   const std::vector<double> lengths = {1, 2, 3, 4, 5, 6, 8, 10, 12};
-  constexpr int kWindowsPerRun = 5;
   ExperimentOutput out;
   out.name = "b_trajectory_length";
   out.table.header = {"descriptor", "length_m", "top1_rate", "top3_rate", "tests"};
   out.curves.push_back({"recognition against trajectory length (spirals)", "trajectory length (m)", "rate (%)", {}, {}});
   for (const auto& [type, threshold] : descriptors) {
-    std::map<double, std::array<int, 3>> counts;  // length -> top1, top3, tests
-    for (int t = 0; t < options.trials; ++t) {
-      std::mt19937_64 rng(options.seed * 2000 + t);
-      const WordedRuns words = LearnWords(spiral, {type}, {threshold}, rng);
-      const std::vector<std::size_t> picked = OnePerLabel(labelled, rng);
-      const std::set<std::size_t> trained(picked.begin(), picked.end());
-      std::vector<BagOfViews> training;
-      std::vector<int> gallery_labels;
-      for (std::size_t label = 0; label < picked.size(); ++label) {
-        training.push_back(BuildModels(spiral[picked[label]], words.words[picked[label]]).bag);
-        gallery_labels.push_back(static_cast<int>(label));
-      }
-      std::vector<const BagOfViews*> gallery;
-      for (const BagOfViews& b : training) gallery.push_back(&b);
-      for (std::size_t r = 0; r < spiral.size(); ++r) {
-        if (trained.contains(r) || spiral[r].views.empty()) continue;
-        const double run_length = spiral[r].views.back().odometer_m;
-        for (double length : lengths) {
-          if (length > run_length) continue;
-          for (int w = 0; w < kWindowsPerRun; ++w) {
-            const double from = std::uniform_real_distribution<double>(0.0, run_length - length)(rng);
-            const RunModels test = BuildModels(spiral[r], words.words[r], from, from + length);
-            const std::vector<double> scores = BagScores(test.bag, gallery);
-            std::array<int, 3>& c = counts[length];
-            c[0] += InTopK(scores, gallery_labels, labelled.label_of[r], 1);
-            c[1] += InTopK(scores, gallery_labels, labelled.label_of[r], 3);
-            ++c[2];
-          }
-        }
-      }
-    }
-    std::vector<std::pair<double, double>> top1, top3;
-    for (const auto& [length, c] : counts) {
-      const double r1 = static_cast<double>(c[0]) / c[2], r3 = static_cast<double>(c[1]) / c[2];
-      out.table.rows.push_back({DescriptorTypeName(type), absl::StrCat(length), Percent(r1), Percent(r3), absl::StrCat(c[2])});
-      top1.emplace_back(length, r1);
-      top3.emplace_back(length, r3);
-      if (length == 4.0) {
-        out.headline[DescriptorTypeName(type) + "_4m_top1"] = r1;
-        out.headline[DescriptorTypeName(type) + "_4m_top3"] = r3;
-      }
-    }
-    out.curves[0].names.push_back(DescriptorTypeName(type) + " top-1");
-    out.curves[0].lines.push_back(top1);
-    out.curves[0].names.push_back(DescriptorTypeName(type) + " top-3");
-    out.curves[0].lines.push_back(top3);
+    AddLengthResults(type, CountByLength(spiral, labelled, type, threshold, lengths, options), out);
   }
   return out;
 }
@@ -233,58 +251,47 @@ ExperimentOutput SimilarityExperiment(const std::vector<DescribedRun>& approach,
   return out;
 }
 
-ExperimentOutput MergingExperiment(const std::vector<DescribedRun>& approach, const RecognitionOptions& options) {
-  const Labelled labelled = LabelRuns(approach);
-  const std::vector<std::string> names = {"normalized_jmi", "inclusion_degree", "tf_idf", "modalities_consensus"};
+namespace {
+
+// Table 5.7's galleries for k labelled runs per object, drawn at random: each object's k
+// models united into one, and the same k models apart; the object's other runs are tests.
+struct LabelledGalleries {
+  std::vector<GraphOfViews> merged;
+  std::vector<const GraphOfViews*> separate;
+  std::vector<int> merged_labels, separate_labels;
+  std::vector<std::size_t> test_runs;
+};
+
+LabelledGalleries DrawGalleries(const Labelled& labelled, const std::vector<RunModels>& models, int k,
+                                std::mt19937_64& rng) {
+  LabelledGalleries g;
+  for (std::size_t label = 0; label < labelled.runs_of.size(); ++label) {
+    std::vector<std::size_t> runs = labelled.runs_of[label];
+    std::shuffle(runs.begin(), runs.end(), rng);
+    GraphOfViews united;
+    for (int i = 0; i < k; ++i) {
+      united = Union(united, models[runs[i]].graph);
+      g.separate.push_back(&models[runs[i]].graph);
+      g.separate_labels.push_back(static_cast<int>(label));
+    }
+    g.merged.push_back(std::move(united));
+    g.merged_labels.push_back(static_cast<int>(label));
+    g.test_runs.insert(g.test_runs.end(), runs.begin() + k, runs.end());
+  }
+  return g;
+}
+
+// Per similarity and k: merged answers right, separate answers right, tests.
+using MergingCounts = std::vector<std::vector<std::array<int, 3>>>;
+
+void AddMergingRows(const std::vector<std::string>& names, const MergingCounts& counts, int max_labelled,
+                    ExperimentOutput& out) {
   // Table 5.7: k = 1 (one column), then merged and not for k = 2 to 5.
   const std::map<std::string, std::vector<double>> thesis = {
       {"normalized_jmi", {79.0, 89.2, 88.1, 91.6, 89.3, 95.6, 93.0, 96.8, 93.2}},
       {"inclusion_degree", {78.4, 89.4, 89.4, 91.4, 88.9, 94.6, 93.3, 96.8, 93.7}},
       {"tf_idf", {78.0, 89.2, 89.2, 91.8, 89.1, 95.6, 94.3, 96.3, 94.2}},
       {"modalities_consensus", {78.4, 87.6, 86.7, 89.7, 89.3, 94.6, 92.4, 96.3, 93.2}}};
-  std::size_t fewest_runs = SIZE_MAX;
-  for (const auto& runs : labelled.runs_of) fewest_runs = std::min(fewest_runs, runs.size());
-  const int max_labelled = static_cast<int>(std::min<std::size_t>(5, fewest_runs > 0 ? fewest_runs - 1 : 0));
-  ExperimentOutput out;
-  out.name = "e_merging";
-  out.table.header = {"similarity", "models_per_label", "merged_rate", "separate_rate", "thesis_merged", "thesis_separate", "tests"};
-  // [similarity][k] -> merged correct, separate correct, tests
-  std::vector<std::vector<std::array<int, 3>>> counts(names.size(), std::vector<std::array<int, 3>>(max_labelled + 1));
-  std::vector<std::unique_ptr<GraphSimilarity>> similarities;
-  for (const std::string& name : names) similarities.push_back(MakeGraphSimilarity(name));
-  for (int t = 0; t < options.trials; ++t) {
-    std::mt19937_64 rng(options.seed * 5000 + t);
-    const std::vector<RunModels> models = AllModels(approach, LearnWords(approach, kPrecise.types, kPrecise.thresholds, rng));
-    for (int k = 1; k <= max_labelled; ++k) {
-      std::vector<GraphOfViews> merged;
-      std::vector<const GraphOfViews*> separate;
-      std::vector<int> merged_labels, separate_labels;
-      std::vector<std::size_t> test_runs;
-      for (std::size_t label = 0; label < labelled.runs_of.size(); ++label) {
-        std::vector<std::size_t> runs = labelled.runs_of[label];
-        std::shuffle(runs.begin(), runs.end(), rng);
-        GraphOfViews united;
-        for (int i = 0; i < k; ++i) {
-          united = Union(united, models[runs[i]].graph);
-          separate.push_back(&models[runs[i]].graph);
-          separate_labels.push_back(static_cast<int>(label));
-        }
-        merged.push_back(std::move(united));
-        merged_labels.push_back(static_cast<int>(label));
-        test_runs.insert(test_runs.end(), runs.begin() + k, runs.end());
-      }
-      std::vector<const GraphOfViews*> merged_gallery;
-      for (const GraphOfViews& g : merged) merged_gallery.push_back(&g);
-      for (std::size_t n = 0; n < names.size(); ++n) {
-        for (std::size_t r : test_runs) {
-          const int truth = labelled.label_of[r];
-          counts[n][k][0] += Answer(similarities[n]->Scores(models[r].graph, merged_gallery), merged_labels) == truth;
-          counts[n][k][1] += Answer(similarities[n]->Scores(models[r].graph, separate), separate_labels) == truth;
-          ++counts[n][k][2];
-        }
-      }
-    }
-  }
   for (std::size_t n = 0; n < names.size(); ++n) {
     for (int k = 1; k <= max_labelled; ++k) {
       const auto& c = counts[n][k];
@@ -299,6 +306,40 @@ ExperimentOutput MergingExperiment(const std::vector<DescribedRun>& approach, co
       out.headline[absl::StrCat("separate_", k, "_", names[n])] = separate_rate;
     }
   }
+}
+
+}  // namespace
+
+ExperimentOutput MergingExperiment(const std::vector<DescribedRun>& approach, const RecognitionOptions& options) {
+  const Labelled labelled = LabelRuns(approach);
+  const std::vector<std::string> names = {"normalized_jmi", "inclusion_degree", "tf_idf", "modalities_consensus"};
+  std::size_t fewest_runs = SIZE_MAX;
+  for (const auto& runs : labelled.runs_of) fewest_runs = std::min(fewest_runs, runs.size());
+  const int max_labelled = static_cast<int>(std::min<std::size_t>(5, fewest_runs > 0 ? fewest_runs - 1 : 0));
+  ExperimentOutput out;
+  out.name = "e_merging";
+  out.table.header = {"similarity", "models_per_label", "merged_rate", "separate_rate", "thesis_merged", "thesis_separate", "tests"};
+  MergingCounts counts(names.size(), std::vector<std::array<int, 3>>(max_labelled + 1));
+  std::vector<std::unique_ptr<GraphSimilarity>> similarities;
+  for (const std::string& name : names) similarities.push_back(MakeGraphSimilarity(name));
+  for (int t = 0; t < options.trials; ++t) {
+    std::mt19937_64 rng(options.seed * 5000 + t);
+    const std::vector<RunModels> models = AllModels(approach, LearnWords(approach, kPrecise.types, kPrecise.thresholds, rng));
+    for (int k = 1; k <= max_labelled; ++k) {
+      const LabelledGalleries g = DrawGalleries(labelled, models, k, rng);
+      std::vector<const GraphOfViews*> merged_gallery;
+      for (const GraphOfViews& m : g.merged) merged_gallery.push_back(&m);
+      for (std::size_t n = 0; n < names.size(); ++n) {
+        for (std::size_t r : g.test_runs) {
+          const int truth = labelled.label_of[r];
+          counts[n][k][0] += Answer(similarities[n]->Scores(models[r].graph, merged_gallery), g.merged_labels) == truth;
+          counts[n][k][1] += Answer(similarities[n]->Scores(models[r].graph, g.separate), g.separate_labels) == truth;
+          ++counts[n][k][2];
+        }
+      }
+    }
+  }
+  AddMergingRows(names, counts, max_labelled, out);
   return out;
 }
 
