@@ -44,6 +44,66 @@ absl::StatusOr<World> LoadWorld(const std::string& name_or_path) {
   return ParseWorld(text.str(), name_or_path, path);
 }
 
+namespace {
+
+// A wall piece is a slab: the outline of the segment grown by half the thickness on every
+// side, so that pieces meeting at a corner overlap instead of leaving a gap.
+void AddWallSlab(const Eigen::Vector2d& a, const Eigen::Vector2d& b, World& world) {
+  const double half = world.wall_thickness / 2;
+  const Eigen::Vector2d along = (b - a).normalized() * half, across(-along.y(), along.x());
+  const Eigen::Vector2d p0 = a - along - across, p1 = b + along - across, p2 = b + along + across,
+                        p3 = a - along + across;
+  world.walls.AddSegment(p0, p1);
+  world.walls.AddSegment(p1, p2);
+  world.walls.AddSegment(p2, p3);
+  world.walls.AddSegment(p3, p0);
+  world.wall_lines.push_back({a, b});
+}
+
+absl::Status AddWalls(const v1::WorldFile& file, const std::string& source, World& world) {
+  for (int i = 0; i < file.walls_size(); ++i) {
+    const v1::Polyline& line = file.walls(i);
+    if (line.points_size() < 2) {
+      return absl::InvalidArgumentError(absl::StrCat(source, ": walls[", i, "] has ", line.points_size(),
+                                                     " points; a wall needs at least 2"));
+    }
+    for (int k = 0; k + 1 < line.points_size(); ++k) {
+      AddWallSlab(FromFile(line.points(k)), FromFile(line.points(k + 1)), world);
+    }
+    if (line.closed()) AddWallSlab(FromFile(line.points(line.points_size() - 1)), FromFile(line.points(0)), world);
+  }
+  return absl::OkStatus();
+}
+
+// The catalogue type `field`[i] names, which must be movable or static as its list says.
+absl::StatusOr<const ObjectType*> ListedType(const std::string& source, const std::string& field, int i,
+                                             const std::string& name, bool movable) {
+  absl::StatusOr<const ObjectType*> type = FindType(name);
+  if (!type.ok()) return absl::InvalidArgumentError(absl::StrCat(source, ": ", field, "[", i, "]: ", type.status().message()));
+  if ((*type)->movable != movable) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": ", field, "[", i, "]: '", name, "' is ",
+                                                   movable ? "static furniture" : "a movable object",
+                                                   "; it belongs in ", movable ? "furniture" : "objects"));
+  }
+  return type;
+}
+
+absl::Status AddFurnitureAndObjects(const v1::WorldFile& file, const std::string& source, World& world) {
+  for (int i = 0; i < file.furniture_size(); ++i) {
+    absl::StatusOr<const ObjectType*> type = ListedType(source, "furniture", i, file.furniture(i).type(), false);
+    if (!type.ok()) return type.status();
+    world.furniture.push_back({kStaticStructure, *type, FromFile(file.furniture(i).pose())});
+  }
+  for (int i = 0; i < file.objects_size(); ++i) {
+    absl::StatusOr<const ObjectType*> type = ListedType(source, "objects", i, file.objects(i).type(), true);
+    if (!type.ok()) return type.status();
+    world.AddObject(*type, FromFile(file.objects(i).pose()));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::StatusOr<World> ParseWorld(const std::string& json, const std::string& default_name, const std::string& source) {
   v1::WorldFile file;
   if (auto parsed = google::protobuf::util::JsonStringToMessage(json, &file); !parsed.ok()) {
@@ -53,49 +113,8 @@ absl::StatusOr<World> ParseWorld(const std::string& json, const std::string& def
   world.name = file.name().empty() ? default_name : file.name();
   world.wall_height = file.wall_height() > 0 ? file.wall_height() : 2.5;
   world.wall_thickness = file.wall_thickness() > 0 ? file.wall_thickness() : 0.1;
-  const double half = world.wall_thickness / 2;
-  // Each wall piece is a slab: the outline of the segment grown by half the thickness on
-  // every side (so that pieces meeting at a corner overlap instead of leaving a gap).
-  auto add_slab = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const Eigen::Vector2d along = (b - a).normalized() * half, across(-along.y(), along.x());
-    const Eigen::Vector2d p0 = a - along - across, p1 = b + along - across, p2 = b + along + across,
-                          p3 = a - along + across;
-    world.walls.AddSegment(p0, p1);
-    world.walls.AddSegment(p1, p2);
-    world.walls.AddSegment(p2, p3);
-    world.walls.AddSegment(p3, p0);
-    world.wall_lines.push_back({a, b});
-  };
-  for (int i = 0; i < file.walls_size(); ++i) {
-    const v1::Polyline& line = file.walls(i);
-    if (line.points_size() < 2) {
-      return absl::InvalidArgumentError(absl::StrCat(source, ": walls[", i, "] has ", line.points_size(),
-                                                     " points; a wall needs at least 2"));
-    }
-    for (int k = 0; k + 1 < line.points_size(); ++k) add_slab(FromFile(line.points(k)), FromFile(line.points(k + 1)));
-    if (line.closed()) add_slab(FromFile(line.points(line.points_size() - 1)), FromFile(line.points(0)));
-  }
-  auto type_of = [&](const std::string& field, int i, const std::string& name,
-                     bool movable) -> absl::StatusOr<const ObjectType*> {
-    absl::StatusOr<const ObjectType*> type = FindType(name);
-    if (!type.ok()) return absl::InvalidArgumentError(absl::StrCat(source, ": ", field, "[", i, "]: ", type.status().message()));
-    if ((*type)->movable != movable) {
-      return absl::InvalidArgumentError(absl::StrCat(source, ": ", field, "[", i, "]: '", name, "' is ",
-                                                     movable ? "static furniture" : "a movable object",
-                                                     "; it belongs in ", movable ? "furniture" : "objects"));
-    }
-    return type;
-  };
-  for (int i = 0; i < file.furniture_size(); ++i) {
-    absl::StatusOr<const ObjectType*> type = type_of("furniture", i, file.furniture(i).type(), false);
-    if (!type.ok()) return type.status();
-    world.furniture.push_back({kStaticStructure, *type, FromFile(file.furniture(i).pose())});
-  }
-  for (int i = 0; i < file.objects_size(); ++i) {
-    absl::StatusOr<const ObjectType*> type = type_of("objects", i, file.objects(i).type(), true);
-    if (!type.ok()) return type.status();
-    world.AddObject(*type, FromFile(file.objects(i).pose()));
-  }
+  if (absl::Status walls = AddWalls(file, source, world); !walls.ok()) return walls;
+  if (absl::Status things = AddFurnitureAndObjects(file, source, world); !things.ok()) return things;
   for (const v1::Pose& p : file.placements()) world.placements.push_back(FromFile(p));
   world.dock = FromFile(file.dock());
   for (const v1::Vec2& p : file.tour()) world.tour.push_back(FromFile(p));
