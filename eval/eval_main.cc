@@ -255,28 +255,35 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLocalisation(const
 
 using Outputs = std::vector<semap::eval::ExperimentOutput>;
 
+absl::Status BadFlag(const std::string& problem) { return absl::InvalidArgumentError(problem); }
+
 // The flags every suite reads, checked.
 struct CommonArgs {
   long trials = 0, seed = 0, rate = 0, spiral_runs = 0, approach_runs = 0;
+  // The experiments' letters; --modalities all adds f, which needs the camera.
   std::string experiments;
-  bool with_camera = false;  // the approach runs record the camera (--modalities all, or experiment f)
 };
+
+bool Wants(const CommonArgs& args, char experiment) { return args.experiments.find(experiment) != std::string::npos; }
+
+// Experiment f (Table 5.5) compares the descriptor types, the camera's among them: the
+// approach runs record the camera exactly when it runs.
+bool WithCamera(const CommonArgs& args) { return Wants(args, 'f'); }
 
 absl::StatusOr<CommonArgs> ParseCommon(const std::map<std::string, std::string>& values) {
   CommonArgs a;
-  auto bad = [](const std::string& problem) { return absl::InvalidArgumentError(problem); };
-  if (!ParseCount(values.at("trials"), 1, 1000, a.trials)) return bad("--trials must be 1 to 1000");
-  if (!ParseCount(values.at("seed"), 0, 1L << 40, a.seed)) return bad("--seed must be a non-negative number");
-  if (!ParseCount(values.at("laser-rate"), 1, 100, a.rate)) return bad("--laser-rate must be 1 to 100 Hz");
-  if (!ParseCount(values.at("spiral-runs"), 2, 20, a.spiral_runs)) return bad("--spiral-runs must be 2 to 20");
-  if (!ParseCount(values.at("approach-runs"), 2, 12, a.approach_runs)) return bad("--approach-runs must be 2 to 12");
+  if (!ParseCount(values.at("trials"), 1, 1000, a.trials)) return BadFlag("--trials must be 1 to 1000");
+  if (!ParseCount(values.at("seed"), 0, 1L << 40, a.seed)) return BadFlag("--seed must be a non-negative number");
+  if (!ParseCount(values.at("laser-rate"), 1, 100, a.rate)) return BadFlag("--laser-rate must be 1 to 100 Hz");
+  if (!ParseCount(values.at("spiral-runs"), 2, 20, a.spiral_runs)) return BadFlag("--spiral-runs must be 2 to 20");
+  if (!ParseCount(values.at("approach-runs"), 2, 12, a.approach_runs)) return BadFlag("--approach-runs must be 2 to 12");
   a.experiments = values.at("experiments");
   const std::string& modalities = values.at("modalities");
-  if (modalities != "laser" && modalities != "all") return bad("--modalities must be laser or all");
-  a.with_camera = modalities == "all" || a.experiments.find('f') != std::string::npos;
+  if (modalities != "laser" && modalities != "all") return BadFlag("--modalities must be laser or all");
   if (a.experiments.empty() || a.experiments.find_first_not_of("abcdef") != std::string::npos) {
-    return bad("--experiments takes letters of abcdef");
+    return BadFlag("--experiments takes letters of abcdef");
   }
+  if (modalities == "all" && !Wants(a, 'f')) a.experiments += 'f';
   return a;
 }
 
@@ -317,7 +324,7 @@ class RunRecorder {
   absl::StatusOr<std::vector<semap::eval::DescribedRun>> Approach() {
     std::vector<semap::DescriptorType> types = {semap::DescriptorType::kTld, semap::DescriptorType::kSize};
     dataset_.rgbd_rate_hz = 0.0;
-    if (args_.with_camera) {
+    if (WithCamera(args_)) {
       dataset_.rgbd_rate_hz = semap::eval::DatasetOptions::kCameraRateHz;
       types.insert(types.end(), {semap::DescriptorType::kSurflet, semap::DescriptorType::kTbgr,
                                  semap::DescriptorType::kColour});
@@ -332,20 +339,19 @@ class RunRecorder {
 };
 
 absl::StatusOr<Outputs> RunClusteringSim(const std::map<std::string, std::string>& values, long seed) {
-  auto bad = [](const std::string& problem) { return absl::InvalidArgumentError(problem); };
   long sim_objects = 0, models = 0, worlds = 0;
   semap::eval::ClusteringSimulationOptions simulation;
-  if (!ParseCount(values.at("sim-objects"), 1, 100000, sim_objects)) return bad("--sim-objects must be 1 to 100000");
-  if (!ParseCount(values.at("models"), 1, 10000000, models)) return bad("--models must be 1 to 10^7");
-  if (!ParseFraction(values.at("resemblance"), simulation.resemblance)) return bad("--resemblance must be 0 to 1");
-  if (!ParseFraction(values.at("max-partial"), simulation.max_partial)) return bad("--max-partial must be 0 to 1");
-  if (!ParseFraction(values.at("noise"), simulation.noise)) return bad("--noise must be 0 to 1");
-  if (!ParseCount(values.at("worlds"), 1, 1000, worlds)) return bad("--worlds must be 1 to 1000");
+  if (!ParseCount(values.at("sim-objects"), 1, 100000, sim_objects)) return BadFlag("--sim-objects must be 1 to 100000");
+  if (!ParseCount(values.at("models"), 1, 10000000, models)) return BadFlag("--models must be 1 to 10^7");
+  if (!ParseFraction(values.at("resemblance"), simulation.resemblance)) return BadFlag("--resemblance must be 0 to 1");
+  if (!ParseFraction(values.at("max-partial"), simulation.max_partial)) return BadFlag("--max-partial must be 0 to 1");
+  if (!ParseFraction(values.at("noise"), simulation.noise)) return BadFlag("--noise must be 0 to 1");
+  if (!ParseCount(values.at("worlds"), 1, 1000, worlds)) return BadFlag("--worlds must be 1 to 1000");
   std::vector<int> sweep;
   if (values.at("sweep-objects") != "none") {
     for (absl::string_view part : absl::StrSplit(values.at("sweep-objects"), ',')) {
       long n = 0;
-      if (!ParseCount(std::string(part), 1, 100000, n)) return bad("--sweep-objects takes counts like 10,50 or none");
+      if (!ParseCount(std::string(part), 1, 100000, n)) return BadFlag("--sweep-objects takes counts like 10,50 or none");
       sweep.push_back(static_cast<int>(n));
     }
   }
@@ -353,7 +359,7 @@ absl::StatusOr<Outputs> RunClusteringSim(const std::map<std::string, std::string
   simulation.models = static_cast<int>(models);
   simulation.seed = static_cast<uint64_t>(seed);
   semap::eval::ClusteringLearners learners;
-  if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return bad(problem);
+  if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return BadFlag(problem);
   Outputs outputs;
   std::cerr << "learning " << simulation.models << " simulated models of " << simulation.objects << " objects...\n";
   outputs.push_back(semap::eval::ClusteringEvolution(simulation, learners));
@@ -369,16 +375,12 @@ absl::StatusOr<Outputs> RunClusteringSim(const std::map<std::string, std::string
 absl::StatusOr<Outputs> RunClustering(const std::map<std::string, std::string>& values, const CommonArgs& args,
                                       RunRecorder& recorder) {
   semap::eval::ClusteringLearners learners;
-  if (std::string problem = LearnerOptions(values, learners); !problem.empty()) {
-    return absl::InvalidArgumentError(problem);
-  }
+  if (std::string problem = LearnerOptions(values, learners); !problem.empty()) return BadFlag(problem);
   absl::StatusOr<std::vector<semap::eval::DescribedRun>> approach = recorder.Approach();
   if (!approach.ok()) return approach.status();
   std::cerr << "sequential against graph clustering...\n";
   return Outputs{semap::eval::ClusteringOnApproachRuns(*approach, learners, static_cast<uint64_t>(args.seed))};
 }
-
-bool Wants(const CommonArgs& args, char experiment) { return args.experiments.find(experiment) != std::string::npos; }
 
 // One of the recognition experiments, by its letter.
 struct Experiment {
@@ -393,8 +395,7 @@ void RunWanted(const std::vector<Experiment>& experiments, const CommonArgs& arg
                const std::vector<semap::eval::DescribedRun>& runs, const semap::eval::RecognitionOptions& options,
                Outputs& outputs) {
   for (const Experiment& e : experiments) {
-    // f, Table 5.5, runs whenever the camera records (--modalities all).
-    if (!Wants(args, e.letter) && !(e.letter == 'f' && args.with_camera)) continue;
+    if (!Wants(args, e.letter)) continue;
     std::cerr << "(" << e.letter << ") " << e.title << "...\n";
     outputs.push_back(e.run(runs, options));
   }
@@ -406,7 +407,7 @@ absl::StatusOr<Outputs> RunRecognition(const std::map<std::string, std::string>&
   const semap::eval::RecognitionOptions options{static_cast<int>(args.trials), static_cast<uint64_t>(args.seed),
                                                 values.at("modality-similarity")};
   if (!semap::MakeGraphSimilarity(options.modality_similarity)) {
-    return absl::InvalidArgumentError("unknown --modality-similarity " + options.modality_similarity);
+    return BadFlag("unknown --modality-similarity " + options.modality_similarity);
   }
   Outputs outputs;
   if (Wants(args, 'a') || Wants(args, 'b')) {
@@ -417,7 +418,7 @@ absl::StatusOr<Outputs> RunRecognition(const std::map<std::string, std::string>&
                {'b', "trajectory length", semap::eval::TrajectoryLengthExperiment}},
               args, *spiral, options, outputs);
   }
-  if (!Wants(args, 'c') && !Wants(args, 'd') && !Wants(args, 'e') && !args.with_camera) return outputs;
+  if (args.experiments.find_first_of("cdef") == std::string::npos) return outputs;
   auto approach = recorder.Approach();
   if (!approach.ok()) return approach.status();
   RunWanted({{'c', "bag- against graph-of-views", semap::eval::ModelExperiment},
@@ -430,10 +431,10 @@ absl::StatusOr<Outputs> RunRecognition(const std::map<std::string, std::string>&
 
 absl::StatusOr<Outputs> RunSuite(const std::string& suite, const std::map<std::string, std::string>& values,
                                  const CommonArgs& args, std::map<std::string, double>& headline) {
-  RunRecorder recorder(values, args, headline);
   if (suite == "clustering-sim") return RunClusteringSim(values, args.seed);
   if (suite == "live") return RunLive(values, args.seed, args.rate);
   if (suite == "localisation") return RunLocalisation(values, args.seed, args.rate);
+  RunRecorder recorder(values, args, headline);
   if (suite == "clustering") return RunClustering(values, args, recorder);
   return RunRecognition(values, args, recorder);
 }
