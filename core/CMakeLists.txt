@@ -36,7 +36,10 @@ add_library(semap_core STATIC
   memory/label_check.cc
   memory/places.cc
   memory/object_index.cc
+  memory/join_policy.cc
   memory/object_memory.cc
+  memory/object_memory_invariants.cc
+  memory/object_learning.cc
   memory/object_queries.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")

@@ -9,6 +9,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "core/memory/object_learning.h"
 
 namespace semap::eval {
 namespace {
@@ -50,19 +51,13 @@ Run Learn(Clusterer& learner, const std::vector<SimulatedModel>& models, int eve
 // object memory following the learner (no positions here: appearance alone).
 ClusteringCounts LearnObjects(const GraphClusterer::Options& learner_options,
                               const ObjectMemory::Options& object_options, const std::vector<SimulatedModel>& models) {
-  GraphClusterer learner(learner_options);
-  ObjectMemory objects(object_options);
-  learner.SetModelClasses([&objects](ModelId m) { return objects.ClassOf(m); });
+  ObjectLearning learning({learner_options, object_options});
   ModelObjects object_of;
   const ObjectMemory::Where nowhere;
   for (const SimulatedModel& model : models) {
-    const std::vector<ObjectMemory::Match> before =
-        objects.Recognise(model.observation.graph, std::numeric_limits<std::size_t>::max());
-    const LearnResult r = learner.Learn(model.observation);
-    TrackProvenance(r, model.object, object_of);
-    objects.Apply(r, before, learner.memory(), nowhere);
+    TrackProvenance(learning.Learn(model.observation, nowhere).learned, model.object, object_of);
   }
-  return CountObjects(objects, learner.memory(), object_of);
+  return CountObjects(learning.objects(), learning.learner_memory(), object_of);
 }
 
 std::vector<std::string> CountsRow(const ClusteringCounts& c) {

@@ -52,6 +52,18 @@ absl::Status SetFraction(const std::string& key, const std::string& value, doubl
   return absl::OkStatus();
 }
 
+// A ratio of two likenesses, from 1 (any lead) to kMaxLikenessRatio.
+constexpr double kMaxLikenessRatio = 100.0;
+absl::Status SetRatio(const std::string& key, const std::string& value, double& out) {
+  double parsed = 0;
+  if (!absl::SimpleAtod(value, &parsed) || !(parsed >= 1.0 && parsed <= kMaxLikenessRatio)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(key, " is '", value, "'; it must be a number from 1 to ", kMaxLikenessRatio));
+  }
+  out = parsed;
+  return absl::OkStatus();
+}
+
 absl::Status SetMetres(const std::string& key, const std::string& value, double max, double& out,
                        double min = 0.0) {
   double parsed = 0;
@@ -105,6 +117,10 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetInt(key, value, 0, kMaxGoneScans, options.objects.absence.scans_to_miss);
   } else if (key == "object-join-likeness-gone") {
     return SetFraction(key, value, options.objects.join_likeness_missing);
+  } else if (key == "object-gone-ahead-likeness") {
+    return SetFraction(key, value, options.objects.gone_ahead_likeness);
+  } else if (key == "object-gone-ahead-ratio") {
+    return SetRatio(key, value, options.objects.gone_ahead_ratio);
   } else if (key == "match-map-session") {
     if (value != "on" && value != "off") {
       return absl::InvalidArgumentError(absl::StrCat("match-map-session is '", value, "'; it must be on or off"));
@@ -211,6 +227,12 @@ const flags::FlagSet& ServerFlags() {
               number(d.objects.join_likeness_near)})
         .Add({"object-join-likeness-gone", "F", "...for an object seen to be gone from its last place",
               number(d.objects.join_likeness_missing)})
+        .Add({"object-gone-ahead-likeness", "F", "...or less, down to this, for an object seen gone that the\n"
+                                                 "observation is most like, object-gone-ahead-ratio times\n"
+                                                 "as alike as the next candidate (1: never)",
+              number(d.objects.gone_ahead_likeness)})
+        .Add({"object-gone-ahead-ratio", "R", "how many times as alike as the next candidate (1 to 100)",
+              number(d.objects.gone_ahead_ratio)})
         .Add({"object-gone-scans", "N", "scans that must see through an object's last place before\n"
                                         "it counts as gone (0: never)",
               number(d.objects.absence.scans_to_miss)})

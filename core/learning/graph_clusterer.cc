@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <queue>
 #include <stdexcept>
+#include <tuple>
 
 namespace semap {
 
@@ -278,9 +280,53 @@ LearnResult GraphClusterer::SeparateClasses() {
       }
     }
   }
+  // Names are constraints on whole clusters, not edge by edge: unnamed models can still
+  // hold two names in one component.
+  std::vector<std::set<ModelId>> clusters;
+  for (const auto& [id, cluster] : memory_.clusters()) clusters.push_back(cluster.members);
+  for (const std::set<ModelId>& members : clusters) CutBetweenClasses(members, touched);
   if (!touched.empty()) memory_.Recluster(touched);
   result.changes = memory_.TakeChanges();
   return result;
+}
+
+void GraphClusterer::CutBetweenClasses(const std::set<ModelId>& component, std::set<ModelId>& touched) {
+  // Each unnamed model takes the name it is most strongly linked to, growing outward from
+  // the named models along the strongest links first (a maximum spanning forest rooted at
+  // them); the links left between two names are cut.
+  std::map<ModelId, std::string> class_of;
+  using Frontier = std::tuple<double, ModelId, ModelId>;  // weight, from (classed), to
+  std::priority_queue<Frontier> frontier;
+  for (ModelId m : component) {
+    if (!memory_.HasModel(m)) continue;
+    if (std::string c = ClassOf(m); !c.empty()) class_of.emplace(m, std::move(c));
+  }
+  std::set<std::string> names;
+  for (const auto& [m, c] : class_of) names.insert(c);
+  if (names.size() < 2) return;
+  for (const auto& [m, c] : class_of) {
+    for (const auto& [n, weight] : memory_.Edges(m)) frontier.emplace(weight, m, n);
+  }
+  while (!frontier.empty()) {
+    const auto [weight, from, to] = frontier.top();
+    frontier.pop();
+    if (class_of.contains(to)) continue;
+    class_of.emplace(to, class_of.at(from));
+    for (const auto& [n, w] : memory_.Edges(to)) {
+      if (!class_of.contains(n)) frontier.emplace(w, to, n);
+    }
+  }
+  for (const auto& [m, c] : class_of) {
+    const std::map<ModelId, double> edges = memory_.Edges(m);
+    for (const auto& [n, weight] : edges) {
+      auto other = class_of.find(n);
+      if (n > m && other != class_of.end() && other->second != c) {
+        memory_.RemoveEdge(m, n);
+        touched.insert(m);
+        touched.insert(n);
+      }
+    }
+  }
 }
 
 }  // namespace semap

@@ -62,9 +62,10 @@ class GraphClusterer : public Clusterer {
   // model's class (its object's name, or empty), and no edge is made between models of
   // two different non-empty classes, nor through a candidate to both. Unset: none.
   void SetModelClasses(std::function<std::string(ModelId)> class_of) { class_of_ = std::move(class_of); }
-  // After names change: removes every edge between models of two different classes and
-  // re-clusters what that separates, so that no cluster holds two names. The result has
-  // only `changes` (and kept false).
+  // After names change: removes every edge between models of two different classes, and
+  // in a cluster that unnamed models still hold two classes in, the links between the
+  // parts nearest each class (CutBetweenClasses); re-clusters what that separates, so
+  // that no cluster holds two names. The result has only `changes` (and kept false).
   LearnResult SeparateClasses();
   const ClusterMemory& memory() const override { return memory_; }
   ClusterMemory& mutable_memory() override { return memory_; }
@@ -89,6 +90,9 @@ class GraphClusterer : public Clusterer {
 
  private:
   double Similarity(ModelId a, ModelId b) const;
+  // In one connected set of models holding two classes or more: gives every unnamed model
+  // the class it is most strongly linked to and cuts the links between classes.
+  void CutBetweenClasses(const std::set<ModelId>& component, std::set<ModelId>& touched);
   std::string ClassOf(ModelId m) const;
   // Whether a and b may be linked under the name constraints; linking the candidate to a
   // named model gives the candidate that name for the rest of the step.

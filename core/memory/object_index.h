@@ -24,6 +24,9 @@ class ObjectIndex {
   std::map<ObjectId, std::size_t> SharedWords(const GraphOfViews& g, DescriptorType type) const;
   std::size_t Words(ObjectId object, DescriptorType type) const;
 
+  // Two indexes hold the same counts (the object memory's invariant check).
+  bool operator==(const ObjectIndex&) const = default;
+
  private:
   std::map<Word, std::map<ObjectId, int>> words_;
   std::map<WordPair, std::map<ObjectId, int>> pairs_;

@@ -44,26 +44,26 @@ std::vector<ObjectMemory::Match> ObjectMemory::Recognise(const GraphOfViews& g, 
 ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const std::vector<Match>& before,
                                              const ClusterMemory& memory, const Where& where) {
   StepResult result;
-  memory_ = &memory;
   result.score = before.empty() ? 0.0 : before.front().inclusion;
   result.recognised = before.empty() ? 0 : before.front().object;
   result.candidates = Candidates(before, where);
-  shrunk_.clear();
-  candidate_ = learned.kept ? learned.kept_as : 0;
-  candidate_rule_ = learned.kept ? JoinRule::kNone : JoinRule::kIncluded;
+  Step step;
+  step.memory = &memory;
+  step.candidate = learned.kept ? learned.kept_as : 0;
+  step.candidate_rule = learned.kept ? JoinRule::kNone : JoinRule::kIncluded;
   std::vector<std::pair<ObjectId, ObjectId>> linked;
-  FollowMerges(learned, linked);
-  for (ModelId m : learned.changes.removed_models) Disown(m);
+  FollowMerges(step, learned, linked);
+  for (ModelId m : learned.changes.removed_models) Disown(step, m);
   for (const auto& [a, b] : linked) {
-    if (Find(a) && Find(b) && Find(a) != Find(b)) MergeObjects(Find(a)->id, Find(b)->id, where.now, result.events);
+    if (Find(a) && Find(b) && Find(a) != Find(b)) MergeObjects(Find(a)->id, Find(b)->id, where.now, step.events);
   }
   // The new observation goes first where appearance and place say it belongs; only when
   // they do not say does the learner's clustering decide.
   const ModelId holder = learned.kept ? learned.kept_as : learned.discarded_into;
   if (learned.kept && !OwnerOf(holder)) {
-    if (const Decision decided = Decide(before, SeenAt(where), where.moving); decided.object != 0) {
-      Own(holder, decided.object);
-      candidate_rule_ = decided.rule;
+    if (const JoinDecision decided = Decide(before, SeenAt(where), where.moving); decided.object != 0) {
+      Own(step, holder, decided.object);
+      step.candidate_rule = decided.rule;
     }
   }
   // Clusters settle in an object by their models; what is left is recognised below.
@@ -71,11 +71,11 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   for (const ClusterChange& change : learned.changes.clusters) {
     if (!memory.clusters().contains(change.cluster)) continue;
     const bool separated = change.kind == ClusterChange::Kind::kSplitFrom && !change.cut_for_size;
-    SettleCluster(change.cluster, separated, memory, where.now, orphans, result.events);
+    SettleCluster(step, change.cluster, separated, where.now, orphans);
   }
-  for (const Orphan& orphan : orphans) ResolveOrphan(orphan, candidate_, before, memory, where, result.events);
+  for (const Orphan& orphan : orphans) ResolveOrphan(step, orphan, before, where);
   result.object = OwnerOf(holder);
-  result.rule = result.object != 0 ? candidate_rule_ : JoinRule::kNone;
+  result.rule = result.object != 0 ? step.candidate_rule : JoinRule::kNone;
   if (result.object != 0 && where.moving && !objects_.at(result.object).moves_on_its_own) {
     objects_.at(result.object).moves_on_its_own = true;
     dirty_.objects.insert(result.object);
@@ -83,49 +83,51 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   if (result.object != 0 && where.known) {
     ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
                             where.robot_time, where.now, result.score, false};
-    AddSighting(objects_.at(result.object), sighting, result.events);
+    AddSighting(objects_.at(result.object), sighting, step.events);
     result.sighting = objects_.at(result.object).last;
   }
-  ForgetEmpty(shrunk_, where.now, result.events);
-  memory_ = nullptr;
+  ForgetEmpty(step.shrunk, where.now, step.events);
+  result.events = std::move(step.events);
   return result;
 }
 
-void ObjectMemory::FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked) {
+void ObjectMemory::FollowMerges(Step& step, const LearnResult& learned,
+                                std::vector<std::pair<ObjectId, ObjectId>>& linked) {
   // A candidate that replaced a model it wholly includes takes the model's place; one
   // that replaced models of two objects links them only if it is also alike both (a
   // long track can include a short view of anything).
   for (const LearnResult::Replacement& r : learned.replaced) {
     const ObjectId a = OwnerOf(r.model), b = OwnerOf(r.candidate);
-    Disown(r.model);
+    Disown(step, r.model);
     if (a && !b) {
-      Own(r.candidate, a);
-      if (r.candidate == candidate_) candidate_rule_ = JoinRule::kReplaced;
+      Own(step, r.candidate, a);
+      if (r.candidate == step.candidate) step.candidate_rule = JoinRule::kReplaced;
     }
     if (a && b && a != b && r.similarity >= options_.merge_min_similarity) linked.emplace_back(a, b);
   }
   // A union of two models belongs where its parts did; parts of two objects link them.
   for (const LearnResult::Merge& merge : learned.merges) {
     const ObjectId a = OwnerOf(merge.first), b = OwnerOf(merge.second);
-    Disown(merge.first);
-    Disown(merge.second);
+    Disown(step, merge.first);
+    Disown(step, merge.second);
     if (const ObjectId target = a ? a : b) {
-      Own(merge.merged, target);
-      if (merge.merged == candidate_) candidate_rule_ = JoinRule::kReplaced;
+      Own(step, merge.merged, target);
+      if (merge.merged == step.candidate) step.candidate_rule = JoinRule::kReplaced;
     }
     if (a && b && a != b) linked.emplace_back(a, b);
   }
 }
 
-void ObjectMemory::SettleCluster(ClusterId cluster, bool separated, const ClusterMemory& memory, double now,
-                                 std::vector<Orphan>& orphans, std::vector<ObjectEvent>& events) {
+void ObjectMemory::SettleCluster(Step& step, ClusterId cluster, bool separated, double now,
+                                 std::vector<Orphan>& orphans) {
+  const ClusterMemory& memory = *step.memory;
   const std::set<ModelId>& members = memory.clusters().at(cluster).members;
   // Objects whose models the learner links strongly within the cluster become one.
   for (ModelId m : members) {
     for (const auto& [n, weight] : memory.Edges(m)) {
       if (weight < options_.merge_min_similarity || !members.contains(n)) continue;
       const ObjectId a = OwnerOf(m), b = OwnerOf(n);
-      if (a && b && a != b) MergeObjects(a, b, now, events);
+      if (a && b && a != b) MergeObjects(a, b, now, step.events);
     }
   }
   std::set<ObjectId> owners;
@@ -156,8 +158,8 @@ void ObjectMemory::SettleCluster(ClusterId cluster, bool separated, const Cluste
       }
     }
     if (nearest && strongest >= options_.join_min_similarity) {
-      Own(m, nearest);
-      if (m == candidate_) candidate_rule_ = JoinRule::kLearnerLink;
+      Own(step, m, nearest);
+      if (m == step.candidate) step.candidate_rule = JoinRule::kLearnerLink;
     } else {
       leftover.insert(m);
     }
@@ -165,70 +167,47 @@ void ObjectMemory::SettleCluster(ClusterId cluster, bool separated, const Cluste
   if (!leftover.empty()) orphans.push_back({cluster, 0, leftover});
 }
 
-void ObjectMemory::ResolveOrphan(const Orphan& orphan, ModelId candidate, const std::vector<Match>& before,
-                                 const ClusterMemory& memory, const Where& where, std::vector<ObjectEvent>& events) {
+void ObjectMemory::ResolveOrphan(Step& step, const Orphan& orphan, const std::vector<Match>& before,
+                                 const Where& where) {
+  const bool holds_candidate = orphan.models.contains(step.candidate);
   std::vector<Match> matches;
   std::optional<Eigen::Vector2d> seen_at;
-  if (orphan.models.contains(candidate)) {
+  if (holds_candidate) {
     matches = before;
     seen_at = SeenAt(where);
   } else {
     // A separated part is compared with what its object holds without it.
-    for (ModelId m : orphan.models) Disown(m);
-    matches = Recognise(memory.clusters().at(orphan.cluster).merged.ToGraph());
+    for (ModelId m : orphan.models) Disown(step, m);
+    matches = Recognise(step.memory->clusters().at(orphan.cluster).merged.ToGraph());
   }
-  const Decision decided = Decide(matches, seen_at, orphan.models.contains(candidate) && where.moving);
+  const JoinDecision decided = Decide(matches, seen_at, holds_candidate && where.moving);
   ObjectId target = decided.object;
-  if (orphan.models.contains(candidate)) candidate_rule_ = target != 0 ? decided.rule : JoinRule::kNew;
+  if (holds_candidate) step.candidate_rule = target != 0 ? decided.rule : JoinRule::kNew;
   if (target == 0) {
     target = NewObject(where.now, orphan.left);
-    events.push_back({orphan.left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
-                      orphan.left ? std::vector<ObjectId>{orphan.left} : std::vector<ObjectId>{}, where.now});
+    step.events.push_back({orphan.left ? ObjectEvent::Kind::kSplit : ObjectEvent::Kind::kNew, target,
+                           orphan.left ? std::vector<ObjectId>{orphan.left} : std::vector<ObjectId>{}, where.now});
   }
-  for (ModelId m : orphan.models) Own(m, target);
+  for (ModelId m : orphan.models) Own(step, m, target);
 }
 
-ObjectMemory::Decision ObjectMemory::Decide(const std::vector<Match>& matches,
-                                            const std::optional<Eigen::Vector2d>& seen_at, bool moving) const {
-  // Most things stay where they were: an object seen here before needs far less likeness
-  // than one that would have to have moved here. But objects are moved into the places
-  // of others: one clearly alike elsewhere beats one only a little alike here.
-  const LearnedObject* near = nullptr;   // the most alike seen here, a little alike
-  const LearnedObject* clear = nullptr;  // the most alike anywhere, clearly alike
-  for (const Match& match : matches) {   // best first
-    if (match.likeness < options_.join_likeness_near) break;
+JoinDecision ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
+                                  bool moving) const {
+  std::vector<JoinCandidate> candidates;
+  candidates.reserve(matches.size());
+  for (const Match& match : matches) {  // best first
+    // The policy reads no further than a little likeness, except for objects gone.
+    if (match.likeness < options_.join_likeness_near && match.likeness < options_.join_likeness_missing) break;
     const LearnedObject* object = Find(match.object);
     if (!object) continue;
-    const bool here = SeenWhereItWas(*object, seen_at);
-    if (here && match.likeness >= options_.join_likeness) return {object->id, JoinRule::kHereAndAlike};
-    if (!clear && match.likeness >= options_.join_likeness) clear = object;
-    if (!near && here) near = object;
+    candidates.push_back({object->id, match.likeness, SeenWhereItWas(*object, seen_at), Missing(object->id)});
   }
-  if (clear) return {clear->id, JoinRule::kAlike};
-  if (near) return {near->id, JoinRule::kNear};
-  if (moving) return {};
-  for (const Match& match : matches) {
-    if (match.likeness < options_.join_likeness_missing) break;
-    if (const LearnedObject* object = Find(match.object); object && Missing(object->id)) {
-      return {object->id, JoinRule::kGone};
-    }
-  }
-  return {};
+  return DecideJoin(candidates, moving, join_options());
 }
 
-const char* ObjectMemory::JoinRuleName(JoinRule rule) {
-  switch (rule) {
-    case JoinRule::kNone: return "";
-    case JoinRule::kHereAndAlike: return "here_and_alike";
-    case JoinRule::kAlike: return "alike";
-    case JoinRule::kNear: return "near";
-    case JoinRule::kGone: return "gone";
-    case JoinRule::kLearnerLink: return "learner_link";
-    case JoinRule::kIncluded: return "included";
-    case JoinRule::kReplaced: return "replaced";
-    case JoinRule::kNew: return "new";
-  }
-  return "";
+JoinOptions ObjectMemory::join_options() const {
+  return {options_.join_likeness, options_.join_likeness_near, options_.join_likeness_missing,
+          options_.gone_ahead_likeness, options_.gone_ahead_ratio};
 }
 
 std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look, double now) {
@@ -248,9 +227,10 @@ std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look
   dirty_.objects.insert(object->id);
   // Just found gone: if it turned up elsewhere since it was last known to be here, that
   // thing is this one.
-  const auto [appeared, likeness] = MostAlikeAppearedSince(*object, std::max(object->last->seen_at, watch.last_there));
-  if (appeared != 0 && likeness >= options_.join_likeness_missing) {
-    MergeObjects(object->id, appeared, now, events);
+  const Appeared appeared = MostAlikeAppearedSince(*object, std::max(object->last->seen_at, watch.last_there));
+  if (appeared.object != 0 && (appeared.likeness >= options_.join_likeness_missing ||
+                               ClearlyAhead(appeared.likeness, appeared.next_likeness, join_options()))) {
+    MergeObjects(object->id, appeared.object, now, events);
   }
   return events;
 }
@@ -300,12 +280,12 @@ bool ObjectMemory::MovesOnItsOwn(ObjectId id) const {
   return object != nullptr && object->moves_on_its_own;
 }
 
-std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedObject& gone, double since) const {
+ObjectMemory::Appeared ObjectMemory::MostAlikeAppearedSince(const LearnedObject& gone, double since) const {
   GraphOfViews whole;
   for (ModelId m : gone.models) {
     if (auto graph = graphs_.find(m); graph != graphs_.end()) whole = Union(whole, graph->second);
   }
-  std::pair<ObjectId, double> best{0, 0.0};
+  Appeared best;
   if (whole.size() == 0) return best;
   for (const auto& [other, shared] : index_.Shared(whole)) {
     const LearnedObject* candidate = Find(other);
@@ -317,7 +297,11 @@ std::pair<ObjectId, double> ObjectMemory::MostAlikeAppearedSince(const LearnedOb
     if (!candidate->label.empty() && !gone.label.empty() && candidate->label != gone.label) continue;
     const double likeness = static_cast<double>(shared) /
                             std::sqrt(static_cast<double>(whole.size()) * static_cast<double>(index_.Size(other)));
-    if (likeness > best.second) best = {candidate->id, likeness};
+    if (likeness > best.likeness) {
+      best = {candidate->id, likeness, best.likeness};
+    } else {
+      best.next_likeness = std::max(best.next_likeness, likeness);
+    }
   }
   return best;
 }
@@ -363,14 +347,14 @@ ObjectId ObjectMemory::NewObject(double now, ObjectId split_from) {
   return id;
 }
 
-void ObjectMemory::Own(ModelId model, ObjectId object) {
+void ObjectMemory::Own(Step& step, ModelId model, ObjectId object) {
   const ObjectId previous = OwnerOf(model);
   if (previous == object) return;
-  if (previous) Disown(model);
+  if (previous) Disown(step, model);
   auto graph = graphs_.find(model);
   if (graph == graphs_.end()) {
-    if (memory_ == nullptr || !memory_->HasModel(model)) return;  // nothing to own
-    graph = graphs_.emplace(model, memory_->model(model).graph).first;
+    if (step.memory == nullptr || !step.memory->HasModel(model)) return;  // nothing to own
+    graph = graphs_.emplace(model, step.memory->model(model).graph).first;
   }
   owner_[model] = object;
   objects_.at(object).models.insert(model);
@@ -379,7 +363,7 @@ void ObjectMemory::Own(ModelId model, ObjectId object) {
   dirty_.models.insert(model);
 }
 
-void ObjectMemory::Disown(ModelId model) {
+void ObjectMemory::Disown(Step& step, ModelId model) {
   auto it = owner_.find(model);
   if (it == owner_.end()) return;
   const ObjectId object = it->second;
@@ -388,7 +372,7 @@ void ObjectMemory::Disown(ModelId model) {
     index_.Remove(object, graph->second);
     graphs_.erase(graph);
   }
-  shrunk_.insert(object);
+  step.shrunk.insert(object);
   dirty_.objects.insert(object);
   dirty_.models.insert(model);
   owner_.erase(it);
@@ -415,7 +399,10 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   }
   gone.models.clear();
   keeper.sighting_count += gone.sighting_count;
+  // The other was seen since, elsewhere: for a watcher, the kept object moved there.
+  bool moved_there = false;
   if (gone.last && (!keeper.last || gone.last->seen_at > keeper.last->seen_at)) {
+    moved_there = keeper.last && (keeper.last->position - gone.last->position).norm() > options_.moved_distance_m;
     keeper.last = gone.last;
     last_places_stale_ = true;
     keeper.last->object = keeper.id;
@@ -443,6 +430,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   dirty_.objects.insert(gone.id);
   dirty_.moved_history.emplace_back(gone.id, keeper.id);
   events.push_back({ObjectEvent::Kind::kMerged, keeper.id, {gone.id}, now});
+  if (moved_there) events.push_back({ObjectEvent::Kind::kMoved, keeper.id, {}, now});
   return keeper.id;
 }
 
@@ -538,8 +526,9 @@ void ObjectMemory::RebuildIndex(const ClusterMemory& memory) {
     graphs_.emplace(model, memory.model(model).graph);
     index_.Add(object, memory.model(model).graph);
   }
-  for (ModelId m : gone) Disown(m);
-  shrunk_.clear();
+  // Objects this leaves without models are kept: a restart forgets no object.
+  Step step;
+  for (ModelId m : gone) Disown(step, m);
 }
 
 absl::Status ObjectMemory::Restore(LearnedObject object) {

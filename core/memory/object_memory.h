@@ -14,6 +14,7 @@
 #include "core/learning/cluster_memory.h"
 #include "core/memory/absence.h"
 #include "core/memory/object.h"
+#include "core/memory/join_policy.h"
 #include "core/memory/object_index.h"
 #include "core/memory/places.h"
 
@@ -32,13 +33,14 @@ namespace semap {
 //   gone from there since, that it is most like, if a little alike (most things stay
 //   where they were); one clearly alike elsewhere beats it (objects are moved into each
 //   other's places); failing that, of the objects seen gone from their places (absence.h),
-//   the most alike if clearly alike for one that is gone; failing that, the object of the
+//   the most alike if clearly alike for one that is gone, or if it is the most alike of
+//   all and far ahead of the next (gone_ahead_*); failing that, the object of the
 //   model the learner linked it to most strongly (if the link is at least
 //   `join_min_similarity`); failing that, it becomes a new object (NEW);
 // - an object seen gone from its place merges with the object most like it among those
 //   that first appeared while it was no longer known to be there, if as alike as one that
-//   is gone must be: the robot saw it in its new place before it saw the old one empty
-//   (MERGED, the older id kept);
+//   is gone must be, or far ahead of the next that appeared: the robot saw it in its new
+//   place before it saw the old one empty (MERGED, the older id kept, and MOVED);
 // - a cluster whose models belong to one object stays in it: an object keeps its id where
 //   most of its models go, and a cut for size keeps both parts;
 // - a cluster holding models of several objects linked at least `merge_min_similarity`
@@ -51,20 +53,9 @@ namespace semap {
 //   observations); a named one is kept. Nothing a user gave is deleted by re-clustering.
 class ObjectMemory {
  public:
-  // Which part of the rule above chose the object an observation ended in, so that each
-  // can be judged against the truth (semap-eval live) and a client can see why.
-  enum class JoinRule {
-    kNone,         // the observation ended in no object
-    kHereAndAlike, // seen where it was, and clearly alike
-    kAlike,        // clearly alike, elsewhere
-    kNear,         // seen where it was, a little alike
-    kGone,         // alike enough to an object seen gone from its place
-    kLearnerLink,  // the learner's strongest link from it, strong enough
-    kIncluded,     // wholly included in a model the learner keeps: that model's object
-    kReplaced,     // took the place of, or was merged with, a model of the object
-    kNew,          // matched none: a new object
-  };
-  static const char* JoinRuleName(JoinRule rule);
+  // Which part of the rule above chose the object (core/memory/join_policy.h).
+  using JoinRule = semap::JoinRule;
+  static const char* JoinRuleName(JoinRule rule) { return semap::JoinRuleName(rule); }
 
   struct Options {
     double moved_distance_m = 0.5;  // a sighting farther than this from the last one: moved
@@ -95,6 +86,15 @@ class ObjectMemory {
     // objects apart (the camera's colour) may lower it.
     AbsenceOptions absence;
     double join_likeness_missing = 0.5;
+    // But where the choice is obvious it is made relative to the alternatives: an object
+    // seen gone that a new thing is most like, at least gone_ahead_likeness and
+    // gone_ahead_ratio times as alike as the next candidate, is taken for it (a box
+    // carried 3 m and turned is 0.45 alike its object, 0.13 the bin's; the same box seen
+    // whole in one place scores 0.43 to 0.61 with itself). The same when a thing is found
+    // gone and one appeared since: among those that appeared, the most alike, so far
+    // ahead of the next.
+    double gone_ahead_likeness = 0.25;
+    double gone_ahead_ratio = 2.0;
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
     // 0: it always does, and a third of the objects then held observations of several
@@ -206,15 +206,31 @@ class ObjectMemory {
   // the learner's memory (models it no longer has are dropped from their objects).
   absl::Status Restore(LearnedObject object);
   void RebuildIndex(const ClusterMemory& memory);
+
+  // What must hold after every step (object_memory_invariants.cc): every model owned by
+  // one live object and held by the learner's `memory`, lineage without loops, names
+  // unique and found by FindByLabel, and the index equal to one rebuilt from the models.
+  // OK, or INTERNAL naming the first thing broken.
+  absl::Status CheckInvariants(const ClusterMemory& memory) const;
   void RestoreNextId(ObjectId next) { next_id_ = std::max(next_id_, next); }
   ObjectId next_id() const { return next_id_; }
 
  private:
+  // One learning step's state, made by Apply and passed to its parts: nothing of a step
+  // outlives it.
+  struct Step {
+    const ClusterMemory* memory = nullptr;  // the learner's after the step (null: none)
+    // The step's new model (0: it kept none), and the rule that gave it an object.
+    ModelId candidate = 0;
+    JoinRule candidate_rule = JoinRule::kNone;
+    std::set<ObjectId> shrunk;  // objects that lost models in the step
+    std::vector<ObjectEvent> events;
+  };
   ObjectId NewObject(double now, ObjectId split_from);
-  // Gives a model (in `memory_`) to an object; takes it from its previous one.
-  void Own(ModelId model, ObjectId object);
-  void Disown(ModelId model);
-  void FollowMerges(const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked);
+  // Gives a model (in the step's memory) to an object; takes it from its previous one.
+  void Own(Step& step, ModelId model, ObjectId object);
+  void Disown(Step& step, ModelId model);
+  void FollowMerges(Step& step, const LearnResult& learned, std::vector<std::pair<ObjectId, ObjectId>>& linked);
   // Models of a cluster that no object's model claims, to be recognised.
   struct Orphan {
     ClusterId cluster = 0;
@@ -223,19 +239,14 @@ class ObjectMemory {
   };
   // Merges the objects a cluster links strongly, gives each new model the object of the
   // model it is most alike, and lists what is left as orphans.
-  void SettleCluster(ClusterId cluster, bool separated, const ClusterMemory& memory, double now,
-                     std::vector<Orphan>& orphans, std::vector<ObjectEvent>& events);
+  void SettleCluster(Step& step, ClusterId cluster, bool separated, double now, std::vector<Orphan>& orphans);
   // An orphan joins the object it is recognised as, else becomes one (NEW, or SPLIT).
-  void ResolveOrphan(const Orphan& orphan, ModelId candidate, const std::vector<Match>& before,
-                     const ClusterMemory& memory, const Where& where, std::vector<ObjectEvent>& events);
-  // `moving`: the observation is of a thing that moved while tracked, which no object
-  // gone from its place is (things that move themselves are never counted as gone).
-  struct Decision {
-    ObjectId object = 0;  // 0: none of them
-    JoinRule rule = JoinRule::kNone;
-  };
-  Decision Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
-                  bool moving) const;
+  void ResolveOrphan(Step& step, const Orphan& orphan, const std::vector<Match>& before, const Where& where);
+  // The join policy's decision over the matches (join_policy.h). `moving`: the
+  // observation is of a thing that moved while tracked.
+  JoinDecision Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
+                      bool moving) const;
+  JoinOptions join_options() const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
   // Seen (at `seen_at`) where the object was last or usually seen, and not seen gone.
   bool SeenWhereItWas(const LearnedObject& object, const std::optional<Eigen::Vector2d>& seen_at) const;
@@ -245,8 +256,14 @@ class ObjectMemory {
   ObjectId MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);
   void AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events);
   void ForgetEmpty(const std::set<ObjectId>& candidates, double now, std::vector<ObjectEvent>& events);
-  // The most alike (likeness) live object that first appeared after `since`.
-  std::pair<ObjectId, double> MostAlikeAppearedSince(const LearnedObject& gone, double since) const;
+  // Of the live objects that first appeared after `since`, the most alike `gone`
+  // (likeness), and the likeness of the next most alike (0 when none).
+  struct Appeared {
+    ObjectId object = 0;
+    double likeness = 0.0;
+    double next_likeness = 0.0;
+  };
+  Appeared MostAlikeAppearedSince(const LearnedObject& gone, double since) const;
 
   Options options_;
   std::map<ObjectId, LearnedObject> objects_;  // live and merged-away (lineage)
@@ -254,10 +271,6 @@ class ObjectMemory {
   std::map<std::string, ObjectId> by_label_;   // live labelled objects
   ObjectId next_id_ = 1;
   Dirty dirty_;
-  std::set<ObjectId> shrunk_;  // objects that lost models in the current step
-  // The current step's new model (0: it kept none), and the rule that gave it an object.
-  ModelId candidate_ = 0;
-  JoinRule candidate_rule_ = JoinRule::kNone;
   // What scans showed of each object's last place since it was seen there, until it is
   // counted gone (LearnedObject::seen_gone_at, which is stored). Not stored: after a
   // restart the count starts again.
@@ -272,7 +285,6 @@ class ObjectMemory {
   mutable bool last_places_stale_ = true;
   ObjectIndex index_;
   std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
-  const ClusterMemory* memory_ = nullptr;   // the learner's, during Apply
 };
 
 }  // namespace semap

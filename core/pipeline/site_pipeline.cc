@@ -45,27 +45,8 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       segmenter_(options.segmenter),
       vocabulary_(options.vocabulary),
       rgbd_vocabulary_(options.rgbd_vocabulary),
-      learner_(options.learner),
-      objects_(options.objects),
-      rgbd_worker_(options.rgbd) {
-  // Names are constraints: the learner never links models of differently named objects.
-  learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
-}
-
-absl::StatusOr<std::vector<ObjectEvent>> SitePipeline::LabelObject(ObjectId id, const std::string& label, double now) {
-  absl::StatusOr<std::vector<ObjectEvent>> events = objects_.Label(id, label, now);
-  if (!events.ok() || label.empty()) return events;
-  // A cluster the learner had made across objects that now have different names is cut
-  // between them: two names never share a cluster.
-  const LearnResult separated = learner_.SeparateClasses();
-  if (separated.changes.clusters.empty()) return events;
-  ObjectMemory::Where nowhere;
-  nowhere.now = now;
-  const ObjectMemory::StepResult applied = objects_.Apply(separated, {}, learner_.memory(), nowhere);
-  events->insert(events->end(), applied.events.begin(), applied.events.end());
-  learner_changed_ = true;
-  return events;
-}
+      learning_({options.learner, options.objects}),
+      rgbd_worker_(options.rgbd) {}
 
 void SitePipeline::CountRejection(const std::string& session_id) {
   auto it = sessions_.find(session_id);
@@ -105,7 +86,7 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   const bool confident =
       result.placement != Placement::kNotLocalised && result.confidence >= options_.localiser.localised_score;
   if (perception.defines_map_frame || confident) {
-    result.object_events = objects_.LookAround(frame.scan, result.map_from_robot, now);
+    result.object_events = mutable_objects().LookAround(frame.scan, result.map_from_robot, now);
   }
   if (perception.defines_map_frame) {
     static_map_.InsertScan(result.map_from_robot, frame.scan);
@@ -262,7 +243,7 @@ void SitePipeline::RecogniseLiveTracks(const SessionPerception& perception, cons
     if (views % options_.provisional_every_views != 0) continue;
     const GraphOfViews* graph = perception.modeller.Graph(id);
     if (graph == nullptr) continue;
-    const std::vector<ObjectMemory::Match> best = objects_.Recognise(*graph, 1);
+    const std::vector<ObjectMemory::Match> best = objects().Recognise(*graph, 1);
     ProvisionalRecognition r{id, 0, 0.0, views};
     if (!best.empty()) {
       r.object = best.front().object;
@@ -294,13 +275,6 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   observation.track_id = track.id;
   observation.started_at = track.views.empty() ? track.last_time : track.views.front().time;
   observation.ended_at = track.last_time;
-  // Every object sharing a word: the object memory looks among them for the ones seen
-  // where this track was, however little alike.
-  const std::vector<ObjectMemory::Match> before =
-      objects_.Recognise(model.graph, std::numeric_limits<std::size_t>::max());
-  LearnedTrack learned;
-  learned.track_id = track.id;
-  learned.learned = learner_.Learn(observation);
   ObjectMemory::Where where;
   where.known = !track.views.empty();
   where.position = Footprint(track, distance_field_, options_.footprint);
@@ -309,8 +283,8 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   where.track_id = track.id;
   where.robot_time = track.last_time;
   where.now = now;
-  learned.object = objects_.Apply(learned.learned, before, learner_.memory(), where);
-  return learned;
+  ObjectLearning::Step step = learning_.Learn(observation, where);
+  return {track.id, std::move(step.learned), std::move(step.object)};
 }
 
 void SitePipeline::BookSession(const SessionPerception& perception, const SensorFrame& frame,

@@ -20,6 +20,7 @@
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
 #include "core/learning/graph_clusterer.h"
+#include "core/memory/object_learning.h"
 #include "core/memory/object_memory.h"
 #include "core/pipeline/rgbd_worker.h"
 #include "core/pipeline/session_record.h"
@@ -182,16 +183,20 @@ class SitePipeline {
   absl::Status RestoreDictionary(OnlineDictionary dictionary);
 
   // The object learner's memory: to persist and restore.
-  const ClusterMemory& learner_memory() const { return learner_.memory(); }
-  const GraphClusterer::Options& learner_options() const { return learner_.options(); }
-  void RestoreLearner(ClusterMemory memory) { learner_.mutable_memory() = std::move(memory); }
+  const ClusterMemory& learner_memory() const { return learning_.learner_memory(); }
+  const GraphClusterer::Options& learner_options() const { return learning_.learner().options(); }
+  void RestoreLearner(ClusterMemory memory) { learning_.RestoreLearner(std::move(memory)); }
   // The object memory: to query, name objects, persist and restore.
-  const ObjectMemory& objects() const { return objects_; }
-  ObjectMemory& mutable_objects() { return objects_; }
+  const ObjectMemory& objects() const { return learning_.objects(); }
+  ObjectMemory& mutable_objects() { return learning_.mutable_objects(); }
+  // The learner and the object memory together (ObjectLearning::CheckInvariants).
+  const ObjectLearning& learning() const { return learning_; }
   // Names an object (ObjectMemory::Label), and cuts any cluster that now holds two names.
-  absl::StatusOr<std::vector<ObjectEvent>> LabelObject(ObjectId id, const std::string& label, double now);
+  absl::StatusOr<std::vector<ObjectEvent>> LabelObject(ObjectId id, const std::string& label, double now) {
+    return learning_.Label(id, label, now);
+  }
   // Whether the learner's memory changed outside a frame (a naming) since last asked.
-  bool TakeLearnerChanged() { return std::exchange(learner_changed_, false); }
+  bool TakeLearnerChanged() { return learning_.TakeLearnerChanged(); }
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 
@@ -210,9 +215,7 @@ class SitePipeline {
   ScanSegmenter segmenter_;
   LaserVocabulary vocabulary_;  // shared by the sessions: a word means one thing site-wide
   RgbdVocabulary rgbd_vocabulary_;
-  GraphClusterer learner_;
-  ObjectMemory objects_;
-  bool learner_changed_ = false;
+  ObjectLearning learning_;
   // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
   struct SessionPerception {
     explicit SessionPerception(const Options& options)

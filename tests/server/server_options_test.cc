@@ -103,6 +103,15 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
   EXPECT_EQ(gone->objects.absence.scans_to_miss, 0);
   EXPECT_DOUBLE_EQ(gone->objects.join_likeness_missing, 0.1);
   EXPECT_FALSE(ParseServerOptions({"--object-gone-scans", "-3"}).ok());
+  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_likeness, 0.25);
+  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_ratio, 2.0);
+  absl::StatusOr<ServerOptions> ahead =
+      ParseServerOptions({"--object-gone-ahead-likeness", "1", "--object-gone-ahead-ratio", "3.5"});
+  ASSERT_TRUE(ahead.ok()) << ahead.status();
+  EXPECT_DOUBLE_EQ(ahead->objects.gone_ahead_likeness, 1.0);
+  EXPECT_DOUBLE_EQ(ahead->objects.gone_ahead_ratio, 3.5);
+  EXPECT_THAT(std::string(ParseServerOptions({"--object-gone-ahead-ratio", "0.5"}).status().message()),
+              HasSubstr("a number from 1 to 100"));
 }
 
 TEST(ServerOptions, TheMapLimitsAreSetBoundedAndTheirDefaultsDocumented) {

@@ -3,6 +3,9 @@
 
 #include "core/learning/graph_clusterer.h"
 
+#include <map>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "core/learning/sequential_clusterer.h"
@@ -140,6 +143,23 @@ TEST(GraphClusterer, LearnsNewObjectsAsSingletonsAndGroupsOverlappingObservation
   EXPECT_FALSE(second.is_new);
   EXPECT_EQ(second.cluster, first.cluster);
   EXPECT_EQ(learner.memory().clusters().size(), 2u);
+}
+
+// Thesis 6.5's semi-supervision, transitively: an unnamed model linked to two named ones
+// must not keep the two names in one cluster. It stays with the name it is more like.
+TEST(GraphClusterer, NamesAreSeparatedThroughAnUnnamedModelLinkedToBoth) {
+  GraphClusterer learner(GraphClusterer::Options{});
+  std::map<ModelId, std::string> names;
+  learner.SetModelClasses([&names](ModelId m) { return names.contains(m) ? names.at(m) : std::string(); });
+  const ModelId chair = learner.Learn(Words({{0, 20}})).kept_as;
+  const ModelId table = learner.Learn(Words({{100, 120}})).kept_as;
+  const ModelId between = learner.Learn(Words({{0, 10}, {100, 104}})).kept_as;
+  ASSERT_EQ(learner.memory().clusters().size(), 1u) << "the unnamed model links the two";
+  names = {{chair, "chair"}, {table, "table"}};
+  const LearnResult separated = learner.SeparateClasses();
+  EXPECT_FALSE(separated.changes.clusters.empty());
+  EXPECT_EQ(Partition(learner.memory()), (std::set<std::set<ModelId>>{{chair, between}, {table}}));
+  EXPECT_TRUE(learner.SeparateClasses().changes.clusters.empty()) << "nothing is left to separate";
 }
 
 TEST(SequentialClusterer, JoinsTheBestClusterAboveTheThresholdElseStartsOne) {

@@ -52,8 +52,17 @@ class Memory {
     where.now = now;
     where.moving = moving;
     where.session_id = "s";
-    return objects_.Apply(last_, before, learner_.memory(), where);
+    ObjectMemory::StepResult result = objects_.Apply(last_, before, learner_.memory(), where);
+    ExpectInvariants();
+    return result;
   }
+
+  // After every step, and at the end of every test (when the fixture goes).
+  void ExpectInvariants() const {
+    const absl::Status invariants = objects_.CheckInvariants(learner_.memory());
+    EXPECT_TRUE(invariants.ok()) << invariants;
+  }
+  ~Memory() { ExpectInvariants(); }
 
   std::size_t LiveObjects() const {
     return std::count_if(objects_.objects().begin(), objects_.objects().end(),
@@ -175,14 +184,17 @@ TEST(ObjectMemory, NamingTwoObjectsThatShareAClusterCutsTheClusterBetweenThem) {
 
 TEST(ObjectMemory, GivingTwoObjectsOneNameMergesThem) {
   Memory m;
-  const ObjectId a = m.Learn(Words(0, 20)).object;
-  const ObjectId b = m.Learn(Words(100, 120), {5, 0}).object;
-  ASSERT_TRUE(m.objects_.Label(a, "bin", 1.0).ok());
-  absl::StatusOr<std::vector<ObjectEvent>> events = m.objects_.Label(b, "bin", 2.0);
+  const ObjectId a = m.Learn(Words(0, 20), {0, 0}, 10).object;
+  const ObjectId b = m.Learn(Words(100, 120), {5, 0}, 20).object;
+  ASSERT_TRUE(m.objects_.Label(a, "bin", 30).ok());
+  absl::StatusOr<std::vector<ObjectEvent>> events = m.objects_.Label(b, "bin", 40);
   ASSERT_TRUE(events.ok());
-  EXPECT_THAT(Kinds(*events), ElementsAre(ObjectEvent::Kind::kLabelled, ObjectEvent::Kind::kMerged));
+  // The bin was last seen at the second's place, 5 m away: for a watcher it moved there.
+  EXPECT_THAT(Kinds(*events),
+              ElementsAre(ObjectEvent::Kind::kLabelled, ObjectEvent::Kind::kMerged, ObjectEvent::Kind::kMoved));
   EXPECT_EQ(m.LiveObjects(), 1u);
   EXPECT_EQ(m.objects_.FindByLabel("bin")->id, a) << "both named: the older id stays";
+  EXPECT_EQ(m.objects_.Find(a)->last->position, Eigen::Vector2d(5, 0));
   EXPECT_EQ(m.objects_.Find(b)->id, a);
   EXPECT_EQ(m.objects_.Find(a)->models.size(), 2u);
 }
@@ -301,11 +313,42 @@ TEST(ObjectMemory, AnObjectFoundGoneAfterItWasSeenElsewhereIsReunitedWithWhatApp
     EXPECT_TRUE(events.empty()) << "found gone only at the last scan";
     events = m.objects_.LookedAtPlace(o, PlaceLook::kSeenThrough, 40);
   }
-  ASSERT_THAT(Kinds(events), ElementsAre(ObjectEvent::Kind::kMerged));
+  ASSERT_THAT(Kinds(events), ElementsAre(ObjectEvent::Kind::kMerged, ObjectEvent::Kind::kMoved))
+      << "reunited, and heard to have moved to where it appeared";
   EXPECT_EQ(events.front().object, o) << "the older id is kept";
   EXPECT_EQ(m.objects_.Find(appeared)->id, o);
   EXPECT_EQ(m.objects_.Find(o)->last->position, kElsewhere) << "it is where it was seen last";
   EXPECT_FALSE(m.objects_.Missing(o)) << "no scan has looked through its new place";
+}
+
+// The box of a room with a bin: carried and turned, it shows 9 of its 20 words (likeness
+// 0.45, under the 0.5 a gone object needs) and 3 of the bin's (0.15). Among what it can be,
+// the choice is obvious.
+TEST(ObjectMemory, AThingFarMoreLikeAGoneObjectThanAnythingElseIsTakenForItBelowTheBar) {
+  Memory m;
+  const ObjectId box = m.Learn(Words(0, 20), kFirstPlace, 10).object;
+  const ObjectId bin = m.Learn(Words(100, 120), {5, 5}, 11).object;
+  SeeThrough(m, box, 20);
+  const ObjectMemory::StepResult carried = m.Learn(Join(Words(11, 20), Join(Words(100, 103), Words(200, 208))), kElsewhere, 30);
+  ASSERT_EQ(carried.candidates.size(), 2u);
+  EXPECT_NEAR(carried.candidates[0].likeness, 0.45, 1e-9);
+  EXPECT_EQ(carried.object, box);
+  EXPECT_EQ(carried.rule, ObjectMemory::JoinRule::kGone);
+  EXPECT_THAT(Kinds(carried.events), ElementsAre(ObjectEvent::Kind::kMoved));
+  EXPECT_EQ(m.objects_.Find(box)->last->position, kElsewhere);
+  EXPECT_NE(m.objects_.Find(bin), m.objects_.Find(box));
+}
+
+TEST(ObjectMemory, AGoneObjectOnlyALittleMoreAlikeThanAnotherIsNotChosenBelowTheBar) {
+  Memory m;
+  const ObjectId box = m.Learn(Words(0, 20), kFirstPlace, 10).object;
+  m.Learn(Words(100, 120), {5, 5}, 11);
+  SeeThrough(m, box, 20);
+  // 9 of the box's words, 6 of the other's: 0.45 against 0.30, not twice as alike.
+  const ObjectMemory::StepResult unsure = m.Learn(Join(Words(11, 20), Join(Words(100, 106), Words(200, 205))), kElsewhere, 30);
+  EXPECT_NE(unsure.object, box);
+  EXPECT_EQ(unsure.rule, ObjectMemory::JoinRule::kNew);
+  EXPECT_TRUE(m.objects_.Missing(box));
 }
 
 TEST(ObjectMemory, AThingSeenWhileTheGoneObjectWasStillThereIsAnotherThing) {

@@ -7,12 +7,15 @@
 #include <iostream>
 #include <numbers>
 
+#include "absl/strings/str_cat.h"
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/room_scenario.h"
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/truth_mapping.h"
+#include "core/memory/object_queries.h"
+#include "tests/support/temp_dir.h"
 
 namespace semap {
 namespace {
@@ -406,6 +409,143 @@ TEST(SitePipeline, AnObjectCountedGoneHasLeftThePlaceWhereItWasLastSeen) {
   // Seeds 1 to 5: 6 to 13 counted gone, none still there.
   EXPECT_GE(gone, 3);
   EXPECT_LE(still_there, gone / 4);
+}
+
+// A room of its own: an 8 m square (the lab's walls, shelf and table), a box and a bin, and
+// two free spots 2.5 to 3.9 m from each other and from the box. Nothing else there looks
+// like a box.
+constexpr char kBoxAndBinRoom[] = R"({
+ "name": "box-and-bin",
+ "walls": [{"points": [{"x": 0, "y": 0}, {"x": 8, "y": 0}, {"x": 8, "y": 8}, {"x": 0, "y": 8}], "closed": true}],
+ "furniture": [{"type": "shelf", "pose": {"x": 4.0, "y": 7.82, "yaw_deg": 0}},
+               {"type": "table", "pose": {"x": 0.45, "y": 6.5, "yaw_deg": 90}}],
+ "objects": [{"type": "box_medium", "pose": {"x": 2.5, "y": 3.0, "yaw_deg": 0}},
+             {"type": "bin_round", "pose": {"x": 5.5, "y": 5.5, "yaw_deg": 0}}],
+ "placements": [{"x": 5.5, "y": 3.0, "yaw_deg": 0}, {"x": 2.5, "y": 5.5, "yaw_deg": 0}],
+ "dock": {"x": 1.0, "y": 1.0, "yaw_deg": 45},
+ "tour": [{"x": 1.0, "y": 1.0}, {"x": 7.0, "y": 1.0}, {"x": 7.0, "y": 7.0}, {"x": 1.5, "y": 7.0},
+          {"x": 1.5, "y": 1.0}, {"x": 1.0, "y": 1.0}]
+})";
+
+// Seeds whose days go: day one maps the room (what stands still in the session that
+// defines the map is structure, never detected while it stays), day two sees the box
+// brought to a free spot, day three sees it carried on at least 2.4 m to the other (not
+// back to where the map has it) and the bin where it was the day before.
+std::vector<std::unique_ptr<sim::ScenarioRunner>> BoxCarriedOnDayThree(const std::string& world, std::size_t count) {
+  sim::ScenarioOptions options;
+  options.world = world;
+  options.kind = sim::ScenarioKind::kDays;
+  options.runs = 3;
+  options.moved_per_run = 1;
+  options.added_per_run = 0;
+  options.removed_per_run = 0;
+  options.person = false;
+  options.laser_rate_hz = 8.0;
+  std::vector<std::unique_ptr<sim::ScenarioRunner>> runners;
+  for (options.seed = 1; options.seed < 200 && runners.size() < count; ++options.seed) {
+    auto runner = *sim::ScenarioRunner::Create(options);
+    const std::vector<sim::RunPlan>& runs = runner->runs();
+    const auto at = [&runs](std::size_t run, std::size_t i) {
+      return Eigen::Vector2d(runs[run].objects[i].pose.x, runs[run].objects[i].pose.y);
+    };
+    if ((at(1, 0) - at(0, 0)).norm() > 1 && (at(2, 0) - at(1, 0)).norm() > 2.4 && (at(2, 0) - at(0, 0)).norm() > 1 &&
+        at(2, 1) == at(1, 1)) {
+      runners.push_back(std::move(runner));
+    }
+  }
+  return runners;
+}
+
+constexpr double kDaySeconds = 86400.0;
+
+// What day three made of the carried box.
+struct CarriedBox {
+  std::string problem;  // empty: followed, where-is gives its new place, MOVED heard
+  double likeness = 0.0;  // of its first re-observation with the box's object
+};
+
+void LearnedOnDayThree(const std::vector<LearnedTrack>& learned, const Eigen::Vector2d& new_place,
+                       std::vector<ObjectEvent>& events, ObjectMemory::StepResult& first_at_new_place) {
+  for (const LearnedTrack& track : learned) {
+    events.insert(events.end(), track.object.events.begin(), track.object.events.end());
+    const bool there = track.object.sighting && (track.object.sighting->position - new_place).norm() < 0.5;
+    if (there && first_at_new_place.object == 0) first_at_new_place = track.object;
+  }
+}
+
+CarriedBox FollowTheCarriedBox(sim::ScenarioRunner& runner, const SitePipeline::Options& options) {
+  // The truth is in the world frame; the map frame is the first session's, the dock's.
+  const Pose2 map_from_world = runner.world().dock.Inverse();
+  const auto box_on = [&](std::size_t run) {
+    const Pose2& pose = runner.runs()[run].objects[0].pose;
+    return map_from_world * Eigen::Vector2d(pose.x, pose.y);
+  };
+  const Eigen::Vector2d old_place = box_on(1), new_place = box_on(2);
+  SitePipeline pipeline("sim", options);
+  std::set<ObjectId> box_objects;  // the objects last seen at the box after day two
+  std::vector<ObjectEvent> events;
+  ObjectMemory::StepResult first;  // the first track learned at the new place
+  while (std::optional<sim::SimFrame> f = runner.Next()) {
+    if (f->truth.run == 2 && box_objects.empty()) {
+      for (const auto& [id, object] : pipeline.objects().objects()) {
+        if (object.alive() && object.last && (object.last->position - old_place).norm() < 0.5) box_objects.insert(id);
+      }
+      if (box_objects.empty()) return {"day two learned no object at the box"};
+    }
+    // The server's clock runs on from day to day, where each run's robot clock starts again.
+    const double now = kDaySeconds * f->truth.run + f->frame.timestamp;
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, now);
+    if (!result.ok()) return {result.status().ToString()};
+    if (f->truth.run < 2) continue;
+    events.insert(events.end(), result->object_events.begin(), result->object_events.end());
+    LearnedOnDayThree(result->learned, new_place, events, first);
+  }
+  LearnedOnDayThree(pipeline.EndSessionTracks(runner.runs()[2].session_id, kDaySeconds * 3).learned, new_place, events,
+                    first);
+  if (first.object == 0) return {"day three learned nothing at the box's new place"};
+  std::set<ObjectId> followed;
+  for (ObjectId id : box_objects) {
+    if (const LearnedObject* o = pipeline.objects().Find(id)) followed.insert(o->id);
+  }
+  if (followed.size() != 1) return {absl::StrCat("the box is ", followed.size(), " objects after day three")};
+  const LearnedObject& box = *pipeline.objects().Find(*followed.begin());
+  CarriedBox out;
+  for (const ObjectMemory::Candidate& c : first.candidates) {
+    if (pipeline.objects().Find(c.object) == &box) out.likeness = c.likeness;
+  }
+  const std::vector<RankedPlace> where_is = RankPlaces(box, box.last->seen_at, 1, PlaceOptions{});
+  const bool moved_heard = std::any_of(events.begin(), events.end(), [&](const ObjectEvent& e) {
+    return e.kind == ObjectEvent::Kind::kMoved && pipeline.objects().Find(e.object) == &box;
+  });
+  if (pipeline.objects().Find(first.object) != &box) {
+    out.problem = absl::StrCat("its first re-observation went to object ", first.object, " by rule ",
+                               ObjectMemory::JoinRuleName(first.rule));
+  } else if (where_is.empty() || (where_is.front().position - new_place).norm() > 0.5) {
+    out.problem = "where-is does not give its new place";
+  } else if (!moved_heard) {
+    out.problem = "no MOVED for it";
+  }
+  return out;
+}
+
+// Thesis 3.5.2's moved objects, where the choice is obvious: the box is carried and
+// turned, the robot sees its old place empty and a box-like thing elsewhere, and nothing
+// else in the room is like it. Its first re-observation must follow it: where-is gives
+// the new place, and the object's events say MOVED. On the first seven seeds that carry
+// it so: its first track there is 0.45 to 0.54 alike its object, three of the seven under
+// 0.5, the bar a gone object needs where things cannot be told apart.
+TEST(SitePipeline, ABoxCarriedWhereNothingElseLooksLikeItIsFollowedAndHeardToMove) {
+  constexpr std::size_t kSeeds = 7;
+  testing::TempDir dir;
+  testing::WriteFileBytes(dir.File("room.json"), kBoxAndBinRoom);
+  std::vector<std::unique_ptr<sim::ScenarioRunner>> runners = BoxCarriedOnDayThree(dir.File("room.json"), kSeeds);
+  ASSERT_EQ(runners.size(), kSeeds) << "too few seeds below 200 carry the box on day three";
+  const SitePipeline::Options options;
+  for (const auto& runner : runners) {
+    const CarriedBox box = FollowTheCarriedBox(*runner, options);
+    std::cout << "seed " << runner->options().seed << ": likeness " << box.likeness << " " << box.problem << "\n";
+    EXPECT_EQ(box.problem, "") << "seed " << runner->options().seed;
+  }
 }
 
 TEST(SitePipeline, ASessionSilentForLongerThanTheTrackTimeoutHasItsTracksEndedAndLearned) {

@@ -1,0 +1,64 @@
+#ifndef SEMAP_CORE_MEMORY_OBJECT_LEARNING_H_
+#define SEMAP_CORE_MEMORY_OBJECT_LEARNING_H_
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/learning/graph_clusterer.h"
+#include "core/memory/object_memory.h"
+
+namespace semap {
+
+// The one place an observation is learned: the learner (graph clustering, thesis chapter
+// 6) and the object memory that follows it, stepped together. The server's pipeline, the
+// evaluations and the tests all learn through it, so that they learn alike.
+class ObjectLearning {
+ public:
+  struct Options {
+    GraphClusterer::Options learner;
+    ObjectMemory::Options objects;
+  };
+
+  // What one step made of an observation: the learner's change, and the object it ended in.
+  struct Step {
+    LearnResult learned;
+    ObjectMemory::StepResult object;
+  };
+
+  explicit ObjectLearning(const Options& options);
+  // The learner asks this object's memory for names: it must not move.
+  ObjectLearning(const ObjectLearning&) = delete;
+  ObjectLearning& operator=(const ObjectLearning&) = delete;
+
+  // One learning step (thesis Algorithm 8): the observation recognised against every
+  // object it shares a word with, learned, and the object memory following what the
+  // learner changed, with the sighting booked where `where` says.
+  Step Learn(const Observation& observation, const ObjectMemory::Where& where);
+
+  // Names an object (ObjectMemory::Label), and cuts any cluster that now holds two names:
+  // names are constraints on the learner.
+  absl::StatusOr<std::vector<ObjectEvent>> Label(ObjectId id, const std::string& label, double now);
+
+  // Whether the learner's memory changed outside a step (a naming) since last asked.
+  bool TakeLearnerChanged() { return std::exchange(learner_changed_, false); }
+
+  const GraphClusterer& learner() const { return learner_; }
+  const ClusterMemory& learner_memory() const { return learner_.memory(); }
+  void RestoreLearner(ClusterMemory memory) { learner_.mutable_memory() = std::move(memory); }
+  const ObjectMemory& objects() const { return objects_; }
+  ObjectMemory& mutable_objects() { return objects_; }
+
+  // ObjectMemory::CheckInvariants against the learner's memory.
+  absl::Status CheckInvariants() const { return objects_.CheckInvariants(learner_.memory()); }
+
+ private:
+  GraphClusterer learner_;
+  ObjectMemory objects_;
+  bool learner_changed_ = false;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_MEMORY_OBJECT_LEARNING_H_
