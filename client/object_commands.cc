@@ -56,9 +56,10 @@ void PrintObjects(const std::vector<v1::ObjectSummary>& objects) {
   }
   std::printf("%-8s %-24s %-18s %-16s %9s %7s\n", "ID", "LABEL", "LAST SEEN AT (m)", "WHEN", "SIGHTINGS", "MODELS");
   for (const v1::ObjectSummary& o : objects) {
-    std::printf("%-8llu %-24s %-18s %-16s %9llu %7u\n", static_cast<unsigned long long>(o.object_id()),
+    std::printf("%-8llu %-24s %-18s %-16s %9llu %7u%s\n", static_cast<unsigned long long>(o.object_id()),
                 Name(o.label()).c_str(), o.has_position() ? At(o.last_position()).c_str() : "-",
-                Ago(o.last_seen()).c_str(), static_cast<unsigned long long>(o.sighting_count()), o.model_count());
+                Ago(o.last_seen()).c_str(), static_cast<unsigned long long>(o.sighting_count()), o.model_count(),
+                o.moves_on_its_own() ? "  moves on its own" : "");
   }
 }
 
@@ -81,6 +82,7 @@ int ListCommand(ObjectsClient& objects, const ObjectCommand& c) {
     request.mutable_point()->set_x((*c.near)[0]);
     request.mutable_point()->set_y((*c.near)[1]);
     request.set_radius((*c.near)[2]);
+    request.set_include_moving(c.moving);
     absl::StatusOr<v1::ListObjectsResponse> near = objects.ObjectsNear(request);
     if (!near.ok()) return Fail(near.status());
     for (const v1::ObjectSummary& o : near->objects()) {
@@ -92,6 +94,7 @@ int ListCommand(ObjectsClient& objects, const ObjectCommand& c) {
     v1::ListObjectsRequest request;
     request.set_site_id(site);
     request.set_seen_since(c.since);
+    request.set_include_moving(c.moving);
     if (c.labelled) request.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_LABELLED);
     if (c.unlabelled) request.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_UNLABELLED);
     absl::StatusOr<std::vector<v1::ObjectSummary>> listed = objects.ListObjects(request);
@@ -168,6 +171,13 @@ int WhereIsCommand(ObjectsClient& objects, const ObjectCommand& c) {
   std::cout << "object " << answer->object().object_id() << " " << Name(answer->object().label()) << ":\n";
   if (answer->places().empty()) std::cout << "  not seen anywhere yet\n";
   PrintPlaces(answer->places());
+  if (!answer->candidates().empty()) std::cout << "  not found again since; it may be, most alike first:\n";
+  for (const v1::WhereIsCandidate& candidate : answer->candidates()) {
+    const v1::ObjectSummary& o = candidate.object();
+    std::cout << "    object " << o.object_id() << " " << Name(o.label()) << " at " << At(o.last_position()) << ", "
+              << Ago(o.last_seen()) << ", likeness " << std::fixed << std::setprecision(2) << candidate.likeness()
+              << "\n";
+  }
   return 0;
 }
 

@@ -14,6 +14,7 @@ struct ObjectCommand {
   std::vector<std::string> words;  // e.g. {"objects", "house"}
   bool json = false;
   bool labelled = false, unlabelled = false, remove = false;
+  bool moving = false;  // objects: things that move on their own too
   std::optional<std::vector<double>> near;  // x, y, radius
   double since = 0.0;
 };

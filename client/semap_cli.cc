@@ -38,9 +38,11 @@ commands:
                                  it, ROS map_server format) or FILE.png; --objects (PNG)
                                  draws the learned objects with their names
   map delete SITE                delete a site and everything it holds
-  objects SITE [--labelled|--unlabelled] [--near X Y R] [--since UNIXTIME]
+  objects SITE [--labelled|--unlabelled] [--moving] [--near X Y R] [--since UNIXTIME]
                                  the objects the site has learned: id, name, where and
-                                 when last seen (--near: within R m of X, Y, nearest first)
+                                 when last seen (--near: within R m of X, Y, nearest first;
+                                 --moving: people and other things that move on their
+                                 own too, left out otherwise)
   object SITE ID                 one object: its usual places and newest sightings
   label SITE ID NAME             name an object ("trash bin"), or rename it; a name
                                  another object has merges the two
@@ -60,6 +62,7 @@ commands:
         .Add({"objects", "", "map export: draw the learned objects (PNG)", ""})
         .Add({"labelled", "", "objects: only named ones", ""})
         .Add({"unlabelled", "", "objects: only unnamed ones", ""})
+        .Add({"moving", "", "objects: things that move on their own (people, pets,\nrobots) too", ""})
         .Add({"near", "X Y R", "objects: within R metres of X, Y, nearest first", "", 3})
         .Add({"since", "UNIXTIME", "objects: seen since then", ""})
         .Add({"remove", "", "label: remove the name", ""})
@@ -229,6 +232,7 @@ int ToCli(const semap::flags::ParsedFlags& flags, Cli& cli) {
   cli.draw_objects = flags.Has("objects");
   cli.objects.labelled = flags.Has("labelled");
   cli.objects.unlabelled = flags.Has("unlabelled");
+  cli.objects.moving = flags.Has("moving");
   cli.objects.remove = flags.Has("remove");
   cli.name = flags.Get("name", "");
   cli.words = flags.positional;

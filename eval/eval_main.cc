@@ -49,11 +49,14 @@ graph clustering on the approach-and-circle runs' models (thesis 6.4.3, Figures 
 6.18), with label-by-cluster matrices.
 
 live streams the days scenario (thesis 3.5.2: runs of the house with objects moved
-between them) through a real semap-server over gRPC, one site per seed, and scores the
-object memory it builds against the simulator's truth: learned objects against distinct
-objects seen, corrupted objects, duplicates, how often a re-observation (a track of 20 or
-more views) joins its object, the WhereIs error of every object seen after its last
-move, and how often each part of the object rule (Recognition.rule) chose right. It
+between them; --scenario thesis-live: the thesis's one room with 8 objects) through a
+real semap-server over gRPC, one site per seed, and scores the object memory it builds
+against the simulator's truth: learned objects against distinct objects seen, corrupted
+objects, duplicates, how often a re-observation (a track of 20 or more views) joins its
+object, the WhereIs error of every object seen after its last move (and for moved
+things, whether its first place or one of its first 3 candidates is right), the walking
+person's objects and how many ListObjects lists, and how often each part of the object
+rule (Recognition.rule) chose right. It
 starts its own server (beside this program, on a fresh database in the output
 folder) unless --server names one.
 
@@ -101,6 +104,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                               "wholly included in another (the thesis's)", "0.95"},
       {"seeds", "N", "live, localisation: seeds from --seed on, one site each", "5"},
       {"runs", "N", "live: days per seed (the thesis's)", "8"},
+      {"scenario", "days|thesis-live", "live: the house's days, or the thesis's own live experiment (one room,\n"
+                                       "8 objects, 4 moved between runs, nobody walking)", "days"},
       {"rgbd", "on|off", "live: the robot also sends RGB-D frames (2 a second, 320 x 240), which the\n"
                          "server segments, describes and adds to its models", "off"},
       {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one (TLS and a\n"
@@ -199,6 +204,10 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   live.laser_rate_hz = static_cast<double>(rate);
   if (values.at("rgbd") != "on" && values.at("rgbd") != "off") return absl::InvalidArgumentError("--rgbd must be on or off");
   if (values.at("rgbd") == "on") live.rgbd_rate_hz = semap::eval::LiveOptions::kCameraRateHz;
+  live.scenario = values.at("scenario");
+  if (live.scenario != "days" && live.scenario != semap::eval::kThesisLiveScenario) {
+    return absl::InvalidArgumentError("--scenario must be days or thesis-live");
+  }
   live.server = values.at("server");
   std::unique_ptr<semap::eval::ServerChild> child;
   if (live.server.empty()) {

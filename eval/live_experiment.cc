@@ -1,8 +1,10 @@
 #include "eval/live_experiment.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
@@ -23,7 +25,25 @@ struct SeedResult {
   std::vector<std::pair<double, double>> learned_per_run;  // (run, live objects / distinct so far)
   std::vector<LearnedObservation> observations;
   std::vector<std::vector<std::string>> where_is_rows;  // object, type, truth, answer, error
+  // Live objects mostly of the walking person, and how many of them ListObjects lists by
+  // default (things that move on their own are not objects to find: none should be).
+  int walker_objects = 0, walker_objects_listed = 0;
+  // Of the scored things that were moved at least once: how many WhereIs finds within the
+  // tolerance by its first place or one of its first three candidates (a thing seen gone).
+  int moved_objects = 0, moved_found_top3 = 0;
 };
+
+// Whether WhereIs's first place, or one of its first `candidates` candidates' last place,
+// lies within `tolerance` of `truth`.
+bool FoundAmongFirst(const v1::WhereIsResponse& answer, const Eigen::Vector2d& truth, int candidates,
+                     double tolerance) {
+  const auto near = [&](const v1::Point2D& p) { return std::hypot(p.x() - truth.x(), p.y() - truth.y()) <= tolerance; };
+  if (answer.places_size() > 0 && near(answer.places(0).position())) return true;
+  for (int k = 0; k < answer.candidates_size() && k < candidates; ++k) {
+    if (near(answer.candidates(k).object().last_position())) return true;
+  }
+  return false;
+}
 
 std::string CandidatesText(const v1::Recognition& recognition) {
   std::vector<std::string> parts;
@@ -75,10 +95,26 @@ absl::Status StreamRun(client::SemapClient& client, const std::vector<sim::SimFr
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::vector<v1::ObjectSummary>> LiveObjects(client::ObjectsClient& objects, const std::string& site) {
+// Every live object (`include_moving`: things that move on their own too, as the scores
+// want), or what a client sees by default.
+absl::StatusOr<std::vector<v1::ObjectSummary>> LiveObjects(client::ObjectsClient& objects, const std::string& site,
+                                                           bool include_moving = true) {
   v1::ListObjectsRequest request;
   request.set_site_id(site);
+  request.set_include_moving(include_moving);
   return objects.ListObjects(request);
+}
+
+absl::Status ScoreWalker(client::ObjectsClient& objects, const std::string& site, std::optional<int32_t> walker,
+                         const std::vector<v1::ObjectSummary>& live, const std::vector<LearnedObservation>& learned,
+                         SeedResult& out) {
+  if (!walker) return absl::OkStatus();
+  const std::set<uint64_t> of_walker = ObjectsMostlyOf(learned, *walker);
+  absl::StatusOr<std::vector<v1::ObjectSummary>> listed = LiveObjects(objects, site, false);
+  if (!listed.ok()) return listed.status();
+  for (const v1::ObjectSummary& o : live) out.walker_objects += of_walker.contains(o.object_id());
+  for (const v1::ObjectSummary& o : *listed) out.walker_objects_listed += of_walker.contains(o.object_id());
+  return absl::OkStatus();
 }
 
 // Each learned id resolved to the object it is part of now (0: forgotten).
@@ -111,6 +147,10 @@ std::map<int32_t, int> LastMoveRuns(const sim::ScenarioRunner& runner) {
   return since;
 }
 
+// A searcher looks at this many candidates of a thing seen gone (issue 27: the true place
+// among the first three).
+constexpr int kSearchedCandidates = 3;
+
 void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, const std::string& site,
                   const sim::ScenarioRunner& runner, const std::vector<LearnedObservation>& learned, SeedResult& out) {
   const std::map<int32_t, uint64_t> object_of = ObjectOfTruth(learned);
@@ -139,6 +179,10 @@ void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, co
       out.where_is_rows.push_back(row);
       continue;
     }
+    if (since.at(p.id) > 0) {
+      ++out.moved_objects;
+      out.moved_found_top3 += FoundAmongFirst(*answer, {p.pose.x, p.pose.y}, kSearchedCandidates, options.where_is_tolerance_m);
+    }
     const double error =
         std::hypot(answer->places(0).position().x() - p.pose.x, answer->places(0).position().y() - p.pose.y);
     row[5] = absl::StrCat(answer->places(0).position().x());
@@ -150,6 +194,19 @@ void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, co
   }
 }
 
+// LiveOptions::scenario's runs.
+sim::ScenarioOptions LiveScenario(const std::string& name, uint64_t seed, int runs) {
+  sim::ScenarioOptions scenario = sim::HouseDays(seed, runs);
+  if (name == kThesisLiveScenario) {
+    scenario.world = "thesis-room";
+    scenario.moved_per_run = 4;
+    scenario.added_per_run = 0;
+    scenario.removed_per_run = 0;
+    scenario.person = false;
+  }
+  return scenario;
+}
+
 absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
                                    const std::function<void(const std::string&)>& progress) {
   const std::string site = absl::StrCat("live-s", seed);
@@ -159,7 +216,7 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   if (absl::StatusOr<v1::MapInfo> created = client.CreateMap(site, "semap-eval live", 0.0); !created.ok()) {
     return created.status();
   }
-  sim::ScenarioOptions scenario = sim::HouseDays(seed, options.runs);
+  sim::ScenarioOptions scenario = LiveScenario(options.scenario, seed, options.runs);
   scenario.laser_rate_hz = options.laser_rate_hz;
   scenario.rgbd_rate_hz = options.rgbd_rate_hz;
   scenario.camera.width = options.rgbd_width;
@@ -170,11 +227,15 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   TrackTruth truth({});
   RunLog log;
   SeedResult result;
+  std::optional<int32_t> walker;  // the walking person's truth id
   std::optional<sim::SimFrame> pending = (*runner)->Next();
   for (int run = 0; pending; ++run) {
     std::vector<sim::SimFrame> frames;
     while (pending && pending->truth.run == run) {
       pending->truth.pixel_ids.clear();  // scored by the laser's detections: not needed
+      for (const sim::ObjectTruth& o : pending->truth.objects) {
+        if (o.type == "person") walker = o.id;
+      }
       frames.push_back(std::move(*pending));
       pending = (*runner)->Next();
     }
@@ -199,6 +260,7 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   if (!live.ok()) return live.status();
   result.counts = CountLive(log.learned, static_cast<int>(live->size()), options.reobservation_views);
   ScoreWhereIs(options, objects, site, **runner, log.learned, result);
+  if (absl::Status s = ScoreWalker(objects, site, walker, *live, log.learned, result); !s.ok()) return s;
   result.observations = std::move(log.learned);
   return result;
 }
@@ -223,6 +285,9 @@ void Summarise(const std::vector<SeedResult>& seeds, ExperimentOutput& out) {
   minmean("misattributed_share", [](const SeedResult& s) { return Share(s.counts.misattributed, s.counts.attributed); });
   minmean("join_rate", [](const SeedResult& s) { return Share(s.counts.joined, s.counts.reobservations); });
   minmean("where_is_within", [](const SeedResult& s) { return Share(s.where_is_within, s.where_is_objects); });
+  minmean("walker_objects", [](const SeedResult& s) { return s.walker_objects; });
+  minmean("walker_objects_listed", [](const SeedResult& s) { return s.walker_objects_listed; });
+  minmean("moved_found_top3", [](const SeedResult& s) { return Share(s.moved_found_top3, s.moved_objects); });
   out.headline["live_seeds"] = static_cast<double>(seeds.size());
 }
 
@@ -262,7 +327,8 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   out.name = "live";
   out.table.header = {"seed",       "observations", "distinct",       "learned",   "learned_per_distinct",
                       "corrupted",  "duplicates",   "reobservations", "joined",    "join_rate",
-                      "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share"};
+                      "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share",
+                      "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3"};
   Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
                false};
   std::vector<SeedResult> seeds;
@@ -277,7 +343,9 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                               absl::StrCat(c.joined), absl::StrCat(Share(c.joined, c.reobservations)),
                               absl::StrCat(r->where_is_objects), absl::StrCat(r->where_is_within),
                               absl::StrCat(r->where_is_worst_m),
-                              absl::StrCat(Share(c.misattributed, c.attributed))});
+                              absl::StrCat(Share(c.misattributed, c.attributed)), absl::StrCat(r->walker_objects),
+                              absl::StrCat(r->walker_objects_listed), absl::StrCat(r->moved_objects),
+                              absl::StrCat(r->moved_found_top3)});
     curve.names.push_back(absl::StrCat("seed ", seed));
     curve.lines.push_back(r->learned_per_run);
     AddObservations(seed, r->observations, observations.table);

@@ -16,6 +16,12 @@ namespace semap::eval {
 // scored against the simulator's truth.
 struct LiveOptions {
   std::string server;      // host:port of a running semap-server
+  // "days": the house toured daily, 8 things moved, one brought in and one taken away
+  // between days, a person walking (thesis 3.5.2's scenario at house scale).
+  // "thesis-live": the thesis's own live experiment (3.5.2, 6.4.1): one room with 8
+  // objects, toured once per run, 4 of them moved between runs, nobody walking. The
+  // thesis got 125 models into 16 clusters, 2 corrupted, over 8 trajectories.
+  std::string scenario = "days";
   uint64_t first_seed = 1;
   int seeds = 5;
   int runs = 8;
@@ -30,6 +36,8 @@ struct LiveOptions {
   uint32_t reobservation_views = 20;  // a re-observation is a track of at least this many views
   double where_is_tolerance_m = 0.3;
 };
+
+inline constexpr char kThesisLiveScenario[] = "thesis-live";
 
 // The scores per seed (name "live", with the curve of learned objects per distinct one
 // after each day) and every learned observation against its truth ("live_observations").

@@ -141,4 +141,19 @@ std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>&
   return best;
 }
 
+std::set<uint64_t> ObjectsMostlyOf(const std::vector<LearnedObservation>& observations, int32_t truth) {
+  std::map<uint64_t, std::pair<int, int>> tally;  // object -> (of truth, of known truth)
+  for (const LearnedObservation& o : observations) {
+    if (o.truth < 0 || o.live_object == 0) continue;
+    auto& [of, known] = tally[o.live_object];
+    of += o.truth == truth;
+    ++known;
+  }
+  std::set<uint64_t> mostly;
+  for (const auto& [object, counts] : tally) {
+    if (2 * counts.first > counts.second) mostly.insert(object);
+  }
+  return mostly;
+}
+
 }  // namespace semap::eval

@@ -83,6 +83,9 @@ std::map<std::string, RuleCounts> CountRules(const std::vector<LearnedObservatio
 // For each true object, the live object holding most of its observations (0: none).
 std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations);
 
+// The live objects most of whose observations of known truth are of `truth`.
+std::set<uint64_t> ObjectsMostlyOf(const std::vector<LearnedObservation>& observations, int32_t truth);
+
 }  // namespace semap::eval
 
 #endif  // SEMAP_EVAL_LIVE_TRUTH_H_

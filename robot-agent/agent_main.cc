@@ -251,10 +251,13 @@ void PrintObjectsKnown(semap::client::SemapClient& client, const std::string& si
   semap::client::ObjectsClient objects(client.channel(), client.address());
   semap::v1::ListObjectsRequest everything;
   everything.set_site_id(site);
+  everything.set_include_moving(true);
   if (absl::StatusOr<std::vector<semap::v1::ObjectSummary>> listed = objects.ListObjects(everything); listed.ok()) {
     const auto named = std::count_if(listed->begin(), listed->end(), [](const auto& o) { return !o.label().empty(); });
+    const auto moving =
+        std::count_if(listed->begin(), listed->end(), [](const auto& o) { return o.moves_on_its_own(); });
     std::cout << "semap-agent: site " << site << " now knows " << listed->size() << " objects (" << named
-              << " named)" << std::endl;
+              << " named, " << moving << " that move on their own)" << std::endl;
   }
 }
 

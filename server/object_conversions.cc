@@ -9,6 +9,7 @@ v1::ObjectSummary ToSummary(const LearnedObject& object) {
   s.set_model_count(static_cast<uint32_t>(object.models.size()));
   s.set_sighting_count(object.sighting_count);
   s.set_created_at(object.created_at);
+  s.set_moves_on_its_own(object.moves_on_its_own);
   if (object.last) {
     s.set_has_position(true);
     s.mutable_last_position()->set_x(object.last->position.x());

@@ -45,6 +45,7 @@ absl::StatusOr<ObjectFilter> FilterOf(const v1::ListObjectsRequest& request) {
     return absl::InvalidArgumentError("seen_since must be a finite Unix time, or 0 for any time");
   }
   filter.seen_since = request.seen_since();
+  filter.include_moving = request.include_moving();
   if (request.has_region()) {
     const v1::Region& r = request.region();
     if (absl::Status s = CheckPoint("region.min", r.min()); !s.ok()) return s;
@@ -138,6 +139,12 @@ grpc::Status ObjectsService::WhereIs(grpc::ServerContext* context, const v1::Whe
          RankPlaces(*object, UnixNow(), *limit, objects.options().places, objects.Missing(object->id))) {
       *response->add_places() = ToProto(p, object->id);
     }
+    for (const ObjectMemory::GoneCandidate& c : objects.WhereGoneMayBe(object->id, *limit)) {
+      v1::WhereIsCandidate* candidate = response->add_candidates();
+      *candidate->mutable_object() = ToSummary(*objects.Find(c.object));
+      candidate->set_likeness(c.likeness);
+      candidate->set_reason("first seen after this object was last seen in its place, which has since been seen empty");
+    }
     return absl::OkStatus();
   }));
 }
@@ -155,7 +162,8 @@ grpc::Status ObjectsService::ObjectsNear(grpc::ServerContext* context, const v1:
   if (!limit.ok()) return ToGrpcStatus(limit.status());
   const Eigen::Vector2d point(request->point().x(), request->point().y());
   return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
-    for (const LearnedObject* o : semap::ObjectsNear(site.objects(), point, request->radius(), *limit)) {
+    for (const LearnedObject* o :
+         semap::ObjectsNear(site.objects(), point, request->radius(), *limit, request->include_moving())) {
       *response->add_objects() = ToSummary(*o);
     }
     return absl::OkStatus();

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/learning/graph_clusterer.h"
+#include "core/memory/object_learning.h"
 #include "core/memory/object_memory.h"
 #include "core/memory/object_queries.h"
 #include "eval/clustering_simulation.h"
@@ -96,7 +97,7 @@ BENCHMARK(BM_LookAround)->Unit(benchmark::kMicrosecond);
 
 // A learner and object memory that have learned `models` simulated observations of
 // models/20 objects (the learner keeps fewer models: it discards and forgets); each
-// iteration learns one more and applies it to the objects.
+// iteration is one more step of ObjectLearning, as the server takes it.
 void BM_LearnStepWithObjectMemory(benchmark::State& state) {
   const int models = static_cast<int>(state.range(0));
   eval::ClusteringSimulationOptions options;
@@ -104,25 +105,18 @@ void BM_LearnStepWithObjectMemory(benchmark::State& state) {
   options.models = models + 512;
   options.seed = 9;
   const std::vector<eval::SimulatedModel> all = eval::SimulateModels(options);
-  GraphClusterer learner(GraphClusterer::Options{});  // the server's learner
-  ObjectMemory objects(ObjectMemory::Options{});
-  learner.SetModelClasses([&](ModelId m) { return objects.ClassOf(m); });
-  auto step = [&](const Observation& o) {
-    const std::vector<ObjectMemory::Match> before = objects.Recognise(o.graph);
-    const LearnResult learned = learner.Learn(o);
-    ObjectMemory::Where where;
-    where.known = true;
-    return objects.Apply(learned, before, learner.memory(), where);
-  };
-  for (int i = 0; i < models; ++i) step(all[i].observation);
-  objects.ClearDirty();
+  ObjectLearning learning({});  // the server's learner and object memory
+  ObjectMemory::Where where;
+  where.known = true;
+  for (int i = 0; i < models; ++i) learning.Learn(all[i].observation, where);
+  learning.mutable_objects().ClearDirty();
   std::size_t i = models;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(step(all[i].observation));
+    benchmark::DoNotOptimize(learning.Learn(all[i].observation, where));
     if (++i == all.size()) i = models;
   }
-  state.counters["models"] = static_cast<double>(learner.memory().models().size());
-  state.counters["objects"] = static_cast<double>(objects.objects().size());
+  state.counters["models"] = static_cast<double>(learning.learner_memory().models().size());
+  state.counters["objects"] = static_cast<double>(learning.objects().objects().size());
 }
 BENCHMARK(BM_LearnStepWithObjectMemory)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Iterations(200);
 

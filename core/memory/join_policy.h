@@ -36,8 +36,8 @@ struct JoinOptions {
   double join_likeness_missing = 0.5;  // joins an object seen gone from its place
   // An object seen gone that is the observation's most alike candidate, at least this
   // alike and `gone_ahead_ratio` times as alike as the next one, joins too.
-  double gone_ahead_likeness = 0.25;
-  double gone_ahead_ratio = 2.0;
+  double gone_ahead_likeness = 0.3;
+  double gone_ahead_ratio = 3.0;
 };
 
 struct JoinDecision {

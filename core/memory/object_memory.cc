@@ -227,10 +227,14 @@ std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look
   dirty_.objects.insert(object->id);
   // Just found gone: if it turned up elsewhere since it was last known to be here, that
   // thing is this one.
-  const Appeared appeared = MostAlikeAppearedSince(*object, std::max(object->last->seen_at, watch.last_there));
-  if (appeared.object != 0 && (appeared.likeness >= options_.join_likeness_missing ||
-                               ClearlyAhead(appeared.likeness, appeared.next_likeness, join_options()))) {
-    MergeObjects(object->id, appeared.object, now, events);
+  const std::vector<GoneCandidate> appeared = AppearedSince(*object, std::max(object->last->seen_at, watch.last_there));
+  if (appeared.empty()) return events;
+  const double next = appeared.size() > 1 ? appeared[1].likeness : 0.0;
+  // Below the bar, the choice must be obvious: far ahead of the others that appeared. (Also
+  // asking that the one that appeared be far more like it than like anything else known
+  // refused a right merge on the house's days and kept a wrong one: docs/results.md.)
+  if (appeared[0].likeness >= options_.join_likeness_missing || ClearlyAhead(appeared[0].likeness, next, join_options())) {
+    MergeObjects(object->id, appeared[0].object, now, events);
   }
   return events;
 }
@@ -280,13 +284,18 @@ bool ObjectMemory::MovesOnItsOwn(ObjectId id) const {
   return object != nullptr && object->moves_on_its_own;
 }
 
-ObjectMemory::Appeared ObjectMemory::MostAlikeAppearedSince(const LearnedObject& gone, double since) const {
+GraphOfViews ObjectMemory::WholeGraph(const LearnedObject& object) const {
   GraphOfViews whole;
-  for (ModelId m : gone.models) {
+  for (ModelId m : object.models) {
     if (auto graph = graphs_.find(m); graph != graphs_.end()) whole = Union(whole, graph->second);
   }
-  Appeared best;
-  if (whole.size() == 0) return best;
+  return whole;
+}
+
+std::vector<ObjectMemory::GoneCandidate> ObjectMemory::AppearedSince(const LearnedObject& gone, double since) const {
+  const GraphOfViews whole = WholeGraph(gone);
+  std::vector<GoneCandidate> appeared;
+  if (whole.size() == 0) return appeared;
   for (const auto& [other, shared] : index_.Shared(whole)) {
     const LearnedObject* candidate = Find(other);
     // One that existed while `gone` was still in its place is another thing.
@@ -297,13 +306,20 @@ ObjectMemory::Appeared ObjectMemory::MostAlikeAppearedSince(const LearnedObject&
     if (!candidate->label.empty() && !gone.label.empty() && candidate->label != gone.label) continue;
     const double likeness = static_cast<double>(shared) /
                             std::sqrt(static_cast<double>(whole.size()) * static_cast<double>(index_.Size(other)));
-    if (likeness > best.likeness) {
-      best = {candidate->id, likeness, best.likeness};
-    } else {
-      best.next_likeness = std::max(best.next_likeness, likeness);
-    }
+    appeared.push_back({candidate->id, likeness, candidate->created_at});
   }
-  return best;
+  std::sort(appeared.begin(), appeared.end(), [](const GoneCandidate& x, const GoneCandidate& y) {
+    return x.likeness != y.likeness ? x.likeness > y.likeness : x.object < y.object;
+  });
+  return appeared;
+}
+
+std::vector<ObjectMemory::GoneCandidate> ObjectMemory::WhereGoneMayBe(ObjectId id, std::size_t limit) const {
+  const LearnedObject* object = Find(id);
+  if (object == nullptr || !object->last || !Missing(object->id)) return {};
+  std::vector<GoneCandidate> candidates = AppearedSince(*object, object->last->seen_at);
+  if (candidates.size() > limit) candidates.resize(limit);
+  return candidates;
 }
 
 std::vector<ObjectMemory::Candidate> ObjectMemory::Candidates(const std::vector<Match>& before,

@@ -92,9 +92,11 @@ class ObjectMemory {
     // carried 3 m and turned is 0.45 alike its object, 0.13 the bin's; the same box seen
     // whole in one place scores 0.43 to 0.61 with itself). The same when a thing is found
     // gone and one appeared since: among those that appeared, the most alike, so far
-    // ahead of the next.
-    double gone_ahead_likeness = 0.25;
-    double gone_ahead_ratio = 2.0;
+    // ahead of the next. At 0.25 and twice as alike the house's days (5 seeds of 8) made
+    // two such joins, 0.26 against 0.11 and 0.31 against 0.14, both wrong, and a few
+    // wrong merges (docs/results.md); three times as alike refuses those.
+    double gone_ahead_likeness = 0.3;
+    double gone_ahead_ratio = 3.0;
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
     // 0: it always does, and a third of the objects then held observations of several
@@ -165,6 +167,16 @@ class ObjectMemory {
   std::vector<ObjectEvent> LookAround(const LaserScan& scan, const Pose2& map_from_robot, double now);
   // Whether the live object has been seen to be gone from its last place since.
   bool Missing(ObjectId id) const;
+  // Where a thing seen gone may be now, for a searcher to look in order: the live objects
+  // that first appeared after it was last seen in its place (none of them can be another
+  // thing that was there all along), most alike first, at most `limit`. Things that move
+  // on their own and objects of another name are left out. Empty unless Missing(id).
+  struct GoneCandidate {
+    ObjectId object = 0;
+    double likeness = 0.0;  // of the candidate with the gone object's whole model
+    double appeared_at = 0.0;  // server clock: when the candidate was first learned
+  };
+  std::vector<GoneCandidate> WhereGoneMayBe(ObjectId id, std::size_t limit) const;
   // Whether the object's track moved on its own (LearnedObject::moves_on_its_own).
   bool MovesOnItsOwn(ObjectId id) const;
   // Every live object's last place, flat: what ObjectsNear and LookAround (every scan)
@@ -256,14 +268,12 @@ class ObjectMemory {
   ObjectId MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);
   void AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events);
   void ForgetEmpty(const std::set<ObjectId>& candidates, double now, std::vector<ObjectEvent>& events);
-  // Of the live objects that first appeared after `since`, the most alike `gone`
-  // (likeness), and the likeness of the next most alike (0 when none).
-  struct Appeared {
-    ObjectId object = 0;
-    double likeness = 0.0;
-    double next_likeness = 0.0;
-  };
-  Appeared MostAlikeAppearedSince(const LearnedObject& gone, double since) const;
+  // The live objects that first appeared after `since` and could be `gone` (see
+  // WhereGoneMayBe), most alike first.
+  std::vector<GoneCandidate> AppearedSince(const LearnedObject& gone, double since) const;
+  // The union of the object's models' graphs: what it has shown of itself.
+  GraphOfViews WholeGraph(const LearnedObject& object) const;
+
 
   Options options_;
   std::map<ObjectId, LearnedObject> objects_;  // live and merged-away (lineage)

@@ -7,6 +7,7 @@ namespace {
 
 bool Passes(const LearnedObject& object, const ObjectFilter& filter) {
   if (!object.alive()) return false;
+  if (object.moves_on_its_own && !filter.include_moving) return false;
   if (filter.labels == ObjectFilter::Labels::kLabelled && object.label.empty()) return false;
   if (filter.labels == ObjectFilter::Labels::kUnlabelled && !object.label.empty()) return false;
   if (filter.seen_since > 0 && (!object.last || object.last->seen_at < filter.seen_since)) return false;
@@ -35,11 +36,13 @@ ObjectPage ListObjects(const ObjectMemory& memory, const ObjectFilter& filter, O
 }
 
 std::vector<const LearnedObject*> ObjectsNear(const ObjectMemory& memory, const Eigen::Vector2d& point,
-                                              double radius, std::size_t limit) {
+                                              double radius, std::size_t limit, bool include_moving) {
   std::vector<std::pair<double, const LearnedObject*>> near;
   for (const auto& [id, place] : memory.LastPlaces()) {
     const double d = (place - point).norm();
-    if (d <= radius) near.emplace_back(d, &memory.objects().at(id));
+    if (d > radius) continue;
+    const LearnedObject& object = memory.objects().at(id);
+    if (include_moving || !object.moves_on_its_own) near.emplace_back(d, &object);
   }
   std::sort(near.begin(), near.end(), [](const auto& a, const auto& b) {
     return a.first != b.first ? a.first < b.first : a.second->id < b.second->id;

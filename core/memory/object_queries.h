@@ -18,6 +18,9 @@ struct ObjectFilter {
   // Only objects last seen inside this axis-aligned box (map frame), when set.
   std::optional<std::pair<Eigen::Vector2d, Eigen::Vector2d>> region;
   double seen_since = 0.0;  // server clock; 0: any time
+  // Things that move on their own (LearnedObject::moves_on_its_own): people are not
+  // objects to find, and a fifth of the observations of a house are of its walker.
+  bool include_moving = false;
 };
 
 struct ObjectPage {
@@ -29,9 +32,10 @@ struct ObjectPage {
 // `limit`.
 ObjectPage ListObjects(const ObjectMemory& memory, const ObjectFilter& filter, ObjectId after, std::size_t limit);
 
-// Live objects last seen within `radius` of `point`, nearest first, at most `limit`.
+// Live objects last seen within `radius` of `point`, nearest first, at most `limit`;
+// things that move on their own only when `include_moving`.
 std::vector<const LearnedObject*> ObjectsNear(const ObjectMemory& memory, const Eigen::Vector2d& point,
-                                              double radius, std::size_t limit);
+                                              double radius, std::size_t limit, bool include_moving = false);
 
 struct RankedPlace {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();

@@ -37,7 +37,7 @@ absl::StatusOr<World> LoadWorld(const std::string& name_or_path) {
   std::ifstream in(path);
   if (!in) {
     return absl::NotFoundError(absl::StrCat("world '", name_or_path, "': cannot read ", path,
-                                            " (bundled worlds: house, lab, hall, corridor, office)"));
+                                            " (bundled worlds: house, lab, hall, corridor, office, thesis-room)"));
   }
   std::stringstream text;
   text << in.rdbuf();

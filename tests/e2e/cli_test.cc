@@ -16,6 +16,7 @@ namespace semap::testing {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -86,10 +87,14 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   client::SemapClient client(server_->address());
   ASSERT_EQ(StreamAll(client, day).summary.frames_accepted, day.size());
 
-  auto [listed, table] = Semap({"objects", "house"});
+  // The day that makes the map learns nothing new but the walking person: --moving lists
+  // what moves on its own too.
+  auto [listed, table] = Semap({"objects", "house", "--moving"});
   ASSERT_EQ(listed, 0) << table;
   EXPECT_THAT(table, HasSubstr("LAST SEEN AT (m)"));
-  auto [json_code, json] = Semap({"--json", "objects", "house"});
+  EXPECT_THAT(table, HasSubstr("moves on its own"));
+  EXPECT_THAT(Semap({"objects", "house"}).second, Not(HasSubstr("moves on its own")));
+  auto [json_code, json] = Semap({"--json", "objects", "house", "--moving"});
   ASSERT_EQ(json_code, 0);
   const std::size_t at = json.find("\"object_id\": \"");
   ASSERT_NE(at, std::string::npos) << json;
@@ -103,7 +108,7 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   auto [shown, detail] = Semap({"object", "house", id});
   EXPECT_EQ(shown, 0) << detail;
   EXPECT_THAT(detail, HasSubstr("newest sightings:"));
-  EXPECT_THAT(Semap({"objects", "house", "--labelled"}).second, HasSubstr("red armchair"));
+  EXPECT_THAT(Semap({"objects", "house", "--labelled", "--moving"}).second, HasSubstr("red armchair"));
   EXPECT_EQ(Semap({"objects", "house", "--near", "0", "0", "0"}).first, 2) << "radius must be over 0";
   EXPECT_EQ(Semap({"where-is", "house", "nothing by this name"}).first, 1);
   EXPECT_EQ(Semap({"label", "house", id}).first, 2) << "neither a name nor --remove";

@@ -31,9 +31,13 @@ std::vector<std::vector<v1::SensorFrame>> Days(uint64_t seed, int days) {
   return out;
 }
 
-std::vector<v1::ObjectSummary> All(client::ObjectsClient& objects, const std::string& site) {
+// Every live object. On the day that makes the map nothing is new but the walking person,
+// whose objects ListObjects leaves out unless asked (`include_moving`): the tests of the
+// object machinery take whatever was learned.
+std::vector<v1::ObjectSummary> All(client::ObjectsClient& objects, const std::string& site, bool include_moving = true) {
   v1::ListObjectsRequest request;
   request.set_site_id(site);
+  request.set_include_moving(include_moving);
   request.set_page_size(3);  // several pages
   absl::StatusOr<std::vector<v1::ObjectSummary>> listed = objects.ListObjects(request);
   EXPECT_TRUE(listed.ok()) << listed.status();
@@ -111,6 +115,30 @@ TEST_F(ObjectsService, LearnedObjectsAreListedFoundNamedAndKeepTheirNameAcrossAR
   labelled.set_site_id("house");
   labelled.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_LABELLED);
   EXPECT_EQ(objects_->ListObjects(labelled)->size(), 1u);
+}
+
+TEST_F(ObjectsService, ThingsThatMoveOnTheirOwnAreListedOnlyWhenAskedFor) {
+  ASSERT_EQ(StreamAll(*client_, Days(3, 1)[0]).summary.frames_accepted, Days(3, 1)[0].size());
+  const std::vector<v1::ObjectSummary> every = All(*objects_, "house");
+  const std::vector<v1::ObjectSummary> by_default = All(*objects_, "house", false);
+  std::set<uint64_t> moving;
+  for (const v1::ObjectSummary& o : every) {
+    if (o.moves_on_its_own()) moving.insert(o.object_id());
+  }
+  ASSERT_FALSE(moving.empty()) << "the person walked through the house all day";
+  EXPECT_EQ(by_default.size(), every.size() - moving.size());
+  for (const v1::ObjectSummary& o : by_default) EXPECT_FALSE(moving.contains(o.object_id())) << o.object_id();
+  v1::ObjectsNearRequest near;
+  near.set_site_id("house");
+  near.mutable_point()->set_x(0);
+  near.mutable_point()->set_y(0);
+  near.set_radius(1000);
+  near.set_max_results(1000);
+  absl::StatusOr<v1::ListObjectsResponse> around = objects_->ObjectsNear(near);
+  ASSERT_TRUE(around.ok()) << around.status();
+  EXPECT_EQ(static_cast<std::size_t>(around->objects_size()), by_default.size());
+  near.set_include_moving(true);
+  EXPECT_EQ(static_cast<std::size_t>(objects_->ObjectsNear(near)->objects_size()), every.size());
 }
 
 TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {

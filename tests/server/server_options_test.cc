@@ -103,8 +103,8 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
   EXPECT_EQ(gone->objects.absence.scans_to_miss, 0);
   EXPECT_DOUBLE_EQ(gone->objects.join_likeness_missing, 0.1);
   EXPECT_FALSE(ParseServerOptions({"--object-gone-scans", "-3"}).ok());
-  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_likeness, 0.25);
-  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_ratio, 2.0);
+  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_likeness, 0.3);
+  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_ratio, 3.0);
   absl::StatusOr<ServerOptions> ahead =
       ParseServerOptions({"--object-gone-ahead-likeness", "1", "--object-gone-ahead-ratio", "3.5"});
   ASSERT_TRUE(ahead.ok()) << ahead.status();

@@ -45,6 +45,24 @@ TEST(JoinPolicy, AnObjectSeenGoneJoinsIfAlikeEnoughButNeverAThingThatMovesItself
   EXPECT_EQ(DecideJoin(candidates, true, lower).object, 0u);
 }
 
+// Decided against the alternatives left: a gone object far ahead of every other candidate
+// is the obvious choice, though under the bar a gone object needs where things cannot be
+// told apart.
+TEST(JoinPolicy, AGoneObjectFarAheadOfEveryOtherCandidateJoinsBelowTheBar) {
+  const JoinOptions options;  // 0.5 for a gone object; ahead at 0.3 and three times
+  const JoinDecision box = DecideJoin({Candidate(1, 0.45, false, true), Candidate(2, 0.13)}, false, options);
+  EXPECT_EQ(box.object, 1u);
+  EXPECT_EQ(box.rule, JoinRule::kGone);
+  EXPECT_EQ(DecideJoin({Candidate(1, 0.35, false, true)}, false, options).object, 1u) << "nothing else is like it";
+  EXPECT_EQ(DecideJoin({Candidate(1, 0.45, false, true), Candidate(2, 0.2)}, false, options).object, 0u)
+      << "not three times as alike as the next";
+  EXPECT_EQ(DecideJoin({Candidate(1, 0.25, false, true)}, false, options).object, 0u) << "too little alike";
+  EXPECT_EQ(DecideJoin({Candidate(1, 0.45, false, true), Candidate(2, 0.1)}, true, options).object, 0u)
+      << "a thing that moves itself is no gone object";
+  EXPECT_EQ(DecideJoin({Candidate(2, 0.45), Candidate(1, 0.1, false, true)}, false, options).object, 0u)
+      << "the most alike is not the gone one";
+}
+
 TEST(JoinPolicy, NamesEveryRule) {
   EXPECT_STREQ(JoinRuleName(JoinRule::kHereAndAlike), "here_and_alike");
   EXPECT_STREQ(JoinRuleName(JoinRule::kGone), "gone");

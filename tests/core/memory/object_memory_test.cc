@@ -322,14 +322,14 @@ TEST(ObjectMemory, AnObjectFoundGoneAfterItWasSeenElsewhereIsReunitedWithWhatApp
 }
 
 // The box of a room with a bin: carried and turned, it shows 9 of its 20 words (likeness
-// 0.45, under the 0.5 a gone object needs) and 3 of the bin's (0.15). Among what it can be,
+// 0.45, under the 0.5 a gone object needs) and 2 of the bin's (0.10). Among what it can be,
 // the choice is obvious.
 TEST(ObjectMemory, AThingFarMoreLikeAGoneObjectThanAnythingElseIsTakenForItBelowTheBar) {
   Memory m;
   const ObjectId box = m.Learn(Words(0, 20), kFirstPlace, 10).object;
   const ObjectId bin = m.Learn(Words(100, 120), {5, 5}, 11).object;
   SeeThrough(m, box, 20);
-  const ObjectMemory::StepResult carried = m.Learn(Join(Words(11, 20), Join(Words(100, 103), Words(200, 208))), kElsewhere, 30);
+  const ObjectMemory::StepResult carried = m.Learn(Join(Words(11, 20), Join(Words(100, 102), Words(200, 209))), kElsewhere, 30);
   ASSERT_EQ(carried.candidates.size(), 2u);
   EXPECT_NEAR(carried.candidates[0].likeness, 0.45, 1e-9);
   EXPECT_EQ(carried.object, box);
@@ -344,11 +344,36 @@ TEST(ObjectMemory, AGoneObjectOnlyALittleMoreAlikeThanAnotherIsNotChosenBelowThe
   const ObjectId box = m.Learn(Words(0, 20), kFirstPlace, 10).object;
   m.Learn(Words(100, 120), {5, 5}, 11);
   SeeThrough(m, box, 20);
-  // 9 of the box's words, 6 of the other's: 0.45 against 0.30, not twice as alike.
+  // 9 of the box's words, 6 of the other's: 0.45 against 0.30, not three times as alike.
   const ObjectMemory::StepResult unsure = m.Learn(Join(Words(11, 20), Join(Words(100, 106), Words(200, 205))), kElsewhere, 30);
   EXPECT_NE(unsure.object, box);
   EXPECT_EQ(unsure.rule, ObjectMemory::JoinRule::kNew);
   EXPECT_TRUE(m.objects_.Missing(box));
+}
+
+// Issue 27's searcher: when a thing is seen gone and not found again, where may it be?
+// Only what appeared since it was last in its place, most alike first; never what stood
+// there all along, nor a thing that moves on its own.
+TEST(ObjectMemory, WhereAGoneThingMayBeIsWhatAppearedSinceMostAlikeFirst) {
+  ObjectMemory::Options nothing_joins_it = GoneObjectsJoinAt(0.9);  // the candidates stay apart
+  nothing_joins_it.gone_ahead_likeness = 1.0;
+  Memory m({}, nothing_joins_it);
+  const ObjectId all_along = m.Learn(Join(Words(0, 6), Words(500, 520)), {8, 8}, 5).object;
+  const ObjectId chair = m.Learn(Words(0, 40), kFirstPlace, 10).object;
+  ASSERT_NE(chair, all_along);
+  EXPECT_TRUE(m.objects_.WhereGoneMayBe(chair, 5).empty()) << "not known to be gone";
+  SeeThrough(m, chair, 20);
+  const ObjectId little = m.Learn(Join(Words(30, 34), Words(300, 336)), {6, 1}, 30).object;
+  const ObjectId more = m.Learn(Join(Words(20, 32), Words(200, 228)), {1, 6}, 31).object;
+  const ObjectId walker = m.Learn(Join(Words(10, 25), Words(400, 425)), {3, 3}, 32, true).object;
+  ASSERT_EQ(std::set<ObjectId>({chair, all_along, little, more, walker}).size(), 5u);
+  const std::vector<ObjectMemory::GoneCandidate> may_be = m.objects_.WhereGoneMayBe(chair, 5);
+  ASSERT_EQ(may_be.size(), 2u);
+  EXPECT_EQ(may_be[0].object, more);
+  EXPECT_NEAR(may_be[0].likeness, 12.0 / 40.0, 1e-9);
+  EXPECT_EQ(may_be[1].object, little);
+  EXPECT_DOUBLE_EQ(may_be[1].appeared_at, 30.0);
+  EXPECT_EQ(m.objects_.WhereGoneMayBe(chair, 1).size(), 1u);
 }
 
 TEST(ObjectMemory, AThingSeenWhileTheGoneObjectWasStillThereIsAnotherThing) {

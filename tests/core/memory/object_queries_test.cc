@@ -55,6 +55,26 @@ TEST(ObjectQueries, ListsLiveObjectsByFilterInPages) {
   EXPECT_EQ(ListObjects(memory, region, 0, 10).objects.size(), 2u);
 }
 
+// Thesis 3.5.2's walker is a fifth of a house's observations: things that move on their
+// own are not objects to find, and are listed only when asked for.
+TEST(ObjectQueries, ThingsThatMoveOnTheirOwnAreLeftOutUnlessAskedFor) {
+  ObjectMemory memory({});
+  ASSERT_TRUE(memory.Restore(Seen(1, {0, 0}, 100, "sofa")).ok());
+  LearnedObject walker = Seen(2, {0.5, 0}, 200);
+  walker.moves_on_its_own = true;
+  ASSERT_TRUE(memory.Restore(walker).ok());
+  ObjectFilter by_default;
+  ObjectPage listed = ListObjects(memory, by_default, 0, 10);
+  ASSERT_EQ(listed.objects.size(), 1u);
+  EXPECT_EQ(listed.objects[0]->id, 1u);
+  ObjectFilter with_moving;
+  with_moving.include_moving = true;
+  EXPECT_EQ(ListObjects(memory, with_moving, 0, 10).objects.size(), 2u);
+  ASSERT_EQ(ObjectsNear(memory, {0, 0}, 1, 10).size(), 1u);
+  EXPECT_EQ(ObjectsNear(memory, {0, 0}, 1, 10).front()->id, 1u);
+  EXPECT_EQ(ObjectsNear(memory, {0, 0}, 1, 10, true).size(), 2u);
+}
+
 TEST(ObjectQueries, ObjectsNearComeNearestFirst) {
   const ObjectMemory memory = Sample();
   const std::vector<const LearnedObject*> near = ObjectsNear(memory, {0.9, 0}, 1.5, 10);

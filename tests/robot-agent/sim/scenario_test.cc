@@ -163,8 +163,8 @@ TEST(World, BundledWorldsLoadAndBadFilesAreExplained) {
 
 // The worlds that are not the house: each loads, has a tour and a dock, and can be run
 // empty (nothing movable, no person).
-TEST(World, TheHallCorridorAndOfficeRunFullAndEmpty) {
-  for (const char* name : {"hall", "corridor", "office"}) {
+TEST(World, TheHallCorridorOfficeAndThesisRoomRunFullAndEmpty) {
+  for (const char* name : {"hall", "corridor", "office", "thesis-room"}) {
     absl::StatusOr<World> world = LoadWorld(name);
     ASSERT_TRUE(world.ok()) << world.status();
     EXPECT_GE(world->tour.size(), 5u) << name;
