@@ -114,6 +114,7 @@ TEST_F(ObjectsService, LearnedObjectsAreListedFoundNamedAndKeepTheirNameAcrossAR
   v1::ListObjectsRequest labelled;
   labelled.set_site_id("house");
   labelled.set_label_filter(v1::ListObjectsRequest::LABEL_FILTER_LABELLED);
+  labelled.set_include_moving(true);  // what the first day learned is the walker's
   EXPECT_EQ(objects_->ListObjects(labelled)->size(), 1u);
 }
 
