@@ -147,6 +147,15 @@ std::map<int32_t, int> LastMoveRuns(const sim::ScenarioRunner& runner) {
   return since;
 }
 
+// The run each object first stood in.
+std::map<int32_t, int> FirstRuns(const sim::ScenarioRunner& runner) {
+  std::map<int32_t, int> first;
+  for (std::size_t r = 0; r < runner.runs().size(); ++r) {
+    for (const sim::Placed& p : runner.runs()[r].objects) first.try_emplace(p.id, static_cast<int>(r));
+  }
+  return first;
+}
+
 // A searcher looks at this many candidates of a thing seen gone (issue 27: the true place
 // among the first three).
 constexpr int kSearchedCandidates = 3;
@@ -154,7 +163,7 @@ constexpr int kSearchedCandidates = 3;
 void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, const std::string& site,
                   const sim::ScenarioRunner& runner, const std::vector<LearnedObservation>& learned, SeedResult& out) {
   const std::map<int32_t, uint64_t> object_of = ObjectOfTruth(learned);
-  const std::map<int32_t, int> since = LastMoveRuns(runner);
+  const std::map<int32_t, int> since = LastMoveRuns(runner), first_run = FirstRuns(runner);
   // The truth is in the world frame; the map frame is the dock's (the first session's).
   const Pose2 map_from_world = runner.world().dock.Inverse();
   for (const sim::Placed& world_placed : runner.runs().back().objects) {
@@ -164,6 +173,9 @@ void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, co
     });
     if (!seen_since_move) continue;
     ++out.where_is_objects;
+    // Moved: it stood elsewhere in an earlier run (not one brought in and left there).
+    const bool moved = since.at(p.id) > first_run.at(p.id);
+    out.moved_objects += moved;
     auto it = object_of.find(p.id);
     std::vector<std::string> row{absl::StrCat(p.id), p.type->name, absl::StrCat(p.pose.x), absl::StrCat(p.pose.y),
                                  absl::StrCat(it == object_of.end() ? 0 : it->second), "", "", ""};
@@ -179,8 +191,7 @@ void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, co
       out.where_is_rows.push_back(row);
       continue;
     }
-    if (since.at(p.id) > 0) {
-      ++out.moved_objects;
+    if (moved) {
       out.moved_found_top3 += FoundAmongFirst(*answer, {p.pose.x, p.pose.y}, kSearchedCandidates, options.where_is_tolerance_m);
     }
     const double error =

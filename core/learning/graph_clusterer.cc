@@ -305,7 +305,9 @@ void GraphClusterer::CutBetweenClasses(const std::set<ModelId>& component, std::
   for (const auto& [m, c] : class_of) names.insert(c);
   if (names.size() < 2) return;
   for (const auto& [m, c] : class_of) {
-    for (const auto& [n, weight] : memory_.Edges(m)) frontier.emplace(weight, m, n);
+    for (const auto& [n, weight] : memory_.Edges(m)) {
+      if (component.contains(n)) frontier.emplace(weight, m, n);
+    }
   }
   while (!frontier.empty()) {
     const auto [weight, from, to] = frontier.top();
@@ -313,7 +315,7 @@ void GraphClusterer::CutBetweenClasses(const std::set<ModelId>& component, std::
     if (class_of.contains(to)) continue;
     class_of.emplace(to, class_of.at(from));
     for (const auto& [n, w] : memory_.Edges(to)) {
-      if (!class_of.contains(n)) frontier.emplace(w, to, n);
+      if (component.contains(n) && !class_of.contains(n)) frontier.emplace(w, to, n);
     }
   }
   for (const auto& [m, c] : class_of) {

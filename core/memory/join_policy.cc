@@ -27,7 +27,7 @@ JoinDecision DecideJoin(const std::vector<JoinCandidate>& candidates, bool movin
   // place that the observation is far more like than anything else is the one carried.
   if (!candidates.empty() && candidates.front().missing &&
       ClearlyAhead(candidates.front().likeness, candidates.size() > 1 ? candidates[1].likeness : 0.0, options)) {
-    return {candidates.front().object, JoinRule::kGone};
+    return {candidates.front().object, JoinRule::kGoneAhead};
   }
   return {};
 }
@@ -43,6 +43,7 @@ const char* JoinRuleName(JoinRule rule) {
     case JoinRule::kAlike: return "alike";
     case JoinRule::kNear: return "near";
     case JoinRule::kGone: return "gone";
+    case JoinRule::kGoneAhead: return "gone_ahead";
     case JoinRule::kLearnerLink: return "learner_link";
     case JoinRule::kIncluded: return "included";
     case JoinRule::kReplaced: return "replaced";

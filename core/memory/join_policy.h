@@ -15,6 +15,7 @@ enum class JoinRule {
   kAlike,        // clearly alike, elsewhere
   kNear,         // seen where it was, a little alike
   kGone,         // alike enough to an object seen gone from its place
+  kGoneAhead,    // most like an object seen gone, far ahead of the next candidate
   kLearnerLink,  // the learner's strongest link from it, strong enough
   kIncluded,     // wholly included in a model the learner keeps: that model's object
   kReplaced,     // took the place of, or was merged with, a model of the object

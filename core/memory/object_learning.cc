@@ -9,12 +9,12 @@ ObjectLearning::ObjectLearning(const Options& options) : learner_(options.learne
   learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
 }
 
-ObjectLearning::Step ObjectLearning::Learn(const Observation& observation, const ObjectMemory::Where& where) {
+ObjectLearning::Learned ObjectLearning::Learn(const Observation& observation, const ObjectMemory::Where& where) {
   // Every object sharing a word: the object memory looks among them for the ones seen
   // where the observation was, however little alike.
   const std::vector<ObjectMemory::Match> before =
       objects_.Recognise(observation.graph, std::numeric_limits<std::size_t>::max());
-  Step step;
+  Learned step;
   step.learned = learner_.Learn(observation);
   step.object = objects_.Apply(step.learned, before, learner_.memory(), where);
   return step;

@@ -22,7 +22,7 @@ class ObjectLearning {
   };
 
   // What one step made of an observation: the learner's change, and the object it ended in.
-  struct Step {
+  struct Learned {
     LearnResult learned;
     ObjectMemory::StepResult object;
   };
@@ -35,7 +35,7 @@ class ObjectLearning {
   // One learning step (thesis Algorithm 8): the observation recognised against every
   // object it shares a word with, learned, and the object memory following what the
   // learner changed, with the sighting booked where `where` says.
-  Step Learn(const Observation& observation, const ObjectMemory::Where& where);
+  Learned Learn(const Observation& observation, const ObjectMemory::Where& where);
 
   // Names an object (ObjectMemory::Label), and cuts any cluster that now holds two names:
   // names are constraints on the learner.

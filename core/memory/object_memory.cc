@@ -193,14 +193,18 @@ void ObjectMemory::ResolveOrphan(Step& step, const Orphan& orphan, const std::ve
 
 JoinDecision ObjectMemory::Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
                                   bool moving) const {
+  // The policy reads down to its lowest bar, and one candidate below it: the runner-up the
+  // gone-ahead rule weighs the best against. Matches made before a merge can name one
+  // object twice: it counts once, at its best.
+  const double lowest =
+      std::min({options_.join_likeness_near, options_.join_likeness_missing, options_.gone_ahead_likeness});
   std::vector<JoinCandidate> candidates;
-  candidates.reserve(matches.size());
+  std::set<ObjectId> seen;
   for (const Match& match : matches) {  // best first
-    // The policy reads no further than a little likeness, except for objects gone.
-    if (match.likeness < options_.join_likeness_near && match.likeness < options_.join_likeness_missing) break;
     const LearnedObject* object = Find(match.object);
-    if (!object) continue;
+    if (!object || !seen.insert(object->id).second) continue;
     candidates.push_back({object->id, match.likeness, SeenWhereItWas(*object, seen_at), Missing(object->id)});
+    if (match.likeness < lowest) break;
   }
   return DecideJoin(candidates, moving, join_options());
 }
@@ -317,7 +321,10 @@ std::vector<ObjectMemory::GoneCandidate> ObjectMemory::AppearedSince(const Learn
 std::vector<ObjectMemory::GoneCandidate> ObjectMemory::WhereGoneMayBe(ObjectId id, std::size_t limit) const {
   const LearnedObject* object = Find(id);
   if (object == nullptr || !object->last || !Missing(object->id)) return {};
-  std::vector<GoneCandidate> candidates = AppearedSince(*object, object->last->seen_at);
+  // Since it was last known there: seen, or a scan returned from its place (until a restart).
+  double since = object->last->seen_at;
+  if (auto watch = watched_.find(object->id); watch != watched_.end()) since = std::max(since, watch->second.last_there);
+  std::vector<GoneCandidate> candidates = AppearedSince(*object, since);
   if (candidates.size() > limit) candidates.resize(limit);
   return candidates;
 }
@@ -415,18 +422,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   }
   gone.models.clear();
   keeper.sighting_count += gone.sighting_count;
-  // The other was seen since, elsewhere: for a watcher, the kept object moved there.
-  bool moved_there = false;
-  if (gone.last && (!keeper.last || gone.last->seen_at > keeper.last->seen_at)) {
-    moved_there = keeper.last && (keeper.last->position - gone.last->position).norm() > options_.moved_distance_m;
-    keeper.last = gone.last;
-    last_places_stale_ = true;
-    keeper.last->object = keeper.id;
-    // Where it was last seen is now the other's place, and what scans saw of it too.
-    keeper.seen_gone_at = gone.seen_gone_at;
-    watched_.erase(keeper.id);
-    if (auto watch = watched_.find(gone.id); watch != watched_.end()) watched_[keeper.id] = watch->second;
-  }
+  const bool moved_there = TakeLastPlace(keeper, gone);
   watched_.erase(gone.id);
   keeper.moves_on_its_own = keeper.moves_on_its_own || gone.moves_on_its_own;
   for (ObjectSighting s : gone.recent) {
@@ -448,6 +444,19 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   events.push_back({ObjectEvent::Kind::kMerged, keeper.id, {gone.id}, now});
   if (moved_there) events.push_back({ObjectEvent::Kind::kMoved, keeper.id, {}, now});
   return keeper.id;
+}
+
+bool ObjectMemory::TakeLastPlace(LearnedObject& keeper, const LearnedObject& gone) {
+  if (!gone.last || (keeper.last && gone.last->seen_at <= keeper.last->seen_at)) return false;
+  const bool moved = keeper.last && (keeper.last->position - gone.last->position).norm() > options_.moved_distance_m;
+  keeper.last = gone.last;
+  last_places_stale_ = true;
+  keeper.last->object = keeper.id;
+  // Where it was last seen is now the other's place, and what scans saw of it too.
+  keeper.seen_gone_at = gone.seen_gone_at;
+  watched_.erase(keeper.id);
+  if (auto watch = watched_.find(gone.id); watch != watched_.end()) watched_[keeper.id] = watch->second;
+  return moved;
 }
 
 void ObjectMemory::AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events) {

@@ -13,8 +13,8 @@
 #include "core/learning/classifier.h"
 #include "core/learning/cluster_memory.h"
 #include "core/memory/absence.h"
-#include "core/memory/object.h"
 #include "core/memory/join_policy.h"
+#include "core/memory/object.h"
 #include "core/memory/object_index.h"
 #include "core/memory/places.h"
 
@@ -92,7 +92,7 @@ class ObjectMemory {
     // carried 3 m and turned is 0.45 alike its object, 0.13 the bin's; the same box seen
     // whole in one place scores 0.43 to 0.61 with itself). The same when a thing is found
     // gone and one appeared since: among those that appeared, the most alike, so far
-    // ahead of the next. At 0.25 and twice as alike the house's days (5 seeds of 8) made
+    // ahead of the next. At 0.25 and twice as alike the house's days (5 seeds, 8 days each) made
     // two such joins, 0.26 against 0.11 and 0.31 against 0.14, both wrong, and a few
     // wrong merges (docs/results.md); three times as alike refuses those.
     double gone_ahead_likeness = 0.3;
@@ -168,9 +168,10 @@ class ObjectMemory {
   // Whether the live object has been seen to be gone from its last place since.
   bool Missing(ObjectId id) const;
   // Where a thing seen gone may be now, for a searcher to look in order: the live objects
-  // that first appeared after it was last seen in its place (none of them can be another
-  // thing that was there all along), most alike first, at most `limit`. Things that move
-  // on their own and objects of another name are left out. Empty unless Missing(id).
+  // that first appeared after it was last known in its place (seen there, or a scan
+  // returned from it; after a restart, seen there), so that none can be another thing that
+  // was there all along, most alike first, at most `limit`. Things that move on their own
+  // and objects of another name are left out. Empty unless Missing(id).
   struct GoneCandidate {
     ObjectId object = 0;
     double likeness = 0.0;  // of the candidate with the gone object's whole model
@@ -266,6 +267,10 @@ class ObjectMemory {
   // Merges two live objects by the rule (labelled, else older, is kept); returns the id
   // kept, or 0 when they have different names and so may not merge.
   ObjectId MergeObjects(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);
+  // In a merge: if `gone` was seen after `keeper`, its last place (and what scans saw of
+  // it) becomes the keeper's; returns whether that moved the keeper's last place farther
+  // than moved_distance_m (for a watcher, the kept object moved there).
+  bool TakeLastPlace(LearnedObject& keeper, const LearnedObject& gone);
   void AddSighting(LearnedObject& object, ObjectSighting sighting, std::vector<ObjectEvent>& events);
   void ForgetEmpty(const std::set<ObjectId>& candidates, double now, std::vector<ObjectEvent>& events);
   // The live objects that first appeared after `since` and could be `gone` (see
@@ -273,7 +278,6 @@ class ObjectMemory {
   std::vector<GoneCandidate> AppearedSince(const LearnedObject& gone, double since) const;
   // The union of the object's models' graphs: what it has shown of itself.
   GraphOfViews WholeGraph(const LearnedObject& object) const;
-
 
   Options options_;
   std::map<ObjectId, LearnedObject> objects_;  // live and merged-away (lineage)

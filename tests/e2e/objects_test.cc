@@ -3,6 +3,7 @@
 // get clear statuses; tracks still open when a stream ends are learned.
 
 #include <atomic>
+#include <iostream>
 #include <set>
 #include <thread>
 
@@ -140,6 +141,43 @@ TEST_F(ObjectsService, ThingsThatMoveOnTheirOwnAreListedOnlyWhenAskedFor) {
   EXPECT_EQ(static_cast<std::size_t>(around->objects_size()), by_default.size());
   near.set_include_moving(true);
   EXPECT_EQ(static_cast<std::size_t>(objects_->ObjectsNear(near)->objects_size()), every.size());
+}
+
+// Issue 27's searcher: an object seen gone from its place and not found again comes with
+// the things that appeared since it was last seen there, most alike first; one not known
+// to be gone comes with none.
+TEST_F(ObjectsService, WhereIsOfAThingSeenGoneListsWhatAppearedSinceMostAlikeFirst) {
+  for (const auto& day : Days(2, 3)) ASSERT_EQ(StreamAll(*client_, day).summary.frames_accepted, day.size());
+  int gone = 0, with_candidates = 0;
+  for (const v1::ObjectSummary& o : All(*objects_, "house")) {
+    v1::WhereIsRequest where;
+    where.set_site_id("house");
+    where.set_object_id(o.object_id());
+    where.set_max_results(3);
+    absl::StatusOr<v1::WhereIsResponse> answer = objects_->WhereIs(where);
+    ASSERT_TRUE(answer.ok()) << answer.status();
+    const bool seen_gone = answer->places_size() > 0 && answer->places(0).seen_gone();
+    gone += seen_gone;
+    if (!seen_gone) {
+      EXPECT_EQ(answer->candidates_size(), 0) << "object " << o.object_id() << " is not known to be gone";
+      continue;
+    }
+    with_candidates += answer->candidates_size() > 0;
+    EXPECT_LE(answer->candidates_size(), 3);
+    for (int k = 0; k < answer->candidates_size(); ++k) {
+      const v1::WhereIsCandidate& c = answer->candidates(k);
+      EXPECT_NE(c.object().object_id(), o.object_id());
+      EXPECT_GT(c.object().created_at(), answer->places(0).last_seen()) << "it appeared after the thing was last there";
+      EXPECT_FALSE(c.object().moves_on_its_own());
+      EXPECT_GT(c.likeness(), 0.0);
+      EXPECT_FALSE(c.reason().empty());
+      if (k > 0) {
+        EXPECT_LE(c.likeness(), answer->candidates(k - 1).likeness()) << "most alike first";
+      }
+    }
+  }
+  std::cout << gone << " objects seen gone, " << with_candidates << " with candidates\n";
+  EXPECT_GT(with_candidates, 0) << "three days of the house move things: some gone thing has candidates";
 }
 
 TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {

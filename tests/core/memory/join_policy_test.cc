@@ -52,7 +52,7 @@ TEST(JoinPolicy, AGoneObjectFarAheadOfEveryOtherCandidateJoinsBelowTheBar) {
   const JoinOptions options;  // 0.5 for a gone object; ahead at 0.3 and three times
   const JoinDecision box = DecideJoin({Candidate(1, 0.45, false, true), Candidate(2, 0.13)}, false, options);
   EXPECT_EQ(box.object, 1u);
-  EXPECT_EQ(box.rule, JoinRule::kGone);
+  EXPECT_EQ(box.rule, JoinRule::kGoneAhead);
   EXPECT_EQ(DecideJoin({Candidate(1, 0.35, false, true)}, false, options).object, 1u) << "nothing else is like it";
   EXPECT_EQ(DecideJoin({Candidate(1, 0.45, false, true), Candidate(2, 0.2)}, false, options).object, 0u)
       << "not three times as alike as the next";
@@ -66,6 +66,7 @@ TEST(JoinPolicy, AGoneObjectFarAheadOfEveryOtherCandidateJoinsBelowTheBar) {
 TEST(JoinPolicy, NamesEveryRule) {
   EXPECT_STREQ(JoinRuleName(JoinRule::kHereAndAlike), "here_and_alike");
   EXPECT_STREQ(JoinRuleName(JoinRule::kGone), "gone");
+  EXPECT_STREQ(JoinRuleName(JoinRule::kGoneAhead), "gone_ahead");
   EXPECT_STREQ(JoinRuleName(JoinRule::kNew), "new");
   EXPECT_STREQ(JoinRuleName(JoinRule::kNone), "");
 }

@@ -37,11 +37,11 @@ Observation Of(const GraphOfViews& graph) {
 
 TEST(ObjectLearning, AStepLearnsTheObservationAndGivesItAnObject) {
   ObjectLearning learning({});
-  const ObjectLearning::Step first = learning.Learn(Of(Words(0, 20)), At({1, 1}, 10));
+  const ObjectLearning::Learned first = learning.Learn(Of(Words(0, 20)), At({1, 1}, 10));
   ASSERT_NE(first.object.object, 0u);
   EXPECT_TRUE(first.learned.kept);
   EXPECT_EQ(learning.objects().OwnerOf(first.learned.kept_as), first.object.object);
-  const ObjectLearning::Step again = learning.Learn(Of(Words(0, 20)), At({1.1, 1}, 20));
+  const ObjectLearning::Learned again = learning.Learn(Of(Words(0, 20)), At({1.1, 1}, 20));
   EXPECT_EQ(again.object.object, first.object.object) << "the same words where it was: the same object";
   EXPECT_TRUE(learning.CheckInvariants().ok());
 }

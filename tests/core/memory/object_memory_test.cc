@@ -333,7 +333,7 @@ TEST(ObjectMemory, AThingFarMoreLikeAGoneObjectThanAnythingElseIsTakenForItBelow
   ASSERT_EQ(carried.candidates.size(), 2u);
   EXPECT_NEAR(carried.candidates[0].likeness, 0.45, 1e-9);
   EXPECT_EQ(carried.object, box);
-  EXPECT_EQ(carried.rule, ObjectMemory::JoinRule::kGone);
+  EXPECT_EQ(carried.rule, ObjectMemory::JoinRule::kGoneAhead);
   EXPECT_THAT(Kinds(carried.events), ElementsAre(ObjectEvent::Kind::kMoved));
   EXPECT_EQ(m.objects_.Find(box)->last->position, kElsewhere);
   EXPECT_NE(m.objects_.Find(bin), m.objects_.Find(box));
@@ -374,6 +374,63 @@ TEST(ObjectMemory, WhereAGoneThingMayBeIsWhatAppearedSinceMostAlikeFirst) {
   EXPECT_EQ(may_be[1].object, little);
   EXPECT_DOUBLE_EQ(may_be[1].appeared_at, 30.0);
   EXPECT_EQ(m.objects_.WhereGoneMayBe(chair, 1).size(), 1u);
+}
+
+// Found gone, below the bar: merged with what appeared since only when that is far more
+// like it than the others that appeared.
+TEST(ObjectMemory, AnObjectFoundGoneMergesBelowTheBarOnlyWithWhatIsFarAheadOfWhatElseAppeared) {
+  for (const bool rival : {false, true}) {
+    Memory m;
+    const ObjectId box = m.Learn(Words(0, 20), kFirstPlace, 10).object;
+    // 9 of its 20 words: 0.45, under the 0.5 a gone object needs.
+    const ObjectId carried = m.Learn(Join(Words(11, 20), Words(200, 211)), kElsewhere, 30).object;
+    ASSERT_NE(carried, box) << "not known to be gone yet";
+    // A rival that appeared too, 6 of the box's words (0.30): not a third as alike.
+    if (rival) {
+      ASSERT_NE(m.Learn(Join(Words(0, 6), Words(300, 314)), {3, 8}, 31).object, box);
+    }
+    std::vector<ObjectEvent> events;
+    for (int i = 0; i < ObjectMemory::Options{}.absence.scans_to_miss; ++i) {
+      events = m.objects_.LookedAtPlace(box, PlaceLook::kSeenThrough, 40);
+    }
+    if (rival) {
+      EXPECT_TRUE(events.empty()) << "two alike things appeared: not obvious";
+      EXPECT_NE(m.objects_.Find(carried), m.objects_.Find(box));
+    } else {
+      EXPECT_THAT(Kinds(events), ElementsAre(ObjectEvent::Kind::kMerged, ObjectEvent::Kind::kMoved));
+      EXPECT_EQ(m.objects_.Find(carried)->id, box);
+      EXPECT_EQ(m.objects_.Find(box)->last->position, kElsewhere);
+    }
+  }
+}
+
+TEST(ObjectMemory, TheInvariantCheckNamesWhatIsBroken) {
+  GraphClusterer learner(GraphClusterer::Options{});
+  ObjectMemory objects({});
+  LearnedObject owner;
+  owner.id = 1;
+  owner.models = {42};  // a model the learner does not have
+  ASSERT_TRUE(objects.Restore(owner).ok());
+  EXPECT_THAT(std::string(objects.CheckInvariants(learner.memory()).message()), HasSubstr("the learner forgot"));
+
+  ObjectMemory named({});
+  LearnedObject a, b;
+  a.id = 1;
+  a.label = "bin";
+  b.id = 2;
+  b.label = "bin";
+  ASSERT_TRUE(named.Restore(a).ok());
+  ASSERT_TRUE(named.Restore(b).ok());
+  EXPECT_THAT(std::string(named.CheckInvariants(learner.memory()).message()), HasSubstr("\"bin\""));
+
+  ObjectMemory looped({});
+  a.label = b.label = "";
+  a.merged_into = 2;
+  b.merged_into = 1;
+  ASSERT_TRUE(looped.Restore(a).ok());
+  ASSERT_TRUE(looped.Restore(b).ok());
+  EXPECT_THAT(std::string(looped.CheckInvariants(learner.memory()).message()), HasSubstr("lineage loops"));
+  EXPECT_TRUE(ObjectMemory({}).CheckInvariants(learner.memory()).ok());
 }
 
 TEST(ObjectMemory, AThingSeenWhileTheGoneObjectWasStillThereIsAnotherThing) {

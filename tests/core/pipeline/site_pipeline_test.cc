@@ -443,7 +443,12 @@ std::vector<std::unique_ptr<sim::ScenarioRunner>> BoxCarriedOnDayThree(const std
   options.laser_rate_hz = 8.0;
   std::vector<std::unique_ptr<sim::ScenarioRunner>> runners;
   for (options.seed = 1; options.seed < 200 && runners.size() < count; ++options.seed) {
-    auto runner = *sim::ScenarioRunner::Create(options);
+    absl::StatusOr<std::unique_ptr<sim::ScenarioRunner>> created = sim::ScenarioRunner::Create(options);
+    if (!created.ok()) {
+      ADD_FAILURE() << created.status();
+      return runners;
+    }
+    std::unique_ptr<sim::ScenarioRunner> runner = std::move(*created);
     const std::vector<sim::RunPlan>& runs = runner->runs();
     const auto at = [&runs](std::size_t run, std::size_t i) {
       return Eigen::Vector2d(runs[run].objects[i].pose.x, runs[run].objects[i].pose.y);
