@@ -218,6 +218,41 @@ sim::ScenarioOptions LiveScenario(const std::string& name, uint64_t seed, int ru
   return scenario;
 }
 
+sim::ScenarioOptions SeedScenario(const LiveOptions& options, uint64_t seed, const std::string& site) {
+  sim::ScenarioOptions scenario = LiveScenario(options.scenario, seed, options.runs);
+  scenario.laser_rate_hz = options.laser_rate_hz;
+  scenario.rgbd_rate_hz = options.rgbd_rate_hz;
+  scenario.camera.width = options.rgbd_width;
+  scenario.camera.height = options.rgbd_height;
+  scenario.site_id = site;
+  return scenario;
+}
+
+// The frames of run `run`, `pending` first (then the first of the next run); notes the
+// walking person's truth id.
+std::vector<sim::SimFrame> TakeRun(sim::ScenarioRunner& runner, int run, std::optional<sim::SimFrame>& pending,
+                                   std::optional<int32_t>& walker) {
+  std::vector<sim::SimFrame> frames;
+  while (pending && pending->truth.run == run) {
+    pending->truth.pixel_ids.clear();  // scored by the laser's detections: not needed
+    for (const sim::ObjectTruth& o : pending->truth.objects) {
+      if (o.type == "person") walker = o.id;
+    }
+    frames.push_back(std::move(*pending));
+    pending = runner.Next();
+  }
+  return frames;
+}
+
+// The true objects with a learned observation so far.
+std::set<int32_t> DistinctSoFar(const RunLog& log, const TrackTruth& truth) {
+  std::set<int32_t> distinct;
+  for (const LearnedObservation& o : log.learned) {
+    if (truth.ObjectOf(o.track) >= 0) distinct.insert(truth.ObjectOf(o.track));
+  }
+  return distinct;
+}
+
 absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
                                    const std::function<void(const std::string&)>& progress) {
   const std::string site = absl::StrCat("live-s", seed);
@@ -227,13 +262,8 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   if (absl::StatusOr<v1::MapInfo> created = client.CreateMap(site, "semap-eval live", 0.0); !created.ok()) {
     return created.status();
   }
-  sim::ScenarioOptions scenario = LiveScenario(options.scenario, seed, options.runs);
-  scenario.laser_rate_hz = options.laser_rate_hz;
-  scenario.rgbd_rate_hz = options.rgbd_rate_hz;
-  scenario.camera.width = options.rgbd_width;
-  scenario.camera.height = options.rgbd_height;
-  scenario.site_id = site;
-  absl::StatusOr<std::unique_ptr<sim::ScenarioRunner>> runner = sim::ScenarioRunner::Create(scenario);
+  absl::StatusOr<std::unique_ptr<sim::ScenarioRunner>> runner =
+      sim::ScenarioRunner::Create(SeedScenario(options, seed, site));
   if (!runner.ok()) return runner.status();
   TrackTruth truth({});
   RunLog log;
@@ -241,22 +271,11 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   std::optional<int32_t> walker;  // the walking person's truth id
   std::optional<sim::SimFrame> pending = (*runner)->Next();
   for (int run = 0; pending; ++run) {
-    std::vector<sim::SimFrame> frames;
-    while (pending && pending->truth.run == run) {
-      pending->truth.pixel_ids.clear();  // scored by the laser's detections: not needed
-      for (const sim::ObjectTruth& o : pending->truth.objects) {
-        if (o.type == "person") walker = o.id;
-      }
-      frames.push_back(std::move(*pending));
-      pending = (*runner)->Next();
-    }
+    const std::vector<sim::SimFrame> frames = TakeRun(**runner, run, pending, walker);
     if (absl::Status s = StreamRun(client, frames, run, truth, log); !s.ok()) return s;
     absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
     if (!live.ok()) return live.status();
-    std::set<int32_t> distinct;
-    for (const LearnedObservation& o : log.learned) {
-      if (truth.ObjectOf(o.track) >= 0) distinct.insert(truth.ObjectOf(o.track));
-    }
+    const std::set<int32_t> distinct = DistinctSoFar(log, truth);
     result.learned_per_run.emplace_back(run + 1, distinct.empty() ? 0.0 : double(live->size()) / distinct.size());
     progress(absl::StrCat("seed ", seed, ": day ", run + 1, " of ", options.runs, ", ", live->size(),
                           " objects known, ", distinct.size(), " distinct seen"));
