@@ -110,17 +110,17 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
   } else if (key == "object-merge-similarity") {
     return SetFraction(key, value, options.objects.merge_min_similarity);
   } else if (key == "object-join-likeness") {
-    return SetFraction(key, value, options.objects.join_likeness);
+    return SetFraction(key, value, options.objects.join.join_likeness);
   } else if (key == "object-join-likeness-near") {
-    return SetFraction(key, value, options.objects.join_likeness_near);
+    return SetFraction(key, value, options.objects.join.join_likeness_near);
   } else if (key == "object-gone-scans") {
     return SetInt(key, value, 0, kMaxGoneScans, options.objects.absence.scans_to_miss);
   } else if (key == "object-join-likeness-gone") {
-    return SetFraction(key, value, options.objects.join_likeness_missing);
+    return SetFraction(key, value, options.objects.join.join_likeness_missing);
   } else if (key == "object-gone-ahead-likeness") {
-    return SetFraction(key, value, options.objects.gone_ahead_likeness);
+    return SetFraction(key, value, options.objects.join.gone_ahead_likeness);
   } else if (key == "object-gone-ahead-ratio") {
-    return SetRatio(key, value, options.objects.gone_ahead_ratio);
+    return SetRatio(key, value, options.objects.join.gone_ahead_ratio);
   } else if (key == "match-map-session") {
     if (value != "on" && value != "off") {
       return absl::InvalidArgumentError(absl::StrCat("match-map-session is '", value, "'; it must be on or off"));
@@ -222,17 +222,17 @@ const flags::FlagSet& ServerFlags() {
         .Add({"object-merge-similarity", "F", "the link that merges two objects", number(d.objects.merge_min_similarity)})
         .Add({"object-join-likeness", "F", "how alike a new observation and an object seen elsewhere\n"
                                            "must be for it to join the object (shared words over the\n"
-                                           "geometric mean of their sizes)", number(d.objects.join_likeness)})
+                                           "geometric mean of their sizes)", number(d.objects.join.join_likeness)})
         .Add({"object-join-likeness-near", "F", "...an object last or usually seen where it was",
-              number(d.objects.join_likeness_near)})
+              number(d.objects.join.join_likeness_near)})
         .Add({"object-join-likeness-gone", "F", "...for an object seen to be gone from its last place",
-              number(d.objects.join_likeness_missing)})
+              number(d.objects.join.join_likeness_missing)})
         .Add({"object-gone-ahead-likeness", "F", "...or less, down to this, for an object seen gone that the\n"
                                                  "observation is most like, object-gone-ahead-ratio times\n"
                                                  "as alike as the next candidate (1: never)",
-              number(d.objects.gone_ahead_likeness)})
+              number(d.objects.join.gone_ahead_likeness)})
         .Add({"object-gone-ahead-ratio", "R", "how many times as alike as the next candidate (1 to 100)",
-              number(d.objects.gone_ahead_ratio)})
+              number(d.objects.join.gone_ahead_ratio)})
         .Add({"object-gone-scans", "N", "scans that must see through an object's last place before\n"
                                         "it counts as gone (0: never)",
               number(d.objects.absence.scans_to_miss)})

@@ -196,8 +196,8 @@ JoinDecision ObjectMemory::Decide(const std::vector<Match>& matches, const std::
   // The policy reads down to its lowest bar, and one candidate below it: the runner-up the
   // gone-ahead rule weighs the best against. Matches made before a merge can name one
   // object twice: it counts once, at its best.
-  const double lowest =
-      std::min({options_.join_likeness_near, options_.join_likeness_missing, options_.gone_ahead_likeness});
+  const JoinOptions& bars = options_.join;
+  const double lowest = std::min({bars.join_likeness_near, bars.join_likeness_missing, bars.gone_ahead_likeness});
   std::vector<JoinCandidate> candidates;
   std::set<ObjectId> seen;
   for (const Match& match : matches) {  // best first
@@ -206,12 +206,7 @@ JoinDecision ObjectMemory::Decide(const std::vector<Match>& matches, const std::
     candidates.push_back({object->id, match.likeness, SeenWhereItWas(*object, seen_at), Missing(object->id)});
     if (match.likeness < lowest) break;
   }
-  return DecideJoin(candidates, moving, join_options());
-}
-
-JoinOptions ObjectMemory::join_options() const {
-  return {options_.join_likeness, options_.join_likeness_near, options_.join_likeness_missing,
-          options_.gone_ahead_likeness, options_.gone_ahead_ratio};
+  return DecideJoin(candidates, moving, options_.join);
 }
 
 std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look, double now) {
@@ -237,7 +232,7 @@ std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look
   // Below the bar, the choice must be obvious: far ahead of the others that appeared. (Also
   // asking that the one that appeared be far more like it than like anything else known
   // refused a right merge on the house's days and kept a wrong one: docs/results.md.)
-  if (appeared[0].likeness >= options_.join_likeness_missing || ClearlyAhead(appeared[0].likeness, next, join_options())) {
+  if (appeared[0].likeness >= options_.join.join_likeness_missing || ClearlyAhead(appeared[0].likeness, next, options_.join)) {
     MergeObjects(object->id, appeared[0].object, now, events);
   }
   return events;

@@ -71,32 +71,30 @@ class ObjectMemory {
     // up to 0.35 about equally often (and none reached 0.4), so only a likeness no
     // laser view of another thing reached joins an object elsewhere. Joining a wrong
     // object cannot be undone; a duplicate can (name both alike and they merge).
-    double join_likeness = 0.5;
-    double join_likeness_near = 0.05;
+    // The join policy's bars (join_policy.h): join_likeness 0.5, join_likeness_near 0.05,
+    // and for objects seen gone join_likeness_missing and gone_ahead_* below.
+    JoinOptions join;
     double near_distance_m = 0.75;
     // Two objects whose models the learner put in one cluster merge when linked at
     // least this strongly; weaker links are often passing (a similarity edge needs only
     // 0.01), and a merge cannot be undone.
     double merge_min_similarity = 0.5;
-    // When an object counts as gone from its place, and the likeness a new thing needs
-    // to be taken for an object that is gone. Being one of the few objects that left
+    // When an object counts as gone from its place (absence), and the likeness a new
+    // thing needs to be taken for an object that is gone (join.join_likeness_missing). Being one of the few objects that left
     // their places narrows what a new thing can be, but on the days scenario the laser's
     // likeness did not tell among them either: at 0.1, 31 of 71 such joins and 16 of 52
     // such merges were right. So it is as high as join_likeness; a site whose views tell
     // objects apart (the camera's colour) may lower it.
+    // But where the choice is obvious (join.gone_ahead_*) it is made relative to the
+    // alternatives: an object seen gone that a new thing is most like, at least
+    // gone_ahead_likeness and gone_ahead_ratio times as alike as the next candidate, is
+    // taken for it (a box carried 3 m and turned is 0.45 alike its object, 0.13 the bin's;
+    // the same box seen whole in one place scores 0.43 to 0.61 with itself). The same when
+    // a thing is found gone and one appeared since: among those that appeared, the most
+    // alike, so far ahead of the next. At 0.25 and twice as alike the house's days (5
+    // seeds, 8 days each) made two such joins, 0.26 against 0.11 and 0.31 against 0.14,
+    // both wrong, and a few wrong merges (docs/results.md); three times refuses those.
     AbsenceOptions absence;
-    double join_likeness_missing = 0.5;
-    // But where the choice is obvious it is made relative to the alternatives: an object
-    // seen gone that a new thing is most like, at least gone_ahead_likeness and
-    // gone_ahead_ratio times as alike as the next candidate, is taken for it (a box
-    // carried 3 m and turned is 0.45 alike its object, 0.13 the bin's; the same box seen
-    // whole in one place scores 0.43 to 0.61 with itself). The same when a thing is found
-    // gone and one appeared since: among those that appeared, the most alike, so far
-    // ahead of the next. At 0.25 and twice as alike the house's days (5 seeds, 8 days each) made
-    // two such joins, 0.26 against 0.11 and 0.31 against 0.14, both wrong, and a few
-    // wrong merges (docs/results.md); three times as alike refuses those.
-    double gone_ahead_likeness = 0.3;
-    double gone_ahead_ratio = 3.0;
     // A new model the learner put in an object's cluster joins that object only if its
     // strongest link to the object's models is at least this (the learner's edge weight).
     // 0: it always does, and a third of the objects then held observations of several
@@ -259,7 +257,6 @@ class ObjectMemory {
   // observation is of a thing that moved while tracked.
   JoinDecision Decide(const std::vector<Match>& matches, const std::optional<Eigen::Vector2d>& seen_at,
                       bool moving) const;
-  JoinOptions join_options() const;
   bool NearUsualPlace(const LearnedObject& object, const Eigen::Vector2d& position) const;
   // Seen (at `seen_at`) where the object was last or usually seen, and not seen gone.
   bool SeenWhereItWas(const LearnedObject& object, const std::optional<Eigen::Vector2d>& seen_at) const;

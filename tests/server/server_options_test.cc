@@ -81,9 +81,9 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
   ASSERT_TRUE(defaults.ok());
   EXPECT_FALSE(defaults->match_defining_scans);
   EXPECT_DOUBLE_EQ(defaults->objects.near_distance_m, 0.75);
-  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness, 0.5);
-  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness_near, 0.05);
-  EXPECT_DOUBLE_EQ(defaults->objects.join_likeness_missing, 0.5);
+  EXPECT_DOUBLE_EQ(defaults->objects.join.join_likeness, 0.5);
+  EXPECT_DOUBLE_EQ(defaults->objects.join.join_likeness_near, 0.05);
+  EXPECT_DOUBLE_EQ(defaults->objects.join.join_likeness_missing, 0.5);
   EXPECT_DOUBLE_EQ(defaults->objects.join_min_similarity, 0.5);
   EXPECT_EQ(defaults->objects.absence.scans_to_miss, 10);
   EXPECT_THAT(ServerUsage(), HasSubstr("[0.75]"));
@@ -101,15 +101,15 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
       ParseServerOptions({"--object-gone-scans", "0", "--object-join-likeness-gone", "0.1"});
   ASSERT_TRUE(gone.ok()) << gone.status();
   EXPECT_EQ(gone->objects.absence.scans_to_miss, 0);
-  EXPECT_DOUBLE_EQ(gone->objects.join_likeness_missing, 0.1);
+  EXPECT_DOUBLE_EQ(gone->objects.join.join_likeness_missing, 0.1);
   EXPECT_FALSE(ParseServerOptions({"--object-gone-scans", "-3"}).ok());
-  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_likeness, 0.3);
-  EXPECT_DOUBLE_EQ(defaults->objects.gone_ahead_ratio, 3.0);
+  EXPECT_DOUBLE_EQ(defaults->objects.join.gone_ahead_likeness, 0.3);
+  EXPECT_DOUBLE_EQ(defaults->objects.join.gone_ahead_ratio, 3.0);
   absl::StatusOr<ServerOptions> ahead =
       ParseServerOptions({"--object-gone-ahead-likeness", "1", "--object-gone-ahead-ratio", "3.5"});
   ASSERT_TRUE(ahead.ok()) << ahead.status();
-  EXPECT_DOUBLE_EQ(ahead->objects.gone_ahead_likeness, 1.0);
-  EXPECT_DOUBLE_EQ(ahead->objects.gone_ahead_ratio, 3.5);
+  EXPECT_DOUBLE_EQ(ahead->objects.join.gone_ahead_likeness, 1.0);
+  EXPECT_DOUBLE_EQ(ahead->objects.join.gone_ahead_ratio, 3.5);
   EXPECT_THAT(std::string(ParseServerOptions({"--object-gone-ahead-ratio", "0.5"}).status().message()),
               HasSubstr("a number from 1 to 100"));
 }

@@ -254,7 +254,7 @@ const Eigen::Vector2d kFirstPlace(1, 1), kElsewhere(6, 4);
 
 ObjectMemory::Options GoneObjectsJoinAt(double likeness) {
   ObjectMemory::Options options;
-  options.join_likeness_missing = likeness;
+  options.join.join_likeness_missing = likeness;
   return options;
 }
 
@@ -356,7 +356,7 @@ TEST(ObjectMemory, AGoneObjectOnlyALittleMoreAlikeThanAnotherIsNotChosenBelowThe
 // there all along, nor a thing that moves on its own.
 TEST(ObjectMemory, WhereAGoneThingMayBeIsWhatAppearedSinceMostAlikeFirst) {
   ObjectMemory::Options nothing_joins_it = GoneObjectsJoinAt(0.9);  // the candidates stay apart
-  nothing_joins_it.gone_ahead_likeness = 1.0;
+  nothing_joins_it.join.gone_ahead_likeness = 1.0;
   Memory m({}, nothing_joins_it);
   const ObjectId all_along = m.Learn(Join(Words(0, 6), Words(500, 520)), {8, 8}, 5).object;
   const ObjectId chair = m.Learn(Words(0, 40), kFirstPlace, 10).object;
