@@ -181,6 +181,33 @@ int WhereIsCommand(ObjectsClient& objects, const ObjectCommand& c) {
   return 0;
 }
 
+int LooksCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  v1::SuggestLooksRequest request;
+  request.set_site_id(c.words[1]);
+  request.set_max_results(c.max_results);
+  if (c.from) {
+    request.mutable_from()->set_x((*c.from)[0]);
+    request.mutable_from()->set_y((*c.from)[1]);
+  }
+  absl::StatusOr<v1::SuggestLooksResponse> answer = objects.SuggestLooks(request);
+  if (!answer.ok()) return Fail(answer.status());
+  if (c.json) {
+    PrintJson(*answer);
+    return 0;
+  }
+  if (answer->looks().empty()) std::cout << "nothing to look at again: every object reachable is settled\n";
+  double total = 0;
+  for (const v1::LookSuggestion& look : answer->looks()) {
+    const v1::ObjectSummary& o = look.object();
+    total += look.approach_m() + look.look_m();
+    std::cout << "object " << o.object_id() << " " << Name(o.label()) << " at " << At(o.last_position()) << ": "
+              << look.why() << "\n"
+              << std::fixed << std::setprecision(1) << "  drive " << look.approach_m() << " m, then round it "
+              << look.look_m() << " m (" << look.route_size() << " poses; " << total << " m so far)\n";
+  }
+  return 0;
+}
+
 const char* KindName(v1::ObjectEvent::Kind kind) {
   switch (kind) {
     case v1::ObjectEvent::KIND_NEW: return "NEW";
@@ -226,7 +253,8 @@ void PrintJson(const google::protobuf::Message& message) {
 }
 
 bool IsObjectCommand(const std::string& verb) {
-  return verb == "objects" || verb == "object" || verb == "label" || verb == "where-is" || verb == "watch";
+  return verb == "objects" || verb == "object" || verb == "label" || verb == "where-is" || verb == "watch" ||
+         verb == "looks";
 }
 
 int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
@@ -238,6 +266,7 @@ int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
   if (verb == "label" && (n == 3 || n == 4)) return LabelCommand(objects, c);
   if (verb == "where-is" && n == 3) return WhereIsCommand(objects, c);
   if (verb == "watch" && n == 2) return WatchCommand(objects, c);
+  if (verb == "looks" && n == 2) return LooksCommand(objects, c);
   return BadUsage(absl::StrCat(verb, ": wrong arguments"));
 }
 

@@ -17,6 +17,8 @@ struct ObjectCommand {
   bool moving = false;  // objects: things that move on their own too
   std::optional<std::vector<double>> near;  // x, y, radius
   double since = 0.0;
+  std::optional<std::vector<double>> from;  // looks: x, y
+  uint32_t max_results = 0;                 // looks: 0 = the server's default
 };
 
 // Prints the server's refusal ("semap: NOT_FOUND: ...") and returns exit status 1.
@@ -24,7 +26,8 @@ int Fail(const absl::Status& status);
 // Prints a response as JSON with the proto's field names.
 void PrintJson(const google::protobuf::Message& message);
 
-// Whether `verb` is one of them: objects, object, label, where-is, watch.
+// Whether `verb` is one of them: objects, object, label, where-is, watch,
+// looks.
 bool IsObjectCommand(const std::string& verb);
 
 // Runs one; returns the exit status (0 ok, 1 the server said no, 2 bad usage), printing

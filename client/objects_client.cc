@@ -50,6 +50,11 @@ absl::StatusOr<v1::WhereIsResponse> ObjectsClient::WhereIs(const v1::WhereIsRequ
   return Call<v1::WhereIsRequest, v1::WhereIsResponse>(*stub_, &v1::Objects::Stub::WhereIs, request, address_);
 }
 
+absl::StatusOr<v1::SuggestLooksResponse> ObjectsClient::SuggestLooks(const v1::SuggestLooksRequest& request) {
+  return Call<v1::SuggestLooksRequest, v1::SuggestLooksResponse>(*stub_, &v1::Objects::Stub::SuggestLooks, request,
+                                                                 address_);
+}
+
 absl::StatusOr<v1::ListObjectsResponse> ObjectsClient::ObjectsNear(const v1::ObjectsNearRequest& request) {
   return Call<v1::ObjectsNearRequest, v1::ListObjectsResponse>(*stub_, &v1::Objects::Stub::ObjectsNear, request,
                                                                address_);

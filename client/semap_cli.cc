@@ -1,5 +1,6 @@
 // semap: the command-line client of semap-server.
 
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -50,6 +51,10 @@ commands:
   where-is SITE NAME|ID          where it was last seen, then where it usually is, each
                                  with a confidence (a whole number is taken as an id)
   watch SITE                     print the site's object events as they happen
+  looks SITE [--from X Y] [--max N]
+                                 the objects whose identity is least settled, why, and a
+                                 route round each (map frame), chained from X, Y (default:
+                                 the map's origin), for a robot to look again
 )");
     f->Section("options")
         .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
@@ -66,6 +71,8 @@ commands:
         .Add({"near", "X Y R", "objects: within R metres of X, Y, nearest first", "", 3})
         .Add({"since", "UNIXTIME", "objects: seen since then", ""})
         .Add({"remove", "", "label: remove the name", ""})
+        .Add({"from", "X Y", "looks: where the robot stands (map frame, metres)", "0 0", 2})
+        .Add({"max", "N", "looks: at most N (1 to 50)", "5"})
         .Footer("exit status: 0 on success, 1 when the server answers with an error, 2 on bad usage.\n");
     return f;
   }();
@@ -243,6 +250,18 @@ int ToCli(const semap::flags::ParsedFlags& flags, Cli& cli) {
       return Usage("--near takes X Y RADIUS (metres, radius > 0)");
     }
     cli.objects.near = near;
+  }
+  if (flags.values.contains("from")) {
+    std::vector<double> from(2);
+    std::istringstream in(flags.values.at("from"));
+    if (!(in >> from[0] >> from[1]) || !std::isfinite(from[0]) || !std::isfinite(from[1])) {
+      return Usage("--from takes X Y (metres)");
+    }
+    cli.objects.from = from;
+  }
+  if (flags.values.contains("max") && (!absl::SimpleAtoi(flags.values.at("max"), &cli.objects.max_results) ||
+                                       cli.objects.max_results < 1 || cli.objects.max_results > 50)) {
+    return Usage("--max takes a whole number from 1 to 50");
   }
   if (flags.values.contains("since") &&
       (!absl::SimpleAtod(flags.values.at("since"), &cli.objects.since) || cli.objects.since < 0)) {

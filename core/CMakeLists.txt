@@ -7,6 +7,7 @@ add_library(semap_core STATIC
   mapping/map_render.cc
   mapping/static_map.cc
   mapping/distance_field.cc
+  mapping/free_space.cc
   localisation/localiser.cc
   localisation/scan_matcher.cc
   perception/novelty_detector.cc
@@ -41,6 +42,8 @@ add_library(semap_core STATIC
   memory/object_memory_invariants.cc
   memory/object_learning.cc
   memory/object_queries.cc
+  memory/view_coverage.cc
+  memory/look_suggestions.cc
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core

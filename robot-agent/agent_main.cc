@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <set>
@@ -16,6 +17,7 @@
 #include "flags/flag_set.h"
 #include "client/semap_client.h"
 #include "robot-agent/frame_to_proto.h"
+#include "robot-agent/look_again.h"
 #include "robot-agent/replay/carmen_log.h"
 #include "robot-agent/replay/pcd_frames.h"
 #include "robot-agent/resuming_streamer.h"
@@ -66,6 +68,9 @@ const semap::flags::FlagSet& AgentFlags() {
         .Add({"odometry", "MODEL", "odometry error: default (2 % noise), exact, scale1 (1 %),\n"
                                    "scale3 (3 % too long), bias (2 degrees of heading per metre)", "default"})
         .Add({"no-drift", "", "exact odometry (the same as --odometry exact)", ""})
+        .Add({"look-again", "BUDGET", "exploration, days: after each tour, drive the routes the server\n"
+                                      "suggests (SuggestLooks) for up to BUDGET times the tour's length\n"
+                                      "(0.5: half as many metres again), streaming as it goes", "0: none"})
         .Add({"render", "FILE.png", "draw the world, objects, trajectories and one scan", ""})
         .Add({"render-only", "", "draw and exit without streaming", ""})
         .Section("replay, pcd and room options")
@@ -94,6 +99,9 @@ struct SessionSource {
   std::string session_id;
   std::function<std::optional<semap::SensorFrame>()> next;
   std::size_t expected = 0;  // frames, for the progress line
+  // Once it has been streamed: a session to stream after it, asked of the server (the
+  // simulated robot looking again after its tour), if any.
+  std::function<absl::StatusOr<std::optional<SessionSource>>(semap::client::SemapClient&)> then;
 };
 
 struct Totals {
@@ -273,12 +281,22 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
   Totals totals;
   Progress progress(total_frames);
   uint64_t budget = common.max_frames ? common.max_frames : UINT64_MAX;
-  for (SessionSource& session : sessions) {
-    if (budget == 0) break;
-    if (absl::Status streamed = StreamOne(client, common, session, pace, budget, totals, progress); !streamed.ok()) {
-      progress.Done();
-      std::cerr << "semap-agent: session " << session.session_id << " failed: " << streamed << "\n";
-      return 1;
+  for (SessionSource& first : sessions) {
+    std::optional<SessionSource> session = first;
+    while (session && budget > 0) {
+      if (absl::Status streamed = StreamOne(client, common, *session, pace, budget, totals, progress); !streamed.ok()) {
+        progress.Done();
+        std::cerr << "semap-agent: session " << session->session_id << " failed: " << streamed << "\n";
+        return 1;
+      }
+      if (!session->then) break;
+      absl::StatusOr<std::optional<SessionSource>> next = session->then(client);
+      if (!next.ok()) {
+        progress.Done();
+        std::cerr << "semap-agent: after session " << session->session_id << ": " << next.status() << "\n";
+        return 1;
+      }
+      session = std::move(*next);
     }
   }
   progress.Done();
@@ -361,8 +379,37 @@ absl::Status RenderPreview(const semap::sim::ScenarioOptions& options, const sem
   return semap::sim::RenderScenario(**preview, *sample, path);
 }
 
-// One session per run; frames come from the shared runner in order.
-std::vector<SessionSource> SimSessions(const std::shared_ptr<semap::sim::ScenarioRunner>& runner) {
+// After run r's tour: the looks the server suggests within the budget, as a session of
+// their own, with what they cost on stderr; nothing when none fits.
+absl::StatusOr<std::optional<SessionSource>> LookAgain(semap::client::SemapClient& client,
+                                                       const std::shared_ptr<semap::sim::ScenarioRunner>& runner,
+                                                       std::size_t r, double budget) {
+  semap::client::ObjectsClient objects(client.channel(), client.address());
+  const double budget_m = budget * runner->TourLength(r);
+  absl::StatusOr<semap::agent::LookPlan> plan =
+      semap::agent::PlanLooks(objects, runner->options().site_id, runner->TourEnd(r), budget_m);
+  if (!plan.ok()) return plan.status();
+  if (plan->points.empty()) {
+    std::cerr << "\nsemap-agent: run " << r + 1 << ": nothing to look at again within " << budget_m << " m\n";
+    return std::nullopt;
+  }
+  absl::StatusOr<std::size_t> frames = runner->StartLooks(r, plan->points);
+  if (!frames.ok()) return frames.status();
+  std::cerr << "\nsemap-agent: run " << r + 1 << ": looking again at " << plan->objects.size() << " object(s): "
+            << std::fixed << std::setprecision(1) << plan->metres << " m of " << budget_m << ", "
+            << *frames / runner->options().laser_rate_hz / 60.0 << " min\n";
+  return SessionSource{runner->LookSessionId(r),
+                       [runner]() -> std::optional<semap::SensorFrame> {
+                         std::optional<semap::sim::SimFrame> sim = runner->NextLook();
+                         if (!sim) return std::nullopt;
+                         return std::move(sim->frame);
+                       },
+                       *frames, nullptr};
+}
+
+// One session per run; frames come from the shared runner in order. With a look-again
+// budget, each run's tour is followed by the looks the server suggests.
+std::vector<SessionSource> SimSessions(const std::shared_ptr<semap::sim::ScenarioRunner>& runner, double look_budget) {
   std::vector<SessionSource> sessions;
   auto pending = std::make_shared<std::optional<semap::sim::SimFrame>>();
   for (std::size_t r = 0; r < runner->runs().size(); ++r) {
@@ -375,7 +422,12 @@ std::vector<SessionSource> SimSessions(const std::shared_ptr<semap::sim::Scenari
                           pending->reset();
                           return frame;
                         },
-                        runner->runs()[r].trajectory.size()});
+                        runner->runs()[r].trajectory.size(), nullptr});
+    if (look_budget > 0) {
+      sessions.back().then = [runner, r, look_budget](semap::client::SemapClient& client) {
+        return LookAgain(client, runner, r, look_budget);
+      };
+    }
   }
   return sessions;
 }
@@ -402,7 +454,17 @@ int RunSim(const Args& args, Common common) {
     std::cerr << "semap-agent: drew " << args.values.at("render") << "\n";
     if (args.Has("render-only")) return 0;
   }
-  return Stream(common, SimSessions(runner), runner->total_frames());
+  double look_budget = 0;
+  if (args.values.contains("look-again")) {
+    if (!ParseNumber(args.values.at("look-again"), 0, 100, look_budget)) {
+      return Usage("--look-again takes a share of the tour's length, 0 to 100 (0.5: half as many metres again)");
+    }
+    if (look_budget > 0 && options->kind != semap::sim::ScenarioKind::kExploration &&
+        options->kind != semap::sim::ScenarioKind::kDays) {
+      return Usage("--look-again goes with the exploration and days scenarios (they have tours)");
+    }
+  }
+  return Stream(common, SimSessions(runner, look_budget), runner->total_frames());
 }
 
 // --session, else the file's or directory's name, with what a session id may not hold
@@ -454,7 +516,7 @@ int RunReplay(const Args& args, Common common) {
                          frame.scan = s.scan;
                          return frame;
                        },
-                       scans->size() / step};
+                       scans->size() / step, nullptr};
   return Stream(common, {source}, scans->size() / step);
 }
 
@@ -515,7 +577,7 @@ int RunPcd(const Args& args, Common common) {
                          }
                          return std::move(**next);
                        },
-                       reader->size()};
+                       reader->size(), nullptr};
   const int streamed = Stream(common, {source}, reader->size());
   if (!failure->ok()) {
     std::cerr << "semap-agent: stopped at a frame it cannot send: " << failure->message() << "\n";
@@ -552,7 +614,7 @@ int RunRoom(const Args& args, Common common) {
                          if (*index >= frames->size()) return std::nullopt;
                          return (*frames)[(*index)++];
                        },
-                       frames->size()};
+                       frames->size(), nullptr};
   common.max_frames = 0;  // --frames is the room's own count
   return Stream(common, {source}, frames->size());
 }

@@ -45,22 +45,25 @@ v1::Place ToProto(const RankedPlace& place, ObjectId object) {
   return p;
 }
 
+ModelTotals TotalsOf(const LearnedObject& object, const ClusterMemory& learner) {
+  ModelTotals totals;
+  for (ModelId m : object.models) {
+    if (!learner.HasModel(m)) continue;
+    totals.united = Union(totals.united, learner.model(m).graph);
+    totals.views += learner.model(m).length;
+    if (const ClusterId c = learner.ClusterOf(m)) totals.clusters.insert(c);
+  }
+  return totals;
+}
+
 v1::ObjectDetail ToDetail(const LearnedObject& object, const ObjectMemory& objects, const ClusterMemory& learner,
                           std::size_t max_sightings, double now) {
   v1::ObjectDetail d;
   *d.mutable_summary() = ToSummary(object);
-  GraphOfViews united;
-  double views = 0;
-  std::set<ClusterId> clusters;
-  for (ModelId m : object.models) {
-    if (!learner.HasModel(m)) continue;
-    united = Union(united, learner.model(m).graph);
-    views += learner.model(m).length;
-    if (const ClusterId c = learner.ClusterOf(m)) clusters.insert(c);
-  }
-  d.set_view_count(static_cast<uint32_t>(views));
-  d.set_model_size(static_cast<uint32_t>(united.size()));
-  d.set_cluster_count(static_cast<uint32_t>(clusters.size()));
+  const ModelTotals totals = TotalsOf(object, learner);
+  d.set_view_count(static_cast<uint32_t>(totals.views));
+  d.set_model_size(static_cast<uint32_t>(totals.united.size()));
+  d.set_cluster_count(static_cast<uint32_t>(totals.clusters.size()));
   for (std::size_t k = 0; k < object.recent.size() && k < max_sightings; ++k) *d.add_sightings() = ToProto(object.recent[k]);
   d.set_split_from(object.split_from);
   for (const auto& [id, other] : objects.objects()) {
@@ -71,6 +74,33 @@ v1::ObjectDetail ToDetail(const LearnedObject& object, const ObjectMemory& objec
     *d.add_places() = ToProto(p, object.id);
   }
   return d;
+}
+
+v1::LookSuggestion ToProto(const LookSuggestion& look, const ObjectMemory& objects, const ClusterMemory& learner) {
+  v1::LookSuggestion l;
+  const LearnedObject& object = *objects.Find(look.object);
+  *l.mutable_object() = ToSummary(object);
+  for (LookReason r : look.reasons) {
+    switch (r) {
+      case LookReason::kMayBeGoneThing: l.add_reasons(v1::LookSuggestion::REASON_MAY_BE_GONE_THING); break;
+      case LookReason::kAlikeAnother: l.add_reasons(v1::LookSuggestion::REASON_ALIKE_ANOTHER); break;
+      case LookReason::kPartlySeen: l.add_reasons(v1::LookSuggestion::REASON_PARTLY_SEEN); break;
+    }
+  }
+  l.set_related_object_id(look.related);
+  l.set_related_likeness(look.related_likeness);
+  l.set_seen_from_share(SeenShare(look.seen_from));
+  l.set_model_size(static_cast<uint32_t>(TotalsOf(object, learner).united.size()));
+  for (const Pose2& p : look.route) {
+    v1::Pose2D* pose = l.add_route();
+    pose->set_x(p.x);
+    pose->set_y(p.y);
+    pose->set_theta(p.theta);
+  }
+  l.set_approach_m(look.approach_m);
+  l.set_look_m(look.look_m);
+  l.set_why(look.why);
+  return l;
 }
 
 v1::ObjectEvent ToProto(const ObjectEvent& event, const ObjectMemory& objects) {

@@ -3,9 +3,11 @@
 
 // Object memory -> wire, for the Objects service and its events.
 
+#include <set>
 #include <vector>
 
 #include "core/learning/cluster_memory.h"
+#include "core/memory/look_suggestions.h"
 #include "core/memory/object_memory.h"
 #include "core/memory/object_queries.h"
 #include "semap/v1/objects.pb.h"
@@ -19,6 +21,15 @@ v1::Place ToProto(const RankedPlace& place, ObjectId object);
 // (at most max_sightings) and its usual places as of `now`.
 v1::ObjectDetail ToDetail(const LearnedObject& object, const ObjectMemory& objects, const ClusterMemory& learner,
                           std::size_t max_sightings, double now);
+// What the object's models hold together: their union, views and clusters.
+struct ModelTotals {
+  GraphOfViews united;
+  double views = 0;
+  std::set<ClusterId> clusters;
+};
+ModelTotals TotalsOf(const LearnedObject& object, const ClusterMemory& learner);
+// A look, with its object as it is now (it must be live in `objects`).
+v1::LookSuggestion ToProto(const LookSuggestion& look, const ObjectMemory& objects, const ClusterMemory& learner);
 // An event, with the object as it is now (a forgotten one: just its id).
 v1::ObjectEvent ToProto(const ObjectEvent& event, const ObjectMemory& objects);
 std::vector<v1::ObjectEvent> ToProto(const std::vector<ObjectEvent>& events, const ObjectMemory& objects);

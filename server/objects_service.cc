@@ -17,6 +17,7 @@ constexpr uint32_t kDefaultPageSize = 100, kMaxPageSize = 1000;
 constexpr uint32_t kDefaultSightings = 20;
 constexpr uint32_t kDefaultPlaces = 5, kMaxPlaces = 50;
 constexpr double kMaxRadiusM = 1000.0;
+constexpr uint32_t kDefaultLooks = 5, kMaxLooks = 50;
 // How often a watcher looks whether its caller went away or the server is stopping.
 constexpr std::chrono::milliseconds kWatchPoll{200};
 
@@ -179,6 +180,29 @@ grpc::Status ObjectsService::LabelObject(grpc::ServerContext* context, const v1:
   if (!object.ok()) return ToGrpcStatus(object.status());
   *response = ToSummary(*object);
   return grpc::Status::OK;
+}
+
+grpc::Status ObjectsService::SuggestLooks(grpc::ServerContext* context, const v1::SuggestLooksRequest* request,
+                                          v1::SuggestLooksResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  absl::StatusOr<uint32_t> limit = CountArgument("max_results", request->max_results(), kDefaultLooks, kMaxLooks);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  Pose2 from;
+  if (request->has_from()) {
+    const v1::Pose2D& p = request->from();
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.theta())) {
+      return ToGrpcStatus(absl::InvalidArgumentError("from must be finite"));
+    }
+    from = {p.x(), p.y(), p.theta()};
+  }
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    absl::StatusOr<std::vector<LookSuggestion>> looks =
+        semap::SuggestLooks(site.objects(), site.grid(), from, *limit, look_options_);
+    if (!looks.ok()) return looks.status();
+    for (const LookSuggestion& look : *looks) *response->add_looks() = ToProto(look, site.objects(), site.learner_memory());
+    return absl::OkStatus();
+  }));
 }
 
 grpc::Status ObjectsService::WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,

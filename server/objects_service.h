@@ -3,6 +3,7 @@
 
 #include <atomic>
 
+#include "core/memory/look_suggestions.h"
 #include "semap/v1/objects.grpc.pb.h"
 #include "server/access_policy.h"
 #include "server/site_registry.h"
@@ -29,6 +30,8 @@ class ObjectsService final : public v1::Objects::Service {
                            v1::ListObjectsResponse* response) override;
   grpc::Status LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest* request,
                            v1::ObjectSummary* response) override;
+  grpc::Status SuggestLooks(grpc::ServerContext*, const v1::SuggestLooksRequest* request,
+                            v1::SuggestLooksResponse* response) override;
   grpc::Status WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,
                            grpc::ServerWriter<v1::ObjectEvent>* writer) override;
 
@@ -37,6 +40,7 @@ class ObjectsService final : public v1::Objects::Service {
   const std::atomic<bool>& stopping_;
   const CallAuthoriser& auth_;
   StreamSlots& slots_;
+  const LookOptions look_options_{};
 };
 
 }  // namespace semap::server

@@ -253,6 +253,12 @@ ALTER TABLE objects ADD COLUMN seen_gone_at REAL NOT NULL DEFAULT 0;  -- 0: not 
 ALTER TABLE objects ADD COLUMN moves_on_its_own INTEGER NOT NULL DEFAULT 0;
 )sql";
 
+// Which sides of a thing the robot has seen it from where it stands (view_coverage.h), so
+// that looking again (SuggestLooks) knows after a restart what is left to see.
+constexpr absl::string_view kSchemaV7 = R"sql(
+ALTER TABLE objects ADD COLUMN seen_from INTEGER NOT NULL DEFAULT 0;  -- a bit per sector of bearings
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -268,6 +274,7 @@ const std::vector<Migration>& AllMigrations() {
       {4, "objects apart from the learner's clusters: labels, lineage, models, places, sightings", kSchemaV4},
       {5, "what placing a session's next frame needs: its role and last placement", kSchemaV5},
       {6, "objects seen gone from their places, and objects that move on their own", kSchemaV6},
+      {7, "the sides each object has been seen from where it stands", kSchemaV7},
   };
   return kMigrations;
 }

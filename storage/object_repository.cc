@@ -46,13 +46,14 @@ absl::Status ObjectRepository::SaveObjects(absl::string_view site_id, const Obje
   absl::StatusOr<Statement> upsert = db_.Prepare(
       "INSERT INTO objects (site_id, object_id, label, labelled_at, created_at, merged_into, split_from, "
       "sighting_count, has_last, last_x, last_y, last_seen, last_robot_time, last_session, seen_gone_at, "
-      "moves_on_its_own) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (site_id, object_id) DO UPDATE SET "
+      "moves_on_its_own, seen_from) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (site_id, object_id) DO UPDATE SET "
       "label = excluded.label, labelled_at = excluded.labelled_at, merged_into = excluded.merged_into, "
       "split_from = excluded.split_from, sighting_count = excluded.sighting_count, has_last = excluded.has_last, "
       "last_x = excluded.last_x, last_y = excluded.last_y, last_seen = excluded.last_seen, "
       "last_robot_time = excluded.last_robot_time, last_session = excluded.last_session, "
-      "seen_gone_at = excluded.seen_gone_at, moves_on_its_own = excluded.moves_on_its_own");
+      "seen_gone_at = excluded.seen_gone_at, moves_on_its_own = excluded.moves_on_its_own, "
+      "seen_from = excluded.seen_from");
   if (!upsert.ok()) return upsert.status();
   for (ObjectId id : memory.dirty().objects) {
     auto it = memory.objects().find(id);
@@ -76,6 +77,7 @@ absl::Status ObjectRepository::SaveObjects(absl::string_view site_id, const Obje
                          .Bind(14, last.session_id)
                          .Bind(15, o.seen_gone_at)
                          .Bind(16, static_cast<int64_t>(o.moves_on_its_own))
+                         .Bind(17, static_cast<int64_t>(o.seen_from))
                          .Run();
     if (!s.ok()) return s;
   }
@@ -194,7 +196,7 @@ absl::Status ObjectRepository::Load(absl::string_view site_id, ObjectMemory& mem
 absl::StatusOr<std::map<ObjectId, LearnedObject>> ObjectRepository::LoadObjects(absl::string_view site_id) {
   absl::StatusOr<Statement> select = db_.Prepare(
       "SELECT object_id, label, labelled_at, created_at, merged_into, split_from, sighting_count, has_last, last_x, "
-      "last_y, last_seen, last_robot_time, last_session, seen_gone_at, moves_on_its_own FROM objects "
+      "last_y, last_seen, last_robot_time, last_session, seen_gone_at, moves_on_its_own, seen_from FROM objects "
       "WHERE site_id = ?");
   if (!select.ok()) return select.status();
   select->Bind(1, site_id);
@@ -219,6 +221,7 @@ absl::StatusOr<std::map<ObjectId, LearnedObject>> ObjectRepository::LoadObjects(
     }
     o.seen_gone_at = select->ColumnDouble(13);
     o.moves_on_its_own = select->ColumnInt(14) != 0;
+    o.seen_from = static_cast<ViewSectors>(select->ColumnInt(15)) & kAllViewSectors;
     objects.emplace(o.id, std::move(o));
     return absl::OkStatus();
   });

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 
 #include "core/learning/cluster_memory.h"
+#include "core/memory/view_coverage.h"
 
 namespace semap {
 
@@ -27,6 +28,7 @@ struct ObjectSighting {
   double seen_at = 0.0;     // server clock, Unix seconds
   double score = 0.0;       // recognition score: inclusion in the object's clusters, [0, 1]
   bool moved = false;       // farther than ObjectMemory::Options::moved_distance_m from the last place
+  ViewSectors seen_from = 0;  // the sides the track's views were taken from (not stored)
 };
 
 // Sightings grouped within a radius: where an object usually is.
@@ -57,6 +59,9 @@ struct LearnedObject {
   // Its track moved on its own (a person, a robot): being away from where it was last
   // seen is what it does, not evidence that someone moved it, so it is never counted gone.
   bool moves_on_its_own = false;
+  // The sides it has been seen from where it stands now (since it last moved): where a
+  // look around it would complete its model.
+  ViewSectors seen_from = 0;
 
   bool alive() const { return merged_into == 0; }
 };

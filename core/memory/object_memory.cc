@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
@@ -82,7 +83,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   }
   if (result.object != 0 && where.known) {
     ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
-                            where.robot_time, where.now, result.score, false};
+                            where.robot_time, where.now, result.score, false, where.seen_from};
     AddSighting(objects_.at(result.object), sighting, step.events);
     result.sighting = objects_.at(result.object).last;
   }
@@ -324,6 +325,18 @@ std::vector<ObjectMemory::GoneCandidate> ObjectMemory::WhereGoneMayBe(ObjectId i
   return candidates;
 }
 
+std::vector<ObjectMemory::Match> ObjectMemory::AlikeOthers(ObjectId id, std::size_t limit) const {
+  const LearnedObject* object = Find(id);
+  if (object == nullptr) return {};
+  std::vector<Match> alike;
+  for (const Match& match : Recognise(WholeGraph(*object), std::numeric_limits<std::size_t>::max())) {
+    const LearnedObject* other = Find(match.object);
+    if (other == nullptr || other->id == object->id || other->moves_on_its_own) continue;
+    if (alike.size() < limit) alike.push_back(match);
+  }
+  return alike;
+}
+
 std::vector<ObjectMemory::Candidate> ObjectMemory::Candidates(const std::vector<Match>& before,
                                                               const Where& where) const {
   const std::optional<Eigen::Vector2d> seen_at = SeenAt(where);
@@ -449,6 +462,7 @@ bool ObjectMemory::TakeLastPlace(LearnedObject& keeper, const LearnedObject& gon
   keeper.last->object = keeper.id;
   // Where it was last seen is now the other's place, and what scans saw of it too.
   keeper.seen_gone_at = gone.seen_gone_at;
+  keeper.seen_from = moved ? gone.seen_from : keeper.seen_from | gone.seen_from;
   watched_.erase(keeper.id);
   if (auto watch = watched_.find(gone.id); watch != watched_.end()) watched_[keeper.id] = watch->second;
   return moved;
@@ -462,6 +476,9 @@ void ObjectMemory::AddSighting(LearnedObject& object, ObjectSighting sighting, s
     sighting.moved = true;
     events.push_back({ObjectEvent::Kind::kMoved, object.id, {}, sighting.seen_at});
   }
+  // A thing moved may have been turned: what was seen of it before says nothing of
+  // which sides face where now.
+  object.seen_from = sighting.moved ? sighting.seen_from : object.seen_from | sighting.seen_from;
   object.last = sighting;
   last_places_stale_ = true;
   object.recent.push_front(sighting);

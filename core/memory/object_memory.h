@@ -110,6 +110,7 @@ class ObjectMemory {
   struct Where {
     bool known = false;  // false: no position (nothing is booked as a sighting)
     bool moving = false;  // the track moved on its own (a person): its place says little
+    ViewSectors seen_from = 0;  // the sides its views were taken from (view_coverage.h)
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
     std::string session_id;
     uint64_t track_id = 0;
@@ -176,6 +177,9 @@ class ObjectMemory {
     double appeared_at = 0.0;  // server clock: when the candidate was first learned
   };
   std::vector<GoneCandidate> WhereGoneMayBe(ObjectId id, std::size_t limit) const;
+  // The other live objects most like this one's whole model, best first (at most
+  // `limit`), things that move on their own left out: what it may be a duplicate of.
+  std::vector<Match> AlikeOthers(ObjectId id, std::size_t limit) const;
   // Whether the object's track moved on its own (LearnedObject::moves_on_its_own).
   bool MovesOnItsOwn(ObjectId id) const;
   // Every live object's last place, flat: what ObjectsNear and LookAround (every scan)

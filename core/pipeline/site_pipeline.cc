@@ -279,12 +279,20 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   where.known = !track.views.empty();
   where.position = Footprint(track, distance_field_, options_.footprint);
   where.moving = TrackTravel(track) > options_.moving_track_travel_m;
+  where.seen_from = SidesSeen(track, where.position);
   where.session_id = session_id;
   where.track_id = track.id;
   where.robot_time = track.last_time;
   where.now = now;
   ObjectLearning::Learned step = learning_.Learn(observation, where);
   return {track.id, std::move(step.learned), std::move(step.object)};
+}
+
+ViewSectors SitePipeline::SidesSeen(const Track& track, const Eigen::Vector2d& footprint) const {
+  std::vector<Eigen::Vector2d> robot;
+  robot.reserve(track.views.size());
+  for (const TrackView& view : track.views) robot.push_back(view.map_from_robot.translation());
+  return SectorsSeenFrom(footprint, robot, options_.side_min_distance_m);
 }
 
 void SitePipeline::BookSession(const SessionPerception& perception, const SensorFrame& frame,

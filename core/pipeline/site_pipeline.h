@@ -133,6 +133,9 @@ class SitePipeline {
     // A track whose views wandered farther than this (TrackTravel) is of a thing that
     // moves on its own: a sofa seen from its two ends wanders by a metre or so.
     double moving_track_travel_m = 1.5;
+    // A view taken from closer than this to a thing's middle says nothing of which side
+    // was seen (the robot brushes past it); it is left out of the object's seen_from.
+    double side_min_distance_m = 0.3;
     int provisional_every_views = 10;  // a live track is recognised this often
     // A session silent this long gives up its tracker, localiser and modeller (its tracks
     // were ended long before); if it comes back it starts from its last placement.
@@ -255,6 +258,8 @@ class SitePipeline {
   void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
                            FrameResult& result) const;
   LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id, double now);
+  // The sides of the thing at `footprint` that the track's views were taken from.
+  ViewSectors SidesSeen(const Track& track, const Eigen::Vector2d& footprint) const;
 
   std::map<std::string, SessionPerception> perception_;
   RgbdWorker rgbd_worker_;  // declared after perception_: destroyed (joined) first

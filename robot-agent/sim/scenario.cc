@@ -195,14 +195,15 @@ std::size_t ScenarioRunner::total_frames() const {
 
 void ScenarioRunner::StartRun(std::size_t run) {
   const RunPlan& plan = runs_[run];
-  run_world_ = world_;
-  run_world_.objects = plan.objects;
-  rng_.seed(RunSeed(options_.seed, run));
+  tour_ = Drive{};
+  tour_.run = run;
+  tour_.plan = plan;
+  tour_.world = world_;
+  tour_.world.objects = plan.objects;
+  tour_.rng.seed(RunSeed(options_.seed, run));
   // Every session's odometry frame is the dock's: the robot starts where it knows it is.
   const Pose2 start = world_.dock.Inverse() * plan.trajectory.front().pose;
-  odometry_ = std::make_unique<Odometry>(options_.odometry, start, RunSeed(options_.seed, run) ^ 0x5bd1e995);
-  next_rgbd_time_ = 0.0;
-  step_ = 0;
+  tour_.odometry = std::make_unique<Odometry>(options_.odometry, start, RunSeed(options_.seed, run) ^ 0x5bd1e995);
   run_started_ = true;
 }
 
@@ -212,44 +213,97 @@ void ScenarioRunner::SkipToRun(std::size_t run) {
 }
 
 std::optional<SimFrame> ScenarioRunner::Next() {
-  while (run_ < runs_.size() && run_started_ && step_ >= runs_[run_].trajectory.size()) {
+  while (run_ < runs_.size() && run_started_ && tour_.step >= tour_.plan.trajectory.size()) {
     ++run_;
     run_started_ = false;
   }
   if (run_ >= runs_.size()) return std::nullopt;
   if (!run_started_) StartRun(run_);
-  const RunPlan& plan = runs_[run_];
-  const TimedPose& now = plan.trajectory[step_];
+  return MakeFrame(tour_);
+}
+
+Pose2 ScenarioRunner::TourEnd(std::size_t run) const {
+  return world_.dock.Inverse() * runs_.at(run).trajectory.back().pose;
+}
+
+double ScenarioRunner::TourLength(std::size_t run) const {
+  const std::vector<TimedPose>& t = runs_.at(run).trajectory;
+  double length = 0;
+  for (std::size_t i = 1; i < t.size(); ++i) length += (t[i].pose.translation() - t[i - 1].pose.translation()).norm();
+  return length;
+}
+
+absl::StatusOr<std::size_t> ScenarioRunner::StartLooks(std::size_t run, const std::vector<Eigen::Vector2d>& points) {
+  if (run >= runs_.size()) return absl::InvalidArgumentError(absl::StrCat("run ", run, " does not exist"));
+  if (points.empty()) return absl::InvalidArgumentError("a look needs at least one point to drive to");
+  std::vector<Eigen::Vector2d> waypoints;
+  for (const Eigen::Vector2d& p : points) {
+    if (!p.allFinite()) return absl::InvalidArgumentError("a look's points must be finite");
+    waypoints.push_back(world_.dock * p);
+  }
+  const RunPlan& plan = runs_[run];
+  MotionLimits motion = options_.motion;
+  motion.rate_hz = options_.laser_rate_hz;
+  Drive drive;
+  drive.run = run;
+  drive.plan = plan;
+  drive.plan.session_id = LookSessionId(run);
+  drive.plan.trajectory = FollowWaypoints(plan.trajectory.back().pose, waypoints, motion);
+  drive.world = world_;
+  drive.world.objects = plan.objects;
+  drive.person_offset_s = plan.trajectory.back().time;
+  const uint64_t seed = RunSeed(options_.seed, run) ^ 0x10c4a9a1u;  // noise of its own, reproducible
+  drive.rng.seed(seed);
+  drive.odometry = std::make_unique<Odometry>(options_.odometry, world_.dock.Inverse() * drive.plan.trajectory.front().pose,
+                                              seed ^ 0x5bd1e995);
+  const std::size_t frames = drive.plan.trajectory.size();
+  looks_ = std::move(drive);
+  return frames;
+}
+
+std::optional<SimFrame> ScenarioRunner::NextLook() {
+  if (!looks_ || looks_->step >= looks_->plan.trajectory.size()) {
+    looks_.reset();
+    return std::nullopt;
+  }
+  return MakeFrame(*looks_);
+}
+
+SimFrame ScenarioRunner::MakeFrame(Drive& drive) const {
+  const RunPlan& plan = drive.plan;
+  const std::size_t step = drive.step;
+  const TimedPose& now = plan.trajectory[step];
   // Poses are in the world frame; the map frame is the dock's.
   const Pose2 map_from_world = world_.dock.Inverse();
 
   SimFrame sim;
-  sim.truth.run = static_cast<int>(run_);
+  sim.truth.run = static_cast<int>(drive.run);
   sim.truth.robot_pose = map_from_world * now.pose;
   std::vector<SceneItem> extra;
   if (plan.person) {
-    const Pose2 walker = WalkerPose(world_.person_path, kPersonSpeed, plan.person_phase_s + now.time);
+    const Pose2 walker =
+        WalkerPose(world_.person_path, kPersonSpeed, plan.person_phase_s + drive.person_offset_s + now.time);
     const ObjectType& person = **FindType("person");
     extra.push_back({kPersonId, walker, ShapeAt(person, now.time), person.Reach()});
     sim.truth.objects.push_back({kPersonId, "person", map_from_world * walker});
   }
-  for (const Placed& o : run_world_.objects) sim.truth.objects.push_back({o.id, o.type->name, map_from_world * o.pose});
-  const Scene scene(run_world_, now.time, extra);
+  for (const Placed& o : drive.world.objects) sim.truth.objects.push_back({o.id, o.type->name, map_from_world * o.pose});
+  const Scene scene(drive.world, now.time, extra);
 
   SensorFrame& frame = sim.frame;
   frame.site_id = options_.site_id;
   frame.robot_id = options_.robot_id;
   frame.session_id = plan.session_id;
-  frame.sequence = step_ + 1;
+  frame.sequence = step + 1;
   frame.timestamp = now.time;
-  frame.odometry = step_ == 0 ? odometry_->pose()
-                              : odometry_->Step(plan.trajectory[step_ - 1].pose, now.pose);
-  frame.scan = SimulateLaser(scene, now.pose, options_.laser, rng_, &sim.truth.beam_ids);
-  if (options_.rgbd_rate_hz > 0 && now.time + 1e-9 >= next_rgbd_time_) {
-    frame.rgbd = SimulateCamera(scene, now.pose, options_.camera, plan.illumination, rng_, &sim.truth.pixel_ids);
-    next_rgbd_time_ += 1.0 / options_.rgbd_rate_hz;
+  frame.odometry = step == 0 ? drive.odometry->pose()
+                             : drive.odometry->Step(plan.trajectory[step - 1].pose, now.pose);
+  frame.scan = SimulateLaser(scene, now.pose, options_.laser, drive.rng, &sim.truth.beam_ids);
+  if (options_.rgbd_rate_hz > 0 && now.time + 1e-9 >= drive.next_rgbd_time) {
+    frame.rgbd = SimulateCamera(scene, now.pose, options_.camera, plan.illumination, drive.rng, &sim.truth.pixel_ids);
+    drive.next_rgbd_time += 1.0 / options_.rgbd_rate_hz;
   }
-  ++step_;
+  ++drive.step;
   return sim;
 }
 

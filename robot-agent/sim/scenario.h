@@ -97,7 +97,35 @@ class ScenarioRunner {
   // run's frames depend only on the options and its index, so they are the same either way.
   void SkipToRun(std::size_t run);
 
+  // Looking again after run `run`'s tour (the robot drives the routes SuggestLooks gave):
+  // from where the tour ended through `points` (map frame), with the objects where they
+  // stood in the run and the person walking on, as a session of its own (the run's id and
+  // "-looks"). Its frames come from NextLook() until it returns nothing; their truth
+  // names the run. Returns how many frames it will make; INVALID_ARGUMENT for a run that
+  // does not exist, no points, or a point that is not finite. Next() is not disturbed.
+  absl::StatusOr<std::size_t> StartLooks(std::size_t run, const std::vector<Eigen::Vector2d>& points);
+  std::optional<SimFrame> NextLook();
+  // Where run's tour ends (map frame), and how far it goes (metres).
+  Pose2 TourEnd(std::size_t run) const;
+  double TourLength(std::size_t run) const;
+  // The look-again session's id after run `run`.
+  std::string LookSessionId(std::size_t run) const { return runs_.at(run).session_id + "-looks"; }
+
  private:
+  // What a stretch of driving needs to make its frames: the run it belongs to, and its
+  // own world, noise, odometry and camera clock.
+  struct Drive {
+    std::size_t run = 0;
+    RunPlan plan;
+    World world;
+    std::mt19937_64 rng;
+    std::unique_ptr<Odometry> odometry;
+    double next_rgbd_time = 0.0;
+    double person_offset_s = 0.0;  // the person's walk goes on from the tour's end
+    std::size_t step = 0;
+  };
+  SimFrame MakeFrame(Drive& drive) const;
+
   ScenarioRunner(const ScenarioOptions& options, World world) : options_(options), world_(std::move(world)) {}
   void PlanRuns();
   void StartRun(std::size_t run);
@@ -105,12 +133,10 @@ class ScenarioRunner {
   const ScenarioOptions options_;
   World world_;
   std::vector<RunPlan> runs_;
-  std::size_t run_ = 0, step_ = 0;
+  std::size_t run_ = 0;
   bool run_started_ = false;
-  World run_world_;
-  std::mt19937_64 rng_;
-  std::unique_ptr<Odometry> odometry_;
-  double next_rgbd_time_ = 0.0;
+  Drive tour_;
+  std::optional<Drive> looks_;
 };
 
 }  // namespace semap::sim

@@ -1,0 +1,77 @@
+#ifndef SEMAP_CORE_MAPPING_FREE_SPACE_H_
+#define SEMAP_CORE_MAPPING_FREE_SPACE_H_
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "core/mapping/occupancy_grid.h"
+
+namespace semap {
+
+// Where a robot may drive in the static map: cells the map knows as free, at least the
+// robot's clearance from every cell it knows as occupied. Unknown cells are not driven
+// through (nothing says they are free). Made once from the grid, over its observed cells;
+// routes are shortest 8-connected paths over it (Dijkstra), cut to straight legs.
+class FreeSpace {
+ public:
+  struct Options {
+    double clearance_m = 0.3;  // the robot's radius and a margin
+    // Cells planned over at most (a 400 m square at 5 cm): what a client's call makes the
+    // server allocate is bounded by the map, and the map by this.
+    std::size_t max_cells = 64'000'000;
+  };
+
+  // FAILED_PRECONDITION when the map has no observed cells, or more than max_cells.
+  static absl::StatusOr<FreeSpace> Of(const OccupancyGrid& grid, const Options& options);
+
+  // Closes the cells within `radius_m` of `centre`: a thing the map does not hold as
+  // structure (a movable object) that routes must keep away from.
+  void Close(const Eigen::Vector2d& centre, double radius_m);
+
+  bool Passable(const Eigen::Vector2d& point) const;
+  // Every point of the segment is passable (checked at half-cell steps).
+  bool Clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const;
+  // The passable cell centre nearest to `point` within `radius_m`, if any: a robot
+  // parked close to a wall stands inside the clearance.
+  std::optional<Eigen::Vector2d> NearestPassable(const Eigen::Vector2d& point, double radius_m) const;
+
+  // Shortest driving distances from one start to every passable cell.
+  class Reach {
+   public:
+    bool Reaches(const Eigen::Vector2d& point) const;
+    // Metres along the shortest path; infinity when unreachable.
+    double DistanceTo(const Eigen::Vector2d& point) const;
+    // The path from the start to `point` as straight legs (start and point included);
+    // empty when unreachable.
+    std::vector<Eigen::Vector2d> PathTo(const Eigen::Vector2d& point) const;
+
+   private:
+    friend class FreeSpace;
+    const FreeSpace* space_ = nullptr;
+    Eigen::Vector2d start_ = Eigen::Vector2d::Zero();
+    std::vector<float> distance_;
+    std::vector<int32_t> parent_;
+  };
+  // From a passable `start` (else nothing is reached).
+  Reach From(const Eigen::Vector2d& start) const;
+
+ private:
+  FreeSpace(const OccupancyGrid& grid, CellBounds bounds, const Options& options);
+  std::optional<std::size_t> IndexOf(const Eigen::Vector2d& point) const;
+  Eigen::Vector2d CentreOf(std::size_t index) const;
+  // Cuts a cell path to straight legs that stay passable.
+  std::vector<Eigen::Vector2d> Straighten(const std::vector<Eigen::Vector2d>& path) const;
+
+  double resolution_ = 0.05;
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();  // corner of the first cell
+  int32_t width_ = 0, height_ = 0;
+  std::vector<uint8_t> passable_;
+};
+
+}  // namespace semap
+
+#endif  // SEMAP_CORE_MAPPING_FREE_SPACE_H_

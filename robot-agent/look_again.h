@@ -1,0 +1,37 @@
+#ifndef SEMAP_ROBOT_AGENT_LOOK_AGAIN_H_
+#define SEMAP_ROBOT_AGENT_LOOK_AGAIN_H_
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "absl/status/statusor.h"
+#include "client/objects_client.h"
+#include "core/geometry/pose2.h"
+#include "semap/v1/objects.pb.h"
+
+namespace semap::agent {
+
+// What a robot drives after its tour to look again: the routes SuggestLooks gave, in
+// their order, as many as fit in its budget of metres (they are chained, so it stops at
+// the first that does not fit).
+struct LookPlan {
+  std::vector<Eigen::Vector2d> points;  // map frame, to drive through in order
+  std::vector<uint64_t> objects;        // the objects looked at
+  double metres = 0.0;                  // the routes' length
+};
+
+LookPlan FitLooks(const v1::SuggestLooksResponse& suggested, double budget_m);
+
+// How many looks a robot asks for at once: more than a day's budget drives.
+inline constexpr uint32_t kLooksAsked = 50;
+
+// Asks the server for looks from `from` (map frame) and fits them in the budget.
+absl::StatusOr<LookPlan> PlanLooks(client::ObjectsClient& objects, const std::string& site, const Pose2& from,
+                                   double budget_m);
+
+}  // namespace semap::agent
+
+#endif  // SEMAP_ROBOT_AGENT_LOOK_AGAIN_H_
