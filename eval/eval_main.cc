@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "flags/flag_set.h"
@@ -108,6 +109,9 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                                        "8 objects, 4 moved between runs, nobody walking)", "days"},
       {"rgbd", "on|off", "live: the robot also sends RGB-D frames (2 a second, 320 x 240), which the\n"
                          "server segments, describes and adds to its models", "off"},
+      {"look-again", "BUDGET", "live: after each day's tour the robot drives the routes SuggestLooks\n"
+                               "gives, up to BUDGET times the tour's length (0.5: half as many\n"
+                               "metres again; 0: it does not look again)", "0"},
       {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one (TLS and a\n"
                               "token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""},
       {"server-binary", "PATH", "live: the semap-server to start (empty: the one beside semap-eval)", ""},
@@ -204,6 +208,9 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   live.laser_rate_hz = static_cast<double>(rate);
   if (values.at("rgbd") != "on" && values.at("rgbd") != "off") return absl::InvalidArgumentError("--rgbd must be on or off");
   if (values.at("rgbd") == "on") live.rgbd_rate_hz = semap::eval::LiveOptions::kCameraRateHz;
+  if (!absl::SimpleAtod(values.at("look-again"), &live.look_again) || !(live.look_again >= 0 && live.look_again <= 100)) {
+    return absl::InvalidArgumentError("--look-again must be a share of the tour's length, 0 to 100");
+  }
   live.scenario = values.at("scenario");
   if (live.scenario != "days" && live.scenario != semap::eval::kThesisLiveScenario) {
     return absl::InvalidArgumentError("--scenario must be days or thesis-live");

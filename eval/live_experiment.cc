@@ -13,6 +13,7 @@
 #include "client/semap_client.h"
 #include "eval/live_truth.h"
 #include "robot-agent/frame_to_proto.h"
+#include "robot-agent/look_again.h"
 #include "robot-agent/sim/truth_mapping.h"
 
 namespace semap::eval {
@@ -31,6 +32,9 @@ struct SeedResult {
   // Of the scored things that were moved at least once: how many WhereIs finds within the
   // tolerance by its first place or one of its first three candidates (a thing seen gone).
   int moved_objects = 0, moved_found_top3 = 0;
+  // Looking again: metres and minutes driven, and looks made, over all days.
+  double look_metres = 0.0, look_minutes = 0.0;
+  int looks = 0;
 };
 
 // Whether WhereIs's first place, or one of its first `candidates` candidates' last place,
@@ -244,6 +248,30 @@ std::vector<sim::SimFrame> TakeRun(sim::ScenarioRunner& runner, int run, std::op
   return frames;
 }
 
+// After run `run`'s tour: the looks the server suggests within the budget, driven and
+// streamed as the agent's --look-again does, booked in the result. Never after the tour
+// that made the map: that session learns nothing (what stands in it is structure), and
+// a look going on with it would grow the map from odometry alone.
+absl::Status LookAgain(const LiveOptions& options, client::SemapClient& client, client::ObjectsClient& objects,
+                       sim::ScenarioRunner& runner, int run, TrackTruth& truth, RunLog& log, SeedResult& result) {
+  const auto r = static_cast<std::size_t>(run);
+  absl::StatusOr<agent::LookPlan> plan = agent::PlanLooks(objects, runner.options().site_id, runner.TourEnd(r),
+                                                          options.look_again * runner.TourLength(r));
+  if (!plan.ok()) return plan.status();
+  if (plan->points.empty()) return absl::OkStatus();
+  absl::StatusOr<std::size_t> planned = runner.StartLooks(r, plan->points);
+  if (!planned.ok()) return planned.status();
+  std::vector<sim::SimFrame> frames;
+  while (std::optional<sim::SimFrame> f = runner.NextLook()) {
+    f->truth.pixel_ids.clear();
+    frames.push_back(std::move(*f));
+  }
+  result.look_metres += plan->metres;
+  result.look_minutes += static_cast<double>(frames.size()) / options.laser_rate_hz / 60.0;
+  result.looks += static_cast<int>(plan->objects.size());
+  return StreamRun(client, frames, run, truth, log);
+}
+
 // The true objects with a learned observation so far.
 std::set<int32_t> DistinctSoFar(const RunLog& log, const TrackTruth& truth) {
   std::set<int32_t> distinct;
@@ -273,6 +301,9 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   for (int run = 0; pending; ++run) {
     const std::vector<sim::SimFrame> frames = TakeRun(**runner, run, pending, walker);
     if (absl::Status s = StreamRun(client, frames, run, truth, log); !s.ok()) return s;
+    if (options.look_again > 0 && run > 0) {  // the first tour makes the map: see LookAgain
+      if (absl::Status s = LookAgain(options, client, objects, **runner, run, truth, log, result); !s.ok()) return s;
+    }
     absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
     if (!live.ok()) return live.status();
     const std::set<int32_t> distinct = DistinctSoFar(log, truth);
@@ -318,6 +349,8 @@ void Summarise(const std::vector<SeedResult>& seeds, ExperimentOutput& out) {
   minmean("walker_objects", [](const SeedResult& s) { return s.walker_objects; });
   minmean("walker_objects_listed", [](const SeedResult& s) { return s.walker_objects_listed; });
   minmean("moved_found_top3", [](const SeedResult& s) { return Share(s.moved_found_top3, s.moved_objects); });
+  minmean("look_metres_per_day", [&](const SeedResult& s) { return s.look_metres / s.learned_per_run.size(); });
+  minmean("look_minutes_per_day", [&](const SeedResult& s) { return s.look_minutes / s.learned_per_run.size(); });
   out.headline["live_seeds"] = static_cast<double>(seeds.size());
 }
 
@@ -358,7 +391,8 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   out.table.header = {"seed",       "observations", "distinct",       "learned",   "learned_per_distinct",
                       "corrupted",  "duplicates",   "reobservations", "joined",    "join_rate",
                       "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share",
-                      "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3"};
+                      "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3",
+                      "looks", "look_metres", "look_minutes"};
   Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
                false};
   std::vector<SeedResult> seeds;
@@ -375,7 +409,8 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                               absl::StrCat(r->where_is_worst_m),
                               absl::StrCat(Share(c.misattributed, c.attributed)), absl::StrCat(r->walker_objects),
                               absl::StrCat(r->walker_objects_listed), absl::StrCat(r->moved_objects),
-                              absl::StrCat(r->moved_found_top3)});
+                              absl::StrCat(r->moved_found_top3), absl::StrCat(r->looks),
+                              absl::StrCat(r->look_metres), absl::StrCat(r->look_minutes)});
     curve.names.push_back(absl::StrCat("seed ", seed));
     curve.lines.push_back(r->learned_per_run);
     AddObservations(seed, r->observations, observations.table);

@@ -33,6 +33,9 @@ struct LiveOptions {
   static constexpr double kCameraRateHz = 2.0;  // --rgbd on: as semap-server's --rgbd-rate
   uint32_t rgbd_width = 320;
   uint32_t rgbd_height = 240;
+  // After each day's tour, the robot drives the looks SuggestLooks gives within this
+  // share of the tour's length (0: it does not look again), as semap-agent --look-again.
+  double look_again = 0.0;
   uint32_t reobservation_views = 20;  // a re-observation is a track of at least this many views
   double where_is_tolerance_m = 0.3;
 };

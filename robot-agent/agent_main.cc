@@ -70,7 +70,8 @@ const semap::flags::FlagSet& AgentFlags() {
         .Add({"no-drift", "", "exact odometry (the same as --odometry exact)", ""})
         .Add({"look-again", "BUDGET", "exploration, days: after each tour, drive the routes the server\n"
                                       "suggests (SuggestLooks) for up to BUDGET times the tour's length\n"
-                                      "(0.5: half as many metres again), streaming as it goes", "0: none"})
+                                      "(0.5: half as many metres again), streaming as it goes; not after\n"
+                                      "the tour that makes the map", "0: none"})
         .Add({"render", "FILE.png", "draw the world, objects, trajectories and one scan", ""})
         .Add({"render-only", "", "draw and exit without streaming", ""})
         .Section("replay, pcd and room options")
@@ -100,8 +101,9 @@ struct SessionSource {
   std::function<std::optional<semap::SensorFrame>()> next;
   std::size_t expected = 0;  // frames, for the progress line
   // Once it has been streamed: a session to stream after it, asked of the server (the
-  // simulated robot looking again after its tour), if any.
-  std::function<absl::StatusOr<std::optional<SessionSource>>(semap::client::SemapClient&)> then;
+  // simulated robot looking again after its tour), if any; told whether the session
+  // made the map (the server placed its frames by their odometry).
+  std::function<absl::StatusOr<std::optional<SessionSource>>(semap::client::SemapClient&, bool made_map)> then;
 };
 
 struct Totals {
@@ -209,10 +211,14 @@ void CountEvent(const semap::v1::PerceptionEvent& event, Totals& totals) {
 
 // Streams one session to its end, with progress and each rejected frame on stderr.
 absl::Status StreamOne(semap::client::SemapClient& client, const Common& common, SessionSource& session, Pace pace,
-                       uint64_t& budget, Totals& totals, Progress& progress) {
+                       uint64_t& budget, Totals& totals, Progress& progress, bool& made_map) {
   uint64_t accepted = 0, rejected = 0;
+  made_map = false;
   auto on_event = [&](const semap::v1::PerceptionEvent& event) {
-    if (event.has_frame_accepted()) ++accepted;
+    if (event.has_frame_accepted()) {
+      ++accepted;
+      made_map |= event.frame_accepted().source() == semap::v1::LOCALISATION_SOURCE_ODOMETRY_AS_MAP_FRAME;
+    }
     CountEvent(event, totals);
     if (event.has_frame_rejected()) {
       ++rejected;
@@ -284,13 +290,15 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
   for (SessionSource& first : sessions) {
     std::optional<SessionSource> session = first;
     while (session && budget > 0) {
-      if (absl::Status streamed = StreamOne(client, common, *session, pace, budget, totals, progress); !streamed.ok()) {
+      bool made_map = false;
+      if (absl::Status streamed = StreamOne(client, common, *session, pace, budget, totals, progress, made_map);
+          !streamed.ok()) {
         progress.Done();
         std::cerr << "semap-agent: session " << session->session_id << " failed: " << streamed << "\n";
         return 1;
       }
       if (!session->then) break;
-      absl::StatusOr<std::optional<SessionSource>> next = session->then(client);
+      absl::StatusOr<std::optional<SessionSource>> next = session->then(client, made_map);
       if (!next.ok()) {
         progress.Done();
         std::cerr << "semap-agent: after session " << session->session_id << ": " << next.status() << "\n";
@@ -398,7 +406,7 @@ absl::StatusOr<std::optional<SessionSource>> LookAgain(semap::client::SemapClien
   std::cerr << "\nsemap-agent: run " << r + 1 << ": looking again at " << plan->objects.size() << " object(s): "
             << std::fixed << std::setprecision(1) << plan->metres << " m of " << budget_m << ", "
             << *frames / runner->options().laser_rate_hz / 60.0 << " min\n";
-  return SessionSource{runner->LookSessionId(r),
+  return SessionSource{runner->runs()[r].session_id,  // the tour's session goes on
                        [runner]() -> std::optional<semap::SensorFrame> {
                          std::optional<semap::sim::SimFrame> sim = runner->NextLook();
                          if (!sim) return std::nullopt;
@@ -424,7 +432,11 @@ std::vector<SessionSource> SimSessions(const std::shared_ptr<semap::sim::Scenari
                         },
                         runner->runs()[r].trajectory.size(), nullptr});
     if (look_budget > 0) {
-      sessions.back().then = [runner, r, look_budget](semap::client::SemapClient& client) {
+      sessions.back().then = [runner, r, look_budget](semap::client::SemapClient& client,
+                                                      bool made_map) -> absl::StatusOr<std::optional<SessionSource>> {
+        // The session that made the map learned nothing (what stands in it is structure),
+        // and a look going on with it would grow the map from odometry alone.
+        if (made_map) return std::nullopt;
         return LookAgain(client, runner, r, look_budget);
       };
     }

@@ -69,14 +69,7 @@ Eigen::Vector2d FreeSpace::CentreOf(std::size_t index) const {
 }
 
 void FreeSpace::Close(const Eigen::Vector2d& centre, double radius_m) {
-  const int r = static_cast<int>(std::ceil(radius_m / resolution_));
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      const Eigen::Vector2d p = centre + resolution_ * Eigen::Vector2d(dx, dy);
-      const std::optional<std::size_t> i = IndexOf(p);
-      if (i && (CentreOf(*i) - centre).norm() <= radius_m) passable_[*i] = 0;
-    }
-  }
+  ForCellsWithin(centre, radius_m, [&](std::size_t i) { passable_[i] = 0; });
 }
 
 bool FreeSpace::Passable(const Eigen::Vector2d& point) const {
@@ -95,22 +88,36 @@ bool FreeSpace::Clear(const Eigen::Vector2d& a, const Eigen::Vector2d& b) const 
 
 std::optional<Eigen::Vector2d> FreeSpace::NearestPassable(const Eigen::Vector2d& point, double radius_m) const {
   if (Passable(point)) return point;
-  const int r = static_cast<int>(std::ceil(radius_m / resolution_));
   std::optional<Eigen::Vector2d> best;
   double best_distance = radius_m;
-  for (int dy = -r; dy <= r; ++dy) {
-    for (int dx = -r; dx <= r; ++dx) {
-      const Eigen::Vector2d p = point + resolution_ * Eigen::Vector2d(dx, dy);
-      const std::optional<std::size_t> i = IndexOf(p);
-      if (!i || passable_[*i] == 0) continue;
-      const Eigen::Vector2d centre = CentreOf(*i);
-      if (const double d = (centre - point).norm(); d <= best_distance) {
-        best_distance = d;
-        best = centre;
-      }
+  ForCellsWithin(point, radius_m, [&](std::size_t i) {
+    if (passable_[i] == 0) return;
+    const Eigen::Vector2d centre = CentreOf(i);
+    if (const double d = (centre - point).norm(); d <= best_distance) {
+      best_distance = d;
+      best = centre;
+    }
+  });
+  return best;
+}
+
+void FreeSpace::ForCellsWithin(const Eigen::Vector2d& point, double radius_m,
+                               const std::function<void(std::size_t)>& visit) const {
+  if (!point.allFinite() || !(radius_m >= 0)) return;
+  // Cell by cell, not by steps of a resolution from the point: those land on cell edges,
+  // where rounding visits one cell twice and skips its neighbour.
+  const Eigen::Vector2d low = (point - origin_).array() / resolution_ - radius_m / resolution_;
+  const Eigen::Vector2d high = (point - origin_).array() / resolution_ + radius_m / resolution_;
+  // Clamped before the cast: a point far off the map must not overflow an int.
+  auto cell = [](double v, int32_t size) { return static_cast<int>(std::clamp(std::floor(v), 0.0, size - 1.0)); };
+  const int x0 = cell(low.x(), width_), y0 = cell(low.y(), height_);
+  const int x1 = cell(high.x(), width_), y1 = cell(high.y(), height_);
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
+      if ((CentreOf(i) - point).norm() <= radius_m) visit(i);
     }
   }
-  return best;
 }
 
 FreeSpace::Reach FreeSpace::From(const Eigen::Vector2d& start) const {

@@ -2,6 +2,7 @@
 #define SEMAP_CORE_MAPPING_FREE_SPACE_H_
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -63,6 +64,8 @@ class FreeSpace {
   FreeSpace(const OccupancyGrid& grid, CellBounds bounds, const Options& options);
   std::optional<std::size_t> IndexOf(const Eigen::Vector2d& point) const;
   Eigen::Vector2d CentreOf(std::size_t index) const;
+  // Calls `visit` with every cell whose centre lies within radius_m of the point.
+  void ForCellsWithin(const Eigen::Vector2d& point, double radius_m, const std::function<void(std::size_t)>& visit) const;
   // Cuts a cell path to straight legs that stay passable.
   std::vector<Eigen::Vector2d> Straighten(const std::vector<Eigen::Vector2d>& path) const;
 

@@ -234,7 +234,10 @@ double ScenarioRunner::TourLength(std::size_t run) const {
 }
 
 absl::StatusOr<std::size_t> ScenarioRunner::StartLooks(std::size_t run, const std::vector<Eigen::Vector2d>& points) {
-  if (run >= runs_.size()) return absl::InvalidArgumentError(absl::StrCat("run ", run, " does not exist"));
+  const auto odometry_end = tour_end_odometry_.find(run);
+  if (odometry_end == tour_end_odometry_.end()) {
+    return absl::InvalidArgumentError(absl::StrCat("run ", run, "'s tour has not been driven"));
+  }
   if (points.empty()) return absl::InvalidArgumentError("a look needs at least one point to drive to");
   std::vector<Eigen::Vector2d> waypoints;
   for (const Eigen::Vector2d& p : points) {
@@ -247,15 +250,14 @@ absl::StatusOr<std::size_t> ScenarioRunner::StartLooks(std::size_t run, const st
   Drive drive;
   drive.run = run;
   drive.plan = plan;
-  drive.plan.session_id = LookSessionId(run);
   drive.plan.trajectory = FollowWaypoints(plan.trajectory.back().pose, waypoints, motion);
   drive.world = world_;
   drive.world.objects = plan.objects;
-  drive.person_offset_s = plan.trajectory.back().time;
+  drive.sequence_offset = plan.trajectory.size();
+  drive.time_offset_s = plan.trajectory.back().time + 1.0 / options_.laser_rate_hz;
   const uint64_t seed = RunSeed(options_.seed, run) ^ 0x10c4a9a1u;  // noise of its own, reproducible
   drive.rng.seed(seed);
-  drive.odometry = std::make_unique<Odometry>(options_.odometry, world_.dock.Inverse() * drive.plan.trajectory.front().pose,
-                                              seed ^ 0x5bd1e995);
+  drive.odometry = std::make_unique<Odometry>(options_.odometry, odometry_end->second, seed ^ 0x5bd1e995);
   const std::size_t frames = drive.plan.trajectory.size();
   looks_ = std::move(drive);
   return frames;
@@ -269,10 +271,11 @@ std::optional<SimFrame> ScenarioRunner::NextLook() {
   return MakeFrame(*looks_);
 }
 
-SimFrame ScenarioRunner::MakeFrame(Drive& drive) const {
+SimFrame ScenarioRunner::MakeFrame(Drive& drive) {
   const RunPlan& plan = drive.plan;
   const std::size_t step = drive.step;
   const TimedPose& now = plan.trajectory[step];
+  const double time = drive.time_offset_s + now.time;
   // Poses are in the world frame; the map frame is the dock's.
   const Pose2 map_from_world = world_.dock.Inverse();
 
@@ -282,28 +285,29 @@ SimFrame ScenarioRunner::MakeFrame(Drive& drive) const {
   std::vector<SceneItem> extra;
   if (plan.person) {
     const Pose2 walker =
-        WalkerPose(world_.person_path, kPersonSpeed, plan.person_phase_s + drive.person_offset_s + now.time);
+        WalkerPose(world_.person_path, kPersonSpeed, plan.person_phase_s + time);
     const ObjectType& person = **FindType("person");
-    extra.push_back({kPersonId, walker, ShapeAt(person, now.time), person.Reach()});
+    extra.push_back({kPersonId, walker, ShapeAt(person, time), person.Reach()});
     sim.truth.objects.push_back({kPersonId, "person", map_from_world * walker});
   }
   for (const Placed& o : drive.world.objects) sim.truth.objects.push_back({o.id, o.type->name, map_from_world * o.pose});
-  const Scene scene(drive.world, now.time, extra);
+  const Scene scene(drive.world, time, extra);
 
   SensorFrame& frame = sim.frame;
   frame.site_id = options_.site_id;
   frame.robot_id = options_.robot_id;
   frame.session_id = plan.session_id;
-  frame.sequence = step + 1;
-  frame.timestamp = now.time;
+  frame.sequence = drive.sequence_offset + step + 1;
+  frame.timestamp = time;
   frame.odometry = step == 0 ? drive.odometry->pose()
                              : drive.odometry->Step(plan.trajectory[step - 1].pose, now.pose);
   frame.scan = SimulateLaser(scene, now.pose, options_.laser, drive.rng, &sim.truth.beam_ids);
-  if (options_.rgbd_rate_hz > 0 && now.time + 1e-9 >= drive.next_rgbd_time) {
+  if (options_.rgbd_rate_hz > 0 && now.time + 1e-9 >= drive.next_rgbd_time) {  // the drive's own camera clock
     frame.rgbd = SimulateCamera(scene, now.pose, options_.camera, plan.illumination, drive.rng, &sim.truth.pixel_ids);
     drive.next_rgbd_time += 1.0 / options_.rgbd_rate_hz;
   }
   ++drive.step;
+  if (&drive == &tour_ && drive.step == plan.trajectory.size()) tour_end_odometry_[drive.run] = frame.odometry;
   return sim;
 }
 

@@ -2,6 +2,7 @@
 #define SEMAP_ROBOT_AGENT_SIM_SCENARIO_H_
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <random>
@@ -99,17 +100,18 @@ class ScenarioRunner {
 
   // Looking again after run `run`'s tour (the robot drives the routes SuggestLooks gave):
   // from where the tour ended through `points` (map frame), with the objects where they
-  // stood in the run and the person walking on, as a session of its own (the run's id and
-  // "-looks"). Its frames come from NextLook() until it returns nothing; their truth
-  // names the run. Returns how many frames it will make; INVALID_ARGUMENT for a run that
-  // does not exist, no points, or a point that is not finite. Next() is not disturbed.
+  // stood in the run and the person walking on. It goes on with the run's session, as a
+  // robot that streams as it goes: sequence numbers, the clock and the odometry (its
+  // drift too) continue from the tour's last frame, so the server goes on from where it
+  // placed the robot. Its frames come from NextLook() until it returns nothing; their
+  // truth names the run. Returns how many frames it will make; INVALID_ARGUMENT for a run
+  // whose tour has not been made yet, no points, or a point that is not finite. Next() is
+  // not disturbed.
   absl::StatusOr<std::size_t> StartLooks(std::size_t run, const std::vector<Eigen::Vector2d>& points);
   std::optional<SimFrame> NextLook();
   // Where run's tour ends (map frame), and how far it goes (metres).
   Pose2 TourEnd(std::size_t run) const;
   double TourLength(std::size_t run) const;
-  // The look-again session's id after run `run`.
-  std::string LookSessionId(std::size_t run) const { return runs_.at(run).session_id + "-looks"; }
 
  private:
   // What a stretch of driving needs to make its frames: the run it belongs to, and its
@@ -121,10 +123,13 @@ class ScenarioRunner {
     std::mt19937_64 rng;
     std::unique_ptr<Odometry> odometry;
     double next_rgbd_time = 0.0;
-    double person_offset_s = 0.0;  // the person's walk goes on from the tour's end
+    // A look goes on with its run's session: its frames' sequence numbers and clock
+    // follow the tour's.
+    uint64_t sequence_offset = 0;
+    double time_offset_s = 0.0;
     std::size_t step = 0;
   };
-  SimFrame MakeFrame(Drive& drive) const;
+  SimFrame MakeFrame(Drive& drive);
 
   ScenarioRunner(const ScenarioOptions& options, World world) : options_(options), world_(std::move(world)) {}
   void PlanRuns();
@@ -137,6 +142,8 @@ class ScenarioRunner {
   bool run_started_ = false;
   Drive tour_;
   std::optional<Drive> looks_;
+  // What each made tour's odometry said at its last frame, for its looks to go on from.
+  std::map<std::size_t, Pose2> tour_end_odometry_;
 };
 
 }  // namespace semap::sim

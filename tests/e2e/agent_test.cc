@@ -125,6 +125,28 @@ TEST(Agent, ResumesAfterTheServerCrashesAndComesBack) {
   EXPECT_EQ(info->sessions(0).frames_rejected(), 0u);
 }
 
+TEST(Agent, LooksAgainAfterEachTourWithinItsBudgetGoingOnWithTheDaysSession) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("semap.db"));
+  ASSERT_TRUE(server.ok()) << server.status();
+  auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"sim", "--scenario", "days", "--runs", "2", "--seed", "3",
+                                                        "--laser-rate", "8", "--rate", "max", "--look-again", "0.3",
+                                                        "--server", (*server)->address()});
+  EXPECT_EQ(code, 0) << output;
+  EXPECT_THAT(output, HasSubstr("run 2: looking again at ")) << output;
+  EXPECT_THAT(output, HasSubstr(", 0 rejected, "));
+  client::SemapClient client((*server)->address());
+  absl::StatusOr<v1::MapInfo> info = client.GetMap("sim");
+  ASSERT_TRUE(info.ok()) << info.status();
+  EXPECT_EQ(info->sessions_size(), 2) << "the looks go on with each day's session";
+  auto [wrong, why] = RunProgram(SEMAP_AGENT_BINARY, {"sim", "--scenario", "spiral", "--look-again", "0.5"});
+  EXPECT_EQ(wrong, 2);
+  EXPECT_THAT(why, HasSubstr("--look-again goes with the exploration and days scenarios"));
+  auto [absurd, because] = RunProgram(SEMAP_AGENT_BINARY, {"sim", "--look-again", "-1"});
+  EXPECT_EQ(absurd, 2);
+  EXPECT_THAT(because, HasSubstr("--look-again takes a share of the tour's length"));
+}
+
 TEST(Agent, ExplainsBadUsage) {
   auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"sim", "--scenario", "weekend"});
   EXPECT_EQ(code, 2);

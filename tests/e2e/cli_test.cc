@@ -114,6 +114,17 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   EXPECT_EQ(Semap({"label", "house", id}).first, 2) << "neither a name nor --remove";
   ASSERT_EQ(Semap({"label", "house", id, "--remove"}).first, 0);
   EXPECT_EQ(Semap({"where-is", "house", "red armchair"}).first, 1);
+  // At most three looks, each with the way there and round the thing.
+  auto [looked, looks] = Semap({"looks", "house", "--from", "0", "0", "--max", "3"});
+  EXPECT_EQ(looked, 0) << looks;
+  std::size_t routes = 0;
+  for (std::size_t p = looks.find("then round it"); p != std::string::npos; p = looks.find("then round it", p + 1)) {
+    ++routes;
+  }
+  EXPECT_LE(routes, 3u) << looks;
+  EXPECT_TRUE(routes > 0 || looks.find("nothing to look at again") != std::string::npos) << looks;
+  EXPECT_EQ(Semap({"looks", "house", "--max", "0"}).first, 2) << "1 to 50";
+  EXPECT_EQ(Semap({"looks", "nowhere"}).first, 1);
   const std::string png = dir_.File("objects.png");
   ASSERT_EQ(Semap({"map", "export", "house", png, "--objects"}).first, 0);
   const cv::Mat image = cv::imread(png, cv::IMREAD_UNCHANGED);

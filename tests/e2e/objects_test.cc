@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "client/objects_client.h"
+#include "robot-agent/look_again.h"
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/truth_mapping.h"
 #include "tests/e2e/e2e_support.h"
@@ -180,6 +181,54 @@ TEST_F(ObjectsService, WhereIsOfAThingSeenGoneListsWhatAppearedSinceMostAlikeFir
   EXPECT_GT(with_candidates, 0) << "three days of the house move things: some gone thing has candidates";
 }
 
+TEST_F(ObjectsService, LooksAgainAreRoutesThroughTheMapAndWhatTheyShowIsLearnedInTheSameSession) {
+  sim::ScenarioOptions options = sim::HouseDays(2, 2);
+  options.site_id = "house";
+  auto runner = *sim::ScenarioRunner::Create(options);
+  std::vector<std::vector<v1::SensorFrame>> days(2);
+  while (std::optional<sim::SimFrame> f = runner->Next()) days[f->truth.run].push_back(agent::ToProto(f->frame));
+  for (const auto& day : days) ASSERT_EQ(StreamAll(*client_, day).summary.frames_accepted, day.size());
+  const Pose2 from = runner->TourEnd(1);
+  v1::SuggestLooksRequest request;
+  request.set_site_id("house");
+  request.mutable_from()->set_x(from.x);
+  request.mutable_from()->set_y(from.y);
+  absl::StatusOr<v1::SuggestLooksResponse> suggested = objects_->SuggestLooks(request);
+  ASSERT_TRUE(suggested.ok()) << suggested.status();
+  ASSERT_GT(suggested->looks_size(), 0) << "two days of the house leave things seen from a side or two";
+  EXPECT_LE(suggested->looks_size(), 5) << "the default";
+  Eigen::Vector2d end(from.x, from.y);
+  for (const v1::LookSuggestion& look : suggested->looks()) {
+    EXPECT_GT(look.reasons_size(), 0);
+    EXPECT_FALSE(look.why().empty());
+    EXPECT_FALSE(look.object().moves_on_its_own());
+    EXPECT_GE(look.seen_from_share(), 0.0);
+    EXPECT_LE(look.seen_from_share(), 1.0);
+    EXPECT_GT(look.model_size(), 0u);
+    ASSERT_GT(look.route_size(), 0);
+    EXPECT_GT(look.approach_m() + look.look_m(), 0.0);
+    EXPECT_LT(std::hypot(look.route(0).x() - end.x(), look.route(0).y() - end.y()), 1.0)
+        << "each route starts near where the last ended";
+    end = {look.route(look.route_size() - 1).x(), look.route(look.route_size() - 1).y()};
+  }
+  // The robot drives them, going on with its day's session, and the server learns.
+  const agent::LookPlan plan = agent::FitLooks(*suggested, 1e9);
+  ASSERT_EQ(plan.objects.size(), static_cast<std::size_t>(suggested->looks_size()));
+  ASSERT_TRUE(runner->StartLooks(1, plan.points).ok());
+  std::vector<v1::SensorFrame> looks;
+  while (std::optional<sim::SimFrame> f = runner->NextLook()) looks.push_back(agent::ToProto(f->frame));
+  const Exchange driven = StreamAll(*client_, looks);
+  EXPECT_EQ(driven.summary.frames_accepted, looks.size());
+  int learned = 0;
+  for (const v1::PerceptionEvent& e : driven.events) {
+    learned += e.has_recognition() && !e.recognition().provisional();
+    EXPECT_FALSE(e.has_frame_rejected()) << e.frame_rejected().reason();
+  }
+  EXPECT_GT(learned, 0) << "going round things it had seen from one side, it sees them again";
+  const agent::LookPlan none = agent::FitLooks(*suggested, 0.0);
+  EXPECT_TRUE(none.points.empty()) << "no budget, no looks";
+}
+
 TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {
   const auto days = Days(5, 2);
   ASSERT_EQ(StreamAll(*client_, days[0]).summary.frames_accepted, days[0].size());
@@ -301,6 +350,17 @@ TEST_F(ObjectsService, BadQueriesGetClearStatuses) {
   near.set_max_results(5000);
   EXPECT_EQ(code(objects_->ObjectsNear(near).status()), absl::StatusCode::kInvalidArgument) << "max_results 5000";
   EXPECT_EQ(code(objects_->LabelObject("house", 0, "x").status()), absl::StatusCode::kInvalidArgument);
+
+  v1::SuggestLooksRequest looks;
+  looks.set_site_id("nowhere");
+  EXPECT_EQ(code(objects_->SuggestLooks(looks).status()), absl::StatusCode::kNotFound);
+  looks.set_site_id("house");
+  EXPECT_EQ(code(objects_->SuggestLooks(looks).status()), absl::StatusCode::kFailedPrecondition) << "nothing mapped";
+  looks.set_max_results(51);
+  EXPECT_EQ(code(objects_->SuggestLooks(looks).status()), absl::StatusCode::kInvalidArgument) << "max_results 51";
+  looks.set_max_results(0);
+  looks.mutable_from()->set_y(std::nan(""));
+  EXPECT_EQ(code(objects_->SuggestLooks(looks).status()), absl::StatusCode::kInvalidArgument) << "from.y nan";
 
   EXPECT_EQ(code(objects_->LabelObject("house", 7, "x").status()), absl::StatusCode::kNotFound);
   StreamAll(*client_, Days(3, 1)[0]);

@@ -131,6 +131,28 @@ TEST(ObjectRepository, AnObjectSeenGoneIsStillGoneAfterARestart) {
   EXPECT_FALSE(again.Missing(chair));
 }
 
+TEST(ObjectRepository, TheSidesAnObjectWasSeenFromAreStillKnownAfterARestart) {
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
+  Site site;
+  Observation seen;
+  seen.graph = Words(0, 30);
+  seen.length = 30;
+  const LearnResult learned = site.learner.Learn(seen);
+  ObjectMemory::Where where;
+  where.known = true;
+  where.position = {2, 2};
+  where.now = 10;
+  where.seen_from = 0b100000000111;  // from the east, round to the north-east
+  const ObjectId chair = site.objects.Apply(learned, {}, site.learner.memory(), where).object;
+  ASSERT_TRUE(Store(db, site).ok());
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  ASSERT_NE(loaded.Find(chair), nullptr);
+  EXPECT_EQ(loaded.Find(chair)->seen_from, 0b100000000111u);
+}
+
 TEST(ObjectRepository, AnObjectThatMovesOnItsOwnIsRememberedAsSuch) {
   const std::unique_ptr<Database> opened = LabDatabase();
   ASSERT_NE(opened, nullptr);

@@ -40,7 +40,7 @@ class Memory {
   }
 
   ObjectMemory::StepResult Learn(const GraphOfViews& graph, Eigen::Vector2d at = {0, 0}, double now = 0,
-                                 bool moving = false) {
+                                 bool moving = false, ViewSectors seen_from = 0) {
     Observation o;
     o.graph = graph;
     o.length = static_cast<double>(graph.size());
@@ -51,6 +51,7 @@ class Memory {
     where.position = at;
     where.now = now;
     where.moving = moving;
+    where.seen_from = seen_from;
     where.session_id = "s";
     ObjectMemory::StepResult result = objects_.Apply(last_, before, learner_.memory(), where);
     ExpectInvariants();
@@ -262,6 +263,18 @@ void SeeThrough(Memory& m, ObjectId o, double now) {
   for (int i = 0; i < ObjectMemory::Options{}.absence.scans_to_miss; ++i) {
     m.objects_.LookedAtPlace(o, PlaceLook::kSeenThrough, now);
   }
+}
+
+TEST(ObjectMemory, TheSidesAThingWasSeenFromAddUpWhereItStandsAndStartAgainWhenItMoves) {
+  Memory m;
+  const ObjectId o = m.Learn(Words(0, 20), {1, 1}, 10, false, 0b11).object;
+  EXPECT_EQ(m.objects_.Find(o)->seen_from, 0b11u);
+  ASSERT_EQ(m.Learn(Words(0, 20), {1.1, 1}, 20, false, 0b1100).object, o);
+  EXPECT_EQ(m.objects_.Find(o)->seen_from, 0b1111u) << "seen in the same place from two more sides";
+  const ObjectMemory::StepResult moved = m.Learn(Words(0, 20), {4, 1}, 30, false, 0b10000);
+  ASSERT_EQ(moved.object, o);
+  ASSERT_TRUE(moved.sighting->moved);
+  EXPECT_EQ(m.objects_.Find(o)->seen_from, 0b10000u) << "moved, and perhaps turned: what was seen before says nothing";
 }
 
 TEST(ObjectMemory, AThingThatAppearsElsewhereIsTakenForOneSeenGoneIfSomewhatAlike) {

@@ -198,3 +198,55 @@ TEST(Render, DrawsAPicture) {
 
 }  // namespace
 }  // namespace semap::sim
+
+namespace semap::sim {
+namespace {
+
+TEST(Scenario, ALookAfterATourGoesOnWithItsSessionFromWhereItEndedAndLeavesTheToursAlone) {
+  ScenarioOptions options;
+  options.kind = ScenarioKind::kDays;
+  options.runs = 2;
+  options.laser_rate_hz = 8;
+  auto runner = Runner(options);
+  EXPECT_EQ(runner->StartLooks(0, {{1, 1}}).status().code(), absl::StatusCode::kInvalidArgument)
+      << "its tour has not been driven yet";
+  std::optional<SimFrame> last, f;
+  while ((f = runner->Next()) && f->truth.run == 0) last = std::move(f);
+  ASSERT_TRUE(last && f);  // f: the first frame of the second tour
+  EXPECT_EQ(runner->StartLooks(0, {}).status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(runner->StartLooks(0, {{NAN, 1}}).status().code(), absl::StatusCode::kInvalidArgument);
+  const Pose2 end = runner->TourEnd(0);
+  EXPECT_NEAR(end.x, last->truth.robot_pose.x, 1e-9);
+  EXPECT_GT(runner->TourLength(0), 20.0);
+  const Eigen::Vector2d target(end.x + 1.5, end.y);
+  absl::StatusOr<std::size_t> frames = runner->StartLooks(0, {target});
+  ASSERT_TRUE(frames.ok()) << frames.status();
+  std::vector<SimFrame> looks;
+  while (std::optional<SimFrame> look = runner->NextLook()) looks.push_back(std::move(*look));
+  ASSERT_EQ(looks.size(), *frames);
+  EXPECT_FALSE(runner->NextLook().has_value());
+  const SimFrame& first = looks.front();
+  EXPECT_EQ(first.frame.session_id, last->frame.session_id) << "the tour's session goes on";
+  EXPECT_EQ(first.frame.sequence, last->frame.sequence + 1);
+  EXPECT_GT(first.frame.timestamp, last->frame.timestamp);
+  EXPECT_EQ(first.truth.run, 0);
+  EXPECT_NEAR((first.truth.robot_pose.translation() - last->truth.robot_pose.translation()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR((first.frame.odometry.translation() - last->frame.odometry.translation()).norm(), 0.0, 1e-9)
+      << "the odometry, drift and all, goes on from the tour's last reading";
+  EXPECT_NEAR((looks.back().truth.robot_pose.translation() - target).norm(), 0.0, 0.02) << "it drove there";
+  for (std::size_t i = 1; i < looks.size(); ++i) {
+    EXPECT_EQ(looks[i].frame.sequence, looks[i - 1].frame.sequence + 1);
+  }
+  // The second tour is as it would have been without the look.
+  auto untouched = Runner(options);
+  std::optional<SimFrame> g;
+  while ((g = untouched->Next()) && g->truth.run == 0) {
+  }
+  ASSERT_TRUE(g && f);
+  EXPECT_EQ(agent::ToProto(g->frame).SerializeAsString(), agent::ToProto(f->frame).SerializeAsString());
+  EXPECT_EQ(agent::ToProto(runner->Next()->frame).SerializeAsString(),
+            agent::ToProto(untouched->Next()->frame).SerializeAsString());
+}
+
+}  // namespace
+}  // namespace semap::sim
