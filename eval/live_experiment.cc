@@ -269,7 +269,10 @@ absl::Status LookAgain(const LiveOptions& options, client::SemapClient& client, 
   result.look_metres += plan->metres;
   result.look_minutes += static_cast<double>(frames.size()) / options.laser_rate_hz / 60.0;
   result.looks += static_cast<int>(plan->objects.size());
-  return StreamRun(client, frames, run, truth, log);
+  const std::size_t before = log.learned.size();
+  absl::Status streamed = StreamRun(client, frames, run, truth, log);
+  for (std::size_t i = before; i < log.learned.size(); ++i) log.learned[i].looking = true;
+  return streamed;
 }
 
 // The true objects with a learned observation so far.
@@ -360,7 +363,7 @@ void AddObservations(uint64_t seed, const std::vector<LearnedObservation>& obser
                           absl::StrCat(o.views), absl::StrCat(o.truth), absl::StrCat(o.object),
                           absl::StrCat(o.live_object), o.is_new ? "1" : "0", absl::StrCat(o.score),
                           absl::StrCat(o.recognised), o.rule, absl::StrCat(o.last_detection.x()),
-                          absl::StrCat(o.last_detection.y()), o.candidates});
+                          absl::StrCat(o.last_detection.y()), o.candidates, o.looking ? "1" : "0"});
   }
 }
 
@@ -378,7 +381,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   ExperimentOutput observations;
   observations.name = "live_observations";
   observations.table.header = {"seed",  "session", "track",  "day",     "views",
-                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule", "x", "y", "candidates"};
+                               "truth", "object",  "object_now", "is_new", "score", "recognised", "rule", "x", "y", "candidates", "looking"};
   ExperimentOutput rules;
   rules.name = "live_rules";
   rules.table.header = {"seed", "rule", "decisions", "right", "wrong", "unknown"};

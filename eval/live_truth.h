@@ -52,6 +52,7 @@ struct LearnedObservation {
   std::string rule;          // Recognition.rule: which part of the object rule chose `object`
   std::string candidates;    // Recognition.candidates as "id:likeness:here:colour" (here 1 or 0), ';' between
   Eigen::Vector2d last_detection = Eigen::Vector2d::Zero();  // the track's last detection, map frame
+  bool looking = false;      // learned while the robot looked again after its tour
 };
 
 // The object memory against the truth.

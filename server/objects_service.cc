@@ -191,8 +191,11 @@ grpc::Status ObjectsService::SuggestLooks(grpc::ServerContext* context, const v1
   Pose2 from;
   if (request->has_from()) {
     const v1::Pose2D& p = request->from();
-    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.theta())) {
-      return ToGrpcStatus(absl::InvalidArgumentError("from must be finite"));
+    const double most = FrameLimits{}.max_abs_coordinate_m;
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y()) || !std::isfinite(p.theta()) || std::abs(p.x()) > most ||
+        std::abs(p.y()) > most) {
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("from must be finite and within ", most, " m of the map frame's origin")));
     }
     from = {p.x(), p.y(), p.theta()};
   }

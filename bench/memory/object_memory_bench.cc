@@ -1,6 +1,7 @@
 // The object memory's queries at 10^4 objects and 10^6 sightings (WhereIs, ListObjects,
-// ObjectsNear), what looking for objects gone from their places costs a scan, and one
-// learning step with the object memory following it at 10^4 models.
+// ObjectsNear), what looking for objects gone from their places costs a scan, one
+// learning step with the object memory following it at 10^4 models, and what to look at
+// again (SuggestLooks) at 10^3 and 10^4 models in a 60 m hall.
 
 #include <random>
 
@@ -8,10 +9,12 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/learning/graph_clusterer.h"
+#include "core/memory/look_suggestions.h"
 #include "core/memory/object_learning.h"
 #include "core/memory/object_memory.h"
 #include "core/memory/object_queries.h"
 #include "eval/clustering_simulation.h"
+#include "robot-agent/sim/segment_world.h"
 
 namespace semap {
 namespace {
@@ -119,6 +122,70 @@ void BM_LearnStepWithObjectMemory(benchmark::State& state) {
   state.counters["objects"] = static_cast<double>(learning.objects().objects().size());
 }
 BENCHMARK(BM_LearnStepWithObjectMemory)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond)->Iterations(200);
+
+// A 60 m square hall with a wall across half of it, scanned without noise from a 5 m grid
+// of places: 1440 000 cells, most of them known free.
+const OccupancyGrid& Hall() {
+  static const OccupancyGrid* grid = [] {
+    constexpr double kSide = 60.0, kRange = 30.0;
+    constexpr int kBeams = 1440;
+    sim::SegmentWorld world;
+    world.AddRectangle({0, 0}, {kSide, kSide});
+    world.AddSegment({kSide / 2, 0}, {kSide / 2, kSide / 2});
+    LaserScan scan;
+    scan.angle_min = -3.14159265f;
+    scan.angle_increment = 2 * 3.14159265f / kBeams;
+    scan.range_min = 0.05f;
+    scan.range_max = static_cast<float>(kRange);
+    scan.ranges.resize(kBeams);
+    auto* g = new OccupancyGrid(OccupancyGrid::Options{});
+    for (double x = 2.5; x < kSide; x += 5) {
+      for (double y = 2.5; y < kSide; y += 5) {
+        for (int b = 0; b < kBeams; ++b) {
+          const double a = scan.BeamAngle(static_cast<std::size_t>(b));
+          scan.ranges[b] = static_cast<float>(world.CastRay({x, y}, {std::cos(a), std::sin(a)}, kRange).value_or(kRange));
+        }
+        for (int k = 0; k < 3; ++k) g->InsertScan({x, y, 0.0}, scan);
+      }
+    }
+    return g;
+  }();
+  return *grid;
+}
+
+// `models` simulated observations of models/20 things, each learned at a random place of
+// the hall, seen from one random side; then SuggestLooks for 5 looks from the middle.
+void BM_SuggestLooks(benchmark::State& state) {
+  const int models = static_cast<int>(state.range(0));
+  eval::ClusteringSimulationOptions options;
+  options.objects = std::max(1, models / 20);
+  options.models = models;
+  options.seed = 11;
+  const std::vector<eval::SimulatedModel> all = eval::SimulateModels(options);
+  ObjectLearning learning({});
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> place(1.5, 58.5);
+  std::uniform_int_distribution<int> side(0, kViewSectors - 1);
+  for (int i = 0; i < models; ++i) {
+    ObjectMemory::Where where;
+    where.known = true;
+    where.position = {place(rng), place(rng)};
+    where.seen_from = ViewSectors{1} << side(rng);
+    where.now = i;
+    learning.Learn(all[i].observation, where);
+  }
+  const OccupancyGrid& hall = Hall();
+  std::size_t looks = 0;
+  for (auto _ : state) {
+    absl::StatusOr<std::vector<LookSuggestion>> suggested =
+        SuggestLooks(learning.objects(), hall, {30, 45, 0}, 5, LookOptions{});
+    looks = suggested.ok() ? suggested->size() : 0;
+    benchmark::DoNotOptimize(suggested);
+  }
+  state.counters["objects"] = static_cast<double>(learning.objects().objects().size());
+  state.counters["looks"] = static_cast<double>(looks);
+}
+BENCHMARK(BM_SuggestLooks)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(10);
 
 }  // namespace
 }  // namespace semap

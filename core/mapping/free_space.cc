@@ -15,9 +15,19 @@ constexpr float kUnreached = std::numeric_limits<float>::infinity();
 
 }  // namespace
 
-absl::StatusOr<FreeSpace> FreeSpace::Of(const OccupancyGrid& grid, const Options& options) {
-  const std::optional<CellBounds> bounds = grid.ObservedBounds();
+absl::StatusOr<FreeSpace> FreeSpace::Of(const OccupancyGrid& grid, const Options& options,
+                                        const std::optional<Window>& window) {
+  std::optional<CellBounds> bounds = grid.ObservedBounds();
   if (!bounds) return absl::FailedPreconditionError("the map has no observed cells yet: there is nowhere to drive");
+  if (window) {
+    const Eigen::Vector2d half(window->half_side_m, window->half_side_m);
+    const CellIndex low = grid.CellOf(window->centre - half), high = grid.CellOf(window->centre + half);
+    bounds->min = {std::max(bounds->min.x, low.x), std::max(bounds->min.y, low.y)};
+    bounds->max = {std::min(bounds->max.x, high.x), std::min(bounds->max.y, high.y)};
+    if (bounds->min.x > bounds->max.x || bounds->min.y > bounds->max.y) {
+      return absl::FailedPreconditionError("the map has no observed cells near the point asked about");
+    }
+  }
   const auto cells = static_cast<std::size_t>(bounds->width()) * static_cast<std::size_t>(bounds->height());
   if (cells > options.max_cells) {
     return absl::FailedPreconditionError(absl::StrCat("the map spans ", cells, " cells; routes are planned over at most ",

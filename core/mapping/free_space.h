@@ -20,14 +20,27 @@ namespace semap {
 class FreeSpace {
  public:
   struct Options {
-    double clearance_m = 0.3;  // the robot's radius and a margin
+    // The robot's radius and a margin. Looks driven at 0.3 m from the house's walls and
+    // furniture made a third more objects of nothing (close by, a table's legs return
+    // where the tour's beams had seen free): 35 against 14 in two seeds of eight days; at
+    // 0.45, 27 (docs/results.md, issue 27).
+    double clearance_m = 0.45;
     // Cells planned over at most (a 400 m square at 5 cm): what a client's call makes the
     // server allocate is bounded by the map, and the map by this.
     std::size_t max_cells = 64'000'000;
   };
 
-  // FAILED_PRECONDITION when the map has no observed cells, or more than max_cells.
-  static absl::StatusOr<FreeSpace> Of(const OccupancyGrid& grid, const Options& options);
+  // Where the routes may go: a square round a point (what a planner asks of a robot's
+  // surroundings need not cost the whole building).
+  struct Window {
+    Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+    double half_side_m = 0.0;
+  };
+
+  // Over the map's observed cells (within the window, when given). FAILED_PRECONDITION
+  // when there are none, or more than max_cells.
+  static absl::StatusOr<FreeSpace> Of(const OccupancyGrid& grid, const Options& options,
+                                      const std::optional<Window>& window = std::nullopt);
 
   // Closes the cells within `radius_m` of `centre`: a thing the map does not hold as
   // structure (a movable object) that routes must keep away from.

@@ -13,13 +13,18 @@
 namespace semap {
 namespace {
 
-// Whether a look at the object can tell anything: it is where it was last seen.
-bool Lookable(const ObjectMemory& objects, const LearnedObject& o) {
-  return o.alive() && o.last && !o.moves_on_its_own && !objects.Missing(o.id);
+// Whether a look at the object can tell anything (it is where it was last seen), and it is
+// within reach: its route round it stays inside the window routes are planned in.
+bool Lookable(const ObjectMemory& objects, const LearnedObject& o, const Eigen::Vector2d& from,
+              const LookOptions& options) {
+  if (!o.alive() || !o.last || o.moves_on_its_own || objects.Missing(o.id)) return false;
+  const Eigen::Vector2d offset = (o.last->position - from).cwiseAbs();
+  return offset.maxCoeff() + options.look_radius_m + options.radius_step_m * options.radius_tries < options.reach_m;
 }
 
 // The objects whose identity is unsettled, with their reasons and priority; no routes.
-std::map<ObjectId, LookSuggestion> Unsettled(const ObjectMemory& objects, const LookOptions& options) {
+std::map<ObjectId, LookSuggestion> Unsettled(const ObjectMemory& objects, const Eigen::Vector2d& from,
+                                             const LookOptions& options) {
   std::map<ObjectId, LookSuggestion> found;
   auto entry = [&](ObjectId id) -> LookSuggestion& {
     LookSuggestion& s = found[id];
@@ -31,7 +36,7 @@ std::map<ObjectId, LookSuggestion> Unsettled(const ObjectMemory& objects, const 
     if (o.alive() && o.last && objects.Missing(id)) {
       for (const ObjectMemory::GoneCandidate& c : objects.WhereGoneMayBe(id, options.gone_candidates)) {
         const LearnedObject* candidate = objects.Find(c.object);
-        if (candidate == nullptr || !Lookable(objects, *candidate) || c.likeness <= 0) continue;
+        if (candidate == nullptr || !Lookable(objects, *candidate, from, options) || c.likeness <= 0) continue;
         LookSuggestion& s = entry(c.object);
         if (s.reasons.empty() || c.likeness > s.related_likeness) {
           s.reasons = {LookReason::kMayBeGoneThing};
@@ -40,7 +45,7 @@ std::map<ObjectId, LookSuggestion> Unsettled(const ObjectMemory& objects, const 
         }
       }
     }
-    if (Lookable(objects, o)) recent.push_back(&o);
+    if (Lookable(objects, o, from, options)) recent.push_back(&o);
   }
   std::sort(recent.begin(), recent.end(),
             [](const LearnedObject* a, const LearnedObject* b) { return a->last->seen_at > b->last->seen_at; });
@@ -233,14 +238,15 @@ const char* LookReasonName(LookReason reason) {
 absl::StatusOr<std::vector<LookSuggestion>> SuggestLooks(const ObjectMemory& objects, const OccupancyGrid& grid,
                                                          const Pose2& from, std::size_t limit,
                                                          const LookOptions& options) {
-  absl::StatusOr<FreeSpace> map_space = FreeSpace::Of(grid, options.free_space);
+  absl::StatusOr<FreeSpace> map_space =
+      FreeSpace::Of(grid, options.free_space, FreeSpace::Window{from.translation(), options.reach_m});
   if (!map_space.ok()) return map_space.status();
   const std::optional<Eigen::Vector2d> start = map_space->NearestPassable(from.translation(), options.start_search_m);
   if (!start) {
     return absl::FailedPreconditionError(absl::StrFormat(
         "from (%.2f, %.2f) is not within %.1f m of the map's known free space", from.x, from.y, options.start_search_m));
   }
-  std::map<ObjectId, LookSuggestion> unsettled = Unsettled(objects, options);
+  std::map<ObjectId, LookSuggestion> unsettled = Unsettled(objects, *start, options);
   std::vector<LookSuggestion> ranked;
   for (auto& [id, s] : unsettled) ranked.push_back(std::move(s));
   std::vector<LookSuggestion> looks;

@@ -62,6 +62,11 @@ struct LookOptions {
   // tried per look asked for (the others are unreachable, or hemmed in).
   std::size_t attempts_per_look = 3;
   double start_search_m = 1.0;     // how far from the robot a drivable start is looked for
+  // Routes are planned within a square of this half side round the robot, and only things
+  // inside it are looked at: a call's cost is its surroundings', not the building's (a
+  // day's budget of half a tour rarely goes farther), and other things wait for a robot
+  // that passes near them.
+  double reach_m = 30.0;
   // Objects whose likeness to the others is computed per call, the most recently seen
   // first: bounds the call's cost on a site of 10^4 objects.
   std::size_t most_compared = 500;
@@ -84,8 +89,9 @@ struct LookSuggestion {
 // At most `limit` looks, each route starting where the previous ended (the first at
 // `from`), each the most worth it of the rest from there (its priority, less
 // metre_weight a metre of the way), so a robot can drive them in order and stop when its
-// budget is spent. Objects no route reaches are left out. FAILED_PRECONDITION when the
-// map is empty or `from` is not near its known free space.
+// budget is spent. Objects no route reaches, or farther than reach_m, are left out.
+// FAILED_PRECONDITION when the map is empty or `from` is not near its known free space;
+// `from` must be within FrameLimits' coordinates (the server checks).
 absl::StatusOr<std::vector<LookSuggestion>> SuggestLooks(const ObjectMemory& objects, const OccupancyGrid& grid,
                                                          const Pose2& from, std::size_t limit,
                                                          const LookOptions& options);

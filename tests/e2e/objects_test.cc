@@ -361,6 +361,8 @@ TEST_F(ObjectsService, BadQueriesGetClearStatuses) {
   looks.set_max_results(0);
   looks.mutable_from()->set_y(std::nan(""));
   EXPECT_EQ(code(objects_->SuggestLooks(looks).status()), absl::StatusCode::kInvalidArgument) << "from.y nan";
+  looks.mutable_from()->set_y(1e300);
+  EXPECT_EQ(code(objects_->SuggestLooks(looks).status()), absl::StatusCode::kInvalidArgument) << "from.y 1e300";
 
   EXPECT_EQ(code(objects_->LabelObject("house", 7, "x").status()), absl::StatusCode::kNotFound);
   StreamAll(*client_, Days(3, 1)[0]);

@@ -42,12 +42,21 @@ TEST(FreeSpace, AMapLargerThanTheBoundIsRefusedBeforeAnythingIsAllocated) {
   EXPECT_NE(space.status().message().find("at most 1000"), std::string::npos) << space.status();
 }
 
+TEST(FreeSpace, AWindowPlansOverTheSurroundingsOnly) {
+  const absl::StatusOr<FreeSpace> space = FreeSpace::Of(TwoRooms(3.0), {}, FreeSpace::Window{{2, 2}, 1.5});
+  ASSERT_TRUE(space.ok()) << space.status();
+  EXPECT_TRUE(space->Passable({2, 2}));
+  EXPECT_FALSE(space->Passable({6, 2})) << "outside the window";
+  EXPECT_EQ(FreeSpace::Of(TwoRooms(3.0), {}, FreeSpace::Window{{50, 50}, 1.0}).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
 TEST(FreeSpace, TheRoomIsPassableButNotWithinTheClearanceOfAWallNorOutside) {
   const absl::StatusOr<FreeSpace> space = FreeSpace::Of(TwoRooms(3.0), {});
   ASSERT_TRUE(space.ok()) << space.status();
   EXPECT_TRUE(space->Passable({2, 2}));
-  EXPECT_TRUE(space->Passable({2, 0.45}));   // 0.45 m from the wall, clearance 0.3
-  EXPECT_FALSE(space->Passable({2, 0.2}));   // inside the clearance
+  EXPECT_TRUE(space->Passable({2, 0.6}));    // 0.6 m from the wall, clearance 0.45
+  EXPECT_FALSE(space->Passable({2, 0.3}));   // inside the clearance
   EXPECT_FALSE(space->Passable({3.85, 1}));  // beside the middle wall
   EXPECT_FALSE(space->Passable({2, -1}));    // beyond the walls: never seen
   EXPECT_FALSE(space->Passable({100, 100}));

@@ -152,6 +152,19 @@ TEST(LookSuggestions, AnObjectAsAlikeAsOneThingSeenTwiceIsLookedAt) {
   }
 }
 
+TEST(LookSuggestions, AThingBeyondTheRobotsReachWaitsForAnotherTime) {
+  ObjectLearning learning({});
+  Learn(learning, Words(0, 20), {6.5, 4.5}, 10, kOneSide);
+  LookOptions near;
+  near.reach_m = 4.0;  // the thing's circle would leave the 4 m square round the robot
+  const absl::StatusOr<std::vector<LookSuggestion>> looks = SuggestLooks(learning.objects(), Room(), {1, 1, 0}, 5, near);
+  ASSERT_TRUE(looks.ok()) << looks.status();
+  EXPECT_TRUE(looks->empty());
+  const absl::StatusOr<std::vector<LookSuggestion>> wider = SuggestLooks(learning.objects(), Room(), {1, 1, 0}, 5, {});
+  ASSERT_TRUE(wider.ok());
+  EXPECT_EQ(wider->size(), 1u);
+}
+
 TEST(LookSuggestions, ARobotOffTheMapOrAnEmptyMapGetsAClearRefusal) {
   ObjectLearning learning({});
   Learn(learning, Words(0, 20), {4, 3}, 10, kOneSide);
