@@ -195,7 +195,9 @@ int LooksCommand(ObjectsClient& objects, const ObjectCommand& c) {
     PrintJson(*answer);
     return 0;
   }
-  if (answer->looks().empty()) std::cout << "nothing to look at again: every object reachable is settled\n";
+  if (answer->looks().empty()) {
+    std::cout << "nothing to look at again: no object within reach needs a look, or none can be reached\n";
+  }
   double total = 0;
   for (const v1::LookSuggestion& look : answer->looks()) {
     const v1::ObjectSummary& o = look.object();

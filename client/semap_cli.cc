@@ -72,7 +72,7 @@ commands:
         .Add({"since", "UNIXTIME", "objects: seen since then", ""})
         .Add({"remove", "", "label: remove the name", ""})
         .Add({"from", "X Y", "looks: where the robot stands (map frame, metres)", "0 0", 2})
-        .Add({"max", "N", "looks: at most N (1 to 50)", "5"})
+        .Add({"max", "N", "looks: at most N (the server takes 1 to 20)", "5"})
         .Footer("exit status: 0 on success, 1 when the server answers with an error, 2 on bad usage.\n");
     return f;
   }();
@@ -259,9 +259,9 @@ int ToCli(const semap::flags::ParsedFlags& flags, Cli& cli) {
     }
     cli.objects.from = from;
   }
-  if (flags.values.contains("max") && (!absl::SimpleAtoi(flags.values.at("max"), &cli.objects.max_results) ||
-                                       cli.objects.max_results < 1 || cli.objects.max_results > 50)) {
-    return Usage("--max takes a whole number from 1 to 50");
+  if (flags.values.contains("max") &&
+      (!absl::SimpleAtoi(flags.values.at("max"), &cli.objects.max_results) || cli.objects.max_results < 1)) {
+    return Usage("--max takes a whole number of at least 1");
   }
   if (flags.values.contains("since") &&
       (!absl::SimpleAtod(flags.values.at("since"), &cli.objects.since) || cli.objects.since < 0)) {

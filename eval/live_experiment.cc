@@ -352,8 +352,10 @@ void Summarise(const std::vector<SeedResult>& seeds, ExperimentOutput& out) {
   minmean("walker_objects", [](const SeedResult& s) { return s.walker_objects; });
   minmean("walker_objects_listed", [](const SeedResult& s) { return s.walker_objects_listed; });
   minmean("moved_found_top3", [](const SeedResult& s) { return Share(s.moved_found_top3, s.moved_objects); });
-  minmean("look_metres_per_day", [&](const SeedResult& s) { return s.look_metres / s.learned_per_run.size(); });
-  minmean("look_minutes_per_day", [&](const SeedResult& s) { return s.look_minutes / s.learned_per_run.size(); });
+  // Per day that may look: every day but the first, which makes the map.
+  auto looking_days = [](const SeedResult& s) { return std::max<double>(1.0, s.learned_per_run.size() - 1.0); };
+  minmean("look_metres_per_day", [&](const SeedResult& s) { return s.look_metres / looking_days(s); });
+  minmean("look_minutes_per_day", [&](const SeedResult& s) { return s.look_minutes / looking_days(s); });
   out.headline["live_seeds"] = static_cast<double>(seeds.size());
 }
 

@@ -297,7 +297,7 @@ int Stream(const Common& common, std::vector<SessionSource> sessions, std::size_
         std::cerr << "semap-agent: session " << session->session_id << " failed: " << streamed << "\n";
         return 1;
       }
-      if (!session->then) break;
+      if (!session->then || budget == 0) break;  // a tour cut short by --frames is not looked after
       absl::StatusOr<std::optional<SessionSource>> next = session->then(client, made_map);
       if (!next.ok()) {
         progress.Done();
@@ -398,14 +398,15 @@ absl::StatusOr<std::optional<SessionSource>> LookAgain(semap::client::SemapClien
       semap::agent::PlanLooks(objects, runner->options().site_id, runner->TourEnd(r), budget_m);
   if (!plan.ok()) return plan.status();
   if (plan->points.empty()) {
-    std::cerr << "\nsemap-agent: run " << r + 1 << ": nothing to look at again within " << budget_m << " m\n";
+    std::cerr << "\nsemap-agent: run " << r + 1 << ": no look the server suggests fits within " << budget_m << " m\n";
     return std::nullopt;
   }
   absl::StatusOr<std::size_t> frames = runner->StartLooks(r, plan->points);
   if (!frames.ok()) return frames.status();
   std::cerr << "\nsemap-agent: run " << r + 1 << ": looking again at " << plan->objects.size() << " object(s): "
             << std::fixed << std::setprecision(1) << plan->metres << " m of " << budget_m << ", "
-            << *frames / runner->options().laser_rate_hz / 60.0 << " min\n";
+            << *frames / runner->options().laser_rate_hz / 60.0 << " min\n"
+            << std::defaultfloat;
   return SessionSource{runner->runs()[r].session_id,  // the tour's session goes on
                        [runner]() -> std::optional<semap::SensorFrame> {
                          std::optional<semap::sim::SimFrame> sim = runner->NextLook();

@@ -25,8 +25,9 @@ struct LookPlan {
 
 LookPlan FitLooks(const v1::SuggestLooksResponse& suggested, double budget_m);
 
-// How many looks a robot asks for at once: more than a day's budget drives.
-inline constexpr uint32_t kLooksAsked = 50;
+// How many looks a robot asks for at once: more than a day's budget drives (the house's
+// half-tour budget fitted 5 to 12).
+inline constexpr uint32_t kLooksAsked = 20;
 
 // Asks the server for looks from `from` (map frame) and fits them in the budget.
 absl::StatusOr<LookPlan> PlanLooks(client::ObjectsClient& objects, const std::string& site, const Pose2& from,

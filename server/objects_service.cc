@@ -17,7 +17,9 @@ constexpr uint32_t kDefaultPageSize = 100, kMaxPageSize = 1000;
 constexpr uint32_t kDefaultSightings = 20;
 constexpr uint32_t kDefaultPlaces = 5, kMaxPlaces = 50;
 constexpr double kMaxRadiusM = 1000.0;
-constexpr uint32_t kDefaultLooks = 5, kMaxLooks = 50;
+// Each look planned is a search of the robot's surroundings under the site's lock: a call
+// plans at most LookOptions::attempts_per_look times this many.
+constexpr uint32_t kDefaultLooks = 5, kMaxLooks = 20;
 // How often a watcher looks whether its caller went away or the server is stopping.
 constexpr std::chrono::milliseconds kWatchPoll{200};
 

@@ -7,6 +7,7 @@
 #include <queue>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 
 namespace semap {
 namespace {
@@ -25,7 +26,8 @@ absl::StatusOr<FreeSpace> FreeSpace::Of(const OccupancyGrid& grid, const Options
     bounds->min = {std::max(bounds->min.x, low.x), std::max(bounds->min.y, low.y)};
     bounds->max = {std::min(bounds->max.x, high.x), std::min(bounds->max.y, high.y)};
     if (bounds->min.x > bounds->max.x || bounds->min.y > bounds->max.y) {
-      return absl::FailedPreconditionError("the map has no observed cells near the point asked about");
+      return absl::FailedPreconditionError(absl::StrFormat("the map has no observed cells within %.1f m of (%.2f, %.2f)",
+                                                           window->half_side_m, window->centre.x(), window->centre.y()));
     }
   }
   const auto cells = static_cast<std::size_t>(bounds->width()) * static_cast<std::size_t>(bounds->height());
@@ -130,7 +132,7 @@ void FreeSpace::ForCellsWithin(const Eigen::Vector2d& point, double radius_m,
   }
 }
 
-FreeSpace::Reach FreeSpace::From(const Eigen::Vector2d& start) const {
+FreeSpace::Reach FreeSpace::From(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& targets) const {
   Reach reach;
   reach.space_ = this;
   reach.start_ = start;
@@ -138,6 +140,13 @@ FreeSpace::Reach FreeSpace::From(const Eigen::Vector2d& start) const {
   reach.parent_.assign(passable_.size(), -1);
   const std::optional<std::size_t> first = IndexOf(start);
   if (!first || passable_[*first] == 0) return reach;
+  std::vector<std::size_t> waiting;  // target cells not yet settled, sorted
+  for (const Eigen::Vector2d& t : targets) {
+    if (const std::optional<std::size_t> i = IndexOf(t); i && passable_[*i] != 0) waiting.push_back(*i);
+  }
+  std::sort(waiting.begin(), waiting.end());
+  waiting.erase(std::unique(waiting.begin(), waiting.end()), waiting.end());
+  const bool stop_at_targets = !targets.empty();
   using Entry = std::pair<float, std::size_t>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> open;
   reach.distance_[*first] = 0.0f;
@@ -148,6 +157,10 @@ FreeSpace::Reach FreeSpace::From(const Eigen::Vector2d& start) const {
     const auto [d, i] = open.top();
     open.pop();
     if (d > reach.distance_[i]) continue;
+    if (stop_at_targets) {
+      if (auto w = std::lower_bound(waiting.begin(), waiting.end(), i); w != waiting.end() && *w == i) waiting.erase(w);
+      if (waiting.empty()) break;
+    }
     const int x = static_cast<int>(i % width_), y = static_cast<int>(i / width_);
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {

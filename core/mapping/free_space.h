@@ -25,9 +25,9 @@ class FreeSpace {
     // where the tour's beams had seen free): 35 against 14 in two seeds of eight days; at
     // 0.45, 27 (docs/results.md, issue 27).
     double clearance_m = 0.45;
-    // Cells planned over at most (a 400 m square at 5 cm): what a client's call makes the
-    // server allocate is bounded by the map, and the map by this.
-    std::size_t max_cells = 64'000'000;
+    // Cells planned over at most (a 100 m square at 5 cm, 6 bytes each for a search):
+    // what a client's call makes the server allocate is bounded by this.
+    std::size_t max_cells = 4'000'000;
   };
 
   // Where the routes may go: a square round a point (what a planner asks of a robot's
@@ -70,8 +70,12 @@ class FreeSpace {
     std::vector<float> distance_;
     std::vector<int32_t> parent_;
   };
-  // From a passable `start` (else nothing is reached).
-  Reach From(const Eigen::Vector2d& start) const;
+  // From a passable `start` (else nothing is reached). With `targets`, the search stops
+  // once each target is reached or known unreachable: distances and paths are then the
+  // shortest for the targets (and for what lies nearer than the farthest of them), and
+  // other points may count as unreached. The Reach must not outlive this FreeSpace, nor
+  // be used after Close.
+  Reach From(const Eigen::Vector2d& start, const std::vector<Eigen::Vector2d>& targets = {}) const;
 
  private:
   FreeSpace(const OccupancyGrid& grid, CellBounds bounds, const Options& options);

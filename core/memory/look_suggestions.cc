@@ -117,20 +117,32 @@ Eigen::Vector2d PointAt(const Eigen::Vector2d& centre, double angle, double radi
   return centre + radius * Eigen::Vector2d(std::cos(angle), std::sin(angle));
 }
 
-// For each side, a drivable point the robot reaches at sensing distance, if one is.
-std::vector<ArcPoint> ReachableSides(const Eigen::Vector2d& centre, const std::vector<int>& sides,
-                                     const FreeSpace& space, const FreeSpace::Reach& reach,
-                                     const LookOptions& options) {
-  std::vector<ArcPoint> points;
+// For each side, the drivable points at sensing distance, in the order tried.
+std::vector<std::vector<ArcPoint>> SidePoints(const Eigen::Vector2d& centre, const std::vector<int>& sides,
+                                              const FreeSpace& space, const LookOptions& options) {
+  std::vector<std::vector<ArcPoint>> points;
   for (int side : sides) {
     const double angle = SectorMiddle(side);
+    std::vector<ArcPoint> tries;
     for (int t = 0; t < options.radius_tries; ++t) {
       // radius, radius - step, radius + step, radius - 2 step, ...
       const double offset = options.radius_step_m * ((t + 1) / 2) * (t % 2 == 1 ? -1.0 : 1.0);
       const double r = options.look_radius_m + offset;
-      const Eigen::Vector2d p = PointAt(centre, angle, r);
-      if (r > 0 && space.Passable(p) && reach.Reaches(p)) {
-        points.push_back({angle, r});
+      if (r > 0 && space.Passable(PointAt(centre, angle, r))) tries.push_back({angle, r});
+    }
+    if (!tries.empty()) points.push_back(std::move(tries));
+  }
+  return points;
+}
+
+// Of each side's points, the first the robot reaches.
+std::vector<ArcPoint> ReachableSides(const Eigen::Vector2d& centre, const std::vector<std::vector<ArcPoint>>& sides,
+                                     const FreeSpace::Reach& reach) {
+  std::vector<ArcPoint> points;
+  for (const std::vector<ArcPoint>& tries : sides) {
+    for (const ArcPoint& p : tries) {
+      if (reach.Reaches(PointAt(centre, p.angle, p.radius))) {
+        points.push_back(p);
         break;
       }
     }
@@ -142,7 +154,10 @@ std::vector<ArcPoint> ReachableSides(const Eigen::Vector2d& centre, const std::v
 // it does not stay clear.
 std::vector<Eigen::Vector2d> ArcBetween(const ArcPoint& a, const ArcPoint& b, const Eigen::Vector2d& centre,
                                         const FreeSpace& space, const LookOptions& options) {
-  const double turn = NormaliseAngle(b.angle - a.angle);
+  // Anticlockwise, as the points are sorted: the short way round could run back over
+  // another leg's ground.
+  double turn = b.angle - a.angle;
+  if (turn <= 0) turn += 2 * std::numbers::pi;
   const int steps = std::max(1, static_cast<int>(std::ceil(std::abs(turn) / options.around_step_rad)));
   std::vector<Eigen::Vector2d> arc;
   Eigen::Vector2d previous = PointAt(centre, a.angle, a.radius);
@@ -209,13 +224,21 @@ std::vector<Pose2> Headed(const std::vector<Eigen::Vector2d>& points) {
   return poses;
 }
 
-// The route of one look from the reach's start, or false when no side can be reached.
-bool PlanRoute(const Eigen::Vector2d& centre, const FreeSpace& space, const FreeSpace::Reach& reach,
+// The route of one look from `begin`, or false when no side can be reached.
+bool PlanRoute(const Eigen::Vector2d& centre, const FreeSpace& space, const Eigen::Vector2d& begin,
                const LookOptions& options, LookSuggestion& s) {
-  std::vector<ArcPoint> points = ReachableSides(centre, SidesToSee(s.seen_from), space, reach, options);
+  const std::vector<std::vector<ArcPoint>> sides = SidePoints(centre, SidesToSee(s.seen_from), space, options);
+  std::vector<Eigen::Vector2d> targets;
+  for (const std::vector<ArcPoint>& tries : sides) {
+    for (const ArcPoint& p : tries) targets.push_back(PointAt(centre, p.angle, p.radius));
+  }
+  if (targets.empty()) return false;
+  const FreeSpace::Reach reach = space.From(begin, targets);
+  std::vector<ArcPoint> points = ReachableSides(centre, sides, reach);
   if (points.empty()) return false;
   const std::vector<Eigen::Vector2d> arc = WidestClearArc(std::move(points), centre, space, reach, options);
   std::vector<Eigen::Vector2d> approach = reach.PathTo(arc.front());
+  if (approach.empty()) return false;
   s.approach_m = Length(approach);
   s.look_m = Length(arc);
   approach.pop_back();  // the arc's first point
@@ -268,9 +291,7 @@ absl::StatusOr<std::vector<LookSuggestion>> SuggestLooks(const ObjectMemory& obj
     FreeSpace space = *map_space;
     space.Close(centre, options.object_clearance_m);
     const std::optional<Eigen::Vector2d> begin = space.NearestPassable(here, options.start_search_m);
-    if (!begin) continue;
-    const FreeSpace::Reach reach = space.From(*begin);
-    if (!PlanRoute(centre, space, reach, options, s)) continue;
+    if (!begin || !PlanRoute(centre, space, *begin, options, s)) continue;
     s.why = Why(s);
     looks.push_back(std::move(s));
     here = looks.back().route.back().translation();

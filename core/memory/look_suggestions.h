@@ -60,13 +60,13 @@ struct LookOptions {
   double object_clearance_m = 0.6;  // a route keeps this far from the middle of the thing it looks at
   // Each look planned costs a search of the map's free space: at most this many are
   // tried per look asked for (the others are unreachable, or hemmed in).
-  std::size_t attempts_per_look = 3;
+  std::size_t attempts_per_look = 2;
   double start_search_m = 1.0;     // how far from the robot a drivable start is looked for
   // Routes are planned within a square of this half side round the robot, and only things
-  // inside it are looked at: a call's cost is its surroundings', not the building's (a
-  // day's budget of half a tour rarely goes farther), and other things wait for a robot
-  // that passes near them.
-  double reach_m = 30.0;
+  // whose circle lies inside it are looked at: a call costs the robot's surroundings (a
+  // 30 m square, 360 000 cells at 5 cm; a day's budget of half the house's tour is 24 m),
+  // and other things wait for a robot that passes near them.
+  double reach_m = 15.0;
   // Objects whose likeness to the others is computed per call, the most recently seen
   // first: bounds the call's cost on a site of 10^4 objects.
   std::size_t most_compared = 500;

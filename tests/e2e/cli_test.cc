@@ -123,7 +123,8 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   }
   EXPECT_LE(routes, 3u) << looks;
   EXPECT_TRUE(routes > 0 || looks.find("nothing to look at again") != std::string::npos) << looks;
-  EXPECT_EQ(Semap({"looks", "house", "--max", "0"}).first, 2) << "1 to 50";
+  EXPECT_EQ(Semap({"looks", "house", "--max", "0"}).first, 2) << "at least 1";
+  EXPECT_EQ(Semap({"looks", "house", "--max", "21"}).first, 1) << "the server takes at most 20";
   EXPECT_EQ(Semap({"looks", "nowhere"}).first, 1);
   const std::string png = dir_.File("objects.png");
   ASSERT_EQ(Semap({"map", "export", "house", png, "--objects"}).first, 0);

@@ -144,7 +144,7 @@ TEST(ObjectRepository, TheSidesAnObjectWasSeenFromAreStillKnownAfterARestart) {
   where.known = true;
   where.position = {2, 2};
   where.now = 10;
-  where.seen_from = 0b100000000111;  // from the east, round to the north-east
+  where.seen_from = 0b100000000111;  // bearings of 330 to 90 degrees, through the east
   const ObjectId chair = site.objects.Apply(learned, {}, site.learner.memory(), where).object;
   ASSERT_TRUE(Store(db, site).ok());
   ObjectMemory loaded{ObjectMemory::Options{}};

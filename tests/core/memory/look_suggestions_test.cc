@@ -4,6 +4,8 @@
 
 #include "core/memory/look_suggestions.h"
 
+#include <numbers>
+
 #include <gtest/gtest.h>
 
 #include "core/memory/object_learning.h"
@@ -90,6 +92,36 @@ TEST(LookSuggestions, AThingSeenFromOneSideGetsARouteRoundTheOthersThroughFreeSp
   }
   EXPECT_NEAR(look.approach_m + look.look_m, length, 1e-6);
   EXPECT_GT(look.look_m, 5.0) << "most of a circle of about 1.2 m";
+}
+
+TEST(LookSuggestions, AThingAgainstAWallIsLookedAtRoundItsOpenSideOnceWithoutTurningBack) {
+  ObjectLearning learning({});
+  const Eigen::Vector2d thing(4, 1.0);  // 1 m from the room's south wall
+  Learn(learning, Words(0, 20), thing, 10, 0);
+  const absl::StatusOr<std::vector<LookSuggestion>> looks = SuggestLooks(learning.objects(), Room(), {4, 5, 0}, 5, {});
+  ASSERT_TRUE(looks.ok()) << looks.status();
+  ASSERT_EQ(looks->size(), 1u);
+  const LookSuggestion& look = looks->front();
+  std::vector<double> bearings;
+  for (const Pose2& p : look.route) {
+    const Eigen::Vector2d d = p.translation() - thing;
+    if (d.norm() < 1.6) bearings.push_back(std::atan2(d.y(), d.x()));
+  }
+  ASSERT_GE(bearings.size(), 6u);
+  double turned = 0;
+  int sign = 0;
+  for (std::size_t i = 1; i < bearings.size(); ++i) {
+    const double step = NormaliseAngle(bearings[i] - bearings[i - 1]);
+    if (std::abs(step) < 1e-9) continue;
+    const int s = step > 0 ? 1 : -1;
+    if (sign == 0) sign = s;
+    EXPECT_EQ(s, sign) << "round it one way, never back over what it saw (step " << i << ")";
+    turned += std::abs(step);
+  }
+  EXPECT_GT(turned, 2.0) << "most of the open half";
+  // Within 0.45 m of the wall nothing is driven: the four sides facing it (225 to 315
+  // degrees at 0.9 to 1.5 m) are left, 120 degrees of the circle.
+  EXPECT_LT(turned, 4 * std::numbers::pi / 3 + 0.1) << "the wall's side cannot be driven";
 }
 
 TEST(LookSuggestions, AThingSeenFromEverySideAndLikeNothingElseIsSettled) {

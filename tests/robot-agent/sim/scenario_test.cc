@@ -237,15 +237,18 @@ TEST(Scenario, ALookAfterATourGoesOnWithItsSessionFromWhereItEndedAndLeavesTheTo
   for (std::size_t i = 1; i < looks.size(); ++i) {
     EXPECT_EQ(looks[i].frame.sequence, looks[i - 1].frame.sequence + 1);
   }
-  // The second tour is as it would have been without the look.
+  // The second tour is as it would have been without the look, frame for frame.
   auto untouched = Runner(options);
   std::optional<SimFrame> g;
   while ((g = untouched->Next()) && g->truth.run == 0) {
   }
-  ASSERT_TRUE(g && f);
-  EXPECT_EQ(agent::ToProto(g->frame).SerializeAsString(), agent::ToProto(f->frame).SerializeAsString());
-  EXPECT_EQ(agent::ToProto(runner->Next()->frame).SerializeAsString(),
-            agent::ToProto(untouched->Next()->frame).SerializeAsString());
+  std::size_t compared = 0;
+  for (; f && g; f = runner->Next(), g = untouched->Next(), ++compared) {
+    ASSERT_EQ(agent::ToProto(f->frame).SerializeAsString(), agent::ToProto(g->frame).SerializeAsString())
+        << "frame " << compared << " of the second tour";
+  }
+  EXPECT_FALSE(f.has_value() || g.has_value());
+  EXPECT_EQ(compared, runner->runs()[1].trajectory.size());
 }
 
 }  // namespace
