@@ -145,8 +145,8 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
   TempDir dir;
   const std::string out = dir.File("eval");
   const auto [code, output] = RunProgram(SEMAP_EVAL_BINARY, {"live", "--out", out, "--seeds", "1", "--runs", "2",
-                                                             "--laser-rate", "4", "--server-binary",
-                                                             SEMAP_SERVER_BINARY_PATH});
+                                                             "--laser-rate", "4", "--look-again", "0.3",
+                                                             "--server-binary", SEMAP_SERVER_BINARY_PATH});
   ASSERT_EQ(code, 0) << output;
   for (const char* file : {"live.csv", "live_1.png", "live_observations.csv", "live_where_is.csv", "live_rules.csv"}) {
     EXPECT_TRUE(std::filesystem::exists(out + "/" + file)) << file;
@@ -159,18 +159,24 @@ TEST(SemapEval, LiveStreamsDaysThroughAServerItStartsAndScoresTheObjectMemory) {
   std::ifstream observations(out + "/live_observations.csv");
   std::string header, first;
   std::getline(observations, header);
-  EXPECT_EQ(header, "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule,x,y,candidates");
+  EXPECT_EQ(header,
+            "seed,session,track,day,views,truth,object,object_now,is_new,score,recognised,rule,x,y,candidates,looking");
   EXPECT_TRUE(static_cast<bool>(std::getline(observations, first))) << "observations were learned";
   // Every learned observation names the rule that chose its object; the first is new.
   EXPECT_NE(first.find(",new,"), std::string::npos) << first;
-  EXPECT_EQ(first.back(), ',') << "the first was like nothing known: no candidates";
-  // Later ones list what they looked like: "id:likeness:here:colour".
-  int with_candidates = 0;
+  EXPECT_TRUE(first.ends_with(",,0")) << "the first was like nothing known (no candidates), learned on a tour";
+  // Later ones list what they looked like: "id:likeness:here:colour"; the second day's
+  // looks (--look-again) made some.
+  int with_candidates = 0, while_looking = 0;
   for (std::string row; std::getline(observations, row);) {
-    const std::string last = row.substr(row.rfind(',') + 1);
+    const std::string candidates = row.substr(0, row.rfind(','));
+    const std::string last = candidates.substr(candidates.rfind(',') + 1);
     if (std::count(last.begin(), last.end(), ':') >= 3) ++with_candidates;
+    while_looking += row.ends_with(",1");
   }
   EXPECT_GT(with_candidates, 0);
+  EXPECT_GT(while_looking, 0) << "the second day looked again";
+  EXPECT_GT(JsonNumber(json, "live_look_metres_per_day_mean"), 0.0) << json;
   std::ifstream rules(out + "/live_rules.csv");
   std::string rules_header, rule_row;
   std::getline(rules, rules_header);
