@@ -44,19 +44,22 @@ FreeSpace::FreeSpace(const OccupancyGrid& grid, CellBounds bounds, const Options
       width_(bounds.width()),
       height_(bounds.height()),
       passable_(static_cast<std::size_t>(width_) * static_cast<std::size_t>(height_), 0) {
-  std::vector<std::size_t> occupied;
-  for (int32_t y = 0; y < height_; ++y) {
-    for (int32_t x = 0; x < width_; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * width_ + x;
+  // Occupied cells are gathered from a border of the clearance beyond the bounds too: a
+  // wall just outside a window still closes the cells beside it inside.
+  const int r = std::isfinite(options.clearance_m) && options.clearance_m > 0
+                    ? static_cast<int>(std::ceil(options.clearance_m / resolution_))
+                    : 0;
+  std::vector<std::pair<int, int>> occupied;  // cell offsets from bounds.min
+  for (int32_t y = -r; y < height_ + r; ++y) {
+    for (int32_t x = -r; x < width_ + r; ++x) {
       const CellState state = grid.State({bounds.min.x + x, bounds.min.y + y});
-      if (state == CellState::kFree) passable_[i] = 1;
-      if (state == CellState::kOccupied) occupied.push_back(i);
+      const bool inside = x >= 0 && y >= 0 && x < width_ && y < height_;
+      if (inside && state == CellState::kFree) passable_[static_cast<std::size_t>(y) * width_ + x] = 1;
+      if (state == CellState::kOccupied) occupied.emplace_back(x, y);
     }
   }
   // Every cell within the clearance of an occupied one is closed: a disc around each.
-  const int r = static_cast<int>(std::ceil(options.clearance_m / resolution_));
-  for (std::size_t i : occupied) {
-    const int cx = static_cast<int>(i % width_), cy = static_cast<int>(i / width_);
+  for (const auto& [cx, cy] : occupied) {
     for (int dy = -r; dy <= r; ++dy) {
       for (int dx = -r; dx <= r; ++dx) {
         const int x = cx + dx, y = cy + dy;

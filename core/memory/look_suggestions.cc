@@ -1,6 +1,7 @@
 #include "core/memory/look_suggestions.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -22,46 +23,61 @@ bool Lookable(const ObjectMemory& objects, const LearnedObject& o, const Eigen::
   return offset.maxCoeff() + options.look_radius_m + options.radius_step_m * options.radius_tries < options.reach_m;
 }
 
-// The objects whose identity is unsettled, with their reasons and priority; no routes.
-std::map<ObjectId, LookSuggestion> Unsettled(const ObjectMemory& objects, const Eigen::Vector2d& from,
-                                             const LookOptions& options) {
-  std::map<ObjectId, LookSuggestion> found;
-  auto entry = [&](ObjectId id) -> LookSuggestion& {
-    LookSuggestion& s = found[id];
-    s.object = id;
-    return s;
-  };
-  std::vector<const LearnedObject*> recent;
+using Found = std::map<ObjectId, LookSuggestion>;
+
+LookSuggestion& Entry(Found& found, ObjectId id) {
+  LookSuggestion& s = found[id];
+  s.object = id;
+  return s;
+}
+
+// The live objects that pass `keep`, the most recently seen first, at most `most`.
+std::vector<const LearnedObject*> NewestFirst(const ObjectMemory& objects,
+                                              const std::function<bool(const LearnedObject&)>& keep, std::size_t most) {
+  std::vector<const LearnedObject*> kept;
   for (const auto& [id, o] : objects.objects()) {
-    if (o.alive() && o.last && objects.Missing(id)) {
-      for (const ObjectMemory::GoneCandidate& c : objects.WhereGoneMayBe(id, options.gone_candidates)) {
-        const LearnedObject* candidate = objects.Find(c.object);
-        if (candidate == nullptr || !Lookable(objects, *candidate, from, options) || c.likeness <= 0) continue;
-        LookSuggestion& s = entry(c.object);
-        if (s.reasons.empty() || c.likeness > s.related_likeness) {
-          s.reasons = {LookReason::kMayBeGoneThing};
-          s.related = id;
-          s.related_likeness = c.likeness;
-        }
+    if (o.alive() && o.last && keep(o)) kept.push_back(&o);
+  }
+  std::sort(kept.begin(), kept.end(),
+            [](const LearnedObject* a, const LearnedObject* b) { return a->last->seen_at > b->last->seen_at; });
+  if (kept.size() > most) kept.resize(most);
+  return kept;
+}
+
+// What appeared since an object was seen gone, and is like it, may be that thing.
+void AddMayBeGoneThings(const ObjectMemory& objects, const Eigen::Vector2d& from, const LookOptions& options,
+                        Found& found) {
+  const auto gone = NewestFirst(objects, [&](const LearnedObject& o) { return objects.Missing(o.id); },
+                                options.most_compared);
+  for (const LearnedObject* g : gone) {
+    for (const ObjectMemory::GoneCandidate& c : objects.WhereGoneMayBe(g->id, options.gone_candidates)) {
+      const LearnedObject* candidate = objects.Find(c.object);
+      if (candidate == nullptr || !Lookable(objects, *candidate, from, options) || c.likeness <= 0) continue;
+      LookSuggestion& s = Entry(found, c.object);
+      if (s.reasons.empty() || c.likeness > s.related_likeness) {
+        s.reasons = {LookReason::kMayBeGoneThing};
+        s.related = g->id;
+        s.related_likeness = c.likeness;
       }
     }
-    if (Lookable(objects, o, from, options)) recent.push_back(&o);
   }
-  std::sort(recent.begin(), recent.end(),
-            [](const LearnedObject* a, const LearnedObject* b) { return a->last->seen_at > b->last->seen_at; });
-  if (recent.size() > options.most_compared) recent.resize(options.most_compared);
-  for (const LearnedObject* o : recent) {
+}
+
+// An object as alike another as one thing seen twice may be it.
+void AddAlikeOthers(const ObjectMemory& objects, const std::vector<const LearnedObject*>& near,
+                    const LookOptions& options, Found& found) {
+  for (const LearnedObject* o : near) {
     if (found.contains(o->id)) continue;
     const std::vector<ObjectMemory::Match> alike = objects.AlikeOthers(o->id, 1);
     if (alike.empty() || alike.front().likeness < options.alike_likeness) continue;
-    LookSuggestion& s = entry(o->id);
+    LookSuggestion& s = Entry(found, o->id);
     s.reasons = {LookReason::kAlikeAnother};
     s.related = alike.front().object;
     s.related_likeness = alike.front().likeness;
   }
-  for (const LearnedObject* o : recent) {
-    if (SeenShare(o->seen_from) < options.settled_share) entry(o->id).reasons.push_back(LookReason::kPartlySeen);
-  }
+}
+
+void Prioritise(const ObjectMemory& objects, const LookOptions& options, Found& found) {
   for (auto& [id, s] : found) {
     const LearnedObject& o = *objects.Find(id);
     s.seen_from = o.seen_from;
@@ -71,6 +87,20 @@ std::map<ObjectId, LookSuggestion> Unsettled(const ObjectMemory& objects, const 
       if (r == LookReason::kPartlySeen) s.priority += options.unseen_weight * (1.0 - SeenShare(o.seen_from));
     }
   }
+}
+
+// The objects whose identity is unsettled, with their reasons and priority; no routes.
+// Bounded: at most most_compared gone objects and most_compared within reach are read.
+Found Unsettled(const ObjectMemory& objects, const Eigen::Vector2d& from, const LookOptions& options) {
+  Found found;
+  AddMayBeGoneThings(objects, from, options, found);
+  const auto near = NewestFirst(objects, [&](const LearnedObject& o) { return Lookable(objects, o, from, options); },
+                                options.most_compared);
+  AddAlikeOthers(objects, near, options, found);
+  for (const LearnedObject* o : near) {
+    if (SeenShare(o->seen_from) < options.settled_share) Entry(found, o->id).reasons.push_back(LookReason::kPartlySeen);
+  }
+  Prioritise(objects, options, found);
   return found;
 }
 

@@ -68,7 +68,7 @@ struct LookOptions {
   // and other things wait for a robot that passes near them.
   double reach_m = 15.0;
   // Objects whose likeness to the others is computed per call, the most recently seen
-  // first: bounds the call's cost on a site of 10^4 objects.
+  // first, and as many objects seen gone: bounds the call's cost on a site of 10^4 objects.
   std::size_t most_compared = 500;
   FreeSpace::Options free_space;
 };

@@ -455,7 +455,14 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
 }
 
 bool ObjectMemory::TakeLastPlace(LearnedObject& keeper, const LearnedObject& gone) {
-  if (!gone.last || (keeper.last && gone.last->seen_at <= keeper.last->seen_at)) return false;
+  if (!gone.last || (keeper.last && gone.last->seen_at <= keeper.last->seen_at)) {
+    // The keeper's last place stands; the sides the other saw it from there count too.
+    if (gone.last && keeper.last &&
+        (keeper.last->position - gone.last->position).norm() <= options_.moved_distance_m) {
+      keeper.seen_from |= gone.seen_from;
+    }
+    return false;
+  }
   const bool moved = keeper.last && (keeper.last->position - gone.last->position).norm() > options_.moved_distance_m;
   keeper.last = gone.last;
   last_places_stale_ = true;

@@ -47,6 +47,12 @@ TEST(FreeSpace, AWindowPlansOverTheSurroundingsOnly) {
   ASSERT_TRUE(space.ok()) << space.status();
   EXPECT_TRUE(space->Passable({2, 2}));
   EXPECT_FALSE(space->Passable({6, 2})) << "outside the window";
+  // The middle wall (x = 4) lies outside a window that ends at x = 3.7: it still keeps
+  // the robot its clearance away inside.
+  const absl::StatusOr<FreeSpace> beside = FreeSpace::Of(TwoRooms(3.0), {}, FreeSpace::Window{{2.2, 2}, 1.5});
+  ASSERT_TRUE(beside.ok());
+  EXPECT_TRUE(beside->Passable({3.0, 2}));
+  EXPECT_FALSE(beside->Passable({3.65, 2})) << "0.35 m from a wall outside the window";
   EXPECT_EQ(FreeSpace::Of(TwoRooms(3.0), {}, FreeSpace::Window{{50, 50}, 1.0}).status().code(),
             absl::StatusCode::kFailedPrecondition);
 }

@@ -277,6 +277,18 @@ TEST(ObjectMemory, TheSidesAThingWasSeenFromAddUpWhereItStandsAndStartAgainWhenI
   EXPECT_EQ(m.objects_.Find(o)->seen_from, 0b10000u) << "moved, and perhaps turned: what was seen before says nothing";
 }
 
+TEST(ObjectMemory, TwoObjectsOfOnePlaceMergedKeepTheSidesEitherWasSeenFrom) {
+  Memory m;
+  const ObjectId a = m.Learn(Words(0, 20), {1, 1}, 10, false, 0b001).object;
+  const ObjectId b = m.Learn(Words(100, 120), {1.2, 1}, 20, false, 0b010).object;
+  ASSERT_NE(a, b);
+  ASSERT_EQ(m.Learn(Words(0, 20), {1, 1}, 30, false, 0b100).object, a);
+  ASSERT_TRUE(m.objects_.Label(a, "box", 40).ok());
+  ASSERT_TRUE(m.objects_.Label(b, "box", 41).ok()) << "one name: the user says they are one";
+  ASSERT_EQ(m.objects_.Find(b)->id, a);
+  EXPECT_EQ(m.objects_.Find(a)->seen_from, 0b111u) << "the keeper's place stands, and b was seen there too";
+}
+
 TEST(ObjectMemory, AThingThatAppearsElsewhereIsTakenForOneSeenGoneIfSomewhatAlike) {
   Memory control;
   const ObjectId there = control.Learn(kSeenFirst, kFirstPlace, 10).object;
