@@ -133,7 +133,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
   semap::server::MapsService::Options maps_options;
   maps_options.max_response_cells = options.max_map_cells;
   semap::server::MapsService maps(registry, maps_options, auth);
-  semap::server::ObjectsService objects(registry, stopping, auth, slots);
+  semap::server::ObjectsService objects(registry, stopping, auth, slots, options.looks);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

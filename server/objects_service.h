@@ -17,8 +17,8 @@ namespace semap::server {
 class ObjectsService final : public v1::Objects::Service {
  public:
   ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth,
-                 StreamSlots& slots)
-      : registry_(registry), stopping_(stopping), auth_(auth), slots_(slots) {}
+                 StreamSlots& slots, const LookOptions& looks = {})
+      : registry_(registry), stopping_(stopping), auth_(auth), slots_(slots), look_options_(looks) {}
 
   grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
                            v1::ListObjectsResponse* response) override;
@@ -40,7 +40,7 @@ class ObjectsService final : public v1::Objects::Service {
   const std::atomic<bool>& stopping_;
   const CallAuthoriser& auth_;
   StreamSlots& slots_;
-  const LookOptions look_options_{};
+  const LookOptions look_options_;
 };
 
 }  // namespace semap::server

@@ -29,6 +29,11 @@ constexpr double kMinMappingRangeM = 1.0;
 constexpr double kMaxMappingRangeM = 1000.0;
 // A Kinect gives 30 frames a second; at 35 ms a frame the worker keeps up with no more.
 constexpr double kMaxRgbdRateHz = 30.0;
+// Routes round things planned for a robot: no robot is wider than a few metres, and a
+// square round it wider than 100 m would pass FreeSpace's 4 M cells at 5 cm.
+constexpr double kMinLookClearanceM = 0.05, kMaxLookClearanceM = 3.0;
+constexpr double kMinLookRadiusM = 0.3, kMaxLookRadiusM = 10.0;
+constexpr double kMinLookReachM = 2.0, kMaxLookReachM = 50.0;
 // 64 Mi cells: an answer of 64 MB raw, about what gRPC can carry.
 constexpr int kMaxMapCellsLimit = 64 << 20;
 
@@ -135,6 +140,12 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     options.rgbd_rate_hz = parsed;
   } else if (key == "object-near-distance") {
     return SetMetres(key, value, kMaxNearDistanceM, options.objects.near_distance_m);
+  } else if (key == "look-clearance") {
+    return SetMetres(key, value, kMaxLookClearanceM, options.looks.free_space.clearance_m, kMinLookClearanceM);
+  } else if (key == "look-radius") {
+    return SetMetres(key, value, kMaxLookRadiusM, options.looks.look_radius_m, kMinLookRadiusM);
+  } else if (key == "look-reach") {
+    return SetMetres(key, value, kMaxLookReachM, options.looks.reach_m, kMinLookReachM);
   } else if (key == "tls-cert") {
     options.tls_cert = value;
   } else if (key == "tls-key") {
@@ -239,6 +250,14 @@ const flags::FlagSet& ServerFlags() {
         .Add({"object-near-distance", "M", "how near (metres) an object's last or usual place a new\n"
                                            "observation must be for the lower likeness",
               number(d.objects.near_distance_m)})
+        .Add({"look-clearance", "M", "SuggestLooks: how far routes keep from what the map holds\n"
+                                     "occupied (the robot's radius and a margin)",
+              number(d.looks.free_space.clearance_m)})
+        .Add({"look-radius", "M", "SuggestLooks: how far from a thing's middle its route goes\n"
+                                  "round (tried at this, then 0.3 m nearer and farther)",
+              number(d.looks.look_radius_m)})
+        .Add({"look-reach", "M", "SuggestLooks: routes and things within a square of this half\n"
+                                 "side round the robot", number(d.looks.reach_m)})
         .Add({"match-map-session", "on|off", "the session that defines a site's map matches each scan\n"
                                              "to the map built so far, correcting odometry that drifts;\n"
                                              "off trusts the poses sent (exact or SLAM-corrected\n"

@@ -7,6 +7,7 @@
 #include "absl/status/statusor.h"
 #include "core/learning/graph_clusterer.h"
 #include "core/mapping/static_map.h"
+#include "core/memory/look_suggestions.h"
 #include "core/memory/object_memory.h"
 #include "core/pipeline/site_pipeline.h"
 #include "server/maps_service.h"
@@ -24,6 +25,7 @@ struct ServerOptions {
   int max_streams = 64;                     // StreamFrames and WatchEvents calls at once
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
+  LookOptions looks;                        // what SuggestLooks plans for (the robot's size, its laser)
   bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans
   double rgbd_rate_hz = SitePipeline::Options{}.rgbd_rate_hz;  // camera frames per session per second
   double max_map_side_m = StaticMap::Options{}.max_side_m;

@@ -76,6 +76,26 @@ TEST(ServerOptions, TheHelpListsEveryFlagWithTheDefaultTheCodeHas) {
   }
 }
 
+TEST(ServerOptions, WhatLooksArePlannedForIsSetWithinBoundsAndDocumented) {
+  absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_DOUBLE_EQ(defaults->looks.free_space.clearance_m, 0.45);
+  EXPECT_DOUBLE_EQ(defaults->looks.look_radius_m, 1.2);
+  EXPECT_DOUBLE_EQ(defaults->looks.reach_m, 15.0);
+  EXPECT_THAT(ServerUsage(), HasSubstr("--look-clearance M"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("[0.45]"));
+  absl::StatusOr<ServerOptions> set =
+      ParseServerOptions({"--look-clearance", "0.6", "--look-radius", "2", "--look-reach", "40"});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_DOUBLE_EQ(set->looks.free_space.clearance_m, 0.6);
+  EXPECT_DOUBLE_EQ(set->looks.look_radius_m, 2.0);
+  EXPECT_DOUBLE_EQ(set->looks.reach_m, 40.0);
+  EXPECT_THAT(std::string(ParseServerOptions({"--look-reach", "500"}).status().message()),
+              HasSubstr("a distance in metres from 2 to 50"));
+  EXPECT_FALSE(ParseServerOptions({"--look-clearance", "0"}).ok());
+  EXPECT_FALSE(ParseServerOptions({"--look-radius", "nan"}).ok());
+}
+
 TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsDocumented) {
   absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
   ASSERT_TRUE(defaults.ok());
