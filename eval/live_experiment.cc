@@ -254,21 +254,18 @@ std::vector<sim::SimFrame> TakeRun(sim::ScenarioRunner& runner, int run, std::op
 // a look going on with it would grow the map from odometry alone.
 absl::Status LookAgain(const LiveOptions& options, client::SemapClient& client, client::ObjectsClient& objects,
                        sim::ScenarioRunner& runner, int run, TrackTruth& truth, RunLog& log, SeedResult& result) {
-  const auto r = static_cast<std::size_t>(run);
-  absl::StatusOr<agent::LookPlan> plan = agent::PlanLooks(objects, runner.options().site_id, runner.TourEnd(r),
-                                                          options.look_again * runner.TourLength(r));
-  if (!plan.ok()) return plan.status();
-  if (plan->points.empty()) return absl::OkStatus();
-  absl::StatusOr<std::size_t> planned = runner.StartLooks(r, plan->points);
-  if (!planned.ok()) return planned.status();
+  absl::StatusOr<agent::SimulatedLooks> looks =
+      agent::StartSimulatedLooks(objects, runner, static_cast<std::size_t>(run), options.look_again);
+  if (!looks.ok()) return looks.status();
+  if (looks->frames == 0) return absl::OkStatus();
   std::vector<sim::SimFrame> frames;
   while (std::optional<sim::SimFrame> f = runner.NextLook()) {
     f->truth.pixel_ids.clear();
     frames.push_back(std::move(*f));
   }
-  result.look_metres += plan->metres;
+  result.look_metres += looks->plan.metres;
   result.look_minutes += static_cast<double>(frames.size()) / options.laser_rate_hz / 60.0;
-  result.looks += static_cast<int>(plan->objects.size());
+  result.looks += static_cast<int>(looks->plan.objects.size());
   const std::size_t before = log.learned.size();
   absl::Status streamed = StreamRun(client, frames, run, truth, log);
   for (std::size_t i = before; i < log.learned.size(); ++i) log.learned[i].looking = true;

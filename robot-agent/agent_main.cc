@@ -387,25 +387,22 @@ absl::Status RenderPreview(const semap::sim::ScenarioOptions& options, const sem
   return semap::sim::RenderScenario(**preview, *sample, path);
 }
 
-// After run r's tour: the looks the server suggests within the budget, as a session of
-// their own, with what they cost on stderr; nothing when none fits.
+// After run r's tour: the looks the server suggests within the budget, going on with the
+// run's session, with what they cost on stderr; nothing when none fits.
 absl::StatusOr<std::optional<SessionSource>> LookAgain(semap::client::SemapClient& client,
                                                        const std::shared_ptr<semap::sim::ScenarioRunner>& runner,
                                                        std::size_t r, double budget) {
   semap::client::ObjectsClient objects(client.channel(), client.address());
-  const double budget_m = budget * runner->TourLength(r);
-  absl::StatusOr<semap::agent::LookPlan> plan =
-      semap::agent::PlanLooks(objects, runner->options().site_id, runner->TourEnd(r), budget_m);
-  if (!plan.ok()) return plan.status();
-  if (plan->points.empty()) {
-    std::cerr << "\nsemap-agent: run " << r + 1 << ": no look the server suggests fits within " << budget_m << " m\n";
+  absl::StatusOr<semap::agent::SimulatedLooks> looks = semap::agent::StartSimulatedLooks(objects, *runner, r, budget);
+  if (!looks.ok()) return looks.status();
+  if (looks->frames == 0) {
+    std::cerr << "\nsemap-agent: run " << r + 1 << ": no look the server suggests fits within " << looks->budget_m
+              << " m\n";
     return std::nullopt;
   }
-  absl::StatusOr<std::size_t> frames = runner->StartLooks(r, plan->points);
-  if (!frames.ok()) return frames.status();
-  std::cerr << "\nsemap-agent: run " << r + 1 << ": looking again at " << plan->objects.size() << " object(s): "
-            << std::fixed << std::setprecision(1) << plan->metres << " m of " << budget_m << ", "
-            << *frames / runner->options().laser_rate_hz / 60.0 << " min\n"
+  std::cerr << "\nsemap-agent: run " << r + 1 << ": looking again at " << looks->plan.objects.size() << " object(s): "
+            << std::fixed << std::setprecision(1) << looks->plan.metres << " m of " << looks->budget_m << ", "
+            << looks->frames / runner->options().laser_rate_hz / 60.0 << " min\n"
             << std::defaultfloat;
   return SessionSource{runner->runs()[r].session_id,  // the tour's session goes on
                        [runner]() -> std::optional<semap::SensorFrame> {
@@ -413,7 +410,7 @@ absl::StatusOr<std::optional<SessionSource>> LookAgain(semap::client::SemapClien
                          if (!sim) return std::nullopt;
                          return std::move(sim->frame);
                        },
-                       *frames, nullptr};
+                       looks->frames, nullptr};
 }
 
 // One session per run; frames come from the shared runner in order. With a look-again

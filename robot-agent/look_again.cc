@@ -27,4 +27,18 @@ absl::StatusOr<LookPlan> PlanLooks(client::ObjectsClient& objects, const std::st
   return FitLooks(*suggested, budget_m);
 }
 
+absl::StatusOr<SimulatedLooks> StartSimulatedLooks(client::ObjectsClient& objects, sim::ScenarioRunner& runner,
+                                                   std::size_t run, double share) {
+  SimulatedLooks looks;
+  looks.budget_m = share * runner.TourLength(run);
+  absl::StatusOr<LookPlan> plan = PlanLooks(objects, runner.options().site_id, runner.TourEnd(run), looks.budget_m);
+  if (!plan.ok()) return plan.status();
+  looks.plan = std::move(*plan);
+  if (looks.plan.points.empty()) return looks;
+  absl::StatusOr<std::size_t> frames = runner.StartLooks(run, looks.plan.points);
+  if (!frames.ok()) return frames.status();
+  looks.frames = *frames;
+  return looks;
+}
+
 }  // namespace semap::agent

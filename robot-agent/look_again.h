@@ -10,6 +10,7 @@
 #include "absl/status/statusor.h"
 #include "client/objects_client.h"
 #include "core/geometry/pose2.h"
+#include "robot-agent/sim/scenario.h"
 #include "semap/v1/objects.pb.h"
 
 namespace semap::agent {
@@ -32,6 +33,17 @@ inline constexpr uint32_t kLooksAsked = 20;
 // Asks the server for looks from `from` (map frame) and fits them in the budget.
 absl::StatusOr<LookPlan> PlanLooks(client::ObjectsClient& objects, const std::string& site, const Pose2& from,
                                    double budget_m);
+
+// The simulated robot after run `run`'s tour: asks for looks from where the tour ended,
+// fits them in `share` times the tour's length, and starts driving them
+// (ScenarioRunner::StartLooks; frames from NextLook). `frames` is 0 when none fits.
+struct SimulatedLooks {
+  LookPlan plan;
+  double budget_m = 0.0;
+  std::size_t frames = 0;
+};
+absl::StatusOr<SimulatedLooks> StartSimulatedLooks(client::ObjectsClient& objects, sim::ScenarioRunner& runner,
+                                                   std::size_t run, double share);
 
 }  // namespace semap::agent
 

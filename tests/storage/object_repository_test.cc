@@ -25,17 +25,22 @@ struct Site {
   ObjectMemory objects{ObjectMemory::Options{}};
 
   void Learn(const GraphOfViews& graph, Eigen::Vector2d at, double now) {
-    Observation o;
-    o.graph = graph;
-    o.length = static_cast<double>(graph.size());
-    const auto before = objects.Recognise(graph);
-    const LearnResult learned = learner.Learn(o);
     ObjectMemory::Where where;
     where.known = true;
     where.position = at;
     where.now = now;
     where.session_id = "run";
-    objects.Apply(learned, before, learner.memory(), where);
+    Learn(graph, where);
+  }
+
+  // One learning step, booked where `where` says; the object it ended in.
+  ObjectId Learn(const GraphOfViews& graph, const ObjectMemory::Where& where) {
+    Observation o;
+    o.graph = graph;
+    o.length = static_cast<double>(graph.size());
+    const auto before = objects.Recognise(graph);
+    const LearnResult learned = learner.Learn(o);
+    return objects.Apply(learned, before, learner.memory(), where).object;
   }
 };
 
@@ -136,16 +141,12 @@ TEST(ObjectRepository, TheSidesAnObjectWasSeenFromAreStillKnownAfterARestart) {
   ASSERT_NE(opened, nullptr);
   Database& db = *opened;
   Site site;
-  Observation seen;
-  seen.graph = Words(0, 30);
-  seen.length = 30;
-  const LearnResult learned = site.learner.Learn(seen);
   ObjectMemory::Where where;
   where.known = true;
   where.position = {2, 2};
   where.now = 10;
   where.seen_from = 0b100000000111;  // bearings of 330 to 90 degrees, through the east
-  const ObjectId chair = site.objects.Apply(learned, {}, site.learner.memory(), where).object;
+  const ObjectId chair = site.Learn(Words(0, 30), where);
   ASSERT_TRUE(Store(db, site).ok());
   ObjectMemory loaded{ObjectMemory::Options{}};
   ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
@@ -158,16 +159,12 @@ TEST(ObjectRepository, AnObjectThatMovesOnItsOwnIsRememberedAsSuch) {
   ASSERT_NE(opened, nullptr);
   Database& db = *opened;
   Site site;
-  Observation walk;
-  walk.graph = Words(0, 30);
-  walk.length = 30;
-  const LearnResult learned = site.learner.Learn(walk);
   ObjectMemory::Where where;
   where.known = true;
   where.moving = true;
   where.position = {2, 2};
   where.now = 10;
-  const ObjectId person = site.objects.Apply(learned, {}, site.learner.memory(), where).object;
+  const ObjectId person = site.Learn(Words(0, 30), where);
   ASSERT_TRUE(Store(db, site).ok());
   ObjectMemory loaded{ObjectMemory::Options{}};
   ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
