@@ -40,6 +40,8 @@ add_library(semap_core STATIC
   memory/join_policy.cc
   memory/object_memory.cc
   memory/object_memory_invariants.cc
+  memory/object_memory_refine.cc
+  memory/refinement.cc
   memory/object_learning.cc
   memory/object_queries.cc
   memory/view_coverage.cc

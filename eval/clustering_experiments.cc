@@ -51,7 +51,7 @@ Run Learn(Clusterer& learner, const std::vector<SimulatedModel>& models, int eve
 // object memory following the learner (no positions here: appearance alone).
 ClusteringCounts LearnObjects(const GraphClusterer::Options& learner_options,
                               const ObjectMemory::Options& object_options, const std::vector<SimulatedModel>& models) {
-  ObjectLearning learning({learner_options, object_options});
+  ObjectLearning learning({learner_options, object_options, RefineOptions{}});
   ModelObjects object_of;
   const ObjectMemory::Where nowhere;
   for (const SimulatedModel& model : models) {

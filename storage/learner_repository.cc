@@ -57,8 +57,12 @@ absl::StatusOr<std::map<uint64_t, int64_t>> LearnerRepository::SaveModels(absl::
   }
   absl::StatusOr<Statement> insert = db_.Prepare(
       "INSERT INTO observations (site_id, session_id, track_id, started_at, ended_at, view_count, model, model_id, "
-      "length) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "length, placed, x, y, learned_at, seen_from) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  absl::StatusOr<Statement> insert_part = db_.Prepare(
+      "INSERT INTO model_parts (observation_id, part, session_id, track_id, started_at, ended_at, length, placed, x, "
+      "y, learned_at, seen_from, model) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert.ok()) return insert.status();
+  if (!insert_part.ok()) return insert_part.status();
   for (const auto& [id, model] : memory.models()) {
     if (stored.contains(id)) continue;
     const std::vector<uint8_t> blob = EncodeGraph(model.graph);
@@ -72,9 +76,35 @@ absl::StatusOr<std::map<uint64_t, int64_t>> LearnerRepository::SaveModels(absl::
                          .BindBlob(7, blob)
                          .Bind(8, static_cast<int64_t>(id))
                          .Bind(9, model.length)
+                         .Bind(10, static_cast<int64_t>(model.placed))
+                         .Bind(11, model.position.x())
+                         .Bind(12, model.position.y())
+                         .Bind(13, model.learned_at)
+                         .Bind(14, static_cast<int64_t>(model.seen_from))
                          .Run();
     if (!s.ok()) return s;
-    stored[id] = db_.LastInsertRowId();
+    const int64_t row = db_.LastInsertRowId();
+    stored[id] = row;
+    for (std::size_t k = 0; k < model.parts.size(); ++k) {
+      const Observation& part = model.parts[k];
+      const std::vector<uint8_t> part_blob = EncodeGraph(part.graph);
+      absl::Status p = insert_part->Reset()
+                           .Bind(1, row)
+                           .Bind(2, static_cast<int64_t>(k))
+                           .Bind(3, part.session_id)
+                           .Bind(4, static_cast<int64_t>(part.track_id))
+                           .Bind(5, part.started_at)
+                           .Bind(6, part.ended_at)
+                           .Bind(7, part.length)
+                           .Bind(8, static_cast<int64_t>(part.placed))
+                           .Bind(9, part.position.x())
+                           .Bind(10, part.position.y())
+                           .Bind(11, part.learned_at)
+                           .Bind(12, static_cast<int64_t>(part.seen_from))
+                           .BindBlob(13, part_blob)
+                           .Run();
+      if (!p.ok()) return p;
+    }
   }
   return stored;
 }
@@ -220,23 +250,71 @@ absl::Status LearnerRepository::SaveState(absl::string_view site_id, absl::strin
       .Run();
 }
 
+namespace {
+
+// An observation from a row whose columns, from `first`, are model, length, session_id,
+// track_id, started_at, ended_at, placed, x, y, learned_at, seen_from.
+absl::StatusOr<Observation> ObservationFromRow(const Statement& row, int first) {
+  absl::StatusOr<GraphOfViews> graph = DecodeGraph(row.ColumnBlob(first));
+  if (!graph.ok()) return graph.status();
+  Observation o;
+  o.graph = std::move(*graph);
+  o.length = row.ColumnDouble(first + 1);
+  o.session_id = row.ColumnText(first + 2);
+  o.track_id = static_cast<uint64_t>(row.ColumnInt(first + 3));
+  o.started_at = row.ColumnDouble(first + 4);
+  o.ended_at = row.ColumnDouble(first + 5);
+  o.placed = row.ColumnInt(first + 6) != 0;
+  o.position = {row.ColumnDouble(first + 7), row.ColumnDouble(first + 8)};
+  o.learned_at = row.ColumnDouble(first + 9);
+  o.seen_from = static_cast<uint32_t>(row.ColumnInt(first + 10));
+  return o;
+}
+
+}  // namespace
+
+absl::StatusOr<std::map<int64_t, std::vector<Observation>>> LearnerRepository::LoadParts(absl::string_view site_id) {
+  std::map<int64_t, std::vector<Observation>> parts;
+  absl::StatusOr<Statement> select = db_.Prepare(
+      "SELECT p.observation_id, p.part, p.model, p.length, p.session_id, p.track_id, p.started_at, p.ended_at, "
+      "p.placed, p.x, p.y, p.learned_at, p.seen_from FROM model_parts p JOIN observations o ON o.observation_id = "
+      "p.observation_id WHERE o.site_id = ? ORDER BY p.observation_id, p.part");
+  if (!select.ok()) return select.status();
+  select->Bind(1, site_id);
+  absl::Status read = EachRow(*select, [&]() -> absl::Status {
+    const int64_t row = select->ColumnInt(0);
+    absl::StatusOr<Observation> o = ObservationFromRow(*select, 2);
+    if (!o.ok()) {
+      return absl::DataLossError(
+          absl::StrCat("site '", site_id, "', observation ", row, " part ", select->ColumnInt(1), ": ", o.status().message()));
+    }
+    std::vector<Observation>& of_row = parts[row];
+    if (select->ColumnInt(1) != static_cast<int64_t>(of_row.size())) {
+      return absl::DataLossError(absl::StrCat("site '", site_id, "', observation ", row, " misses part ", of_row.size()));
+    }
+    of_row.push_back(std::move(*o));
+    return absl::OkStatus();
+  });
+  if (!read.ok()) return read;
+  return parts;
+}
+
 absl::StatusOr<LearnerRepository::ModelOfRow> LearnerRepository::LoadModels(absl::string_view site_id,
                                                                            ClusterMemory& memory) {
   ModelOfRow model_of;
+  absl::StatusOr<std::map<int64_t, std::vector<Observation>>> parts = LoadParts(site_id);
+  if (!parts.ok()) return parts.status();
   absl::StatusOr<Statement> models = db_.Prepare(
-      "SELECT observation_id, model_id, model, length, session_id, track_id, started_at, ended_at FROM observations "
-      "WHERE site_id = ? AND model_id IS NOT NULL ORDER BY model_id");
+      "SELECT observation_id, model_id, model, length, session_id, track_id, started_at, ended_at, placed, x, y, "
+      "learned_at, seen_from FROM observations WHERE site_id = ? AND model_id IS NOT NULL ORDER BY model_id");
   if (!models.ok()) return models.status();
   models->Bind(1, site_id);
   absl::Status read = EachRow(*models, [&]() -> absl::Status {
     const auto id = static_cast<ModelId>(models->ColumnInt(1));
-    absl::StatusOr<GraphOfViews> graph = DecodeGraph(models->ColumnBlob(2));
-    if (!graph.ok()) {
-      return absl::DataLossError(absl::StrCat("site '", site_id, "', model ", id, ": ", graph.status().message()));
-    }
-    Observation o{std::move(*graph), models->ColumnDouble(3), models->ColumnText(4),
-                  static_cast<uint64_t>(models->ColumnInt(5)), models->ColumnDouble(6), models->ColumnDouble(7)};
-    if (absl::Status s = memory.RestoreModel(id, std::move(o)); !s.ok()) return s;
+    absl::StatusOr<Observation> o = ObservationFromRow(*models, 2);
+    if (!o.ok()) return absl::DataLossError(absl::StrCat("site '", site_id, "', model ", id, ": ", o.status().message()));
+    if (auto p = parts->find(models->ColumnInt(0)); p != parts->end()) o->parts = std::move(p->second);
+    if (absl::Status s = memory.RestoreModel(id, std::move(*o)); !s.ok()) return s;
     model_of[models->ColumnInt(0)] = id;
     return absl::OkStatus();
   });

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -53,6 +54,8 @@ class LearnerRepository {
   // the model ids LoadModels restored.
   using ModelOfRow = std::map<int64_t, ModelId>;
   absl::StatusOr<ModelOfRow> LoadModels(absl::string_view site_id, ClusterMemory& memory);
+  // Union models' parts, by observation row.
+  absl::StatusOr<std::map<int64_t, std::vector<Observation>>> LoadParts(absl::string_view site_id);
   absl::Status LoadEdges(absl::string_view site_id, const ModelOfRow& model_of, ClusterMemory& memory);
   absl::Status LoadClusters(absl::string_view site_id, const ModelOfRow& model_of, ClusterMemory& memory);
 

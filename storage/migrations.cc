@@ -259,6 +259,40 @@ constexpr absl::string_view kSchemaV7 = R"sql(
 ALTER TABLE objects ADD COLUMN seen_from INTEGER NOT NULL DEFAULT 0;  -- a bit per sector of bearings
 )sql";
 
+// Refining with hindsight (core/memory/refinement.h) weighs where and when each
+// observation was made, takes union models apart into the observations they were made of,
+// and holds apart objects found to be two things.
+constexpr absl::string_view kSchemaV8 = R"sql(
+ALTER TABLE observations ADD COLUMN placed INTEGER NOT NULL DEFAULT 0;  -- 1: x, y hold its footprint
+ALTER TABLE observations ADD COLUMN x REAL NOT NULL DEFAULT 0;
+ALTER TABLE observations ADD COLUMN y REAL NOT NULL DEFAULT 0;
+ALTER TABLE observations ADD COLUMN learned_at REAL NOT NULL DEFAULT 0;
+ALTER TABLE observations ADD COLUMN seen_from INTEGER NOT NULL DEFAULT 0;
+-- A union model's parts: each observation as it was learned.
+CREATE TABLE model_parts (
+  observation_id INTEGER NOT NULL REFERENCES observations (observation_id) ON DELETE CASCADE,
+  part           INTEGER NOT NULL,
+  session_id     TEXT NOT NULL,
+  track_id       INTEGER NOT NULL,
+  started_at     REAL NOT NULL,
+  ended_at       REAL NOT NULL,
+  length         REAL NOT NULL,
+  placed         INTEGER NOT NULL,
+  x              REAL NOT NULL,
+  y              REAL NOT NULL,
+  learned_at     REAL NOT NULL,
+  seen_from      INTEGER NOT NULL,
+  model          BLOB NOT NULL,
+  PRIMARY KEY (observation_id, part)
+) STRICT;
+CREATE TABLE objects_apart (
+  site_id TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  first   INTEGER NOT NULL,
+  second  INTEGER NOT NULL,
+  PRIMARY KEY (site_id, first, second)
+) STRICT;
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -275,6 +309,7 @@ const std::vector<Migration>& AllMigrations() {
       {5, "what placing a session's next frame needs: its role and last placement", kSchemaV5},
       {6, "objects seen gone from their places, and objects that move on their own", kSchemaV6},
       {7, "the sides each object has been seen from where it stands", kSchemaV7},
+      {8, "where each observation was made, union models' parts, objects held apart", kSchemaV8},
   };
   return kMigrations;
 }

@@ -33,6 +33,7 @@ absl::Status ObjectRepository::Save(absl::string_view site_id, const ObjectMemor
     if (absl::Status s = SaveModels(site_id, memory); !s.ok()) return s;
     if (absl::Status s = SavePlaces(site_id, memory); !s.ok()) return s;
     if (absl::Status s = DeleteForgotten(site_id, memory); !s.ok()) return s;
+    if (absl::Status s = SaveHeldApart(site_id, memory); !s.ok()) return s;
     absl::StatusOr<Statement> state = db_.Prepare(
         "INSERT INTO object_state (site_id, next_object_id) VALUES (?, ?) "
         "ON CONFLICT (site_id) DO UPDATE SET next_object_id = excluded.next_object_id");
@@ -104,6 +105,19 @@ absl::Status ObjectRepository::SaveSightings(absl::string_view site_id, const Ob
                               .Run();
     if (!stored.ok()) return stored;
   }
+  // A split's observations belong to the part they went to, before merges move them on.
+  absl::StatusOr<Statement> move_track =
+      db_.Prepare("UPDATE sightings SET object_id = ? WHERE site_id = ? AND session_id = ? AND track_id = ?");
+  if (!move_track.ok()) return move_track.status();
+  for (const ObjectMemory::Dirty::TrackMove& t : memory.dirty().moved_tracks) {
+    absl::Status s = move_track->Reset()
+                         .Bind(1, static_cast<int64_t>(t.to))
+                         .Bind(2, site_id)
+                         .Bind(3, t.session_id)
+                         .Bind(4, static_cast<int64_t>(t.track_id))
+                         .Run();
+    if (!s.ok()) return s;
+  }
   // A merged object's history is the keeper's, in the order the merges happened.
   absl::StatusOr<Statement> move =
       db_.Prepare("UPDATE sightings SET object_id = ? WHERE site_id = ? AND object_id = ?");
@@ -162,6 +176,36 @@ absl::Status ObjectRepository::SavePlaces(absl::string_view site_id, const Objec
   return absl::OkStatus();
 }
 
+absl::Status ObjectRepository::SaveHeldApart(absl::string_view site_id, const ObjectMemory& memory) {
+  if (!memory.dirty().apart) return absl::OkStatus();
+  absl::StatusOr<Statement> clear = db_.Prepare("DELETE FROM objects_apart WHERE site_id = ?");
+  absl::StatusOr<Statement> insert = db_.Prepare("INSERT INTO objects_apart (site_id, first, second) VALUES (?, ?, ?)");
+  if (!clear.ok()) return clear.status();
+  if (!insert.ok()) return insert.status();
+  if (absl::Status s = clear->Bind(1, site_id).Run(); !s.ok()) return s;
+  for (const auto& [first, second] : memory.held_apart()) {
+    absl::Status s = insert->Reset()
+                         .Bind(1, site_id)
+                         .Bind(2, static_cast<int64_t>(first))
+                         .Bind(3, static_cast<int64_t>(second))
+                         .Run();
+    if (!s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ObjectRepository::LoadHeldApart(absl::string_view site_id, ObjectMemory& memory) {
+  absl::StatusOr<Statement> select = db_.Prepare("SELECT first, second FROM objects_apart WHERE site_id = ?");
+  if (!select.ok()) return select.status();
+  select->Bind(1, site_id);
+  while (true) {
+    absl::StatusOr<bool> row = select->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return absl::OkStatus();
+    memory.RestoreHeldApart(static_cast<ObjectId>(select->ColumnInt(0)), static_cast<ObjectId>(select->ColumnInt(1)));
+  }
+}
+
 absl::Status ObjectRepository::DeleteForgotten(absl::string_view site_id, const ObjectMemory& memory) {
   absl::StatusOr<Statement> drop = db_.Prepare("DELETE FROM objects WHERE site_id = ? AND object_id = ?");
   if (!drop.ok()) return drop.status();
@@ -183,6 +227,7 @@ absl::Status ObjectRepository::Load(absl::string_view site_id, ObjectMemory& mem
         return absl::DataLossError(absl::StrCat("site '", site_id, "': ", s.message()));
       }
     }
+    if (absl::Status s = LoadHeldApart(site_id, memory); !s.ok()) return s;
     absl::StatusOr<Statement> state = db_.Prepare("SELECT next_object_id FROM object_state WHERE site_id = ?");
     if (!state.ok()) return state.status();
     state->Bind(1, site_id);

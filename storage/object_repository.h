@@ -34,6 +34,8 @@ class ObjectRepository {
   absl::Status SaveModels(absl::string_view site_id, const ObjectMemory& memory);
   absl::Status SavePlaces(absl::string_view site_id, const ObjectMemory& memory);
   absl::Status DeleteForgotten(absl::string_view site_id, const ObjectMemory& memory);
+  absl::Status SaveHeldApart(absl::string_view site_id, const ObjectMemory& memory);
+  absl::Status LoadHeldApart(absl::string_view site_id, ObjectMemory& memory);
 
   absl::StatusOr<std::map<ObjectId, LearnedObject>> LoadObjects(absl::string_view site_id);
   absl::Status LoadModels(absl::string_view site_id, std::map<ObjectId, LearnedObject>& objects);

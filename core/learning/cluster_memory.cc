@@ -7,6 +7,18 @@
 
 namespace semap {
 
+std::vector<Observation> PartsOf(const Observation& model) {
+  if (!model.parts.empty()) return model.parts;
+  return {model};
+}
+
+void ClusterMemory::AbsorbParts(ModelId into, const Observation& from) {
+  Observation& model = models_.at(into);
+  std::vector<Observation> parts = PartsOf(model);
+  for (Observation& part : PartsOf(from)) parts.push_back(std::move(part));
+  model.parts = std::move(parts);
+}
+
 ModelId ClusterMemory::AddModel(Observation observation) {
   const ModelId id = next_model_++;
   models_.emplace(id, std::move(observation));
@@ -363,6 +375,23 @@ ClusterChanges ClusterMemory::TakeChanges() {
   return changes;
 }
 
+namespace {
+
+bool SameWhere(const Observation& a, const Observation& b) {
+  return a.graph == b.graph && a.length == b.length && a.session_id == b.session_id && a.track_id == b.track_id &&
+         a.placed == b.placed && a.position == b.position && a.learned_at == b.learned_at && a.seen_from == b.seen_from;
+}
+
+bool SameObservation(const Observation& a, const Observation& b) {
+  if (!SameWhere(a, b) || a.parts.size() != b.parts.size()) return false;
+  for (std::size_t i = 0; i < a.parts.size(); ++i) {
+    if (!SameWhere(a.parts[i], b.parts[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
 bool ClusterMemory::operator==(const ClusterMemory& other) const {
   if (models_.size() != other.models_.size() || edges_ != other.edges_ || cluster_of_ != other.cluster_of_ ||
       next_model_ != other.next_model_ || next_cluster_ != other.next_cluster_) {
@@ -370,7 +399,7 @@ bool ClusterMemory::operator==(const ClusterMemory& other) const {
   }
   for (const auto& [id, m] : models_) {
     auto it = other.models_.find(id);
-    if (it == other.models_.end() || !(it->second.graph == m.graph) || it->second.length != m.length) return false;
+    if (it == other.models_.end() || !SameObservation(it->second, m)) return false;
   }
   if (clusters_.size() != other.clusters_.size()) return false;
   for (const auto& [id, c] : clusters_) {

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "absl/status/status.h"
 #include "core/learning/merged_model.h"
 #include "core/recognition/graph_of_views.h"
@@ -26,7 +28,20 @@ struct Observation {
   std::string session_id;
   uint64_t track_id = 0;
   double started_at = 0.0, ended_at = 0.0;
+  // Where its track's footprint lay (map frame), the server's clock when it was learned,
+  // and the sides it was seen from (view_coverage.h): what refining with hindsight weighs
+  // (core/memory/refinement.h). `placed` false: not known.
+  bool placed = false;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();
+  double learned_at = 0.0;
+  uint32_t seen_from = 0;
+  // A union's parts (GraphClusterer::MergeModels), each the observation as it was learned,
+  // so that the union can be taken apart again; empty for an observation as learned.
+  std::vector<Observation> parts;
 };
+
+// The observations a model is made of: its parts, or itself when it is one as learned.
+std::vector<Observation> PartsOf(const Observation& model);
 
 struct Cluster {
   std::set<ModelId> members;
@@ -65,6 +80,9 @@ class ClusterMemory {
   // updated; a cluster left empty is removed).
   void RemoveModel(ModelId id);
   const Observation& model(ModelId id) const { return models_.at(id); }
+  // Makes `from`'s parts parts of model `into` too (its graph is not changed): a model that
+  // replaced one it wholly includes keeps what it replaced, to be taken apart later.
+  void AbsorbParts(ModelId into, const Observation& from);
   bool HasModel(ModelId id) const { return models_.contains(id); }
   const std::map<ModelId, Observation>& models() const { return models_; }
 

@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "absl/strings/str_cat.h"
+
 namespace semap {
 
 GraphClusterer::GraphClusterer(const Options& options)
@@ -43,6 +45,7 @@ std::string GraphClusterer::ClassOf(ModelId m) const {
 }
 
 bool GraphClusterer::MayLink(ModelId a, ModelId b) const {
+  if (held_apart_ && held_apart_(a, b)) return false;
   if (!class_of_) return true;
   const std::string ca = ClassOf(a), cb = ClassOf(b);
   return ca.empty() || cb.empty() || ca == cb;
@@ -99,6 +102,7 @@ bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared
                                                                    memory_.clusters().at(c).members.end());
       NoteLink(g, m);
       replaced_.push_back({g, m, Similarity(g, m)});
+      memory_.AbsorbParts(g, memory_.model(m));
       memory_.RemoveModel(m);
       touched.erase(m);
       MoveLinks(links, g, m);
@@ -172,6 +176,8 @@ ModelId GraphClusterer::MergeModels(ModelId a, ModelId b, std::set<ModelId>& tou
   united.length = memory_.model(a).length + memory_.model(b).length;
   united.started_at = std::min(memory_.model(a).started_at, memory_.model(b).started_at);
   united.ended_at = std::max(memory_.model(a).ended_at, memory_.model(b).ended_at);
+  united.parts = PartsOf(memory_.model(a));
+  for (Observation& part : PartsOf(memory_.model(b))) united.parts.push_back(std::move(part));
   std::set<ModelId> neighbours;
   for (ModelId m : {a, b}) {
     for (const auto& [n, w] : memory_.Edges(m)) {
@@ -192,6 +198,63 @@ ModelId GraphClusterer::MergeModels(ModelId a, ModelId b, std::set<ModelId>& tou
   }
   FilterEdges(merged, touched);
   return merged;
+}
+
+namespace {
+
+// The parts of one group as one model: the part itself, or their union with its parts.
+Observation United(const std::vector<Observation>& parts, const std::vector<std::size_t>& group) {
+  if (group.size() == 1) return parts[group.front()];
+  Observation united;
+  for (std::size_t i : group) {
+    const Observation& part = parts[i];
+    united.graph = Union(united.graph, part.graph);
+    united.length += part.length;
+    united.started_at = united.parts.empty() ? part.started_at : std::min(united.started_at, part.started_at);
+    united.ended_at = std::max(united.ended_at, part.ended_at);
+    united.parts.push_back(part);
+  }
+  return united;
+}
+
+}  // namespace
+
+absl::StatusOr<std::vector<ModelId>> GraphClusterer::SplitModel(ModelId model,
+                                                                const std::vector<std::vector<std::size_t>>& groups) {
+  if (!memory_.HasModel(model)) return absl::InvalidArgumentError(absl::StrCat("model ", model, " is not kept"));
+  const std::vector<Observation> parts = PartsOf(memory_.model(model));
+  std::vector<int> uses(parts.size(), 0);
+  for (const auto& group : groups) {
+    if (group.empty()) return absl::InvalidArgumentError("a group of parts is empty");
+    for (std::size_t i : group) {
+      if (i >= parts.size()) return absl::InvalidArgumentError(absl::StrCat("model ", model, " has no part ", i));
+      ++uses[i];
+    }
+  }
+  if (std::any_of(uses.begin(), uses.end(), [](int n) { return n != 1; })) {
+    return absl::InvalidArgumentError(absl::StrCat("the groups must hold each of model ", model, "'s parts once"));
+  }
+  const std::map<ModelId, double> links = memory_.Edges(model);
+  const ClusterId cluster = memory_.ClusterOf(model);
+  std::vector<ModelId> made;
+  std::set<ModelId> touched;
+  for (const auto& group : groups) {
+    const ModelId m = memory_.AddModel(United(parts, group));
+    if (cluster) memory_.AddToCluster(cluster, m);
+    made.push_back(m);
+    touched.insert(m);
+  }
+  memory_.RemoveModel(model);
+  for (ModelId m : made) {
+    for (const auto& [n, weight] : links) {
+      if (!memory_.HasModel(n) || !MayLink(m, n)) continue;
+      if (const double s = Similarity(m, n); s > options_.low_similarity_threshold) memory_.SetEdge(m, n, s);
+      touched.insert(n);
+    }
+    FilterEdges(m, touched);
+  }
+  memory_.Recluster(touched);
+  return made;
 }
 
 void GraphClusterer::ReduceSingletons() {
@@ -270,6 +333,18 @@ LearnResult GraphClusterer::SeparateClasses() {
   if (!class_of_) return result;
   memory_.BeginStep();
   std::set<ModelId> touched;
+  CutForbiddenLinks(touched);
+  // Names are constraints on whole clusters, not edge by edge: unnamed models can still
+  // hold two names in one component.
+  std::vector<std::set<ModelId>> clusters;
+  for (const auto& [id, cluster] : memory_.clusters()) clusters.push_back(cluster.members);
+  for (const std::set<ModelId>& members : clusters) CutBetweenClasses(members, touched);
+  if (!touched.empty()) memory_.Recluster(touched);
+  result.changes = memory_.TakeChanges();
+  return result;
+}
+
+void GraphClusterer::CutForbiddenLinks(std::set<ModelId>& touched) {
   for (const auto& [id, model] : memory_.models()) {
     const std::map<ModelId, double> edges = memory_.Edges(id);
     for (const auto& [other, weight] : edges) {
@@ -280,14 +355,14 @@ LearnResult GraphClusterer::SeparateClasses() {
       }
     }
   }
-  // Names are constraints on whole clusters, not edge by edge: unnamed models can still
-  // hold two names in one component.
-  std::vector<std::set<ModelId>> clusters;
-  for (const auto& [id, cluster] : memory_.clusters()) clusters.push_back(cluster.members);
-  for (const std::set<ModelId>& members : clusters) CutBetweenClasses(members, touched);
+}
+
+std::size_t GraphClusterer::CutForbiddenLinks() {
+  const std::size_t before = memory_.EdgeCount();
+  std::set<ModelId> touched;
+  CutForbiddenLinks(touched);
   if (!touched.empty()) memory_.Recluster(touched);
-  result.changes = memory_.TakeChanges();
-  return result;
+  return before - memory_.EdgeCount();
 }
 
 void GraphClusterer::CutBetweenClasses(const std::set<ModelId>& component, std::set<ModelId>& touched) {

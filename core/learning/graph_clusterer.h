@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/status/statusor.h"
 #include "core/learning/classifier.h"
 #include "core/recognition/similarity.h"
 
@@ -62,11 +63,17 @@ class GraphClusterer : public Clusterer {
   // model's class (its object's name, or empty), and no edge is made between models of
   // two different non-empty classes, nor through a candidate to both. Unset: none.
   void SetModelClasses(std::function<std::string(ModelId)> class_of) { class_of_ = std::move(class_of); }
+  // Pairs of models known to be of two things (refining with hindsight found their objects
+  // seen in two places at once, core/memory/refinement.h): never linked. Unset: none.
+  void SetHeldApart(std::function<bool(ModelId, ModelId)> held_apart) { held_apart_ = std::move(held_apart); }
   // After names change: removes every edge between models of two different classes, and
   // in a cluster that unnamed models still hold two classes in, the links between the
   // parts nearest each class (CutBetweenClasses); re-clusters what that separates, so
   // that no cluster holds two names. The result has only `changes` (and kept false).
   LearnResult SeparateClasses();
+  // Removes every edge MayLink forbids (names, models held apart) and re-clusters what
+  // that separates; returns how many edges went.
+  std::size_t CutForbiddenLinks();
   const ClusterMemory& memory() const override { return memory_; }
   ClusterMemory& mutable_memory() override { return memory_; }
   const Options& options() const { return options_; }
@@ -87,9 +94,17 @@ class GraphClusterer : public Clusterer {
   // Unites models a and b of one cluster into one model (which takes their cluster and
   // the links either had); returns its id.
   ModelId MergeModels(ModelId a, ModelId b, std::set<ModelId>& touched);
+  // Takes a model apart (refining with hindsight): `groups` lists which of its parts
+  // (PartsOf, by index) go together, every part in one group. Each group becomes a model of
+  // its own (one part as it was learned, several united again) in the model's cluster,
+  // linked to the model's neighbours as a union is, and the model goes; clusters are
+  // recomputed. Returns the groups' models in order; INVALID_ARGUMENT for an unknown model
+  // or groups that do not cover its parts once each.
+  absl::StatusOr<std::vector<ModelId>> SplitModel(ModelId model, const std::vector<std::vector<std::size_t>>& groups);
 
  private:
   double Similarity(ModelId a, ModelId b) const;
+  void CutForbiddenLinks(std::set<ModelId>& touched);
   // In one connected set of models holding two classes or more: gives every unnamed model
   // the class it is most strongly linked to and cuts the links between classes.
   void CutBetweenClasses(const std::set<ModelId>& component, std::set<ModelId>& touched);
@@ -116,6 +131,7 @@ class GraphClusterer : public Clusterer {
   ModelId discarded_into_ = 0;              // of the current step
   std::vector<LearnResult::Replacement> replaced_;  // of the current step
   std::function<std::string(ModelId)> class_of_;
+  std::function<bool(ModelId, ModelId)> held_apart_;
   ModelId candidate_ = 0;                   // of the current step
   std::string candidate_class_;             // the name the candidate took by linking
 };

@@ -4,9 +4,13 @@
 
 namespace semap {
 
-ObjectLearning::ObjectLearning(const Options& options) : learner_(options.learner), objects_(options.objects) {
-  // Names are constraints: the learner never links models of differently named objects.
+ObjectLearning::ObjectLearning(const Options& options)
+    : refine_options_(options.refine), learner_(options.learner), objects_(options.objects) {
+  // Names are constraints: the learner never links models of differently named objects,
+  // nor of objects refinement found to be two things.
   learner_.SetModelClasses([this](ModelId m) { return objects_.ClassOf(m); });
+  learner_.SetHeldApart(
+      [this](ModelId a, ModelId b) { return objects_.HeldApart(objects_.OwnerOf(a), objects_.OwnerOf(b)); });
 }
 
 ObjectLearning::Learned ObjectLearning::Learn(const Observation& observation, const ObjectMemory::Where& where) {
@@ -14,8 +18,18 @@ ObjectLearning::Learned ObjectLearning::Learn(const Observation& observation, co
   // where the observation was, however little alike.
   const std::vector<ObjectMemory::Match> before =
       objects_.Recognise(observation.graph, std::numeric_limits<std::size_t>::max());
+  // The learner keeps where and when it was made, for refining with hindsight.
+  Observation seen = observation;
+  seen.placed = where.known;
+  seen.position = where.position;
+  seen.learned_at = where.now;
+  seen.seen_from = where.seen_from;
+  if (!where.session_id.empty()) {
+    seen.session_id = where.session_id;
+    seen.track_id = where.track_id;
+  }
   Learned step;
-  step.learned = learner_.Learn(observation);
+  step.learned = learner_.Learn(seen);
   step.object = objects_.Apply(step.learned, before, learner_.memory(), where);
   return step;
 }

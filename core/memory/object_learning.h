@@ -8,6 +8,7 @@
 #include "absl/status/statusor.h"
 #include "core/learning/graph_clusterer.h"
 #include "core/memory/object_memory.h"
+#include "core/memory/refinement.h"
 
 namespace semap {
 
@@ -19,6 +20,7 @@ class ObjectLearning {
   struct Options {
     GraphClusterer::Options learner;
     ObjectMemory::Options objects;
+    RefineOptions refine;
   };
 
   // What one step made of an observation: the learner's change, and the object it ended in.
@@ -41,6 +43,10 @@ class ObjectLearning {
   // names are constraints on the learner.
   absl::StatusOr<std::vector<ObjectEvent>> Label(ObjectId id, const std::string& label, double now);
 
+  // Refines the site's objects with hindsight (refinement.h): splits what was seen in two
+  // places at once, joins what moved. Events as a step's are.
+  RefineResult Refine(double now);
+
   // Whether the learner's memory changed outside a step (a naming) since last asked.
   bool TakeLearnerChanged() { return std::exchange(learner_changed_, false); }
 
@@ -54,6 +60,11 @@ class ObjectLearning {
   absl::Status CheckInvariants() const { return objects_.CheckInvariants(learner_.memory()); }
 
  private:
+  // Refine's parts (refinement.cc).
+  void SplitThings(ObjectId id, double now, RefineResult& result);
+  std::size_t JoinMovedThings(double now, RefineResult& result);
+
+  RefineOptions refine_options_;
   GraphClusterer learner_;
   ObjectMemory objects_;
   bool learner_changed_ = false;

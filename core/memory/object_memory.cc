@@ -413,6 +413,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   LearnedObject* first = &objects_.at(a);
   LearnedObject* second = &objects_.at(b);
   if (!first->label.empty() && !second->label.empty() && first->label != second->label) return 0;
+  if (HeldApart(a, b)) return 0;
   // The labelled one is kept, else the older.
   const bool second_wins = (first->label.empty() && !second->label.empty()) ||
                            (first->label.empty() == second->label.empty() &&
@@ -445,6 +446,7 @@ ObjectId ObjectMemory::MergeObjects(ObjectId a, ObjectId b, double now, std::vec
   gone.recent.clear();
   gone.places.clear();
   gone.merged_into = keeper.id;
+  KeepApartAfterMerge(gone.id, keeper.id);
   last_places_stale_ = true;
   dirty_.objects.insert(keeper.id);
   dirty_.objects.insert(gone.id);

@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <map>
+#include <utility>
 #include <optional>
 #include <set>
 #include <string>
@@ -203,6 +204,27 @@ class ObjectMemory {
   std::string ClassOf(ModelId model) const;
   const Options& options() const { return options_; }
 
+  // Refining with hindsight (core/memory/refinement.h), in object_memory_refine.cc.
+  // Whether two live objects were found to be two things (seen in two places at once):
+  // they never merge, and the learner never links their models.
+  bool HeldApart(ObjectId a, ObjectId b) const;
+  void HoldApart(ObjectId a, ObjectId b);
+  const std::set<std::pair<ObjectId, ObjectId>>& held_apart() const { return apart_; }
+  // Moves `models` (owned by `from`) to a new object split from it and held apart from it
+  // (SPLIT). `moved` are the sightings of the observations that go, `kept` those that
+  // stay (each oldest first): the two objects' last places, usual places and recent
+  // sightings are made again from them. Returns the new object.
+  ObjectId SplitOff(ObjectId from, const std::set<ModelId>& models, const std::vector<ObjectSighting>& moved,
+                    const std::vector<ObjectSighting>& kept, double now, std::vector<ObjectEvent>& events);
+  // A model the learner took apart (GraphClusterer::SplitModel): its owner gives it up,
+  // and each of `owned_by`'s models (in `memory`) goes to the object beside it.
+  void ReplaceModel(ModelId old, const std::vector<std::pair<ModelId, ObjectId>>& owned_by,
+                    const ClusterMemory& memory);
+  // Merges two live objects by the rule (MergeObjects); 0 when they may not be merged.
+  ObjectId Merge(ObjectId a, ObjectId b, double now, std::vector<ObjectEvent>& events);
+  // Restoring from storage.
+  void RestoreHeldApart(ObjectId a, ObjectId b) { apart_.insert(std::minmax(a, b)); }
+
   // What changed since storage last caught up.
   struct Dirty {
     std::set<ObjectId> objects;                           // rewrite these rows (and places)
@@ -210,8 +232,18 @@ class ObjectMemory {
     std::set<ModelId> models;                             // ownership changed or gone
     std::vector<ObjectSighting> sightings;                // new
     std::vector<std::pair<ObjectId, ObjectId>> moved_history;  // sightings of first now belong to second
+    // Sightings of one track now belong to another object (a split): applied before
+    // moved_history, which may move them on.
+    struct TrackMove {
+      std::string session_id;
+      uint64_t track_id = 0;
+      ObjectId to = 0;
+    };
+    std::vector<TrackMove> moved_tracks;
+    bool apart = false;  // the pairs held apart changed
     bool empty() const {
-      return objects.empty() && forgotten.empty() && models.empty() && sightings.empty() && moved_history.empty();
+      return objects.empty() && forgotten.empty() && models.empty() && sightings.empty() && moved_history.empty() &&
+             moved_tracks.empty() && !apart;
     }
   };
   const Dirty& dirty() const { return dirty_; }
@@ -299,7 +331,15 @@ class ObjectMemory {
   mutable std::vector<std::pair<ObjectId, Eigen::Vector2d>> last_places_;
   mutable bool last_places_stale_ = true;
   ObjectIndex index_;
-  std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
+  std::map<ModelId, GraphOfViews> graphs_;
+  std::set<std::pair<ObjectId, ObjectId>> apart_;  // live ids, smaller first
+  // Gives an owned model to another object, its graph moving in the index.
+  void Transfer(ModelId model, ObjectId to);
+  // What was held apart from `gone` is held apart from the object it merged into.
+  void KeepApartAfterMerge(ObjectId gone, ObjectId keeper);
+  // An object's last place, usual places, recent sightings and sides seen, made again
+  // from its sightings (oldest first).
+  void RemakeHistory(LearnedObject& object, const std::vector<ObjectSighting>& seen);  // of the owned models, to take them out of the index
 };
 
 }  // namespace semap

@@ -45,7 +45,7 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       segmenter_(options.segmenter),
       vocabulary_(options.vocabulary),
       rgbd_vocabulary_(options.rgbd_vocabulary),
-      learning_({options.learner, options.objects}),
+      learning_({options.learner, options.objects, options.refine}),
       rgbd_worker_(options.rgbd) {}
 
 void SitePipeline::CountRejection(const std::string& session_id) {

@@ -128,6 +128,7 @@ class SitePipeline {
     // it is structure the free lock hid, not free space (OccupancyGrid::ReturnShare).
     double structure_return_share = 0.1;
     ObjectMemory::Options objects;
+    RefineOptions refine;  // refining with hindsight (core/memory/refinement.h)
     // A sighting's place: the footprint of the views since the thing last moved.
     FootprintOptions footprint;
     // A track whose views wandered farther than this (TrackTravel) is of a thing that
