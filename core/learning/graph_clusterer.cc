@@ -120,7 +120,9 @@ bool GraphClusterer::UpdateSimilarityGraph(ModelId g, std::set<ModelId> compared
   return true;
 }
 
-void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters) {
+void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters) { ReduceClusters(clusters, options_.consolidate); }
+
+void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters, bool unite) {
   std::vector<ClusterId> pending = clusters;
   while (!pending.empty()) {
     const ClusterId id = pending.back();
@@ -128,7 +130,7 @@ void GraphClusterer::ReduceClusters(const std::vector<ClusterId>& clusters) {
     auto it = memory_.clusters().find(id);
     if (it == memory_.clusters().end() || it->second.members.size() <= options_.max_models_per_cluster) continue;
     const std::set<ModelId> members = it->second.members;
-    if (options_.consolidate) {
+    if (unite) {
       // Ours: unite the most similar pair, if similar enough, and look again.
       ModelId a = 0, b = 0;
       double strongest = -1.0;
@@ -253,7 +255,9 @@ absl::StatusOr<std::vector<ModelId>> GraphClusterer::SplitModel(ModelId model,
     }
     FilterEdges(m, touched);
   }
-  memory_.Recluster(touched);
+  // Cut, never united: the parts' owners are not known yet, and a union could join
+  // again what is being taken apart.
+  ReduceClusters(memory_.Recluster(touched), /*unite=*/false);
   return made;
 }
 

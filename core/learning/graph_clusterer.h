@@ -105,6 +105,8 @@ class GraphClusterer : public Clusterer {
  private:
   double Similarity(ModelId a, ModelId b) const;
   void CutForbiddenLinks(std::set<ModelId>& touched);
+  // ReduceClusters, uniting models first only if `unite`.
+  void ReduceClusters(const std::vector<ClusterId>& clusters, bool unite);
   // In one connected set of models holding two classes or more: gives every unnamed model
   // the class it is most strongly linked to and cuts the links between classes.
   void CutBetweenClasses(const std::set<ModelId>& component, std::set<ModelId>& touched);

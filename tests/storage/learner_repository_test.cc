@@ -3,6 +3,8 @@
 
 #include "storage/learner_repository.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
 #include "core/learning/graph_clusterer.h"
@@ -18,7 +20,18 @@ std::vector<eval::SimulatedModel> Models(int n) {
   options.objects = 8;
   options.models = n;
   options.seed = 3;
-  return eval::SimulateModels(options);
+  std::vector<eval::SimulatedModel> models = eval::SimulateModels(options);
+  // Where and when each was made, as refining with hindsight needs after a restart.
+  for (std::size_t i = 0; i < models.size(); ++i) {
+    Observation& o = models[i].observation;
+    o.placed = i % 5 != 0;
+    o.position = {0.25 * static_cast<double>(i % 7), -1.5 * static_cast<double>(i % 3)};
+    o.learned_at = 1000.0 + static_cast<double>(i);
+    o.seen_from = static_cast<uint32_t>(i % 4096);
+    o.session_id = "day" + std::to_string(i / 40);
+    o.track_id = i;
+  }
+  return models;
 }
 
 GraphClusterer::Options Learner() {
@@ -33,6 +46,8 @@ std::unique_ptr<Database> Open(const std::string& path) {
   return std::move(*db);
 }
 
+// The resumed memory equals the uninterrupted one model by model, each with where it was
+// made and the parts its unions were made of.
 TEST(LearnerRepository, AResumedLearnerEndsInTheSameStateAsAnUninterruptedOne) {
   const std::vector<eval::SimulatedModel> models = Models(240);
   ::semap::testing::TempDir dir;
@@ -66,6 +81,9 @@ TEST(LearnerRepository, AResumedLearnerEndsInTheSameStateAsAnUninterruptedOne) {
   }
   EXPECT_TRUE(resumed.memory() == uninterrupted.memory());
   EXPECT_GT(resumed.memory().clusters().size(), 2u);
+  const auto& kept = resumed.memory().models();
+  EXPECT_TRUE(std::any_of(kept.begin(), kept.end(), [](const auto& m) { return m.second.parts.size() > 1; }))
+      << "the consolidating learner made unions, and they came back with their parts";
   EXPECT_GT(resumed.memory().EdgeCount(), 0u);
   // And what is stored is that state.
   absl::StatusOr<LearnerRepository::Loaded> final = repo.Load("lab");

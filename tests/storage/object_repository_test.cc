@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "core/learning/graph_clusterer.h"
+#include "core/memory/object_learning.h"
 #include "storage/learner_repository.h"
 #include "storage/migrations.h"
 #include "storage/site_repository.h"
@@ -152,6 +153,59 @@ TEST(ObjectRepository, TheSidesAnObjectWasSeenFromAreStillKnownAfterARestart) {
   ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
   ASSERT_NE(loaded.Find(chair), nullptr);
   EXPECT_EQ(loaded.Find(chair)->seen_from, 0b100000000111u);
+}
+
+// Refining with hindsight split an object seen in two places in one tour: after a
+// restart the two are still held apart, and each one's stored sightings are its own.
+TEST(ObjectRepository, ObjectsARefinementSplitStayApartAndKeepTheirOwnSightings) {
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
+  ObjectLearning learning({});
+  uint64_t track = 0;
+  auto see = [&](const std::string& session, const GraphOfViews& graph, Eigen::Vector2d at) {
+    ObjectMemory::Where where;
+    where.known = true;
+    where.position = at;
+    where.now = static_cast<double>(++track);
+    where.session_id = session;
+    where.track_id = track;
+    Observation o;
+    o.graph = graph;
+    o.length = static_cast<double>(graph.size());
+    return learning.Learn(o, where).object.object;
+  };
+  auto store = [&]() {
+    absl::Status s = db.WriteTransaction([&]() -> absl::Status {
+      if (absl::Status l = LearnerRepository(db).Save("lab", "graph", learning.learner_memory(), 0); !l.ok()) return l;
+      return ObjectRepository(db).Save("lab", learning.objects());
+    });
+    learning.mutable_objects().ClearDirty();
+    return s;
+  };
+  const ObjectId chair = see("day1", Words(0, 20), {0, 0});
+  ASSERT_EQ(see("day1", Union(Words(0, 18), Words(200, 204)), {5, 0}), chair);
+  see("day2", Union(Words(0, 19), Words(300, 301)), {0, 0});
+  ASSERT_TRUE(store().ok());
+  const RefineResult refined = learning.Refine(100);
+  ASSERT_EQ(refined.parts_split_off, 1u);
+  const ObjectId part = refined.events.front().object;
+  ASSERT_TRUE(store().ok());
+
+  absl::StatusOr<LearnerRepository::Loaded> learner = LearnerRepository(db).Load("lab");
+  ASSERT_TRUE(learner.ok()) << learner.status();
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  loaded.RebuildIndex(learner->memory);
+  EXPECT_TRUE(loaded.HeldApart(chair, part));
+  EXPECT_TRUE(loaded.CheckInvariants(learner->memory).ok()) << loaded.CheckInvariants(learner->memory);
+  absl::StatusOr<std::vector<ObjectSighting>> of_part = ObjectRepository(db).Sightings("lab", part, 10);
+  absl::StatusOr<std::vector<ObjectSighting>> of_chair = ObjectRepository(db).Sightings("lab", chair, 10);
+  ASSERT_TRUE(of_part.ok() && of_chair.ok());
+  ASSERT_EQ(of_part->size(), 1u);
+  EXPECT_EQ(of_part->front().track_id, 2u);
+  EXPECT_EQ(of_chair->size(), 2u);
+  for (const ObjectSighting& s : *of_chair) EXPECT_NE(s.track_id, 2u);
 }
 
 TEST(ObjectRepository, AnObjectThatMovesOnItsOwnIsRememberedAsSuch) {

@@ -202,6 +202,13 @@ std::string BrokenInvariant(const ClusterMemory& memory, const GraphClusterer::O
       if (!memory.HasModel(n) || memory.Edges(n).at(id) != w) return "edge " + std::to_string(id) + " is not symmetric";
     }
     clustered += memory.ClusterOf(id) != 0;
+    // Unions keep their parts: what a model holds is what they hold together.
+    GraphOfViews of_parts;
+    for (const Observation& part : PartsOf(model)) {
+      if (!part.parts.empty()) return "model " + std::to_string(id) + " has a part with parts";
+      of_parts = Union(of_parts, part.graph);
+    }
+    if (!(of_parts == model.graph)) return "model " + std::to_string(id) + " is not the union of its parts";
   }
   if (clustered != memory.models().size()) return "a model is in no cluster";
   return "";
@@ -231,6 +238,36 @@ TEST_P(LongRandomRun, KeepsEveryInvariantAfterEveryStepAndRepeatsExactly) {
   for (const eval::SimulatedModel& m : models) again.Learn(m.observation);
   EXPECT_TRUE(learner.memory() == again.memory()) << "the same models in the same order gave another memory";
   EXPECT_GT(learner.memory().clusters().size(), 1u);
+}
+
+// Refining with hindsight takes a union apart again: each group of its parts becomes a
+// model of its own in its cluster, and the memory keeps every invariant.
+TEST(GraphClusterer, AUnionIsTakenApartIntoModelsOfItsPartsAndTheMemoryStaysWhole) {
+  eval::ClusteringSimulationOptions simulation;
+  simulation.objects = 6;
+  simulation.models = 200;
+  simulation.seed = 2;
+  GraphClusterer::Options options = GraphClusterer::Options::Consolidating();
+  GraphClusterer learner(options);
+  for (const eval::SimulatedModel& m : eval::SimulateModels(simulation)) learner.Learn(m.observation);
+  ModelId united = 0;
+  for (const auto& [id, model] : learner.memory().models()) {
+    if (model.parts.size() >= 3) united = id;
+  }
+  ASSERT_NE(united, 0u) << "the consolidating learner made a union of three parts or more";
+  const std::vector<Observation> parts = PartsOf(learner.memory().model(united));
+  EXPECT_FALSE(learner.SplitModel(united, {{0}}).ok()) << "the groups must hold every part";
+  EXPECT_FALSE(learner.SplitModel(united, {{0, 0}, {1}}).ok()) << "each part once";
+  EXPECT_FALSE(learner.SplitModel(999999, {{0}}).ok()) << "an unknown model";
+  std::vector<std::size_t> rest;
+  for (std::size_t i = 1; i < parts.size(); ++i) rest.push_back(i);
+  absl::StatusOr<std::vector<ModelId>> made = learner.SplitModel(united, {{0}, rest});
+  ASSERT_TRUE(made.ok()) << made.status();
+  ASSERT_EQ(made->size(), 2u);
+  EXPECT_FALSE(learner.memory().HasModel(united));
+  EXPECT_TRUE(learner.memory().model((*made)[0]).graph == parts[0].graph) << "one part: the observation as learned";
+  EXPECT_EQ(learner.memory().model((*made)[1]).parts.size(), rest.size());
+  EXPECT_EQ(BrokenInvariant(learner.memory(), options), "");
 }
 
 // Thesis 6.4.2: "the system perfectly learns the ten objects by producing ten
