@@ -210,6 +210,33 @@ int LooksCommand(ObjectsClient& objects, const ObjectCommand& c) {
   return 0;
 }
 
+const char* KindName(v1::ObjectEvent::Kind kind);
+
+// An event on one line: what happened to which object, and where it is.
+std::string EventLine(const v1::ObjectEvent& e) {
+  std::ostringstream line;
+  line << KindName(e.kind()) << " object " << e.object().object_id() << " " << Name(e.object().label());
+  if (e.object().has_position()) line << " at " << At(e.object().last_position());
+  for (uint64_t r : e.related_object_ids()) line << (e.kind() == v1::ObjectEvent::KIND_SPLIT ? " from " : " <- ") << r;
+  return line.str();
+}
+
+int RefineCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  absl::StatusOr<v1::RefineResponse> refined = objects.Refine(c.words[1]);
+  if (!refined.ok()) return Fail(refined.status());
+  if (c.json) {
+    PrintJson(*refined);
+    return 0;
+  }
+  std::cout << "refined " << c.words[1] << " over " << refined->observations() << " observations in "
+            << std::fixed << std::setprecision(2) << refined->cpu_seconds() << " s: " << refined->objects_split()
+            << " objects seen in two places at once split into " << refined->parts_split_off() << " more ("
+            << refined->models_taken_apart() << " union models taken apart), " << refined->merges()
+            << " moved things joined\n";
+  for (const v1::ObjectEvent& e : refined->events()) std::cout << "  " << EventLine(e) << "\n";
+  return 0;
+}
+
 const char* KindName(v1::ObjectEvent::Kind kind) {
   switch (kind) {
     case v1::ObjectEvent::KIND_NEW: return "NEW";
@@ -228,10 +255,7 @@ int WatchCommand(ObjectsClient& objects, const ObjectCommand& c) {
     if (c.json) {
       PrintJson(e);
     } else {
-      std::cout << KindName(e.kind()) << " object " << e.object().object_id() << " " << Name(e.object().label());
-      if (e.object().has_position()) std::cout << " at " << At(e.object().last_position());
-      for (uint64_t r : e.related_object_ids()) std::cout << (e.kind() == v1::ObjectEvent::KIND_SPLIT ? " from " : " <- ") << r;
-      std::cout << std::endl;
+      std::cout << EventLine(e) << std::endl;
     }
     return true;
   });
@@ -256,7 +280,7 @@ void PrintJson(const google::protobuf::Message& message) {
 
 bool IsObjectCommand(const std::string& verb) {
   return verb == "objects" || verb == "object" || verb == "label" || verb == "where-is" || verb == "watch" ||
-         verb == "looks";
+         verb == "looks" || verb == "refine";
 }
 
 int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
@@ -269,6 +293,7 @@ int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
   if (verb == "where-is" && n == 3) return WhereIsCommand(objects, c);
   if (verb == "watch" && n == 2) return WatchCommand(objects, c);
   if (verb == "looks" && n == 2) return LooksCommand(objects, c);
+  if (verb == "refine" && n == 2) return RefineCommand(objects, c);
   return BadUsage(absl::StrCat(verb, ": wrong arguments"));
 }
 

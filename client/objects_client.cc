@@ -55,6 +55,12 @@ absl::StatusOr<v1::SuggestLooksResponse> ObjectsClient::SuggestLooks(const v1::S
                                                                  address_);
 }
 
+absl::StatusOr<v1::RefineResponse> ObjectsClient::Refine(const std::string& site_id) {
+  v1::RefineRequest request;
+  request.set_site_id(site_id);
+  return Call<v1::RefineRequest, v1::RefineResponse>(*stub_, &v1::Objects::Stub::Refine, request, address_);
+}
+
 absl::StatusOr<v1::ListObjectsResponse> ObjectsClient::ObjectsNear(const v1::ObjectsNearRequest& request) {
   return Call<v1::ObjectsNearRequest, v1::ListObjectsResponse>(*stub_, &v1::Objects::Stub::ObjectsNear, request,
                                                                address_);

@@ -28,6 +28,7 @@ class ObjectsClient {
   absl::StatusOr<v1::ObjectSummary> LabelObject(const std::string& site_id, uint64_t object_id,
                                                 const std::string& label);
   absl::StatusOr<v1::SuggestLooksResponse> SuggestLooks(const v1::SuggestLooksRequest& request);
+  absl::StatusOr<v1::RefineResponse> Refine(const std::string& site_id);
   // Streams the site's object events to `on_event` until it returns false, the server
   // ends the call, or `context` is cancelled; returns how the call ended (OK when
   // on_event stopped it).

@@ -55,6 +55,9 @@ commands:
                                  the objects whose identity is least settled, why, and a
                                  route round each (map frame), chained from X, Y (default:
                                  the map's origin), for a robot to look again
+  refine SITE                    refine the site's objects with hindsight now: split what
+                                 was seen in two places in one session, join what moved
+                                 (the server also does it once the site has been idle)
 )");
     f->Section("options")
         .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"

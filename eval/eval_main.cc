@@ -112,6 +112,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
       {"look-again", "BUDGET", "live: after each day's tour the robot drives the routes SuggestLooks\n"
                                "gives, up to BUDGET times the tour's length (0.5: half as many\n"
                                "metres again; 0: it does not look again)", "0"},
+      {"refine", "on|off", "live: after each day (and its looks) the site is refined with hindsight\n"
+                           "(Objects.Refine)", "off"},
       {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one (TLS and a\n"
                               "token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""},
       {"server-binary", "PATH", "live: the semap-server to start (empty: the one beside semap-eval)", ""},
@@ -211,6 +213,8 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   if (!absl::SimpleAtod(values.at("look-again"), &live.look_again) || !(live.look_again >= 0 && live.look_again <= 100)) {
     return absl::InvalidArgumentError("--look-again must be a share of the tour's length, 0 to 100");
   }
+  if (values.at("refine") != "on" && values.at("refine") != "off") return absl::InvalidArgumentError("--refine must be on or off");
+  live.refine = values.at("refine") == "on";
   live.scenario = values.at("scenario");
   if (live.scenario != "days" && live.scenario != semap::eval::kThesisLiveScenario) {
     return absl::InvalidArgumentError("--scenario must be days or thesis-live");

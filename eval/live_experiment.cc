@@ -35,6 +35,12 @@ struct SeedResult {
   // Looking again: metres and minutes driven, and looks made, over all days.
   double look_metres = 0.0, look_minutes = 0.0;
   int looks = 0;
+  // Refining with hindsight, over all days: objects split off, pairs joined, CPU seconds.
+  int refine_splits = 0, refine_merges = 0;
+  double refine_cpu_s = 0.0;
+  // ...each judged against the truth (JudgeRefinement).
+  int refine_splits_right = 0, refine_splits_wrong = 0, refine_splits_unknown = 0;
+  int refine_merges_right = 0, refine_merges_wrong = 0, refine_merges_unknown = 0;
 };
 
 // Whether WhereIs's first place, or one of its first `candidates` candidates' last place,
@@ -121,13 +127,15 @@ absl::Status ScoreWalker(client::ObjectsClient& objects, const std::string& site
   return absl::OkStatus();
 }
 
-// Each learned id resolved to the object it is part of now (0: forgotten).
+// Each learned id (or the one a refinement moved it to) resolved to the object it is part
+// of now (0: forgotten).
 void ResolveObjects(client::ObjectsClient& objects, const std::string& site, std::vector<LearnedObservation>& learned) {
   std::map<uint64_t, uint64_t> resolved;
   for (LearnedObservation& o : learned) {
-    auto [it, fresh] = resolved.try_emplace(o.object, 0);
+    const uint64_t id = o.refined_object != 0 ? o.refined_object : o.object;
+    auto [it, fresh] = resolved.try_emplace(id, 0);
     if (fresh) {
-      absl::StatusOr<v1::ObjectDetail> detail = objects.GetObject(site, o.object, 1);
+      absl::StatusOr<v1::ObjectDetail> detail = objects.GetObject(site, id, 1);
       if (detail.ok()) it->second = detail->summary().object_id();
     }
     o.live_object = it->second;
@@ -272,6 +280,64 @@ absl::Status LookAgain(const LiveOptions& options, client::SemapClient& client, 
   return streamed;
 }
 
+// What each live object's observations are of, as the truth says (object -> truth -> count).
+using TruthsOf = std::map<uint64_t, std::map<int32_t, int>>;
+TruthsOf TruthsByObject(const std::vector<LearnedObservation>& learned, const TrackTruth& truth) {
+  TruthsOf of;
+  for (const LearnedObservation& o : learned) {
+    if (const int32_t t = truth.ObjectOf(o.track); t >= 0 && o.live_object != 0) ++of[o.live_object][t];
+  }
+  return of;
+}
+
+// A refinement's merges and splits judged against the truth: a merge is right when both
+// objects were mostly of one true object, a split when what it moved was mostly of
+// another true object than what stayed. Unknown when either side's truth is.
+void JudgeRefinement(const v1::RefineResponse& refined, const TruthsOf& before, const TrackTruth& truth,
+                     SeedResult& result) {
+  auto most = [&](uint64_t id) {
+    auto it = before.find(id);
+    return it == before.end() ? -1 : MostOf(it->second);
+  };
+  std::map<uint64_t, std::map<int32_t, int>> moved_to;  // new object -> truths moved to it
+  for (const v1::MovedObservation& m : refined.moved()) {
+    if (const int32_t t = truth.ObjectOf({m.session_id(), m.track_id()}); t >= 0) ++moved_to[m.object_id()][t];
+  }
+  for (const v1::ObjectEvent& e : refined.events()) {
+    if (e.related_object_ids_size() != 1) continue;
+    const uint64_t object = e.object().object_id(), other = e.related_object_ids(0);
+    if (e.kind() == v1::ObjectEvent::KIND_MERGED) {
+      const int32_t a = most(object), b = most(other);
+      (a < 0 || b < 0 ? result.refine_merges_unknown : a == b ? result.refine_merges_right : result.refine_merges_wrong)++;
+    } else if (e.kind() == v1::ObjectEvent::KIND_SPLIT) {
+      std::map<int32_t, int> stayed = before.count(other) ? before.at(other) : std::map<int32_t, int>{};
+      for (const auto& [t, n] : moved_to[object]) stayed[t] -= n;
+      const int32_t went = MostOf(moved_to[object]), kept = MostOf(stayed);
+      (went < 0 || kept < 0 ? result.refine_splits_unknown : went != kept ? result.refine_splits_right : result.refine_splits_wrong)++;
+    }
+  }
+}
+
+// The day's refinement: observations a split moved are booked under their new object (a
+// merge is followed at the end, through GetObject's lineage), and what it did is judged.
+absl::Status RefineDay(client::ObjectsClient& objects, const std::string& site, const TrackTruth& truth, RunLog& log,
+                       SeedResult& result) {
+  ResolveObjects(objects, site, log.learned);
+  const TruthsOf before = TruthsByObject(log.learned, truth);
+  absl::StatusOr<v1::RefineResponse> refined = objects.Refine(site);
+  if (!refined.ok()) return refined.status();
+  std::map<TrackKey, uint64_t> moved;
+  for (const v1::MovedObservation& m : refined->moved()) moved[{m.session_id(), m.track_id()}] = m.object_id();
+  for (LearnedObservation& o : log.learned) {
+    if (auto it = moved.find(o.track); it != moved.end()) o.refined_object = it->second;
+  }
+  result.refine_splits += static_cast<int>(refined->parts_split_off());
+  result.refine_merges += static_cast<int>(refined->merges());
+  result.refine_cpu_s += refined->cpu_seconds();
+  JudgeRefinement(*refined, before, truth, result);
+  return absl::OkStatus();
+}
+
 // The true objects with a learned observation so far.
 std::set<int32_t> DistinctSoFar(const RunLog& log, const TrackTruth& truth) {
   std::set<int32_t> distinct;
@@ -303,6 +369,9 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
     if (absl::Status s = StreamRun(client, frames, run, truth, log); !s.ok()) return s;
     if (options.look_again > 0 && run > 0) {  // the first tour makes the map: see LookAgain
       if (absl::Status s = LookAgain(options, client, objects, **runner, run, truth, log, result); !s.ok()) return s;
+    }
+    if (options.refine) {
+      if (absl::Status s = RefineDay(objects, site, truth, log, result); !s.ok()) return s;
     }
     absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
     if (!live.ok()) return live.status();
@@ -394,7 +463,8 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                       "corrupted",  "duplicates",   "reobservations", "joined",    "join_rate",
                       "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share",
                       "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3",
-                      "looks", "look_metres", "look_minutes"};
+                      "looks", "look_metres", "look_minutes", "refine_splits", "refine_merges", "refine_cpu_s",
+                      "refine_splits_right", "refine_splits_wrong", "refine_merges_right", "refine_merges_wrong"};
   Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
                false};
   std::vector<SeedResult> seeds;
@@ -412,7 +482,11 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                               absl::StrCat(Share(c.misattributed, c.attributed)), absl::StrCat(r->walker_objects),
                               absl::StrCat(r->walker_objects_listed), absl::StrCat(r->moved_objects),
                               absl::StrCat(r->moved_found_top3), absl::StrCat(r->looks),
-                              absl::StrCat(r->look_metres), absl::StrCat(r->look_minutes)});
+                              absl::StrCat(r->look_metres), absl::StrCat(r->look_minutes),
+                              absl::StrCat(r->refine_splits), absl::StrCat(r->refine_merges),
+                              absl::StrCat(r->refine_cpu_s), absl::StrCat(r->refine_splits_right),
+                              absl::StrCat(r->refine_splits_wrong), absl::StrCat(r->refine_merges_right),
+                              absl::StrCat(r->refine_merges_wrong)});
     curve.names.push_back(absl::StrCat("seed ", seed));
     curve.lines.push_back(r->learned_per_run);
     AddObservations(seed, r->observations, observations.table);

@@ -36,6 +36,8 @@ struct LiveOptions {
   // After each day's tour, the robot drives the looks SuggestLooks gives within this
   // share of the tour's length (0: it does not look again), as semap-agent --look-again.
   double look_again = 0.0;
+  // After each day (and its looks), the site is refined with hindsight (Objects.Refine).
+  bool refine = false;
   uint32_t reobservation_views = 20;  // a re-observation is a track of at least this many views
   double where_is_tolerance_m = 0.3;
 };

@@ -81,9 +81,6 @@ LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int li
   return counts;
 }
 
-namespace {
-
-// The true object most of these observations were of; -1 for none known.
 int32_t MostOf(const std::map<int32_t, int>& truths) {
   int32_t best = -1;
   int most = 0;
@@ -95,8 +92,6 @@ int32_t MostOf(const std::map<int32_t, int>& truths) {
   }
   return best;
 }
-
-}  // namespace
 
 std::map<std::string, RuleCounts> CountRules(const std::vector<LearnedObservation>& observations) {
   std::map<std::string, RuleCounts> counts;

@@ -44,7 +44,8 @@ struct LearnedObservation {
   int run = 0;
   uint32_t views = 0;        // the track's views (TrackEnded)
   uint64_t object = 0;       // Recognition.object_id when learned
-  uint64_t live_object = 0;  // that id resolved at the end (merges followed); 0: forgotten
+  uint64_t refined_object = 0;  // the object a refinement's split moved it to (0: none)
+  uint64_t live_object = 0;  // that id (or refined_object) resolved at the end (merges followed); 0: forgotten
   bool is_new = false;
   int32_t truth = -1;
   double score = 0.0;        // Recognition.score: inclusion in the object it looked most like
@@ -80,6 +81,9 @@ struct RuleCounts {
   int decisions = 0, right = 0, wrong = 0, unknown = 0;
 };
 std::map<std::string, RuleCounts> CountRules(const std::vector<LearnedObservation>& observations);
+
+// The true object most of these observations (true object -> count) were of; -1 for none.
+int32_t MostOf(const std::map<int32_t, int>& truths);
 
 // For each true object, the live object holding most of its observations (0: none).
 std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>& observations);

@@ -106,6 +106,8 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   registry_options.watch_queue = static_cast<std::size_t>(options.watch_queue);
   registry_options.pipeline.objects = options.objects;
   registry_options.pipeline.learner = options.learner;
+  registry_options.pipeline.refine = options.refine;
+  registry_options.refine_idle_s = options.refine_idle_s;
   registry_options.pipeline.match_defining_scans = options.match_defining_scans;
   registry_options.pipeline.rgbd_rate_hz = options.rgbd_rate_hz;
   registry_options.pipeline.static_map.max_side_m = options.max_map_side_m;
@@ -165,6 +167,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
     while (!stopping) {
       std::this_thread::sleep_for(kIdleSweepPeriod);
       registry.EndIdleTracks();
+      registry.RefineIdleSites();
       registry.ReleaseIdleSites();
     }
   });

@@ -184,6 +184,29 @@ grpc::Status ObjectsService::LabelObject(grpc::ServerContext* context, const v1:
   return grpc::Status::OK;
 }
 
+grpc::Status ObjectsService::Refine(grpc::ServerContext* context, const v1::RefineRequest* request,
+                                    v1::RefineResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kName); !denied.ok()) return denied;
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  absl::StatusOr<SiteRegistry::Refined> refined = registry_.Refine(request->site_id());
+  if (!refined.ok()) return ToGrpcStatus(refined.status());
+  const RefineResult& r = refined->result;
+  response->set_observations(static_cast<uint32_t>(r.observations));
+  response->set_objects_split(static_cast<uint32_t>(r.objects_split));
+  response->set_parts_split_off(static_cast<uint32_t>(r.parts_split_off));
+  response->set_models_taken_apart(static_cast<uint32_t>(r.models_taken_apart));
+  response->set_merges(static_cast<uint32_t>(r.merges));
+  for (v1::ObjectEvent& e : refined->events) *response->add_events() = std::move(e);
+  for (const RefineResult::Moved& m : r.moved) {
+    v1::MovedObservation* moved = response->add_moved();
+    moved->set_session_id(m.session_id);
+    moved->set_track_id(m.track_id);
+    moved->set_object_id(m.to);
+  }
+  response->set_cpu_seconds(refined->cpu_seconds);
+  return grpc::Status::OK;
+}
+
 grpc::Status ObjectsService::SuggestLooks(grpc::ServerContext* context, const v1::SuggestLooksRequest* request,
                                           v1::SuggestLooksResponse* response) {
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;

@@ -34,6 +34,10 @@ constexpr double kMaxRgbdRateHz = 30.0;
 constexpr double kMinLookClearanceM = 0.05, kMaxLookClearanceM = 3.0;
 constexpr double kMinLookRadiusM = 0.3, kMaxLookRadiusM = 10.0;
 constexpr double kMinLookReachM = 2.0, kMaxLookReachM = 50.0;
+// Refining: a week idle is as good as never; two observations of one session are
+// "apart" no nearer than a track's footprint wanders, and no farther than a building.
+constexpr double kMaxRefineIdleS = 7 * 24 * 3600.0;
+constexpr double kMinRefineApartM = 0.5, kMaxRefineApartM = 100.0;
 // 64 Mi cells: an answer of 64 MB raw, about what gRPC can carry.
 constexpr int kMaxMapCellsLimit = 64 << 20;
 
@@ -146,6 +150,19 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetMetres(key, value, kMaxLookRadiusM, options.looks.look_radius_m, kMinLookRadiusM);
   } else if (key == "look-reach") {
     return SetMetres(key, value, kMaxLookReachM, options.looks.reach_m, kMinLookReachM);
+  } else if (key == "refine-idle") {
+    double seconds = 0;
+    if (!absl::SimpleAtod(value, &seconds) || !(seconds >= 0 && seconds <= kMaxRefineIdleS)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(key, " is '", value, "'; it must be a number of seconds from 0 to ", kMaxRefineIdleS));
+    }
+    options.refine_idle_s = seconds;
+  } else if (key == "refine-apart") {
+    return SetMetres(key, value, kMaxRefineApartM, options.refine.apart_m, kMinRefineApartM);
+  } else if (key == "refine-join-likeness") {
+    return SetFraction(key, value, options.refine.join_likeness);
+  } else if (key == "refine-join-ratio") {
+    return SetRatio(key, value, options.refine.join_ratio);
   } else if (key == "tls-cert") {
     options.tls_cert = value;
   } else if (key == "tls-key") {
@@ -258,6 +275,16 @@ const flags::FlagSet& ServerFlags() {
               number(d.looks.look_radius_m)})
         .Add({"look-reach", "M", "SuggestLooks: routes and things within a square of this half\n"
                                  "side round the robot", number(d.looks.reach_m)})
+        .Add({"refine-idle", "S", "refine a site's objects with hindsight once it has learned\n"
+                                  "and had no frame for S seconds (0: only when asked,\n"
+                                  "semap refine)", number(d.refine_idle_s)})
+        .Add({"refine-apart", "M", "refining: one session's observations of an object farther\n"
+                                   "apart than this are two things", number(d.refine.apart_m)})
+        .Add({"refine-join-likeness", "F", "refining: how alike a thing that left its place and one\n"
+                                           "that appeared after must be to be joined",
+              number(d.refine.join_likeness)})
+        .Add({"refine-join-ratio", "R", "...and how many times either's next choice (1 to 100)",
+              number(d.refine.join_ratio)})
         .Add({"match-map-session", "on|off", "the session that defines a site's map matches each scan\n"
                                              "to the map built so far, correcting odometry that drifts;\n"
                                              "off trusts the poses sent (exact or SLAM-corrected\n"

@@ -9,6 +9,7 @@
 #include "core/mapping/static_map.h"
 #include "core/memory/look_suggestions.h"
 #include "core/memory/object_memory.h"
+#include "core/memory/refinement.h"
 #include "core/pipeline/site_pipeline.h"
 #include "server/maps_service.h"
 
@@ -26,6 +27,8 @@ struct ServerOptions {
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
   LookOptions looks;                        // what SuggestLooks plans for (the robot's size, its laser)
+  RefineOptions refine;                     // refining with hindsight (core/memory/refinement.h)
+  double refine_idle_s = 600.0;             // SiteRegistry::Options::refine_idle_s
   bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans
   double rgbd_rate_hz = SitePipeline::Options{}.rgbd_rate_hz;  // camera frames per session per second
   double max_map_side_m = StaticMap::Options{}.max_side_m;

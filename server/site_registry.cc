@@ -1,6 +1,7 @@
 #include "server/site_registry.h"
 
 #include <chrono>
+#include <ctime>
 #include <iostream>
 
 #include "absl/strings/str_cat.h"
@@ -183,8 +184,11 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
                                           bool counts_as_frame) {
   // A learning step is stored at once, with everything the frames before it changed, so
   // that what is durable stays consistent (thesis 6.3.3 learning is not idempotent).
-  if (!frame.learned.empty()) site.learner_dirty = true;
-  if (counts_as_frame) ++site.frames_since_flush;
+  if (!frame.learned.empty()) site.learner_dirty = site.learned_since_refined = true;
+  if (counts_as_frame) {
+    ++site.frames_since_flush;
+    site.last_frame_at = UnixNow();
+  }
   IngestResult ingested;
   if (site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty ||
       !site.pipeline->objects().dirty().empty()) {
@@ -283,6 +287,63 @@ absl::StatusOr<LearnedObject> SiteRegistry::LabelObject(const std::string& site_
   });
   if (!status.ok()) return status;
   return labelled;
+}
+
+namespace {
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+}  // namespace
+
+absl::StatusOr<SiteRegistry::Refined> SiteRegistry::RefineLocked(Site& site) {
+  Refined refined;
+  const double started = ThreadCpuSeconds();
+  refined.result = site.pipeline->Refine(UnixNow());
+  refined.cpu_seconds = ThreadCpuSeconds() - started;
+  site.learner_dirty = true;
+  site.learned_since_refined = false;
+  if (absl::Status stored = FlushLocked(site); !stored.ok()) {
+    return absl::UnavailableError(absl::StrCat("the refinement is made but not yet stored (", stored.message(),
+                                               "); it is retried with the site's next store"));
+  }
+  refined.events = ToProto(refined.result.events, site.pipeline->objects());
+  PublishLocked(site, refined.result.events);
+  return refined;
+}
+
+absl::StatusOr<SiteRegistry::Refined> SiteRegistry::Refine(const std::string& site_id) {
+  Refined refined;
+  absl::Status status = WithSite(site_id, [&](Site& site) -> absl::Status {
+    absl::StatusOr<Refined> made = RefineLocked(site);
+    if (!made.ok()) return made.status();
+    refined = std::move(*made);
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return refined;
+}
+
+void SiteRegistry::RefineIdleSites() {
+  if (options_.refine_idle_s <= 0) return;
+  for (const std::shared_ptr<Site>& site : LoadedSites()) {
+    std::lock_guard<std::mutex> lock(site->mutex);
+    if (site->deleted || !site->pipeline || !site->learned_since_refined ||
+        UnixNow() - site->last_frame_at < options_.refine_idle_s) {
+      continue;
+    }
+    absl::StatusOr<Refined> refined = RefineLocked(*site);
+    if (!refined.ok()) {
+      std::cerr << "semap-server: refining site '" << site->site_id << "' failed: " << refined.status() << "\n";
+      continue;
+    }
+    std::cout << "semap-server: refined site '" << site->site_id << "' over " << refined->result.observations
+              << " observations: " << refined->result.parts_split_off << " objects split off, "
+              << refined->result.merges << " merged (" << refined->cpu_seconds << " s)" << std::endl;
+  }
 }
 
 void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {

@@ -54,6 +54,9 @@ class SiteRegistry {
     // (RESOURCE_EXHAUSTED).
     double release_idle_site_s = 1800.0;
     std::size_t max_loaded_sites = 256;
+    // A site that learned something and has had no frame for this long is refined with
+    // hindsight (ObjectLearning::Refine) once; 0: only when asked (Objects.Refine).
+    double refine_idle_s = 600.0;
   };
 
   SiteRegistry(storage::Database& db, const Options& options);
@@ -83,6 +86,16 @@ class SiteRegistry {
   // Names an object (SitePipeline::LabelObject), stores it and tells the watchers;
   // returns the object as it now is.
   absl::StatusOr<LearnedObject> LabelObject(const std::string& site_id, ObjectId id, const std::string& label);
+
+  // Refines a site's objects with hindsight, stores the result and tells the watchers.
+  struct Refined {
+    RefineResult result;
+    std::vector<v1::ObjectEvent> events;  // as the objects are after the refinement
+    double cpu_seconds = 0.0;
+  };
+  absl::StatusOr<Refined> Refine(const std::string& site_id);
+  // Refine for every loaded site idle for refine_idle_s since it last learned.
+  void RefineIdleSites();
 
   // The site's object events, for WatchEvents.
   ObjectEventHub& events() { return events_; }
@@ -118,6 +131,8 @@ class SiteRegistry {
     std::map<std::string, uint64_t> durable;      // guarded by mutex: session -> stored seq
     int frames_since_flush = 0;                   // guarded by mutex
     bool learner_dirty = false;                   // guarded by mutex: learned since stored
+    bool learned_since_refined = false;           // guarded by mutex
+    double last_frame_at = 0.0;                   // guarded by mutex: server clock
     bool deleted = false;                         // guarded by mutex
     bool released = false;                        // guarded by mutex: dropped from loaded_
     double last_used = 0.0;                       // guarded by mutex: server clock
@@ -138,6 +153,7 @@ class SiteRegistry {
   // watchers, and says what is durable.
   IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);
   void PublishLocked(Site& site, const std::vector<ObjectEvent>& events);
+  absl::StatusOr<Refined> RefineLocked(Site& site);
 
   storage::Database& db_;
   const Options options_;

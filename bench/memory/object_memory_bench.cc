@@ -1,8 +1,11 @@
 // The object memory's queries at 10^4 objects and 10^6 sightings (WhereIs, ListObjects,
 // ObjectsNear), what looking for objects gone from their places costs a scan, one
 // learning step with the object memory following it at 10^4 models, and what to look at
-// again (SuggestLooks) at 10^3 and 10^4 models in a 60 m hall.
+// again (SuggestLooks) at 10^3 and 10^4 models in a 60 m hall, and a refinement with
+// hindsight at 10^3 and 10^4 observations.
 
+#include <map>
+#include <memory>
 #include <random>
 
 #include <benchmark/benchmark.h>
@@ -186,6 +189,60 @@ void BM_SuggestLooks(benchmark::State& state) {
   state.counters["looks"] = static_cast<double>(looks);
 }
 BENCHMARK(BM_SuggestLooks)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(10);
+
+// A site of `models` simulated observations of models/20 things over 8 days in the hall:
+// each thing stands at a place of its own, and a third of them are moved to another on day
+// 5 (the simulated things share words, so the on-line step also joins some of them
+// wrongly). Each iteration learns it afresh (not timed) and refines it once: what a
+// site's first refinement after a week costs.
+void LearnWeek(ObjectLearning& learning, const std::vector<eval::SimulatedModel>& all) {
+  constexpr int kDays = 8, kMovedFromDay = 4;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> place(1.5, 58.5);
+  std::map<int, std::pair<Eigen::Vector2d, Eigen::Vector2d>> where_of;  // thing -> before, after the move
+  for (const eval::SimulatedModel& m : all) {
+    where_of.try_emplace(m.object, Eigen::Vector2d(place(rng), place(rng)), Eigen::Vector2d(place(rng), place(rng)));
+  }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const int day = static_cast<int>(i * kDays / all.size());
+    const auto& [before, after] = where_of.at(all[i].object);
+    ObjectMemory::Where where;
+    where.known = true;
+    where.position = day >= kMovedFromDay && all[i].object % 3 == 0 ? after : before;
+    where.session_id = absl::StrCat("day", day);
+    where.track_id = i;
+    where.now = static_cast<double>(i);
+    learning.Learn(all[i].observation, where);
+  }
+}
+
+void BM_Refine(benchmark::State& state) {
+  const int models = static_cast<int>(state.range(0));
+  eval::ClusteringSimulationOptions options;
+  options.objects = std::max(1, models / 20);
+  options.models = models;
+  options.seed = 13;
+  const std::vector<eval::SimulatedModel> all = eval::SimulateModels(options);
+  RefineResult last;
+  std::size_t objects = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto learning = std::make_unique<ObjectLearning>(ObjectLearning::Options{});
+    LearnWeek(*learning, all);
+    objects = learning->objects().objects().size();
+    state.ResumeTiming();
+    last = learning->Refine(1e9);
+    benchmark::DoNotOptimize(last);
+    state.PauseTiming();
+    learning.reset();
+    state.ResumeTiming();
+  }
+  state.counters["observations"] = static_cast<double>(last.observations);
+  state.counters["objects"] = static_cast<double>(objects);
+  state.counters["split_off"] = static_cast<double>(last.parts_split_off);
+  state.counters["merges"] = static_cast<double>(last.merges);
+}
+BENCHMARK(BM_Refine)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace semap

@@ -1,6 +1,7 @@
 #ifndef SEMAP_CORE_MEMORY_OBJECT_LEARNING_H_
 #define SEMAP_CORE_MEMORY_OBJECT_LEARNING_H_
 
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -62,6 +63,10 @@ class ObjectLearning {
  private:
   // Refine's parts (refinement.cc).
   void SplitThings(ObjectId id, double now, RefineResult& result);
+  // The parts of each model by the thing they were found to be of: model -> thing -> parts.
+  using PartsByThing = std::map<ModelId, std::map<int, std::vector<std::size_t>>>;
+  // Models with parts of two things or more are taken apart, each part to its thing's object.
+  void TakeApartUnions(const PartsByThing& parts_of, const std::vector<ObjectId>& object_of, RefineResult& result);
   std::size_t JoinMovedThings(double now, RefineResult& result);
 
   RefineOptions refine_options_;

@@ -132,15 +132,34 @@ ObjectSighting SightingOf(const Observation& seen, ObjectId object) {
   return s;
 }
 
-// The sightings of the atoms of one thing, oldest first.
-std::vector<ObjectSighting> SightingsOf(const std::vector<Atom>& atoms, const std::vector<int>& thing, int which,
-                                        ObjectId object) {
-  std::vector<ObjectSighting> seen;
+// Each thing's sightings, oldest first: its atoms', and those of the object's recent
+// sightings that are of no atom (the learner kept no model of an observation wholly
+// included in another), each given to the thing of the atom seen nearest it.
+std::vector<std::vector<ObjectSighting>> SightingsByThing(const LearnedObject& object, const std::vector<Atom>& atoms,
+                                                          const std::vector<int>& thing, int things) {
+  std::vector<std::vector<ObjectSighting>> seen(things);
+  std::set<std::pair<std::string, uint64_t>> of_atoms;
   for (std::size_t i = 0; i < atoms.size(); ++i) {
-    if (thing[i] == which && atoms[i].seen->placed) seen.push_back(SightingOf(*atoms[i].seen, object));
+    of_atoms.emplace(atoms[i].seen->session_id, atoms[i].seen->track_id);
+    if (atoms[i].seen->placed) seen[thing[i]].push_back(SightingOf(*atoms[i].seen, object.id));
   }
-  std::stable_sort(seen.begin(), seen.end(),
-                   [](const ObjectSighting& a, const ObjectSighting& b) { return a.seen_at < b.seen_at; });
+  for (const ObjectSighting& s : object.recent) {
+    if (of_atoms.contains({s.session_id, s.track_id})) continue;
+    int nearest = -1;
+    double best = std::numeric_limits<double>::infinity();
+    for (std::size_t i = 0; i < atoms.size(); ++i) {
+      if (!atoms[i].seen->placed) continue;
+      if (const double d = (atoms[i].seen->position - s.position).norm(); d < best) {
+        best = d;
+        nearest = thing[i];
+      }
+    }
+    if (nearest >= 0) seen[nearest].push_back(s);
+  }
+  for (auto& of_thing : seen) {
+    std::stable_sort(of_thing.begin(), of_thing.end(),
+                     [](const ObjectSighting& x, const ObjectSighting& y) { return x.seen_at < y.seen_at; });
+  }
   return seen;
 }
 
@@ -231,30 +250,34 @@ void ObjectLearning::SplitThings(ObjectId id, double now, RefineResult& result) 
   const LearnedObject& object = objects_.objects().at(id);
   const std::vector<Atom> atoms = AtomsOf(object, learner_.memory());
   const std::vector<int> thing = ThingsOf(atoms, refine_options_);
-  if (thing.empty()) return;
-  const int things = *std::max_element(thing.begin(), thing.end()) + 1;
+  const int things = thing.empty() ? 1 : *std::max_element(thing.begin(), thing.end()) + 1;
   if (things < 2) return;
   // The id stays with the thing most of its observations are of.
   std::vector<int> count(things, 0);
   for (int t : thing) ++count[t];
   const int keeper = static_cast<int>(std::max_element(count.begin(), count.end()) - count.begin());
-  // Models wholly of one thing go with it; a union of several is taken apart below.
-  std::map<ModelId, std::map<int, std::vector<std::size_t>>> parts_of;  // model -> thing -> parts
+  // Models wholly of one thing go with it; a union of several is taken apart after.
+  PartsByThing parts_of;
   for (std::size_t i = 0; i < atoms.size(); ++i) parts_of[atoms[i].model][thing[i]].push_back(atoms[i].part);
   std::vector<std::set<ModelId>> whole(things);
   for (const auto& [model, by_thing] : parts_of) {
     if (by_thing.size() == 1) whole[by_thing.begin()->first].insert(model);
   }
-  const std::vector<ObjectSighting> kept = SightingsOf(atoms, thing, keeper, id);
+  const std::vector<std::vector<ObjectSighting>> seen = SightingsByThing(object, atoms, thing, things);
   std::vector<ObjectId> object_of(things, id);
   for (int t = 0; t < things; ++t) {
     if (t == keeper) continue;
-    const std::vector<ObjectSighting> moved = SightingsOf(atoms, thing, t, 0);
-    object_of[t] = objects_.SplitOff(id, whole[t], moved, kept, now, result.events);
-    for (const ObjectSighting& s : moved) result.moved.push_back({s.session_id, s.track_id, object_of[t]});
+    object_of[t] = objects_.SplitOff(id, whole[t], seen[t], seen[keeper], now, result.events);
+    for (const ObjectSighting& s : seen[t]) result.moved.push_back({s.session_id, s.track_id, object_of[t]});
     ++result.parts_split_off;
   }
   ++result.objects_split;
+  TakeApartUnions(parts_of, object_of, result);
+  learner_changed_ = true;
+}
+
+void ObjectLearning::TakeApartUnions(const PartsByThing& parts_of, const std::vector<ObjectId>& object_of,
+                                     RefineResult& result) {
   for (const auto& [model, by_thing] : parts_of) {
     if (by_thing.size() < 2) continue;
     std::vector<std::vector<std::size_t>> groups;
@@ -270,12 +293,8 @@ void ObjectLearning::SplitThings(ObjectId id, double now, RefineResult& result) 
     objects_.ReplaceModel(model, owned_by, learner_.memory());
     ++result.models_taken_apart;
   }
-  learner_changed_ = true;
 }
 
-}  // namespace semap
-
-namespace semap {
 
 std::size_t ObjectLearning::JoinMovedThings(double now, RefineResult& result) {
   const RefineOptions& bars = refine_options_;

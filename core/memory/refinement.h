@@ -34,11 +34,13 @@ struct RefineOptions {
   // distance: where most things that stay put are seen again).
   double same_place_m = 0.75;
   // A moved thing's two objects: the likeness of their whole models, and how many times
-  // the next choice on either side it must be. Lower than the on-line join's bars (0.5,
-  // or 0.3 and three times), because the alternatives left are fewer: only objects whose
-  // lives do not overlap, and only each other's best.
-  double join_likeness = 0.2;
-  double join_ratio = 2.0;
+  // the next choice on either side it must be. The on-line gone-ahead bars: fewer
+  // alternatives are left (only objects whose lives do not overlap, each other's best),
+  // but on the house's days, where laser views of one thing and of another are about as
+  // alike, 0.2 and twice made 11 joins in 5 seeds of 8 days, 7 of them wrong; 0.3 and
+  // three times made one, right (docs/results.md).
+  double join_likeness = 0.3;
+  double join_ratio = 3.0;
   std::size_t most_compared = 50;  // objects weighed against each object in a join round
   std::size_t max_rounds = 8;      // of joins: each may make new mutual best pairs
 };

@@ -201,6 +201,8 @@ class SitePipeline {
   }
   // Whether the learner's memory changed outside a frame (a naming) since last asked.
   bool TakeLearnerChanged() { return learning_.TakeLearnerChanged(); }
+  // Refines the objects with hindsight (ObjectLearning::Refine).
+  RefineResult Refine(double now) { return learning_.Refine(now); }
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 

@@ -126,6 +126,12 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   EXPECT_EQ(Semap({"looks", "house", "--max", "0"}).first, 2) << "at least 1";
   EXPECT_EQ(Semap({"looks", "house", "--max", "21"}).first, 1) << "the server takes at most 20";
   EXPECT_EQ(Semap({"looks", "nowhere"}).first, 1);
+  // Refining now, as the server does once the site is idle.
+  auto [refined, report] = Semap({"refine", "house"});
+  EXPECT_EQ(refined, 0) << report;
+  EXPECT_THAT(report, HasSubstr("refined house over"));
+  EXPECT_EQ(Semap({"refine", "nowhere"}).first, 1);
+  EXPECT_EQ(Semap({"refine"}).first, 2) << "a site is needed";
   const std::string png = dir_.File("objects.png");
   ASSERT_EQ(Semap({"map", "export", "house", png, "--objects"}).first, 0);
   const cv::Mat image = cv::imread(png, cv::IMREAD_UNCHANGED);

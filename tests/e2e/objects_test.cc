@@ -229,6 +229,39 @@ TEST_F(ObjectsService, LooksAgainAreRoutesThroughTheMapAndWhatTheyShowIsLearnedI
   EXPECT_TRUE(none.points.empty()) << "no budget, no looks";
 }
 
+// Refining with hindsight through the RPC: what it reports is what it did (a SPLIT event
+// per object split off, a MERGED per join, each moved observation in an object that
+// exists), and a second refinement, after a restart, finds nothing left to split.
+TEST_F(ObjectsService, RefiningReportsWhatItChangedAndASecondRefinementSplitsNothing) {
+  for (const auto& day : Days(3, 4)) ASSERT_EQ(StreamAll(*client_, day).summary.frames_accepted, day.size());
+  absl::StatusOr<v1::RefineResponse> refined = objects_->Refine("house");
+  ASSERT_TRUE(refined.ok()) << refined.status();
+  EXPECT_GT(refined->observations(), 0u);
+  int splits = 0, merges = 0;
+  for (const v1::ObjectEvent& e : refined->events()) {
+    splits += e.kind() == v1::ObjectEvent::KIND_SPLIT;
+    merges += e.kind() == v1::ObjectEvent::KIND_MERGED;
+    if (e.kind() == v1::ObjectEvent::KIND_SPLIT) {
+      ASSERT_EQ(e.related_object_ids_size(), 1);
+      EXPECT_NE(e.related_object_ids(0), e.object().object_id());
+    }
+  }
+  EXPECT_EQ(splits, static_cast<int>(refined->parts_split_off()));
+  EXPECT_EQ(merges, static_cast<int>(refined->merges()));
+  EXPECT_GE(refined->parts_split_off(), refined->objects_split());
+  for (const v1::MovedObservation& m : refined->moved()) {
+    EXPECT_TRUE(objects_->GetObject("house", m.object_id(), 1).ok()) << "object " << m.object_id();
+  }
+  std::cout << refined->observations() << " observations: " << refined->objects_split() << " split into "
+            << refined->parts_split_off() << " more, " << refined->merges() << " merged, "
+            << refined->cpu_seconds() << " s\n";
+  Restart();
+  absl::StatusOr<v1::RefineResponse> again = objects_->Refine("house");
+  ASSERT_TRUE(again.ok()) << again.status();
+  EXPECT_EQ(again->objects_split(), 0u) << "what was split stays apart, and nothing else was seen twice at once";
+  EXPECT_EQ(objects_->Refine("nowhere").status().code(), absl::StatusCode::kNotFound);
+}
+
 TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {
   const auto days = Days(5, 2);
   ASSERT_EQ(StreamAll(*client_, days[0]).summary.frames_accepted, days[0].size());

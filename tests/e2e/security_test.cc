@@ -106,6 +106,14 @@ TEST_F(SecurityTest, EachRoleMakesItsCallsAndIsDeniedTheOthers) {
   EXPECT_EQ(label(kUserToken), absl::StatusCode::kNotFound);
   EXPECT_EQ(label(kPlannerToken), absl::StatusCode::kPermissionDenied);
   EXPECT_EQ(label(kAgentToken), absl::StatusCode::kPermissionDenied);
+  // Refining changes objects as naming does.
+  auto refine = [&](const std::string& token) {
+    client::SemapClient c = As(token);
+    return client::ObjectsClient(c.channel(), c.address()).Refine("lab").status().code();
+  };
+  EXPECT_EQ(refine(kUserToken), absl::StatusCode::kOk);
+  EXPECT_EQ(refine(kPlannerToken), absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(refine(kAgentToken), absl::StatusCode::kPermissionDenied);
   EXPECT_EQ(As(kUserToken).DeleteMap("lab").code(), absl::StatusCode::kPermissionDenied);
   EXPECT_TRUE(As(kAdminToken).DeleteMap("lab").ok());
 }

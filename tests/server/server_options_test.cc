@@ -96,6 +96,27 @@ TEST(ServerOptions, WhatLooksArePlannedForIsSetWithinBoundsAndDocumented) {
   EXPECT_FALSE(ParseServerOptions({"--look-radius", "nan"}).ok());
 }
 
+TEST(ServerOptions, RefiningIsSetBoundedAndDocumented) {
+  absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_DOUBLE_EQ(defaults->refine_idle_s, 600.0);
+  EXPECT_DOUBLE_EQ(defaults->refine.apart_m, 1.5);
+  EXPECT_DOUBLE_EQ(defaults->refine.join_likeness, RefineOptions{}.join_likeness);
+  EXPECT_THAT(ServerUsage(), HasSubstr("--refine-idle S"));
+  absl::StatusOr<ServerOptions> set = ParseServerOptions(
+      {"--refine-idle", "0", "--refine-apart", "3", "--refine-join-likeness", "0.4", "--refine-join-ratio", "5"});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_DOUBLE_EQ(set->refine_idle_s, 0.0);
+  EXPECT_DOUBLE_EQ(set->refine.apart_m, 3.0);
+  EXPECT_DOUBLE_EQ(set->refine.join_likeness, 0.4);
+  EXPECT_DOUBLE_EQ(set->refine.join_ratio, 5.0);
+  EXPECT_THAT(std::string(ParseServerOptions({"--refine-idle", "-1"}).status().message()),
+              HasSubstr("refine-idle is '-1'"));
+  EXPECT_FALSE(ParseServerOptions({"--refine-apart", "0.1"}).ok()) << "closer than a track's footprint wanders";
+  EXPECT_FALSE(ParseServerOptions({"--refine-join-ratio", "0.5"}).ok());
+  EXPECT_FALSE(ParseServerOptions({"--refine-join-likeness", "nan"}).ok());
+}
+
 TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsDocumented) {
   absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
   ASSERT_TRUE(defaults.ok());
