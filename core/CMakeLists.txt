@@ -42,6 +42,7 @@ add_library(semap_core STATIC
   memory/object_memory_invariants.cc
   memory/object_memory_refine.cc
   memory/refinement.cc
+  memory/questions.cc
   memory/object_learning.cc
   memory/object_queries.cc
   memory/view_coverage.cc

@@ -47,6 +47,14 @@ class ObjectLearning {
   // Refines the site's objects with hindsight (refinement.h): splits what was seen in two
   // places at once, joins what moved. Events as a step's are.
   RefineResult Refine(double now);
+  // The pairs a refinement weighs for joining, most alike first (refinement.h).
+  std::vector<MayBeMoved> MovedThingPairs() const;
+
+  // A person's answer to a question ListQuestions gave (questions.h): "same" or
+  // "different" for same:A:B, a name for name:A. INVALID_ARGUMENT for a bad id or answer,
+  // NOT_FOUND for objects gone, FAILED_PRECONDITION when the answer cannot apply (already
+  // one object; two names). Answers hold from then on, for learning and refining alike.
+  absl::StatusOr<std::vector<ObjectEvent>> Answer(const std::string& question_id, const std::string& answer, double now);
 
   // Whether the learner's memory changed outside a step (a naming) since last asked.
   bool TakeLearnerChanged() { return std::exchange(learner_changed_, false); }

@@ -209,6 +209,7 @@ class ObjectMemory {
   // they never merge, and the learner never links their models.
   bool HeldApart(ObjectId a, ObjectId b) const;
   void HoldApart(ObjectId a, ObjectId b);
+  void ReleaseApart(ObjectId a, ObjectId b);
   const std::set<std::pair<ObjectId, ObjectId>>& held_apart() const { return apart_; }
   // Moves `models` (owned by `from`) to a new object split from it and held apart from it
   // (SPLIT). `moved` are the sightings of the observations that go, `kept` those that

@@ -21,6 +21,13 @@ void ObjectMemory::HoldApart(ObjectId a, ObjectId b) {
   if (apart_.insert(std::minmax(x->id, y->id)).second) dirty_.apart = true;
 }
 
+void ObjectMemory::ReleaseApart(ObjectId a, ObjectId b) {
+  const LearnedObject* x = Find(a);
+  const LearnedObject* y = Find(b);
+  if (x == nullptr || y == nullptr || x == y) return;
+  if (apart_.erase(std::minmax(x->id, y->id)) > 0) dirty_.apart = true;
+}
+
 void ObjectMemory::KeepApartAfterMerge(ObjectId gone, ObjectId keeper) {
   std::vector<ObjectId> others;
   for (auto it = apart_.begin(); it != apart_.end();) {

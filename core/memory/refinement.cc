@@ -295,33 +295,38 @@ void ObjectLearning::TakeApartUnions(const PartsByThing& parts_of, const std::ve
   }
 }
 
-
-std::size_t ObjectLearning::JoinMovedThings(double now, RefineResult& result) {
-  const RefineOptions& bars = refine_options_;
+std::vector<MayBeMoved> ObjectLearning::MovedThingPairs() const {
   std::map<ObjectId, Life> lives;
   for (const auto& [id, object] : objects_.objects()) {
     if (object.alive() && !object.moves_on_its_own && object.last && !object.models.empty()) {
       lives.emplace(id, LifeOf(object, learner_.memory()));
     }
   }
-  struct Pair {
-    ObjectId before = 0, after = 0;
-    double likeness = 0.0;
-  };
-  std::vector<Pair> pairs;
-  std::map<ObjectId, std::vector<double>> of_before, of_after;
+  std::vector<MayBeMoved> pairs;
   for (const auto& [after, life] : lives) {
-    for (const ObjectMemory::Match& match : objects_.AlikeOthers(after, bars.most_compared)) {
+    for (const ObjectMemory::Match& match : objects_.AlikeOthers(after, refine_options_.most_compared)) {
       auto before = lives.find(match.object);
-      if (before == lives.end() || !MayBeMovedTo(objects_, bars, match.object, before->second, after, life)) continue;
+      if (before == lives.end() || !MayBeMovedTo(objects_, refine_options_, match.object, before->second, after, life)) {
+        continue;
+      }
       pairs.push_back({match.object, after, match.likeness});
-      of_before[match.object].push_back(match.likeness);
-      of_after[after].push_back(match.likeness);
     }
   }
-  std::stable_sort(pairs.begin(), pairs.end(), [](const Pair& x, const Pair& y) { return x.likeness > y.likeness; });
+  std::stable_sort(pairs.begin(), pairs.end(),
+                   [](const MayBeMoved& x, const MayBeMoved& y) { return x.likeness > y.likeness; });
+  return pairs;
+}
+
+std::size_t ObjectLearning::JoinMovedThings(double now, RefineResult& result) {
+  const RefineOptions& bars = refine_options_;
+  const std::vector<MayBeMoved> pairs = MovedThingPairs();
+  std::map<ObjectId, std::vector<double>> of_before, of_after;
+  for (const MayBeMoved& pair : pairs) {
+    of_before[pair.before].push_back(pair.likeness);
+    of_after[pair.after].push_back(pair.likeness);
+  }
   std::set<ObjectId> merged;
-  for (const Pair& pair : pairs) {
+  for (const MayBeMoved& pair : pairs) {
     if (merged.contains(pair.before) || merged.contains(pair.after) || pair.likeness < bars.join_likeness) continue;
     const auto [best_after, next_after] = BestTwo(of_before.at(pair.before));
     const auto [best_before, next_before] = BestTwo(of_after.at(pair.after));

@@ -45,6 +45,13 @@ struct RefineOptions {
   std::size_t max_rounds = 8;      // of joins: each may make new mutual best pairs
 };
 
+// Two objects that may be one thing moved, as a refinement weighs them: `before` left its
+// place before `after` was first seen, and they were never seen apart in one session.
+struct MayBeMoved {
+  ObjectId before = 0, after = 0;
+  double likeness = 0.0;  // of their whole models
+};
+
 // What a refinement did.
 struct RefineResult {
   std::size_t observations = 0;      // the observations weighed (every part of every model)

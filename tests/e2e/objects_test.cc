@@ -54,9 +54,9 @@ class ObjectsService : public ::testing::Test {
     objects_ = std::make_unique<client::ObjectsClient>(client_->channel(), server_->address());
     ASSERT_TRUE(client_->CreateMap("house", "", 0.0).ok());
   }
-  void Restart() {
+  void Restart(const std::vector<std::string>& server_args = {}) {
     ASSERT_EQ(server_->Stop(SIGTERM), 0);
-    server_ = std::move(*ServerProcess::Start(dir_.File("semap.db")));
+    server_ = std::move(*ServerProcess::Start(dir_.File("semap.db"), server_args));
     client_ = std::make_unique<client::SemapClient>(server_->address());
     objects_ = std::make_unique<client::ObjectsClient>(client_->channel(), server_->address());
   }
@@ -233,6 +233,9 @@ TEST_F(ObjectsService, LooksAgainAreRoutesThroughTheMapAndWhatTheyShowIsLearnedI
 // per object split off, a MERGED per join, each moved observation in an object that
 // exists), and a second refinement, after a restart, finds nothing left to split.
 TEST_F(ObjectsService, RefiningReportsWhatItChangedAndASecondRefinementSplitsNothing) {
+  // Bars low enough that the house's laser views make joins (at the defaults they make
+  // about one in five seeds of eight days), so that there is something to report.
+  Restart({"--refine-join-likeness", "0.05", "--refine-join-ratio", "1"});
   for (const auto& day : Days(3, 4)) ASSERT_EQ(StreamAll(*client_, day).summary.frames_accepted, day.size());
   absl::StatusOr<v1::RefineResponse> refined = objects_->Refine("house");
   ASSERT_TRUE(refined.ok()) << refined.status();
@@ -248,6 +251,7 @@ TEST_F(ObjectsService, RefiningReportsWhatItChangedAndASecondRefinementSplitsNot
   }
   EXPECT_EQ(splits, static_cast<int>(refined->parts_split_off()));
   EXPECT_EQ(merges, static_cast<int>(refined->merges()));
+  EXPECT_GT(refined->merges(), 0u) << "at such bars some objects are joined";
   EXPECT_GE(refined->parts_split_off(), refined->objects_split());
   for (const v1::MovedObservation& m : refined->moved()) {
     EXPECT_TRUE(objects_->GetObject("house", m.object_id(), 1).ok()) << "object " << m.object_id();
