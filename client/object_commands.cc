@@ -1,7 +1,9 @@
 #include "client/object_commands.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -237,6 +239,43 @@ int RefineCommand(ObjectsClient& objects, const ObjectCommand& c) {
   return 0;
 }
 
+int QuestionsCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  v1::ListQuestionsRequest request;
+  request.set_site_id(c.words[1]);
+  request.set_max_results(c.max_results);
+  request.set_with_pictures(!c.pictures.empty());
+  absl::StatusOr<v1::ListQuestionsResponse> asked = objects.ListQuestions(request);
+  if (!asked.ok()) return Fail(asked.status());
+  if (c.json) {
+    PrintJson(*asked);
+    return 0;
+  }
+  if (asked->questions().empty()) std::cout << "no questions: nothing the answer to one would settle\n";
+  for (const v1::Question& q : asked->questions()) {
+    std::cout << q.question_id() << ": " << q.why() << "\n  answer: semap answer " << c.words[1] << " "
+              << q.question_id() << (q.kind() == v1::Question::KIND_SAME_THING ? " same|different\n" : " NAME\n");
+    if (c.pictures.empty()) continue;
+    std::string file = q.question_id();
+    std::replace(file.begin(), file.end(), ':', '-');
+    const std::string path = c.pictures + "/" + file + ".png";
+    std::ofstream(path, std::ios::binary) << q.picture_png();
+    std::cout << "  picture: " << path << "\n";
+  }
+  return 0;
+}
+
+int AnswerCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  absl::StatusOr<v1::AnswerQuestionResponse> answered = objects.AnswerQuestion(c.words[1], c.words[2], c.words[3]);
+  if (!answered.ok()) return Fail(answered.status());
+  if (c.json) {
+    PrintJson(*answered);
+    return 0;
+  }
+  std::cout << "answered " << c.words[2] << ": " << c.words[3] << "\n";
+  for (const v1::ObjectEvent& e : answered->events()) std::cout << "  " << EventLine(e) << "\n";
+  return 0;
+}
+
 const char* KindName(v1::ObjectEvent::Kind kind) {
   switch (kind) {
     case v1::ObjectEvent::KIND_NEW: return "NEW";
@@ -280,7 +319,7 @@ void PrintJson(const google::protobuf::Message& message) {
 
 bool IsObjectCommand(const std::string& verb) {
   return verb == "objects" || verb == "object" || verb == "label" || verb == "where-is" || verb == "watch" ||
-         verb == "looks" || verb == "refine";
+         verb == "looks" || verb == "refine" || verb == "questions" || verb == "answer";
 }
 
 int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
@@ -294,6 +333,8 @@ int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
   if (verb == "watch" && n == 2) return WatchCommand(objects, c);
   if (verb == "looks" && n == 2) return LooksCommand(objects, c);
   if (verb == "refine" && n == 2) return RefineCommand(objects, c);
+  if (verb == "questions" && n == 2) return QuestionsCommand(objects, c);
+  if (verb == "answer" && n == 4) return AnswerCommand(objects, c);
   return BadUsage(absl::StrCat(verb, ": wrong arguments"));
 }
 

@@ -18,7 +18,8 @@ struct ObjectCommand {
   std::optional<std::vector<double>> near;  // x, y, radius
   double since = 0.0;
   std::optional<std::vector<double>> from;  // looks: x, y
-  uint32_t max_results = 0;                 // looks: 0 = the server's default
+  uint32_t max_results = 0;                 // looks, questions: 0 = the server's default
+  std::string pictures;                     // questions: a directory to write each picture to
 };
 
 // Prints the server's refusal ("semap: NOT_FOUND: ...") and returns exit status 1.
@@ -27,7 +28,7 @@ int Fail(const absl::Status& status);
 void PrintJson(const google::protobuf::Message& message);
 
 // Whether `verb` is one of them: objects, object, label, where-is, watch,
-// looks.
+// looks, refine, questions, answer.
 bool IsObjectCommand(const std::string& verb);
 
 // Runs one; returns the exit status (0 ok, 1 the server said no, 2 bad usage), printing

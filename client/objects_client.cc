@@ -61,6 +61,22 @@ absl::StatusOr<v1::RefineResponse> ObjectsClient::Refine(const std::string& site
   return Call<v1::RefineRequest, v1::RefineResponse>(*stub_, &v1::Objects::Stub::Refine, request, address_);
 }
 
+absl::StatusOr<v1::ListQuestionsResponse> ObjectsClient::ListQuestions(const v1::ListQuestionsRequest& request) {
+  return Call<v1::ListQuestionsRequest, v1::ListQuestionsResponse>(*stub_, &v1::Objects::Stub::ListQuestions, request,
+                                                                   address_);
+}
+
+absl::StatusOr<v1::AnswerQuestionResponse> ObjectsClient::AnswerQuestion(const std::string& site_id,
+                                                                         const std::string& question_id,
+                                                                         const std::string& answer) {
+  v1::AnswerQuestionRequest request;
+  request.set_site_id(site_id);
+  request.set_question_id(question_id);
+  request.set_answer(answer);
+  return Call<v1::AnswerQuestionRequest, v1::AnswerQuestionResponse>(*stub_, &v1::Objects::Stub::AnswerQuestion,
+                                                                     request, address_);
+}
+
 absl::StatusOr<v1::ListObjectsResponse> ObjectsClient::ObjectsNear(const v1::ObjectsNearRequest& request) {
   return Call<v1::ObjectsNearRequest, v1::ListObjectsResponse>(*stub_, &v1::Objects::Stub::ObjectsNear, request,
                                                                address_);

@@ -29,6 +29,9 @@ class ObjectsClient {
                                                 const std::string& label);
   absl::StatusOr<v1::SuggestLooksResponse> SuggestLooks(const v1::SuggestLooksRequest& request);
   absl::StatusOr<v1::RefineResponse> Refine(const std::string& site_id);
+  absl::StatusOr<v1::ListQuestionsResponse> ListQuestions(const v1::ListQuestionsRequest& request);
+  absl::StatusOr<v1::AnswerQuestionResponse> AnswerQuestion(const std::string& site_id, const std::string& question_id,
+                                                            const std::string& answer);
   // Streams the site's object events to `on_event` until it returns false, the server
   // ends the call, or `context` is cancelled; returns how the call ended (OK when
   // on_event stopped it).

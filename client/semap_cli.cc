@@ -58,6 +58,11 @@ commands:
   refine SITE                    refine the site's objects with hindsight now: split what
                                  was seen in two places in one session, join what moved
                                  (the server also does it once the site has been idle)
+  questions SITE [--max N] [--pictures DIR]
+                                 the questions whose answers would settle the most: is this
+                                 the thing that one was, moved? what is this?
+  answer SITE QUESTION same|different|NAME
+                                 answer one (a person's word holds from then on)
 )");
     f->Section("options")
         .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
@@ -75,7 +80,8 @@ commands:
         .Add({"since", "UNIXTIME", "objects: seen since then", ""})
         .Add({"remove", "", "label: remove the name", ""})
         .Add({"from", "X Y", "looks: where the robot stands (map frame, metres)", "0 0", 2})
-        .Add({"max", "N", "looks: at most N (the server takes 1 to 20)", "5"})
+        .Add({"max", "N", "looks, questions: at most N (the server takes 1 to 20)", "5, 3"})
+        .Add({"pictures", "DIR", "questions: write each question's picture (PNG) into DIR", ""})
         .Footer("exit status: 0 on success, 1 when the server answers with an error, 2 on bad usage.\n");
     return f;
   }();
@@ -266,6 +272,7 @@ int ToCli(const semap::flags::ParsedFlags& flags, Cli& cli) {
       (!absl::SimpleAtoi(flags.values.at("max"), &cli.objects.max_results) || cli.objects.max_results < 1)) {
     return Usage("--max takes a whole number of at least 1");
   }
+  if (flags.values.contains("pictures")) cli.objects.pictures = flags.values.at("pictures");
   if (flags.values.contains("since") &&
       (!absl::SimpleAtod(flags.values.at("since"), &cli.objects.since) || cli.objects.since < 0)) {
     return Usage("--since takes a Unix time");

@@ -112,6 +112,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
       {"look-again", "BUDGET", "live: after each day's tour the robot drives the routes SuggestLooks\n"
                                "gives, up to BUDGET times the tour's length (0.5: half as many\n"
                                "metres again; 0: it does not look again)", "0"},
+      {"answers-per-day", "N", "live: after each day a simulated user answers at most N of the questions\n"
+                                 "the service asks (Objects.ListQuestions) from the simulator's truth", "0"},
       {"refine", "on|off", "live: after each day (and its looks) the site is refined with hindsight\n"
                            "(Objects.Refine)", "off"},
       {"server", "HOST:PORT", "live: a running semap-server to use instead of starting one (TLS and a\n"
@@ -215,6 +217,11 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   }
   if (values.at("refine") != "on" && values.at("refine") != "off") return absl::InvalidArgumentError("--refine must be on or off");
   live.refine = values.at("refine") == "on";
+  long answers = 0;
+  if (!ParseCount(values.at("answers-per-day"), 0, 20, answers)) {
+    return absl::InvalidArgumentError("--answers-per-day must be 0 to 20 (the server asks at most 20 at once)");
+  }
+  live.answers_per_day = static_cast<int>(answers);
   live.scenario = values.at("scenario");
   if (live.scenario != "days" && live.scenario != semap::eval::kThesisLiveScenario) {
     return absl::InvalidArgumentError("--scenario must be days or thesis-live");

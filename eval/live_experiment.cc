@@ -41,6 +41,8 @@ struct SeedResult {
   // ...each judged against the truth (JudgeRefinement).
   int refine_splits_right = 0, refine_splits_wrong = 0, refine_splits_unknown = 0;
   int refine_merges_right = 0, refine_merges_wrong = 0, refine_merges_unknown = 0;
+  // Asking, over all days: questions asked, answers given (same, different; the rest names).
+  int questions_asked = 0, answers = 0, answers_same = 0, answers_different = 0;
 };
 
 // Whether WhereIs's first place, or one of its first `candidates` candidates' last place,
@@ -338,6 +340,60 @@ absl::Status RefineDay(client::ObjectsClient& objects, const std::string& site, 
   return absl::OkStatus();
 }
 
+// The simulator's truth as a person knows it: what each true object is called.
+std::map<int32_t, std::string> TrueNames(const sim::ScenarioRunner& runner) {
+  std::map<int32_t, std::string> names;
+  for (const auto& run : runner.runs()) {
+    for (const sim::Placed& p : run.objects) names.try_emplace(p.id, absl::StrCat(p.type->name, " ", p.id));
+  }
+  return names;
+}
+
+// A person's answer from the truth, or nothing when they could not tell (an object of
+// no known truth).
+std::optional<std::string> TrueAnswer(const v1::Question& q, const TruthsOf& truths,
+                                      const std::map<int32_t, std::string>& names) {
+  auto most = [&](uint64_t id) {
+    auto it = truths.find(id);
+    return it == truths.end() ? -1 : MostOf(it->second);
+  };
+  const int32_t of_object = most(q.object().object_id());
+  if (of_object < 0) return std::nullopt;
+  if (q.kind() == v1::Question::KIND_WHAT_IS_IT) {
+    auto name = names.find(of_object);
+    return name == names.end() ? std::nullopt : std::optional<std::string>(name->second);
+  }
+  const int32_t of_other = most(q.other().object_id());
+  if (of_other < 0) return std::nullopt;
+  return std::string(of_object == of_other ? "same" : "different");
+}
+
+// The simulated user of --answers-per-day: answers the questions the service asks, at
+// most `per_day`, from the truth. The truth reaches the server only through these answers.
+absl::Status AnswerDay(const LiveOptions& options, client::ObjectsClient& objects, const std::string& site,
+                       const TrackTruth& truth, const std::map<int32_t, std::string>& names, RunLog& log,
+                       SeedResult& result) {
+  ResolveObjects(objects, site, log.learned);
+  const TruthsOf truths = TruthsByObject(log.learned, truth);
+  v1::ListQuestionsRequest request;
+  request.set_site_id(site);
+  request.set_max_results(static_cast<uint32_t>(options.answers_per_day));
+  absl::StatusOr<v1::ListQuestionsResponse> asked = objects.ListQuestions(request);
+  if (!asked.ok()) return asked.status();
+  for (const v1::Question& q : asked->questions()) {
+    ++result.questions_asked;
+    const std::optional<std::string> answer = TrueAnswer(q, truths, names);
+    if (!answer) continue;
+    absl::StatusOr<v1::AnswerQuestionResponse> answered = objects.AnswerQuestion(site, q.question_id(), *answer);
+    if (!answered.ok() && answered.status().code() != absl::StatusCode::kFailedPrecondition) return answered.status();
+    if (!answered.ok()) continue;  // e.g. two names: the person's earlier answers stand
+    ++result.answers;
+    result.answers_same += *answer == "same";
+    result.answers_different += *answer == "different";
+  }
+  return absl::OkStatus();
+}
+
 // The true objects with a learned observation so far.
 std::set<int32_t> DistinctSoFar(const RunLog& log, const TrackTruth& truth) {
   std::set<int32_t> distinct;
@@ -363,6 +419,7 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   RunLog log;
   SeedResult result;
   std::optional<int32_t> walker;  // the walking person's truth id
+  const std::map<int32_t, std::string> names = TrueNames(**runner);
   std::optional<sim::SimFrame> pending = (*runner)->Next();
   for (int run = 0; pending; ++run) {
     const std::vector<sim::SimFrame> frames = TakeRun(**runner, run, pending, walker);
@@ -372,6 +429,9 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
     }
     if (options.refine) {
       if (absl::Status s = RefineDay(objects, site, truth, log, result); !s.ok()) return s;
+    }
+    if (options.answers_per_day > 0 && run > 0) {  // the first tour learns nothing to ask about
+      if (absl::Status s = AnswerDay(options, objects, site, truth, names, log, result); !s.ok()) return s;
     }
     absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
     if (!live.ok()) return live.status();
@@ -464,7 +524,8 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                       "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share",
                       "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3",
                       "looks", "look_metres", "look_minutes", "refine_splits", "refine_merges", "refine_cpu_s",
-                      "refine_splits_right", "refine_splits_wrong", "refine_merges_right", "refine_merges_wrong"};
+                      "refine_splits_right", "refine_splits_wrong", "refine_merges_right", "refine_merges_wrong",
+                      "questions_asked", "answers", "answers_same", "answers_different"};
   Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
                false};
   std::vector<SeedResult> seeds;
@@ -486,7 +547,9 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                               absl::StrCat(r->refine_splits), absl::StrCat(r->refine_merges),
                               absl::StrCat(r->refine_cpu_s), absl::StrCat(r->refine_splits_right),
                               absl::StrCat(r->refine_splits_wrong), absl::StrCat(r->refine_merges_right),
-                              absl::StrCat(r->refine_merges_wrong)});
+                              absl::StrCat(r->refine_merges_wrong), absl::StrCat(r->questions_asked),
+                              absl::StrCat(r->answers), absl::StrCat(r->answers_same),
+                              absl::StrCat(r->answers_different)});
     curve.names.push_back(absl::StrCat("seed ", seed));
     curve.lines.push_back(r->learned_per_run);
     AddObservations(seed, r->observations, observations.table);

@@ -38,6 +38,9 @@ struct LiveOptions {
   double look_again = 0.0;
   // After each day (and its looks), the site is refined with hindsight (Objects.Refine).
   bool refine = false;
+  // After each day (and its looks and refinement), a simulated user answers at most this
+  // many of the questions the service asks (Objects.ListQuestions), from the truth.
+  int answers_per_day = 0;
   uint32_t reobservation_views = 20;  // a re-observation is a track of at least this many views
   double where_is_tolerance_m = 0.3;
 };

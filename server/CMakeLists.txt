@@ -3,6 +3,7 @@ add_library(semap_server_lib STATIC
   access_policy.cc
   conversions.cc
   object_conversions.cc
+  question_conversions.cc
   object_event_hub.cc
   site_registry.cc
   ingest_service.cc

@@ -9,6 +9,7 @@
 #include "core/sensors/frame_validation.h"
 #include "server/conversions.h"
 #include "server/object_conversions.h"
+#include "server/question_conversions.h"
 
 namespace semap::server {
 namespace {
@@ -20,6 +21,8 @@ constexpr double kMaxRadiusM = 1000.0;
 // Each look planned is a search of the robot's surroundings under the site's lock: a call
 // plans at most LookOptions::attempts_per_look times this many.
 constexpr uint32_t kDefaultLooks = 5, kMaxLooks = 20;
+// A person answers a few questions at a time; each may carry a picture of up to 60 m.
+constexpr uint32_t kDefaultQuestions = 3, kMaxQuestions = 20;
 // How often a watcher looks whether its caller went away or the server is stopping.
 constexpr std::chrono::milliseconds kWatchPoll{200};
 
@@ -181,6 +184,34 @@ grpc::Status ObjectsService::LabelObject(grpc::ServerContext* context, const v1:
   absl::StatusOr<LearnedObject> object = registry_.LabelObject(request->site_id(), request->object_id(), request->label());
   if (!object.ok()) return ToGrpcStatus(object.status());
   *response = ToSummary(*object);
+  return grpc::Status::OK;
+}
+
+grpc::Status ObjectsService::ListQuestions(grpc::ServerContext* context, const v1::ListQuestionsRequest* request,
+                                           v1::ListQuestionsResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  absl::StatusOr<uint32_t> limit =
+      CountArgument("max_results", request->max_results(), kDefaultQuestions, kMaxQuestions);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    for (const Question& q : semap::ListQuestions(site.learning(), *limit, QuestionOptions{})) {
+      absl::StatusOr<v1::Question> question = ToProto(q, site.objects(), site.grid(), request->with_pictures());
+      if (!question.ok()) return question.status();
+      *response->add_questions() = std::move(*question);
+    }
+    return absl::OkStatus();
+  }));
+}
+
+grpc::Status ObjectsService::AnswerQuestion(grpc::ServerContext* context, const v1::AnswerQuestionRequest* request,
+                                            v1::AnswerQuestionResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kName); !denied.ok()) return denied;
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  absl::StatusOr<std::vector<v1::ObjectEvent>> events =
+      registry_.AnswerQuestion(request->site_id(), request->question_id(), request->answer());
+  if (!events.ok()) return ToGrpcStatus(events.status());
+  for (v1::ObjectEvent& e : *events) *response->add_events() = std::move(e);
   return grpc::Status::OK;
 }
 

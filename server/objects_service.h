@@ -30,6 +30,10 @@ class ObjectsService final : public v1::Objects::Service {
                            v1::ListObjectsResponse* response) override;
   grpc::Status LabelObject(grpc::ServerContext*, const v1::LabelObjectRequest* request,
                            v1::ObjectSummary* response) override;
+  grpc::Status ListQuestions(grpc::ServerContext* context, const v1::ListQuestionsRequest* request,
+                             v1::ListQuestionsResponse* response) override;
+  grpc::Status AnswerQuestion(grpc::ServerContext* context, const v1::AnswerQuestionRequest* request,
+                              v1::AnswerQuestionResponse* response) override;
   grpc::Status Refine(grpc::ServerContext* context, const v1::RefineRequest* request,
                       v1::RefineResponse* response) override;
   grpc::Status SuggestLooks(grpc::ServerContext*, const v1::SuggestLooksRequest* request,

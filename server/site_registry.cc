@@ -346,6 +346,26 @@ void SiteRegistry::RefineIdleSites() {
   }
 }
 
+absl::StatusOr<std::vector<v1::ObjectEvent>> SiteRegistry::AnswerQuestion(const std::string& site_id,
+                                                                          const std::string& question_id,
+                                                                          const std::string& answer) {
+  std::vector<v1::ObjectEvent> answered;
+  absl::Status status = WithSite(site_id, [&](Site& site) -> absl::Status {
+    absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->AnswerQuestion(question_id, answer, UnixNow());
+    if (!events.ok()) return events.status();
+    if (site.pipeline->TakeLearnerChanged()) site.learner_dirty = true;
+    if (absl::Status stored = FlushLocked(site); !stored.ok()) {
+      return absl::UnavailableError(absl::StrCat("the answer is taken but not yet stored (", stored.message(),
+                                                 "); it is retried with the site's next store"));
+    }
+    PublishLocked(site, *events);
+    answered = ToProto(*events, site.pipeline->objects());
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return answered;
+}
+
 void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {
   if (!ValidateSiteId(site_id).ok()) return;
   WithSite(site_id, [&](Site& site) {

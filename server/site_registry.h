@@ -87,6 +87,10 @@ class SiteRegistry {
   // returns the object as it now is.
   absl::StatusOr<LearnedObject> LabelObject(const std::string& site_id, ObjectId id, const std::string& label);
 
+  // Applies a person's answer (SitePipeline::AnswerQuestion), stores it and tells the
+  // watchers; returns the events as the objects are after it.
+  absl::StatusOr<std::vector<v1::ObjectEvent>> AnswerQuestion(const std::string& site_id, const std::string& question_id,
+                                                              const std::string& answer);
   // Refines a site's objects with hindsight, stores the result and tells the watchers.
   struct Refined {
     RefineResult result;

@@ -203,6 +203,11 @@ class SitePipeline {
   bool TakeLearnerChanged() { return learning_.TakeLearnerChanged(); }
   // Refines the objects with hindsight (ObjectLearning::Refine).
   RefineResult Refine(double now) { return learning_.Refine(now); }
+  // A person's answer to a question (ObjectLearning::Answer).
+  absl::StatusOr<std::vector<ObjectEvent>> AnswerQuestion(const std::string& question_id, const std::string& answer,
+                                                          double now) {
+    return learning_.Answer(question_id, answer, now);
+  }
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 

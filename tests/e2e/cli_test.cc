@@ -132,6 +132,17 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   EXPECT_THAT(report, HasSubstr("refined house over"));
   EXPECT_EQ(Semap({"refine", "nowhere"}).first, 1);
   EXPECT_EQ(Semap({"refine"}).first, 2) << "a site is needed";
+  // Asking: the questions print with how to answer them, and pictures are written.
+  const std::string pictures = dir_.File("");
+  auto [asked, questions] = Semap({"questions", "house", "--max", "20", "--pictures", pictures});
+  EXPECT_EQ(asked, 0) << questions;
+  EXPECT_TRUE(questions.find("semap answer house") != std::string::npos ||
+              questions.find("no questions") != std::string::npos) << questions;
+  auto [answered, told] = Semap({"answer", "house", "name:" + id, "bin"});
+  EXPECT_EQ(answered, 0) << told;
+  EXPECT_THAT(told, HasSubstr("LABELLED"));
+  EXPECT_EQ(Semap({"answer", "house", "name:1"}).first, 2) << "an answer is needed";
+  EXPECT_EQ(Semap({"answer", "house", "bogus", "same"}).first, 1);
   const std::string png = dir_.File("objects.png");
   ASSERT_EQ(Semap({"map", "export", "house", png, "--objects"}).first, 0);
   const cv::Mat image = cv::imread(png, cv::IMREAD_UNCHANGED);

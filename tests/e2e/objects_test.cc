@@ -266,6 +266,70 @@ TEST_F(ObjectsService, RefiningReportsWhatItChangedAndASecondRefinementSplitsNot
   EXPECT_EQ(objects_->Refine("nowhere").status().code(), absl::StatusCode::kNotFound);
 }
 
+// Asking through the RPCs: questions come with their objects, a picture of the map round
+// them and an id that AnswerQuestion takes back; an answer is applied, stored and holds
+// after a restart; bad answers get clear statuses.
+TEST_F(ObjectsService, QuestionsComeWithPicturesAndTheirAnswersHoldAfterARestart) {
+  for (const auto& day : Days(3, 4)) ASSERT_EQ(StreamAll(*client_, day).summary.frames_accepted, day.size());
+  v1::ListQuestionsRequest request;
+  request.set_site_id("house");
+  request.set_max_results(20);
+  request.set_with_pictures(true);
+  absl::StatusOr<v1::ListQuestionsResponse> asked = objects_->ListQuestions(request);
+  ASSERT_TRUE(asked.ok()) << asked.status();
+  ASSERT_GT(asked->questions_size(), 0) << "four days of the house leave things to ask about";
+  std::set<uint64_t> about;
+  const v1::Question* same = nullptr;
+  const v1::Question* name = nullptr;
+  for (const v1::Question& q : asked->questions()) {
+    EXPECT_FALSE(q.why().empty());
+    EXPECT_EQ(q.picture_png().substr(1, 3), "PNG") << q.question_id();
+    EXPECT_TRUE(about.insert(q.object().object_id()).second) << "one question about an object at a time";
+    if (q.kind() == v1::Question::KIND_SAME_THING) {
+      EXPECT_TRUE(about.insert(q.other().object_id()).second);
+      if (same == nullptr) same = &q;
+    } else if (name == nullptr) {
+      name = &q;
+    }
+  }
+  ASSERT_NE(name, nullptr) << "things seen five times or more have no name yet";
+  absl::StatusOr<v1::AnswerQuestionResponse> named = objects_->AnswerQuestion("house", name->question_id(), "armchair");
+  ASSERT_TRUE(named.ok()) << named.status();
+  ASSERT_FALSE(named->events().empty());
+  EXPECT_EQ(named->events(0).kind(), v1::ObjectEvent::KIND_LABELLED);
+  const uint64_t armchair = name->object().object_id();
+  auto code = [](const absl::Status& s) { return s.code(); };
+  EXPECT_EQ(code(objects_->AnswerQuestion("house", name->question_id(), "different").status()),
+            absl::StatusCode::kInvalidArgument) << "a what-is-it takes a name";
+  EXPECT_EQ(code(objects_->AnswerQuestion("house", "same:1", "same").status()), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(code(objects_->AnswerQuestion("nowhere", name->question_id(), "chair").status()), absl::StatusCode::kNotFound);
+  uint64_t apart_a = 0, apart_b = 0;
+  if (same != nullptr) {
+    apart_a = same->object().object_id();
+    apart_b = same->other().object_id();
+    ASSERT_TRUE(objects_->AnswerQuestion("house", same->question_id(), "different").ok());
+    EXPECT_EQ(code(objects_->AnswerQuestion("house", same->question_id(), "maybe").status()),
+              absl::StatusCode::kInvalidArgument);
+  }
+  Restart();
+  absl::StatusOr<v1::ObjectDetail> kept = objects_->GetObject("house", armchair, 1);
+  ASSERT_TRUE(kept.ok()) << kept.status();
+  EXPECT_EQ(kept->summary().label(), "armchair");
+  request.set_with_pictures(false);
+  absl::StatusOr<v1::ListQuestionsResponse> again = objects_->ListQuestions(request);
+  ASSERT_TRUE(again.ok()) << again.status();
+  for (const v1::Question& q : again->questions()) {
+    EXPECT_NE(q.object().object_id(), armchair) << "named: not asked again";
+    EXPECT_TRUE(q.picture_png().empty()) << "no picture unless asked";
+    if (apart_a != 0) {
+      const std::set<uint64_t> pair{q.object().object_id(), q.other().object_id()};
+      EXPECT_NE(pair, (std::set<uint64_t>{apart_a, apart_b})) << "answered different: not asked again";
+    }
+  }
+  request.set_max_results(21);
+  EXPECT_EQ(code(objects_->ListQuestions(request).status()), absl::StatusCode::kInvalidArgument);
+}
+
 TEST_F(ObjectsService, TracksStillOpenWhenAStreamEndsAreEndedAndLearned) {
   const auto days = Days(5, 2);
   ASSERT_EQ(StreamAll(*client_, days[0]).summary.frames_accepted, days[0].size());

@@ -114,6 +114,20 @@ TEST_F(SecurityTest, EachRoleMakesItsCallsAndIsDeniedTheOthers) {
   EXPECT_EQ(refine(kUserToken), absl::StatusCode::kOk);
   EXPECT_EQ(refine(kPlannerToken), absl::StatusCode::kPermissionDenied);
   EXPECT_EQ(refine(kAgentToken), absl::StatusCode::kPermissionDenied);
+  // Only a person may answer; a planner may read the questions.
+  auto answer = [&](const std::string& token) {
+    client::SemapClient c = As(token);
+    return client::ObjectsClient(c.channel(), c.address()).AnswerQuestion("lab", "name:999", "chair").status().code();
+  };
+  EXPECT_EQ(answer(kUserToken), absl::StatusCode::kNotFound);
+  EXPECT_EQ(answer(kPlannerToken), absl::StatusCode::kPermissionDenied);
+  EXPECT_EQ(answer(kAgentToken), absl::StatusCode::kPermissionDenied);
+  {
+    client::SemapClient c = As(kPlannerToken);
+    v1::ListQuestionsRequest list;
+    list.set_site_id("lab");
+    EXPECT_TRUE(client::ObjectsClient(c.channel(), c.address()).ListQuestions(list).ok());
+  }
   EXPECT_EQ(As(kUserToken).DeleteMap("lab").code(), absl::StatusCode::kPermissionDenied);
   EXPECT_TRUE(As(kAdminToken).DeleteMap("lab").ok());
 }
