@@ -531,6 +531,9 @@ absl::StatusOr<std::vector<ObjectEvent>> ObjectMemory::Label(ObjectId id, const 
   if (name->empty()) return events;
   ObjectId keeper = object.id;
   if (auto same = by_label_.find(*name); same != by_label_.end() && same->second != object.id) {
+    // The person's word goes first: what refining or an earlier answer held apart, one
+    // name joins (with the same name they cannot be refused).
+    ReleaseApart(object.id, same->second);
     keeper = MergeObjects(object.id, same->second, now, events);
   }
   by_label_[*name] = keeper;

@@ -188,7 +188,8 @@ class ObjectMemory {
   const std::vector<std::pair<ObjectId, Eigen::Vector2d>>& LastPlaces() const;
 
   // Names an object, renames it, or removes its name (empty). A name another object
-  // already has merges the two (MERGED): the user says they are one. INVALID_ARGUMENT
+  // already has merges the two (MERGED): the user says they are one, even where refining
+  // or an earlier answer held them apart. INVALID_ARGUMENT
   // for a bad name, NOT_FOUND for an unknown object.
   absl::StatusOr<std::vector<ObjectEvent>> Label(ObjectId id, const std::string& label, double now);
   // The name as it would be stored (trimmed), or INVALID_ARGUMENT saying what is wrong.

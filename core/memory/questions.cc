@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <map>
 #include <set>
 
 #include "absl/strings/str_cat.h"
@@ -21,8 +22,13 @@ std::string Described(const LearnedObject& o) {
 
 std::vector<Question> SameThingQuestions(const ObjectLearning& learning, const QuestionOptions& options) {
   const ObjectMemory& objects = learning.objects();
+  const std::vector<MayBeMoved> pairs = learning.MovedThingPairs();
+  // How likely the answer is "same": the pair's share of the likeness of every object the
+  // later one may be (a "different" settles little: refining would not have joined them).
+  std::map<ObjectId, double> alternatives;
+  for (const MayBeMoved& pair : pairs) alternatives[pair.after] += pair.likeness;
   std::vector<Question> asked;
-  for (const MayBeMoved& pair : learning.MovedThingPairs()) {
+  for (const MayBeMoved& pair : pairs) {
     if (pair.likeness < options.same_min_likeness) break;  // most alike first
     const LearnedObject& before = *objects.Find(pair.before);
     const LearnedObject& after = *objects.Find(pair.after);
@@ -32,7 +38,8 @@ std::vector<Question> SameThingQuestions(const ObjectLearning& learning, const Q
     q.object = after.id;
     q.other = before.id;
     q.likeness = pair.likeness;
-    q.settles = static_cast<double>(before.sighting_count + after.sighting_count);
+    q.settles = static_cast<double>(before.sighting_count + after.sighting_count) * pair.likeness /
+                alternatives.at(pair.after);
     q.why = absl::StrCat("is ", Described(after), " the thing ", Described(before),
                          " was, moved? it appeared after that one left its place, and is ",
                          static_cast<int>(pair.likeness * 100 + 0.5), "% alike");

@@ -33,7 +33,9 @@ struct Question {
   ObjectId other = 0;   // same thing: the earlier one, that left its place
   double likeness = 0.0;  // same thing: of their whole models
   // What the answer settles: the sightings of the objects it decides about (a person's
-  // time goes first where a wrong where-is answer would cost the most).
+  // time goes first where a wrong where-is answer would cost the most), for a same-thing
+  // question times how likely "same" is (the pair's share of the likeness of all the
+  // earlier objects the later one may be: a "different" settles little).
   double settles = 0.0;
   std::string why;
 };

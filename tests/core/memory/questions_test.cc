@@ -117,6 +117,24 @@ TEST(Questions, DifferentHoldsThemApartThroughMergesForLearningAndRefining) {
   EXPECT_NE(told.learning.objects().Find(told.appeared)->id, told.box);
 }
 
+// A name is the person's last word: two objects held apart (by an answer, or by refining)
+// that are then given one name are one object.
+TEST(Questions, OneNameForTwoObjectsHeldApartJoinsThem) {
+  TwoGoneOneAppeared run;
+  ASSERT_TRUE(run.learning.Answer("same:" + std::to_string(run.box) + ":" + std::to_string(run.appeared), "different",
+                                  run.now).ok());
+  ASSERT_TRUE(run.learning.Answer("name:" + std::to_string(run.box), "vacuum cleaner", run.now).ok());
+  absl::StatusOr<std::vector<ObjectEvent>> named =
+      run.learning.Answer("name:" + std::to_string(run.appeared), "vacuum cleaner", run.now);
+  ASSERT_TRUE(named.ok()) << named.status();
+  EXPECT_EQ(run.learning.objects().Find(run.appeared), run.learning.objects().Find(run.box));
+  EXPECT_FALSE(run.learning.objects().HeldApart(run.box, run.appeared));
+  // And the name still finds its object, for a third naming too.
+  ASSERT_TRUE(run.learning.Answer("name:" + std::to_string(run.crate), "vacuum cleaner", run.now).ok());
+  EXPECT_EQ(run.learning.objects().FindByLabel("vacuum cleaner"), run.learning.objects().Find(run.crate));
+  EXPECT_TRUE(run.learning.CheckInvariants().ok());
+}
+
 TEST(Questions, WhatIsItIsAskedOfThingsSeenOftenAndANameAnotherHasMergesThem) {
   Days run;
   ObjectId chair = 0;
