@@ -258,7 +258,15 @@ int QuestionsCommand(ObjectsClient& objects, const ObjectCommand& c) {
     std::string file = q.question_id();
     std::replace(file.begin(), file.end(), ':', '-');
     const std::string path = c.pictures + "/" + file + ".png";
-    std::ofstream(path, std::ios::binary) << q.picture_png();
+    if (q.picture_png().empty()) {
+      std::cout << "  no picture: the map holds nothing round it\n";
+      continue;
+    }
+    std::ofstream file_out(path, std::ios::binary);
+    if (!(file_out << q.picture_png())) {
+      std::cerr << "semap: cannot write " << path << "\n";
+      return 1;
+    }
     std::cout << "  picture: " << path << "\n";
   }
   return 0;

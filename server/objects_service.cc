@@ -23,6 +23,9 @@ constexpr double kMaxRadiusM = 1000.0;
 constexpr uint32_t kDefaultLooks = 5, kMaxLooks = 20;
 // A person answers a few questions at a time; each may carry a picture of up to 60 m.
 constexpr uint32_t kDefaultQuestions = 3, kMaxQuestions = 20;
+// "same:ID:ID" with two 20-digit ids; an answer is a name at most (ObjectMemory's 128
+// characters of UTF-8, 4 bytes each at most).
+constexpr std::size_t kMaxQuestionIdBytes = 64, kMaxAnswerBytes = 512;
 // How often a watcher looks whether its caller went away or the server is stopping.
 constexpr std::chrono::milliseconds kWatchPoll{200};
 
@@ -196,9 +199,7 @@ grpc::Status ObjectsService::ListQuestions(grpc::ServerContext* context, const v
   if (!limit.ok()) return ToGrpcStatus(limit.status());
   return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
     for (const Question& q : semap::ListQuestions(site.learning(), *limit, QuestionOptions{})) {
-      absl::StatusOr<v1::Question> question = ToProto(q, site.objects(), site.grid(), request->with_pictures());
-      if (!question.ok()) return question.status();
-      *response->add_questions() = std::move(*question);
+      *response->add_questions() = ToProto(q, site.objects(), site.grid(), request->with_pictures());
     }
     return absl::OkStatus();
   }));
@@ -208,6 +209,11 @@ grpc::Status ObjectsService::AnswerQuestion(grpc::ServerContext* context, const 
                                             v1::AnswerQuestionResponse* response) {
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kName); !denied.ok()) return denied;
   if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  // Both are echoed in statuses: bounded first.
+  if (request->question_id().size() > kMaxQuestionIdBytes || request->answer().size() > kMaxAnswerBytes) {
+    return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat("question_id may hold ", kMaxQuestionIdBytes,
+                                                                " bytes and answer ", kMaxAnswerBytes)));
+  }
   absl::StatusOr<std::vector<v1::ObjectEvent>> events =
       registry_.AnswerQuestion(request->site_id(), request->question_id(), request->answer());
   if (!events.ok()) return ToGrpcStatus(events.status());

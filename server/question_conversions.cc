@@ -35,8 +35,8 @@ absl::StatusOr<std::string> Picture(const std::vector<const LearnedObject*>& sho
 
 }  // namespace
 
-absl::StatusOr<v1::Question> ToProto(const Question& question, const ObjectMemory& objects, const OccupancyGrid& grid,
-                                     bool picture, const QuestionPictureOptions& options) {
+v1::Question ToProto(const Question& question, const ObjectMemory& objects, const OccupancyGrid& grid, bool picture,
+                     const QuestionPictureOptions& options) {
   v1::Question out;
   out.set_question_id(question.id);
   out.set_kind(question.kind == QuestionKind::kSameThing ? v1::Question::KIND_SAME_THING : v1::Question::KIND_WHAT_IS_IT);
@@ -52,9 +52,8 @@ absl::StatusOr<v1::Question> ToProto(const Question& question, const ObjectMemor
   out.set_likeness(question.likeness);
   out.set_why(question.why);
   if (picture) {
-    absl::StatusOr<std::string> png = Picture(shown, grid, options);
-    if (!png.ok()) return png.status();
-    out.set_picture_png(std::move(*png));
+    // Without a map round them (or a place), the question is asked without its picture.
+    if (absl::StatusOr<std::string> png = Picture(shown, grid, options); png.ok()) out.set_picture_png(std::move(*png));
   }
   return out;
 }

@@ -17,8 +17,8 @@ struct QuestionPictureOptions {
 };
 
 // The question with its objects as they are now; with `picture`, the static map round
-// their last places, each marked (FAILED_PRECONDITION when the map holds nothing there).
-absl::StatusOr<v1::Question> ToProto(const Question& question, const ObjectMemory& objects, const OccupancyGrid& grid,
+// their last places, each marked (none when the map holds nothing there).
+v1::Question ToProto(const Question& question, const ObjectMemory& objects, const OccupancyGrid& grid,
                                      bool picture, const QuestionPictureOptions& options = {});
 
 }  // namespace semap::server

@@ -241,6 +241,9 @@ void SiteRegistry::ReleaseIdleSites() {
   for (const std::shared_ptr<Site>& site : LoadedSites()) {
     std::lock_guard<std::mutex> lock(site->mutex);
     if (!site->pipeline || site->deleted || now - site->last_used < options_.release_idle_site_s) continue;
+    // What it learned is refined before it goes, however long --refine-idle is: the
+    // flag saying so is not stored.
+    if (options_.refine_idle_s > 0 && site->learned_since_refined) RefineLocked(*site).IgnoreError();
     if (!FlushLocked(*site).ok()) continue;  // kept until what it holds is stored
     site->released = true;
     std::lock_guard<std::mutex> registry_lock(mutex_);

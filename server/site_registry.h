@@ -55,7 +55,9 @@ class SiteRegistry {
     double release_idle_site_s = 1800.0;
     std::size_t max_loaded_sites = 256;
     // A site that learned something and has had no frame for this long is refined with
-    // hindsight (ObjectLearning::Refine) once; 0: only when asked (Objects.Refine).
+    // hindsight (ObjectLearning::Refine) once, and so is one that learned and is released
+    // first; 0: only when asked (Objects.Refine). What a site learned before a restart is
+    // refined only when asked or when it learns again.
     double refine_idle_s = 600.0;
   };
 

@@ -369,6 +369,24 @@ std::size_t GraphClusterer::CutForbiddenLinks() {
   return before - memory_.EdgeCount();
 }
 
+std::size_t GraphClusterer::CutForbiddenLinksOf(const std::set<ModelId>& models) {
+  std::set<ModelId> touched;
+  std::size_t cut = 0;
+  for (ModelId m : models) {
+    if (!memory_.HasModel(m)) continue;
+    const std::map<ModelId, double> edges = memory_.Edges(m);
+    for (const auto& [other, weight] : edges) {
+      if (MayLink(m, other)) continue;
+      memory_.RemoveEdge(m, other);
+      touched.insert(m);
+      touched.insert(other);
+      ++cut;
+    }
+  }
+  if (!touched.empty()) memory_.Recluster(touched);
+  return cut;
+}
+
 void GraphClusterer::CutBetweenClasses(const std::set<ModelId>& component, std::set<ModelId>& touched) {
   // Each unnamed model takes the name it is most strongly linked to, growing outward from
   // the named models along the strongest links first (a maximum spanning forest rooted at

@@ -74,6 +74,8 @@ class GraphClusterer : public Clusterer {
   // Removes every edge MayLink forbids (names, models held apart) and re-clusters what
   // that separates; returns how many edges went.
   std::size_t CutForbiddenLinks();
+  // The same for the edges of these models only.
+  std::size_t CutForbiddenLinksOf(const std::set<ModelId>& models);
   const ClusterMemory& memory() const override { return memory_; }
   ClusterMemory& mutable_memory() override { return memory_; }
   const Options& options() const { return options_; }

@@ -31,22 +31,29 @@ ObjectLearning::Learned ObjectLearning::Learn(const Observation& observation, co
   Learned step;
   step.learned = learner_.Learn(seen);
   step.object = objects_.Apply(step.learned, before, learner_.memory(), where);
+  // Unowned while the learner linked it, the new model may have linked objects held apart
+  // (GraphClusterer::SetHeldApart sees owners only): those links go now it has one.
+  if (!objects_.held_apart().empty() && step.learned.kept) learner_.CutForbiddenLinksOf({step.learned.kept_as});
   return step;
 }
 
 absl::StatusOr<std::vector<ObjectEvent>> ObjectLearning::Label(ObjectId id, const std::string& label, double now) {
   absl::StatusOr<std::vector<ObjectEvent>> events = objects_.Label(id, label, now);
   if (!events.ok() || label.empty()) return events;
-  // A cluster the learner had made across objects that now have different names is cut
-  // between them: two names never share a cluster.
+  SeparateAfterNaming(now, *events);
+  return events;
+}
+
+void ObjectLearning::SeparateAfterNaming(double now, std::vector<ObjectEvent>& events) {
+  // A cluster the learner had made across objects that now have different names (or are
+  // held apart) is cut between them: two names never share a cluster.
   const LearnResult separated = learner_.SeparateClasses();
-  if (separated.changes.clusters.empty()) return events;
+  if (separated.changes.clusters.empty()) return;
   ObjectMemory::Where nowhere;
   nowhere.now = now;
   const ObjectMemory::StepResult applied = objects_.Apply(separated, {}, learner_.memory(), nowhere);
-  events->insert(events->end(), applied.events.begin(), applied.events.end());
+  events.insert(events.end(), applied.events.begin(), applied.events.end());
   learner_changed_ = true;
-  return events;
 }
 
 }  // namespace semap

@@ -69,6 +69,8 @@ class ObjectLearning {
   absl::Status CheckInvariants() const { return objects_.CheckInvariants(learner_.memory()); }
 
  private:
+  // After names or pairs held apart changed: SeparateClasses, the object memory following.
+  void SeparateAfterNaming(double now, std::vector<ObjectEvent>& events);
   // Refine's parts (refinement.cc).
   void SplitThings(ObjectId id, double now, RefineResult& result);
   // The parts of each model by the thing they were found to be of: model -> thing -> parts.

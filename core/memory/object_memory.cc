@@ -505,6 +505,7 @@ void ObjectMemory::ForgetEmpty(const std::set<ObjectId>& candidates, double now,
     objects_.erase(it);
     last_places_stale_ = true;
     watched_.erase(id);
+    ForgetApart(id);
     dirty_.objects.erase(id);
     dirty_.forgotten.insert(id);
     events.push_back({ObjectEvent::Kind::kForgotten, id, {}, now});

@@ -333,7 +333,7 @@ class ObjectMemory {
   mutable std::vector<std::pair<ObjectId, Eigen::Vector2d>> last_places_;
   mutable bool last_places_stale_ = true;
   ObjectIndex index_;
-  std::map<ModelId, GraphOfViews> graphs_;
+  std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
   std::set<std::pair<ObjectId, ObjectId>> apart_;  // live ids, smaller first
   // Gives an owned model to another object, its graph moving in the index.
   void Transfer(ModelId model, ObjectId to);
@@ -341,7 +341,9 @@ class ObjectMemory {
   void KeepApartAfterMerge(ObjectId gone, ObjectId keeper);
   // An object's last place, usual places, recent sightings and sides seen, made again
   // from its sightings (oldest first).
-  void RemakeHistory(LearnedObject& object, const std::vector<ObjectSighting>& seen);  // of the owned models, to take them out of the index
+  void RemakeHistory(LearnedObject& object, const std::vector<ObjectSighting>& seen);
+  // Forgets the pairs held apart that name a forgotten object.
+  void ForgetApart(ObjectId forgotten);
 };
 
 }  // namespace semap

@@ -28,6 +28,17 @@ void ObjectMemory::ReleaseApart(ObjectId a, ObjectId b) {
   if (apart_.erase(std::minmax(x->id, y->id)) > 0) dirty_.apart = true;
 }
 
+void ObjectMemory::ForgetApart(ObjectId forgotten) {
+  for (auto it = apart_.begin(); it != apart_.end();) {
+    if (it->first == forgotten || it->second == forgotten) {
+      it = apart_.erase(it);
+      dirty_.apart = true;
+    } else {
+      ++it;
+    }
+  }
+}
+
 void ObjectMemory::KeepApartAfterMerge(ObjectId gone, ObjectId keeper) {
   std::vector<ObjectId> others;
   for (auto it = apart_.begin(); it != apart_.end();) {

@@ -4,7 +4,6 @@
 
 #include <algorithm>
 #include <charconv>
-#include <map>
 #include <set>
 
 #include "absl/strings/str_cat.h"
@@ -22,13 +21,8 @@ std::string Described(const LearnedObject& o) {
 
 std::vector<Question> SameThingQuestions(const ObjectLearning& learning, const QuestionOptions& options) {
   const ObjectMemory& objects = learning.objects();
-  const std::vector<MayBeMoved> pairs = learning.MovedThingPairs();
-  // How likely the answer is "same": the pair's share of the likeness of every object the
-  // later one may be (a "different" settles little: refining would not have joined them).
-  std::map<ObjectId, double> alternatives;
-  for (const MayBeMoved& pair : pairs) alternatives[pair.after] += pair.likeness;
   std::vector<Question> asked;
-  for (const MayBeMoved& pair : pairs) {
+  for (const MayBeMoved& pair : learning.MovedThingPairs()) {
     if (pair.likeness < options.same_min_likeness) break;  // most alike first
     const LearnedObject& before = *objects.Find(pair.before);
     const LearnedObject& after = *objects.Find(pair.after);
@@ -38,8 +32,7 @@ std::vector<Question> SameThingQuestions(const ObjectLearning& learning, const Q
     q.object = after.id;
     q.other = before.id;
     q.likeness = pair.likeness;
-    q.settles = static_cast<double>(before.sighting_count + after.sighting_count) * pair.likeness /
-                alternatives.at(pair.after);
+    q.settles = static_cast<double>(before.sighting_count + after.sighting_count);
     q.why = absl::StrCat("is ", Described(after), " the thing ", Described(before),
                          " was, moved? it appeared after that one left its place, and is ",
                          static_cast<int>(pair.likeness * 100 + 0.5), "% alike");
@@ -130,18 +123,21 @@ absl::StatusOr<std::vector<ObjectEvent>> ObjectLearning::Answer(const std::strin
   std::vector<ObjectEvent> events;
   if (answer == kDifferent) {
     objects_.HoldApart(object->id, other->id);
-    if (learner_.CutForbiddenLinks() > 0) learner_changed_ = true;
+    SeparateAfterNaming(now, events);
     return events;
   }
   if (answer != kSame) {
     return absl::InvalidArgumentError(absl::StrCat("question ", question_id, " takes same or different, not '", answer, "'"));
   }
-  // A person's word goes before hindsight: what refining held apart, they may join.
-  objects_.ReleaseApart(object->id, other->id);
-  if (objects_.Merge(other->id, object->id, now, events) == 0) {
+  if (!object->label.empty() && !other->label.empty() && object->label != other->label) {
     return absl::FailedPreconditionError(absl::StrCat(Described(*other), " and ", Described(*object),
                                                       " have different names; rename one first"));
   }
+  // A person's word goes before hindsight: what refining held apart, they may join.
+  objects_.ReleaseApart(object->id, other->id);
+  objects_.Merge(other->id, object->id, now, events);
+  // The merged object may carry a name, or what is held apart, to models it had not.
+  SeparateAfterNaming(now, events);
   return events;
 }
 

@@ -15,9 +15,9 @@ class ObjectLearning;
 // Asking (thesis 6.5's semi-supervised direction): the few questions a person's answer
 // would settle the most, and the answers as constraints on both the on-line step and the
 // refinement. Two kinds:
-// - same thing: two objects a refinement would join if the laser could tell (one left its
-//   place before the other was first seen, never seen apart in one session, alike), but
-//   that it cannot decide alone: is 45 the thing 12 was? "same" merges them (MERGED),
+// - same thing: two objects a refinement weighs for joining (one left its place before the
+//   other was first seen, never seen apart in one session, alike); it joins the clearest
+//   itself when it runs, the rest it cannot decide alone: is 45 the thing 12 was? "same" merges them (MERGED),
 //   "different" holds them apart for good (neither learning nor refining joins them, nor
 //   any object they become part of: answers hold transitively), a name is no answer;
 // - what is it: an unnamed object seen often; the answer is its name, and a name another
@@ -33,9 +33,10 @@ struct Question {
   ObjectId other = 0;   // same thing: the earlier one, that left its place
   double likeness = 0.0;  // same thing: of their whole models
   // What the answer settles: the sightings of the objects it decides about (a person's
-  // time goes first where a wrong where-is answer would cost the most), for a same-thing
-  // question times how likely "same" is (the pair's share of the likeness of all the
-  // earlier objects the later one may be: a "different" settles little).
+  // time goes first where a wrong where-is answer would cost the most). Weighing a
+  // same-thing question by how likely "same" is (the pair's share of the likeness of the
+  // later object's alternatives) asked for names instead, and where-is got worse
+  // (docs/results.md).
   double settles = 0.0;
   std::string why;
 };

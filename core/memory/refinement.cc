@@ -67,30 +67,15 @@ std::vector<int> PlacesOf(const std::vector<Atom>& atoms, double same_place_m) {
   return place;
 }
 
-// Which group of things each atom is of: places seen in one session far apart are two
-// things; every other place goes with the thing it is most like. Empty: one thing.
-std::vector<int> ThingsOf(const std::vector<Atom>& atoms, const RefineOptions& options) {
-  const std::vector<int> place = PlacesOf(atoms, options.same_place_m);
-  const int places = place.empty() ? 0 : *std::max_element(place.begin(), place.end()) + 1;
-  std::set<std::pair<int, int>> conflicts;
-  for (std::size_t i = 0; i < atoms.size(); ++i) {
-    for (std::size_t j = i + 1; j < atoms.size(); ++j) {
-      if (TwoPlacesAtOnce(*atoms[i].seen, *atoms[j].seen, options.apart_m)) conflicts.insert(std::minmax(place[i], place[j]));
-    }
-  }
-  if (conflicts.empty()) return {};
-  std::vector<GraphOfViews> graph_of_place(places);
-  std::vector<int> size_of_place(places, 0);
-  for (std::size_t i = 0; i < atoms.size(); ++i) {
-    if (place[i] < 0) continue;
-    graph_of_place[place[i]] = Union(graph_of_place[place[i]], atoms[i].seen->graph);
-    ++size_of_place[place[i]];
-  }
+// The thing of each place, the biggest place first: each joins the most alike thing none
+// of whose places it was seen apart from at once, or starts a thing of its own.
+using Conflicts = std::set<std::pair<int, int>>;  // places seen apart at once, smaller first
+std::vector<int> ThingOfEachPlace(const Conflicts& conflicts, const std::vector<GraphOfViews>& graph_of_place,
+                                  const std::vector<int>& size_of_place) {
+  const int places = static_cast<int>(graph_of_place.size());
   std::vector<int> order(places);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return size_of_place[a] > size_of_place[b]; });
-  // The biggest place first: each joins the most alike thing none of whose places it was
-  // seen apart from at once, or starts a thing of its own.
   std::vector<int> thing_of_place(places, -1);
   std::vector<GraphOfViews> graph_of_thing;
   for (int p : order) {
@@ -112,6 +97,29 @@ std::vector<int> ThingsOf(const std::vector<Atom>& atoms, const RefineOptions& o
     thing_of_place[p] = best;
     graph_of_thing[best] = Union(graph_of_thing[best], graph_of_place[p]);
   }
+  return thing_of_place;
+}
+
+// Which group of things each atom is of: places seen in one session far apart are two
+// things; every other place goes with the thing it is most like. Empty: one thing.
+std::vector<int> ThingsOf(const std::vector<Atom>& atoms, const RefineOptions& options) {
+  const std::vector<int> place = PlacesOf(atoms, options.same_place_m);
+  const int places = place.empty() ? 0 : *std::max_element(place.begin(), place.end()) + 1;
+  Conflicts conflicts;
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    for (std::size_t j = i + 1; j < atoms.size(); ++j) {
+      if (TwoPlacesAtOnce(*atoms[i].seen, *atoms[j].seen, options.apart_m)) conflicts.insert(std::minmax(place[i], place[j]));
+    }
+  }
+  if (conflicts.empty()) return {};
+  std::vector<GraphOfViews> graph_of_place(places);
+  std::vector<int> size_of_place(places, 0);
+  for (std::size_t i = 0; i < atoms.size(); ++i) {
+    if (place[i] < 0) continue;
+    graph_of_place[place[i]] = Union(graph_of_place[place[i]], atoms[i].seen->graph);
+    ++size_of_place[place[i]];
+  }
+  const std::vector<int> thing_of_place = ThingOfEachPlace(conflicts, graph_of_place, size_of_place);
   // Observations with no place say nothing against the first thing: they stay with it.
   std::vector<int> thing(atoms.size(), 0);
   for (std::size_t i = 0; i < atoms.size(); ++i) {
@@ -239,9 +247,14 @@ RefineResult ObjectLearning::Refine(double now) {
     if (object.alive() && !object.moves_on_its_own && !object.models.empty()) live.push_back(id);
   }
   for (ObjectId id : live) SplitThings(id, now, result);
-  if (result.objects_split > 0) result.links_cut = learner_.CutForbiddenLinks();
   for (std::size_t round = 0; round < refine_options_.max_rounds; ++round) {
     if (JoinMovedThings(now, result) == 0) break;
+  }
+  // What is now held apart, and the names merged objects carry, cut the learner's links.
+  if (result.objects_split > 0 || result.merges > 0) {
+    const std::size_t edges = learner_.memory().EdgeCount();
+    SeparateAfterNaming(now, result.events);
+    result.links_cut = edges - learner_.memory().EdgeCount();
   }
   return result;
 }
@@ -270,6 +283,11 @@ void ObjectLearning::SplitThings(ObjectId id, double now, RefineResult& result) 
     object_of[t] = objects_.SplitOff(id, whole[t], seen[t], seen[keeper], now, result.events);
     for (const ObjectSighting& s : seen[t]) result.moved.push_back({s.session_id, s.track_id, object_of[t]});
     ++result.parts_split_off;
+  }
+  // Every two of the things were seen in two places at once (ThingsOf), not only each
+  // with the one that kept the id.
+  for (int a = 0; a < things; ++a) {
+    for (int b = a + 1; b < things; ++b) objects_.HoldApart(object_of[a], object_of[b]);
   }
   ++result.objects_split;
   TakeApartUnions(parts_of, object_of, result);

@@ -169,8 +169,10 @@ TEST(Questions, BadIdsAndAnswersGetClearStatuses) {
             absl::StatusCode::kInvalidArgument);
   ASSERT_TRUE(run.learning.Answer("name:" + std::to_string(run.box), "box", run.now).ok());
   ASSERT_TRUE(run.learning.Answer("name:" + std::to_string(run.appeared), "bin", run.now).ok());
+  ASSERT_TRUE(run.learning.Answer(same, "different", run.now).ok());
   EXPECT_EQ(run.learning.Answer(same, "same", run.now).status().code(), absl::StatusCode::kFailedPrecondition)
       << "two names";
+  EXPECT_TRUE(run.learning.objects().HeldApart(run.box, run.appeared)) << "a refused answer changes nothing";
 }
 
 }  // namespace

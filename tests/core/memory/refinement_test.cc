@@ -114,6 +114,38 @@ TEST(Refinement, AnObjectSeenInTwoPlacesInOneTourIsSplitAndTheTwoAreHeldApart) {
   EXPECT_TRUE(run.learning.CheckInvariants().ok());
 }
 
+// Three things taken for one, seen at three places in one tour: every two are held apart,
+// not only each with the one that kept the id, and no later learning links any two.
+TEST(Refinement, ThreeThingsSeenAtOnceAreEachHeldApartFromEachOtherAndNeverLinkedAgain) {
+  Days run;
+  const ObjectId chair = run.See("day1", Words(0, 20), kA);
+  ASSERT_EQ(run.See("day1", Union(Words(0, 18), Words(200, 204)), kB), chair);
+  ASSERT_EQ(run.See("day1", Union(Words(0, 18), Words(300, 304)), kC), chair);
+  run.See("day2", Union(Words(0, 19), Words(400, 401)), kA);
+  const RefineResult refined = run.Refine();
+  ASSERT_EQ(refined.parts_split_off, 2u);
+  std::vector<ObjectId> things{chair};
+  for (const ObjectEvent& e : refined.events) {
+    if (e.kind == ObjectEvent::Kind::kSplit) things.push_back(e.object);
+  }
+  ASSERT_EQ(things.size(), 3u);
+  for (std::size_t a = 0; a < things.size(); ++a) {
+    for (std::size_t b = a + 1; b < things.size(); ++b) {
+      EXPECT_TRUE(run.learning.objects().HeldApart(things[a], things[b])) << things[a] << " and " << things[b];
+    }
+  }
+  // A view like all three, seen between them, links none of them to another.
+  run.See("day3", Union(Words(0, 19), Words(200, 202)), {2.5, 2.0});
+  const ClusterMemory& memory = run.learning.learner_memory();
+  for (const auto& [m, model] : memory.models()) {
+    for (const auto& [n, weight] : memory.Edges(m)) {
+      EXPECT_FALSE(run.learning.objects().HeldApart(run.learning.objects().OwnerOf(m), run.learning.objects().OwnerOf(n)))
+          << "models " << m << " and " << n << " of objects held apart are linked";
+    }
+  }
+  EXPECT_TRUE(run.learning.CheckInvariants().ok()) << run.learning.CheckInvariants();
+}
+
 // A union model the learner made of views of the two things is taken apart again into
 // the observations it was made of: unions keep their parts.
 TEST(Refinement, AUnionOfTwoThingsIsTakenApartIntoItsParts) {
