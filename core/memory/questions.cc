@@ -123,7 +123,7 @@ absl::StatusOr<std::vector<ObjectEvent>> ObjectLearning::Answer(const std::strin
   std::vector<ObjectEvent> events;
   if (answer == kDifferent) {
     objects_.HoldApart(object->id, other->id);
-    SeparateAfterNaming(now, events);
+    if (learner_.CutForbiddenLinks() > 0) learner_changed_ = true;
     return events;
   }
   if (answer != kSame) {
@@ -136,8 +136,9 @@ absl::StatusOr<std::vector<ObjectEvent>> ObjectLearning::Answer(const std::strin
   // A person's word goes before hindsight: what refining held apart, they may join.
   objects_.ReleaseApart(object->id, other->id);
   objects_.Merge(other->id, object->id, now, events);
-  // The merged object may carry a name, or what is held apart, to models it had not.
-  SeparateAfterNaming(now, events);
+  // The merged object may carry a name, or what is held apart, to models it had not: the
+  // links they forbid go (only the links, as after a refinement).
+  if (learner_.CutForbiddenLinks() > 0) learner_changed_ = true;
   return events;
 }
 

@@ -251,10 +251,12 @@ RefineResult ObjectLearning::Refine(double now) {
     if (JoinMovedThings(now, result) == 0) break;
   }
   // What is now held apart, and the names merged objects carry, cut the learner's links.
+  // Only the links: the objects own models, not clusters, so a cluster cut in two leaves
+  // every object as it is (SeparateAfterNaming would recognise cut-off parts afresh, and
+  // after a few answers a day made a third more objects of the house).
   if (result.objects_split > 0 || result.merges > 0) {
-    const std::size_t edges = learner_.memory().EdgeCount();
-    SeparateAfterNaming(now, result.events);
-    result.links_cut = edges - learner_.memory().EdgeCount();
+    result.links_cut = learner_.CutForbiddenLinks();
+    if (result.links_cut > 0) learner_changed_ = true;
   }
   return result;
 }
