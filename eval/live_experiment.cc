@@ -524,7 +524,8 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                       "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share",
                       "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3",
                       "looks", "look_metres", "look_minutes", "refine_splits", "refine_merges", "refine_cpu_s",
-                      "refine_splits_right", "refine_splits_wrong", "refine_merges_right", "refine_merges_wrong",
+                      "refine_splits_right", "refine_splits_wrong", "refine_splits_unknown",
+                      "refine_merges_right", "refine_merges_wrong", "refine_merges_unknown",
                       "questions_asked", "answers", "answers_same", "answers_different"};
   Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
                false};
@@ -546,8 +547,9 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                               absl::StrCat(r->look_metres), absl::StrCat(r->look_minutes),
                               absl::StrCat(r->refine_splits), absl::StrCat(r->refine_merges),
                               absl::StrCat(r->refine_cpu_s), absl::StrCat(r->refine_splits_right),
-                              absl::StrCat(r->refine_splits_wrong), absl::StrCat(r->refine_merges_right),
-                              absl::StrCat(r->refine_merges_wrong), absl::StrCat(r->questions_asked),
+                              absl::StrCat(r->refine_splits_wrong), absl::StrCat(r->refine_splits_unknown),
+                              absl::StrCat(r->refine_merges_right), absl::StrCat(r->refine_merges_wrong),
+                              absl::StrCat(r->refine_merges_unknown), absl::StrCat(r->questions_asked),
                               absl::StrCat(r->answers), absl::StrCat(r->answers_same),
                               absl::StrCat(r->answers_different)});
     curve.names.push_back(absl::StrCat("seed ", seed));

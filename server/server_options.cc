@@ -73,15 +73,20 @@ absl::Status SetRatio(const std::string& key, const std::string& value, double& 
   return absl::OkStatus();
 }
 
-absl::Status SetMetres(const std::string& key, const std::string& value, double max, double& out,
-                       double min = 0.0) {
+// A number from min to max; `what` says what kind ("a distance in metres").
+absl::Status SetNumber(const std::string& key, const std::string& value, double min, double max,
+                       absl::string_view what, double& out) {
   double parsed = 0;
   if (!absl::SimpleAtod(value, &parsed) || !(parsed >= min && parsed <= max)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(key, " is '", value, "'; it must be a distance in metres from ", min, " to ", max));
+    return absl::InvalidArgumentError(absl::StrCat(key, " is '", value, "'; it must be ", what, " from ", min, " to ", max));
   }
   out = parsed;
   return absl::OkStatus();
+}
+
+absl::Status SetMetres(const std::string& key, const std::string& value, double max, double& out,
+                       double min = 0.0) {
+  return SetNumber(key, value, min, max, "a distance in metres", out);
 }
 
 absl::Status Apply(const std::string& key, const std::string& value, ServerOptions& options) {
@@ -151,12 +156,7 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
   } else if (key == "look-reach") {
     return SetMetres(key, value, kMaxLookReachM, options.looks.reach_m, kMinLookReachM);
   } else if (key == "refine-idle") {
-    double seconds = 0;
-    if (!absl::SimpleAtod(value, &seconds) || !(seconds >= 0 && seconds <= kMaxRefineIdleS)) {
-      return absl::InvalidArgumentError(
-          absl::StrCat(key, " is '", value, "'; it must be a number of seconds from 0 to ", kMaxRefineIdleS));
-    }
-    options.refine_idle_s = seconds;
+    return SetNumber(key, value, 0.0, kMaxRefineIdleS, "a number of seconds", options.refine_idle_s);
   } else if (key == "refine-apart") {
     return SetMetres(key, value, kMaxRefineApartM, options.refine.apart_m, kMinRefineApartM);
   } else if (key == "refine-join-likeness") {

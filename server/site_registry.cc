@@ -215,6 +215,17 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   return ingested;
 }
 
+absl::Status SiteRegistry::StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events,
+                                                 absl::string_view done) {
+  if (site.pipeline->TakeLearnerChanged()) site.learner_dirty = true;
+  if (absl::Status stored = FlushLocked(site); !stored.ok()) {
+    return absl::UnavailableError(
+        absl::StrCat(done, " but not yet stored (", stored.message(), "); it is retried with the site's next store"));
+  }
+  PublishLocked(site, events);
+  return absl::OkStatus();
+}
+
 void SiteRegistry::PublishLocked(Site& site, const std::vector<ObjectEvent>& events) {
   if (events.empty() || !events_.HasWatchers(site.site_id)) return;
   events_.Publish(site.site_id, ToProto(events, site.pipeline->objects()));
@@ -279,12 +290,7 @@ absl::StatusOr<LearnedObject> SiteRegistry::LabelObject(const std::string& site_
   absl::Status status = WithSite(site_id, [&](Site& site) -> absl::Status {
     absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->LabelObject(id, label, UnixNow());
     if (!events.ok()) return events.status();
-    if (site.pipeline->TakeLearnerChanged()) site.learner_dirty = true;
-    if (absl::Status stored = FlushLocked(site); !stored.ok()) {
-      return absl::UnavailableError(absl::StrCat("the name is given but not yet stored (", stored.message(),
-                                                 "); it is retried with the site's next store"));
-    }
-    PublishLocked(site, *events);
+    if (absl::Status s = StoreAndPublishLocked(site, *events, "the name is given"); !s.ok()) return s;
     labelled = *site.pipeline->objects().Find(id);
     return absl::OkStatus();
   });
@@ -307,14 +313,9 @@ absl::StatusOr<SiteRegistry::Refined> SiteRegistry::RefineLocked(Site& site) {
   const double started = ThreadCpuSeconds();
   refined.result = site.pipeline->Refine(UnixNow());
   refined.cpu_seconds = ThreadCpuSeconds() - started;
-  site.learner_dirty = true;
   site.learned_since_refined = false;
-  if (absl::Status stored = FlushLocked(site); !stored.ok()) {
-    return absl::UnavailableError(absl::StrCat("the refinement is made but not yet stored (", stored.message(),
-                                               "); it is retried with the site's next store"));
-  }
+  if (absl::Status s = StoreAndPublishLocked(site, refined.result.events, "the refinement is made"); !s.ok()) return s;
   refined.events = ToProto(refined.result.events, site.pipeline->objects());
-  PublishLocked(site, refined.result.events);
   return refined;
 }
 
@@ -356,12 +357,7 @@ absl::StatusOr<std::vector<v1::ObjectEvent>> SiteRegistry::AnswerQuestion(const 
   absl::Status status = WithSite(site_id, [&](Site& site) -> absl::Status {
     absl::StatusOr<std::vector<ObjectEvent>> events = site.pipeline->AnswerQuestion(question_id, answer, UnixNow());
     if (!events.ok()) return events.status();
-    if (site.pipeline->TakeLearnerChanged()) site.learner_dirty = true;
-    if (absl::Status stored = FlushLocked(site); !stored.ok()) {
-      return absl::UnavailableError(absl::StrCat("the answer is taken but not yet stored (", stored.message(),
-                                                 "); it is retried with the site's next store"));
-    }
-    PublishLocked(site, *events);
+    if (absl::Status s = StoreAndPublishLocked(site, *events, "the answer is taken"); !s.ok()) return s;
     answered = ToProto(*events, site.pipeline->objects());
     return absl::OkStatus();
   });

@@ -159,6 +159,9 @@ class SiteRegistry {
   // watchers, and says what is durable.
   IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);
   void PublishLocked(Site& site, const std::vector<ObjectEvent>& events);
+  // After a change people made (a name, an answer, a refinement): stores the site at once
+  // (UNAVAILABLE saying `done` but not yet stored, when that fails) and tells the watchers.
+  absl::Status StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events, absl::string_view done);
   absl::StatusOr<Refined> RefineLocked(Site& site);
 
   storage::Database& db_;

@@ -24,6 +24,16 @@ absl::StatusOr<std::map<uint64_t, int64_t>> IdPairs(Database& db, absl::string_v
   return pairs;
 }
 
+// Where and when an observation was made: placed, x, y, learned_at and seen_from, from
+// column `first` on (ObservationFromRow reads them back).
+Statement& BindWhere(Statement& statement, int first, const Observation& o) {
+  return statement.Bind(first, static_cast<int64_t>(o.placed))
+      .Bind(first + 1, o.position.x())
+      .Bind(first + 2, o.position.y())
+      .Bind(first + 3, o.learned_at)
+      .Bind(first + 4, static_cast<int64_t>(o.seen_from));
+}
+
 }  // namespace
 
 absl::Status LearnerRepository::Save(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory,
@@ -66,47 +76,43 @@ absl::StatusOr<std::map<uint64_t, int64_t>> LearnerRepository::SaveModels(absl::
   for (const auto& [id, model] : memory.models()) {
     if (stored.contains(id)) continue;
     const std::vector<uint8_t> blob = EncodeGraph(model.graph);
-    absl::Status s = insert->Reset()
-                         .Bind(1, site_id)
-                         .Bind(2, model.session_id)
-                         .Bind(3, static_cast<int64_t>(model.track_id))
-                         .Bind(4, model.started_at)
-                         .Bind(5, model.ended_at)
-                         .Bind(6, static_cast<int64_t>(model.length))
-                         .BindBlob(7, blob)
-                         .Bind(8, static_cast<int64_t>(id))
-                         .Bind(9, model.length)
-                         .Bind(10, static_cast<int64_t>(model.placed))
-                         .Bind(11, model.position.x())
-                         .Bind(12, model.position.y())
-                         .Bind(13, model.learned_at)
-                         .Bind(14, static_cast<int64_t>(model.seen_from))
+    absl::Status s = BindWhere(insert->Reset()
+                                   .Bind(1, site_id)
+                                   .Bind(2, model.session_id)
+                                   .Bind(3, static_cast<int64_t>(model.track_id))
+                                   .Bind(4, model.started_at)
+                                   .Bind(5, model.ended_at)
+                                   .Bind(6, static_cast<int64_t>(model.length))
+                                   .BindBlob(7, blob)
+                                   .Bind(8, static_cast<int64_t>(id))
+                                   .Bind(9, model.length),
+                               10, model)
                          .Run();
     if (!s.ok()) return s;
-    const int64_t row = db_.LastInsertRowId();
-    stored[id] = row;
-    for (std::size_t k = 0; k < model.parts.size(); ++k) {
-      const Observation& part = model.parts[k];
-      const std::vector<uint8_t> part_blob = EncodeGraph(part.graph);
-      absl::Status p = insert_part->Reset()
-                           .Bind(1, row)
-                           .Bind(2, static_cast<int64_t>(k))
-                           .Bind(3, part.session_id)
-                           .Bind(4, static_cast<int64_t>(part.track_id))
-                           .Bind(5, part.started_at)
-                           .Bind(6, part.ended_at)
-                           .Bind(7, part.length)
-                           .Bind(8, static_cast<int64_t>(part.placed))
-                           .Bind(9, part.position.x())
-                           .Bind(10, part.position.y())
-                           .Bind(11, part.learned_at)
-                           .Bind(12, static_cast<int64_t>(part.seen_from))
-                           .BindBlob(13, part_blob)
-                           .Run();
-      if (!p.ok()) return p;
-    }
+    stored[id] = db_.LastInsertRowId();
+    if (absl::Status p = SaveParts(*insert_part, stored[id], model); !p.ok()) return p;
   }
   return stored;
+}
+
+absl::Status LearnerRepository::SaveParts(Statement& insert, int64_t row, const Observation& model) {
+  for (std::size_t k = 0; k < model.parts.size(); ++k) {
+    const Observation& part = model.parts[k];
+    const std::vector<uint8_t> blob = EncodeGraph(part.graph);
+    absl::Status s = BindWhere(insert.Reset()
+                                   .Bind(1, row)
+                                   .Bind(2, static_cast<int64_t>(k))
+                                   .Bind(3, part.session_id)
+                                   .Bind(4, static_cast<int64_t>(part.track_id))
+                                   .Bind(5, part.started_at)
+                                   .Bind(6, part.ended_at)
+                                   .Bind(7, part.length),
+                               8, part)
+                         .BindBlob(13, blob)
+                         .Run();
+    if (!s.ok()) return s;
+  }
+  return absl::OkStatus();
 }
 
 absl::Status LearnerRepository::SaveEdges(absl::string_view site_id, absl::string_view clusterer,

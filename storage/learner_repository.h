@@ -39,6 +39,8 @@ class LearnerRepository {
  private:
   // One save per part of the memory, each inside Save's transaction.
   absl::StatusOr<std::map<uint64_t, int64_t>> SaveModels(absl::string_view site_id, const ClusterMemory& memory);
+  // A new model's parts (a union's), under its observation row.
+  absl::Status SaveParts(Statement& insert, int64_t row, const Observation& model);
   absl::Status SaveEdges(absl::string_view site_id, absl::string_view clusterer, const ClusterMemory& memory,
                          const std::map<uint64_t, int64_t>& model_rows);
   struct StoredClusters {

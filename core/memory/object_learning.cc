@@ -13,23 +13,22 @@ ObjectLearning::ObjectLearning(const Options& options)
       [this](ModelId a, ModelId b) { return objects_.HeldApart(objects_.OwnerOf(a), objects_.OwnerOf(b)); });
 }
 
-ObjectLearning::Learned ObjectLearning::Learn(const Observation& observation, const ObjectMemory::Where& where) {
+ObjectLearning::Learned ObjectLearning::Learn(Observation observation, const ObjectMemory::Where& where) {
   // Every object sharing a word: the object memory looks among them for the ones seen
   // where the observation was, however little alike.
   const std::vector<ObjectMemory::Match> before =
       objects_.Recognise(observation.graph, std::numeric_limits<std::size_t>::max());
   // The learner keeps where and when it was made, for refining with hindsight.
-  Observation seen = observation;
-  seen.placed = where.known;
-  seen.position = where.position;
-  seen.learned_at = where.now;
-  seen.seen_from = where.seen_from;
+  observation.placed = where.known;
+  observation.position = where.position;
+  observation.learned_at = where.now;
+  observation.seen_from = where.seen_from;
   if (!where.session_id.empty()) {
-    seen.session_id = where.session_id;
-    seen.track_id = where.track_id;
+    observation.session_id = where.session_id;
+    observation.track_id = where.track_id;
   }
   Learned step;
-  step.learned = learner_.Learn(seen);
+  step.learned = learner_.Learn(observation);
   step.object = objects_.Apply(step.learned, before, learner_.memory(), where);
   // Unowned while the learner linked it, the new model may have linked objects held apart
   // (GraphClusterer::SetHeldApart sees owners only): those links go now it has one.

@@ -38,7 +38,7 @@ class ObjectLearning {
   // One learning step (thesis Algorithm 8): the observation recognised against every
   // object it shares a word with, learned, and the object memory following what the
   // learner changed, with the sighting booked where `where` says.
-  Learned Learn(const Observation& observation, const ObjectMemory::Where& where);
+  Learned Learn(Observation observation, const ObjectMemory::Where& where);
 
   // Names an object (ObjectMemory::Label), and cuts any cluster that now holds two names:
   // names are constraints on the learner.

@@ -284,7 +284,7 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   where.track_id = track.id;
   where.robot_time = track.last_time;
   where.now = now;
-  ObjectLearning::Learned step = learning_.Learn(observation, where);
+  ObjectLearning::Learned step = learning_.Learn(std::move(observation), where);
   return {track.id, std::move(step.learned), std::move(step.object)};
 }
 

@@ -6,40 +6,17 @@
 #include <gtest/gtest.h>
 
 #include "core/memory/object_learning.h"
+#include "tests/support/learning_days.h"
 
 namespace semap {
 namespace {
 
-GraphOfViews Words(int from, int to) {
-  GraphOfViews g;
-  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kTld, i});
-  return g;
-}
+using ::semap::testing::Words;
 
-// A learning run over sessions, tracks numbered as they come, one clock.
-struct Days {
-  explicit Days(const ObjectLearning::Options& options = {}) : learning(options) {}
-  ObjectId See(const std::string& session, const GraphOfViews& graph, Eigen::Vector2d position) {
-    ObjectMemory::Where where;
-    where.known = true;
-    where.position = position;
-    where.now = now += 10.0;
-    where.session_id = session;
-    where.track_id = ++track;
-    Observation o;
-    o.graph = graph;
-    o.length = static_cast<double>(graph.size());
-    return learning.Learn(o, where).object.object;
-  }
-  void SeeGone(ObjectId id) {
-    for (int i = 0; i < learning.objects().options().absence.scans_to_miss; ++i) {
-      learning.mutable_objects().LookedAtPlace(id, PlaceLook::kSeenThrough, now += 1.0);
-    }
-  }
+// A learning run, and the questions it leaves.
+struct Days : ::semap::testing::LearningDays {
+  using LearningDays::LearningDays;
   std::vector<Question> Asked(std::size_t limit = 10) const { return ListQuestions(learning, limit, {}); }
-  ObjectLearning learning;
-  double now = 0.0;
-  uint64_t track = 0;
 };
 
 const Eigen::Vector2d kA{0, 0}, kB{5, 0}, kC{0, 6};

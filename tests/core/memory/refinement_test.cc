@@ -9,59 +9,14 @@
 #include <gtest/gtest.h>
 
 #include "core/memory/object_learning.h"
+#include "tests/support/learning_days.h"
 
 namespace semap {
 namespace {
 
-GraphOfViews Words(int from, int to) {
-  GraphOfViews g;
-  for (int i = from; i < to; ++i) g.AddNode({DescriptorType::kTld, i});
-  return g;
-}
-
-Observation Of(const GraphOfViews& graph, uint64_t track) {
-  Observation o;
-  o.graph = graph;
-  o.length = static_cast<double>(graph.size());
-  o.track_id = track;
-  return o;
-}
-
-ObjectMemory::Where At(const std::string& session, uint64_t track, Eigen::Vector2d position, double now) {
-  ObjectMemory::Where where;
-  where.known = true;
-  where.position = position;
-  where.now = now;
-  where.session_id = session;
-  where.track_id = track;
-  return where;
-}
-
-// A learning run: tracks numbered as they come, one clock.
-struct Days {
-  explicit Days(const ObjectLearning::Options& options = {}) : learning(options) {}
-  ObjectId See(const std::string& session, const GraphOfViews& graph, Eigen::Vector2d position) {
-    now += 10.0;
-    ++track;
-    return learning.Learn(Of(graph, track), At(session, track, position, now)).object.object;
-  }
-  // Scans see through the object's last place until it counts as gone.
-  void SeeGone(ObjectId id) {
-    for (int i = 0; i < learning.objects().options().absence.scans_to_miss; ++i) {
-      learning.mutable_objects().LookedAtPlace(id, PlaceLook::kSeenThrough, now += 1.0);
-    }
-  }
-  RefineResult Refine() { return learning.Refine(now += 10.0); }
-  const LearnedObject& Object(ObjectId id) const { return *learning.objects().Find(id); }
-  std::size_t LiveObjects() const {
-    std::size_t n = 0;
-    for (const auto& [id, o] : learning.objects().objects()) n += o.alive();
-    return n;
-  }
-  ObjectLearning learning;
-  double now = 0.0;
-  uint64_t track = 0;
-};
+using ::semap::testing::LearningDays;
+using ::semap::testing::Words;
+using Days = LearningDays;
 
 bool HasEvent(const RefineResult& r, ObjectEvent::Kind kind) {
   for (const ObjectEvent& e : r.events) {
