@@ -5,5 +5,5 @@ target_link_libraries(semap_client PUBLIC semap_proto gRPC::grpc++ absl::status 
 semap_warnings(semap_client)
 
 add_executable(semap semap_cli.cc object_commands.cc)
-target_link_libraries(semap PRIVATE semap_client semap_flags)
+target_link_libraries(semap PRIVATE semap_client semap_flags absl::time)
 semap_warnings(semap)

@@ -12,6 +12,7 @@
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
 
 namespace semap::client {
 namespace {
@@ -272,6 +273,35 @@ int QuestionsCommand(ObjectsClient& objects, const ObjectCommand& c) {
   return 0;
 }
 
+// "2026-12-20 23:00 UTC": the start of an hour of the server's clock.
+std::string HourText(double unix_s) {
+  return absl::FormatTime("%Y-%m-%d %H:%M UTC", absl::FromUnixSeconds(static_cast<int64_t>(unix_s)),
+                          absl::UTCTimeZone());
+}
+
+int PeopleCommand(ObjectsClient& objects, const ObjectCommand& c) {
+  v1::PeopleSeenRequest request;
+  request.set_site_id(c.words[1]);
+  request.set_since(c.since);
+  absl::StatusOr<v1::PeopleSeenResponse> seen = objects.PeopleSeen(request);
+  if (!seen.ok()) return Fail(seen.status());
+  if (c.json) {
+    PrintJson(*seen);
+    return 0;
+  }
+  uint64_t sightings = 0;
+  for (const v1::PeopleSeenCount& n : seen->counts()) sightings += n.sightings();
+  std::cout << sightings << " sighting(s) of people and other things that move on their own"
+            << (c.since > 0 ? " since then" : " in the last day") << (seen->truncated() ? " (more not shown)" : "")
+            << "\n";
+  for (const v1::PeopleSeenCount& n : seen->counts()) {
+    std::cout << "  " << HourText(n.hour_start()) << "  x " << std::fixed << std::setprecision(1)
+              << n.square_min().x() << " to " << n.square_min().x() + n.square_m() << ", y " << n.square_min().y()
+              << " to " << n.square_min().y() + n.square_m() << ": " << n.sightings() << "\n";
+  }
+  return 0;
+}
+
 int AnswerCommand(ObjectsClient& objects, const ObjectCommand& c) {
   absl::StatusOr<v1::AnswerQuestionResponse> answered = objects.AnswerQuestion(c.words[1], c.words[2], c.words[3]);
   if (!answered.ok()) return Fail(answered.status());
@@ -327,7 +357,7 @@ void PrintJson(const google::protobuf::Message& message) {
 
 bool IsObjectCommand(const std::string& verb) {
   return verb == "objects" || verb == "object" || verb == "label" || verb == "where-is" || verb == "watch" ||
-         verb == "looks" || verb == "refine" || verb == "questions" || verb == "answer";
+         verb == "looks" || verb == "refine" || verb == "questions" || verb == "answer" || verb == "people";
 }
 
 int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
@@ -343,6 +373,7 @@ int RunObjectCommand(ObjectsClient& objects, const ObjectCommand& c) {
   if (verb == "refine" && n == 2) return RefineCommand(objects, c);
   if (verb == "questions" && n == 2) return QuestionsCommand(objects, c);
   if (verb == "answer" && n == 4) return AnswerCommand(objects, c);
+  if (verb == "people" && n == 2) return PeopleCommand(objects, c);
   return BadUsage(absl::StrCat(verb, ": wrong arguments"));
 }
 

@@ -16,7 +16,7 @@ struct ObjectCommand {
   bool labelled = false, unlabelled = false, remove = false;
   bool moving = false;  // objects: things that move on their own too
   std::optional<std::vector<double>> near;  // x, y, radius
-  double since = 0.0;
+  double since = 0.0;                       // objects, people: seen since then (Unix seconds)
   std::optional<std::vector<double>> from;  // looks: x, y
   uint32_t max_results = 0;                 // looks, questions: 0 = the server's default
   std::string pictures;                     // questions: a directory to write each picture to
@@ -28,7 +28,7 @@ int Fail(const absl::Status& status);
 void PrintJson(const google::protobuf::Message& message);
 
 // Whether `verb` is one of them: objects, object, label, where-is, watch,
-// looks, refine, questions, answer.
+// looks, refine, questions, answer, people.
 bool IsObjectCommand(const std::string& verb);
 
 // Runs one; returns the exit status (0 ok, 1 the server said no, 2 bad usage), printing

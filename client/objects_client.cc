@@ -66,6 +66,11 @@ absl::StatusOr<v1::ListQuestionsResponse> ObjectsClient::ListQuestions(const v1:
                                                                    address_);
 }
 
+absl::StatusOr<v1::PeopleSeenResponse> ObjectsClient::PeopleSeen(const v1::PeopleSeenRequest& request) {
+  return Call<v1::PeopleSeenRequest, v1::PeopleSeenResponse>(*stub_, &v1::Objects::Stub::PeopleSeen, request,
+                                                             address_);
+}
+
 absl::StatusOr<v1::AnswerQuestionResponse> ObjectsClient::AnswerQuestion(const std::string& site_id,
                                                                          const std::string& question_id,
                                                                          const std::string& answer) {

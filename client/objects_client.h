@@ -30,6 +30,7 @@ class ObjectsClient {
   absl::StatusOr<v1::SuggestLooksResponse> SuggestLooks(const v1::SuggestLooksRequest& request);
   absl::StatusOr<v1::RefineResponse> Refine(const std::string& site_id);
   absl::StatusOr<v1::ListQuestionsResponse> ListQuestions(const v1::ListQuestionsRequest& request);
+  absl::StatusOr<v1::PeopleSeenResponse> PeopleSeen(const v1::PeopleSeenRequest& request);
   absl::StatusOr<v1::AnswerQuestionResponse> AnswerQuestion(const std::string& site_id, const std::string& question_id,
                                                             const std::string& answer);
   // Streams the site's object events to `on_event` until it returns false, the server

@@ -63,6 +63,9 @@ commands:
                                  the thing that one was, moved? what is this?
   answer SITE QUESTION same|different|NAME
                                  answer one (a person's word holds from then on)
+  people SITE [--since UNIXTIME] sightings of people (things that move on their own) per
+                                 4 m square and hour, the last day by default: people
+                                 are counted, not listed as objects
 )");
     f->Section("options")
         .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
@@ -77,7 +80,7 @@ commands:
         .Add({"unlabelled", "", "objects: only unnamed ones", ""})
         .Add({"moving", "", "objects: things that move on their own (people, pets,\nrobots) too", ""})
         .Add({"near", "X Y R", "objects: within R metres of X, Y, nearest first", "", 3})
-        .Add({"since", "UNIXTIME", "objects: seen since then", ""})
+        .Add({"since", "UNIXTIME", "objects, people: seen since then", ""})
         .Add({"remove", "", "label: remove the name", ""})
         .Add({"from", "X Y", "looks: where the robot stands (map frame, metres)", "0 0", 2})
         .Add({"max", "N", "looks, questions: at most N (the server takes 1 to 20)", "5, 3"})

@@ -14,6 +14,7 @@ add_library(semap_core STATIC
   perception/scan_segmenter.cc
   perception/tracker.cc
   perception/footprint.cc
+  perception/own_motion.cc
   pipeline/site_pipeline.cc
   pipeline/rgbd_worker.cc
   pipeline/site_pipeline_rgbd.cc
@@ -35,6 +36,7 @@ add_library(semap_core STATIC
   learning/graph_clusterer.cc
   memory/absence.cc
   memory/label_check.cc
+  memory/people_counts.cc
   memory/places.cc
   memory/object_index.cc
   memory/join_policy.cc

@@ -27,8 +27,9 @@ struct SeedResult {
   std::vector<LearnedObservation> observations;
   std::vector<std::vector<std::string>> where_is_rows;  // object, type, truth, answer, error
   // Live objects mostly of the walking person, and how many of them ListObjects lists by
-  // default (things that move on their own are not objects to find: none should be).
-  int walker_objects = 0, walker_objects_listed = 0;
+  // default (things that move on their own are not objects to find: none should be); and
+  // the other live objects it leaves out (those the cue took for walkers: none should be).
+  int walker_objects = 0, walker_objects_listed = 0, thing_objects_hidden = 0;
   // Of the scored things that were moved at least once: how many WhereIs finds within the
   // tolerance by its first place or one of its first three candidates (a thing seen gone).
   int moved_objects = 0, moved_found_top3 = 0;
@@ -125,7 +126,16 @@ absl::Status ScoreWalker(client::ObjectsClient& objects, const std::string& site
   absl::StatusOr<std::vector<v1::ObjectSummary>> listed = LiveObjects(objects, site, false);
   if (!listed.ok()) return listed.status();
   for (const v1::ObjectSummary& o : live) out.walker_objects += of_walker.contains(o.object_id());
-  for (const v1::ObjectSummary& o : *listed) out.walker_objects_listed += of_walker.contains(o.object_id());
+  std::set<uint64_t> shown;
+  for (const v1::ObjectSummary& o : *listed) {
+    out.walker_objects_listed += of_walker.contains(o.object_id());
+    shown.insert(o.object_id());
+  }
+  // The cost of the cue: objects mostly of things standing still that a listing leaves out.
+  const std::set<uint64_t> of_things = ObjectsMostlyOfThingsBut(learned, *walker);
+  for (const v1::ObjectSummary& o : live) {
+    out.thing_objects_hidden += of_things.contains(o.object_id()) && !shown.contains(o.object_id());
+  }
   return absl::OkStatus();
 }
 
@@ -448,7 +458,7 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   ResolveObjects(objects, site, log.learned);
   absl::StatusOr<std::vector<v1::ObjectSummary>> live = LiveObjects(objects, site);
   if (!live.ok()) return live.status();
-  result.counts = CountLive(log.learned, static_cast<int>(live->size()), options.reobservation_views);
+  result.counts = CountLive(log.learned, static_cast<int>(live->size()), options.reobservation_views, walker);
   ScoreWhereIs(options, objects, site, **runner, log.learned, result);
   if (absl::Status s = ScoreWalker(objects, site, walker, *live, log.learned, result); !s.ok()) return s;
   result.observations = std::move(log.learned);
@@ -474,9 +484,12 @@ void Summarise(const std::vector<SeedResult>& seeds, ExperimentOutput& out) {
   minmean("duplicates", [](const SeedResult& s) { return s.counts.duplicates; });
   minmean("misattributed_share", [](const SeedResult& s) { return Share(s.counts.misattributed, s.counts.attributed); });
   minmean("join_rate", [](const SeedResult& s) { return Share(s.counts.joined, s.counts.reobservations); });
+  minmean("join_rate_of_things",
+          [](const SeedResult& s) { return Share(s.counts.joined_of_things, s.counts.reobservations_of_things); });
   minmean("where_is_within", [](const SeedResult& s) { return Share(s.where_is_within, s.where_is_objects); });
   minmean("walker_objects", [](const SeedResult& s) { return s.walker_objects; });
   minmean("walker_objects_listed", [](const SeedResult& s) { return s.walker_objects_listed; });
+  minmean("thing_objects_hidden", [](const SeedResult& s) { return s.thing_objects_hidden; });
   minmean("moved_found_top3", [](const SeedResult& s) { return Share(s.moved_found_top3, s.moved_objects); });
   // Per day that may look: every day but the first, which makes the map.
   auto looking_days = [](const SeedResult& s) { return std::max<double>(1.0, s.learned_per_run.size() - 1.0); };
@@ -520,9 +533,9 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   ExperimentOutput out;
   out.name = "live";
   out.table.header = {"seed",       "observations", "distinct",       "learned",   "learned_per_distinct",
-                      "corrupted",  "duplicates",   "reobservations", "joined",    "join_rate",
+                      "corrupted",  "duplicates",   "reobservations", "joined",    "join_rate", "join_rate_of_things",
                       "where_is_objects", "where_is_within", "where_is_worst_m", "misattributed_share",
-                      "walker_objects", "walker_objects_listed", "moved_objects", "moved_found_top3",
+                      "walker_objects", "walker_objects_listed", "thing_objects_hidden", "moved_objects", "moved_found_top3",
                       "looks", "look_metres", "look_minutes", "refine_splits", "refine_merges", "refine_cpu_s",
                       "refine_splits_right", "refine_splits_wrong", "refine_splits_unknown",
                       "refine_merges_right", "refine_merges_wrong", "refine_merges_unknown",
@@ -539,10 +552,11 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
                               absl::StrCat(c.learned), absl::StrCat(Share(c.learned, c.distinct)),
                               absl::StrCat(c.corrupted), absl::StrCat(c.duplicates), absl::StrCat(c.reobservations),
                               absl::StrCat(c.joined), absl::StrCat(Share(c.joined, c.reobservations)),
+                              absl::StrCat(Share(c.joined_of_things, c.reobservations_of_things)),
                               absl::StrCat(r->where_is_objects), absl::StrCat(r->where_is_within),
                               absl::StrCat(r->where_is_worst_m),
                               absl::StrCat(Share(c.misattributed, c.attributed)), absl::StrCat(r->walker_objects),
-                              absl::StrCat(r->walker_objects_listed), absl::StrCat(r->moved_objects),
+                              absl::StrCat(r->walker_objects_listed), absl::StrCat(r->thing_objects_hidden), absl::StrCat(r->moved_objects),
                               absl::StrCat(r->moved_found_top3), absl::StrCat(r->looks),
                               absl::StrCat(r->look_metres), absl::StrCat(r->look_minutes),
                               absl::StrCat(r->refine_splits), absl::StrCat(r->refine_merges),

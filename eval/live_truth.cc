@@ -40,7 +40,8 @@ int32_t TrackTruth::ObjectOf(const TrackKey& track) const {
   return total > 0 && most >= options_.min_majority * total ? winner : -1;
 }
 
-LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views) {
+LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views,
+                     std::optional<int32_t> walker) {
   LiveCounts counts;
   counts.observations = static_cast<int>(observations.size());
   counts.learned = live_objects;
@@ -51,8 +52,13 @@ LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int li
     truths_of[o.live_object].insert(o.truth);
     auto [first, fresh] = first_object.try_emplace(o.truth, o.live_object);
     if (!fresh && o.views >= min_views) {
+      const bool joined = !o.is_new && o.live_object == first->second;
       ++counts.reobservations;
-      counts.joined += !o.is_new && o.live_object == first->second;
+      counts.joined += joined;
+      if (o.truth != walker) {
+        ++counts.reobservations_of_things;
+        counts.joined_of_things += joined;
+      }
     }
   }
   counts.distinct = static_cast<int>(first_object.size());
@@ -134,6 +140,21 @@ std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>&
     }
   }
   return best;
+}
+
+std::set<uint64_t> ObjectsMostlyOfThingsBut(const std::vector<LearnedObservation>& observations, int32_t but) {
+  std::map<uint64_t, std::map<int32_t, int>> tally;  // object -> truth -> observations
+  for (const LearnedObservation& o : observations) {
+    if (o.truth >= 0 && o.live_object != 0) ++tally[o.live_object][o.truth];
+  }
+  std::set<uint64_t> mostly;
+  for (const auto& [object, truths] : tally) {
+    int known = 0;
+    for (const auto& [truth, n] : truths) known += n;
+    const int32_t most = MostOf(truths);
+    if (most > 0 && most != but && 2 * truths.at(most) > known) mostly.insert(object);
+  }
+  return mostly;
 }
 
 std::set<uint64_t> ObjectsMostlyOf(const std::vector<LearnedObservation>& observations, int32_t truth) {

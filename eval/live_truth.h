@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -64,12 +65,15 @@ struct LiveCounts {
   int corrupted = 0;     // live objects holding observations of more than one true object
   int duplicates = 0;    // uncorrupted live objects of a true object beyond its first
   int reobservations = 0, joined = 0;  // of tracks of >= min views of an object seen before
+  // The same, leaving out the thing that moves on its own (`walker`): objects to find.
+  int reobservations_of_things = 0, joined_of_things = 0;
   // Observations of known truth in a live object, and those of them not of the true
   // object most of that object's observations are of: a corrupted object that swallowed
   // ten others counts once above, and ten times here.
   int attributed = 0, misattributed = 0;
 };
-LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views);
+LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views,
+                     std::optional<int32_t> walker);
 
 // How each part of the object rule did, judged by what the server had said before: a join
 // is right when the object it joined held mostly earlier observations of the same true
@@ -90,6 +94,9 @@ std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>&
 
 // The live objects most of whose observations of known truth are of `truth`.
 std::set<uint64_t> ObjectsMostlyOf(const std::vector<LearnedObservation>& observations, int32_t truth);
+// The live objects most of whose observations of known truth are of one true object, not
+// `but` and not the static structure.
+std::set<uint64_t> ObjectsMostlyOfThingsBut(const std::vector<LearnedObservation>& observations, int32_t but);
 
 }  // namespace semap::eval
 

@@ -26,6 +26,9 @@ constexpr uint32_t kDefaultQuestions = 3, kMaxQuestions = 20;
 // "same:ID:ID" with two 20-digit ids; an answer is a name at most (ObjectMemory's 128
 // characters of UTF-8, 4 bytes each at most).
 constexpr std::size_t kMaxQuestionIdBytes = 64, kMaxAnswerBytes = 512;
+// People counts are rows of an hour and a square: a month of a floor's squares fits.
+constexpr uint32_t kDefaultPeopleCounts = 200, kMaxPeopleCounts = 2000;
+constexpr double kDefaultPeopleInterval_s = 24 * 3600.0;
 // How often a watcher looks whether its caller went away or the server is stopping.
 constexpr std::chrono::milliseconds kWatchPoll{200};
 
@@ -219,6 +222,37 @@ grpc::Status ObjectsService::AnswerQuestion(grpc::ServerContext* context, const 
   if (!events.ok()) return ToGrpcStatus(events.status());
   for (v1::ObjectEvent& e : *events) *response->add_events() = std::move(e);
   return grpc::Status::OK;
+}
+
+grpc::Status ObjectsService::PeopleSeen(grpc::ServerContext* context, const v1::PeopleSeenRequest* request,
+                                        v1::PeopleSeenResponse* response) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
+  absl::StatusOr<uint32_t> limit =
+      CountArgument("max_results", request->max_results(), kDefaultPeopleCounts, kMaxPeopleCounts);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  const double until = request->until() != 0 ? request->until() : UnixNow();
+  const double since = request->since() != 0 ? request->since() : until - kDefaultPeopleInterval_s;
+  if (!std::isfinite(since) || !std::isfinite(until) || since < 0 || since >= until) {
+    return ToGrpcStatus(absl::InvalidArgumentError(
+        absl::StrCat("since (", since, ") and until (", until, ") must be Unix seconds, since before until")));
+  }
+  return ToGrpcStatus(registry_.ReadSite(request->site_id(), [&](const auto&, const SitePipeline& site) {
+    const PeopleCounts& people = site.objects().people();
+    const PeopleCountOptions& o = people.options();
+    std::vector<PeopleCount> counts = people.Between(since, until, *limit + 1);
+    response->set_truncated(counts.size() > *limit);
+    if (counts.size() > *limit) counts.pop_back();
+    for (const PeopleCount& c : counts) {
+      v1::PeopleSeenCount* out = response->add_counts();
+      out->set_hour_start(static_cast<double>(c.hour) * o.hour_s);
+      out->mutable_square_min()->set_x(c.cell_x * o.cell_m);
+      out->mutable_square_min()->set_y(c.cell_y * o.cell_m);
+      out->set_square_m(o.cell_m);
+      out->set_sightings(static_cast<uint64_t>(c.sightings));
+    }
+    return absl::OkStatus();
+  }));
 }
 
 grpc::Status ObjectsService::Refine(grpc::ServerContext* context, const v1::RefineRequest* request,

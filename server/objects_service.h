@@ -36,6 +36,8 @@ class ObjectsService final : public v1::Objects::Service {
                               v1::AnswerQuestionResponse* response) override;
   grpc::Status Refine(grpc::ServerContext* context, const v1::RefineRequest* request,
                       v1::RefineResponse* response) override;
+  grpc::Status PeopleSeen(grpc::ServerContext* context, const v1::PeopleSeenRequest* request,
+                          v1::PeopleSeenResponse* response) override;
   grpc::Status SuggestLooks(grpc::ServerContext*, const v1::SuggestLooksRequest* request,
                             v1::SuggestLooksResponse* response) override;
   grpc::Status WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,

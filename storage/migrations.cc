@@ -293,6 +293,19 @@ CREATE TABLE objects_apart (
 ) STRICT;
 )sql";
 
+// People are not objects (issue 27, item 5): sightings of things that move on their own
+// per square of the map and hour (core/memory/people_counts.h).
+constexpr absl::string_view kSchemaV9 = R"sql(
+CREATE TABLE people_seen (
+  site_id   TEXT NOT NULL REFERENCES sites (site_id) ON DELETE CASCADE,
+  hour      INTEGER NOT NULL,  -- hours since the Unix epoch, server clock
+  cell_x    INTEGER NOT NULL,  -- floor(map x / cell size), and y
+  cell_y    INTEGER NOT NULL,
+  sightings INTEGER NOT NULL,
+  PRIMARY KEY (site_id, hour, cell_x, cell_y)
+) STRICT;
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -310,6 +323,7 @@ const std::vector<Migration>& AllMigrations() {
       {6, "objects seen gone from their places, and objects that move on their own", kSchemaV6},
       {7, "the sides each object has been seen from where it stands", kSchemaV7},
       {8, "where each observation was made, union models' parts, objects held apart", kSchemaV8},
+      {9, "sightings of people per square of the map and hour", kSchemaV9},
   };
   return kMigrations;
 }

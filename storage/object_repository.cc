@@ -34,6 +34,7 @@ absl::Status ObjectRepository::Save(absl::string_view site_id, const ObjectMemor
     if (absl::Status s = SavePlaces(site_id, memory); !s.ok()) return s;
     if (absl::Status s = DeleteForgotten(site_id, memory); !s.ok()) return s;
     if (absl::Status s = SaveHeldApart(site_id, memory); !s.ok()) return s;
+    if (absl::Status s = SavePeople(site_id, memory); !s.ok()) return s;
     absl::StatusOr<Statement> state = db_.Prepare(
         "INSERT INTO object_state (site_id, next_object_id) VALUES (?, ?) "
         "ON CONFLICT (site_id) DO UPDATE SET next_object_id = excluded.next_object_id");
@@ -206,6 +207,51 @@ absl::Status ObjectRepository::LoadHeldApart(absl::string_view site_id, ObjectMe
   }
 }
 
+absl::Status ObjectRepository::SavePeople(absl::string_view site_id, const ObjectMemory& memory) {
+  if (!memory.dirty().people) return absl::OkStatus();
+  absl::StatusOr<Statement> upsert = db_.Prepare(
+      "INSERT INTO people_seen (site_id, hour, cell_x, cell_y, sightings) VALUES (?, ?, ?, ?, ?) "
+      "ON CONFLICT (site_id, hour, cell_x, cell_y) DO UPDATE SET sightings = excluded.sightings");
+  absl::StatusOr<Statement> drop =
+      db_.Prepare("DELETE FROM people_seen WHERE site_id = ? AND hour = ? AND cell_x = ? AND cell_y = ?");
+  if (!upsert.ok()) return upsert.status();
+  if (!drop.ok()) return drop.status();
+  for (const PeopleCount& c : memory.people().Changed()) {
+    absl::Status s = upsert->Reset()
+                         .Bind(1, site_id)
+                         .Bind(2, c.hour)
+                         .Bind(3, static_cast<int64_t>(c.cell_x))
+                         .Bind(4, static_cast<int64_t>(c.cell_y))
+                         .Bind(5, c.sightings)
+                         .Run();
+    if (!s.ok()) return s;
+  }
+  for (const auto& [hour, x, y] : memory.people().dropped()) {
+    absl::Status s = drop->Reset()
+                         .Bind(1, site_id)
+                         .Bind(2, hour)
+                         .Bind(3, static_cast<int64_t>(x))
+                         .Bind(4, static_cast<int64_t>(y))
+                         .Run();
+    if (!s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ObjectRepository::LoadPeople(absl::string_view site_id, ObjectMemory& memory) {
+  absl::StatusOr<Statement> select =
+      db_.Prepare("SELECT hour, cell_x, cell_y, sightings FROM people_seen WHERE site_id = ?");
+  if (!select.ok()) return select.status();
+  select->Bind(1, site_id);
+  while (true) {
+    absl::StatusOr<bool> row = select->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return absl::OkStatus();
+    memory.RestorePeople({select->ColumnInt(0), static_cast<int32_t>(select->ColumnInt(1)),
+                          static_cast<int32_t>(select->ColumnInt(2)), select->ColumnInt(3)});
+  }
+}
+
 absl::Status ObjectRepository::DeleteForgotten(absl::string_view site_id, const ObjectMemory& memory) {
   absl::StatusOr<Statement> drop = db_.Prepare("DELETE FROM objects WHERE site_id = ? AND object_id = ?");
   if (!drop.ok()) return drop.status();
@@ -228,6 +274,7 @@ absl::Status ObjectRepository::Load(absl::string_view site_id, ObjectMemory& mem
       }
     }
     if (absl::Status s = LoadHeldApart(site_id, memory); !s.ok()) return s;
+    if (absl::Status s = LoadPeople(site_id, memory); !s.ok()) return s;
     absl::StatusOr<Statement> state = db_.Prepare("SELECT next_object_id FROM object_state WHERE site_id = ?");
     if (!state.ok()) return state.status();
     state->Bind(1, site_id);

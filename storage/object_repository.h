@@ -36,6 +36,8 @@ class ObjectRepository {
   absl::Status DeleteForgotten(absl::string_view site_id, const ObjectMemory& memory);
   absl::Status SaveHeldApart(absl::string_view site_id, const ObjectMemory& memory);
   absl::Status LoadHeldApart(absl::string_view site_id, ObjectMemory& memory);
+  absl::Status SavePeople(absl::string_view site_id, const ObjectMemory& memory);
+  absl::Status LoadPeople(absl::string_view site_id, ObjectMemory& memory);
 
   absl::StatusOr<std::map<ObjectId, LearnedObject>> LoadObjects(absl::string_view site_id);
   absl::Status LoadModels(absl::string_view site_id, std::map<ObjectId, LearnedObject>& objects);

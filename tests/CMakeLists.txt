@@ -30,12 +30,14 @@ semap_test(core_test
           core/pipeline/site_pipeline_test.cc core/pipeline/rgbd_worker_test.cc core/mapping/static_map_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
           core/perception/footprint_test.cc core/perception/tracker_test.cc
+          core/perception/own_motion_test.cc
           core/localisation/localiser_test.cc core/localisation/scan_matcher_test.cc
           core/description/laser_descriptors_test.cc
           core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc
           core/recognition/online_dictionary_test.cc core/learning/graph_clusterer_test.cc
           core/memory/object_memory_test.cc core/memory/object_index_test.cc core/memory/places_test.cc core/memory/object_queries_test.cc
           core/memory/absence_test.cc core/memory/object_learning_test.cc core/memory/join_policy_test.cc
+          core/memory/people_counts_test.cc
           core/memory/look_suggestions_test.cc core/memory/questions_test.cc core/memory/refinement_test.cc core/memory/view_coverage_test.cc core/mapping/free_space_test.cc
   LIBS semap_core semap_sim semap_replay semap_eval opencv_core opencv_imgcodecs)
 

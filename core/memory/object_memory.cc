@@ -77,6 +77,10 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   for (const Orphan& orphan : orphans) ResolveOrphan(step, orphan, before, where);
   result.object = OwnerOf(holder);
   result.rule = result.object != 0 ? step.candidate_rule : JoinRule::kNone;
+  if (where.known && where.moving) {
+    people_.Add(where.position, where.now);
+    dirty_.people = true;
+  }
   if (result.object != 0 && where.moving && !objects_.at(result.object).moves_on_its_own) {
     objects_.at(result.object).moves_on_its_own = true;
     dirty_.objects.insert(result.object);
@@ -204,6 +208,8 @@ JoinDecision ObjectMemory::Decide(const std::vector<Match>& matches, const std::
   for (const Match& match : matches) {  // best first
     const LearnedObject* object = Find(match.object);
     if (!object || !seen.insert(object->id).second) continue;
+    // What walks is not the armchair it passed: it joins only what moves on its own.
+    if (moving && !object->moves_on_its_own) continue;
     candidates.push_back({object->id, match.likeness, SeenWhereItWas(*object, seen_at), Missing(object->id)});
     if (match.likeness < lowest) break;
   }

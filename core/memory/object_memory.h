@@ -17,6 +17,7 @@
 #include "core/memory/join_policy.h"
 #include "core/memory/object.h"
 #include "core/memory/object_index.h"
+#include "core/memory/people_counts.h"
 #include "core/memory/places.h"
 
 namespace semap {
@@ -61,6 +62,7 @@ class ObjectMemory {
   struct Options {
     double moved_distance_m = 0.5;  // a sighting farther than this from the last one: moved
     PlaceOptions places;
+    PeopleCountOptions people;  // sightings of things that move on their own, per square and hour
     std::size_t recent_sightings = 50;  // kept per object for GetObject, newest first
     // Recognition of a new observation against whole objects by likeness (shared words
     // and word pairs over the geometric mean of the observation's and the object's sizes,
@@ -147,7 +149,7 @@ class ObjectMemory {
     std::vector<ObjectEvent> events;
   };
 
-  explicit ObjectMemory(const Options& options) : options_(options) {}
+  explicit ObjectMemory(const Options& options) : options_(options), people_(options.people) {}
 
   // The live objects most like g, best first (at most `limit`).
   std::vector<Match> Recognise(const GraphOfViews& g, std::size_t limit = 8) const;
@@ -227,6 +229,11 @@ class ObjectMemory {
   // Restoring from storage.
   void RestoreHeldApart(ObjectId a, ObjectId b) { apart_.insert(std::minmax(a, b)); }
 
+  // How many things that move on their own were seen where and when (item 5): every
+  // learned track that moved on its own counts, whatever object it went to.
+  const PeopleCounts& people() const { return people_; }
+  void RestorePeople(const PeopleCount& count) { people_.Restore(count); }
+
   // What changed since storage last caught up.
   struct Dirty {
     std::set<ObjectId> objects;                           // rewrite these rows (and places)
@@ -242,14 +249,18 @@ class ObjectMemory {
       ObjectId to = 0;
     };
     std::vector<TrackMove> moved_tracks;
-    bool apart = false;  // the pairs held apart changed
+    bool apart = false;   // the pairs held apart changed
+    bool people = false;  // people().Changed() or dropped() hold something
     bool empty() const {
       return objects.empty() && forgotten.empty() && models.empty() && sightings.empty() && moved_history.empty() &&
-             moved_tracks.empty() && !apart;
+             moved_tracks.empty() && !apart && !people;
     }
   };
   const Dirty& dirty() const { return dirty_; }
-  void ClearDirty() { dirty_ = Dirty{}; }
+  void ClearDirty() {
+    dirty_ = Dirty{};
+    people_.ClearDirty();
+  }
 
   // Restoring from storage: the objects, then the index of what their models hold, from
   // the learner's memory (models it no longer has are dropped from their objects).
@@ -335,6 +346,7 @@ class ObjectMemory {
   ObjectIndex index_;
   std::map<ModelId, GraphOfViews> graphs_;  // of the owned models, to take them out of the index
   std::set<std::pair<ObjectId, ObjectId>> apart_;  // live ids, smaller first
+  PeopleCounts people_;
   // Gives an owned model to another object, its graph moving in the index.
   void Transfer(ModelId model, ObjectId to);
   // What was held apart from `gone` is held apart from the object it merged into.

@@ -25,12 +25,4 @@ Eigen::Vector2d Footprint(const Track& track, const DistanceField& static_map, c
   return cells.empty() ? last : Eigen::Vector2d(sum / static_cast<double>(cells.size()));
 }
 
-double TrackTravel(const Track& track) {
-  double farthest = 0.0;
-  for (const TrackView& view : track.views) {
-    farthest = std::max(farthest, (view.detection.centroid - track.views.front().detection.centroid).norm());
-  }
-  return farthest;
-}
-
 }  // namespace semap

@@ -28,11 +28,6 @@ struct FootprintOptions {
 // stands clear of the walls. `static_map` is the field of the map's occupied cells.
 Eigen::Vector2d Footprint(const Track& track, const DistanceField& static_map, const FootprintOptions& options);
 
-// How far the track's views wandered: the largest distance of a view's centroid from the
-// first view's. A thing standing still wanders by what the robot sees of it from each
-// side; one that walks, by metres.
-double TrackTravel(const Track& track);
-
 }  // namespace semap
 
 #endif  // SEMAP_CORE_PERCEPTION_FOOTPRINT_H_

@@ -278,7 +278,7 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   ObjectMemory::Where where;
   where.known = !track.views.empty();
   where.position = Footprint(track, distance_field_, options_.footprint);
-  where.moving = TrackTravel(track) > options_.moving_track_travel_m;
+  where.moving = MovesOnItsOwn(track, distance_field_, options_.own_motion);
   where.seen_from = SidesSeen(track, where.position);
   where.session_id = session_id;
   where.track_id = track.id;

@@ -16,6 +16,7 @@
 #include "core/mapping/occupancy_grid.h"
 #include "core/mapping/static_map.h"
 #include "core/perception/footprint.h"
+#include "core/perception/own_motion.h"
 #include "core/perception/novelty_detector.h"
 #include "core/perception/scan_segmenter.h"
 #include "core/perception/tracker.h"
@@ -131,9 +132,8 @@ class SitePipeline {
     RefineOptions refine;  // refining with hindsight (core/memory/refinement.h)
     // A sighting's place: the footprint of the views since the thing last moved.
     FootprintOptions footprint;
-    // A track whose views wandered farther than this (TrackTravel) is of a thing that
-    // moves on its own: a sofa seen from its two ends wanders by a metre or so.
-    double moving_track_travel_m = 1.5;
+    // Which tracks are of things that move on their own (people): kept apart.
+    OwnMotionOptions own_motion;
     // A view taken from closer than this to a thing's middle says nothing of which side
     // was seen (the robot brushes past it); it is left out of the object's seen_from.
     double side_min_distance_m = 0.3;

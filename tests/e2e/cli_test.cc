@@ -143,6 +143,12 @@ TEST_F(CliTest, ObjectCommandsListNameFindAndDrawTheLearnedObjects) {
   EXPECT_THAT(told, HasSubstr("LABELLED"));
   EXPECT_EQ(Semap({"answer", "house", "name:1"}).first, 2) << "an answer is needed";
   EXPECT_EQ(Semap({"answer", "house", "bogus", "same"}).first, 1);
+  // People are counted per square and hour.
+  auto [counted, people] = Semap({"people", "house"});
+  EXPECT_EQ(counted, 0) << people;
+  EXPECT_THAT(people, HasSubstr("sighting(s) of people"));
+  EXPECT_THAT(people, HasSubstr(" UTC  x "));
+  EXPECT_EQ(Semap({"people", "nowhere"}).first, 1);
   const std::string png = dir_.File("objects.png");
   ASSERT_EQ(Semap({"map", "export", "house", png, "--objects"}).first, 0);
   const cv::Mat image = cv::imread(png, cv::IMREAD_UNCHANGED);

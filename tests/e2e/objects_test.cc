@@ -142,6 +142,32 @@ TEST_F(ObjectsService, ThingsThatMoveOnTheirOwnAreListedOnlyWhenAskedFor) {
   EXPECT_EQ(static_cast<std::size_t>(around->objects_size()), by_default.size());
   near.set_include_moving(true);
   EXPECT_EQ(static_cast<std::size_t>(objects_->ObjectsNear(near)->objects_size()), every.size());
+
+  // People are counted where and when they were seen instead: each moving object's last
+  // place lies in a square counted within the last day.
+  v1::PeopleSeenRequest people;
+  people.set_site_id("house");
+  absl::StatusOr<v1::PeopleSeenResponse> seen = objects_->PeopleSeen(people);
+  ASSERT_TRUE(seen.ok()) << seen.status();
+  ASSERT_GT(seen->counts_size(), 0);
+  for (const v1::ObjectSummary& o : every) {
+    if (!o.moves_on_its_own()) continue;
+    bool counted = false;
+    for (const v1::PeopleSeenCount& c : seen->counts()) {
+      const double dx = o.last_position().x() - c.square_min().x(), dy = o.last_position().y() - c.square_min().y();
+      counted = counted || (dx >= 0 && dx < c.square_m() && dy >= 0 && dy < c.square_m() && c.sightings() > 0);
+    }
+    EXPECT_TRUE(counted) << "object " << o.object_id() << " at " << o.last_position().ShortDebugString();
+  }
+  people.set_since(seen->counts(0).hour_start() + 7200);  // the future: nothing yet
+  people.set_until(seen->counts(0).hour_start() + 3 * 7200);
+  EXPECT_EQ(objects_->PeopleSeen(people)->counts_size(), 0);
+  people.set_until(people.since() - 1);
+  EXPECT_EQ(objects_->PeopleSeen(people).status().code(), absl::StatusCode::kInvalidArgument);
+  people.clear_until();
+  people.clear_since();
+  people.set_max_results(2001);
+  EXPECT_EQ(objects_->PeopleSeen(people).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
 // Issue 27's searcher: an object seen gone from its place and not found again comes with

@@ -127,7 +127,11 @@ TEST_F(SecurityTest, EachRoleMakesItsCallsAndIsDeniedTheOthers) {
     v1::ListQuestionsRequest list;
     list.set_site_id("lab");
     EXPECT_TRUE(client::ObjectsClient(c.channel(), c.address()).ListQuestions(list).ok());
+    v1::PeopleSeenRequest people;  // how many people were seen where is read too
+    people.set_site_id("lab");
+    EXPECT_TRUE(client::ObjectsClient(c.channel(), c.address()).PeopleSeen(people).ok());
   }
+
   EXPECT_EQ(As(kUserToken).DeleteMap("lab").code(), absl::StatusCode::kPermissionDenied);
   EXPECT_TRUE(As(kAdminToken).DeleteMap("lab").ok());
 }

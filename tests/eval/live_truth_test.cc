@@ -42,5 +42,29 @@ TEST(LiveTruth, EachRuleIsRightWhenItsObjectHeldTheSameThingBefore) {
   EXPECT_EQ(counts.at("gone").wrong, 1);
 }
 
+// The walker's re-observations join its first object easily once its tracks are told
+// apart: the things' own join rate is counted without them, and so are the objects.
+TEST(LiveTruth, ThingsAreCountedApartFromTheWalker) {
+  auto seen = [](int32_t truth, uint64_t object, bool is_new) {
+    LearnedObservation o = Seen(truth, object, is_new ? "new" : "near");
+    o.live_object = object;
+    o.is_new = is_new;
+    o.views = 10;
+    return o;
+  };
+  constexpr int32_t kWalker = 1000;
+  const std::vector<LearnedObservation> observations = {
+      seen(kWalker, 1, true), seen(kWalker, 1, false), seen(kWalker, 1, false),
+      seen(7, 2, true),       seen(7, 3, true),        seen(7, 2, false),
+  };
+  const LiveCounts counts = CountLive(observations, 3, 5, kWalker);
+  EXPECT_EQ(counts.reobservations, 4);
+  EXPECT_EQ(counts.joined, 3);
+  EXPECT_EQ(counts.reobservations_of_things, 2);
+  EXPECT_EQ(counts.joined_of_things, 1);
+  EXPECT_EQ(ObjectsMostlyOfThingsBut(observations, kWalker), (std::set<uint64_t>{2, 3}));
+  EXPECT_EQ(ObjectsMostlyOf(observations, kWalker), (std::set<uint64_t>{1}));
+}
+
 }  // namespace
 }  // namespace semap::eval

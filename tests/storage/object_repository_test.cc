@@ -229,6 +229,38 @@ TEST(ObjectRepository, AnObjectThatMovesOnItsOwnIsRememberedAsSuch) {
   EXPECT_FALSE(loaded.Missing(person));
 }
 
+// Sightings of people per square and hour survive a restart, and hours dropped for age
+// are gone from the file too.
+TEST(ObjectRepository, PeopleCountsAreStoredAndWhatAgeDroppedIsDeleted) {
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
+  Site site;
+  const double noon = 20000 * 86400.0 + 12 * 3600.0;
+  ObjectMemory::Where where;
+  where.known = true;
+  where.moving = true;
+  where.position = {2, 2};
+  where.now = noon;
+  site.Learn(Words(0, 30), where);
+  where.now = noon + 60;
+  site.Learn(Words(0, 30), where);
+  ASSERT_TRUE(Store(db, site).ok());
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  std::vector<PeopleCount> counts = loaded.people().Between(noon, noon + 1, 10);
+  ASSERT_EQ(counts.size(), 1u);
+  EXPECT_EQ(counts.front().sightings, 2);
+  // A sighting more than the kept days later drops the old hour, in memory and in the file.
+  where.now = noon + ObjectMemory::Options{}.people.keep_s + 7200;
+  site.Learn(Words(0, 30), where);
+  ASSERT_TRUE(Store(db, site).ok());
+  ObjectMemory again{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", again).ok());
+  EXPECT_TRUE(again.people().Between(noon, noon + 1, 10).empty());
+  EXPECT_EQ(again.people().size(), 1u);
+}
+
 TEST(ObjectRepository, AVersion3DatabaseMigratesEachClusterToAnObjectOwningItsModels) {
   testing::TempDir dir;
   const std::string path = dir.File("v3.db");

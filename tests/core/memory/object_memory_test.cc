@@ -491,6 +491,37 @@ TEST(ObjectMemory, AThingThatMovesOnItsOwnIsNeverCountedGone) {
   EXPECT_NE(n.Learn(kSomewhatAlike, kElsewhere, 30, /*moving=*/true).object, chair);
 }
 
+// A person walking past the armchair, a little like it where it stands, is not the
+// armchair (a still view as alike there would join it): what moves on its own joins only
+// what moves on its own.
+TEST(ObjectMemory, WhatWalksJoinsOnlyWhatMovesOnItsOwn) {
+  Memory control({}, GoneObjectsJoinAt(0.1));
+  const ObjectId armchair = control.Learn(kSeenFirst, kFirstPlace, 10).object;
+  ASSERT_EQ(control.Learn(kSomewhatAlike, kFirstPlace, 20).object, armchair) << "a little alike, where it was";
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const ObjectId chair = m.Learn(kSeenFirst, kFirstPlace, 10).object;
+  const ObjectId person = m.Learn(kSomewhatAlike, kFirstPlace, 20, /*moving=*/true).object;
+  EXPECT_NE(person, chair);
+  EXPECT_FALSE(m.objects_.MovesOnItsOwn(chair)) << "the walker did not make the chair walk";
+  EXPECT_TRUE(m.objects_.MovesOnItsOwn(person));
+  EXPECT_EQ(m.Learn(kSomewhatAlike, kFirstPlace, 30, /*moving=*/true).object, person);
+}
+
+// People are counted where and when they were seen, whatever object a track went to.
+TEST(ObjectMemory, EveryTrackThatMovedOnItsOwnCountsAsPeopleSeen) {
+  Memory m({}, GoneObjectsJoinAt(0.1));
+  const double noon = 20000 * 86400.0 + 12 * 3600.0;
+  m.Learn(kSeenFirst, {1, 1}, noon);
+  m.Learn(kSeenFirst, {1, 1}, noon + 10, /*moving=*/true);
+  m.Learn(kSomewhatAlike, {9, 1}, noon + 20, /*moving=*/true);
+  const std::vector<PeopleCount> seen = m.objects_.people().Between(noon - 3600, noon + 3600, 10);
+  ASSERT_EQ(seen.size(), 2u) << "two squares, the still thing not counted";
+  EXPECT_EQ(seen[0].cell_x, 0);
+  EXPECT_EQ(seen[0].sightings, 1);
+  EXPECT_EQ(seen[1].cell_x, 2);
+  EXPECT_TRUE(m.objects_.dirty().people);
+}
+
 // Each decision says which part of the rule made it, for clients and for semap-eval's
 // judging of each part against the truth.
 TEST(ObjectMemory, EachObservationSaysWhichPartOfTheRuleChoseItsObject) {

@@ -18,6 +18,7 @@
 #include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/trajectory.h"
 #include "robot-agent/sim/truth_mapping.h"
+#include "tests/support/sim_detections.h"
 
 namespace semap {
 namespace {
@@ -38,43 +39,10 @@ const LastDay& TheLastDay() {
   return *day;
 }
 
-struct Endpoint {
-  Eigen::Vector2d point;
-  int32_t id;
-};
-
-std::vector<Endpoint> Endpoints(const sim::SimFrame& f) {
-  std::vector<Endpoint> points;
-  const Pose2 map_from_sensor = f.truth.robot_pose * f.frame.scan.sensor_pose;
-  for (std::size_t i = 0; i < f.frame.scan.ranges.size(); ++i) {
-    const float r = f.frame.scan.ranges[i];
-    if (!f.frame.scan.IsReturn(r)) continue;
-    const double a = f.frame.scan.BeamAngle(i);
-    points.push_back({map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a)), f.truth.beam_ids[i]});
-  }
-  return points;
-}
-
-// The ground-truth id most of a cluster's outliers came from: what triggered the
-// detection (Algorithm 1 then adds nearby inliers, wall points among them, on purpose).
-int32_t MajorityId(const PointCluster& c, const std::vector<Endpoint>& endpoints, const DistanceField& field) {
-  std::map<int32_t, int> votes;
-  for (const Eigen::Vector2d& p : c.points) {
-    if (field.Distance(p) <= NoveltyDetector::Options{}.distance_threshold_m) continue;
-    for (const Endpoint& e : endpoints) {
-      if (e.point == p) {
-        ++votes[e.id];
-        break;
-      }
-    }
-  }
-  int32_t best = sim::kNoHit;
-  int most = 0;
-  for (const auto& [id, n] : votes) {
-    if (n > most) best = id, most = n;
-  }
-  return best;
-}
+using testing::Endpoint;
+using testing::Endpoints;
+using testing::DetectWithTruth;
+using testing::MajorityId;
 
 TEST(NoveltyDetector, FindsMovedObjectsAndAlmostNeverWalls) {
   const LastDay& day = TheLastDay();
@@ -175,15 +143,7 @@ TEST(Tracker, OneTrackForAStillObjectAndOneForAWalkingPerson) {
     f.frame.scan = scan;
     f.truth.robot_pose = robot;
     f.truth.beam_ids = ids;
-    const std::vector<Endpoint> endpoints = Endpoints(f);
-    std::vector<Eigen::Vector2d> points;
-    for (const Endpoint& e : endpoints) points.push_back(e.point);
-    std::vector<Detection> detections;
-    std::vector<int32_t> truth;
-    for (PointCluster& c : detector.Detect(field, points)) {
-      truth.push_back(MajorityId(c, endpoints, field));
-      detections.push_back({DetectionSource::kNovelty, c.points, c.centre});
-    }
+    const auto [detections, truth] = DetectWithTruth(detector, field, f);
     const Tracker::Update update = tracker.Process(detections, robot, t, k + 1);
     bool person_seen = false;
     for (std::size_t i = 0; i < truth.size(); ++i) {

@@ -11,6 +11,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/memory/object_queries.h"
+#include "core/perception/own_motion.h"
 #include "core/pipeline/site_pipeline.h"
 #include "robot-agent/replay/carmen_log.h"
 
@@ -177,6 +179,59 @@ TEST(StationaryRobotWithPeople, TheStaticMapHoldsTheBackgroundAndPeopleAreTracke
   ASSERT_GE(long_passes, 5) << "the reference found too few people to judge the tracker by";
   EXPECT_GE(sightings_matched, 0.9 * sightings);
   EXPECT_GE(one_track_passes, 0.9 * long_passes);
+}
+
+// What moves in the leg-tracker log is people. The surfaces cue (own_motion.h) alone,
+// without the track's travel, should find the walks that wandered far, and find still
+// what stood still; and what is learned of the people is no object to find.
+TEST(StationaryRobotWithPeople, PeopleWalkingPastMoveOnTheirOwnAndMakeNoObjectsToFind) {
+  constexpr double kStoodWithinM = 0.5;  // a track whose views wandered less stood still
+  absl::StatusOr<replay::CarmenLog> log =
+      replay::ReadCarmenLog(std::string(SEMAP_DATA_DIR) + "/demo_stationary_simple_environment.carmen.log");
+  ASSERT_TRUE(log.ok()) << log.status();
+  SitePipeline pipeline("still", SitePipeline::Options{});
+  std::vector<Track> ended;
+  double now = 0.0;
+  for (std::size_t k = 0; k < log->scans.size(); ++k) {
+    SensorFrame frame;
+    frame.site_id = "still";
+    frame.session_id = "leg-tracker";
+    frame.sequence = k + 1;
+    frame.timestamp = log->scans[k].timestamp;
+    frame.odometry = log->scans[k].robot_pose;
+    frame.scan = log->scans[k].scan;
+    now = frame.timestamp;
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(frame, now);
+    ASSERT_TRUE(result.ok()) << result.status();
+    for (Track& t : result->tracks_ended) ended.push_back(std::move(t));
+  }
+  for (Track& t : pipeline.EndSessionTracks("leg-tracker", now).tracks_ended) ended.push_back(std::move(t));
+  DistanceField field{DistanceField::Options{}};
+  field.Update(pipeline.grid());
+  const OwnMotionOptions options;
+  int walks = 0, walks_found = 0, stood = 0, stood_still = 0;
+  for (const Track& t : ended) {
+    if (t.views.size() < 20) continue;  // seen for 2 s or more
+    const std::optional<double> still = StillShare(t, field, options);
+    if (TrackTravel(t) > options.travel_m) {
+      ++walks;
+      walks_found += still && *still < options.max_still_share;
+    } else if (TrackTravel(t) < kStoodWithinM) {
+      ++stood;
+      stood_still += still && *still > 1 - options.max_still_share;
+    }
+  }
+  ObjectFilter every;
+  every.include_moving = true;
+  const std::size_t learned = ListObjects(pipeline.objects(), every, 0, 10000).objects.size();
+  const std::size_t listed = ListObjects(pipeline.objects(), ObjectFilter{}, 0, 10000).objects.size();
+  std::cout << "leg-tracker log: the surfaces cue finds " << walks_found << " of " << walks
+            << " walks of 1.5 m or more, and " << stood_still << " of " << stood << " tracks that stood still; "
+            << listed << " of " << learned << " objects learned are listed\n";
+  ASSERT_GE(walks, 5);
+  EXPECT_GE(walks_found, 0.8 * walks);
+  EXPECT_EQ(stood_still, stood) << "standing still is not moving, whoever stands";
+  EXPECT_LE(listed, 0.3 * learned);
 }
 
 }  // namespace

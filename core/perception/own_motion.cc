@@ -1,0 +1,98 @@
+#include "core/perception/own_motion.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <unordered_map>
+
+namespace semap {
+namespace {
+
+// Where a track saw something in a span of time: cells of half the comparison distance,
+// each with how many points of the span it holds. A point is near what was seen when a
+// held cell's centre lies within the distance (to a cell's precision).
+class SeenSurfaces {
+ public:
+  explicit SeenSurfaces(double near_m) : near_m_(near_m), cell_m_(near_m / 2) {}
+
+  void Add(const Eigen::Vector2d& p) { ++cells_[Key(Cell(p.x()), Cell(p.y()))]; }
+  void Remove(const Eigen::Vector2d& p) {
+    const auto it = cells_.find(Key(Cell(p.x()), Cell(p.y())));
+    if (it != cells_.end() && --it->second == 0) cells_.erase(it);
+  }
+
+  bool Near(const Eigen::Vector2d& p) const {
+    const int64_t cx = Cell(p.x()), cy = Cell(p.y());
+    for (int64_t dx = -kReach; dx <= kReach; ++dx) {
+      for (int64_t dy = -kReach; dy <= kReach; ++dy) {
+        const Eigen::Vector2d centre((cx + dx + 0.5) * cell_m_, (cy + dy + 0.5) * cell_m_);
+        if ((centre - p).norm() <= near_m_ && cells_.contains(Key(cx + dx, cy + dy))) return true;
+      }
+    }
+    return false;
+  }
+
+ private:
+  static constexpr int64_t kReach = 2;  // cells of half the distance: two each way cover it
+  int64_t Cell(double v) const { return static_cast<int64_t>(std::floor(v / cell_m_)); }
+  // A track's cells lie within metres of each other: 32 bits a coordinate is plenty.
+  static uint64_t Key(int64_t x, int64_t y) {
+    return (static_cast<uint64_t>(static_cast<uint32_t>(x)) << 32) | static_cast<uint32_t>(y);
+  }
+
+  double near_m_;
+  double cell_m_;
+  std::unordered_map<uint64_t, int> cells_;
+};
+
+}  // namespace
+
+std::optional<double> StillShare(const Track& track, const DistanceField& static_map, const OwnMotionOptions& options) {
+  // Each view is compared with the views of [t - lag - window, t - lag]: what stood still
+  // is there again, while a walker pacing up and down only meets its older steps.
+  SeenSurfaces seen(options.same_surface_m);
+  auto clear_of_walls = [&](const Eigen::Vector2d& p) { return static_map.Distance(p) > options.wall_clearance_m; };
+  std::size_t added = 0, removed = 0;  // views [removed, added) are in `seen`
+  std::size_t compared = 0;
+  double share_sum = 0.0;
+  for (const TrackView& view : track.views) {
+    for (; added < track.views.size() && track.views[added].time <= view.time - options.lag_s; ++added) {
+      for (const Eigen::Vector2d& p : track.views[added].detection.points) {
+        if (clear_of_walls(p)) seen.Add(p);
+      }
+    }
+    for (; removed < added && track.views[removed].time < view.time - options.lag_s - options.window_s; ++removed) {
+      for (const Eigen::Vector2d& p : track.views[removed].detection.points) {
+        if (clear_of_walls(p)) seen.Remove(p);
+      }
+    }
+    if (removed == added) continue;
+    std::size_t points = 0, still = 0;
+    for (const Eigen::Vector2d& p : view.detection.points) {
+      if (!clear_of_walls(p)) continue;
+      ++points;
+      still += seen.Near(p);
+    }
+    if (points == 0) continue;
+    ++compared;
+    share_sum += static_cast<double>(still) / static_cast<double>(points);
+  }
+  if (compared < options.min_views_compared) return std::nullopt;
+  return share_sum / static_cast<double>(compared);
+}
+
+double TrackTravel(const Track& track) {
+  double farthest = 0.0;
+  for (const TrackView& view : track.views) {
+    farthest = std::max(farthest, (view.detection.centroid - track.views.front().detection.centroid).norm());
+  }
+  return farthest;
+}
+
+bool MovesOnItsOwn(const Track& track, const DistanceField& static_map, const OwnMotionOptions& options) {
+  if (TrackTravel(track) > options.travel_m) return true;
+  const std::optional<double> still = StillShare(track, static_map, options);
+  return still && *still < options.max_still_share;
+}
+
+}  // namespace semap
