@@ -254,7 +254,7 @@ std::vector<Pose2> Headed(const std::vector<Eigen::Vector2d>& points) {
   return poses;
 }
 
-// The route of one look from `begin`, or false when no side can be reached.
+// The route of one look from `begin`, or false when no side can be reached by driving.
 bool PlanRoute(const Eigen::Vector2d& centre, const FreeSpace& space, const Eigen::Vector2d& begin,
                const LookOptions& options, LookSuggestion& s) {
   const std::vector<std::vector<ArcPoint>> sides = SidePoints(centre, SidesToSee(s.seen_from), space, options);
@@ -271,6 +271,8 @@ bool PlanRoute(const Eigen::Vector2d& centre, const FreeSpace& space, const Eige
   if (approach.empty()) return false;
   s.approach_m = Length(approach);
   s.look_m = Length(arc);
+  // The robot stands at the only side it can reach: a route of no metres shows nothing.
+  if (s.approach_m + s.look_m <= 0) return false;
   approach.pop_back();  // the arc's first point
   approach.insert(approach.end(), arc.begin(), arc.end());
   s.route = Headed(approach);

@@ -232,7 +232,7 @@ TEST_F(ObjectsService, LooksAgainAreRoutesThroughTheMapAndWhatTheyShowIsLearnedI
     EXPECT_LE(look.seen_from_share(), 1.0);
     EXPECT_GT(look.model_size(), 0u);
     ASSERT_GT(look.route_size(), 0);
-    EXPECT_GT(look.approach_m() + look.look_m(), 0.0);
+    EXPECT_GT(look.approach_m() + look.look_m(), 0.0) << look.ShortDebugString();
     EXPECT_LT(std::hypot(look.route(0).x() - end.x(), look.route(0).y() - end.y()), 1.0)
         << "each route starts near where the last ended";
     end = {look.route(look.route_size() - 1).x(), look.route(look.route_size() - 1).y()};
