@@ -1,6 +1,6 @@
 #include "core/memory/people_counts.h"
 
-#include <climits>
+#include <limits>
 #include <cmath>
 
 namespace semap {
@@ -20,9 +20,9 @@ void PeopleCounts::Restore(const PeopleCount& count) { counts_[count.Key()] = co
 std::vector<PeopleCount> PeopleCounts::Between(double since, double until, std::size_t max) const {
   const int64_t first = static_cast<int64_t>(std::floor(since / options_.hour_s));
   const int64_t end = static_cast<int64_t>(std::ceil(until / options_.hour_s));
+  constexpr int32_t kLowest = std::numeric_limits<int32_t>::min();
   std::vector<PeopleCount> out;
-  for (auto it = counts_.lower_bound(Key{first, INT32_MIN, INT32_MIN}); it != counts_.end() && out.size() < max;
-       ++it) {
+  for (auto it = counts_.lower_bound(Key{first, kLowest, kLowest}); it != counts_.end() && out.size() < max; ++it) {
     const auto& [hour, x, y] = it->first;
     if (hour >= end) break;
     out.push_back({hour, x, y, it->second});
