@@ -1,7 +1,7 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Objects per real one against answers a day, with and without looking again (issue 27, item 7).
 
-Reads the live.csv of `semap-eval live` runs made with --answers-per-day N and
+Reads the live.csv of `semap-eval live --refine on` runs made with --answers-per-day N and
 --look-again 0 or B, and draws the worst and the mean seed of each. Needs Debian's
 python3-matplotlib (not installed by scripts/setup: only the docs' figure uses it).
 
@@ -49,7 +49,7 @@ def main():
     ax.set_xlabel("answers a day (a simulated user, from the truth)")
     ax.set_ylabel("live objects per real one")
     ax.set_ylim(bottom=0)
-    ax.set_title("The house, 5 seeds of 8 days, the laser alone")
+    ax.set_title("The house, 5 seeds of 8 days, the laser alone, refinement on")
     ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(args.out, dpi=110)
