@@ -40,6 +40,27 @@ int32_t TrackTruth::ObjectOf(const TrackKey& track) const {
   return total > 0 && most >= options_.min_majority * total ? winner : -1;
 }
 
+namespace {
+
+// Each live object's observations of known truth, by true object.
+std::map<uint64_t, std::map<int32_t, int>> TallyTruths(const std::vector<LearnedObservation>& observations) {
+  std::map<uint64_t, std::map<int32_t, int>> tally;
+  for (const LearnedObservation& o : observations) {
+    if (o.truth >= 0 && o.live_object != 0) ++tally[o.live_object][o.truth];
+  }
+  return tally;
+}
+
+// The true object more than half of these are of; -1 for none.
+int32_t MajorityOf(const std::map<int32_t, int>& truths) {
+  int known = 0;
+  for (const auto& [truth, n] : truths) known += n;
+  const int32_t most = MostOf(truths);
+  return most >= 0 && 2 * truths.at(most) > known ? most : -1;
+}
+
+}  // namespace
+
 LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int live_objects, uint32_t min_views,
                      std::optional<int32_t> walker) {
   LiveCounts counts;
@@ -71,11 +92,7 @@ LiveCounts CountLive(const std::vector<LearnedObservation>& observations, int li
     }
   }
   for (const auto& [truth, n] : clean_per_truth) counts.duplicates += n - 1;
-  std::map<uint64_t, std::map<int32_t, int>> tally;
-  for (const LearnedObservation& o : observations) {
-    if (o.truth >= 0 && o.live_object != 0) ++tally[o.live_object][o.truth];
-  }
-  for (const auto& [object, truths] : tally) {
+  for (const auto& [object, truths] : TallyTruths(observations)) {
     int total = 0, most = 0;
     for (const auto& [truth, n] : truths) {
       total += n;
@@ -143,31 +160,18 @@ std::map<int32_t, uint64_t> ObjectOfTruth(const std::vector<LearnedObservation>&
 }
 
 std::set<uint64_t> ObjectsMostlyOfThingsBut(const std::vector<LearnedObservation>& observations, int32_t but) {
-  std::map<uint64_t, std::map<int32_t, int>> tally;  // object -> truth -> observations
-  for (const LearnedObservation& o : observations) {
-    if (o.truth >= 0 && o.live_object != 0) ++tally[o.live_object][o.truth];
-  }
   std::set<uint64_t> mostly;
-  for (const auto& [object, truths] : tally) {
-    int known = 0;
-    for (const auto& [truth, n] : truths) known += n;
-    const int32_t most = MostOf(truths);
-    if (most > 0 && most != but && 2 * truths.at(most) > known) mostly.insert(object);
+  for (const auto& [object, truths] : TallyTruths(observations)) {
+    const int32_t majority = MajorityOf(truths);
+    if (majority > 0 && majority != but) mostly.insert(object);
   }
   return mostly;
 }
 
 std::set<uint64_t> ObjectsMostlyOf(const std::vector<LearnedObservation>& observations, int32_t truth) {
-  std::map<uint64_t, std::pair<int, int>> tally;  // object -> (of truth, of known truth)
-  for (const LearnedObservation& o : observations) {
-    if (o.truth < 0 || o.live_object == 0) continue;
-    auto& [of, known] = tally[o.live_object];
-    of += o.truth == truth;
-    ++known;
-  }
   std::set<uint64_t> mostly;
-  for (const auto& [object, counts] : tally) {
-    if (2 * counts.first > counts.second) mostly.insert(object);
+  for (const auto& [object, truths] : TallyTruths(observations)) {
+    if (MajorityOf(truths) == truth) mostly.insert(object);
   }
   return mostly;
 }

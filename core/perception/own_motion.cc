@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdint>
 #include <unordered_map>
+#include <vector>
 
 namespace semap {
 namespace {
@@ -45,37 +46,40 @@ class SeenSurfaces {
   std::unordered_map<uint64_t, int> cells_;
 };
 
+// Each view's points clear of the static map's walls, looked up once.
+std::vector<std::vector<Eigen::Vector2d>> ClearOfWalls(const Track& track, const DistanceField& static_map,
+                                                       double clearance_m) {
+  std::vector<std::vector<Eigen::Vector2d>> clear(track.views.size());
+  for (std::size_t v = 0; v < track.views.size(); ++v) {
+    for (const Eigen::Vector2d& p : track.views[v].detection.points) {
+      if (static_map.Distance(p) > clearance_m) clear[v].push_back(p);
+    }
+  }
+  return clear;
+}
+
 }  // namespace
 
 std::optional<double> StillShare(const Track& track, const DistanceField& static_map, const OwnMotionOptions& options) {
   // Each view is compared with the views of [t - lag - window, t - lag]: what stood still
   // is there again, while a walker pacing up and down only meets its older steps.
+  const std::vector<std::vector<Eigen::Vector2d>> clear = ClearOfWalls(track, static_map, options.wall_clearance_m);
   SeenSurfaces seen(options.same_surface_m);
-  auto clear_of_walls = [&](const Eigen::Vector2d& p) { return static_map.Distance(p) > options.wall_clearance_m; };
   std::size_t added = 0, removed = 0;  // views [removed, added) are in `seen`
   std::size_t compared = 0;
   double share_sum = 0.0;
-  for (const TrackView& view : track.views) {
-    for (; added < track.views.size() && track.views[added].time <= view.time - options.lag_s; ++added) {
-      for (const Eigen::Vector2d& p : track.views[added].detection.points) {
-        if (clear_of_walls(p)) seen.Add(p);
-      }
+  for (std::size_t v = 0; v < track.views.size(); ++v) {
+    const double t = track.views[v].time;
+    for (; added < v && track.views[added].time <= t - options.lag_s; ++added) {
+      for (const Eigen::Vector2d& p : clear[added]) seen.Add(p);
     }
-    for (; removed < added && track.views[removed].time < view.time - options.lag_s - options.window_s; ++removed) {
-      for (const Eigen::Vector2d& p : track.views[removed].detection.points) {
-        if (clear_of_walls(p)) seen.Remove(p);
-      }
+    for (; removed < added && track.views[removed].time < t - options.lag_s - options.window_s; ++removed) {
+      for (const Eigen::Vector2d& p : clear[removed]) seen.Remove(p);
     }
-    if (removed == added) continue;
-    std::size_t points = 0, still = 0;
-    for (const Eigen::Vector2d& p : view.detection.points) {
-      if (!clear_of_walls(p)) continue;
-      ++points;
-      still += seen.Near(p);
-    }
-    if (points == 0) continue;
+    if (removed == added || clear[v].empty()) continue;
+    const auto still = std::count_if(clear[v].begin(), clear[v].end(), [&](const Eigen::Vector2d& p) { return seen.Near(p); });
     ++compared;
-    share_sum += static_cast<double>(still) / static_cast<double>(points);
+    share_sum += static_cast<double>(still) / static_cast<double>(clear[v].size());
   }
   if (compared < options.min_views_compared) return std::nullopt;
   return share_sum / static_cast<double>(compared);
