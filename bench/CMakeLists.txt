@@ -15,3 +15,5 @@ semap_bench(recognition_bench SOURCES recognition/recognition_bench.cc LIBS sema
 semap_bench(learning_bench SOURCES learning/learning_bench.cc LIBS semap_core semap_eval)
 semap_bench(memory_bench SOURCES memory/object_memory_bench.cc LIBS semap_core semap_eval)
 semap_bench(rgbd_bench SOURCES rgbd/rgbd_bench.cc LIBS semap_rgbd semap_sim)
+semap_bench(pipeline_bench SOURCES pipeline/pipeline_bench.cc LIBS semap_core semap_eval)
+target_compile_definitions(pipeline_bench PRIVATE SEMAP_DATA_DIR="${SEMAP_DATA_DIR}")

@@ -18,6 +18,7 @@ add_library(semap_core STATIC
   pipeline/site_pipeline.cc
   pipeline/rgbd_worker.cc
   pipeline/site_pipeline_rgbd.cc
+  pipeline/stage_times.cc
   description/descriptor.cc
   description/polyline.cc
   description/laser_descriptors.cc

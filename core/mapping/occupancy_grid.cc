@@ -70,10 +70,29 @@ OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
   return *tile;
 }
 
+float OccupancyGrid::LogOdds(const CellIndex& cell, ReadCache& cache) const {
+  const TileKey key = TileOf(cell);
+  if (!cache.valid || !(cache.key == key)) {
+    cache.key = key;
+    cache.cells = FindTile(key);
+    cache.valid = true;
+  }
+  return cache.cells ? (*cache.cells)[OffsetInTile(cell, key)] : kUnobserved;
+}
+
+CellState OccupancyGrid::StateOf(float log_odds) const {
+  // The log-odds equivalents of the probability thresholds: no exp a cell. NaN compares
+  // false both ways, so an unobserved cell is unknown.
+  if (log_odds > occupied_log_odds_) return CellState::kOccupied;
+  if (log_odds < free_log_odds_) return CellState::kFree;
+  return CellState::kUnknown;
+}
+
 bool OccupancyGrid::HasOccupiedNeighbour(const CellIndex& cell) const {
+  ReadCache cache;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      if ((dx || dy) && State({cell.x + dx, cell.y + dy}) == CellState::kOccupied) return true;
+      if ((dx || dy) && StateOf(LogOdds({cell.x + dx, cell.y + dy}, cache)) == CellState::kOccupied) return true;
     }
   }
   return false;
@@ -121,6 +140,11 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   ++scan_counter_;  // stamps start at 0, so the first scan is 1
   const Pose2 map_from_sensor = map_from_robot * scan.sensor_pose;
   const Eigen::Vector2d origin = map_from_sensor.translation();
+  // Consecutive cells of a beam mostly share a tile. A tile this scan creates is missing
+  // from the cache until it moves on, but every cell of it that is not still unobserved
+  // was updated by this scan, and Update leaves such a cell alone whatever is read.
+  ReadCache cache;
+  auto unknown = [&](const CellIndex& cell) { return StateOf(LogOdds(cell, cache)) == CellState::kUnknown; };
 
   // Returns first: a cell holding any return this scan is marked occupied, however many
   // other beams pass through it.
@@ -137,7 +161,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
     if (hit) {
       // A return the insertion may not apply still marks its cell as updated this scan,
       // so that no crossing beam clears it.
-      const bool applies = full || State(CellOf(end)) == CellState::kUnknown;
+      const bool applies = full || unknown(CellOf(end));
       Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f, full);
     }
     ends.push_back(end);
@@ -145,7 +169,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   }
   for (std::size_t i = 0; i < ends.size(); ++i) {
     auto cross = [&](const CellIndex& cell) {
-      if (full || State(cell) == CellState::kUnknown) {
+      if (full || unknown(cell)) {
         Update(cell, options_.log_odds_miss, full);
       }
     };
@@ -170,14 +194,7 @@ double OccupancyGrid::ReturnShare(const CellIndex& cell) const {
   return seen > 0 ? returns / seen : 0.0;
 }
 
-CellState OccupancyGrid::State(const CellIndex& cell) const {
-  const float l = LogOdds(cell);
-  if (std::isnan(l)) return CellState::kUnknown;
-  const float p = Probability(l);
-  if (p > options_.occupied_probability) return CellState::kOccupied;
-  if (p < options_.free_probability) return CellState::kFree;
-  return CellState::kUnknown;
-}
+CellState OccupancyGrid::State(const CellIndex& cell) const { return StateOf(LogOdds(cell)); }
 
 CellIndex OccupancyGrid::CellOf(const Eigen::Vector2d& point) const {
   return {static_cast<int32_t>(std::floor(point.x() / options_.resolution_m)),

@@ -164,7 +164,10 @@ class OccupancyGrid {
   std::vector<TileKey> TileKeys() const;
   const TileCells* FindTile(const TileKey& key) const;
   std::vector<TileKey> DirtyTiles() const;
-  void ClearDirtyTiles() { dirty_.clear(); }
+  void ClearDirtyTiles() {
+    dirty_.clear();
+    cached_tile_ = nullptr;  // TileFor marks a tile dirty only when it is not the cached one
+  }
   void RestoreTile(const TileKey& key, const TileCells& cells);
 
  private:
@@ -177,6 +180,14 @@ class OccupancyGrid {
     std::array<uint16_t, kTileCells> crossings{};
   };
   Tile& TileFor(const TileKey& key);
+  // Reading cells along a beam: the tile of the last cell read, found once.
+  struct ReadCache {
+    TileKey key;
+    const TileCells* cells = nullptr;
+    bool valid = false;
+  };
+  float LogOdds(const CellIndex& cell, ReadCache& cache) const;
+  CellState StateOf(float log_odds) const;
   // Whether beam i sits in a run of no-return beams long enough to count as open space.
   bool InOpenSpace(const LaserScan& scan, std::size_t i) const;
   void ExtendTileExtent(const TileKey& key);

@@ -56,45 +56,76 @@ void SitePipeline::CountRejection(const std::string& session_id) {
 }
 
 absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame, double now) {
-  if (absl::Status valid = CheckFrame(frame); !valid.ok()) {
+  if (absl::Status admitted = AdmitFrame(frame); !admitted.ok()) {
     CountRejection(frame.session_id);
-    return valid;
+    return admitted;
   }
-  if (absl::Status within = CheckMapExtent(frame); !within.ok()) {
-    CountRejection(frame.session_id);
-    return within;
-  }
-  if (!perception_.contains(frame.session_id) && perception_.size() >= options_.max_sessions_with_state) {
-    CountRejection(frame.session_id);
-    return absl::ResourceExhaustedError(absl::StrCat(
-        "site '", site_id_, "' is perceiving for ", perception_.size(), " sessions, the most it holds at once; a session "
-        "silent for ", options_.forget_session_state_s, " s gives its place up"));
-  }
+  ++stage_times_.frames;
   FrameResult result;
   result.sequence = frame.sequence;
   auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
   SessionPerception& perception = perception_it->second;
   if (first_frame) StartPerception(frame.session_id, perception);
-  Place(perception, frame, result);
-  AttachRgbdViews(result);  // before the tracker ends tracks: late camera views still count
-  std::vector<Detection> detections = Detect(frame, result);
+  {
+    StageTimer timer(stage_times_, PipelineStage::kDistanceField);
+    distance_field_.Update(static_map_.grid());
+  }
+  {
+    StageTimer timer(stage_times_, PipelineStage::kPlace);
+    Place(perception, frame, result);
+  }
+  {
+    StageTimer timer(stage_times_, PipelineStage::kRgbdAttach);
+    AttachRgbdViews(result);  // before the tracker ends tracks: late camera views still count
+  }
+  std::vector<Detection> detections;
+  {
+    StageTimer timer(stage_times_, PipelineStage::kDetect);
+    detections = Detect(frame, result);
+  }
   std::vector<Track> ended = TrackAndDescribe(perception, std::move(detections), frame, result);
-  LearnEndedTracks(perception, frame.session_id, std::move(ended), now, result);
-  SubmitRgbd(perception, frame, result);
+  {
+    StageTimer timer(stage_times_, PipelineStage::kLearn);
+    LearnEndedTracks(perception, frame.session_id, std::move(ended), now, result);
+  }
+  {
+    StageTimer timer(stage_times_, PipelineStage::kRgbdSubmit);
+    SubmitRgbd(perception, frame, result);
+  }
+  UpdateMap(perception, frame, now, result);
+  StageTimer timer(stage_times_, PipelineStage::kBook);
+  BookSession(perception, frame, result, now);
+  return result;
+}
+
+absl::Status SitePipeline::AdmitFrame(const SensorFrame& frame) {
+  StageTimer timer(stage_times_, PipelineStage::kCheck);
+  if (absl::Status valid = CheckFrame(frame); !valid.ok()) return valid;
+  if (absl::Status within = CheckMapExtent(frame); !within.ok()) return within;
+  if (!perception_.contains(frame.session_id) && perception_.size() >= options_.max_sessions_with_state) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        "site '", site_id_, "' is perceiving for ", perception_.size(), " sessions, the most it holds at once; a session "
+        "silent for ", options_.forget_session_state_s, " s gives its place up"));
+  }
+  return absl::OkStatus();
+}
+
+void SitePipeline::UpdateMap(const SessionPerception& perception, const SensorFrame& frame, double now,
+                             FrameResult& result) {
   // The map changes only under a confident placement, and after detection: what this scan
   // saw is compared with the map as it stood before it.
   const bool confident =
       result.placement != Placement::kNotLocalised && result.confidence >= options_.localiser.localised_score;
   if (perception.defines_map_frame || confident) {
+    StageTimer timer(stage_times_, PipelineStage::kLookAround);
     result.object_events = mutable_objects().LookAround(frame.scan, result.map_from_robot, now);
   }
+  StageTimer timer(stage_times_, PipelineStage::kMapInsert);
   if (perception.defines_map_frame) {
     static_map_.InsertScan(result.map_from_robot, frame.scan);
   } else if (confident) {
     static_map_.InsertLocalisedScan(result.map_from_robot, frame.scan);
   }
-  BookSession(perception, frame, result, now);
-  return result;
 }
 
 void SitePipeline::StartPerception(const std::string& session_id, SessionPerception& perception) {
@@ -150,7 +181,6 @@ absl::Status SitePipeline::CheckMapExtent(const SensorFrame& frame) const {
 }
 
 void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result) {
-  distance_field_.Update(static_map_.grid());
   if (perception.defines_map_frame) {
     result.map_from_robot = frame.odometry;
     if (options_.match_defining_scans) {
@@ -218,19 +248,28 @@ std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const Fram
 
 std::vector<Track> SitePipeline::TrackAndDescribe(SessionPerception& perception, std::vector<Detection> detections,
                                                   const SensorFrame& frame, FrameResult& result) {
-  Tracker::Update update =
-      perception.tracker.Process(detections, result.map_from_robot, frame.timestamp, frame.sequence);
+  Tracker::Update update;
+  {
+    StageTimer timer(stage_times_, PipelineStage::kTrack);
+    update = perception.tracker.Process(detections, result.map_from_robot, frame.timestamp, frame.sequence);
+  }
   for (std::size_t i = 0; i < detections.size(); ++i) {
     result.detections.push_back({std::move(detections[i]), update.assigned[i]});
   }
-  // Each track that got a view is described, and its graph-of-views grows (thesis 5.3).
-  const Pose2 robot_from_map = result.map_from_robot.Inverse();
-  for (uint64_t id : update.updated) {
-    const std::vector<Eigen::Vector2d> outline =
-        InScanOrder(perception.tracker.live().at(id).views.back().detection.points, robot_from_map);
-    perception.modeller.AddView(id, vocabulary_.Learn(outline), Centroid(outline));
+  {
+    // Each track that got a view is described, and its graph-of-views grows (thesis 5.3).
+    StageTimer timer(stage_times_, PipelineStage::kDescribe);
+    const Pose2 robot_from_map = result.map_from_robot.Inverse();
+    for (uint64_t id : update.updated) {
+      const std::vector<Eigen::Vector2d> outline =
+          InScanOrder(perception.tracker.live().at(id).views.back().detection.points, robot_from_map);
+      perception.modeller.AddView(id, vocabulary_.Learn(outline), Centroid(outline));
+    }
   }
-  RecogniseLiveTracks(perception, update.updated, result);
+  {
+    StageTimer timer(stage_times_, PipelineStage::kRecognise);
+    RecogniseLiveTracks(perception, update.updated, result);
+  }
   result.tracks_started = std::move(update.started);
   return std::move(update.ended);
 }

@@ -25,6 +25,7 @@
 #include "core/memory/object_memory.h"
 #include "core/pipeline/rgbd_worker.h"
 #include "core/pipeline/session_record.h"
+#include "core/pipeline/stage_times.h"
 #include "core/recognition/laser_vocabulary.h"
 #include "core/recognition/rgbd_vocabulary.h"
 #include "core/recognition/track_modeller.h"
@@ -211,6 +212,9 @@ class SitePipeline {
   // The graph-of-views a live track of a session has grown so far, if any.
   const GraphOfViews* TrackGraph(const std::string& session_id, uint64_t track_id) const;
 
+  // Time spent in each step of ProcessFrame, over every frame this pipeline processed.
+  const StageTimes& stage_times() const { return stage_times_; }
+
   // Restoring state loaded from storage.
   void RestoreSession(const SessionRecord& session);
   // Sessions changed since they were last marked clean (once safely stored).
@@ -238,6 +242,8 @@ class SitePipeline {
     double last_rgbd_time = -std::numeric_limits<double>::infinity();  // robot clock
   };
   // The steps of ProcessFrame, in order.
+  // CheckFrame, CheckMapExtent and the session limit: whether the frame may be processed.
+  absl::Status AdmitFrame(const SensorFrame& frame);
   absl::Status CheckFrame(const SensorFrame& frame) const;
   // OUT_OF_RANGE if the frame would grow the map beyond StaticMap::Options::max_side_m.
   absl::Status CheckMapExtent(const SensorFrame& frame) const;
@@ -259,6 +265,9 @@ class SitePipeline {
   bool MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points) const;
   void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,
                         double now, FrameResult& result);
+  // The object memory's look around and the static map's update, under a placement the
+  // localiser is confident of (or in the defining session).
+  void UpdateMap(const SessionPerception& perception, const SensorFrame& frame, double now, FrameResult& result);
   void BookSession(const SessionPerception& perception, const SensorFrame& frame, const FrameResult& result,
                    double now);
   // A session's first frame since the pipeline was made: its role and starting placement.
@@ -275,6 +284,7 @@ class SitePipeline {
   uint64_t free_cells_version_ = UINT64_MAX;
   std::map<std::string, SessionRecord> sessions_;
   std::set<std::string> dirty_sessions_;
+  StageTimes stage_times_;
 };
 
 }  // namespace semap

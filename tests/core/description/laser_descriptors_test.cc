@@ -3,6 +3,7 @@
 
 #include "core/description/laser_descriptors.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <map>
@@ -11,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/description/polyline.h"
 #include "core/geometry/pose2.h"
 #include "eval/recognition_dataset.h"
 
@@ -132,6 +134,68 @@ TEST(LaserDescriptors, TldOfOneObjectFromOtherViewpointsIsCloserThanOtherObjects
   }
   std::cout << closer << " of " << by_object.size() << " objects closer to themselves\n";
   EXPECT_GE(closer, 0.9 * by_object.size());
+}
+
+}  // namespace
+}  // namespace semap
+
+namespace semap {
+namespace {
+
+// The TLD as thesis 4.3.2 states it, one triangle at a time: its acos, its bin, and its
+// count spread over the nine bins around it as it is counted. ComputeTld gets the same
+// histogram by other means (edge cosines, each pair's length once, one spreading pass).
+std::vector<float> TldTriangleByTriangle(const std::vector<Eigen::Vector2d>& points, const TldOptions& options) {
+  const std::vector<Eigen::Vector2d> kept =
+      EvenlySpaced(MovingAverage(ResampleAlong(points, options.upsample_m), options.smoothing_window), options.points);
+  std::vector<double> grid(options.angle_bins * options.norm_bins, 0.0);
+  for (std::size_t j = 1; j + 1 < kept.size(); ++j) {
+    for (std::size_t i = 0; i < j; ++i) {
+      for (std::size_t k = j + 1; k < kept.size(); ++k) {
+        const Eigen::Vector2d u = kept[i] - kept[j], v = kept[k] - kept[j];
+        const double denominator = u.norm() * v.norm();
+        const double cosine = denominator > 0.0 ? std::clamp(u.dot(v) / denominator, -1.0, 1.0) : 1.0;
+        const int a = HistogramBin(std::acos(cosine), 0.0, std::numbers::pi, options.angle_bins);
+        const int r = std::min(static_cast<int>((kept[k] - kept[i]).norm() / options.norm_bin_m), options.norm_bins - 1);
+        for (int da = -1; da <= 1; ++da) {
+          for (int dr = -1; dr <= 1; ++dr) {
+            if (a + da < 0 || a + da >= options.angle_bins || r + dr < 0 || r + dr >= options.norm_bins) continue;
+            grid[(r + dr) * options.angle_bins + a + da] += (da == 0 ? 2.0 : 1.0) * (dr == 0 ? 2.0 : 1.0);
+          }
+        }
+      }
+    }
+  }
+  std::vector<float> histogram(grid.begin(), grid.end());
+  NormaliseToOne(histogram);
+  return histogram;
+}
+
+TEST(LaserDescriptors, TldIsTheTriangleCountOfTheThesis) {
+  eval::DatasetOptions options;
+  options.kind = sim::ScenarioKind::kApproach;
+  options.runs_per_object = 1;
+  options.object_types = {"armchair_red", "box_medium", "bin_round", "chair_blue", "luggage", "table_small"};
+  absl::StatusOr<std::vector<eval::RecordedRun>> runs = eval::RecordRuns(options);
+  ASSERT_TRUE(runs.ok()) << runs.status();
+  int compared = 0, identical = 0;
+  double worst = 0.0;
+  for (const eval::RecordedRun& run : *runs) {
+    for (std::size_t v = 0; v < run.views.size(); v += 5) {
+      const std::optional<Descriptor> fast = ComputeTld(run.views[v].points);
+      if (!fast) continue;
+      const std::vector<float> reference = TldTriangleByTriangle(run.views[v].points, TldOptions{});
+      ++compared;
+      identical += fast->values == reference;
+      worst = std::max(worst, SymmetricChiSquare(fast->values, reference));
+    }
+  }
+  std::cout << identical << " of " << compared << " views identical, worst distance " << worst << "\n";
+  ASSERT_GE(compared, 50);
+  // A cosine within a rounding error of a bin's edge may fall on the other side of it;
+  // nothing else may differ.
+  EXPECT_GE(identical, compared * 95 / 100) << identical << " of " << compared;
+  EXPECT_LT(worst, 1e-3);
 }
 
 }  // namespace
