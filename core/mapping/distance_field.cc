@@ -1,5 +1,6 @@
 #include "core/mapping/distance_field.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <opencv2/imgproc.hpp>
@@ -15,15 +16,24 @@ bool DistanceField::Update(const OccupancyGrid& grid) {
   std::vector<float> metres;
   CellIndex min;
   int32_t width = 0, height = 0;
+  const int32_t margin = MarginCells(grid);
   if (bounds) {
     // A margin of max distance around the observed area, so points just outside it get
     // their true distance rather than the saturation value.
-    const int32_t margin = static_cast<int32_t>(std::ceil(options_.max_distance_m / grid.resolution()));
     min = {bounds->min.x - margin, bounds->min.y - margin};
     width = bounds->width() + 2 * margin;
     height = bounds->height() + 2 * margin;
-    metres = Compute(grid, min, width, height);
   }
+  const bool same_extent = grid_ == &grid && bounds && min == min_ && width == width_ && height == height_;
+  if (same_extent) {
+    if (const std::optional<CellBounds> changed = grid.OccupancyChangesSince(version_)) {
+      RecomputeAround(grid, *changed, margin);
+      version_ = grid.occupied_version();
+      ++window_computations_;
+      return true;
+    }
+  }
+  if (bounds) metres = Compute(grid, min, width, height);
   metres_.swap(metres);
   min_ = min;
   width_ = width;
@@ -34,6 +44,31 @@ bool DistanceField::Update(const OccupancyGrid& grid) {
   return true;
 }
 
+int32_t DistanceField::MarginCells(const OccupancyGrid& grid) const {
+  return static_cast<int32_t>(std::ceil(options_.max_distance_m / grid.resolution()));
+}
+
+void DistanceField::RecomputeAround(const OccupancyGrid& grid, const CellBounds& changed, int32_t margin) {
+  // Only cells within max distance of a changed cell can have a new distance, and only
+  // occupied cells within max distance of those can be their nearest: the field is
+  // recomputed over the changes grown by two margins and kept over them grown by one.
+  // The exact transform gives each kept cell the value a whole recomputation would.
+  auto grown = [&](int32_t by) {
+    const CellIndex low{std::max(min_.x, changed.min.x - by), std::max(min_.y, changed.min.y - by)};
+    const CellIndex high{std::min(min_.x + width_ - 1, changed.max.x + by),
+                         std::min(min_.y + height_ - 1, changed.max.y + by)};
+    return CellBounds{low, high};
+  };
+  const CellBounds kept = grown(margin + 1), window = grown(2 * margin + 2);
+  if (kept.width() <= 0 || kept.height() <= 0) return;
+  const std::vector<float> part = Compute(grid, window.min, window.width(), window.height());
+  for (int32_t y = kept.min.y; y <= kept.max.y; ++y) {
+    const float* from = &part[static_cast<std::size_t>(y - window.min.y) * window.width() + (kept.min.x - window.min.x)];
+    float* to = &metres_[static_cast<std::size_t>(y - min_.y) * width_ + (kept.min.x - min_.x)];
+    std::copy(from, from + kept.width(), to);
+  }
+}
+
 std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellIndex& min, int32_t width,
                                           int32_t height) const {
   const float saturated = static_cast<float>(options_.max_distance_m);
@@ -42,7 +77,7 @@ std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellI
   cv::Mat free(height, width, CV_8UC1, cv::Scalar(255));
   bool any_occupied = false;
   const float occupied_above = grid.occupied_log_odds();
-  grid.ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
+  grid.ForEachStoredCellIn({min, {min.x + width - 1, min.y + height - 1}}, [&](const CellIndex& cell, float log_odds) {
     if (!(log_odds > occupied_above)) return;  // NaN (unobserved) is not occupied
     free.at<uint8_t>(cell.y - min.y, cell.x - min.x) = 0;
     any_occupied = true;

@@ -13,7 +13,8 @@ namespace semap {
 // Distance from any point to the nearest occupied cell of a grid (OpenCV's exact
 // Euclidean distance transform), for the novelty detector (thesis Algorithm 1, line 3) and
 // the localiser's likelihood field (thesis 3.4.2). It is recomputed only when the set of
-// occupied cells has changed since the last update.
+// occupied cells has changed since the last update, and then only around the cells that
+// changed while the mapped area keeps its extent.
 class DistanceField {
  public:
   struct Options {
@@ -35,10 +36,16 @@ class DistanceField {
   double Interpolated(const Eigen::Vector2d& point, Eigen::Vector2d* gradient) const;
 
   uint64_t computations() const { return computations_; }
+  // Of those, the ones that recomputed only around the changed cells.
+  uint64_t window_computations() const { return window_computations_; }
 
  private:
   // The field over width x height cells from `min`, in metres.
   std::vector<float> Compute(const OccupancyGrid& grid, const CellIndex& min, int32_t width, int32_t height) const;
+  // Cells of margin around the observed area: max_distance_m.
+  int32_t MarginCells(const OccupancyGrid& grid) const;
+  // Brings the field up to date around the cells in `changed` (same extent as before).
+  void RecomputeAround(const OccupancyGrid& grid, const CellBounds& changed, int32_t margin);
 
   Options options_;
   std::vector<float> metres_;  // row-major, row 0 at min.y
@@ -48,6 +55,7 @@ class DistanceField {
   uint64_t version_ = UINT64_MAX;
   const OccupancyGrid* grid_ = nullptr;
   uint64_t computations_ = 0;
+  uint64_t window_computations_ = 0;
 };
 
 }  // namespace semap

@@ -109,12 +109,44 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta, bool counted) {
     if (count < UINT16_MAX) ++count;
   }
   float& value = tile.log_odds[offset];
-  const float before = std::isnan(value) ? 0.0f : value;
+  const bool first_observation = std::isnan(value);
+  const float before = first_observation ? 0.0f : value;
   // Locked free (thesis 3.4.2); the neighbour test comes last because it costs 8 look-ups.
   if (delta > 0 && before <= options_.free_lock_log_odds && !HasOccupiedNeighbour(cell)) return;
   const float occupied_above = occupied_log_odds_;
   value = std::clamp(before + delta, options_.log_odds_min, options_.log_odds_max);
-  if ((before > occupied_above) != (value > occupied_above)) ++occupied_version_;
+  if (first_observation) IncludeObserved(cell);
+  if ((before > occupied_above) != (value > occupied_above)) RecordOccupancyChange(cell);
+}
+
+void OccupancyGrid::IncludeObserved(const CellIndex& cell) {
+  if (observed_bounds_) {
+    observed_bounds_->Include({cell, cell});
+  } else {
+    observed_bounds_ = CellBounds{cell, cell};
+  }
+}
+
+void OccupancyGrid::RecordOccupancyChange(const CellIndex& cell) {
+  ++occupied_version_;
+  if (occupancy_changes_.size() >= kOccupancyChangesKept) {
+    // The older half goes: a reader further behind than that recomputes everything.
+    const auto dropped = occupancy_changes_.begin() + static_cast<std::ptrdiff_t>(kOccupancyChangesKept / 2);
+    changes_known_since_ = (dropped - 1)->version;
+    occupancy_changes_.erase(occupancy_changes_.begin(), dropped);
+  }
+  occupancy_changes_.push_back({occupied_version_, cell});
+}
+
+std::optional<CellBounds> OccupancyGrid::OccupancyChangesSince(uint64_t version) const {
+  if (version < changes_known_since_ || version >= occupied_version_) return std::nullopt;
+  // Changes are in version order: the first one after `version` and all that follow.
+  auto first = std::upper_bound(occupancy_changes_.begin(), occupancy_changes_.end(), version,
+                                [](uint64_t v, const OccupancyChange& c) { return v < c.version; });
+  if (first == occupancy_changes_.end()) return std::nullopt;
+  CellBounds bounds{first->cell, first->cell};
+  for (auto it = first; it != occupancy_changes_.end(); ++it) bounds.Include({it->cell, it->cell});
+  return bounds;
 }
 
 bool OccupancyGrid::InOpenSpace(const LaserScan& scan, std::size_t i) const {
@@ -209,6 +241,8 @@ Eigen::Vector2d OccupancyGrid::CellCentre(const CellIndex& cell) const {
   return CellCorner(cell) + Eigen::Vector2d::Constant(0.5 * options_.resolution_m);
 }
 
+OccupancyGrid::TileKey OccupancyGrid::TileKeyOf(const CellIndex& cell) { return TileOf(cell); }
+
 CellBounds OccupancyGrid::TileCellsOf(const CellIndex& cell) {
   const CellIndex first{FloorDiv(cell.x, kTileSide) * kTileSide, FloorDiv(cell.y, kTileSide) * kTileSide};
   return {first, {first.x + kTileSide - 1, first.y + kTileSide - 1}};
@@ -223,7 +257,7 @@ void OccupancyGrid::ExtendTileExtent(const TileKey& key) {
   }
 }
 
-std::optional<CellBounds> OccupancyGrid::ObservedBounds() const {
+std::optional<CellBounds> OccupancyGrid::ScanObservedBounds() const {
   std::optional<CellBounds> bounds;
   for (const auto& [key, tile] : tiles_) {
     for (int i = 0; i < kTileCells; ++i) {
@@ -266,12 +300,25 @@ const OccupancyGrid::TileCells* OccupancyGrid::FindTile(const TileKey& key) cons
 
 void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
   std::unique_ptr<Tile>& tile = tiles_[key];
+  const bool replaced = tile != nullptr;
   if (!tile) {
     tile = std::make_unique<Tile>();
     ExtendTileExtent(key);
   }
   tile->log_odds = cells;
+  // A replaced tile may have held the only observed cells at an edge: measured again.
+  // A new one only adds its own.
+  if (replaced) {
+    observed_bounds_ = ScanObservedBounds();
+  } else {
+    for (int i = 0; i < kTileCells; ++i) {
+      if (!std::isnan(cells[i])) IncludeObserved({key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide});
+    }
+  }
+  // Which cells changed occupancy is not worked out: readers recompute everything.
   ++occupied_version_;
+  changes_known_since_ = occupied_version_;
+  occupancy_changes_.clear();
 }
 
 }  // namespace semap

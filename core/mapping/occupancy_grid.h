@@ -145,17 +145,42 @@ class OccupancyGrid {
     }
   }
 
-  // The smallest rectangle holding every observed cell, or nothing if none is.
-  std::optional<CellBounds> ObservedBounds() const;
+  // The same for the stored cells within `bounds` only, tile by tile.
+  template <typename Visit>
+  void ForEachStoredCellIn(const CellBounds& bounds, Visit&& visit) const {
+    const TileKey low = TileKeyOf(bounds.min), high = TileKeyOf(bounds.max);
+    for (int32_t ty = low.ty; ty <= high.ty; ++ty) {
+      for (int32_t tx = low.tx; tx <= high.tx; ++tx) {
+        const TileCells* cells = FindTile({tx, ty});
+        if (!cells) continue;
+        const int32_t x0 = std::max(bounds.min.x, tx * kTileSide), x1 = std::min(bounds.max.x, tx * kTileSide + kTileSide - 1);
+        const int32_t y0 = std::max(bounds.min.y, ty * kTileSide), y1 = std::min(bounds.max.y, ty * kTileSide + kTileSide - 1);
+        for (int32_t y = y0; y <= y1; ++y) {
+          for (int32_t x = x0; x <= x1; ++x) visit(CellIndex{x, y}, (*cells)[(y - ty * kTileSide) * kTileSide + (x - tx * kTileSide)]);
+        }
+      }
+    }
+  }
+
+  // The smallest rectangle holding every observed cell, or nothing if none is (kept up
+  // to date as cells are first observed: nothing to compute).
+  std::optional<CellBounds> ObservedBounds() const { return observed_bounds_; }
   // The cells of every tile there is: the area the grid holds memory for, a superset of
   // ObservedBounds kept up to date as tiles are made (nothing to compute).
   std::optional<CellBounds> TileExtent() const { return tile_extent_; }
-  // The tile-aligned cells that hold `cell`.
+  // The tile-aligned cells that hold `cell`, and that tile's key.
   static CellBounds TileCellsOf(const CellIndex& cell);
+  static TileKey TileKeyOf(const CellIndex& cell);
   std::size_t ObservedCellCount() const;
   // Changes whenever a cell becomes or stops being occupied: what a distance field over the
   // occupied cells depends on.
   uint64_t occupied_version() const { return occupied_version_; }
+  // The smallest rectangle holding every cell that became or stopped being occupied since
+  // occupied_version() was `version`: what a distance field must recompute around. Nothing
+  // when nothing changed, or when the grid no longer knows (it keeps the last
+  // kOccupancyChangesKept changes, and none across a RestoreTile): then assume everything.
+  std::optional<CellBounds> OccupancyChangesSince(uint64_t version) const;
+  static constexpr std::size_t kOccupancyChangesKept = 8192;
 
   // Persistence: the tiles there are; one tile's cells (null if absent); the tiles changed
   // since they were last marked clean (the caller clears them only once they are safely
@@ -192,6 +217,10 @@ class OccupancyGrid {
   bool InOpenSpace(const LaserScan& scan, std::size_t i) const;
   void ExtendTileExtent(const TileKey& key);
   bool HasOccupiedNeighbour(const CellIndex& cell) const;
+  void IncludeObserved(const CellIndex& cell);
+  void RecordOccupancyChange(const CellIndex& cell);
+  // ObservedBounds measured over every stored cell.
+  std::optional<CellBounds> ScanObservedBounds() const;
   // Applies `delta` unless the cell was already updated during the current scan, or is
   // locked free (see free_lock_log_odds). `counted`: the return or crossing counts in
   // the cell's share of returns.
@@ -209,6 +238,14 @@ class OccupancyGrid {
   std::optional<CellBounds> tile_extent_;
   uint32_t scan_counter_ = 0;
   uint64_t occupied_version_ = 0;
+  std::optional<CellBounds> observed_bounds_;
+  // The latest changes of occupancy, oldest first, each with the version it made.
+  struct OccupancyChange {
+    uint64_t version = 0;
+    CellIndex cell;
+  };
+  std::vector<OccupancyChange> occupancy_changes_;
+  uint64_t changes_known_since_ = 0;  // changes after this version are all in the list
 };
 
 }  // namespace semap

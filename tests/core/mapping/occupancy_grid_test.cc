@@ -152,6 +152,11 @@ TEST(OccupancyGrid, TracksDirtyTilesUntilCleared) {
   EXPECT_TRUE(grid.DirtyTiles().empty());
   grid.InsertScan({0.025, 0.025, 0.0}, OneBeam(5.0f));  // reaches the next tile
   EXPECT_EQ(grid.DirtyTiles().size(), 2u);
+  // Written again after being stored, the tile last written is dirty again (the grid
+  // caches it: the cache must not hide the write).
+  grid.ClearDirtyTiles();
+  grid.InsertScan({3.3, 0.025, 0.0}, OneBeam(0.1f));  // within the second tile only
+  EXPECT_EQ(grid.DirtyTiles().size(), 1u);
 }
 
 }  // namespace

@@ -209,46 +209,6 @@ TEST(StaticMap, BeamsBeyondTheMappingRangeReadAsNoReturn) {
   EXPECT_LE(map.grid().TileCount(), 4u);  // not the 300 tiles a 999 m beam crosses
 }
 
-TEST(DistanceField, MeasuresToTheNearestOccupiedCellAndRecomputesOnlyOnChange) {
-  StaticMap map{StaticMap::Options{}};
-  LaserScan scan = testing::OneBeam(2.0f);
-  map.InsertScan({0.025, 0.025, 0.0}, scan);  // occupied: cell (40, 0), centre (2.025, 0.025)
-  DistanceField field(DistanceField::Options{});
-  EXPECT_TRUE(field.Update(map.grid()));
-  EXPECT_NEAR(field.Distance({2.025, 0.025}), 0.0, 1e-6);
-  EXPECT_NEAR(field.Distance({1.025, 0.025}), 1.0, 0.01);
-  EXPECT_NEAR(field.Distance({2.025, 1.025}), 1.0, 0.01);
-  EXPECT_NEAR(field.Distance({50.0, 50.0}), 3.0, 1e-9);  // saturates far away
-  map.InsertScan({0.025, 0.025, 0.0}, scan);             // nothing changes state
-  EXPECT_FALSE(field.Update(map.grid()));
-  scan.ranges = {3.0f};
-  for (int i = 0; i < 3; ++i) map.InsertScan({0.025, 0.025, 0.0}, scan);  // a new occupied cell
-  EXPECT_TRUE(field.Update(map.grid()));
-  EXPECT_EQ(field.computations(), 2u);
-}
-
-TEST(DistanceField, InterpolatesBetweenCellCentresWithItsGradient) {
-  StaticMap map{StaticMap::Options{}};
-  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));  // occupied: cell (40, 0)
-  DistanceField field(DistanceField::Options{});
-  field.Update(map.grid());
-  // On the cell centres it agrees with the plain field; between them it is smooth.
-  EXPECT_NEAR(field.Interpolated({1.025, 0.025}, nullptr), field.Distance({1.025, 0.025}), 1e-6);
-  const double step = 1e-4;
-  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.51, 0.03), Eigen::Vector2d(2.013, 0.41), Eigen::Vector2d(2.5, -0.3)}) {
-    Eigen::Vector2d gradient;
-    const double d = field.Interpolated(p, &gradient);
-    EXPECT_NEAR(d, (p - Eigen::Vector2d(2.025, 0.025)).norm(), 0.04) << p.transpose();
-    const double dx = (field.Interpolated(p + Eigen::Vector2d(step, 0), nullptr) - d) / step;
-    const double dy = (field.Interpolated(p + Eigen::Vector2d(0, step), nullptr) - d) / step;
-    EXPECT_NEAR(gradient.x(), dx, 1e-3) << p.transpose();
-    EXPECT_NEAR(gradient.y(), dy, 1e-3) << p.transpose();
-  }
-  Eigen::Vector2d outside;
-  EXPECT_DOUBLE_EQ(field.Interpolated({80.0, 80.0}, &outside), 3.0);
-  EXPECT_EQ(outside, Eigen::Vector2d::Zero());
-}
-
 TEST(StaticMap, ALocalisedSessionExtendsTheMapButNeverRewritesWhatItKnows) {
   StaticMap map{StaticMap::Options{}};
   const Pose2 robot{0.025, 0.025, 0.0};

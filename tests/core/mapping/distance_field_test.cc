@@ -1,0 +1,139 @@
+// The distance field of thesis Algorithm 1 and 3.4.2: distances to the nearest occupied
+// cell, recomputed only around what changed, and always what a whole recomputation gives.
+
+#include "core/mapping/distance_field.h"
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include <gtest/gtest.h>
+
+#include "core/mapping/static_map.h"
+#include "robot-agent/sim/scenario.h"
+#include "robot-agent/sim/truth_mapping.h"
+#include "tests/support/scans.h"
+
+namespace semap {
+namespace {
+
+TEST(DistanceField, MeasuresToTheNearestOccupiedCellAndRecomputesOnlyOnChange) {
+  StaticMap map{StaticMap::Options{}};
+  LaserScan scan = testing::OneBeam(2.0f);
+  map.InsertScan({0.025, 0.025, 0.0}, scan);  // occupied: cell (40, 0), centre (2.025, 0.025)
+  DistanceField field(DistanceField::Options{});
+  EXPECT_TRUE(field.Update(map.grid()));
+  EXPECT_NEAR(field.Distance({2.025, 0.025}), 0.0, 1e-6);
+  EXPECT_NEAR(field.Distance({1.025, 0.025}), 1.0, 0.01);
+  EXPECT_NEAR(field.Distance({2.025, 1.025}), 1.0, 0.01);
+  EXPECT_NEAR(field.Distance({50.0, 50.0}), 3.0, 1e-9);  // saturates far away
+  map.InsertScan({0.025, 0.025, 0.0}, scan);             // nothing changes state
+  EXPECT_FALSE(field.Update(map.grid()));
+  scan.ranges = {3.0f};
+  for (int i = 0; i < 3; ++i) map.InsertScan({0.025, 0.025, 0.0}, scan);  // a new occupied cell
+  EXPECT_TRUE(field.Update(map.grid()));
+  EXPECT_EQ(field.computations(), 2u);
+}
+
+TEST(DistanceField, InterpolatesBetweenCellCentresWithItsGradient) {
+  StaticMap map{StaticMap::Options{}};
+  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));  // occupied: cell (40, 0)
+  DistanceField field(DistanceField::Options{});
+  field.Update(map.grid());
+  // On the cell centres it agrees with the plain field; between them it is smooth.
+  EXPECT_NEAR(field.Interpolated({1.025, 0.025}, nullptr), field.Distance({1.025, 0.025}), 1e-6);
+  const double step = 1e-4;
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(1.51, 0.03), Eigen::Vector2d(2.013, 0.41), Eigen::Vector2d(2.5, -0.3)}) {
+    Eigen::Vector2d gradient;
+    const double d = field.Interpolated(p, &gradient);
+    EXPECT_NEAR(d, (p - Eigen::Vector2d(2.025, 0.025)).norm(), 0.04) << p.transpose();
+    const double dx = (field.Interpolated(p + Eigen::Vector2d(step, 0), nullptr) - d) / step;
+    const double dy = (field.Interpolated(p + Eigen::Vector2d(0, step), nullptr) - d) / step;
+    EXPECT_NEAR(gradient.x(), dx, 1e-3) << p.transpose();
+    EXPECT_NEAR(gradient.y(), dy, 1e-3) << p.transpose();
+  }
+  Eigen::Vector2d outside;
+  EXPECT_DOUBLE_EQ(field.Interpolated({80.0, 80.0}, &outside), 3.0);
+  EXPECT_EQ(outside, Eigen::Vector2d::Zero());
+}
+
+// Over a map built scan by scan (the house's first day, then its second day localised
+// at the true poses), the field kept up to date around the changes equals, cell for
+// cell, a field computed afresh; and most updates were windows, not whole recomputations.
+TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
+  std::unique_ptr<sim::ScenarioRunner> runner = *sim::ScenarioRunner::Create(sim::HouseDays(3, 2));
+  StaticMap map{StaticMap::Options{}};
+  DistanceField kept{DistanceField::Options{}};
+  int frames = 0, compared = 0;
+  while (std::optional<sim::SimFrame> f = runner->Next()) {
+    if (f->truth.run == 0) {
+      map.InsertScan(f->truth.robot_pose, f->frame.scan);
+    } else {
+      map.InsertLocalisedScan(f->truth.robot_pose, f->frame.scan);
+    }
+    kept.Update(map.grid());
+    if (++frames % 40 != 0) continue;  // a fresh field is a whole computation: now and then
+    DistanceField fresh{DistanceField::Options{}};
+    fresh.Update(map.grid());
+    const CellBounds bounds = *map.grid().ObservedBounds();
+    int differing = 0;
+    for (int32_t y = bounds.min.y - 70; y <= bounds.max.y + 70; y += 1) {
+      for (int32_t x = bounds.min.x - 70; x <= bounds.max.x + 70; x += 1) {
+        const Eigen::Vector2d p = map.grid().CellCentre({x, y});
+        differing += kept.Distance(p) != fresh.Distance(p);
+      }
+    }
+    EXPECT_EQ(differing, 0) << "frame " << frames;
+    ++compared;
+  }
+  ASSERT_GE(compared, 20);
+  EXPECT_GT(kept.window_computations(), kept.computations() / 3)
+      << kept.window_computations() << " of " << kept.computations();
+}
+
+// The grid knows where occupancy changed since a version, and says when it no longer does.
+TEST(DistanceField, TheGridTellsWhereOccupancyChanged) {
+  StaticMap map{StaticMap::Options{}};
+  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));  // cell (40, 0) occupied
+  const uint64_t first = map.grid().occupied_version();
+  EXPECT_FALSE(map.grid().OccupancyChangesSince(first).has_value());  // nothing since
+  for (int i = 0; i < 3; ++i) map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(3.0f));
+  const std::optional<CellBounds> changed = map.grid().OccupancyChangesSince(first);
+  ASSERT_TRUE(changed.has_value());
+  // The new wall at 3 m, cell (60, 0), and the old one at 2 m, crossed three times since.
+  EXPECT_EQ(changed->min.x, 40);
+  EXPECT_EQ(changed->max.x, 60);
+  EXPECT_EQ(changed->min.y, 0);
+  EXPECT_EQ(changed->max.y, 0);
+  // A restored tile is a change the grid does not itemise: readers recompute everything.
+  map.mutable_grid().RestoreTile({0, 0}, *map.grid().FindTile({0, 0}));
+  EXPECT_FALSE(map.grid().OccupancyChangesSince(first).has_value());
+}
+
+// ObservedBounds, kept as cells are first observed, is the rectangle of every observed cell.
+TEST(DistanceField, ObservedBoundsFollowTheObservedCells) {
+  std::unique_ptr<sim::ScenarioRunner> runner = *sim::ScenarioRunner::Create(sim::HouseDays(4, 1));
+  StaticMap map{StaticMap::Options{}};
+  int frames = 0;
+  while (std::optional<sim::SimFrame> f = runner->Next()) {
+    map.InsertScan(f->truth.robot_pose, f->frame.scan);
+    if (++frames % 100 != 0) continue;
+    std::optional<CellBounds> counted;
+    map.grid().ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
+      if (std::isnan(log_odds)) return;
+      if (counted) {
+        counted->Include({cell, cell});
+      } else {
+        counted = CellBounds{cell, cell};
+      }
+    });
+    ASSERT_TRUE(counted && map.grid().ObservedBounds());
+    EXPECT_EQ(map.grid().ObservedBounds()->min, counted->min);
+    EXPECT_EQ(map.grid().ObservedBounds()->max, counted->max);
+  }
+  EXPECT_GT(frames, 100);
+}
+
+}  // namespace
+}  // namespace semap
