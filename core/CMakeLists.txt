@@ -3,6 +3,7 @@ add_library(semap_core STATIC
   geometry/pose2.cc
   sensors/frame_validation.cc
   sensors/scan_points.cc
+  sensors/beam_directions.cc
   mapping/occupancy_grid.cc
   mapping/map_render.cc
   mapping/static_map.cc

@@ -2,7 +2,9 @@
 // localisation, detection, tracking, description, learning, the object memory, the map),
 // for the session that defines a map and for a second session localised in it, on the
 // simulated house and office (1081-beam Hokuyo, default odometry noise, an unknown start)
-// and on a real log (Intel lab, 180 beams; even scans map, odd scans are localised).
+// and on two real logs, even scans mapping and odd scans localised: Freiburg 079 (360
+// beams, a scan every 9 cm: the densest log we have) and the Intel lab (180 beams, a
+// keyframe-rate log: nearly every step is long enough to be searched by sampling).
 // Each iteration streams a whole session; `us_per_frame` is the wall time per frame and
 // `<stage>_us` each stage's share of it (SitePipeline::stage_times), so one run is also
 // the profile. Run with --benchmark_repetitions=5 for min and median. The thesis's cycle was 72.4 ms a frame (3.5.2); our goal is 1 ms.
@@ -23,12 +25,13 @@
 namespace semap {
 namespace {
 
-enum class Case { kHouse, kOffice, kIntelLog };
+enum class Case { kHouse, kOffice, kFreiburg079Log, kIntelLog };
 
 const char* CaseName(Case c) {
   switch (c) {
     case Case::kHouse: return "house";
     case Case::kOffice: return "office";
+    case Case::kFreiburg079Log: return "freiburg-079";
     case Case::kIntelLog: return "intel";
   }
   return "";
@@ -44,20 +47,20 @@ void CheckOk(const absl::Status& status) {
 
 eval::SessionPair MakeSessions(Case c) {
   const eval::CaseOptions options;
+  const bool log = c == Case::kFreiburg079Log || c == Case::kIntelLog;
   absl::StatusOr<eval::SessionPair> sessions =
-      c == Case::kIntelLog ? eval::LogSessions(std::string(SEMAP_DATA_DIR) + "/intel-corrected.log.gz", options)
-                           : eval::SimulatedSessions(CaseName(c), "hokuyo", "default", false, options);
+      log ? eval::LogSessions(std::string(SEMAP_DATA_DIR) + "/" + CaseName(c) + "-corrected.log.gz", options)
+          : eval::SimulatedSessions(CaseName(c), "hokuyo", "default", false, options);
   CheckOk(sessions.status());
   return *std::move(sessions);
 }
 
+// Each case's sessions, simulated or read when a benchmark first needs them.
 const eval::SessionPair& Sessions(Case c) {
-  static const auto* const kCases = [] {
-    auto* cases = new std::map<Case, eval::SessionPair>();
-    for (Case each : {Case::kHouse, Case::kOffice, Case::kIntelLog}) cases->emplace(each, MakeSessions(each));
-    return cases;
-  }();
-  return kCases->at(c);
+  static auto* const cases = new std::map<Case, eval::SessionPair>();
+  auto it = cases->find(c);
+  if (it == cases->end()) it = cases->emplace(c, MakeSessions(c)).first;
+  return it->second;
 }
 
 // Stage times summed over frames, and the frames.
@@ -109,7 +112,7 @@ void BM_DefiningFrame(benchmark::State& state) {
   }
   ReportStages(state, placed.times);
 }
-BENCHMARK(BM_DefiningFrame)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DefiningFrame)->DenseRange(0, 3)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // A second session from an unknown start, localised in the first one's map. The stage
 // counters are per localised frame (the goal's frame); `searching_ms_per_frame` is the
@@ -137,7 +140,7 @@ void BM_LocalisedFrame(benchmark::State& state) {
     state.counters["searching_ms_per_frame"] = searching.times.Total() * 1e3 / static_cast<double>(searching.times.frames);
   }
 }
-BENCHMARK(BM_LocalisedFrame)->DenseRange(0, 2)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_LocalisedFrame)->DenseRange(0, 3)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace semap

@@ -45,16 +45,35 @@ void Localiser::SetGuess(const Pose2& map_from_odom) {
 
 double Localiser::Score(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
                         const DistanceField& field) const {
+  return ScoreAbove(map_from_odom, points, field, -std::numeric_limits<double>::infinity());
+}
+
+double Localiser::ScoreAbove(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
+                             const DistanceField& field, double floor) const {
   if (points.empty()) return 0.0;
   const double c = std::cos(map_from_odom.theta), s = std::sin(map_from_odom.theta);
   const double inverse_two_sigma2 = 1.0 / (2.0 * options_.likelihood_sigma_m * options_.likelihood_sigma_m);
+  const auto n = static_cast<double>(points.size());
+  // Each point adds at most 1: once even all the remaining points at 1 could not lift the
+  // sum above the floor's, the pose cannot beat it, and the rest need not be looked up.
+  // The slack keeps rounding in the sums from cutting a pose that would have won.
+  const double floor_sum = floor * n - kScoreSlack;
+  // A field that keeps the likelihoods for this sigma is looked up (the same values).
+  const bool looked_up = field.likelihood_sigma_m() == options_.likelihood_sigma_m;
   double sum = 0.0;
-  for (const Eigen::Vector2d& p : points) {
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const Eigen::Vector2d& p = points[i];
     const Eigen::Vector2d m(map_from_odom.x + c * p.x() - s * p.y(), map_from_odom.y + s * p.x() + c * p.y());
-    const double d = field.Distance(m);
-    sum += std::exp(-d * d * inverse_two_sigma2);
+    if (looked_up) {
+      sum += field.Likelihood(m);
+    } else {
+      const double d = field.Distance(m);
+      sum += std::exp(-d * d * inverse_two_sigma2);
+    }
+    const auto remaining = static_cast<double>(points.size() - i - 1);
+    if (sum + remaining < floor_sum) return (sum + remaining) / n;
   }
-  return sum / static_cast<double>(points.size());
+  return sum / n;
 }
 
 std::vector<Eigen::Vector2d> Localiser::DrawEndpoints(double within_path_m, double within_turn_rad) {
@@ -121,7 +140,9 @@ std::pair<Pose2, double> Localiser::Refine(Pose2 start, double widest_m, double 
       const Pose2 moved{robot_in_map.x + scale * widest_m * unit(rng_), robot_in_map.y + scale * widest_m * unit(rng_),
                         NormaliseAngle(robot_in_map.theta + scale * widest_rad * unit(rng_))};
       const Pose2 hypothesis = moved * robot_from_odom;
-      const double score = Score(hypothesis, points, field);
+      // The score the hypothesis needs to beat the best so far, given its prior.
+      const double needed = start_objective - objective(moved, 0.0);
+      const double score = ScoreAbove(hypothesis, points, field, needed);
       const double value = objective(moved, score);
       if (value > start_objective) {
         start_objective = value;
@@ -145,7 +166,7 @@ std::optional<std::pair<Pose2, double>> Localiser::DrawUniform(std::size_t count
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Vector2d at = free_cells[cell(rng_)];
     const Pose2 hypothesis = Pose2{at.x(), at.y(), heading(rng_)} * robot_from_odom;
-    const double score = Score(hypothesis, points, field);
+    const double score = best ? ScoreAbove(hypothesis, points, field, best->second) : Score(hypothesis, points, field);
     if (!best || score > best->second) best = std::pair{hypothesis, score};
   }
   return best;

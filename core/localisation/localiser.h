@@ -216,8 +216,14 @@ class Localiser {
   // The mean likelihood of `points` (odometry frame) under map_from_odom.
   double Score(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
                const DistanceField& field) const;
+  // The same score when it is above `floor`; otherwise a value not above `floor`, found
+  // without looking up every point (a search only keeps poses that beat its best).
+  double ScoreAbove(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
+                    const DistanceField& field, double floor) const;
 
  private:
+  // Summed likelihoods differ from their exact sum by rounding far below this.
+  static constexpr double kScoreSlack = 1e-9;
   // options_.endpoints drawn at random from the kept scans taken within this much odometry
   // travel and turning of the newest.
   std::vector<Eigen::Vector2d> DrawEndpoints(double within_path_m, double within_turn_rad);

@@ -34,7 +34,14 @@ bool DistanceField::Update(const OccupancyGrid& grid) {
     }
   }
   if (bounds) metres = Compute(grid, min, width, height);
+  std::vector<double> likelihood;
+  if (options_.likelihood_sigma_m > 0.0) {
+    likelihood.resize(metres.size());
+    for (std::size_t i = 0; i < metres.size(); ++i) likelihood[i] = LikelihoodOf(metres[i]);
+  }
   metres_.swap(metres);
+  likelihood_.swap(likelihood);
+  outside_likelihood_ = LikelihoodOf(options_.max_distance_m);
   min_ = min;
   width_ = width;
   height_ = height;
@@ -66,6 +73,9 @@ void DistanceField::RecomputeAround(const OccupancyGrid& grid, const CellBounds&
     const float* from = &part[static_cast<std::size_t>(y - window.min.y) * window.width() + (kept.min.x - window.min.x)];
     float* to = &metres_[static_cast<std::size_t>(y - min_.y) * width_ + (kept.min.x - min_.x)];
     std::copy(from, from + kept.width(), to);
+    if (likelihood_.empty()) continue;
+    double* likely = &likelihood_[static_cast<std::size_t>(y - min_.y) * width_ + (kept.min.x - min_.x)];
+    for (int32_t x = 0; x < kept.width(); ++x) likely[x] = LikelihoodOf(from[x]);
   }
 }
 
@@ -92,10 +102,14 @@ std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellI
 }
 
 double DistanceField::Distance(const Eigen::Vector2d& point) const {
-  const int32_t x = static_cast<int32_t>(std::floor(point.x() / resolution_)) - min_.x;
-  const int32_t y = static_cast<int32_t>(std::floor(point.y() / resolution_)) - min_.y;
-  if (x < 0 || y < 0 || x >= width_ || y >= height_) return options_.max_distance_m;
-  return metres_[static_cast<std::size_t>(y) * width_ + x];
+  const std::size_t i = IndexOf(point);
+  return i == kOutside ? options_.max_distance_m : metres_[i];
+}
+
+double DistanceField::LikelihoodOf(double distance) const {
+  // The very expression the localiser's score used per point, so the values are the same.
+  const double inverse_two_sigma2 = 1.0 / (2.0 * options_.likelihood_sigma_m * options_.likelihood_sigma_m);
+  return std::exp(-distance * distance * inverse_two_sigma2);
 }
 
 double DistanceField::Interpolated(const Eigen::Vector2d& point, Eigen::Vector2d* gradient) const {

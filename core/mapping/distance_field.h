@@ -1,6 +1,8 @@
 #ifndef SEMAP_CORE_MAPPING_DISTANCE_FIELD_H_
 #define SEMAP_CORE_MAPPING_DISTANCE_FIELD_H_
 
+#include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -19,6 +21,10 @@ class DistanceField {
  public:
   struct Options {
     double max_distance_m = 3.0;  // distances saturate here, and outside the grid
+    // > 0: the field also keeps each cell's likelihood exp(-d^2 / (2 sigma^2)) for this
+    // sigma (the localiser's likelihood field, Thrun, Burgard and Fox 6.4), looked up
+    // rather than computed for every point of every pose the localiser tries.
+    double likelihood_sigma_m = 0.0;
   };
 
   explicit DistanceField(const Options& options) : options_(options) {}
@@ -29,6 +35,14 @@ class DistanceField {
   // Metres to the nearest occupied cell's centre; max_distance_m beyond the mapped area or
   // when nothing is occupied.
   double Distance(const Eigen::Vector2d& point) const;
+
+  // exp(-Distance(point)^2 / (2 sigma^2)) for options.likelihood_sigma_m, exactly as
+  // computed from the distance; only when that sigma is > 0.
+  double Likelihood(const Eigen::Vector2d& point) const {
+    const std::size_t i = IndexOf(point);
+    return i == kOutside ? outside_likelihood_ : likelihood_[i];
+  }
+  double likelihood_sigma_m() const { return options_.likelihood_sigma_m; }
 
   // The distance interpolated bilinearly between cell centres, and its gradient (per
   // metre): smooth enough for a scan matcher to descend. Outside the field it is
@@ -42,6 +56,16 @@ class DistanceField {
  private:
   // The field over width x height cells from `min`, in metres.
   std::vector<float> Compute(const OccupancyGrid& grid, const CellIndex& min, int32_t width, int32_t height) const;
+  static constexpr std::size_t kOutside = static_cast<std::size_t>(-1);
+  // The index of the cell holding `point` in metres_, or kOutside.
+  std::size_t IndexOf(const Eigen::Vector2d& point) const {
+    const int32_t x = static_cast<int32_t>(std::floor(point.x() / resolution_)) - min_.x;
+    const int32_t y = static_cast<int32_t>(std::floor(point.y() / resolution_)) - min_.y;
+    if (x < 0 || y < 0 || x >= width_ || y >= height_) return kOutside;
+    return static_cast<std::size_t>(y) * width_ + x;
+  }
+  // The likelihood of a distance, for options.likelihood_sigma_m.
+  double LikelihoodOf(double distance) const;
   // Cells of margin around the observed area: max_distance_m.
   int32_t MarginCells(const OccupancyGrid& grid) const;
   // Brings the field up to date around the cells in `changed` (same extent as before).
@@ -49,6 +73,8 @@ class DistanceField {
 
   Options options_;
   std::vector<float> metres_;  // row-major, row 0 at min.y
+  std::vector<double> likelihood_;  // the same cells; empty unless likelihood_sigma_m > 0
+  double outside_likelihood_ = 0.0;
   CellIndex min_;
   int32_t width_ = 0, height_ = 0;
   double resolution_ = 0.05;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <limits>
 
+#include "core/sensors/beam_directions.h"
+
 namespace semap {
 namespace {
 
@@ -71,13 +73,18 @@ OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
 }
 
 float OccupancyGrid::LogOdds(const CellIndex& cell, ReadCache& cache) const {
-  const TileKey key = TileOf(cell);
-  if (!cache.valid || !(cache.key == key)) {
-    cache.key = key;
+  // Unsigned offsets from the cached tile's first cell: one comparison each tells
+  // whether the cell is in it.
+  auto dx = static_cast<uint32_t>(cell.x - cache.first.x), dy = static_cast<uint32_t>(cell.y - cache.first.y);
+  if (!cache.valid || dx >= static_cast<uint32_t>(kTileSide) || dy >= static_cast<uint32_t>(kTileSide)) {
+    const TileKey key = TileOf(cell);
+    cache.first = {key.tx * kTileSide, key.ty * kTileSide};
     cache.cells = FindTile(key);
     cache.valid = true;
+    dx = static_cast<uint32_t>(cell.x - cache.first.x);
+    dy = static_cast<uint32_t>(cell.y - cache.first.y);
   }
-  return cache.cells ? (*cache.cells)[OffsetInTile(cell, key)] : kUnobserved;
+  return cache.cells ? (*cache.cells)[dy * kTileSide + dx] : kUnobserved;
 }
 
 CellState OccupancyGrid::StateOf(float log_odds) const {
@@ -176,6 +183,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
   // from the cache until it moves on, but every cell of it that is not still unobserved
   // was updated by this scan, and Update leaves such a cell alone whatever is read.
   ReadCache cache;
+  const BeamDirections& directions = DirectionsOf(scan);
   auto unknown = [&](const CellIndex& cell) { return StateOf(LogOdds(cell, cache)) == CellState::kUnknown; };
 
   // Returns first: a cell holding any return this scan is marked occupied, however many
@@ -188,8 +196,7 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
     const bool hit = scan.IsReturn(scan.ranges[i]);
     const double reach = BeamReach(scan, i);
     if (!hit && reach <= 0.0) continue;
-    const double a = scan.BeamAngle(i);
-    const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * std::cos(a), reach * std::sin(a));
+    const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * directions.cos[i], reach * directions.sin[i]);
     if (hit) {
       // A return the insertion may not apply still marks its cell as updated this scan,
       // so that no crossing beam clears it.

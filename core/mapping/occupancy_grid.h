@@ -207,7 +207,7 @@ class OccupancyGrid {
   Tile& TileFor(const TileKey& key);
   // Reading cells along a beam: the tile of the last cell read, found once.
   struct ReadCache {
-    TileKey key;
+    CellIndex first;  // the tile's lowest cell
     const TileCells* cells = nullptr;
     bool valid = false;
   };

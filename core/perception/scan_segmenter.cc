@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/sensors/beam_directions.h"
+
 namespace semap {
 
 std::vector<ScanSegment> ScanSegmenter::Segment(const LaserScan& scan, const Pose2& map_from_robot) const {
@@ -12,9 +14,10 @@ std::vector<ScanSegment> ScanSegmenter::Segment(const LaserScan& scan, const Pos
   };
   std::vector<Split> splits;
   std::vector<Eigen::Vector2d> sensor_points(n);
+  const BeamDirections& directions = DirectionsOf(scan);
   for (std::size_t i = 0; i < n; ++i) {
-    const double a = scan.BeamAngle(i), r = scan.ranges[i];
-    sensor_points[i] = {r * std::cos(a), r * std::sin(a)};
+    const double r = scan.ranges[i];
+    sensor_points[i] = {r * directions.cos[i], r * directions.sin[i]};
   }
   std::size_t start = n;  // n: no split open
   for (std::size_t i = 0; i <= n; ++i) {

@@ -36,11 +36,18 @@ Eigen::Vector2d Centroid(const std::vector<Eigen::Vector2d>& points) {
 
 }  // namespace
 
+DistanceField::Options SitePipeline::FieldOptions(const Options& options) {
+  DistanceField::Options field = options.distance_field;
+  // The sessions' localisers score poses on this field: it keeps their likelihoods.
+  field.likelihood_sigma_m = options.localiser.likelihood_sigma_m;
+  return field;
+}
+
 SitePipeline::SitePipeline(std::string site_id, const Options& options)
     : site_id_(std::move(site_id)),
       options_(options),
       static_map_(options.static_map),
-      distance_field_(options.distance_field),
+      distance_field_(FieldOptions(options)),
       novelty_(options.novelty),
       segmenter_(options.segmenter),
       vocabulary_(options.vocabulary),

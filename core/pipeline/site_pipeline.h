@@ -241,6 +241,8 @@ class SitePipeline {
     bool defines_map_frame = false;
     double last_rgbd_time = -std::numeric_limits<double>::infinity();  // robot clock
   };
+  // The options of the site's distance field, which the localisers' likelihoods need too.
+  static DistanceField::Options FieldOptions(const Options& options);
   // The steps of ProcessFrame, in order.
   // CheckFrame, CheckMapExtent and the session limit: whether the frame may be processed.
   absl::Status AdmitFrame(const SensorFrame& frame);
