@@ -191,6 +191,11 @@ int Maps(semap::client::SemapClient& client, const Cli& cli) {
   } else {
     for (const auto& map : maps->maps()) PrintMap(map, false);
   }
+  if (!cli.json && maps->storage_failures() > 0) {
+    std::cout << "storage: " << maps->storage_failures() << " writes failed since the server started, "
+              << maps->storage_failures_in_a_row() << " of the latest in a row; last: " << maps->last_storage_error()
+              << "\n";
+  }
   return 0;
 }
 

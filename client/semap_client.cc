@@ -12,6 +12,7 @@
 #include <grpcpp/security/credentials.h>
 #include <grpcpp/support/client_interceptor.h>
 
+#include "client/address.h"
 #include "absl/strings/str_cat.h"
 #include "client/call_status.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -68,12 +69,23 @@ ChannelSecurity SecurityFromEnvironment() {
   return security;
 }
 
+absl::Status CheckTokenTransport(const std::string& address, const ChannelSecurity& security) {
+  if (security.token.empty() || !security.tls_root_pem.empty() || IsLoopbackAddress(address)) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat(
+      "refusing to send the token ($SEMAP_TOKEN) to ", address, " over plain TCP, where anyone on the way can read it; "
+      "set $SEMAP_TLS_CA to the server's CA certificate (docs/security.md)"));
+}
+
 std::shared_ptr<grpc::Channel> OpenChannel(const std::string& address, const ChannelSecurity& security) {
   std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
   if (!security.tls_root_pem.empty()) {
     grpc::SslCredentialsOptions ssl;
     ssl.pem_root_certs = security.tls_root_pem;
     credentials = grpc::SslCredentials(ssl);
+  }
+  if (absl::Status transport = CheckTokenTransport(address, security); !transport.ok()) {
+    std::cerr << "semap: " << transport.message() << "\n";
+    return grpc::CreateChannel(address, credentials);  // the calls go without the token
   }
   if (security.token.empty()) return grpc::CreateChannel(address, credentials);
   std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> interceptors;

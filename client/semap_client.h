@@ -31,6 +31,9 @@ struct ChannelSecurity {
 ChannelSecurity SecurityFromEnvironment();
 // A channel to `address` with that security.
 std::shared_ptr<grpc::Channel> OpenChannel(const std::string& address, const ChannelSecurity& security);
+// A token goes only over TLS, or to this machine (client::IsLoopbackAddress): elsewhere
+// FAILED_PRECONDITION saying why. OpenChannel then sends the calls without it.
+absl::Status CheckTokenTransport(const std::string& address, const ChannelSecurity& security);
 
 // A small synchronous client of the v1 API. Calls fail with the server's status, or
 // UNAVAILABLE / DEADLINE_EXCEEDED naming the address when the server cannot be reached.

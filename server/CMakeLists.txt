@@ -12,7 +12,8 @@ add_library(semap_server_lib STATIC
   server_options.cc
 )
 target_include_directories(semap_server_lib PUBLIC "${PROJECT_SOURCE_DIR}")
-target_link_libraries(semap_server_lib PUBLIC semap_core semap_storage semap_proto gRPC::grpc++ OpenSSL::Crypto semap_flags)
+target_link_libraries(semap_server_lib PUBLIC semap_core semap_storage semap_proto gRPC::grpc++ OpenSSL::Crypto semap_flags
+  semap_client)
 semap_warnings(semap_server_lib)
 
 add_executable(semap-server main.cc)

@@ -11,9 +11,11 @@
 #include <memory>
 #include <sstream>
 #include <thread>
+#include <vector>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <grpcpp/impl/server_builder_option.h>
 #include <grpcpp/server.h>
 #include <grpcpp/security/server_credentials.h>
 #include <grpcpp/resource_quota.h>
@@ -127,6 +129,18 @@ void ConfigureConnections(const ServerOptions& options, grpc::ServerBuilder& bui
 }
 
 // Serves until SIGINT or SIGTERM; 2 if it cannot start.
+// Linking gRPC's reflection library registers its plugin with every server builder (a
+// static initialiser), so turning it off means taking the plugin out again.
+class WithoutReflection final : public grpc::ServerBuilderOption {
+ public:
+  void UpdateArguments(grpc::ChannelArguments*) override {}
+  void UpdatePlugins(std::vector<std::unique_ptr<grpc::ServerBuilderPlugin>>* plugins) override {
+    std::erase_if(*plugins, [](const std::unique_ptr<grpc::ServerBuilderPlugin>& plugin) {
+      return dynamic_cast<grpc::reflection::ProtoServerReflectionPlugin*>(plugin.get()) != nullptr;
+    });
+  }
+};
+
 int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
         const std::shared_ptr<grpc::ServerCredentials>& credentials, semap::server::SiteRegistry& registry) {
   std::atomic<bool> stopping{false};
@@ -140,6 +154,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
+  if (!options.reflection) builder.SetOption(std::make_unique<WithoutReflection>());
   int port = 0;
   builder.AddListeningPort(options.listen, credentials, &port);
   builder.SetMaxReceiveMessageSize(options.max_message_mb * 1024 * 1024);
@@ -169,6 +184,8 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
       registry.EndIdleTracks();
       registry.RefineIdleSites();
       registry.ReleaseIdleSites();
+      // A server that cannot store what it is sent says so to load balancers and robots.
+      server->GetHealthCheckService()->SetServingStatus(registry.storage_health().healthy);
     }
   });
 

@@ -89,6 +89,10 @@ grpc::Status MapsService::ListMaps(grpc::ServerContext* context, const v1::ListM
       info->set_unavailable(absl::StrCat(absl::StatusCodeToString(s.code()), ": ", s.message()));
     }
   }
+  const SiteRegistry::StorageHealth storage = registry_.storage_health();
+  response->set_storage_failures(storage.failures);
+  response->set_storage_failures_in_a_row(storage.failures_in_a_row);
+  response->set_last_storage_error(storage.last_error);
   return grpc::Status::OK;
 }
 

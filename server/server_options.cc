@@ -1,5 +1,7 @@
 #include "server/server_options.h"
 
+#include "client/address.h"
+
 #include <charconv>
 #include <fstream>
 #include <map>
@@ -169,11 +171,11 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     options.tls_key = value;
   } else if (key == "tokens") {
     options.tokens_file = value;
-  } else if (key == "allow-insecure-remote") {
+  } else if (key == "allow-insecure-remote" || key == "reflection") {
     if (value != "on" && value != "off") {
-      return absl::InvalidArgumentError(absl::StrCat("allow-insecure-remote is '", value, "'; it must be on or off"));
+      return absl::InvalidArgumentError(absl::StrCat(key, " is '", value, "'; it must be on or off"));
     }
-    options.allow_insecure_remote = value == "on";
+    (key == "reflection" ? options.reflection : options.allow_insecure_remote) = value == "on";
   } else if (key == "max-map-side") {
     return SetMetres(key, value, kMaxMapSideM, options.max_map_side_m, kMinMapSideM);
   } else if (key == "mapping-range") {
@@ -222,7 +224,8 @@ const flags::FlagSet& ServerFlags() {
   static const flags::FlagSet* const kFlags = [] {
     auto* f = new flags::FlagSet(
         "usage: semap-server [options]\n\n"
-        "Serves the semap v1 API (Ingest, Maps, Objects, grpc.health.v1, reflection) over gRPC,\n"
+        "Serves the semap v1 API (Ingest, Maps, Objects, grpc.health.v1, and reflection unless\n"
+        "--reflection off) over gRPC,\n"
         "keeping every site in one SQLite file.\n");
     const ServerOptions d;
     const auto number = [](auto v) { return absl::StrCat(v); };
@@ -308,6 +311,8 @@ const flags::FlagSet& ServerFlags() {
                                 "planner, user or admin; none: every call is allowed", ""})
         .Add({"allow-insecure-remote", "on|off", "listen beyond loopback without TLS and tokens (refused\n"
                                                  "otherwise; warned about)", "off"})
+        .Add({"reflection", "on|off", "serve gRPC server reflection (the API's description, for\n"
+                                      "tools such as grpcurl); off hides it", "on"})
         .Add({"help", "", "show this text", ""});
     return f;
   }();
@@ -318,10 +323,7 @@ const flags::FlagSet& ServerFlags() {
 
 std::string ServerUsage() { return ServerFlags().Help(); }
 
-bool IsLoopback(const std::string& listen) {
-  const std::string host = listen.substr(0, listen.rfind(':'));
-  return host == "localhost" || host == "[::1]" || host == "::1" || host.rfind("127.", 0) == 0;
-}
+bool IsLoopback(const std::string& listen) { return client::IsLoopbackAddress(listen); }
 
 absl::StatusOr<ServerOptions> ParseServerOptions(const std::vector<std::string>& args) {
   ServerOptions options;

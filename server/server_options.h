@@ -41,6 +41,8 @@ struct ServerOptions {
   // A listen address other than loopback without TLS and tokens is refused unless this
   // is set (and then warned about).
   bool allow_insecure_remote = false;
+  // gRPC server reflection: the API's description to anyone who may connect.
+  bool reflection = true;
   bool help = false;
 };
 

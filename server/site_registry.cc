@@ -1,5 +1,6 @@
 #include "server/site_registry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <iostream>
@@ -379,6 +380,24 @@ absl::Status SiteRegistry::ReadSite(
   return WithSite(site_id, [&](Site& site) { return read(site.record, *site.pipeline); });
 }
 
+void SiteRegistry::RecordStorageOutcome(const absl::Status& stored) {
+  std::lock_guard<std::mutex> lock(health_mutex_);
+  if (stored.ok()) {
+    storage_health_.failures_in_a_row = 0;
+  } else {
+    ++storage_health_.failures;
+    ++storage_health_.failures_in_a_row;
+    storage_health_.last_error = stored.ToString();
+  }
+  storage_health_.healthy =
+      storage_health_.failures_in_a_row < static_cast<uint64_t>(std::max(1, options_.unhealthy_after_storage_failures));
+}
+
+SiteRegistry::StorageHealth SiteRegistry::storage_health() const {
+  std::lock_guard<std::mutex> lock(health_mutex_);
+  return storage_health_;
+}
+
 absl::Status SiteRegistry::FlushLocked(Site& site) {
   if (site.deleted || !site.pipeline) return absl::OkStatus();  // nothing loaded, nothing changed
   OccupancyGrid& grid = site.pipeline->mutable_grid();
@@ -406,6 +425,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
     if (absl::Status s = object_repo_.Save(site_id, objects); !s.ok()) return s;
     return sites_repo_.SaveSessions(site_id, sessions);
   });
+  RecordStorageOutcome(stored);
   if (!stored.ok()) return stored;
   objects.ClearDirty();
   for (OnlineDictionary* d : dictionaries) d->MarkStored();

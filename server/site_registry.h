@@ -59,6 +59,18 @@ class SiteRegistry {
     // first; 0: only when asked (Objects.Refine). What a site learned before a restart is
     // refined only when asked or when it learns again.
     double refine_idle_s = 600.0;
+    // After this many storage writes failed in a row (a full or failing disk) the server
+    // reports itself unhealthy (grpc.health.v1 NOT_SERVING) until one succeeds again.
+    int unhealthy_after_storage_failures = 3;
+  };
+
+  // Storage writes that failed, whatever asked for them (a frame, a stream's end, the idle
+  // sweeper's track ends and releases): reported by Maps.ListMaps and health.
+  struct StorageHealth {
+    uint64_t failures = 0;        // since the server started
+    uint64_t failures_in_a_row = 0;
+    std::string last_error;       // of the latest failure
+    bool healthy = true;          // failures_in_a_row under unhealthy_after_storage_failures
   };
 
   SiteRegistry(storage::Database& db, const Options& options);
@@ -119,6 +131,8 @@ class SiteRegistry {
   // durable_sequence); NOT_FOUND for an unknown site.
   absl::StatusOr<std::map<std::string, uint64_t>> DurableSequences(const std::string& site_id);
 
+  StorageHealth storage_health() const;
+
   // Stores what changed in one site, or in all.
   absl::Status Flush(const std::string& site_id);
   absl::Status FlushAll();
@@ -176,6 +190,10 @@ class SiteRegistry {
   // (this one is only ever held briefly).
   std::mutex mutex_;
   std::map<std::string, std::shared_ptr<Site>> loaded_;
+  // Counts a storage write's outcome into storage_health_.
+  void RecordStorageOutcome(const absl::Status& stored);
+  mutable std::mutex health_mutex_;  // guards storage_health_; held only briefly
+  StorageHealth storage_health_;
 };
 
 double UnixNow();

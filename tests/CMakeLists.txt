@@ -19,7 +19,8 @@ function(semap_test name)
     SEMAP_AGENT_BINARY="$<TARGET_FILE:semap-agent>"
     SEMAP_EVAL_BINARY="$<TARGET_FILE:semap-eval>"
     SEMAP_SERVER_BINARY_PATH="$<TARGET_FILE:semap-server>"
-    SEMAP_DATA_DIR="${SEMAP_DATA_DIR}")
+    SEMAP_DATA_DIR="${SEMAP_DATA_DIR}"
+    SEMAP_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")
   semap_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
@@ -66,6 +67,10 @@ semap_test(e2e_test
           e2e/objects_test.cc e2e/security_test.cc e2e/crash_test.cc
   LIBS semap_client semap_agent_lib semap_sim semap_server_lib opencv_core opencv_imgcodecs)
 add_dependencies(e2e_test semap semap-agent)
+
+semap_test(client_test
+  SOURCES client/address_test.cc
+  LIBS semap_client)
 
 semap_test(eval_test
   SOURCES eval/semap_eval_test.cc eval/live_truth_test.cc

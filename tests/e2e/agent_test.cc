@@ -53,10 +53,15 @@ TEST(Agent, ReplaysARealLog) {
   EXPECT_EQ(code, 0) << output;
   client::SemapClient client((*server)->address());
   EXPECT_EQ(Accepted(client, "intel"), 910u);
-  // The Intel lab is about 26 x 26 m (SOURCES.md).
+  // The robot's corrected path spans 26 x 26 m (SOURCES.md): the map holds at least that,
+  // and what the laser saw beyond it through doors and windows (38.7 x 36.1 m when this
+  // was written), but not a map smeared by misplaced scans.
   absl::StatusOr<v1::MapInfo> info = client.GetMap("intel");
   ASSERT_TRUE(info.ok()) << info.status();
-  EXPECT_NEAR(info->width() * info->resolution(), 40, 15);
+  for (const double side : {info->width() * info->resolution(), info->height() * info->resolution()}) {
+    EXPECT_GE(side, 26.0);
+    EXPECT_LE(side, 45.0);
+  }
 }
 
 // PCL's three grabber frames, a quarter second apart: every one accepted, the camera's

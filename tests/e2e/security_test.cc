@@ -1,9 +1,14 @@
 // TLS, bearer tokens and roles against a real server (docs/security.md). The tests make a
 // throw-away CA and server certificate with the openssl command.
 
+#include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <map>
 
+#include <google/protobuf/descriptor.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -136,6 +141,107 @@ TEST_F(SecurityTest, EachRoleMakesItsCallsAndIsDeniedTheOthers) {
   EXPECT_TRUE(As(kAdminToken).DeleteMap("lab").ok());
 }
 
+// Every RPC of every service in proto/semap/v1, read from the protos' own descriptors: a
+// new RPC appears here by itself, and fails the test until the table below gives it its
+// rule (and its handler authorises the call).
+std::vector<std::string> EveryMethod() {
+  std::vector<std::string> methods;
+  for (const auto& entry : std::filesystem::directory_iterator(SEMAP_PROTO_DIR "/semap/v1")) {
+    if (entry.path().extension() != ".proto") continue;
+    const google::protobuf::FileDescriptor* file = google::protobuf::DescriptorPool::generated_pool()->FindFileByName(
+        "semap/v1/" + entry.path().filename().string());
+    if (file == nullptr) {
+      ADD_FAILURE() << entry.path() << " is not compiled into the tests";
+      continue;
+    }
+    for (int s = 0; s < file->service_count(); ++s) {
+      const google::protobuf::ServiceDescriptor* service = file->service(s);
+      for (int m = 0; m < service->method_count(); ++m) {
+        methods.push_back("/" + service->full_name() + "/" + service->method(m)->name());
+      }
+    }
+  }
+  return methods;
+}
+
+// The roles each RPC admits (docs/security.md).
+const std::map<std::string, std::vector<const char*>>& RolesAdmitted() {
+  static const auto* const kTable = [] {
+    const std::vector<const char*> read = {kAgentToken, kPlannerToken, kUserToken, kAdminToken};
+    const std::vector<const char*> name = {kUserToken, kAdminToken};
+    const std::vector<const char*> ingest = {kAgentToken, kAdminToken};
+    const std::vector<const char*> admin = {kAdminToken};
+    return new std::map<std::string, std::vector<const char*>>{
+        {"/semap.v1.Ingest/StreamFrames", ingest},   {"/semap.v1.Maps/CreateMap", admin},
+        {"/semap.v1.Maps/ListMaps", read},           {"/semap.v1.Maps/GetMap", read},
+        {"/semap.v1.Maps/GetStaticMap", read},       {"/semap.v1.Maps/DeleteMap", admin},
+        {"/semap.v1.Objects/ListObjects", read},     {"/semap.v1.Objects/GetObject", read},
+        {"/semap.v1.Objects/WhereIs", read},         {"/semap.v1.Objects/ObjectsNear", read},
+        {"/semap.v1.Objects/LabelObject", name},     {"/semap.v1.Objects/SuggestLooks", read},
+        {"/semap.v1.Objects/Refine", name},          {"/semap.v1.Objects/ListQuestions", read},
+        {"/semap.v1.Objects/AnswerQuestion", name},  {"/semap.v1.Objects/PeopleSeen", read},
+        {"/semap.v1.Objects/WatchEvents", read},
+    };
+  }();
+  return *kTable;
+}
+
+// Calls `method` with one empty request as a stream (which serves every kind of RPC) and
+// returns how it ended; a call left open (a watch) ends at its deadline.
+grpc::Status CallWithEmptyRequest(const std::shared_ptr<grpc::Channel>& channel, const std::string& method) {
+  grpc::GenericStub stub(channel);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  grpc::CompletionQueue queue;
+  std::unique_ptr<grpc::GenericClientAsyncReaderWriter> call = stub.PrepareCall(&context, method, &queue);
+  void* tag = nullptr;
+  bool ok = false;
+  call->StartCall(reinterpret_cast<void*>(1));
+  queue.Next(&tag, &ok);
+  grpc::Slice nothing("");
+  const grpc::ByteBuffer empty(&nothing, 1);
+  call->Write(empty, reinterpret_cast<void*>(2));
+  queue.Next(&tag, &ok);
+  call->WritesDone(reinterpret_cast<void*>(3));
+  queue.Next(&tag, &ok);
+  // The answers are read (and dropped): the status comes after them.
+  grpc::ByteBuffer answer;
+  do {
+    call->Read(&answer, reinterpret_cast<void*>(5));
+    queue.Next(&tag, &ok);
+  } while (ok);
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(4));
+  queue.Next(&tag, &ok);
+  queue.Shutdown();
+  while (queue.Next(&tag, &ok)) {
+  }
+  return status;
+}
+
+TEST_F(SecurityTest, EveryRpcOfEveryServiceNeedsATokenAndAdmitsOnlyItsRoles) {
+  const std::vector<std::string> methods = EveryMethod();
+  ASSERT_GE(methods.size(), RolesAdmitted().size());
+  for (const std::string& method : methods) {
+    auto rule = RolesAdmitted().find(method);
+    if (rule == RolesAdmitted().end()) {
+      ADD_FAILURE() << method << " has no role rule in this test (nor, perhaps, in its handler)";
+      continue;
+    }
+    EXPECT_EQ(CallWithEmptyRequest(As("").channel(), method).error_code(), grpc::StatusCode::UNAUTHENTICATED) << method;
+    for (const char* token : {kAgentToken, kPlannerToken, kUserToken, kAdminToken}) {
+      const bool admitted = std::find(rule->second.begin(), rule->second.end(), token) != rule->second.end();
+      const grpc::Status status = CallWithEmptyRequest(As(token).channel(), method);
+      if (admitted) {
+        EXPECT_NE(status.error_code(), grpc::StatusCode::PERMISSION_DENIED) << method << " " << token;
+        EXPECT_NE(status.error_code(), grpc::StatusCode::UNAUTHENTICATED) << method << " " << token;
+      } else {
+        EXPECT_EQ(status.error_code(), grpc::StatusCode::PERMISSION_DENIED) << method << " " << token;
+      }
+    }
+  }
+}
+
 TEST_F(SecurityTest, PlainTcpIsRefusedAndNoTokenIsEverLogged) {
   client::SemapClient plain(server_->address(), {"", kAdminToken});
   EXPECT_EQ(plain.Health().status().code(), absl::StatusCode::kUnavailable);
@@ -170,6 +276,19 @@ TEST(Exposure, BeyondLoopbackWithoutTlsAndTokensTheServerRefusesUnlessToldAndThe
   auto server = ServerProcess::Start(dir.File("b.db"), {"--listen", "0.0.0.0:0", "--allow-insecure-remote", "on"});
   ASSERT_TRUE(server.ok()) << server.status();
   EXPECT_THAT((*server)->Output(), HasSubstr("WARNING: serving 0.0.0.0:0 beyond loopback without TLS"));
+}
+
+TEST(Exposure, ReflectionDescribesTheApiUnlessTurnedOff) {
+  TempDir dir;
+  const std::string method = "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo";
+  auto on = ServerProcess::Start(dir.File("a.db"));
+  ASSERT_TRUE(on.ok()) << on.status();
+  EXPECT_EQ(CallWithEmptyRequest(client::SemapClient((*on)->address()).channel(), method).error_code(),
+            grpc::StatusCode::OK);
+  auto off = ServerProcess::Start(dir.File("b.db"), {"--reflection", "off"});
+  ASSERT_TRUE(off.ok()) << off.status();
+  EXPECT_EQ(CallWithEmptyRequest(client::SemapClient((*off)->address()).channel(), method).error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
 }
 
 TEST(Exposure, ABadTokensFileNamesTheLineButNeverTheToken) {

@@ -71,9 +71,20 @@ TEST(ServerOptions, TheHelpListsEveryFlagWithTheDefaultTheCodeHas) {
   for (const std::string& shown : std::vector<std::string>{"--db PATH", "[" + defaults.db_path + "]", "[" + defaults.listen + "]",
                                    "[" + std::to_string(defaults.flush_every_frames) + "]",
                                    "[" + std::to_string(defaults.max_streams) + "]", "--tokens FILE",
-                                   "--allow-insecure-remote on|off"}) {
+                                   "--allow-insecure-remote on|off", "--reflection on|off"}) {
     EXPECT_THAT(help, HasSubstr(shown));
   }
+}
+
+TEST(ServerOptions, ReflectionIsOnUnlessTurnedOffAndLoopbackIsParsed) {
+  EXPECT_TRUE(ParseServerOptions({})->reflection);
+  EXPECT_FALSE(ParseServerOptions({"--reflection", "off"})->reflection);
+  EXPECT_THAT(std::string(ParseServerOptions({"--reflection", "maybe"}).status().message()),
+              HasSubstr("reflection is 'maybe'; it must be on or off"));
+  EXPECT_TRUE(IsLoopback("127.0.0.1:50051"));
+  EXPECT_TRUE(IsLoopback("[::1]:0"));
+  EXPECT_FALSE(IsLoopback("127.example.com:50051"));  // a name, not an address in 127/8
+  EXPECT_FALSE(IsLoopback("0.0.0.0:50051"));
 }
 
 TEST(ServerOptions, WhatLooksArePlannedForIsSetWithinBoundsAndDocumented) {

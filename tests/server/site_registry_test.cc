@@ -1,6 +1,8 @@
 #include "server/site_registry.h"
 
 #include <algorithm>
+#include <map>
+#include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -147,11 +149,25 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     ASSERT_TRUE(failed.ok()) << failed.status();  // applied in memory
     EXPECT_EQ(failed->storage.code(), absl::StatusCode::kResourceExhausted) << "write " << n;
     EXPECT_EQ(failed->durable_sequence, 0u) << "write " << n;
-    EXPECT_EQ((*registry.DurableSequences("sim"))["run"], 0u);
+    // No frame of the session is durable yet: it is absent, or at 0.
+    const std::map<std::string, uint64_t> durable = *registry.DurableSequences("sim");
+    const auto session = durable.find(frames[0].session_id);
+    EXPECT_TRUE(session == durable.end() || session->second == 0u) << "write " << n;
     EXPECT_FALSE(registry.Flush("sim").ok());  // still failing
+    // Both failures are counted, and the third in a row makes the server unhealthy.
+    EXPECT_EQ(registry.storage_health().failures, 2u) << "write " << n;
+    EXPECT_TRUE(registry.storage_health().healthy) << "write " << n;
+    EXPECT_FALSE(registry.Flush("sim").ok());
+    EXPECT_EQ(registry.storage_health().failures_in_a_row, 3u);
+    EXPECT_FALSE(registry.storage_health().healthy);
+    EXPECT_NE(registry.storage_health().last_error.find("disk full (injected)"), std::string::npos);
     (*db)->write_faults().Disarm();
     ASSERT_TRUE(registry.Flush("sim").ok()) << "write " << n;
-    EXPECT_EQ((*registry.DurableSequences("sim"))[frames[0].session_id], frames[learning_frame].sequence);
+    EXPECT_EQ(registry.storage_health().failures_in_a_row, 0u);
+    EXPECT_TRUE(registry.storage_health().healthy);
+    const std::map<std::string, uint64_t> stored = *registry.DurableSequences("sim");
+    ASSERT_TRUE(stored.contains(frames[0].session_id)) << "write " << n;
+    EXPECT_EQ(stored.at(frames[0].session_id), frames[learning_frame].sequence);
     // Everything is stored: a registry that loads the site sees what the first one holds.
     SiteRegistry reopened(**db, options);
     ClusterMemory learned;
