@@ -17,3 +17,8 @@ semap_bench(memory_bench SOURCES memory/object_memory_bench.cc LIBS semap_core s
 semap_bench(rgbd_bench SOURCES rgbd/rgbd_bench.cc LIBS semap_rgbd semap_sim)
 semap_bench(pipeline_bench SOURCES pipeline/pipeline_bench.cc LIBS semap_core semap_eval)
 target_compile_definitions(pipeline_bench PRIVATE SEMAP_DATA_DIR="${SEMAP_DATA_DIR}")
+
+# Not a Google Benchmark: a load tool against a real server (docs/performance.md).
+add_executable(semap-bench-ingest ingest/main.cc ingest/ingest_load.cc ingest/recorded_fleet.cc ingest/process_stats.cc)
+target_link_libraries(semap-bench-ingest PRIVATE semap_client semap_agent_lib semap_sim semap_eval semap_flags)
+semap_warnings(semap-bench-ingest)

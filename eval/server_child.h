@@ -21,6 +21,7 @@ class ServerChild {
   ServerChild(const ServerChild&) = delete;
   ServerChild& operator=(const ServerChild&) = delete;
   const std::string& address() const { return address_; }
+  pid_t pid() const { return pid_; }
 
  private:
   ServerChild(pid_t pid, std::string address) : pid_(pid), address_(std::move(address)) {}

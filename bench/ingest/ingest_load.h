@@ -1,0 +1,53 @@
+#ifndef SEMAP_BENCH_INGEST_INGEST_LOAD_H_
+#define SEMAP_BENCH_INGEST_INGEST_LOAD_H_
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+
+#include "bench/ingest/recorded_fleet.h"
+#include "client/semap_client.h"
+
+namespace semap::bench {
+
+struct LoadOptions {
+  int robots = 25;
+  int sites = 5;            // robot i streams to site i % sites
+  double seconds = 60.0;    // of streaming, after the sites are mapped
+  double rate_hz = 40.0;    // per robot; 0: each as fast as the server acknowledges
+  double warmup_s = 10.0;   // left out of the sustained figures (sessions still localising)
+};
+
+// What the robots saw. Latency: from handing a frame to gRPC to its FrameAccepted.
+struct LoadReport {
+  uint64_t frames_sent = 0;
+  uint64_t frames_accepted = 0;
+  uint64_t frames_rejected = 0;
+  double seconds = 0.0;                 // from the first frame to the last robot's end
+  uint64_t frames_after_warmup = 0;     // acknowledged after the warm-up
+  double sustained_frames_per_s = 0.0;  // ... per second
+  double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  // after the warm-up
+  // How the robots' streams ended, by status code name: "OK" for those that ran out of
+  // time, anything else says why the server ended them (RESOURCE_EXHAUSTED when shed).
+  std::map<std::string, int> stream_endings;
+};
+
+// One line a second while the load runs.
+struct LoadProgress {
+  double elapsed_s = 0.0;
+  double frames_per_s = 0.0;  // acknowledged in the last second
+  double p99_ms = 0.0;        // of the frames acknowledged in the last second
+};
+
+// Creates the sites (bench-0, bench-1, ...) unless they exist and maps each with the
+// fleet's first day, all sites at once.
+absl::Status MapSites(const std::string& address, const RecordedFleet& fleet, int sites);
+
+// Streams the robots against the mapped sites for options.seconds.
+LoadReport RunLoad(const std::string& address, const RecordedFleet& fleet, const LoadOptions& options,
+                   const std::function<void(const LoadProgress&)>& progress);
+
+}  // namespace semap::bench
+
+#endif  // SEMAP_BENCH_INGEST_INGEST_LOAD_H_
