@@ -96,20 +96,31 @@ void ReportStages(benchmark::State& state, const StageTimes& times) {
   state.counters["frames"] = frames;
 }
 
-// The session that defines the map: every frame is mapped from its odometry.
-void BM_DefiningFrame(benchmark::State& state) {
-  const eval::SessionPair& sessions = Sessions(static_cast<Case>(state.range(0)));
+// Each iteration makes a fresh pipeline and streams one session on it, timed: the first
+// (the map's), or with `localised` the second, after the first was streamed untimed.
+void StreamOnFreshPipelines(benchmark::State& state, const eval::SessionPair& sessions, bool localised,
+                            Accumulated& placed, Accumulated& searching) {
   state.SetLabel(CaseName(static_cast<Case>(state.range(0))));
-  Accumulated placed, searching;
   for (auto _ : state) {
     state.PauseTiming();
     auto pipeline = std::make_unique<SitePipeline>(sessions.first.front().frame.site_id, SitePipeline::Options{});
+    if (localised) {
+      Accumulated ignored;
+      Stream(*pipeline, sessions.first, ignored, ignored);
+      pipeline->EndSessionTracks(sessions.first.front().frame.session_id, 0.0);
+    }
     state.ResumeTiming();
-    Stream(*pipeline, sessions.first, placed, searching);
+    Stream(*pipeline, localised ? sessions.second : sessions.first, placed, searching);
     state.PauseTiming();
     pipeline.reset();
     state.ResumeTiming();
   }
+}
+
+// The session that defines the map: every frame is mapped from its odometry.
+void BM_DefiningFrame(benchmark::State& state) {
+  Accumulated placed, searching;
+  StreamOnFreshPipelines(state, Sessions(static_cast<Case>(state.range(0))), false, placed, searching);
   ReportStages(state, placed.times);
 }
 BENCHMARK(BM_DefiningFrame)->DenseRange(0, 3)->Iterations(1)->Unit(benchmark::kMillisecond);
@@ -119,21 +130,8 @@ BENCHMARK(BM_DefiningFrame)->DenseRange(0, 3)->Iterations(1)->Unit(benchmark::kM
 // cost of each frame before the localiser placed the session, and `searching_frames`
 // how many there were.
 void BM_LocalisedFrame(benchmark::State& state) {
-  const eval::SessionPair& sessions = Sessions(static_cast<Case>(state.range(0)));
-  state.SetLabel(CaseName(static_cast<Case>(state.range(0))));
   Accumulated placed, searching;
-  for (auto _ : state) {
-    state.PauseTiming();
-    auto pipeline = std::make_unique<SitePipeline>(sessions.first.front().frame.site_id, SitePipeline::Options{});
-    Accumulated ignored;
-    Stream(*pipeline, sessions.first, ignored, ignored);
-    pipeline->EndSessionTracks(sessions.first.front().frame.session_id, 0.0);
-    state.ResumeTiming();
-    Stream(*pipeline, sessions.second, placed, searching);
-    state.PauseTiming();
-    pipeline.reset();
-    state.ResumeTiming();
-  }
+  StreamOnFreshPipelines(state, Sessions(static_cast<Case>(state.range(0))), true, placed, searching);
   ReportStages(state, placed.times);
   state.counters["searching_frames"] = static_cast<double>(searching.times.frames);
   if (searching.times.frames > 0) {

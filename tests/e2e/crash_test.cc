@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <iostream>
+#include <map>
 #include <random>
 #include <thread>
 
@@ -32,13 +33,37 @@ constexpr int kFrames = 1600;
 struct Acknowledged {
   uint64_t durable = 0;
   std::vector<std::pair<uint64_t, bool>> learned;  // (frame sequence, kept)
+  // Each final recognition that ended in an object, which books a sighting of the track.
+  std::vector<std::pair<uint64_t, uint64_t>> sighted;  // (frame sequence, track id)
   uint64_t current_frame = 0;
   uint64_t KeptUpToDurable() const {
     uint64_t n = 0;
     for (const auto& [sequence, kept] : learned) n += kept && sequence <= durable;
     return n;
   }
+  // Per track id, how many sightings the acknowledged durable frames booked (a track id
+  // may come again after a restart: its tracker starts afresh).
+  std::map<uint64_t, int> SightingsUpToDurable() const {
+    std::map<uint64_t, int> count;
+    for (const auto& [sequence, track] : sighted) count[track] += sequence <= durable;
+    return count;
+  }
 };
+
+// Per track id, the sightings of site "sim" that are stored.
+std::map<uint64_t, int> StoredSightings(storage::Database& db) {
+  std::map<uint64_t, int> count;
+  const absl::Status read = db.ReadTransaction([&]() -> absl::Status {
+    absl::StatusOr<storage::Statement> rows = db.Prepare("SELECT track_id FROM sightings WHERE site_id = 'sim'");
+    if (!rows.ok()) return rows.status();
+    for (absl::StatusOr<bool> row = rows->Step(); row.ok() && *row; row = rows->Step()) {
+      ++count[static_cast<uint64_t>(rows->ColumnInt(0))];
+    }
+    return absl::OkStatus();
+  });
+  EXPECT_TRUE(read.ok()) << read;
+  return count;
+}
 
 std::vector<v1::SensorFrame> ExplorationFrames() {
   sim::ScenarioOptions scenario;
@@ -101,7 +126,14 @@ void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, 
   ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
     const uint64_t sequence = p.sessions().empty() ? 0 : p.sessions().begin()->second.last_sequence;
     EXPECT_GE(sequence, acked.durable) << "an acknowledged frame was lost";
-    EXPECT_GE(p.learner_memory().next_model_id(), acked.KeptUpToDurable()) << "an acknowledged learning step was lost";
+    // Every acknowledged learning step that ended in an object booked a sighting with it,
+    // in the same transaction: each of them is stored.
+    const std::map<uint64_t, int> stored = StoredSightings(**db);
+    for (const auto& [track, acknowledged] : acked.SightingsUpToDurable()) {
+      const auto it = stored.find(track);
+      EXPECT_GE(it == stored.end() ? 0 : it->second, acknowledged)
+          << "an acknowledged learning step of track " << track << " was lost";
+    }
     ExpectInvariants(p);
     *stored_sequence = sequence;
     *next_model_id = p.learner_memory().next_model_id();
@@ -129,7 +161,10 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
         acked.current_frame = e.frame_accepted().sequence();
         acked.durable = std::max(acked.durable, e.frame_accepted().durable_sequence());
       }
-      if (e.has_recognition() && !e.recognition().provisional()) acked.learned.emplace_back(acked.current_frame, e.recognition().kept());
+      if (e.has_recognition() && !e.recognition().provisional()) {
+        acked.learned.emplace_back(acked.current_frame, e.recognition().kept());
+        if (e.recognition().object_id() != 0) acked.sighted.emplace_back(acked.current_frame, e.recognition().track_id());
+      }
     };
     std::thread killer;
     if (kill < kKills) {
@@ -149,10 +184,14 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
     }
     uint64_t next_model_id = 0;
     ExpectSoundAndComplete(db, acked, &resume_after, &next_model_id);
+    // What the killed server told of frames it had not stored died with it: those frames
+    // are sent again, and what the next server makes of them is acknowledged anew.
+    std::erase_if(acked.learned, [&](const auto& step) { return step.first > resume_after; });
+    std::erase_if(acked.sighted, [&](const auto& step) { return step.first > resume_after; });
     if (kill == 0) models_made_by_first_kill = next_model_id;
     std::cout << "crash " << kill << ": acknowledged durable " << acked.durable << ", stored " << resume_after
-              << ", acknowledged learning steps that kept a model " << acked.KeptUpToDurable() << ", next model id "
-              << next_model_id << "\n";
+              << ", acknowledged learning steps that kept a model " << acked.KeptUpToDurable() << ", with a sighting "
+              << acked.sighted.size() << ", next model id " << next_model_id << "\n";
     if (kill == kKills) {
       EXPECT_EQ(resume_after, frames.size()) << "the last stream ran to its end";
       EXPECT_GT(next_model_id, models_made_by_first_kill) << "learning did not go on after the restarts";
