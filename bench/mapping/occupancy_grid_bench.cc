@@ -31,6 +31,24 @@ void BM_InsertScan(benchmark::State& state) {
 }
 BENCHMARK(BM_InsertScan)->Arg(6)->Arg(20)->Unit(benchmark::kMicrosecond);
 
+// A localised session's insertion (known cells are not rewritten) into a room already
+// mapped: nearly every cell its beams cross is known, so this is the cost of reading them.
+void BM_InsertLocalisedScan(benchmark::State& state) {
+  const std::vector<SensorFrame> frames = Room(static_cast<double>(state.range(0)));
+  OccupancyGrid grid(OccupancyGrid::Options{});
+  for (const SensorFrame& f : frames) grid.InsertScan(f.odometry, f.scan);
+  OccupancyGrid::Insertion localised;
+  localised.rewrites_known_cells = false;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    const SensorFrame& f = frames[i++ % frames.size()];
+    grid.InsertScan(f.odometry, f.scan, localised);
+  }
+  state.SetItemsProcessed(state.iterations() * 1081);
+  state.SetLabel("items = beams");
+}
+BENCHMARK(BM_InsertLocalisedScan)->Arg(6)->Arg(20)->Unit(benchmark::kMicrosecond);
+
 void BM_Rasterise(benchmark::State& state) {
   OccupancyGrid grid(OccupancyGrid::Options{});
   for (const SensorFrame& f : Room(static_cast<double>(state.range(0)))) grid.InsertScan(f.odometry, f.scan);

@@ -72,19 +72,12 @@ OccupancyGrid::Tile& OccupancyGrid::TileFor(const TileKey& key) {
   return *tile;
 }
 
-float OccupancyGrid::LogOdds(const CellIndex& cell, ReadCache& cache) const {
-  // Unsigned offsets from the cached tile's first cell: one comparison each tells
-  // whether the cell is in it.
-  auto dx = static_cast<uint32_t>(cell.x - cache.first.x), dy = static_cast<uint32_t>(cell.y - cache.first.y);
-  if (!cache.valid || dx >= static_cast<uint32_t>(kTileSide) || dy >= static_cast<uint32_t>(kTileSide)) {
-    const TileKey key = TileOf(cell);
-    cache.first = {key.tx * kTileSide, key.ty * kTileSide};
-    cache.cells = FindTile(key);
-    cache.valid = true;
-    dx = static_cast<uint32_t>(cell.x - cache.first.x);
-    dy = static_cast<uint32_t>(cell.y - cache.first.y);
-  }
-  return cache.cells ? (*cache.cells)[dy * kTileSide + dx] : kUnobserved;
+float OccupancyGrid::RefillAndRead(const CellIndex& cell, ReadCache& cache) const {
+  const TileKey key = TileOf(cell);
+  cache.first = {key.tx * kTileSide, key.ty * kTileSide};
+  cache.cells = FindTile(key);
+  cache.valid = true;
+  return cache.cells ? (*cache.cells)[OffsetInTile(cell, key)] : kUnobserved;
 }
 
 CellState OccupancyGrid::StateOf(float log_odds) const {

@@ -211,7 +211,17 @@ class OccupancyGrid {
     const TileCells* cells = nullptr;
     bool valid = false;
   };
-  float LogOdds(const CellIndex& cell, ReadCache& cache) const;
+  // Inline: it runs for every cell a beam crosses. Unsigned offsets from the cached
+  // tile's first cell: one comparison each tells whether the cell is in it.
+  float LogOdds(const CellIndex& cell, ReadCache& cache) const {
+    const auto dx = static_cast<uint32_t>(cell.x - cache.first.x), dy = static_cast<uint32_t>(cell.y - cache.first.y);
+    if (!cache.valid || dx >= static_cast<uint32_t>(kTileSide) || dy >= static_cast<uint32_t>(kTileSide)) {
+      return RefillAndRead(cell, cache);
+    }
+    return cache.cells ? (*cache.cells)[dy * kTileSide + dx] : std::numeric_limits<float>::quiet_NaN();
+  }
+  // Finds the cell's tile for the cache, and reads the cell.
+  float RefillAndRead(const CellIndex& cell, ReadCache& cache) const;
   CellState StateOf(float log_odds) const;
   // Whether beam i sits in a run of no-return beams long enough to count as open space.
   bool InOpenSpace(const LaserScan& scan, std::size_t i) const;
