@@ -5,16 +5,18 @@
 #include <limits>
 #include <numbers>
 #include <tuple>
-#include <unordered_set>
 #include <utility>
 
+#include "absl/container/flat_hash_set.h"
 #include "core/sensors/scan_points.h"
 
 namespace semap {
 
 std::vector<Eigen::Vector2d> VoxelThinned(const std::vector<Eigen::Vector2d>& points, double voxel_m) {
   if (voxel_m <= 0.0) return points;
-  std::unordered_set<uint64_t> taken;
+  // An open-addressing set sized once: a node-based set allocated for every point.
+  absl::flat_hash_set<uint64_t> taken;
+  taken.reserve(points.size());
   std::vector<Eigen::Vector2d> kept;
   for (const Eigen::Vector2d& p : points) {
     const auto ix = static_cast<int32_t>(std::floor(p.x() / voxel_m));
@@ -157,7 +159,8 @@ std::pair<Pose2, double> Localiser::Refine(Pose2 start, double widest_m, double 
 std::optional<std::pair<Pose2, double>> Localiser::DrawUniform(std::size_t count, const Pose2& odom_from_robot,
                                                                const std::vector<Eigen::Vector2d>& points,
                                                                const DistanceField& field,
-                                                               const std::vector<Eigen::Vector2d>& free_cells) {
+                                                               const std::vector<Eigen::Vector2d>& free_cells,
+                                                               double wanted_above) {
   if (free_cells.empty() || count == 0) return std::nullopt;
   const Pose2 robot_from_odom = odom_from_robot.Inverse();
   std::uniform_int_distribution<std::size_t> cell(0, free_cells.size() - 1);
@@ -166,7 +169,7 @@ std::optional<std::pair<Pose2, double>> Localiser::DrawUniform(std::size_t count
   for (std::size_t k = 0; k < count; ++k) {
     const Eigen::Vector2d at = free_cells[cell(rng_)];
     const Pose2 hypothesis = Pose2{at.x(), at.y(), heading(rng_)} * robot_from_odom;
-    const double score = best ? ScoreAbove(hypothesis, points, field, best->second) : Score(hypothesis, points, field);
+    const double score = ScoreAbove(hypothesis, points, field, std::max(wanted_above, best ? best->second : wanted_above));
     if (!best || score > best->second) best = std::pair{hypothesis, score};
   }
   return best;
@@ -413,7 +416,10 @@ void Localiser::Challenge(const Pose2& odom_from_robot, const DistanceField& fie
     challenger = Refine(*challenger_, options_.gaussian_sigma_m, options_.gaussian_sigma_rad, 0.0, odom_from_robot,
                         points, field);
   }
-  if (auto drawn = DrawUniform(options_.uniform_when_localised, odom_from_robot, points, field, free_cells);
+  // Only a draw scoring above the tracked pose by the margin is used: the others need not
+  // be scored in full.
+  if (auto drawn = DrawUniform(options_.uniform_when_localised, odom_from_robot, points, field, free_cells,
+                               tracked + options_.switch_margin);
       drawn && drawn->second > tracked + options_.switch_margin && (!challenger || drawn->second > challenger->second)) {
     auto refined = Refine(drawn->first, options_.gaussian_sigma_m, options_.gaussian_sigma_rad, 0.0, odom_from_robot,
                           points, field);

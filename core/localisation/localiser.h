@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <optional>
 #include <random>
 #include <utility>
@@ -232,11 +233,13 @@ class Localiser {
   std::pair<Pose2, double> Refine(Pose2 start, double widest_m, double widest_rad, double prior_weight,
                                   const Pose2& odom_from_robot, const std::vector<Eigen::Vector2d>& points,
                                   const DistanceField& field);
-  // The best of `count` uniform hypotheses over free space, if any.
-  std::optional<std::pair<Pose2, double>> DrawUniform(std::size_t count, const Pose2& odom_from_robot,
-                                                      const std::vector<Eigen::Vector2d>& points,
-                                                      const DistanceField& field,
-                                                      const std::vector<Eigen::Vector2d>& free_cells);
+  // The best of `count` uniform hypotheses over free space, if any. When the best scores
+  // no more than `wanted_above` (which the caller then has no use for), its score is only
+  // a bound: hypotheses that cannot pass it are not scored in full.
+  std::optional<std::pair<Pose2, double>> DrawUniform(
+      std::size_t count, const Pose2& odom_from_robot, const std::vector<Eigen::Vector2d>& points,
+      const DistanceField& field, const std::vector<Eigen::Vector2d>& free_cells,
+      double wanted_above = -std::numeric_limits<double>::infinity());
   // Keeps the scan (odometry frame) and the odometry step since the last update.
   void Remember(const Pose2& odom_from_robot, const LaserScan& scan);
   // The two modes of Update.
