@@ -28,7 +28,7 @@ endfunction()
 semap_fuzzer(frame_fuzzer
   SOURCES ${PROJECT_SOURCE_DIR}/server/conversions.cc ${PROJECT_SOURCE_DIR}/core/sensors/frame_validation.cc
           ${PROJECT_SOURCE_DIR}/core/mapping/static_map.cc ${PROJECT_SOURCE_DIR}/core/mapping/occupancy_grid.cc
-          ${PROJECT_SOURCE_DIR}/core/geometry/pose2.cc
+          ${PROJECT_SOURCE_DIR}/core/sensors/beam_directions.cc ${PROJECT_SOURCE_DIR}/core/geometry/pose2.cc
   LIBS semap_proto)
 semap_fuzzer(carmen_fuzzer
   SOURCES ${PROJECT_SOURCE_DIR}/robot-agent/replay/carmen_log.cc ${PROJECT_SOURCE_DIR}/core/geometry/pose2.cc
