@@ -36,6 +36,8 @@ std::string HostOf(absl::string_view address) {
 
 bool IsLoopbackAddress(const std::string& address) {
   if (absl::StartsWith(address, "unix:") || absl::StartsWith(address, "unix-abstract:")) return true;
+  // "ipv4:a,b" lists several addresses, any of which the channel may use: not judged.
+  if (address.find(',') != std::string::npos) return false;
   const std::string host = absl::AsciiStrToLower(HostOf(address));
   if (host == "localhost") return true;
   in_addr v4{};

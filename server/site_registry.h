@@ -64,8 +64,10 @@ class SiteRegistry {
     int unhealthy_after_storage_failures = 3;
   };
 
-  // Storage writes that failed, whatever asked for them (a frame, a stream's end, the idle
-  // sweeper's track ends and releases): reported by Maps.ListMaps and health.
+  // Stores of a site's changes that failed, whatever asked for them (a frame, a stream's
+  // end, a name, the idle sweeper's track ends and releases; not CreateMap or DeleteMap,
+  // which answer their caller): reported by Maps.ListMaps and health. Counted across
+  // sites, so one site failing while others store resets the run of failures.
   struct StorageHealth {
     uint64_t failures = 0;        // since the server started
     uint64_t failures_in_a_row = 0;

@@ -73,8 +73,10 @@ client::StreamSummary StreamRobot(const std::string& address, const RecordedFlee
     frame.set_robot_id(absl::StrCat("robot-", robot.index));
     frame.set_sequence(++sequence);
     frame.set_timestamp(frame.timestamp() - t0 + lap_s * static_cast<double>(at / tour.size()));
+    // Paced, a frame's latency counts from when it was due, so that a robot held up by
+    // flow control sees its delay; as fast as possible, from when it was handed over.
     std::lock_guard<std::mutex> lock(sent_mutex);
-    sent.push_back(Clock::now());
+    sent.push_back(options.rate_hz > 0 ? due : Clock::now());
     return frame;
   };
   auto on_event = [&](const v1::PerceptionEvent& event) {
@@ -154,8 +156,11 @@ LoadReport RunLoad(const std::string& address, const RecordedFleet& fleet, const
     report.frames_rejected += s.frames_rejected;
     ++report.stream_endings[absl::StatusCodeToString(s.status.code())];
   }
-  const std::vector<double> sustained = acks.Between(options.warmup_s, report.seconds);
-  const double window = std::max(report.seconds - options.warmup_s, 1e-9);
+  // The window ends when the robots stop sending: after that only their streams' ends
+  // are acknowledged.
+  const double until = std::min(options.seconds, report.seconds);
+  const std::vector<double> sustained = acks.Between(options.warmup_s, until);
+  const double window = std::max(until - options.warmup_s, 1e-9);
   report.frames_after_warmup = sustained.size();
   report.sustained_frames_per_s = static_cast<double>(sustained.size()) / window;
   report.p50_ms = Percentile(sustained, 0.5);

@@ -15,11 +15,13 @@ struct LoadOptions {
   int robots = 25;
   int sites = 5;            // robot i streams to site i % sites
   double seconds = 60.0;    // of streaming, after the sites are mapped
-  double rate_hz = 40.0;    // per robot; 0: each as fast as the server acknowledges
+  double rate_hz = 40.0;    // per robot; 0: each as fast as its stream takes frames (HTTP/2 flow control)
   double warmup_s = 10.0;   // left out of the sustained figures (sessions still localising)
 };
 
-// What the robots saw. Latency: from handing a frame to gRPC to its FrameAccepted.
+// What the robots saw. Latency: from when a frame was due (paced) or handed to gRPC (as
+// fast as possible) to its FrameAccepted. The sustained figures cover the warm-up's end
+// to when the robots stop sending.
 struct LoadReport {
   uint64_t frames_sent = 0;
   uint64_t frames_accepted = 0;

@@ -37,7 +37,8 @@ const semap::flags::FlagSet& Flags() {
         .Add({"robots", "N", "robots streaming at once", "25"})
         .Add({"sites", "M", "sites; robot i streams to site bench-(i mod M)", "5"})
         .Add({"seconds", "S", "how long the robots stream", "60"})
-        .Add({"rate", "HZ|max", "frames a second per robot, or each as fast as acknowledged", "40"})
+        .Add({"rate", "HZ|max", "frames a second per robot, or each as fast as its stream takes them\n"
+                                "(HTTP/2 flow control); paced latency counts from when a frame was due", "40"})
         .Add({"warmup", "S", "seconds left out of the sustained figures (sessions localising)", "10"})
         .Add({"world", "NAME", "the simulated world (house, office, hall, corridor, lab)", "house"})
         .Add({"seed", "N", "the simulation's seed", "1"})
@@ -98,7 +99,8 @@ void PrintReport(const semap::bench::LoadReport& report, const semap::bench::Loa
     std::cout << absl::StrFormat("server after the warm-up: %.2f ms of CPU per acknowledged frame (%.2f cores); RSS %.0f "
                                  "MB at the warm-up's end, %.0f MB at the end, peak %.0f MB\n",
                                  1e3 * cpu_s / static_cast<double>(report.frames_after_warmup),
-                                 cpu_s / std::max(report.seconds - options.warmup_s, 1e-9), before->rss_mb,
+                                 cpu_s / std::max(std::min(options.seconds, report.seconds) - options.warmup_s, 1e-9),
+                                 before->rss_mb,
                                  after->rss_mb, after->peak_rss_mb);
   }
 }
@@ -141,17 +143,18 @@ int main(int argc, char** argv) {
     return 1;
   }
   const auto stats = [&] { return child ? semap::bench::ReadProcessStats(child->pid()) : std::nullopt; };
-  std::optional<semap::bench::ProcessStats> at_warmup;
+  std::optional<semap::bench::ProcessStats> at_warmup, at_end;
   if (options->warmup_s == 0) at_warmup = stats();
   const semap::bench::LoadReport report =
       semap::bench::RunLoad(address, *fleet, *options, [&](const semap::bench::LoadProgress& p) {
         const std::optional<semap::bench::ProcessStats> now = stats();
         if (std::lround(p.elapsed_s) == std::lround(options->warmup_s)) at_warmup = now;
+        if (std::lround(p.elapsed_s) == std::lround(options->seconds)) at_end = now;  // the robots stop
         std::cerr << absl::StrFormat("t %3.0f s: %5.0f frames/s acknowledged, p99 %6.1f ms%s\n", p.elapsed_s,
                                      p.frames_per_s, p.p99_ms,
                                      now ? absl::StrFormat(", server RSS %.0f MB", now->rss_mb) : "");
       });
-  PrintReport(report, *options, at_warmup, stats());
+  PrintReport(report, *options, at_warmup, at_end ? at_end : stats());
   child.reset();
   std::filesystem::remove_all(folder);
   return 0;

@@ -20,7 +20,8 @@ TEST(Address, LoopbackIsDecidedOnTheParsedAddress) {
   // address, other hosts, an IPv4-mapped address outside 127/8.
   for (const char* remote : {"127.example.com:50051", "127.0.0.1.example.com:1", "0.0.0.0:50051", "[::]:50051",
                              "10.0.0.1:50051", "192.168.1.2:1", "[::ffff:10.0.0.1]:9", "semap.example.com:443",
-                             "localhost.example.com:1", "[fe80::1]:1"}) {
+                             "localhost.example.com:1", "[fe80::1]:1", "ipv4:127.0.0.1:50051,10.0.0.1:50051",
+                             "ipv6:[::1]:1,[2001:db8::1]:1"}) {
     EXPECT_FALSE(IsLoopbackAddress(remote)) << remote;
   }
 }
