@@ -4,6 +4,7 @@
 // the server had acknowledged as durable, and load into a learner and an object memory
 // whose invariants hold; and learning must go on after the restarts.
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <map>
@@ -34,7 +35,13 @@ struct Acknowledged {
   uint64_t durable = 0;
   std::vector<std::pair<uint64_t, bool>> learned;  // (frame sequence, kept)
   // Each final recognition that ended in an object, which books a sighting of the track.
-  std::vector<std::pair<uint64_t, uint64_t>> sighted;  // (frame sequence, track id)
+  // Track ids start again with each server, so a sighting is known by the server's run.
+  struct Sighted {
+    uint64_t sequence = 0;
+    int run = 0;
+    uint64_t track = 0;
+  };
+  std::vector<Sighted> sighted;
   uint64_t current_frame = 0;
   uint64_t KeptUpToDurable() const {
     uint64_t n = 0;
@@ -43,21 +50,32 @@ struct Acknowledged {
   }
   // Per track id, how many sightings the acknowledged durable frames booked (a track id
   // may come again after a restart: its tracker starts afresh).
-  std::map<uint64_t, int> SightingsUpToDurable() const {
-    std::map<uint64_t, int> count;
-    for (const auto& [sequence, track] : sighted) count[track] += sequence <= durable;
+  std::map<std::pair<int, uint64_t>, int> SightingsUpToDurable() const {
+    std::map<std::pair<int, uint64_t>, int> count;
+    for (const Sighted& s : sighted) count[{s.run, s.track}] += s.sequence <= durable;
     return count;
   }
 };
 
-// Per track id, the sightings of site "sim" that are stored.
-std::map<uint64_t, int> StoredSightings(storage::Database& db) {
-  std::map<uint64_t, int> count;
+// The wall-clock time (Unix seconds) each server run began: a stored sighting's seen_at
+// (the server's clock) says which run booked it.
+using RunStarts = std::vector<double>;
+
+double UnixSeconds() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// Per (server run, track id), the sightings of site "sim" that are stored.
+std::map<std::pair<int, uint64_t>, int> StoredSightings(storage::Database& db, const RunStarts& runs) {
+  std::map<std::pair<int, uint64_t>, int> count;
   const absl::Status read = db.ReadTransaction([&]() -> absl::Status {
-    absl::StatusOr<storage::Statement> rows = db.Prepare("SELECT track_id FROM sightings WHERE site_id = 'sim'");
+    absl::StatusOr<storage::Statement> rows =
+        db.Prepare("SELECT track_id, seen_at FROM sightings WHERE site_id = 'sim'");
     if (!rows.ok()) return rows.status();
     for (absl::StatusOr<bool> row = rows->Step(); row.ok() && *row; row = rows->Step()) {
-      ++count[static_cast<uint64_t>(rows->ColumnInt(0))];
+      const double seen_at = rows->ColumnDouble(1);
+      const int run = static_cast<int>(std::upper_bound(runs.begin(), runs.end(), seen_at) - runs.begin()) - 1;
+      ++count[{run, static_cast<uint64_t>(rows->ColumnInt(0))}];
     }
     return absl::OkStatus();
   });
@@ -109,7 +127,8 @@ void ExpectInvariants(const SitePipeline& pipeline) {
 }
 
 // Opens the file as a restarted server would, and checks it against what was acknowledged.
-void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, uint64_t* stored_sequence,
+void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, const RunStarts& runs,
+                            uint64_t* stored_sequence,
                             uint64_t* next_model_id) {
   absl::StatusOr<std::unique_ptr<storage::Database>> db = storage::Database::Open(path);
   ASSERT_TRUE(db.ok()) << db.status();
@@ -128,11 +147,12 @@ void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, 
     EXPECT_GE(sequence, acked.durable) << "an acknowledged frame was lost";
     // Every acknowledged learning step that ended in an object booked a sighting with it,
     // in the same transaction: each of them is stored.
-    const std::map<uint64_t, int> stored = StoredSightings(**db);
-    for (const auto& [track, acknowledged] : acked.SightingsUpToDurable()) {
-      const auto it = stored.find(track);
+    const std::map<std::pair<int, uint64_t>, int> stored = StoredSightings(**db, runs);
+    for (const auto& [run_and_track, acknowledged] : acked.SightingsUpToDurable()) {
+      const auto it = stored.find(run_and_track);
       EXPECT_GE(it == stored.end() ? 0 : it->second, acknowledged)
-          << "an acknowledged learning step of track " << track << " was lost";
+          << "an acknowledged learning step of track " << run_and_track.second << " (server run "
+          << run_and_track.first << ") was lost";
     }
     ExpectInvariants(p);
     *stored_sequence = sequence;
@@ -145,6 +165,7 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
   TempDir dir;
   const std::string db = dir.File("semap.db");
   const std::vector<v1::SensorFrame> frames = ExplorationFrames();
+  RunStarts runs{UnixSeconds()};
   auto server = ServerProcess::Start(db);
   ASSERT_TRUE(server.ok()) << server.status();
   const std::string address = (*server)->address();
@@ -163,7 +184,9 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
       }
       if (e.has_recognition() && !e.recognition().provisional()) {
         acked.learned.emplace_back(acked.current_frame, e.recognition().kept());
-        if (e.recognition().object_id() != 0) acked.sighted.emplace_back(acked.current_frame, e.recognition().track_id());
+        if (e.recognition().object_id() != 0) {
+          acked.sighted.push_back({acked.current_frame, kill, e.recognition().track_id()});
+        }
       }
     };
     std::thread killer;
@@ -183,11 +206,11 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
       killer.join();
     }
     uint64_t next_model_id = 0;
-    ExpectSoundAndComplete(db, acked, &resume_after, &next_model_id);
+    ExpectSoundAndComplete(db, acked, runs, &resume_after, &next_model_id);
     // What the killed server told of frames it had not stored died with it: those frames
     // are sent again, and what the next server makes of them is acknowledged anew.
     std::erase_if(acked.learned, [&](const auto& step) { return step.first > resume_after; });
-    std::erase_if(acked.sighted, [&](const auto& step) { return step.first > resume_after; });
+    std::erase_if(acked.sighted, [&](const Acknowledged::Sighted& step) { return step.sequence > resume_after; });
     if (kill == 0) models_made_by_first_kill = next_model_id;
     std::cout << "crash " << kill << ": acknowledged durable " << acked.durable << ", stored " << resume_after
               << ", acknowledged learning steps that kept a model " << acked.KeptUpToDurable() << ", with a sighting "
@@ -197,6 +220,7 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
       EXPECT_GT(next_model_id, models_made_by_first_kill) << "learning did not go on after the restarts";
       break;
     }
+    runs.push_back(UnixSeconds());
     server = ServerProcess::Start(db, {"--listen", address});
     ASSERT_TRUE(server.ok()) << server.status();
   }
