@@ -1,5 +1,6 @@
 # The algorithms. Plain structs in, plain structs out: no gRPC, no Protobuf, no SQLite here.
 add_library(semap_core STATIC
+  concurrency/work_pool.cc
   geometry/pose2.cc
   sensors/frame_validation.cc
   sensors/scan_points.cc

@@ -6,7 +6,10 @@ add_library(semap_server_lib STATIC
   question_conversions.cc
   object_event_hub.cc
   site_registry.cc
+  perception_conversions.cc
+  stream_roster.cc
   ingest_service.cc
+  watch_call.cc
   maps_service.cc
   objects_service.cc
   server_options.cc

@@ -90,7 +90,7 @@ absl::StatusOr<CallAuthoriser> CallAuthoriser::FromFile(const std::string& path)
   return CallAuthoriser(std::move(tokens));
 }
 
-grpc::Status CallAuthoriser::Authorise(const grpc::ServerContext& context, Permission permission) const {
+grpc::Status CallAuthoriser::Authorise(const grpc::ServerContextBase& context, Permission permission) const {
   if (tokens_.empty()) return grpc::Status::OK;
   const auto& metadata = context.client_metadata();
   auto header = metadata.find("authorization");

@@ -46,7 +46,7 @@ class CallAuthoriser {
 
   // OK, UNAUTHENTICATED (no or unknown token) or PERMISSION_DENIED (the token's role does
   // not grant `permission`).
-  grpc::Status Authorise(const grpc::ServerContext& context, Permission permission) const;
+  grpc::Status Authorise(const grpc::ServerContextBase& context, Permission permission) const;
   bool enabled() const { return !tokens_.empty(); }
 
  private:

@@ -9,12 +9,6 @@ grpc::Status ToGrpcStatus(const absl::Status& status) {
   return grpc::Status(static_cast<grpc::StatusCode>(status.code()), std::string(status.message()));
 }
 
-grpc::Status AllStreamsTaken(std::size_t max) {
-  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                      absl::StrCat("semap-server serves at most ", max,
-                                   " streams at once (--max-streams); retry when one has ended"));
-}
-
 Pose2 FromProto(const v1::Pose2D& pose) { return {pose.x(), pose.y(), pose.theta()}; }
 
 v1::Pose2D ToProto(const Pose2& pose) {

@@ -18,8 +18,6 @@ namespace semap::server {
 
 // absl codes are gRPC codes, one to one.
 grpc::Status ToGrpcStatus(const absl::Status& status);
-// RESOURCE_EXHAUSTED for a stream refused because `max` are open (StreamSlots).
-grpc::Status AllStreamsTaken(std::size_t max);
 
 // INVALID_ARGUMENT if a required message is absent ("scan is missing").
 absl::StatusOr<SensorFrame> FromProto(const v1::SensorFrame& frame);

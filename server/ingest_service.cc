@@ -1,128 +1,19 @@
 #include "server/ingest_service.h"
 
-#include <algorithm>
+#include <atomic>
+#include <deque>
 #include <iostream>
-#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
 #include <set>
 
 #include "absl/strings/str_cat.h"
 #include "server/conversions.h"
+#include "server/perception_conversions.h"
 
 namespace semap::server {
 namespace {
-
-v1::PerceptionEvent Rejection(uint64_t sequence, const absl::Status& status) {
-  v1::PerceptionEvent event;
-  v1::FrameRejected* rejected = event.mutable_frame_rejected();
-  rejected->set_sequence(sequence);
-  rejected->set_code(static_cast<int32_t>(status.code()));
-  rejected->set_reason(std::string(status.message()));
-  return event;
-}
-
-// What a frame caused, after its FrameAccepted: the tracks it started, its detections
-// (each on a track announced by then), and the tracks that ended.
-std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame,
-                                             const std::map<ObjectId, std::string>& labels) {
-  auto label_of = [&](ObjectId id) {
-    auto it = labels.find(id);
-    return it == labels.end() ? std::string() : it->second;
-  };
-  std::vector<v1::PerceptionEvent> events;
-  for (uint64_t id : frame.tracks_started) {
-    v1::PerceptionEvent event;
-    event.mutable_track_started()->set_track_id(id);
-    event.mutable_track_started()->set_sequence(frame.sequence);
-    events.push_back(std::move(event));
-  }
-  for (const FrameDetection& d : frame.detections) {
-    v1::PerceptionEvent event;
-    v1::Detection* detection = event.mutable_detection();
-    detection->set_sequence(frame.sequence);
-    detection->set_source(DetectionSourceName(d.detection.source));
-    for (const Eigen::Vector2d& p : d.detection.points) {
-      v1::Point2D* point = detection->add_points();
-      point->set_x(p.x());
-      point->set_y(p.y());
-    }
-    detection->mutable_centroid()->set_x(d.detection.centroid.x());
-    detection->mutable_centroid()->set_y(d.detection.centroid.y());
-    detection->set_track_id(d.track_id);
-    events.push_back(std::move(event));
-  }
-  for (const Track& track : frame.tracks_ended) {
-    v1::PerceptionEvent event;
-    event.mutable_track_ended()->set_track_id(track.id);
-    event.mutable_track_ended()->set_sequence(frame.sequence);
-    event.mutable_track_ended()->set_views(static_cast<uint32_t>(track.views.size()));
-    for (const TrackModel& model : frame.models_ended) {
-      if (model.track_id != track.id) continue;
-      event.mutable_track_ended()->set_model_views(static_cast<uint32_t>(model.views));
-      event.mutable_track_ended()->set_model_nodes(static_cast<uint32_t>(model.graph.nodes().size()));
-      event.mutable_track_ended()->set_model_edges(static_cast<uint32_t>(model.graph.edges().size()));
-    }
-    events.push_back(std::move(event));
-  }
-  for (const ProvisionalRecognition& p : frame.provisional) {
-    v1::PerceptionEvent event;
-    v1::Recognition* r = event.mutable_recognition();
-    r->set_track_id(p.track_id);
-    r->set_object_id(p.object);
-    r->set_recognised_object_id(p.object);
-    r->set_score(p.score);
-    r->set_provisional(true);
-    r->set_views(static_cast<uint32_t>(p.views));
-    r->set_label(label_of(p.object));
-    events.push_back(std::move(event));
-  }
-  // After the track ends, what learning made of it.
-  for (const LearnedTrack& learned : frame.learned) {
-    v1::PerceptionEvent event;
-    v1::Recognition* r = event.mutable_recognition();
-    r->set_track_id(learned.track_id);
-    r->set_object_id(learned.object.object);
-    r->set_score(learned.object.score);
-    r->set_is_new(std::any_of(learned.object.events.begin(), learned.object.events.end(), [&](const ObjectEvent& e) {
-      return e.kind == ObjectEvent::Kind::kNew && e.object == learned.object.object;
-    }));
-    r->set_recognised_object_id(learned.object.recognised);
-    r->set_kept(learned.learned.kept);
-    r->set_cluster_id(learned.learned.cluster);
-    r->set_rule(ObjectMemory::JoinRuleName(learned.object.rule));
-    for (const ObjectMemory::Candidate& c : learned.object.candidates) {
-      v1::RecognitionCandidate* candidate = r->add_candidates();
-      candidate->set_object_id(c.object);
-      candidate->set_likeness(c.likeness);
-      candidate->set_where_it_was(c.where_it_was);
-      candidate->set_colour_likeness(c.colour_likeness);
-    }
-    r->set_label(label_of(learned.object.object));
-    events.push_back(std::move(event));
-  }
-  return events;
-}
-
-v1::PerceptionEvent Acceptance(const IngestResult& result) {
-  v1::PerceptionEvent event;
-  v1::FrameAccepted* accepted = event.mutable_frame_accepted();
-  accepted->set_sequence(result.frame.sequence);
-  switch (result.frame.placement) {
-    case Placement::kOdometryAsMapFrame:
-      accepted->set_source(v1::LOCALISATION_SOURCE_ODOMETRY_AS_MAP_FRAME);
-      *accepted->mutable_map_pose() = ToProto(result.frame.map_from_robot);
-      break;
-    case Placement::kLocalised:
-      accepted->set_source(v1::LOCALISATION_SOURCE_LOCALISED);
-      *accepted->mutable_map_pose() = ToProto(result.frame.map_from_robot);
-      break;
-    case Placement::kNotLocalised:
-      accepted->set_source(v1::LOCALISATION_SOURCE_NOT_LOCALISED);
-      break;
-  }
-  accepted->set_confidence(result.frame.confidence);
-  accepted->set_durable_sequence(result.durable_sequence);
-  return event;
-}
 
 // What a stream has fed, and the first failure to store it.
 struct Fed {
@@ -133,32 +24,6 @@ struct Fed {
     if (storage.ok()) storage = status;
   }
 };
-
-// A stream's end is its sessions' end: their open tracks end and are learned, and the
-// robot, still reading, is told what became of them.
-void EndSessions(SiteRegistry& registry, Fed& fed, grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>& stream) {
-  for (const auto& [site, session] : fed.sessions) {
-    absl::StatusOr<IngestResult> ended = registry.EndSessionTracks(site, session);
-    if (!ended.ok()) {
-      std::cerr << "semap-server: ending the tracks of session '" << session << "' failed: " << ended.status()
-                << "\n";
-      continue;
-    }
-    if (!ended->storage.ok()) fed.Failed(ended->storage);
-    for (const v1::PerceptionEvent& e : Perceptions(ended->frame, ended->labels)) {
-      if (!stream.Write(e)) break;
-    }
-  }
-}
-
-// A store that failed ends the stream so that the robot keeps what it sent: everything
-// after durable_sequence, to send again once the server can store it.
-grpc::Status StorageFailure(const absl::Status& failure) {
-  return grpc::Status(grpc::StatusCode::UNAVAILABLE,
-                      absl::StrCat("semap-server could not store what this stream sent (", failure.message(),
-                                   "); frames after the last FrameAccepted.durable_sequence are not durable: keep "
-                                   "them and resume after durable_sequence"));
-}
 
 // One frame of a stream: converted, ingested, answered.
 std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::SensorFrame& wire, Fed& fed) {
@@ -182,37 +47,228 @@ std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::S
   return events;
 }
 
-}  // namespace
-
-grpc::Status IngestService::StreamFrames(
-    grpc::ServerContext* context, grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>* stream) {
-  if (grpc::Status denied = auth_.Authorise(*context, Permission::kIngest); !denied.ok()) return denied;
-  const std::optional<StreamSlots::Held> slot = slots_.Take();
-  if (!slot) return AllStreamsTaken(slots_.max());
-  Fed fed;
-  v1::SensorFrame wire;
-  while (!stopping_ && stream->Read(&wire)) {
-    bool written = true;
-    for (const v1::PerceptionEvent& event : HandleFrame(registry_, wire, fed)) written = written && stream->Write(event);
-    if (!written) break;           // the robot went away
-    if (!fed.storage.ok()) break;  // the robot must know at once that it has to keep its frames
+// A stream's end is its sessions' end: their open tracks end and are learned, what the
+// stream fed is stored, and the robot, if still reading, is told what became of them.
+std::vector<v1::PerceptionEvent> EndSessions(SiteRegistry& registry, Fed& fed) {
+  std::vector<v1::PerceptionEvent> events;
+  for (const auto& [site, session] : fed.sessions) {
+    absl::StatusOr<IngestResult> ended = registry.EndSessionTracks(site, session);
+    if (!ended.ok()) {
+      std::cerr << "semap-server: ending the tracks of session '" << session << "' failed: " << ended.status()
+                << "\n";
+      continue;
+    }
+    if (!ended->storage.ok()) fed.Failed(ended->storage);
+    for (v1::PerceptionEvent& e : Perceptions(ended->frame, ended->labels)) events.push_back(std::move(e));
   }
-  EndSessions(registry_, fed, *stream);
-  // What a finished stream sent is stored before the call ends, so a robot that saw its
-  // stream close cleanly can rely on it.
+  // Stored before the call ends, so a robot that saw its stream close cleanly can rely on it.
   for (const std::string& site : fed.sites) {
-    if (absl::Status s = registry_.Flush(site); !s.ok()) {
+    if (absl::Status s = registry.Flush(site); !s.ok()) {
       std::cerr << "semap-server: storing site '" << site << "' at stream end failed: " << s << "\n";
       fed.Failed(s);
     }
   }
-  if (!fed.storage.ok()) return StorageFailure(fed.storage);
-  if (stopping_) {
-    return grpc::Status(grpc::StatusCode::UNAVAILABLE,
-                        "semap-server is shutting down; reconnect and resume after durable_sequence");
+  return events;
+}
+
+// A store that failed ends the stream so that the robot keeps what it sent: everything
+// after durable_sequence, to send again once the server can store it.
+grpc::Status StorageFailure(const absl::Status& failure) {
+  return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                      absl::StrCat("semap-server could not store what this stream sent (", failure.message(),
+                                   "); frames after the last FrameAccepted.durable_sequence are not durable: keep "
+                                   "them and resume after durable_sequence"));
+}
+
+grpc::Status ShuttingDown() {
+  return grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                      "semap-server is shutting down; reconnect and resume after durable_sequence");
+}
+
+grpc::Status SiteBusy(const std::string& site, std::size_t queued) {
+  return grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                      absl::StrCat("site '", site, "' has ", queued,
+                                   " frames of other streams waiting (--site-queue); back off, reconnect and "
+                                   "resume after durable_sequence"));
+}
+
+// A call refused before it started.
+class RefusedStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::PerceptionEvent> {
+ public:
+  explicit RefusedStream(const grpc::Status& why) { Finish(why); }
+  void OnDone() override { delete this; }
+};
+
+// One robot's stream. Its steps follow one another (read, process, write the answers,
+// read again), each started by the last one's completion; the mutex guards the state
+// those completions, the pool's tasks and the roster share. It keeps itself alive
+// (self_) until gRPC is done with it, and each task of the pool holds it too.
+class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::PerceptionEvent>,
+                          public LongCall,
+                          public std::enable_shared_from_this<FrameStream> {
+ public:
+  FrameStream(const IngestService::Shared& shared, grpc::CallbackServerContext* context)
+      : shared_(shared), context_(context) {}
+
+  void Begin() {
+    self_ = shared_from_this();  // before anything can call back
+    // Joined without the mutex: joining may end another stream, and the roster may end
+    // this one before the lock below is taken (then requested_end_ says why).
+    const grpc::Status joined = shared_.streams.Join(self_, SteadySeconds());
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!joined.ok()) {
+      FinishLocked(joined);
+    } else if (requested_end_) {
+      BeginEndLocked(*requested_end_);
+    } else {
+      ReadLocked();
+    }
   }
-  if (context->IsCancelled()) return grpc::Status::CANCELLED;
-  return grpc::Status::OK;
+
+  double WaitingOnPeerSince() const override { return waiting_since_.load(); }
+
+  void End(const grpc::Status& why, bool for_silence) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (ending_) return;
+    if (!requested_end_) requested_end_ = why;
+    if (reading_) {
+      BeginEndLocked(why);  // the pending read fails once the call is finished
+    } else if (writing_ && for_silence) {
+      context_->TryCancel();  // a robot that does not read would never complete the write
+    }  // else: a frame in hand ends the stream once its answers are written
+  }
+
+  void OnReadDone(bool ok) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    reading_ = false;
+    waiting_since_ = kNotWaiting;
+    if (ending_) return;  // the read pending when the stream was ended
+    if (!ok) {
+      BeginEndLocked(context_->IsCancelled() ? grpc::Status::CANCELLED : grpc::Status::OK);
+      return;
+    }
+    const std::string site = wire_.site_id();
+    auto process = [self = shared_from_this(), wire = std::move(wire_)] { self->Process(wire); };
+    if (!shared_.site_queues.Post(site, std::move(process))) {
+      BeginEndLocked(SiteBusy(site, shared_.site_queues.max_queued()));
+    }
+  }
+
+  void OnWriteDone(bool ok) override {
+    std::lock_guard<std::mutex> lock(mutex_);
+    writing_ = false;
+    waiting_since_ = kNotWaiting;
+    if (!ok) {
+      write_broken_ = true;  // the robot went away
+      if (!ending_) then_ = Then::kEndStream;
+    }
+    ContinueLocked();
+  }
+
+  void OnDone() override {
+    std::shared_ptr<FrameStream> last;  // released after the lock: it may be the last
+    std::lock_guard<std::mutex> lock(mutex_);
+    last = std::move(self_);  // the pool's tasks may hold the stream a little longer
+  }
+
+ private:
+  enum class Then { kRead, kEndStream, kFinish };  // once the answers in hand are written
+
+  // On the pool, in the site's serial queue.
+  void Process(const v1::SensorFrame& wire) {
+    std::vector<v1::PerceptionEvent> answers = HandleFrame(shared_.registry, wire, fed_);
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (v1::PerceptionEvent& e : answers) outbox_.push_back(std::move(e));
+    // The robot must know at once that it has to keep its frames.
+    then_ = fed_.storage.ok() ? Then::kRead : Then::kEndStream;
+    ContinueLocked();
+  }
+
+  // On the pool: the sessions' end, then the status.
+  void EndStream(grpc::Status why) {
+    std::vector<v1::PerceptionEvent> answers = EndSessions(shared_.registry, fed_);
+    const grpc::Status status = !fed_.storage.ok() ? StorageFailure(fed_.storage) : shared_.stopping ? ShuttingDown() : why;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (v1::PerceptionEvent& e : answers) outbox_.push_back(std::move(e));
+    then_ = Then::kFinish;
+    finish_status_ = status;
+    ContinueLocked();
+  }
+
+  // Writes the next answer in hand, or takes the step that follows them.
+  void ContinueLocked() {
+    if (writing_) return;
+    if (write_broken_) outbox_.clear();
+    if (!outbox_.empty()) {
+      current_ = std::move(outbox_.front());
+      outbox_.pop_front();
+      writing_ = true;
+      waiting_since_ = SteadySeconds();
+      StartWrite(&current_);
+      return;
+    }
+    switch (then_) {
+      case Then::kRead:
+        if (requested_end_) {
+          BeginEndLocked(*requested_end_);
+        } else if (shared_.stopping) {
+          BeginEndLocked(ShuttingDown());
+        } else {
+          ReadLocked();
+        }
+        return;
+      case Then::kEndStream: BeginEndLocked(requested_end_.value_or(grpc::Status::OK)); return;
+      case Then::kFinish: FinishLocked(finish_status_); return;
+    }
+  }
+
+  void ReadLocked() {
+    reading_ = true;
+    waiting_since_ = SteadySeconds();
+    StartRead(&wire_);
+  }
+
+  void BeginEndLocked(const grpc::Status& why) {
+    if (ending_) return;
+    ending_ = true;
+    shared_.pool.Post([self = shared_from_this(), why] { self->EndStream(why); });
+  }
+
+  void FinishLocked(const grpc::Status& status) {
+    if (finished_) return;
+    finished_ = true;
+    shared_.streams.Leave(this);  // its place is free once its status is on its way
+    ending_ = true;
+    Finish(status);
+  }
+
+  const IngestService::Shared& shared_;
+  grpc::CallbackServerContext* const context_;
+  Fed fed_;  // touched by one task at a time: the stream's steps follow one another
+  mutable std::mutex mutex_;
+  std::shared_ptr<FrameStream> self_;
+  v1::SensorFrame wire_;            // the read in progress
+  v1::PerceptionEvent current_;     // the write in progress
+  std::deque<v1::PerceptionEvent> outbox_;
+  // Read by the roster without the mutex (the roster's lock is taken under it, in Finish).
+  std::atomic<double> waiting_since_{kNotWaiting};
+  bool reading_ = false, writing_ = false, write_broken_ = false;
+  bool ending_ = false, finished_ = false;
+  Then then_ = Then::kRead;
+  std::optional<grpc::Status> requested_end_;
+  grpc::Status finish_status_;
+};
+
+}  // namespace
+
+grpc::ServerBidiReactor<v1::SensorFrame, v1::PerceptionEvent>* IngestService::StreamFrames(
+    grpc::CallbackServerContext* context) {
+  if (grpc::Status denied = shared_.auth.Authorise(*context, Permission::kIngest); !denied.ok()) {
+    return new RefusedStream(denied);
+  }
+  auto stream = std::make_shared<FrameStream>(shared_, context);
+  stream->Begin();
+  return stream.get();
 }
 
 }  // namespace semap::server

@@ -3,10 +3,11 @@
 
 #include <atomic>
 
+#include "core/concurrency/work_pool.h"
 #include "semap/v1/ingest.grpc.pb.h"
 #include "server/access_policy.h"
 #include "server/site_registry.h"
-#include "server/stream_slots.h"
+#include "server/stream_roster.h"
 
 namespace semap::server {
 
@@ -14,24 +15,30 @@ namespace semap::server {
 // answered with FrameAccepted or FrameRejected. One bad frame is one rejection; the
 // stream goes on.
 //
-// It uses gRPC's synchronous API, a thread per open stream: a robot fleet is tens of
-// streams, not thousands, and the blocking loop keeps reads, processing and writes in
-// strict order, which is the ordering guarantee the pipeline needs.
-class IngestService final : public v1::Ingest::Service {
+// On gRPC's callback API: a stream holds no thread. A stream has one frame in hand at a
+// time (the next is read once the last one's answers are written), so a robot that sends
+// faster than its site is served is slowed by HTTP/2 flow control; frames are processed
+// on the server's work pool, a site's in the order they arrive (its serial queue) and
+// sites in parallel. A site whose queue holds `site_queues.max_queued()` frames of other
+// streams ends a stream that brings another with RESOURCE_EXHAUSTED.
+class IngestService final : public v1::Ingest::CallbackService {
  public:
-  IngestService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth,
-                StreamSlots& slots)
-      : registry_(registry), stopping_(stopping), auth_(auth), slots_(slots) {}
+  struct Shared {
+    SiteRegistry& registry;
+    const std::atomic<bool>& stopping;
+    const CallAuthoriser& auth;
+    StreamRoster& streams;
+    WorkPool& pool;           // stream ends (stores, learning) run here
+    SerialQueues& site_queues;  // frames, by site, on the same pool
+  };
 
-  grpc::Status StreamFrames(
-      grpc::ServerContext* context,
-      grpc::ServerReaderWriter<v1::PerceptionEvent, v1::SensorFrame>* stream) override;
+  explicit IngestService(const Shared& shared) : shared_(shared) {}
+
+  grpc::ServerBidiReactor<v1::SensorFrame, v1::PerceptionEvent>* StreamFrames(
+      grpc::CallbackServerContext* context) override;
 
  private:
-  SiteRegistry& registry_;
-  const std::atomic<bool>& stopping_;
-  const CallAuthoriser& auth_;
-  StreamSlots& slots_;
+  const Shared shared_;
 };
 
 }  // namespace semap::server

@@ -29,6 +29,8 @@
 #include "server/objects_service.h"
 #include "server/server_options.h"
 #include "server/site_registry.h"
+#include "server/stream_roster.h"
+#include "core/concurrency/work_pool.h"
 #include "storage/database.h"
 
 namespace {
@@ -41,6 +43,8 @@ constexpr std::chrono::milliseconds kIdleSweepPeriod{500};
 constexpr int kKeepaliveTimeMs = 60000;
 constexpr int kKeepaliveTimeoutMs = 20000;
 constexpr int kMaxConnectionIdleMs = 10 * 60 * 1000;
+// The synchronous server's threads serve only the short calls: streams and watchers are
+// on the callback API and hold none.
 constexpr int kThreadsForShortCalls = 16;
 
 // The address clients should dial: the host part of --listen with the port actually bound.
@@ -102,7 +106,7 @@ absl::StatusOr<semap::server::CallAuthoriser> Authoriser(const ServerOptions& op
   return semap::server::CallAuthoriser::FromFile(options.tokens_file);
 }
 
-semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& options) {
+semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& options, semap::WorkPool& pool) {
   semap::server::SiteRegistry::Options registry_options;
   registry_options.flush_every_frames = options.flush_every_frames;
   registry_options.watch_queue = static_cast<std::size_t>(options.watch_queue);
@@ -112,20 +116,31 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   registry_options.refine_idle_s = options.refine_idle_s;
   registry_options.pipeline.match_defining_scans = options.match_defining_scans;
   registry_options.pipeline.rgbd_rate_hz = options.rgbd_rate_hz;
+  registry_options.pipeline.rgbd.pool = &pool;
   registry_options.pipeline.static_map.max_side_m = options.max_map_side_m;
   registry_options.pipeline.static_map.mapping_range_m = options.mapping_range_m;
   return registry_options;
 }
 
 // Dead peers are found by keepalive pings, idle connections closed, and the synchronous
-// server's threads bounded: streams, plus room for the short calls.
-void ConfigureConnections(const ServerOptions& options, grpc::ServerBuilder& builder) {
+// server's threads bounded.
+void ConfigureConnections(grpc::ServerBuilder& builder) {
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, kKeepaliveTimeMs);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, kKeepaliveTimeoutMs);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, kMaxConnectionIdleMs);
   grpc::ResourceQuota quota("semap-server");
-  quota.SetMaxThreads(options.max_streams + kThreadsForShortCalls);
+  quota.SetMaxThreads(kThreadsForShortCalls);
   builder.SetResourceQuota(quota);
+}
+
+semap::server::StreamRoster::Options RosterOptions(const ServerOptions& options, bool watchers) {
+  semap::server::StreamRoster::Options roster;
+  roster.max = static_cast<std::size_t>(watchers ? options.max_watchers : options.max_streams);
+  roster.idle_s = options.stream_idle_s;
+  roster.yield_after_s = options.yield_silent_s;
+  roster.what = watchers ? "watchers" : "streams";
+  roster.flag = watchers ? "--max-watchers" : "--max-streams";
+  return roster;
 }
 
 // Serves until SIGINT or SIGTERM; 2 if it cannot start.
@@ -142,14 +157,17 @@ class WithoutReflection final : public grpc::ServerBuilderOption {
 };
 
 int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
-        const std::shared_ptr<grpc::ServerCredentials>& credentials, semap::server::SiteRegistry& registry) {
+        const std::shared_ptr<grpc::ServerCredentials>& credentials, semap::server::SiteRegistry& registry,
+        semap::WorkPool& pool) {
   std::atomic<bool> stopping{false};
-  semap::server::StreamSlots slots(static_cast<std::size_t>(options.max_streams));
-  semap::server::IngestService ingest(registry, stopping, auth, slots);
+  semap::SerialQueues site_queues(pool, static_cast<std::size_t>(options.site_queue));
+  semap::server::StreamRoster streams(RosterOptions(options, false));
+  semap::server::StreamRoster watchers(RosterOptions(options, true));
+  semap::server::IngestService ingest({registry, stopping, auth, streams, pool, site_queues});
   semap::server::MapsService::Options maps_options;
   maps_options.max_response_cells = options.max_map_cells;
   semap::server::MapsService maps(registry, maps_options, auth);
-  semap::server::ObjectsService objects(registry, stopping, auth, slots, options.looks);
+  semap::server::ObjectsService objects({registry, stopping, watchers, pool}, auth, options.looks);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -158,7 +176,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
   int port = 0;
   builder.AddListeningPort(options.listen, credentials, &port);
   builder.SetMaxReceiveMessageSize(options.max_message_mb * 1024 * 1024);
-  ConfigureConnections(options, builder);
+  ConfigureConnections(builder);
   builder.RegisterService(&ingest);
   builder.RegisterService(&maps);
   builder.RegisterService(&objects);
@@ -184,6 +202,9 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
       registry.EndIdleTracks();
       registry.RefineIdleSites();
       registry.ReleaseIdleSites();
+      const double now = semap::server::SteadySeconds();
+      streams.EndIdle(now);
+      watchers.EndIdle(now);
       // A server that cannot store what it is sent says so to load balancers and robots.
       server->GetHealthCheckService()->SetServingStatus(registry.storage_health().healthy);
     }
@@ -201,6 +222,11 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
 
   stopping = true;
   server->GetHealthCheckService()->Shutdown();  // health now answers NOT_SERVING
+  // Streams end at once, each after the frame in hand (its robot resumes elsewhere or
+  // later); what they fed is stored before their calls end.
+  streams.EndAll(grpc::Status(grpc::StatusCode::UNAVAILABLE,
+                              "semap-server is shutting down; reconnect and resume after durable_sequence"));
+  watchers.EndAll(grpc::Status(grpc::StatusCode::UNAVAILABLE, "semap-server is shutting down"));
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::milliseconds(options.shutdown_grace_ms));
   server->Wait();
   idle_sweeper.join();
@@ -222,8 +248,11 @@ int Serve(const ServerOptions& options) {
     std::cerr << "semap-server: cannot use database " << options.db_path << ": " << db.status() << "\n";
     return 2;
   }
-  semap::server::SiteRegistry registry(**db, RegistryOptions(options));
-  const int served = Run(options, *auth, *credentials, registry);
+  auto pool = std::make_unique<semap::WorkPool>(options.workers > 0 ? options.workers
+                                                                     : static_cast<int>(std::thread::hardware_concurrency()));
+  semap::server::SiteRegistry registry(**db, RegistryOptions(options, *pool));
+  const int served = Run(options, *auth, *credentials, registry, *pool);
+  pool.reset();  // runs what is left (a watcher's last step may still read the registry)
   if (served != 0) return served;
   int exit_code = 0;
   if (absl::Status flushed = registry.FlushAll(); !flushed.ok()) {

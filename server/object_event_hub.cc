@@ -4,9 +4,8 @@
 
 namespace semap::server {
 
-bool ObjectEventHub::Watcher::Next(v1::ObjectEvent& event, std::chrono::milliseconds wait) {
-  std::unique_lock<std::mutex> lock(mutex_);
-  ready_.wait_for(lock, wait, [&] { return !queue_.empty() || overflowed_; });
+bool ObjectEventHub::Watcher::Pop(v1::ObjectEvent& event) {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (queue_.empty() || overflowed_) return false;
   event = std::move(queue_.front());
   queue_.pop_front();
@@ -18,8 +17,9 @@ bool ObjectEventHub::Watcher::overflowed() const {
   return overflowed_;
 }
 
-std::shared_ptr<ObjectEventHub::Watcher> ObjectEventHub::Watch(const std::string& site_id) {
-  auto watcher = std::make_shared<Watcher>();
+std::shared_ptr<ObjectEventHub::Watcher> ObjectEventHub::Watch(const std::string& site_id,
+                                                               std::function<void()> on_ready) {
+  auto watcher = std::make_shared<Watcher>(std::move(on_ready));
   std::lock_guard<std::mutex> lock(mutex_);
   watchers_[site_id].push_back(watcher);
   return watcher;
@@ -35,11 +35,12 @@ void ObjectEventHub::Unwatch(const std::string& site_id, const std::shared_ptr<W
 
 void ObjectEventHub::Publish(const std::string& site_id, const std::vector<v1::ObjectEvent>& events) {
   if (events.empty()) return;
-  std::lock_guard<std::mutex> lock(mutex_);
-  auto it = watchers_.find(site_id);
-  if (it == watchers_.end()) return;
-  for (const std::shared_ptr<Watcher>& w : it->second) {
-    {
+  std::vector<std::shared_ptr<Watcher>> told;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = watchers_.find(site_id);
+    if (it == watchers_.end()) return;
+    for (const std::shared_ptr<Watcher>& w : it->second) {
       std::lock_guard<std::mutex> watcher_lock(w->mutex_);
       if (w->overflowed_) continue;
       if (w->queue_.size() + events.size() > queue_limit_) {
@@ -48,9 +49,11 @@ void ObjectEventHub::Publish(const std::string& site_id, const std::vector<v1::O
       } else {
         w->queue_.insert(w->queue_.end(), events.begin(), events.end());
       }
+      told.push_back(w);
     }
-    w->ready_.notify_one();
   }
+  // Outside the locks: a watcher's call starts its write from here, and may be ending.
+  for (const std::shared_ptr<Watcher>& w : told) w->on_ready_();
 }
 
 bool ObjectEventHub::HasWatchers(const std::string& site_id) const {

@@ -29,8 +29,6 @@ constexpr std::size_t kMaxQuestionIdBytes = 64, kMaxAnswerBytes = 512;
 // People counts are rows of an hour and a square: a month of a floor's squares fits.
 constexpr uint32_t kDefaultPeopleCounts = 200, kMaxPeopleCounts = 2000;
 constexpr double kDefaultPeopleInterval_s = 24 * 3600.0;
-// How often a watcher looks whether its caller went away or the server is stopping.
-constexpr std::chrono::milliseconds kWatchPoll{200};
 
 // A count argument: 0 means the default, above the maximum is refused.
 absl::StatusOr<uint32_t> CountArgument(const char* field, uint32_t value, uint32_t fallback, uint32_t most) {
@@ -304,34 +302,22 @@ grpc::Status ObjectsService::SuggestLooks(grpc::ServerContext* context, const v1
   }));
 }
 
-grpc::Status ObjectsService::WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,
-                                         grpc::ServerWriter<v1::ObjectEvent>* writer) {
-  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return denied;
-  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return ToGrpcStatus(s);
-  const std::optional<StreamSlots::Held> slot = slots_.Take();
-  if (!slot) return AllStreamsTaken(slots_.max());
-  // Loads the site, so an unknown one is NOT_FOUND before anything is watched.
-  if (absl::Status s = registry_.ReadSite(request->site_id(), [](const auto&, const auto&) { return absl::OkStatus(); });
-      !s.ok()) {
-    return ToGrpcStatus(s);
-  }
-  ObjectEventHub& hub = registry_.events();
-  std::shared_ptr<ObjectEventHub::Watcher> watcher = hub.Watch(request->site_id());
-  grpc::Status status = grpc::Status::OK;
-  v1::ObjectEvent event;
-  while (!context->IsCancelled() && !stopping_) {
-    if (watcher->Next(event, kWatchPoll)) {
-      if (!writer->Write(event)) break;
-    } else if (watcher->overflowed()) {
-      status = grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                            "this watcher fell too far behind the site's object events (see --watch-queue); "
-                            "call WatchEvents again and re-read with ListObjects");
-      break;
-    }
-  }
-  hub.Unwatch(request->site_id(), watcher);
-  if (stopping_) return grpc::Status(grpc::StatusCode::UNAVAILABLE, "semap-server is shutting down");
-  return status;
+namespace {
+
+// A watch refused before it started.
+class RefusedWatch final : public grpc::ServerWriteReactor<v1::ObjectEvent> {
+ public:
+  explicit RefusedWatch(const grpc::Status& why) { Finish(why); }
+  void OnDone() override { delete this; }
+};
+
+}  // namespace
+
+grpc::ServerWriteReactor<v1::ObjectEvent>* ObjectsService::WatchEvents(grpc::CallbackServerContext* context,
+                                                                       const v1::WatchEventsRequest* request) {
+  if (grpc::Status denied = auth_.Authorise(*context, Permission::kRead); !denied.ok()) return new RefusedWatch(denied);
+  if (absl::Status s = ValidateSiteId(request->site_id()); !s.ok()) return new RefusedWatch(ToGrpcStatus(s));
+  return StartWatch(watch_, context, request->site_id());
 }
 
 }  // namespace semap::server

@@ -7,18 +7,20 @@
 #include "semap/v1/objects.grpc.pb.h"
 #include "server/access_policy.h"
 #include "server/site_registry.h"
-#include "server/stream_slots.h"
+#include "server/watch_call.h"
 
 namespace semap::server {
 
 // Objects: the object memory of each site, through the site registry. Arguments are
 // checked first (INVALID_ARGUMENT naming the field and rule); unknown sites and objects
 // are NOT_FOUND.
-class ObjectsService final : public v1::Objects::Service {
+//
+// WatchEvents is on gRPC's callback API (a watcher holds no thread, watch_call.h); the
+// other calls are short and synchronous.
+class ObjectsService final : public v1::Objects::WithCallbackMethod_WatchEvents<v1::Objects::Service> {
  public:
-  ObjectsService(SiteRegistry& registry, const std::atomic<bool>& stopping, const CallAuthoriser& auth,
-                 StreamSlots& slots, const LookOptions& looks = {})
-      : registry_(registry), stopping_(stopping), auth_(auth), slots_(slots), look_options_(looks) {}
+  ObjectsService(const WatchShared& watch, const CallAuthoriser& auth, const LookOptions& looks = {})
+      : registry_(watch.registry), watch_(watch), auth_(auth), look_options_(looks) {}
 
   grpc::Status ListObjects(grpc::ServerContext*, const v1::ListObjectsRequest* request,
                            v1::ListObjectsResponse* response) override;
@@ -40,14 +42,13 @@ class ObjectsService final : public v1::Objects::Service {
                           v1::PeopleSeenResponse* response) override;
   grpc::Status SuggestLooks(grpc::ServerContext*, const v1::SuggestLooksRequest* request,
                             v1::SuggestLooksResponse* response) override;
-  grpc::Status WatchEvents(grpc::ServerContext* context, const v1::WatchEventsRequest* request,
-                           grpc::ServerWriter<v1::ObjectEvent>* writer) override;
+  grpc::ServerWriteReactor<v1::ObjectEvent>* WatchEvents(grpc::CallbackServerContext* context,
+                                                        const v1::WatchEventsRequest* request) override;
 
  private:
   SiteRegistry& registry_;
-  const std::atomic<bool>& stopping_;
+  const WatchShared watch_;
   const CallAuthoriser& auth_;
-  StreamSlots& slots_;
   const LookOptions look_options_;
 };
 

@@ -22,8 +22,13 @@ constexpr double kMaxNearDistanceM = 5.0;
 constexpr int kMaxGoneScans = 1000;
 // A map side beyond this would need a distance field of tens of gigabytes.
 constexpr double kMaxMapSideM = 2000.0;
-// Each stream holds a thread of the synchronous server.
+// Each stream holds its connection's memory and one frame in hand (up to max-message-mb).
 constexpr int kMaxStreamsLimit = 4096;
+// Beyond this many threads a 2-to-64-core server only switches between them.
+constexpr int kMaxWorkers = 256;
+// A day of silence is as good as never ending a call for it.
+constexpr double kMaxIdleS = 24 * 3600.0;
+constexpr double kMinIdleS = 0.1;
 // A map smaller than a room, or a laser that maps less than a metre, is a typo.
 constexpr double kMinMapSideM = 10.0;
 constexpr double kMinMappingRangeM = 1.0;
@@ -91,6 +96,22 @@ absl::Status SetMetres(const std::string& key, const std::string& value, double 
   return SetNumber(key, value, min, max, "a distance in metres", out);
 }
 
+// The options of how much the server takes on at once; NOT_FOUND for any other key.
+absl::Status ApplyLoadOption(const std::string& key, const std::string& value, ServerOptions& options) {
+  if (key == "max-streams") return SetInt(key, value, 1, kMaxStreamsLimit, options.max_streams);
+  if (key == "max-watchers") return SetInt(key, value, 1, kMaxStreamsLimit, options.max_watchers);
+  if (key == "watch-queue") return SetInt(key, value, 1, 1000000, options.watch_queue);
+  if (key == "workers") return SetInt(key, value, 0, kMaxWorkers, options.workers);
+  if (key == "site-queue") return SetInt(key, value, 1, kMaxStreamsLimit, options.site_queue);
+  if (key == "stream-idle-s") {
+    return SetNumber(key, value, kMinIdleS, kMaxIdleS, "a number of seconds", options.stream_idle_s);
+  }
+  if (key == "yield-silent-s") {
+    return SetNumber(key, value, kMinIdleS, kMaxIdleS, "a number of seconds", options.yield_silent_s);
+  }
+  return absl::NotFoundError(key);
+}
+
 absl::Status Apply(const std::string& key, const std::string& value, ServerOptions& options) {
   if (key == "db") {
     if (value.empty()) return absl::InvalidArgumentError("db must not be empty");
@@ -108,10 +129,8 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
     return SetInt(key, value, 0, 600000, options.shutdown_grace_ms);
   } else if (key == "max-message-mb") {
     return SetInt(key, value, 1, 1024, options.max_message_mb);
-  } else if (key == "max-streams") {
-    return SetInt(key, value, 1, kMaxStreamsLimit, options.max_streams);
-  } else if (key == "watch-queue") {
-    return SetInt(key, value, 1, 1000000, options.watch_queue);
+  } else if (absl::Status load = ApplyLoadOption(key, value, options); !absl::IsNotFound(load)) {
+    return load;
   } else if (key == "learner") {
     if (value == "graph") {
       options.learner = GraphClusterer::Options{};
@@ -238,8 +257,20 @@ const flags::FlagSet& ServerFlags() {
         .Add({"flush-every", "N", "store a site's map every N frames", number(d.flush_every_frames)})
         .Add({"shutdown-grace-ms", "MS", "on SIGINT/SIGTERM, time open streams get", number(d.shutdown_grace_ms)})
         .Add({"max-message-mb", "MB", "largest frame accepted", number(d.max_message_mb)})
-        .Add({"max-streams", "N", "StreamFrames and WatchEvents calls served at once;\n"
-                                  "more are refused (RESOURCE_EXHAUSTED)", number(d.max_streams)})
+        .Section("load (docs/reliability.md)")
+        .Add({"max-streams", "N", "robots' StreamFrames calls served at once; more are\n"
+                                  "refused (RESOURCE_EXHAUSTED)", number(d.max_streams)})
+        .Add({"max-watchers", "N", "WatchEvents calls served at once; more are refused", number(d.max_watchers)})
+        .Add({"stream-idle-s", "S", "a stream whose robot sends no frame, or a watcher that\n"
+                                    "reads nothing it is sent, for S seconds is ended\n"
+                                    "(UNAVAILABLE)", number(d.stream_idle_s)})
+        .Add({"yield-silent-s", "S", "when all streams (or watchers) are taken, the one silent\n"
+                                     "longest, if for S seconds, is ended for a newcomer",
+              number(d.yield_silent_s)})
+        .Add({"workers", "N", "threads that process frames, camera frames and stream ends\n"
+                              "for every site (0: one per core)", number(d.workers)})
+        .Add({"site-queue", "N", "frames a site holds waiting; a stream bringing one more\n"
+                                 "is ended (RESOURCE_EXHAUSTED)", number(d.site_queue)})
         .Add({"watch-queue", "N", "object events a WatchEvents caller may fall behind\n"
                                   "before it is ended (RESOURCE_EXHAUSTED)", number(d.watch_queue)})
         .Section("learning")
@@ -293,9 +324,9 @@ const flags::FlagSet& ServerFlags() {
                                              "off trusts the poses sent (exact or SLAM-corrected\n"
                                              "odometry: on, a corridor's map shrinks)", "off"})
         .Add({"rgbd-rate", "HZ", "RGB-D frames segmented and described per session per\n"
-                                 "second, on a worker of their own (0: camera frames are\n"
-                                 "ignored); frames beyond what the worker keeps up with are\n"
-                                 "dropped, never the laser's", number(d.rgbd_rate_hz)})
+                                 "second, on the workers (0: camera frames are ignored);\n"
+                                 "frames beyond what they keep up with are dropped, never\n"
+                                 "the laser's", number(d.rgbd_rate_hz)})
         .Section("limits (docs/reliability.md)")
         .Add({"max-map-side", "M", "a site's map spans at most M metres along x and y; frames\n"
                                    "that would grow it further are rejected (OUT_OF_RANGE)",

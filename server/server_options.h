@@ -23,7 +23,12 @@ struct ServerOptions {
   int shutdown_grace_ms = 2000;             // how long open streams get to finish
   int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
   int watch_queue = 1024;                   // object events a watcher may fall behind
-  int max_streams = 64;                     // StreamFrames and WatchEvents calls at once
+  int max_streams = 64;                     // robots' StreamFrames calls at once
+  int max_watchers = 64;                    // WatchEvents calls at once
+  double stream_idle_s = 30.0;              // a call whose peer is silent this long is ended
+  double yield_silent_s = 5.0;              // ...or this long, when a newcomer finds all taken
+  int workers = 0;                          // the work pool's threads; 0: one per core
+  int site_queue = 32;                      // frames a site holds waiting
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
   LookOptions looks;                        // what SuggestLooks plans for (the robot's size, its laser)

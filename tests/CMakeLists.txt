@@ -26,7 +26,7 @@ function(semap_test name)
 endfunction()
 
 semap_test(core_test
-  SOURCES core/geometry/pose2_test.cc core/sensors/frame_validation_test.cc
+  SOURCES core/concurrency/work_pool_test.cc core/geometry/pose2_test.cc core/sensors/frame_validation_test.cc
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
           core/pipeline/site_pipeline_test.cc core/pipeline/rgbd_worker_test.cc core/mapping/static_map_test.cc core/mapping/distance_field_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
@@ -54,6 +54,7 @@ semap_test(flags_test
 
 semap_test(server_test
   SOURCES server/server_options_test.cc server/site_registry_test.cc server/ingest_service_test.cc server/maps_service_test.cc
+          server/stream_roster_test.cc
   LIBS semap_server_lib semap_sim semap_client semap_agent_lib)
 
 semap_test(robot_agent_test

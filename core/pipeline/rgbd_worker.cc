@@ -4,72 +4,70 @@
 
 namespace semap {
 
-RgbdWorker::RgbdWorker(const Options& options) : options_(options), extractor_(options.extractor) {
-  if (options_.threaded) thread_ = std::thread([this] { Run(); });
-}
+RgbdWorker::RgbdWorker(const Options& options)
+    : options_(options), shared_(std::make_shared<Shared>(options.extractor)) {}
 
 RgbdWorker::~RgbdWorker() {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    stopping_ = true;
-  }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  std::unique_lock<std::mutex> lock(shared_->mutex);
+  shared_->stopping = true;
+  shared_->pending.clear();
+  // A frame being described reads nothing of the worker's, but its result would be
+  // lost: waiting for it keeps the worker's end simple to reason about.
+  shared_->idle.wait(lock, [this] { return !shared_->describing; });
 }
 
-RgbdWorker::Done RgbdWorker::Describe(Job job) const {
-  return {std::move(job.stamp), extractor_.Extract(job.image)};
+void RgbdWorker::DescribePending(Shared& shared, std::unique_lock<std::mutex>& lock) {
+  while (true) {
+    shared.idle.wait(lock, [&] { return !shared.describing; });
+    if (shared.stopping || shared.pending.empty()) return;
+    Job job = std::move(shared.pending.front());
+    shared.pending.pop_front();
+    shared.describing = true;
+    lock.unlock();
+    Done done{std::move(job.stamp), shared.extractor.Extract(job.image)};
+    lock.lock();
+    shared.done.push_back(std::move(done));
+    shared.describing = false;
+    shared.idle.notify_all();
+  }
 }
 
 bool RgbdWorker::Submit(Job job) {
-  if (!options_.threaded) {
-    Done done = Describe(std::move(job));
-    std::lock_guard<std::mutex> lock(mutex_);
-    done_.push_back(std::move(done));
+  std::unique_lock<std::mutex> lock(shared_->mutex);
+  if (options_.pool == nullptr) {
+    shared_->pending.push_back(std::move(job));
+    DescribePending(*shared_, lock);
     return true;
   }
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (pending_.size() >= options_.max_pending) {
-      ++dropped_;
-      return false;
-    }
-    pending_.push_back(std::move(job));
+  if (shared_->pending.size() >= options_.max_pending) {
+    ++shared_->dropped;
+    return false;
   }
-  wake_.notify_one();
+  shared_->pending.push_back(std::move(job));
+  if (shared_->scheduled) return true;
+  shared_->scheduled = true;
+  lock.unlock();
+  options_.pool->Post([shared = shared_] {
+    std::unique_lock<std::mutex> task_lock(shared->mutex);
+    DescribePending(*shared, task_lock);
+    shared->scheduled = false;
+  });
   return true;
 }
 
 std::vector<RgbdWorker::Done> RgbdWorker::TakeDone() {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return std::exchange(done_, {});
+  std::lock_guard<std::mutex> lock(shared_->mutex);
+  return std::exchange(shared_->done, {});
 }
 
 void RgbdWorker::WaitIdle() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  idle_.wait(lock, [this] { return pending_.empty() && !busy_; });
+  std::unique_lock<std::mutex> lock(shared_->mutex);
+  DescribePending(*shared_, lock);
 }
 
 uint64_t RgbdWorker::dropped() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return dropped_;
-}
-
-void RgbdWorker::Run() {
-  std::unique_lock<std::mutex> lock(mutex_);
-  while (true) {
-    wake_.wait(lock, [this] { return stopping_ || !pending_.empty(); });
-    if (stopping_) return;
-    Job job = std::move(pending_.front());
-    pending_.pop_front();
-    busy_ = true;
-    lock.unlock();
-    Done done = Describe(std::move(job));
-    lock.lock();
-    done_.push_back(std::move(done));
-    busy_ = false;
-    if (pending_.empty()) idle_.notify_all();
-  }
+  std::lock_guard<std::mutex> lock(shared_->mutex);
+  return shared_->dropped;
 }
 
 }  // namespace semap

@@ -4,11 +4,12 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <memory>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
+#include "core/concurrency/work_pool.h"
 #include "core/geometry/pose2.h"
 #include "core/rgbd/rgbd_views.h"
 #include "core/sensors/sensor_frame.h"
@@ -16,15 +17,16 @@
 namespace semap {
 
 // Segments and describes RGB-D frames off the laser's path. A 640 x 480 frame costs about
-// 25 ms (bench/rgbd), as much as a 40 Hz laser leaves between scans, so with `threaded` a
-// thread of its own does it and the site's frames never wait for the camera; without,
-// Submit does the work at once (tests, and replays that want the same result each time).
-// A frame that finds `max_pending` frames queued is dropped: a camera too fast for the
-// machine loses frames, not laser scans.
+// 25 ms (bench/rgbd), as much as a 40 Hz laser leaves between scans, so with a `pool` the
+// pool's threads do it (the server's one pool, shared by every site, rather than a thread
+// per site) and the site's frames never wait for the camera; without, Submit does the
+// work at once (tests, and replays that want the same result each time). A frame that
+// finds `max_pending` frames queued is dropped: a camera too fast for the machine loses
+// frames, not laser scans.
 class RgbdWorker {
  public:
   struct Options {
-    bool threaded = true;
+    WorkPool* pool = nullptr;  // not owned; must outlive the worker
     std::size_t max_pending = 2;
     RgbdViewExtractor::Options extractor;
   };
@@ -54,24 +56,31 @@ class RgbdWorker {
   bool Submit(Job job);
   // The frames described since the last call, in the order they were submitted.
   std::vector<Done> TakeDone();
-  // Waits until every submitted frame is described (the end of a stream).
+  // Until every submitted frame is described (the end of a stream): describes the queued
+  // ones itself, so that waiting on a pool thread cannot wait for that pool.
   void WaitIdle();
   uint64_t dropped() const;
 
  private:
-  void Run();
-  Done Describe(Job job) const;
+  // What the pool's task shares with the worker: the task may run after the worker is
+  // gone, and then finds `stopping` and does nothing.
+  struct Shared {
+    explicit Shared(const RgbdViewExtractor::Options& options) : extractor(options) {}
+    const RgbdViewExtractor extractor;
+    std::mutex mutex;
+    std::condition_variable idle;
+    std::deque<Job> pending;
+    std::vector<Done> done;
+    bool describing = false;  // one frame at a time, so that they are done in order
+    bool scheduled = false;   // a task of the pool's will take `pending`
+    bool stopping = false;
+    uint64_t dropped = 0;
+  };
+  // Describes queued frames until none is left (or the worker is going).
+  static void DescribePending(Shared& shared, std::unique_lock<std::mutex>& lock);
 
   const Options options_;
-  const RgbdViewExtractor extractor_;
-  mutable std::mutex mutex_;
-  std::condition_variable wake_, idle_;
-  std::deque<Job> pending_;
-  std::vector<Done> done_;
-  bool busy_ = false;
-  bool stopping_ = false;
-  uint64_t dropped_ = 0;
-  std::thread thread_;  // last: started once everything above exists
+  const std::shared_ptr<Shared> shared_;
 };
 
 }  // namespace semap

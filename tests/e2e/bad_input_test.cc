@@ -1,11 +1,14 @@
 // Bad input against a real server: every rule of the contract answered with a rejection
 // or status that names the field and the rule, the stream going on, nothing half written.
 
+#include <chrono>
 #include <limits>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "semap/v1/objects.grpc.pb.h"
 #include "storage/database.h"
 #include "tests/e2e/e2e_support.h"
 #include "tests/support/server_process.h"
@@ -281,6 +284,50 @@ TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsA
   }
   EXPECT_TRUE(first->Finish().ok());
   EXPECT_EQ(StreamAll(client, {frames[1]}).summary.frames_accepted, 1u);  // the slot is free again
+}
+
+// Calls that hold a place and do nothing with it: on gRPC's callback API they hold no
+// thread, watchers have places of their own, and a stream whose robot has sent nothing
+// for --yield-silent-s gives its place to a robot that needs it.
+TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("semap.db"), {"--yield-silent-s", "1"});
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  ASSERT_TRUE(client.CreateMap("lab", "", 0.0).ok());
+  constexpr int kPlaces = 64;  // --max-streams and --max-watchers by default
+  auto ingest = v1::Ingest::NewStub(client.channel());
+  auto objects = v1::Objects::NewStub(client.channel());
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::SensorFrame, v1::PerceptionEvent>>> silent;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::ObjectEvent>>> not_reading;
+  v1::WatchEventsRequest watch;
+  watch.set_site_id("lab");
+  for (int i = 0; i < kPlaces; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    silent.push_back(ingest->StreamFrames(contexts.back().get()));
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    not_reading.push_back(objects->WatchEvents(contexts.back().get(), watch));
+  }
+  // Every place is taken: another watcher is refused...
+  {
+    grpc::ClientContext context;
+    auto extra = objects->WatchEvents(&context, watch);
+    v1::ObjectEvent event;
+    EXPECT_FALSE(extra->Read(&event));
+    const grpc::Status refused = extra->Finish();
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_THAT(refused.error_message(), HasSubstr("at most 64 watchers at once (--max-watchers)"));
+  }
+  // ...but once the silent streams have been silent long enough, a robot is served.
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  const std::vector<v1::SensorFrame> frames = RoomWireFrames(3, "lab");
+  const Exchange robot = StreamAll(client, frames);
+  EXPECT_TRUE(robot.summary.status.ok()) << robot.summary.status;
+  EXPECT_EQ(robot.summary.frames_accepted, frames.size());
+  for (auto& context : contexts) context->TryCancel();
+  for (auto& stream : silent) (void)stream->Finish();
+  for (auto& reader : not_reading) (void)reader->Finish();
 }
 
 TEST(CorruptDatabase, TheServerRefusesToStartAndNamesTheFile) {

@@ -5,7 +5,10 @@
 #include "server/ingest_service.h"
 
 #include <atomic>
+#include <chrono>
+#include <future>
 #include <memory>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <grpcpp/grpcpp.h>
@@ -29,7 +32,9 @@ class IngestServiceTest : public ::testing::Test {
     options.flush_every_frames = 2;
     registry_ = std::make_unique<SiteRegistry>(*db_, options);
     ASSERT_TRUE(registry_->CreateSite("lab", "", 0.0).ok());
-    ingest_ = std::make_unique<IngestService>(*registry_, stopping_, open_, slots_);
+    ASSERT_TRUE(registry_->CreateSite("hall", "", 0.0).ok());
+    ingest_ = std::make_unique<IngestService>(
+        IngestService::Shared{*registry_, stopping_, open_, streams_, pool_, site_queues_});
     maps_ = std::make_unique<MapsService>(*registry_, MapsService::Options{}, open_);
     grpc::ServerBuilder builder;
     builder.RegisterService(ingest_.get());
@@ -39,6 +44,7 @@ class IngestServiceTest : public ::testing::Test {
     sim::RoomScenario room;
     room.frames = 8;
     for (const SensorFrame& f : sim::RoomFrames(room, "lab", "tour")) frames_.push_back(agent::ToProto(f));
+    for (const SensorFrame& f : sim::RoomFrames(room, "hall", "tour")) hall_frames_.push_back(agent::ToProto(f));
   }
   void TearDown() override { server_->Shutdown(); }
 
@@ -63,12 +69,14 @@ class IngestServiceTest : public ::testing::Test {
   std::unique_ptr<SiteRegistry> registry_;
   std::atomic<bool> stopping_{false};
   const CallAuthoriser open_;  // no tokens: every call allowed
-  StreamSlots slots_{4};
+  WorkPool pool_{2};
+  SerialQueues site_queues_{pool_, 1};  // a site holds one frame waiting beside the one in hand
+  StreamRoster streams_{StreamRoster::Options{}};
   std::unique_ptr<IngestService> ingest_;
   std::unique_ptr<MapsService> maps_;
   std::unique_ptr<grpc::Server> server_;
   std::shared_ptr<grpc::Channel> channel_;
-  std::vector<v1::SensorFrame> frames_;
+  std::vector<v1::SensorFrame> frames_, hall_frames_;
 };
 
 TEST_F(IngestServiceTest, AStoreThatFailsEndsTheStreamUnavailableAndDurableStandsStill) {
@@ -106,6 +114,76 @@ TEST_F(IngestServiceTest, AStoreThatFailsAtStreamEndIsReportedNotSwallowed) {
   db_->write_faults().Disarm();
   ASSERT_TRUE(registry_->Flush("lab").ok());
   EXPECT_EQ(Session().durable_sequence(), 1u);
+}
+
+// Holds a site's lock (as a long frame would) until released, from a thread of its own.
+class SiteHeld {
+ public:
+  SiteHeld(SiteRegistry& registry, const std::string& site) {
+    holder_ = std::thread([&registry, site, released = released_.get_future(), this]() mutable {
+      (void)registry.ReadSite(site, [&](const auto&, const auto&) {
+        held_.set_value();
+        released.wait();
+        return absl::OkStatus();
+      });
+    });
+    held_.get_future().wait();
+  }
+  ~SiteHeld() {
+    released_.set_value();
+    holder_.join();
+  }
+
+ private:
+  std::promise<void> held_, released_;
+  std::thread holder_;
+};
+
+// A stream's next frame is read only once its last is answered, so while its site is busy
+// a robot holds one frame on the server. With one frame in hand and one waiting, a third
+// robot's frame for that site finds the site's queue full and its stream is ended
+// RESOURCE_EXHAUSTED, while a robot of another site is served as though nothing were
+// happening.
+TEST_F(IngestServiceTest, AFullSiteQueueEndsTheNextStreamAndOtherSitesGoOn) {
+  auto ingest = v1::Ingest::NewStub(channel_);
+  grpc::ClientContext contexts[2];
+  std::unique_ptr<grpc::ClientReaderWriter<v1::SensorFrame, v1::PerceptionEvent>> robots[2];
+  {
+    SiteHeld busy(*registry_, "lab");
+    for (std::size_t i = 0; i < 2; ++i) {
+      robots[i] = ingest->StreamFrames(&contexts[i]);
+      v1::SensorFrame frame = frames_[0];
+      frame.set_session_id(i == 0 ? "first" : "second");
+      ASSERT_TRUE(robots[i]->Write(frame));
+      const auto patience = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      while (site_queues_.queued("lab") <= i && std::chrono::steady_clock::now() < patience) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+      ASSERT_EQ(site_queues_.queued("lab"), i + 1);  // in hand (waiting for the site's lock), then waiting
+    }
+    const client::StreamSummary other_site = [&] {
+      std::size_t next = 0;
+      return client::StreamFrames(*channel_, [&]() -> std::optional<v1::SensorFrame> {
+        if (next >= hall_frames_.size()) return std::nullopt;
+        return hall_frames_[next++];
+      });
+    }();
+    EXPECT_TRUE(other_site.status.ok()) << other_site.status;
+    EXPECT_EQ(other_site.frames_accepted, hall_frames_.size());
+    const client::StreamSummary refused = Stream(0, 1);
+    EXPECT_EQ(refused.status.code(), absl::StatusCode::kResourceExhausted) << refused.status;
+    EXPECT_THAT(std::string(refused.status.message()), HasSubstr("site 'lab' has 1 frames of other streams waiting"));
+    EXPECT_EQ(refused.frames_accepted, 0u);
+  }
+  for (auto& robot : robots) {  // both are served once the site is free
+    v1::PerceptionEvent event;
+    ASSERT_TRUE(robot->Read(&event));
+    EXPECT_TRUE(event.has_frame_accepted());
+    robot->WritesDone();
+    while (robot->Read(&event)) {
+    }
+    EXPECT_TRUE(robot->Finish().ok());
+  }
 }
 
 }  // namespace

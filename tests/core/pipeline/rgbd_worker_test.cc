@@ -1,8 +1,10 @@
-// The RGB-D worker: frames described off the caller's thread, in order; a full queue
-// drops frames rather than making the caller wait.
+// The RGB-D worker: frames described on a shared pool, in order; a full queue drops
+// frames rather than making the caller wait.
 
 #include "core/pipeline/rgbd_worker.h"
 
+#include <chrono>
+#include <future>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -31,10 +33,8 @@ RgbdWorker::Job JobOf(const RgbdImage& image, uint64_t sequence) {
   return {{"s", sequence, 0.1 * static_cast<double>(sequence), Pose2{}}, image};
 }
 
-TEST(RgbdWorker, WithoutAThreadEachFrameIsDescribedAtOnce) {
-  RgbdWorker::Options options;
-  options.threaded = false;
-  RgbdWorker worker(options);
+TEST(RgbdWorker, WithoutAPoolEachFrameIsDescribedAtOnce) {
+  RgbdWorker worker(RgbdWorker::Options{});
   const RgbdImage image = LabFrame();
   for (uint64_t s = 1; s <= 3; ++s) EXPECT_TRUE(worker.Submit(JobOf(image, s)));
   const std::vector<RgbdWorker::Done> done = worker.TakeDone();
@@ -51,7 +51,10 @@ TEST(RgbdWorker, WithoutAThreadEachFrameIsDescribedAtOnce) {
 // Ten frames at once: the two the queue holds (and the one in hand) are described, in
 // order; the rest are dropped and counted. Submit never waits for a description.
 TEST(RgbdWorker, AFullQueueDropsFramesAndTheRestComeInOrder) {
-  RgbdWorker worker(RgbdWorker::Options{});
+  WorkPool pool(2);
+  RgbdWorker::Options options;
+  options.pool = &pool;
+  RgbdWorker worker(options);
   const RgbdImage image = LabFrame();
   int accepted = 0;
   for (uint64_t s = 1; s <= 10; ++s) accepted += worker.Submit(JobOf(image, s));
@@ -61,6 +64,44 @@ TEST(RgbdWorker, AFullQueueDropsFramesAndTheRestComeInOrder) {
   EXPECT_EQ(worker.dropped() + done.size(), 10u);
   EXPECT_GE(worker.dropped(), 1u);  // a description takes milliseconds, ten submits microseconds
   for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LT(done[i - 1].stamp.sequence, done[i].stamp.sequence);
+}
+
+// Waiting for the camera on the pool's only thread must not wait for that thread: the
+// waiter describes what is queued itself.
+TEST(RgbdWorker, WaitingOnThePoolsOwnThreadDescribesTheQueueItself) {
+  WorkPool pool(1);
+  RgbdWorker::Options options;
+  options.pool = &pool;
+  RgbdWorker worker(options);
+  const RgbdImage image = LabFrame();
+  std::promise<std::size_t> described;
+  pool.Post([&] {
+    EXPECT_TRUE(worker.Submit(JobOf(image, 1)));  // its pool task queues behind this one
+    worker.WaitIdle();
+    described.set_value(worker.TakeDone().size());
+  });
+  std::future<std::size_t> result = described.get_future();
+  ASSERT_EQ(result.wait_for(std::chrono::seconds(60)), std::future_status::ready);
+  EXPECT_EQ(result.get(), 1u);
+}
+
+// Sites are released with camera frames still queued: the worker goes at once and the
+// pool's later task for it does nothing.
+TEST(RgbdWorker, AWorkerDestroyedWithFramesQueuedLeavesThePoolWorking) {
+  WorkPool pool(1);
+  std::promise<void> release;
+  pool.Post([future = release.get_future().share()] { future.wait(); });  // holds the pool's thread
+  const RgbdImage image = LabFrame();
+  {
+    RgbdWorker::Options options;
+    options.pool = &pool;
+    RgbdWorker worker(options);
+    EXPECT_TRUE(worker.Submit(JobOf(image, 1)));
+  }
+  release.set_value();
+  std::promise<void> ran;
+  pool.Post([&] { ran.set_value(); });
+  EXPECT_EQ(ran.get_future().wait_for(std::chrono::seconds(60)), std::future_status::ready);
 }
 
 }  // namespace

@@ -352,7 +352,6 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
   options.camera.height = 120;
   auto runner = *sim::ScenarioRunner::Create(options);
   SitePipeline::Options pipeline_options;
-  pipeline_options.rgbd.threaded = false;  // the same result every time
   SitePipeline pipeline("sim", pipeline_options);
   int camera_views = 0, on_a_thing = 0, long_models = 0, with_camera_words = 0;
   while (std::optional<sim::SimFrame> f = runner->Next()) {
