@@ -7,6 +7,7 @@
 #include <chrono>
 #include <future>
 #include <mutex>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -79,6 +80,8 @@ TEST(SerialQueues, AKeyHoldingItsLimitRefusesMoreAndTakesMoreOnceItRan) {
   EXPECT_TRUE(queues.Post("b", [&] { other.set_value(); }));         // another key is not limited by it
   release.set_value();
   EXPECT_EQ(other.get_future().wait_for(kPatience), std::future_status::ready);
+  const auto deadline = std::chrono::steady_clock::now() + kPatience;
+  while (queues.queued("a") > 0 && std::chrono::steady_clock::now() < deadline) std::this_thread::yield();
   std::promise<void> again;
   EXPECT_TRUE(queues.Post("a", [&] { again.set_value(); }));
   EXPECT_EQ(again.get_future().wait_for(kPatience), std::future_status::ready);
