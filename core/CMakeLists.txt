@@ -21,6 +21,7 @@ add_library(semap_core STATIC
   pipeline/rgbd_worker.cc
   pipeline/site_pipeline_rgbd.cc
   pipeline/stage_times.cc
+  pipeline/session_pruning.cc
   description/descriptor.cc
   description/polyline.cc
   description/laser_descriptors.cc

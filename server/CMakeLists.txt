@@ -6,6 +6,7 @@ add_library(semap_server_lib STATIC
   question_conversions.cc
   object_event_hub.cc
   site_registry.cc
+  site_registry_upkeep.cc
   perception_conversions.cc
   stream_roster.cc
   ingest_service.cc

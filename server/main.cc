@@ -117,6 +117,9 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   registry_options.pipeline.match_defining_scans = options.match_defining_scans;
   registry_options.pipeline.rgbd_rate_hz = options.rgbd_rate_hz;
   registry_options.pipeline.rgbd.pool = &pool;
+  registry_options.memory_budget_bytes = static_cast<std::size_t>(options.memory_budget_mb) << 20;
+  registry_options.sessions.max_age_s = options.session_max_age_days * 24 * 3600.0;
+  registry_options.sessions.max_count = static_cast<std::size_t>(options.max_sessions_per_site);
   registry_options.pipeline.static_map.max_side_m = options.max_map_side_m;
   registry_options.pipeline.static_map.mapping_range_m = options.mapping_range_m;
   return registry_options;
@@ -202,6 +205,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
       registry.EndIdleTracks();
       registry.RefineIdleSites();
       registry.ReleaseIdleSites();
+      registry.EnforceMemoryBudget();
       const double now = semap::server::SteadySeconds();
       streams.EndIdle(now);
       watchers.EndIdle(now);

@@ -29,6 +29,12 @@ constexpr int kMaxWorkers = 256;
 // A day of silence is as good as never ending a call for it.
 constexpr double kMaxIdleS = 24 * 3600.0;
 constexpr double kMinIdleS = 0.1;
+// A terabyte of maps is more than any one server holds.
+constexpr int kMaxMemoryBudgetMb = 1 << 20;
+// A session's record is a row; a million of them is a second to load.
+constexpr int kMaxSessionsPerSite = 1000000;
+// Under an hour would forget a robot that paused for lunch; ten years is for ever.
+constexpr double kMinSessionAgeDays = 1.0 / 24, kMaxSessionAgeDays = 3650.0;
 // A map smaller than a room, or a laser that maps less than a metre, is a typo.
 constexpr double kMinMapSideM = 10.0;
 constexpr double kMinMappingRangeM = 1.0;
@@ -103,6 +109,11 @@ absl::Status ApplyLoadOption(const std::string& key, const std::string& value, S
   if (key == "watch-queue") return SetInt(key, value, 1, 1000000, options.watch_queue);
   if (key == "workers") return SetInt(key, value, 0, kMaxWorkers, options.workers);
   if (key == "site-queue") return SetInt(key, value, 1, kMaxStreamsLimit, options.site_queue);
+  if (key == "memory-budget-mb") return SetInt(key, value, 0, kMaxMemoryBudgetMb, options.memory_budget_mb);
+  if (key == "max-sessions-per-site") return SetInt(key, value, 1, kMaxSessionsPerSite, options.max_sessions_per_site);
+  if (key == "session-max-age-days") {
+    return SetNumber(key, value, kMinSessionAgeDays, kMaxSessionAgeDays, "a number of days", options.session_max_age_days);
+  }
   if (key == "stream-idle-s") {
     return SetNumber(key, value, kMinIdleS, kMaxIdleS, "a number of seconds", options.stream_idle_s);
   }
@@ -273,6 +284,13 @@ const flags::FlagSet& ServerFlags() {
                                  "is ended (RESOURCE_EXHAUSTED)", number(d.site_queue)})
         .Add({"watch-queue", "N", "object events a WatchEvents caller may fall behind\n"
                                   "before it is ended (RESOURCE_EXHAUSTED)", number(d.watch_queue)})
+        .Add({"memory-budget-mb", "MB", "the loaded sites' maps (grids and distance fields) may\n"
+                                        "take this much; beyond it the least recently used sites\n"
+                                        "are stored and released (0: no budget)", number(d.memory_budget_mb)})
+        .Add({"session-max-age-days", "D", "a session last fed D days ago is forgotten (its robot\n"
+                                           "can no longer resume it)", number(d.session_max_age_days)})
+        .Add({"max-sessions-per-site", "N", "a site remembers at most N sessions; the least recently\n"
+                                            "fed are forgotten first", number(d.max_sessions_per_site)})
         .Section("learning")
         .Add({"learner", "NAME", "the object learner of new sites: graph (thesis 6.3.3 as\n"
                                  "written) or graph-consolidating (unites similar models of\n"

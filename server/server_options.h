@@ -29,6 +29,9 @@ struct ServerOptions {
   double yield_silent_s = 5.0;              // ...or this long, when a newcomer finds all taken
   int workers = 0;                          // the work pool's threads; 0: one per core
   int site_queue = 32;                      // frames a site holds waiting
+  int memory_budget_mb = 0;                 // SiteRegistry::Options::memory_budget_bytes; 0: none
+  double session_max_age_days = SessionPruneOptions{}.max_age_s / (24 * 3600.0);
+  int max_sessions_per_site = static_cast<int>(SessionPruneOptions{}.max_count);
   ObjectMemory::Options objects;            // how observations become objects
   GraphClusterer::Options learner;          // the object learner of new sites
   LookOptions looks;                        // what SuggestLooks plans for (the robot's size, its laser)

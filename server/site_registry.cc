@@ -127,6 +127,8 @@ absl::Status SiteRegistry::LoadLocked(Site& site) {
   site.record = *record;
   site.pipeline = std::move(*pipeline);
   site.load_error = absl::OkStatus();
+  site.map_bytes = site.pipeline->MapMemoryBytes();
+  PruneSessionsLocked(site).IgnoreError();  // logged and counted; the site is usable all the same
   return absl::OkStatus();
 }
 
@@ -189,6 +191,7 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   if (counts_as_frame) {
     ++site.frames_since_flush;
     site.last_frame_at = UnixNow();
+    site.map_bytes = site.pipeline->MapMemoryBytes();
   }
   IngestResult ingested;
   if (site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty ||
@@ -246,21 +249,6 @@ absl::Status SiteRegistry::WithSite(const std::string& site_id, const std::funct
     return body(site);
   }
   return absl::UnavailableError(absl::StrCat("site '", site_id, "' was released while in use; try again"));
-}
-
-void SiteRegistry::ReleaseIdleSites() {
-  const double now = UnixNow();
-  for (const std::shared_ptr<Site>& site : LoadedSites()) {
-    std::lock_guard<std::mutex> lock(site->mutex);
-    if (!site->pipeline || site->deleted || now - site->last_used < options_.release_idle_site_s) continue;
-    // What it learned is refined before it goes, however long --refine-idle is: the
-    // flag saying so is not stored.
-    if (options_.refine_idle_s > 0 && site->learned_since_refined) RefineLocked(*site).IgnoreError();
-    if (!FlushLocked(*site).ok()) continue;  // kept until what it holds is stored
-    site->released = true;
-    std::lock_guard<std::mutex> registry_lock(mutex_);
-    if (auto it = loaded_.find(site->site_id); it != loaded_.end() && it->second == site) loaded_.erase(it);
-  }
 }
 
 absl::StatusOr<IngestResult> SiteRegistry::EndSessionTracks(const std::string& site_id,
@@ -434,6 +422,8 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   site.pipeline->ClearDirtySessions();
   for (const SessionRecord& session : sessions) site.durable[session.session_id] = session.last_sequence;
   site.frames_since_flush = 0;
+  // A site fed by ever new session ids forgets the oldest as it goes, not only at load.
+  if (site.pipeline->sessions().size() > options_.sessions.max_count) PruneSessionsLocked(site).IgnoreError();
   return absl::OkStatus();
 }
 

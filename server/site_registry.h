@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/pipeline/session_pruning.h"
 #include "core/pipeline/site_pipeline.h"
 #include "storage/database.h"
 #include "storage/dictionary_repository.h"
@@ -54,6 +55,12 @@ class SiteRegistry {
     // (RESOURCE_EXHAUSTED).
     double release_idle_site_s = 1800.0;
     std::size_t max_loaded_sites = 256;
+    // The maps of the loaded sites (SitePipeline::MapMemoryBytes) may take this much
+    // together; beyond it the least recently used sites are stored and released, oldest
+    // use first, all but the one used last (0: no budget).
+    std::size_t memory_budget_bytes = 0;
+    // Sessions' records kept per site (forgotten at load and at each store).
+    SessionPruneOptions sessions;
     // A site that learned something and has had no frame for this long is refined with
     // hindsight (ObjectLearning::Refine) once, and so is one that learned and is released
     // first; 0: only when asked (Objects.Refine). What a site learned before a restart is
@@ -98,6 +105,11 @@ class SiteRegistry {
   void EndIdleTracks();
   // Stores and releases the sites unused for longer than release_idle_site_s.
   void ReleaseIdleSites();
+  // Stores and releases the least recently used sites while the loaded maps take more
+  // than memory_budget_bytes.
+  void EnforceMemoryBudget();
+  // What the loaded sites' maps take now.
+  std::size_t LoadedMapBytes();
 
   // Names an object (SitePipeline::LabelObject), stores it and tells the watchers;
   // returns the object as it now is.
@@ -158,6 +170,7 @@ class SiteRegistry {
     bool deleted = false;                         // guarded by mutex
     bool released = false;                        // guarded by mutex: dropped from loaded_
     double last_used = 0.0;                       // guarded by mutex: server clock
+    std::size_t map_bytes = 0;                    // guarded by mutex: MapMemoryBytes when last used
   };
 
   // The site, loaded; NOT_FOUND for an unknown one (which leaves no slot behind).
@@ -169,6 +182,11 @@ class SiteRegistry {
   // Runs `body` on the site under its lock; NOT_FOUND for an unknown or deleted site.
   absl::Status WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body);
   absl::Status FlushLocked(Site& site);
+  // Refines what it learned if due, stores it and drops it from memory; false (and kept)
+  // if it could not be stored.
+  bool ReleaseLocked(Site& site);
+  // Forgets the site's sessions beyond options_.sessions, in storage and in memory.
+  absl::Status PruneSessionsLocked(Site& site);
   // A site's pipeline with everything stored of it: map, dictionaries, learner, objects.
   absl::StatusOr<std::unique_ptr<SitePipeline>> LoadPipeline(const storage::SiteRecord& record);
   // Stores what a processed frame (or ended session) changed when due, tells the

@@ -100,6 +100,18 @@ absl::Status SiteRepository::SaveSessions(absl::string_view site_id,
   });
 }
 
+absl::Status SiteRepository::DeleteSessions(absl::string_view site_id, const std::vector<std::string>& session_ids) {
+  if (session_ids.empty()) return absl::OkStatus();
+  return db_.WriteTransaction([&]() -> absl::Status {
+    absl::StatusOr<Statement> erase = db_.Prepare("DELETE FROM sessions WHERE site_id = ? AND session_id = ?");
+    if (!erase.ok()) return erase.status();
+    for (const std::string& id : session_ids) {
+      if (absl::Status erased = erase->Reset().Bind(1, site_id).Bind(2, id).Run(); !erased.ok()) return erased;
+    }
+    return absl::OkStatus();
+  });
+}
+
 absl::StatusOr<std::vector<SessionRecord>> SiteRepository::Sessions(absl::string_view site_id) {
   std::vector<SessionRecord> sessions;
   absl::Status status = db_.ReadTransaction([&]() -> absl::Status {

@@ -33,6 +33,8 @@ class SiteRepository {
   // Inserts or replaces each session's row.
   absl::Status SaveSessions(absl::string_view site_id, const std::vector<SessionRecord>& sessions);
   absl::StatusOr<std::vector<SessionRecord>> Sessions(absl::string_view site_id);
+  // Deletes the sessions' rows (forgotten, core/pipeline/session_pruning.h).
+  absl::Status DeleteSessions(absl::string_view site_id, const std::vector<std::string>& session_ids);
 
  private:
   Database& db_;

@@ -28,7 +28,7 @@ endfunction()
 semap_test(core_test
   SOURCES core/concurrency/work_pool_test.cc core/geometry/pose2_test.cc core/sensors/frame_validation_test.cc
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
-          core/pipeline/site_pipeline_test.cc core/pipeline/rgbd_worker_test.cc core/mapping/static_map_test.cc core/mapping/distance_field_test.cc
+          core/pipeline/site_pipeline_test.cc core/pipeline/rgbd_worker_test.cc core/pipeline/session_pruning_test.cc core/mapping/static_map_test.cc core/mapping/distance_field_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
           core/perception/footprint_test.cc core/perception/tracker_test.cc
           core/perception/own_motion_test.cc

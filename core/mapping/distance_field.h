@@ -50,6 +50,10 @@ class DistanceField {
   double Interpolated(const Eigen::Vector2d& point, Eigen::Vector2d* gradient) const;
 
   uint64_t computations() const { return computations_; }
+  // What the field and its likelihood table take in memory.
+  std::size_t MemoryBytes() const {
+    return metres_.capacity() * sizeof(float) + likelihood_.capacity() * sizeof(double);
+  }
   // Of those, the ones that recomputed only around the changed cells.
   uint64_t window_computations() const { return window_computations_; }
 

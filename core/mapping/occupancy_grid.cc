@@ -321,4 +321,6 @@ void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
   occupancy_changes_.clear();
 }
 
+std::size_t OccupancyGrid::MemoryBytes() const { return tiles_.size() * sizeof(Tile); }
+
 }  // namespace semap

@@ -186,6 +186,8 @@ class OccupancyGrid {
   // since they were last marked clean (the caller clears them only once they are safely
   // stored); restoring a stored tile.
   std::size_t TileCount() const { return tiles_.size(); }
+  // What the stored tiles take in memory.
+  std::size_t MemoryBytes() const;
   std::vector<TileKey> TileKeys() const;
   const TileCells* FindTile(const TileKey& key) const;
   std::vector<TileKey> DirtyTiles() const;

@@ -399,6 +399,26 @@ const GraphOfViews* SitePipeline::TrackGraph(const std::string& session_id, uint
   return it == perception_.end() ? nullptr : it->second.modeller.Graph(track_id);
 }
 
+std::set<std::string> SitePipeline::LiveSessions() const {
+  std::set<std::string> live;
+  for (const auto& [id, perception] : perception_) {
+    if (!perception.tracker.live().empty()) live.insert(id);
+  }
+  return live;
+}
+
+void SitePipeline::ForgetSessions(const std::vector<std::string>& session_ids) {
+  for (const std::string& id : session_ids) {
+    auto perception = perception_.find(id);
+    if (perception != perception_.end()) {
+      if (!perception->second.tracker.live().empty()) continue;
+      perception_.erase(perception);
+    }
+    sessions_.erase(id);
+    dirty_sessions_.erase(id);
+  }
+}
+
 void SitePipeline::RestoreSession(const SessionRecord& session) {
   sessions_[session.session_id] = session;
 }

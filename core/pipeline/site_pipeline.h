@@ -178,6 +178,11 @@ class SitePipeline {
   const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
   // Sessions holding perception state (tracker, localiser, modeller) now.
   std::size_t sessions_with_state() const { return perception_.size(); }
+  // The sessions with tracks open (never forgotten).
+  std::set<std::string> LiveSessions() const;
+  // Forgets sessions' records and what perception kept of them (session_pruning.h);
+  // sessions with tracks open are kept.
+  void ForgetSessions(const std::vector<std::string>& session_ids);
   // The site's laser dictionaries.
   LaserVocabulary& vocabulary() { return vocabulary_; }
   const LaserVocabulary& vocabulary() const { return vocabulary_; }
@@ -192,6 +197,11 @@ class SitePipeline {
   const GraphClusterer::Options& learner_options() const { return learning_.learner().options(); }
   void RestoreLearner(ClusterMemory memory) { learning_.RestoreLearner(std::move(memory)); }
   // The object memory: to query, name objects, persist and restore.
+  // What the site's map takes in memory: its grid, distance field and likelihood table,
+  // the part of a site that grows with the building (docs/reliability.md).
+  std::size_t MapMemoryBytes() const {
+    return static_map_.grid().MemoryBytes() + distance_field_.MemoryBytes();
+  }
   const ObjectMemory& objects() const { return learning_.objects(); }
   ObjectMemory& mutable_objects() { return learning_.mutable_objects(); }
   // The learner and the object memory together (ObjectLearning::CheckInvariants).

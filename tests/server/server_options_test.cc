@@ -107,6 +107,40 @@ TEST(ServerOptions, WhatLooksArePlannedForIsSetWithinBoundsAndDocumented) {
   EXPECT_FALSE(ParseServerOptions({"--look-radius", "nan"}).ok());
 }
 
+TEST(ServerOptions, TheLoadLimitsAreSetBoundedAndDocumented) {
+  absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_EQ(defaults->max_watchers, 64);
+  EXPECT_DOUBLE_EQ(defaults->stream_idle_s, 30.0);
+  EXPECT_DOUBLE_EQ(defaults->yield_silent_s, 5.0);
+  EXPECT_EQ(defaults->workers, 0);
+  EXPECT_EQ(defaults->memory_budget_mb, 0);
+  EXPECT_DOUBLE_EQ(defaults->session_max_age_days, 90.0);
+  EXPECT_EQ(defaults->max_sessions_per_site, 10000);
+  for (const char* flag : {"--max-watchers N", "--stream-idle-s S", "--yield-silent-s S", "--workers N",
+                           "--site-queue N", "--memory-budget-mb MB", "--session-max-age-days D",
+                           "--max-sessions-per-site N"}) {
+    EXPECT_THAT(ServerUsage(), HasSubstr(flag));
+  }
+  absl::StatusOr<ServerOptions> set = ParseServerOptions(
+      {"--max-watchers", "8", "--stream-idle-s", "2.5", "--yield-silent-s", "1", "--workers", "4", "--site-queue", "3",
+       "--memory-budget-mb", "512", "--session-max-age-days", "7", "--max-sessions-per-site", "100"});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_EQ(set->max_watchers, 8);
+  EXPECT_DOUBLE_EQ(set->stream_idle_s, 2.5);
+  EXPECT_DOUBLE_EQ(set->yield_silent_s, 1.0);
+  EXPECT_EQ(set->workers, 4);
+  EXPECT_EQ(set->site_queue, 3);
+  EXPECT_EQ(set->memory_budget_mb, 512);
+  EXPECT_DOUBLE_EQ(set->session_max_age_days, 7.0);
+  EXPECT_EQ(set->max_sessions_per_site, 100);
+  EXPECT_THAT(std::string(ParseServerOptions({"--stream-idle-s", "0"}).status().message()),
+              HasSubstr("stream-idle-s is '0'; it must be a number of seconds from 0.1"));
+  EXPECT_FALSE(ParseServerOptions({"--site-queue", "0"}).ok());
+  EXPECT_FALSE(ParseServerOptions({"--workers", "-1"}).ok());
+  EXPECT_FALSE(ParseServerOptions({"--session-max-age-days", "0"}).ok()) << "a robot pausing would lose its session";
+}
+
 TEST(ServerOptions, RefiningIsSetBoundedAndDocumented) {
   absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
   ASSERT_TRUE(defaults.ok());

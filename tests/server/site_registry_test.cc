@@ -250,6 +250,70 @@ TEST(SiteRegistry, IdleSitesAreStoredAndReleasedAndComeBackWhenUsed) {
   }).ok());
 }
 
+// Three sites fed in turn, with a budget for half of their maps: the two used longest
+// ago are stored and released, the one used last stays, and a released one comes back
+// where it was.
+TEST(SiteRegistry, BeyondTheMemoryBudgetTheLeastRecentlyUsedSitesAreReleased) {
+  auto db = storage::Database::OpenInMemory();
+  ASSERT_TRUE(db.ok());
+  SiteRegistry::Options options;
+  const std::vector<std::string> sites = {"lab", "hall", "yard"};
+  {
+    SiteRegistry feeding(**db, options);
+    for (const std::string& site : sites) {
+      ASSERT_TRUE(feeding.CreateSite(site, "", 0.0).ok());
+      for (const SensorFrame& frame : RoomFrames(2, site)) ASSERT_TRUE(feeding.Ingest(frame).ok());
+    }
+    ASSERT_TRUE(feeding.FlushAll().ok());
+  }
+  auto load_all = [&](SiteRegistry& registry) {
+    for (const std::string& site : sites) {
+      ASSERT_TRUE(registry.ReadSite(site, [](const auto&, const auto&) { return absl::OkStatus(); }).ok());
+    }
+  };
+  SiteRegistry measuring(**db, options);
+  load_all(measuring);
+  const std::size_t all_three = measuring.LoadedMapBytes();  // as loaded (no field computed yet)
+  ASSERT_GT(all_three, 0u);
+
+  options.memory_budget_bytes = all_three / 2;
+  SiteRegistry registry(**db, options);
+  load_all(registry);
+  ASSERT_EQ(registry.LoadedMapBytes(), all_three);
+  registry.EnforceMemoryBudget();
+  EXPECT_EQ(registry.LoadedMapBytes(), all_three / 3);  // the three rooms' maps are alike
+  EXPECT_EQ((*registry.DurableSequences("lab")).at("run"), 2u);  // lab comes back, as stored
+}
+
+TEST(SiteRegistry, ASiteForgetsItsLeastRecentlyFedSessionsBeyondTheCount) {
+  auto db = storage::Database::OpenInMemory();
+  ASSERT_TRUE(db.ok());
+  SiteRegistry::Options options;
+  options.sessions.max_count = 2;
+  options.pipeline.forget_session_state_s = 0.0;  // perception forgets a session once its tracks end
+  {
+    SiteRegistry registry(**db, options);
+    ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
+    for (const std::string session : {"first", "second", "third"}) {
+      sim::RoomScenario room;
+      room.frames = 2;
+      for (const SensorFrame& frame : sim::RoomFrames(room, "lab", session)) ASSERT_TRUE(registry.Ingest(frame).ok());
+      ASSERT_TRUE(registry.EndSessionTracks("lab", session).ok());
+    }
+    registry.EndIdleTracks();
+    ASSERT_TRUE(registry.FlushAll().ok());
+  }
+  // Stored are three; loading again keeps the two fed last.
+  SiteRegistry reopened(**db, options);
+  absl::StatusOr<std::map<std::string, uint64_t>> durable = reopened.DurableSequences("lab");
+  ASSERT_TRUE(durable.ok()) << durable.status();
+  EXPECT_EQ(durable->size(), 2u);
+  EXPECT_FALSE(durable->contains("first"));
+  // ...and storage forgot it too: a third registry finds the same two.
+  SiteRegistry third(**db, SiteRegistry::Options{});
+  EXPECT_EQ((*third.DurableSequences("lab")).size(), 2u);
+}
+
 TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
   auto db = storage::Database::OpenInMemory();
   ASSERT_TRUE(db.ok());
