@@ -125,6 +125,24 @@ absl::Status MapSites(const std::string& address, const RecordedFleet& fleet, in
   return absl::OkStatus();
 }
 
+// Every robot's acknowledged durable_sequence against what its site now holds.
+void CheckDurable(const std::string& address, const std::vector<client::StreamSummary>& summaries,
+                  const LoadOptions& options, LoadReport& report) {
+  client::SemapClient client(address);
+  for (int i = 0; i < options.robots; ++i) {
+    const uint64_t acknowledged = summaries[static_cast<std::size_t>(i)].durable_sequence;
+    if (acknowledged == 0) continue;
+    absl::StatusOr<v1::MapInfo> map = client.GetMap(SiteName(i % options.sites), absl::StrCat("robot-", i));
+    if (!map.ok()) {
+      report.check_error = std::string(map.status().message());
+      return;
+    }
+    ++report.robots_checked;
+    const uint64_t stored = map->sessions_size() == 0 ? 0 : map->sessions(0).durable_sequence();
+    if (stored < acknowledged) ++report.robots_behind_acknowledged;
+  }
+}
+
 LoadReport RunLoad(const std::string& address, const RecordedFleet& fleet, const LoadOptions& options,
                    const std::function<void(const LoadProgress&)>& progress) {
   Acknowledgements acks;
@@ -166,6 +184,7 @@ LoadReport RunLoad(const std::string& address, const RecordedFleet& fleet, const
   report.p50_ms = Percentile(sustained, 0.5);
   report.p99_ms = Percentile(sustained, 0.99);
   report.max_ms = sustained.empty() ? 0.0 : *std::max_element(sustained.begin(), sustained.end());
+  CheckDurable(address, summaries, options, report);
   return report;
 }
 

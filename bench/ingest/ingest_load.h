@@ -33,6 +33,11 @@ struct LoadReport {
   // How the robots' streams ended, by status code name: "OK" for those that ran out of
   // time, anything else says why the server ended them (RESOURCE_EXHAUSTED when shed).
   std::map<std::string, int> stream_endings;
+  // Read back after the load: robots whose server-reported durable_sequence is ahead of
+  // what their site holds for their session (acknowledged as stored, then lost).
+  int robots_checked = 0;
+  int robots_behind_acknowledged = 0;
+  std::string check_error;  // why the check could not be made, if it could not
 };
 
 // One line a second while the load runs.

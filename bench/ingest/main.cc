@@ -94,6 +94,12 @@ void PrintReport(const semap::bench::LoadReport& report, const semap::bench::Loa
   std::cout << "streams ended:";
   for (const auto& [code, count] : report.stream_endings) std::cout << " " << code << " " << count;
   std::cout << "\n";
+  if (!report.check_error.empty()) {
+    std::cout << "acknowledged frames could not be checked: " << report.check_error << "\n";
+  } else {
+    std::cout << absl::StrFormat("acknowledged as stored and then missing: %d of %d robots\n",
+                                 report.robots_behind_acknowledged, report.robots_checked);
+  }
   if (before && after && report.frames_after_warmup > 0) {
     const double cpu_s = after->cpu_s - before->cpu_s;
     std::cout << absl::StrFormat("server after the warm-up: %.2f ms of CPU per acknowledged frame (%.2f cores); RSS %.0f "
