@@ -43,6 +43,12 @@ constexpr std::chrono::milliseconds kIdleSweepPeriod{500};
 constexpr int kKeepaliveTimeMs = 60000;
 constexpr int kKeepaliveTimeoutMs = 20000;
 constexpr int kMaxConnectionIdleMs = 10 * 60 * 1000;
+// What one stream may have in flight towards the server beyond the frame in hand: HTTP/2's
+// window, held fixed (no BDP probing, which grows it to megabytes a stream), so that a
+// robot sending faster than it is served waits in its own memory, not the server's. At
+// 256 KiB a 40 Hz laser (4 KB a frame) or a 2 Hz RGB-D camera (1.5 MB) still streams at
+// full rate over a round trip of 10 ms.
+constexpr int kStreamWindowBytes = 256 * 1024;
 // The synchronous server's threads serve only the short calls: streams and watchers are
 // on the callback API and hold none.
 constexpr int kThreadsForShortCalls = 16;
@@ -125,12 +131,14 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   return registry_options;
 }
 
-// Dead peers are found by keepalive pings, idle connections closed, and the synchronous
-// server's threads bounded.
+// Dead peers are found by keepalive pings, idle connections closed, each stream's window
+// fixed, and the synchronous server's threads bounded.
 void ConfigureConnections(grpc::ServerBuilder& builder) {
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIME_MS, kKeepaliveTimeMs);
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, kKeepaliveTimeoutMs);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONNECTION_IDLE_MS, kMaxConnectionIdleMs);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_BDP_PROBE, 0);
+  builder.AddChannelArgument(GRPC_ARG_HTTP2_STREAM_LOOKAHEAD_BYTES, kStreamWindowBytes);
   grpc::ResourceQuota quota("semap-server");
   quota.SetMaxThreads(kThreadsForShortCalls);
   builder.SetResourceQuota(quota);
