@@ -204,7 +204,8 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
       outbox_.pop_front();
       writing_ = true;
       waiting_since_ = SteadySeconds();
-      StartWrite(&current_);
+      // A frame's answers go out together: all but the last are only buffered.
+      StartWrite(&current_, outbox_.empty() ? grpc::WriteOptions() : grpc::WriteOptions().set_buffer_hint());
       return;
     }
     switch (then_) {
@@ -242,7 +243,7 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
     Finish(status);
   }
 
-  const IngestService::Shared& shared_;
+  const IngestService::Shared shared_;  // a copy: a task may outlive the service by its last steps
   grpc::CallbackServerContext* const context_;
   Fed fed_;  // touched by one task at a time: the stream's steps follow one another
   mutable std::mutex mutex_;

@@ -112,7 +112,7 @@ class WatchCall final : public grpc::ServerWriteReactor<v1::ObjectEvent>,
     Finish(status);
   }
 
-  const WatchShared& shared_;
+  const WatchShared shared_;  // a copy: a queued Attach may run after the service is gone
   grpc::CallbackServerContext* const context_;
   const std::string site_id_;
   mutable std::mutex mutex_;
