@@ -114,7 +114,7 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
     self_ = shared_from_this();  // before anything can call back
     // Joined without the mutex: joining may end another stream, and the roster may end
     // this one before the lock below is taken (then requested_end_ says why).
-    const grpc::Status joined = shared_.streams.Join(self_, SteadySeconds());
+    const grpc::Status joined = shared_.stopping ? ShuttingDown() : shared_.streams.Join(self_, SteadySeconds());
     std::lock_guard<std::mutex> lock(mutex_);
     if (!joined.ok()) {
       FinishLocked(joined);
@@ -129,12 +129,14 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
 
   void End(const grpc::Status& why, bool for_silence) override {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (ending_) return;
+    if (finished_) return;
     if (!requested_end_) requested_end_ = why;
-    if (reading_) {
+    if (writing_ && for_silence) {
+      // A robot that does not read would never complete the write, not even one of the
+      // stream's last answers: the call is cancelled (the robot sees CANCELLED).
+      context_->TryCancel();
+    } else if (reading_ && !ending_) {
       BeginEndLocked(why);  // the pending read fails once the call is finished
-    } else if (writing_ && for_silence) {
-      context_->TryCancel();  // a robot that does not read would never complete the write
     }  // else: a frame in hand ends the stream once its answers are written
   }
 
@@ -243,7 +245,10 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
     Finish(status);
   }
 
-  const IngestService::Shared shared_;  // a copy: a task may outlive the service by its last steps
+  // A copy, though what it refers to (the rosters, queues and flag of main's Run) lives
+  // only as long as the server: safe, since every task of a stream ends at or before its
+  // Finish, and the server is not destroyed before every call's OnDone.
+  const IngestService::Shared shared_;
   grpc::CallbackServerContext* const context_;
   Fed fed_;  // touched by one task at a time: the stream's steps follow one another
   mutable std::mutex mutex_;

@@ -272,9 +272,9 @@ const flags::FlagSet& ServerFlags() {
         .Add({"max-streams", "N", "robots' StreamFrames calls served at once; more are\n"
                                   "refused (RESOURCE_EXHAUSTED)", number(d.max_streams)})
         .Add({"max-watchers", "N", "WatchEvents calls served at once; more are refused", number(d.max_watchers)})
-        .Add({"stream-idle-s", "S", "a stream whose robot sends no frame, or a watcher that\n"
-                                    "reads nothing it is sent, for S seconds is ended\n"
-                                    "(UNAVAILABLE)", number(d.stream_idle_s)})
+        .Add({"stream-idle-s", "S", "a stream whose robot sends no frame for S seconds is ended\n"
+                                    "(UNAVAILABLE); a stream or watcher that reads nothing it\n"
+                                    "is sent for S seconds is cancelled", number(d.stream_idle_s)})
         .Add({"yield-silent-s", "S", "when all streams (or watchers) are taken, the one silent\n"
                                      "longest, if for S seconds, is ended for a newcomer",
               number(d.yield_silent_s)})

@@ -61,6 +61,9 @@ void SiteRegistry::EnforceMemoryBudget() {
     if (total <= options_.memory_budget_bytes) return;
     std::lock_guard<std::mutex> lock(use.site->mutex);
     if (!use.site->pipeline || use.site->deleted || use.site->released) continue;
+    // Tracks still open would be lost with the pipeline: such a site waits until its
+    // robots' tracks end (at their streams' end, or the idle sweeper's).
+    if (use.site->pipeline->HasOpenTracks()) continue;
     const std::size_t bytes = use.site->map_bytes;
     if (ReleaseLocked(*use.site)) {
       total -= std::min(total, bytes);
@@ -72,7 +75,7 @@ void SiteRegistry::EnforceMemoryBudget() {
 
 absl::Status SiteRegistry::PruneSessionsLocked(Site& site) {
   const std::vector<std::string> forget =
-      SessionsToForget(site.pipeline->sessions(), site.pipeline->LiveSessions(), options_.sessions, UnixNow());
+      SessionsToForget(site.pipeline->sessions(), site.pipeline->SessionsWithState(), options_.sessions, UnixNow());
   if (forget.empty()) return absl::OkStatus();
   absl::Status erased = sites_repo_.DeleteSessions(site.site_id, forget);
   RecordStorageOutcome(erased);

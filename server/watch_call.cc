@@ -20,7 +20,9 @@ class WatchCall final : public grpc::ServerWriteReactor<v1::ObjectEvent>,
   void Begin() {
     self_ = shared_from_this();  // before anything can call back
     // Joined without the mutex: the roster may end this call before the lock is taken.
-    const grpc::Status joined = shared_.watchers.Join(self_, SteadySeconds());
+    const grpc::Status joined = shared_.stopping
+                                    ? grpc::Status(grpc::StatusCode::UNAVAILABLE, "semap-server is shutting down")
+                                    : shared_.watchers.Join(self_, SteadySeconds());
     std::lock_guard<std::mutex> lock(mutex_);
     if (!joined.ok()) {
       FinishLocked(joined);
@@ -68,6 +70,10 @@ class WatchCall final : public grpc::ServerWriteReactor<v1::ObjectEvent>,
  private:
   // On the pool: loads the site, so an unknown one is NOT_FOUND before anything is watched.
   void Attach() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (finished_) return;  // cancelled or ended before it was attached: nothing to load
+    }
     const absl::Status known =
         shared_.registry.ReadSite(site_id_, [](const auto&, const auto&) { return absl::OkStatus(); });
     std::lock_guard<std::mutex> lock(mutex_);
@@ -112,7 +118,9 @@ class WatchCall final : public grpc::ServerWriteReactor<v1::ObjectEvent>,
     Finish(status);
   }
 
-  const WatchShared shared_;  // a copy: a queued Attach may run after the service is gone
+  // A copy: a queued Attach may run after the service object is gone (and then reads only
+  // the registry, which outlives the pool's last task).
+  const WatchShared shared_;
   grpc::CallbackServerContext* const context_;
   const std::string site_id_;
   mutable std::mutex mutex_;

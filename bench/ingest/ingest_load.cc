@@ -184,6 +184,9 @@ LoadReport RunLoad(const std::string& address, const RecordedFleet& fleet, const
   report.p50_ms = Percentile(sustained, 0.5);
   report.p99_ms = Percentile(sustained, 0.99);
   report.max_ms = sustained.empty() ? 0.0 : *std::max_element(sustained.begin(), sustained.end());
+  const std::vector<double> late = acks.Between(until / 2, until);
+  report.late_p50_ms = Percentile(late, 0.5);
+  report.late_p99_ms = Percentile(late, 0.99);
   CheckDurable(address, summaries, options, report);
   return report;
 }

@@ -30,6 +30,9 @@ struct LoadReport {
   uint64_t frames_after_warmup = 0;     // acknowledged after the warm-up
   double sustained_frames_per_s = 0.0;  // ... per second
   double p50_ms = 0.0, p99_ms = 0.0, max_ms = 0.0;  // after the warm-up
+  // Over the second half of the streaming only: what is left once the sessions' search
+  // at the start and the backlog it leaves are over.
+  double late_p50_ms = 0.0, late_p99_ms = 0.0;
   // How the robots' streams ended, by status code name: "OK" for those that ran out of
   // time, anything else says why the server ended them (RESOURCE_EXHAUSTED when shed).
   std::map<std::string, int> stream_endings;

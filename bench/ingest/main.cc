@@ -91,6 +91,8 @@ void PrintReport(const semap::bench::LoadReport& report, const semap::bench::Loa
                                "p99 %.1f ms, max %.1f ms\n",
                                options.warmup_s, report.sustained_frames_per_s, report.p50_ms, report.p99_ms,
                                report.max_ms);
+  std::cout << absl::StrFormat("second half (from %.0f s): latency p50 %.1f ms, p99 %.1f ms\n",
+                               std::min(options.seconds, report.seconds) / 2, report.late_p50_ms, report.late_p99_ms);
   std::cout << "streams ended:";
   for (const auto& [code, count] : report.stream_endings) std::cout << " " << code << " " << count;
   std::cout << "\n";

@@ -1,6 +1,7 @@
 #ifndef SEMAP_CORE_CONCURRENCY_WORK_POOL_H_
 #define SEMAP_CORE_CONCURRENCY_WORK_POOL_H_
 
+#include <algorithm>
 #include <condition_variable>
 #include <cstddef>
 #include <deque>
@@ -44,7 +45,8 @@ class WorkPool {
 // next frame may arrive while the task that answered its last is finishing.)
 class SerialQueues {
  public:
-  SerialQueues(WorkPool& pool, std::size_t max_queued) : pool_(pool), max_queued_(max_queued) {}
+  // max_queued below 1 is taken as 1.
+  SerialQueues(WorkPool& pool, std::size_t max_queued) : pool_(pool), max_queued_(std::max<std::size_t>(max_queued, 1)) {}
   SerialQueues(const SerialQueues&) = delete;
   SerialQueues& operator=(const SerialQueues&) = delete;
   // Waits for every key's tasks to have run.

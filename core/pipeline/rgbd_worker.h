@@ -19,14 +19,14 @@ namespace semap {
 // Segments and describes RGB-D frames off the laser's path. A 640 x 480 frame costs about
 // 25 ms (bench/rgbd), as much as a 40 Hz laser leaves between scans, so with a `pool` the
 // pool's threads do it (the server's one pool, shared by every site, rather than a thread
-// per site) and the site's frames never wait for the camera; without, Submit does the
-// work at once (tests, and replays that want the same result each time). A frame that
+// per site) and a site's frame does not wait for its camera frames (only a stream's end
+// does, WaitIdle); without, Submit does the work at once (tests, and replays that want the same result each time). A frame that
 // finds `max_pending` frames queued is dropped: a camera too fast for the machine loses
 // frames, not laser scans.
 class RgbdWorker {
  public:
   struct Options {
-    WorkPool* pool = nullptr;  // not owned; must outlive the worker
+    WorkPool* pool = nullptr;  // not owned; must outlive the worker's last Submit
     std::size_t max_pending = 2;
     RgbdViewExtractor::Options extractor;
   };

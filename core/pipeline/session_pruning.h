@@ -20,7 +20,8 @@ struct SessionPruneOptions {
 };
 
 // The sessions to forget: those last fed longer than max_age_s before `now`, and beyond
-// max_count the least recently fed. Sessions in `live` (tracks open) are never chosen.
+// max_count the least recently fed. Sessions in `live` (holding perception state: fed
+// lately, or with tracks open) are never chosen, and count towards max_count.
 std::vector<std::string> SessionsToForget(const std::map<std::string, SessionRecord>& sessions,
                                           const std::set<std::string>& live, const SessionPruneOptions& options,
                                           double now);

@@ -399,21 +399,20 @@ const GraphOfViews* SitePipeline::TrackGraph(const std::string& session_id, uint
   return it == perception_.end() ? nullptr : it->second.modeller.Graph(track_id);
 }
 
-std::set<std::string> SitePipeline::LiveSessions() const {
-  std::set<std::string> live;
-  for (const auto& [id, perception] : perception_) {
-    if (!perception.tracker.live().empty()) live.insert(id);
-  }
-  return live;
+std::set<std::string> SitePipeline::SessionsWithState() const {
+  std::set<std::string> with_state;
+  for (const auto& [id, perception] : perception_) with_state.insert(id);
+  return with_state;
+}
+
+bool SitePipeline::HasOpenTracks() const {
+  return std::any_of(perception_.begin(), perception_.end(),
+                     [](const auto& entry) { return !entry.second.tracker.live().empty(); });
 }
 
 void SitePipeline::ForgetSessions(const std::vector<std::string>& session_ids) {
   for (const std::string& id : session_ids) {
-    auto perception = perception_.find(id);
-    if (perception != perception_.end()) {
-      if (!perception->second.tracker.live().empty()) continue;
-      perception_.erase(perception);
-    }
+    if (perception_.contains(id)) continue;  // fed lately: its robot may be streaming
     sessions_.erase(id);
     dirty_sessions_.erase(id);
   }

@@ -178,10 +178,12 @@ class SitePipeline {
   const std::map<std::string, SessionRecord>& sessions() const { return sessions_; }
   // Sessions holding perception state (tracker, localiser, modeller) now.
   std::size_t sessions_with_state() const { return perception_.size(); }
-  // The sessions with tracks open (never forgotten).
-  std::set<std::string> LiveSessions() const;
-  // Forgets sessions' records and what perception kept of them (session_pruning.h);
-  // sessions with tracks open are kept.
+  // The sessions holding perception state: fed within forget_session_state_s, or with
+  // tracks open (never forgotten).
+  std::set<std::string> SessionsWithState() const;
+  // Whether any session has a track open.
+  bool HasOpenTracks() const;
+  // Forgets sessions' records (session_pruning.h); sessions with state are kept.
   void ForgetSessions(const std::vector<std::string>& session_ids);
   // The site's laser dictionaries.
   LaserVocabulary& vocabulary() { return vocabulary_; }

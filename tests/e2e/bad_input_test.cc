@@ -264,7 +264,8 @@ TEST_F(BadInputTest, MapsCallsWithBadArguments) {
 
 TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsAreServed) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"), {"--max-streams", "1"});
+  // A long --yield-silent-s: the first stream, silent once answered, keeps its place.
+  auto server = ServerProcess::Start(dir.File("semap.db"), {"--max-streams", "1", "--yield-silent-s", "600"});
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("lab", "", 0.0).ok());
@@ -312,6 +313,7 @@ TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
   // Every place is taken: another watcher is refused...
   {
     grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));  // fails, not hangs
     auto extra = objects->WatchEvents(&context, watch);
     v1::ObjectEvent event;
     EXPECT_FALSE(extra->Read(&event));

@@ -282,7 +282,12 @@ TEST(SiteRegistry, BeyondTheMemoryBudgetTheLeastRecentlyUsedSitesAreReleased) {
   ASSERT_EQ(registry.LoadedMapBytes(), all_three);
   registry.EnforceMemoryBudget();
   EXPECT_EQ(registry.LoadedMapBytes(), all_three / 3);  // the three rooms' maps are alike
-  EXPECT_EQ((*registry.DurableSequences("lab")).at("run"), 2u);  // lab comes back, as stored
+  // yard, used last, stayed: using it loads nothing more...
+  ASSERT_TRUE(registry.ReadSite("yard", [](const auto&, const auto&) { return absl::OkStatus(); }).ok());
+  EXPECT_EQ(registry.LoadedMapBytes(), all_three / 3);
+  // ...while lab had gone, and comes back as stored.
+  EXPECT_EQ((*registry.DurableSequences("lab")).at("run"), 2u);
+  EXPECT_EQ(registry.LoadedMapBytes(), 2 * (all_three / 3));
 }
 
 TEST(SiteRegistry, ASiteForgetsItsLeastRecentlyFedSessionsBeyondTheCount) {
@@ -303,7 +308,7 @@ TEST(SiteRegistry, ASiteForgetsItsLeastRecentlyFedSessionsBeyondTheCount) {
     registry.EndIdleTracks();
     ASSERT_TRUE(registry.FlushAll().ok());
   }
-  // Stored are three; loading again keeps the two fed last.
+  // The first registry's last store left three and forgot the one fed first.
   SiteRegistry reopened(**db, options);
   absl::StatusOr<std::map<std::string, uint64_t>> durable = reopened.DurableSequences("lab");
   ASSERT_TRUE(durable.ok()) << durable.status();
