@@ -206,8 +206,10 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
       outbox_.pop_front();
       writing_ = true;
       waiting_since_ = SteadySeconds();
-      // A frame's answers go out together: all but the last are only buffered.
-      StartWrite(&current_, outbox_.empty() ? grpc::WriteOptions() : grpc::WriteOptions().set_buffer_hint());
+      // Not buffered (WriteOptions::set_buffer_hint): a buffered first write holds back the
+      // stream's initial metadata, and that write never completed (a resumed robot's first
+      // frame, with several answers, hung the stream).
+      StartWrite(&current_);
       return;
     }
     switch (then_) {

@@ -145,13 +145,16 @@ class SiteHeld {
 // RESOURCE_EXHAUSTED, while a robot of another site is served as though nothing were
 // happening.
 TEST_F(IngestServiceTest, AFullSiteQueueEndsTheNextStreamAndOtherSitesGoOn) {
-  auto ingest = v1::Ingest::NewStub(channel_);
   grpc::ClientContext contexts[2];
+  std::unique_ptr<v1::Ingest::Stub> stubs[2];
   std::unique_ptr<grpc::ClientReaderWriter<v1::SensorFrame, v1::PerceptionEvent>> robots[2];
   {
     SiteHeld busy(*registry_, "lab");
     for (std::size_t i = 0; i < 2; ++i) {
-      robots[i] = ingest->StreamFrames(&contexts[i]);
+      // Each robot on a connection of its own, as robots are.
+      stubs[i] = v1::Ingest::NewStub(server_->InProcessChannel(grpc::ChannelArguments()));
+      contexts[i].set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+      robots[i] = stubs[i]->StreamFrames(&contexts[i]);
       v1::SensorFrame frame = frames_[0];
       frame.set_session_id(i == 0 ? "first" : "second");
       ASSERT_TRUE(robots[i]->Write(frame));
