@@ -50,13 +50,21 @@ bool SerialQueues::Post(const std::string& key, std::function<void()> task) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     Queue& queue = queues_[key];
-    if (queue.waiting.size() >= max_queued_) return false;
+    if (queue.waiting.size() >= max_queued_) {
+      ++refused_;
+      return false;
+    }
     queue.waiting.push_back(std::move(task));
     if (queue.scheduled) return true;  // the key's running task posts the next
     queue.scheduled = true;
   }
   pool_.Post([this, key] { RunNext(key); });
   return true;
+}
+
+uint64_t SerialQueues::refused() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return refused_;
 }
 
 std::size_t SerialQueues::queued(const std::string& key) const {

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <cstdint>
 #include <cstddef>
 #include <deque>
 #include <functional>
@@ -57,6 +58,8 @@ class SerialQueues {
   std::size_t max_queued() const { return max_queued_; }
   // The tasks `key` holds, waiting or running.
   std::size_t queued(const std::string& key) const;
+  // How many tasks have been refused, over all keys.
+  uint64_t refused() const;
 
  private:
   void RunNext(const std::string& key);
@@ -72,6 +75,7 @@ class SerialQueues {
   };
   // Only keys with work have an entry: a key's entry goes with its last task.
   std::map<std::string, Queue> queues_;
+  uint64_t refused_ = 0;
 };
 
 }  // namespace semap

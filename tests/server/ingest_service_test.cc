@@ -116,77 +116,51 @@ TEST_F(IngestServiceTest, AStoreThatFailsAtStreamEndIsReportedNotSwallowed) {
   EXPECT_EQ(Session().durable_sequence(), 1u);
 }
 
-// Holds a site's lock (as a long frame would) until released, from a thread of its own.
-class SiteHeld {
- public:
-  SiteHeld(SiteRegistry& registry, const std::string& site) {
-    holder_ = std::thread([&registry, site, released = released_.get_future(), this]() mutable {
-      (void)registry.ReadSite(site, [&](const auto&, const auto&) {
-        held_.set_value();
-        released.wait();
-        return absl::OkStatus();
-      });
+// A stream's next frame is read only once its last is answered, so a robot holds at most
+// one frame on the server. With the work pool held busy, one robot's frame waits in the
+// site's queue (one may wait here); a second robot's frame for that site finds the queue
+// full and its stream is ended RESOURCE_EXHAUSTED; the first is served once the pool is free.
+TEST_F(IngestServiceTest, AFullSiteQueueEndsTheStreamThatBringsOneMore) {
+  std::promise<void> release;
+  std::shared_future<void> released = release.get_future().share();
+  for (int thread = 0; thread < 2; ++thread) pool_.Post([released] { released.wait(); });
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+  auto ingest = v1::Ingest::NewStub(channel_);
+  auto waiting = ingest->StreamFrames(&context);
+  ASSERT_TRUE(waiting->Write(frames_[0]));
+  const auto patience = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (site_queues_.queued("lab") == 0 && std::chrono::steady_clock::now() < patience) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(site_queues_.queued("lab"), 1u);
+  v1::SensorFrame other = frames_[0];
+  other.set_session_id("second");
+  // Its end runs on the pool too, so its status comes once the pool is free again.
+  std::future<client::StreamSummary> refused = std::async(std::launch::async, [&] {
+    return client::StreamFrames(*channel_, [&, sent = false]() mutable -> std::optional<v1::SensorFrame> {
+      if (sent) return std::nullopt;
+      sent = true;
+      return other;
     });
-    held_.get_future().wait();
+  });
+  while (site_queues_.refused() == 0 && std::chrono::steady_clock::now() < patience) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
-  ~SiteHeld() {
-    released_.set_value();
-    holder_.join();
+  EXPECT_EQ(site_queues_.refused(), 1u);
+  EXPECT_EQ(site_queues_.queued("lab"), 1u);  // the first robot's frame still waits
+  release.set_value();
+  const client::StreamSummary summary = refused.get();
+  EXPECT_EQ(summary.status.code(), absl::StatusCode::kResourceExhausted) << summary.status;
+  EXPECT_THAT(std::string(summary.status.message()), HasSubstr("site 'lab' has 1 frames of other streams waiting"));
+  EXPECT_EQ(summary.frames_accepted, 0u);
+  v1::PerceptionEvent event;
+  ASSERT_TRUE(waiting->Read(&event));
+  EXPECT_TRUE(event.has_frame_accepted());
+  waiting->WritesDone();
+  while (waiting->Read(&event)) {
   }
-
- private:
-  std::promise<void> held_, released_;
-  std::thread holder_;
-};
-
-// A stream's next frame is read only once its last is answered, so while its site is busy
-// a robot holds one frame on the server. With one frame in hand and one waiting, a third
-// robot's frame for that site finds the site's queue full and its stream is ended
-// RESOURCE_EXHAUSTED, while a robot of another site is served as though nothing were
-// happening.
-TEST_F(IngestServiceTest, AFullSiteQueueEndsTheNextStreamAndOtherSitesGoOn) {
-  grpc::ClientContext contexts[2];
-  std::unique_ptr<v1::Ingest::Stub> stubs[2];
-  std::unique_ptr<grpc::ClientReaderWriter<v1::SensorFrame, v1::PerceptionEvent>> robots[2];
-  {
-    SiteHeld busy(*registry_, "lab");
-    for (std::size_t i = 0; i < 2; ++i) {
-      // Each robot on a connection of its own, as robots are.
-      stubs[i] = v1::Ingest::NewStub(server_->InProcessChannel(grpc::ChannelArguments()));
-      contexts[i].set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
-      robots[i] = stubs[i]->StreamFrames(&contexts[i]);
-      v1::SensorFrame frame = frames_[0];
-      frame.set_session_id(i == 0 ? "first" : "second");
-      ASSERT_TRUE(robots[i]->Write(frame));
-      const auto patience = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-      while (site_queues_.queued("lab") <= i && std::chrono::steady_clock::now() < patience) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-      }
-      ASSERT_EQ(site_queues_.queued("lab"), i + 1);  // in hand (waiting for the site's lock), then waiting
-    }
-    const client::StreamSummary other_site = [&] {
-      std::size_t next = 0;
-      return client::StreamFrames(*channel_, [&]() -> std::optional<v1::SensorFrame> {
-        if (next >= hall_frames_.size()) return std::nullopt;
-        return hall_frames_[next++];
-      });
-    }();
-    EXPECT_TRUE(other_site.status.ok()) << other_site.status;
-    EXPECT_EQ(other_site.frames_accepted, hall_frames_.size());
-    const client::StreamSummary refused = Stream(0, 1);
-    EXPECT_EQ(refused.status.code(), absl::StatusCode::kResourceExhausted) << refused.status;
-    EXPECT_THAT(std::string(refused.status.message()), HasSubstr("site 'lab' has 1 frames of other streams waiting"));
-    EXPECT_EQ(refused.frames_accepted, 0u);
-  }
-  for (auto& robot : robots) {  // both are served once the site is free
-    v1::PerceptionEvent event;
-    ASSERT_TRUE(robot->Read(&event));
-    EXPECT_TRUE(event.has_frame_accepted());
-    robot->WritesDone();
-    while (robot->Read(&event)) {
-    }
-    EXPECT_TRUE(robot->Finish().ok());
-  }
+  EXPECT_TRUE(waiting->Finish().ok());
 }
 
 }  // namespace

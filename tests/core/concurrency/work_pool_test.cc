@@ -76,6 +76,7 @@ TEST(SerialQueues, AKeyHoldingItsLimitRefusesMoreAndTakesMoreOnceItRan) {
   ASSERT_TRUE(queues.Post("a", [] {}));   // waiting
   EXPECT_EQ(queues.queued("a"), 2u);
   EXPECT_FALSE(queues.Post("a", [] {}));  // over the limit
+  EXPECT_EQ(queues.refused(), 1u);
   std::promise<void> other;
   EXPECT_TRUE(queues.Post("b", [&] { other.set_value(); }));         // another key is not limited by it
   release.set_value();
