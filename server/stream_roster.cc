@@ -26,11 +26,10 @@ template <typename Pick>
 std::vector<std::shared_ptr<LongCall>> StreamRoster::TakeOut(Pick pick) {
   std::vector<std::shared_ptr<LongCall>> taken;
   for (std::size_t i = 0; i < members_.size();) {
-    std::shared_ptr<LongCall> call = members_[i].lock();
+    std::shared_ptr<LongCall> call = members_[i].call.lock();
     if (call && pick(*call)) {
       taken.push_back(std::move(call));
       members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(i));
-      keys_.erase(keys_.begin() + static_cast<std::ptrdiff_t>(i));
     } else {
       ++i;
     }
@@ -47,7 +46,7 @@ grpc::Status StreamRoster::Join(const std::shared_ptr<LongCall>& call, double no
       std::size_t longest = members_.size();
       double since = LongCall::kNotWaiting;
       for (std::size_t i = 0; i < members_.size(); ++i) {
-        std::shared_ptr<LongCall> member = members_[i].lock();
+        std::shared_ptr<LongCall> member = members_[i].call.lock();
         if (member && member->WaitingOnPeerSince() < since) {
           since = member->WaitingOnPeerSince();
           longest = i;
@@ -59,12 +58,10 @@ grpc::Status StreamRoster::Join(const std::shared_ptr<LongCall>& call, double no
                             absl::StrCat("semap-server serves at most ", options_.max, " ", options_.what,
                                          " at once (", options_.flag, "); retry when one has ended"));
       }
-      yielding = members_[longest].lock();
+      yielding = members_[longest].call.lock();
       members_.erase(members_.begin() + static_cast<std::ptrdiff_t>(longest));
-      keys_.erase(keys_.begin() + static_cast<std::ptrdiff_t>(longest));
     }
-    members_.push_back(call);
-    keys_.push_back(call.get());
+    members_.push_back({call, call.get()});
   }
   if (yielding) yielding->End(Yielded(options_, waited_s), true);
   return grpc::Status::OK;
@@ -72,11 +69,7 @@ grpc::Status StreamRoster::Join(const std::shared_ptr<LongCall>& call, double no
 
 void StreamRoster::Leave(const LongCall* call) {
   std::lock_guard<std::mutex> lock(mutex_);
-  auto it = std::find(keys_.begin(), keys_.end(), call);
-  if (it == keys_.end()) return;
-  const auto index = it - keys_.begin();
-  keys_.erase(it);
-  members_.erase(members_.begin() + index);
+  std::erase_if(members_, [call](const Member& member) { return member.key == call; });
 }
 
 void StreamRoster::EndIdle(double now) {

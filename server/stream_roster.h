@@ -70,10 +70,13 @@ class StreamRoster {
   template <typename Pick>
   std::vector<std::shared_ptr<LongCall>> TakeOut(Pick pick);
 
+  struct Member {
+    std::weak_ptr<LongCall> call;
+    const LongCall* key;  // the call, to find it by once it is gone
+  };
   const Options options_;
   mutable std::mutex mutex_;
-  std::vector<std::weak_ptr<LongCall>> members_;
-  std::vector<const LongCall*> keys_;  // members_[i]'s call, to find it once it is gone
+  std::vector<Member> members_;
 };
 
 }  // namespace semap::server
