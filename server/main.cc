@@ -1,6 +1,7 @@
 // semap-server: the semantic map service.
 
 #include <signal.h>
+#include <sys/resource.h>
 
 #include <atomic>
 #include <chrono>
@@ -31,7 +32,8 @@
 #include "server/site_registry.h"
 #include "server/stream_roster.h"
 #include "core/concurrency/work_pool.h"
-#include "storage/database.h"
+#include "storage/single_file_import.h"
+#include "storage/site_directory.h"
 
 namespace {
 
@@ -198,7 +200,7 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
   }
   const std::string address = BoundAddress(options.listen, port);
   std::cout << "semap-server: listening on " << address << (options.tls_cert.empty() ? "" : " (TLS)")
-            << (auth.enabled() ? ", tokens required" : "") << ", database " << options.db_path << std::endl;
+            << (auth.enabled() ? ", tokens required" : "") << ", data directory " << options.data_dir << std::endl;
   if (!options.ready_file.empty() && !WriteReadyFile(options.ready_file, address)) {
     std::cerr << "semap-server: cannot write ready file " << options.ready_file << "\n";
     server->Shutdown();
@@ -246,6 +248,41 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
 }
 
 
+// The data directory, with the single-file database of --db imported into it first if
+// that was not done before.
+absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> OpenDataDirectory(const ServerOptions& options) {
+  absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> directory =
+      semap::storage::SiteDirectory::Open(options.data_dir);
+  if (!directory.ok() || options.import_db.empty()) return directory;
+  std::cout << "semap-server: importing " << options.import_db << " into " << options.data_dir << std::endl;
+  absl::StatusOr<semap::storage::ImportReport> imported =
+      semap::storage::ImportSingleFile(options.import_db, **directory, [](const std::string& line) {
+        std::cout << "semap-server: imported " << line << std::endl;
+      });
+  if (!imported.ok()) {
+    return absl::Status(imported.status().code(), absl::StrCat("cannot import --db ", options.import_db, ": ",
+                                                               imported.status().message()));
+  }
+  if (imported->already_imported) {
+    std::cout << "semap-server: " << options.import_db << " was imported into " << options.data_dir
+              << " before; --db can be left out" << std::endl;
+  } else {
+    std::cout << "semap-server: imported " << imported->sites_copied.size() + imported->sites_already_there.size()
+              << " sites, " << imported->rows << " rows; every row of " << options.import_db
+              << " is in a site's file, and the file itself is left as it was" << std::endl;
+  }
+  return directory;
+}
+
+// Each loaded site holds its file open (three descriptors with its write-ahead log), so
+// the server may use as many descriptors as the system lets it, not the shell's default.
+void RaiseOpenFileLimit() {
+  rlimit limit{};
+  if (getrlimit(RLIMIT_NOFILE, &limit) != 0 || limit.rlim_cur >= limit.rlim_max) return;
+  limit.rlim_cur = limit.rlim_max;
+  setrlimit(RLIMIT_NOFILE, &limit);
+}
+
 int Serve(const ServerOptions& options) {
   absl::StatusOr<semap::server::CallAuthoriser> auth = Authoriser(options);
   absl::StatusOr<std::shared_ptr<grpc::ServerCredentials>> credentials = Credentials(options);
@@ -254,25 +291,26 @@ int Serve(const ServerOptions& options) {
     std::cerr << "semap-server: " << security.message() << "\n";
     return 2;
   }
-  absl::StatusOr<std::unique_ptr<semap::storage::Database>> db =
-      semap::storage::Database::Open(options.db_path);
-  if (!db.ok()) {
-    std::cerr << "semap-server: cannot use database " << options.db_path << ": " << db.status() << "\n";
+  absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> directory = OpenDataDirectory(options);
+  if (!directory.ok()) {
+    std::cerr << "semap-server: " << directory.status() << "\n";
     return 2;
   }
+  RaiseOpenFileLimit();
   auto pool = std::make_unique<semap::WorkPool>(options.workers > 0 ? options.workers
                                                                      : static_cast<int>(std::thread::hardware_concurrency()));
-  semap::server::SiteRegistry registry(**db, RegistryOptions(options, *pool));
-  const int served = Run(options, *auth, *credentials, registry, *pool);
+  auto registry = std::make_unique<semap::server::SiteRegistry>(**directory, RegistryOptions(options, *pool));
+  const int served = Run(options, *auth, *credentials, *registry, *pool);
   pool.reset();  // runs what is left (a watcher's last step may still read the registry)
   if (served != 0) return served;
   int exit_code = 0;
-  if (absl::Status flushed = registry.FlushAll(); !flushed.ok()) {
+  if (absl::Status flushed = registry->FlushAll(); !flushed.ok()) {
     std::cerr << "semap-server: storing the last changes failed: " << flushed << "\n";
     exit_code = 1;
   }
-  db->reset();  // closes the database (and checkpoints the WAL) before saying so
-  std::cout << "semap-server: stopped, database closed" << std::endl;
+  registry.reset();  // closes the sites' files (and checkpoints their WALs) before saying so
+  directory->reset();
+  std::cout << "semap-server: stopped, data directory closed" << std::endl;
   return exit_code;
 }
 

@@ -124,9 +124,12 @@ absl::Status ApplyLoadOption(const std::string& key, const std::string& value, S
 }
 
 absl::Status Apply(const std::string& key, const std::string& value, ServerOptions& options) {
-  if (key == "db") {
+  if (key == "data-dir") {
+    if (value.empty()) return absl::InvalidArgumentError("data-dir must not be empty");
+    options.data_dir = value;
+  } else if (key == "db") {
     if (value.empty()) return absl::InvalidArgumentError("db must not be empty");
-    options.db_path = value;
+    options.import_db = value;
   } else if (key == "listen") {
     if (value.find(':') == std::string::npos) {
       return absl::InvalidArgumentError(absl::StrCat("listen is '", value, "'; it must be host:port"));
@@ -256,11 +259,15 @@ const flags::FlagSet& ServerFlags() {
         "usage: semap-server [options]\n\n"
         "Serves the semap v1 API (Ingest, Maps, Objects, grpc.health.v1, and reflection unless\n"
         "--reflection off) over gRPC,\n"
-        "keeping every site in one SQLite file.\n");
+        "keeping each site in an SQLite file of its own under --data-dir.\n");
     const ServerOptions d;
     const auto number = [](auto v) { return absl::StrCat(v); };
     f->Section("options")
-        .Add({"db", "PATH", "SQLite database file, created if missing", d.db_path})
+        .Add({"data-dir", "DIR", "where the sites are kept: DIR/sites/SITE.semap, one SQLite\n"
+                                 "file per site, and DIR/catalogue.semap; created if missing", d.data_dir})
+        .Add({"db", "FILE", "a database of an earlier semap (every site in one file):\n"
+                            "its sites are copied into --data-dir on the first start,\n"
+                            "and FILE is left as it was", ""})
         .Add({"listen", "HOST:PORT", "address to serve on; port 0 = any free one", d.listen})
         .Add({"config", "FILE", "read options from FILE (\"key = value\" lines, keys as the\n"
                                 "flags without dashes); command-line flags override it", ""})

@@ -32,9 +32,8 @@ double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-SiteRegistry::SiteRegistry(storage::Database& db, const Options& options)
-    : db_(db), options_(options), sites_repo_(db), tiles_repo_(db), dictionaries_repo_(db), learner_repo_(db),
-      object_repo_(db), events_(options.watch_queue) {}
+SiteRegistry::SiteRegistry(storage::SiteDirectory& directory, const Options& options)
+    : directory_(directory), options_(options), events_(options.watch_queue) {}
 
 absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& site_id,
                                                              const std::string& display_name,
@@ -50,7 +49,7 @@ absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& 
         absl::StrCat("display_name has ", display_name.size(), " characters; at most 256"));
   }
   storage::SiteRecord record{site_id, display_name, resolution_m, UnixNow()};
-  if (absl::Status created = sites_repo_.Create(record); !created.ok()) return created;
+  if (absl::Status created = directory_.Create(record); !created.ok()) return created;
   return record;
 }
 
@@ -59,19 +58,22 @@ absl::Status SiteRegistry::DeleteSite(const std::string& site_id) {
   {
     std::lock_guard<std::mutex> registry_lock(mutex_);
     auto it = loaded_.find(site_id);
-    if (it == loaded_.end()) return sites_repo_.Delete(site_id);
+    if (it == loaded_.end()) return directory_.Delete(site_id);
     site = it->second;
   }
   std::lock_guard<std::mutex> site_lock(site->mutex);
-  if (absl::Status removed = sites_repo_.Delete(site_id); !removed.ok()) return removed;
-  site->deleted = true;  // streams still holding it now get NOT_FOUND
+  site->file.reset();  // the file goes: no connection may stay open on it
+  absl::Status removed = directory_.Delete(site_id);
+  // Deleted, or (when removing its file failed) released to be loaded afresh from the
+  // file: either way its slot is done with.
+  (removed.ok() ? site->deleted : site->released) = true;
   std::lock_guard<std::mutex> registry_lock(mutex_);
   if (auto it = loaded_.find(site_id); it != loaded_.end() && it->second == site) loaded_.erase(it);
-  return absl::OkStatus();
+  return removed;
 }
 
 absl::StatusOr<std::vector<storage::SiteRecord>> SiteRegistry::ListSites() {
-  return sites_repo_.List();
+  return directory_.List();
 }
 
 absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std::string& site_id) {
@@ -108,23 +110,26 @@ absl::StatusOr<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::Find(const std
 }
 
 absl::Status SiteRegistry::LoadLocked(Site& site) {
-  absl::StatusOr<storage::SiteRecord> record = sites_repo_.Get(site.site_id);
-  if (!record.ok()) {
-    if (absl::IsNotFound(record.status())) {
+  absl::StatusOr<std::unique_ptr<storage::SiteFile>> file = directory_.OpenSite(site.site_id);
+  if (!file.ok()) {
+    if (absl::IsNotFound(file.status())) {
       return absl::NotFoundError(
           absl::StrCat("site '", site.site_id, "' does not exist; create it with Maps.CreateMap"));
     }
-    return record.status();
+    return file.status();
   }
-  absl::StatusOr<std::unique_ptr<SitePipeline>> pipeline = LoadPipeline(*record);
+  absl::StatusOr<storage::SiteRecord> record = (*file)->sites.Get(site.site_id);
+  if (!record.ok()) return record.status();
+  absl::StatusOr<std::unique_ptr<SitePipeline>> pipeline = LoadPipeline(*record, **file);
   if (!pipeline.ok()) return pipeline.status();
-  absl::StatusOr<std::vector<SessionRecord>> sessions = sites_repo_.Sessions(site.site_id);
+  absl::StatusOr<std::vector<SessionRecord>> sessions = (*file)->sites.Sessions(site.site_id);
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
     (*pipeline)->RestoreSession(session);
     site.durable[session.session_id] = session.last_sequence;
   }
   site.record = *record;
+  site.file = std::move(*file);
   site.pipeline = std::move(*pipeline);
   site.load_error = absl::OkStatus();
   site.map_bytes = site.pipeline->MapMemoryBytes();
@@ -139,9 +144,10 @@ std::vector<std::shared_ptr<SiteRegistry::Site>> SiteRegistry::LoadedSites() {
   return sites;
 }
 
-absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const storage::SiteRecord& record) {
+absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const storage::SiteRecord& record,
+                                                                          storage::SiteFile& file) {
   const std::string& site_id = record.site_id;
-  absl::StatusOr<storage::LearnerRepository::Loaded> learner = learner_repo_.Load(site_id);
+  absl::StatusOr<storage::LearnerRepository::Loaded> learner = file.learner.Load(site_id);
   if (!learner.ok()) return learner.status();
   SitePipeline::Options pipeline_options = options_.pipeline;
   pipeline_options.static_map.resolution_m = record.resolution_m;
@@ -156,8 +162,8 @@ absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const s
     pipeline_options.learner = *stored;
   }
   auto pipeline = std::make_unique<SitePipeline>(site_id, pipeline_options);
-  if (absl::Status loaded = tiles_repo_.LoadTiles(site_id, pipeline->mutable_grid()); !loaded.ok()) return loaded;
-  absl::StatusOr<std::vector<OnlineDictionary>> dictionaries = dictionaries_repo_.Load(site_id);
+  if (absl::Status loaded = file.tiles.LoadTiles(site_id, pipeline->mutable_grid()); !loaded.ok()) return loaded;
+  absl::StatusOr<std::vector<OnlineDictionary>> dictionaries = file.dictionaries.Load(site_id);
   if (!dictionaries.ok()) return dictionaries.status();
   for (OnlineDictionary& d : *dictionaries) {
     if (absl::Status restored = pipeline->RestoreDictionary(std::move(d)); !restored.ok()) {
@@ -165,7 +171,7 @@ absl::StatusOr<std::unique_ptr<SitePipeline>> SiteRegistry::LoadPipeline(const s
     }
   }
   pipeline->RestoreLearner(std::move(learner->memory));
-  if (absl::Status objects = object_repo_.Load(site_id, pipeline->mutable_objects()); !objects.ok()) return objects;
+  if (absl::Status objects = file.objects.Load(site_id, pipeline->mutable_objects()); !objects.ok()) return objects;
   pipeline->mutable_objects().RebuildIndex(pipeline->learner_memory());
   return pipeline;
 }
@@ -387,7 +393,7 @@ SiteRegistry::StorageHealth SiteRegistry::storage_health() const {
 }
 
 absl::Status SiteRegistry::FlushLocked(Site& site) {
-  if (site.deleted || !site.pipeline) return absl::OkStatus();  // nothing loaded, nothing changed
+  if (site.deleted || site.released || !site.pipeline || !site.file) return absl::OkStatus();  // nothing loaded to store
   OccupancyGrid& grid = site.pipeline->mutable_grid();
   const std::vector<OccupancyGrid::TileKey> tiles = grid.DirtyTiles();
   const std::vector<SessionRecord> sessions = site.pipeline->DirtySessions();
@@ -399,19 +405,20 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
     return absl::OkStatus();
   }
   const std::string& site_id = site.site_id;
-  absl::Status stored = db_.WriteTransaction([&]() -> absl::Status {
-    if (absl::Status s = tiles_repo_.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
+  storage::SiteFile& file = *site.file;
+  absl::Status stored = file.db->WriteTransaction([&]() -> absl::Status {
+    if (absl::Status s = file.tiles.SaveTiles(site_id, grid, tiles, UnixNow()); !s.ok()) return s;
     for (const OnlineDictionary* d : dictionaries) {
-      if (absl::Status s = dictionaries_repo_.Save(site_id, *d); !s.ok()) return s;
+      if (absl::Status s = file.dictionaries.Save(site_id, *d); !s.ok()) return s;
     }
     if (site.learner_dirty) {
-      if (absl::Status s = learner_repo_.Save(site_id, LearnerName(site.pipeline->learner_options()),
+      if (absl::Status s = file.learner.Save(site_id, LearnerName(site.pipeline->learner_options()),
                                                  site.pipeline->learner_memory(), UnixNow()); !s.ok()) {
         return s;
       }
     }
-    if (absl::Status s = object_repo_.Save(site_id, objects); !s.ok()) return s;
-    return sites_repo_.SaveSessions(site_id, sessions);
+    if (absl::Status s = file.objects.Save(site_id, objects); !s.ok()) return s;
+    return file.sites.SaveSessions(site_id, sessions);
   });
   RecordStorageOutcome(stored);
   if (!stored.ok()) return stored;

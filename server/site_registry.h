@@ -11,13 +11,9 @@
 #include "absl/status/statusor.h"
 #include "core/pipeline/session_pruning.h"
 #include "core/pipeline/site_pipeline.h"
-#include "storage/database.h"
-#include "storage/dictionary_repository.h"
-#include "storage/learner_repository.h"
 #include "server/object_event_hub.h"
-#include "storage/map_tile_repository.h"
-#include "storage/object_repository.h"
-#include "storage/site_repository.h"
+#include "storage/site_directory.h"
+#include "storage/site_file.h"
 
 namespace semap::server {
 
@@ -37,6 +33,8 @@ struct IngestResult {
 // use) behind its own mutex: frames of one site are processed one at a time, in the
 // order they arrive, while different sites proceed in parallel.
 //
+// Each site is kept in a file of its own (storage/site_directory.h), opened while the site
+// is loaded, so sites store in parallel and a damaged file fails only its own site's calls.
 // Persistence is batched: a site's changed map tiles and sessions are written together in
 // one transaction every `flush_every_frames` frames, when a stream ends, and at shutdown.
 // A crash therefore loses at most the last batch of a site, never half of one, and
@@ -82,7 +80,7 @@ class SiteRegistry {
     bool healthy = true;          // failures_in_a_row under unhealthy_after_storage_failures
   };
 
-  SiteRegistry(storage::Database& db, const Options& options);
+  SiteRegistry(storage::SiteDirectory& directory, const Options& options);
   SiteRegistry(const SiteRegistry&) = delete;
   SiteRegistry& operator=(const SiteRegistry&) = delete;
 
@@ -159,6 +157,7 @@ class SiteRegistry {
     const std::string site_id;
     std::mutex mutex;
     storage::SiteRecord record;                   // guarded by mutex; set once loaded
+    std::unique_ptr<storage::SiteFile> file;      // guarded by mutex; open while loaded
     std::unique_ptr<SitePipeline> pipeline;       // guarded by mutex; null until loaded
     absl::Status load_error;                      // guarded by mutex: the last failed load
     double load_failed_at = 0.0;                  // guarded by mutex
@@ -188,7 +187,8 @@ class SiteRegistry {
   // Forgets the site's sessions beyond options_.sessions, in storage and in memory.
   absl::Status PruneSessionsLocked(Site& site);
   // A site's pipeline with everything stored of it: map, dictionaries, learner, objects.
-  absl::StatusOr<std::unique_ptr<SitePipeline>> LoadPipeline(const storage::SiteRecord& record);
+  absl::StatusOr<std::unique_ptr<SitePipeline>> LoadPipeline(const storage::SiteRecord& record,
+                                                           storage::SiteFile& file);
   // Stores what a processed frame (or ended session) changed when due, tells the
   // watchers, and says what is durable.
   IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);
@@ -198,13 +198,8 @@ class SiteRegistry {
   absl::Status StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events, absl::string_view done);
   absl::StatusOr<Refined> RefineLocked(Site& site);
 
-  storage::Database& db_;
+  storage::SiteDirectory& directory_;
   const Options options_;
-  storage::SiteRepository sites_repo_;
-  storage::MapTileRepository tiles_repo_;
-  storage::DictionaryRepository dictionaries_repo_;
-  storage::LearnerRepository learner_repo_;
-  storage::ObjectRepository object_repo_;
   ObjectEventHub events_;
   // Guards loaded_. Lock order: a site's mutex, then this one, never the other way round
   // (this one is only ever held briefly).

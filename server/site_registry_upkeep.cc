@@ -14,6 +14,7 @@ bool SiteRegistry::ReleaseLocked(Site& site) {
   if (options_.refine_idle_s > 0 && site.learned_since_refined) RefineLocked(site).IgnoreError();
   if (!FlushLocked(site).ok()) return false;  // kept until what it holds is stored
   site.released = true;
+  site.file.reset();  // a released site holds no connection (nor its three file descriptors)
   std::lock_guard<std::mutex> registry_lock(mutex_);
   if (auto it = loaded_.find(site.site_id); it != loaded_.end() && it->second.get() == &site) {
     loaded_.erase(it);
@@ -77,7 +78,7 @@ absl::Status SiteRegistry::PruneSessionsLocked(Site& site) {
   const std::vector<std::string> forget =
       SessionsToForget(site.pipeline->sessions(), site.pipeline->SessionsWithState(), options_.sessions, UnixNow());
   if (forget.empty()) return absl::OkStatus();
-  absl::Status erased = sites_repo_.DeleteSessions(site.site_id, forget);
+  absl::Status erased = site.file->sites.DeleteSessions(site.site_id, forget);
   RecordStorageOutcome(erased);
   if (!erased.ok()) {
     std::cerr << "semap-server: forgetting " << forget.size() << " old sessions of site '" << site.site_id

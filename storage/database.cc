@@ -10,15 +10,14 @@ namespace semap::storage {
 absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::string& path,
                                                                     const Options& options) {
   sqlite3* raw = nullptr;
-  const int rc = sqlite3_open_v2(path.c_str(), &raw,
-                                 SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_FULLMUTEX,
-                                 nullptr);
+  const int mode = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int rc = sqlite3_open_v2(path.c_str(), &raw, mode | SQLITE_OPEN_FULLMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     absl::Status error = SqliteError(raw, rc, absl::StrCat("opening database ", path));
     sqlite3_close(raw);
     return error;
   }
-  std::unique_ptr<Database> db(new Database(raw, path));
+  std::unique_ptr<Database> db(new Database(raw, path, options.faults));
   sqlite3_busy_timeout(raw, options.busy_timeout_ms);
   sqlite3_extended_result_codes(raw, 1);
 
@@ -26,7 +25,7 @@ absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::st
   // one of another application is refused before anything is written to it.
   const bool in_memory = path == ":memory:";
   if (absl::Status ours = db->CheckOursOrEmpty(); !ours.ok()) return ours;
-  absl::Status setup = db->Execute(in_memory ? "PRAGMA foreign_keys = ON;"
+  absl::Status setup = db->Execute(in_memory || options.read_only ? "PRAGMA foreign_keys = ON;"
                                              : "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; "
                                                "PRAGMA synchronous = FULL;");
   if (!setup.ok()) {
@@ -66,7 +65,7 @@ absl::Status Database::CheckOursOrEmpty() {
 absl::StatusOr<std::unique_ptr<Database>> Database::Open(const std::string& path,
                                                          const Options& options) {
   absl::StatusOr<std::unique_ptr<Database>> db = OpenConnection(path, options);
-  if (!db.ok()) return db.status();
+  if (!db.ok() || options.read_only) return db;
   if (absl::Status migrated = Migrate(**db); !migrated.ok()) {
     return absl::Status(migrated.code(), absl::StrCat(path, ": ", migrated.message()));
   }
@@ -102,7 +101,7 @@ absl::Status Database::Transaction(absl::string_view begin,
   depth_ = 1;
   absl::Status status = body();
   depth_ = 0;
-  if (status.ok() && begin == kBeginWrite) status = faults_.Check();
+  if (status.ok() && begin == kBeginWrite) status = faults_->Check();
   if (status.ok()) {
     status = Execute("COMMIT");
     if (status.ok()) return status;
@@ -124,7 +123,7 @@ absl::StatusOr<Statement> Database::Prepare(absl::string_view sql) {
   sqlite3_stmt* stmt = nullptr;
   const int rc = sqlite3_prepare_v2(db_, sql.data(), static_cast<int>(sql.size()), &stmt, nullptr);
   if (rc != SQLITE_OK) return SqliteError(db_, rc, absl::StrCat("preparing ", sql));
-  return Statement(db_, stmt, &faults_);
+  return Statement(db_, stmt, faults_.get());
 }
 
 absl::Status Database::Execute(absl::string_view sql) {
@@ -134,6 +133,31 @@ absl::Status Database::Execute(absl::string_view sql) {
   if (rc == SQLITE_OK) return absl::OkStatus();
   absl::Status status = SqliteError(db_, rc, absl::StrCat("executing ", text.substr(0, 60)));
   sqlite3_free(error);
+  return status;
+}
+
+absl::Status Database::BackupTo(const std::string& destination) {
+  sqlite3* target = nullptr;
+  int rc = sqlite3_open_v2(destination.c_str(), &target, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  if (rc != SQLITE_OK) {
+    absl::Status error = SqliteError(target, rc, absl::StrCat("opening ", destination, " to back ", path_, " up into"));
+    sqlite3_close(target);
+    return error;
+  }
+  std::lock_guard<std::recursive_mutex> lock(mutex_);
+  sqlite3_backup* backup = sqlite3_backup_init(target, "main", db_, "main");
+  if (backup == nullptr) {
+    absl::Status error = SqliteError(target, sqlite3_errcode(target), absl::StrCat("backing ", path_, " up"));
+    sqlite3_close(target);
+    return error;
+  }
+  // All pages in one step: the copy is of one snapshot, and this connection's lock is held
+  // for as long as that takes (a site's file is copied at disk speed).
+  rc = sqlite3_backup_step(backup, -1);
+  sqlite3_backup_finish(backup);
+  absl::Status status = rc == SQLITE_DONE ? absl::OkStatus()
+                                          : SqliteError(target, rc, absl::StrCat("backing ", path_, " up into ", destination));
+  sqlite3_close(target);
   return status;
 }
 

@@ -28,6 +28,12 @@ class Database {
   struct Options {
     int busy_timeout_ms = 5000;        // wait this long for another process's lock
     bool check_integrity = true;       // PRAGMA quick_check on open
+    // Opened read-only and left as it is: no journal mode set, nothing migrated (for
+    // reading a file another program owns, such as a database being imported).
+    bool read_only = false;
+    // Where the writes' injected failures come from: tests give many databases (a data
+    // directory's files) one set; by default each database has its own.
+    std::shared_ptr<WriteFaults> faults;
   };
 
   // Opens or creates the file. A file that is not a SQLite database, is corrupt, has a
@@ -62,11 +68,16 @@ class Database {
 
   const std::string& path() const { return path_; }
 
+  // Copies the whole database into `destination` (replaced if it exists) with SQLite's
+  // online backup: one consistent snapshot, taken while other connections go on writing.
+  absl::Status BackupTo(const std::string& destination);
+
   // The database's writes fail as these say: for tests of every write path's failure.
-  WriteFaults& write_faults() { return faults_; }
+  WriteFaults& write_faults() { return *faults_; }
 
  private:
-  Database(sqlite3* db, std::string path) : db_(db), path_(std::move(path)) {}
+  Database(sqlite3* db, std::string path, std::shared_ptr<WriteFaults> faults)
+      : db_(db), path_(std::move(path)), faults_(faults ? std::move(faults) : std::make_shared<WriteFaults>()) {}
   static absl::StatusOr<std::unique_ptr<Database>> OpenConnection(const std::string& path,
                                                                   const Options& options);
   absl::Status Transaction(absl::string_view begin, const std::function<absl::Status()>& body);
@@ -78,7 +89,7 @@ class Database {
   const std::string path_;
   std::recursive_mutex mutex_;  // guards db_ and depth_: one transaction at a time
   int depth_ = 0;               // nesting of Transaction calls on the owning thread
-  WriteFaults faults_;
+  std::shared_ptr<WriteFaults> faults_;
 };
 
 }  // namespace semap::storage

@@ -306,6 +306,18 @@ CREATE TABLE people_seen (
 ) STRICT;
 )sql";
 
+// One file per site (issue 28, item 3): a data directory's catalogue is a semap database
+// whose `sites` rows list the sites its directory holds, and which records the
+// single-file databases imported into it, so that an import is never repeated.
+constexpr absl::string_view kSchemaV10 = R"sql(
+CREATE TABLE imports (
+  source      TEXT PRIMARY KEY,  -- the imported file's path as given
+  imported_at REAL NOT NULL,
+  sites       INTEGER NOT NULL,
+  rows        INTEGER NOT NULL   -- every row copied, over all tables
+) STRICT;
+)sql";
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -324,6 +336,7 @@ const std::vector<Migration>& AllMigrations() {
       {7, "the sides each object has been seen from where it stands", kSchemaV7},
       {8, "where each observation was made, union models' parts, objects held apart", kSchemaV8},
       {9, "sightings of people per square of the map and hour", kSchemaV9},
+      {10, "a data directory's catalogue: the single-file databases imported into it", kSchemaV10},
   };
   return kMigrations;
 }

@@ -20,7 +20,8 @@ function(semap_test name)
     SEMAP_EVAL_BINARY="$<TARGET_FILE:semap-eval>"
     SEMAP_SERVER_BINARY_PATH="$<TARGET_FILE:semap-server>"
     SEMAP_DATA_DIR="${SEMAP_DATA_DIR}"
-    SEMAP_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto")
+    SEMAP_PROTO_DIR="${PROJECT_SOURCE_DIR}/proto"
+    SEMAP_TEST_FIXTURES="${PROJECT_SOURCE_DIR}/tests/fixtures")
   semap_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30)
 endfunction()
@@ -46,6 +47,7 @@ semap_test(storage_test
   SOURCES storage/database_test.cc storage/site_repository_test.cc
           storage/map_tile_repository_test.cc storage/dictionary_repository_test.cc
           storage/learner_repository_test.cc storage/object_repository_test.cc
+          storage/site_directory_test.cc storage/single_file_import_test.cc
   LIBS semap_storage semap_sim semap_eval SQLite::SQLite3)
 
 semap_test(flags_test

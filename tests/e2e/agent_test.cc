@@ -31,7 +31,7 @@ uint64_t Accepted(client::SemapClient& client, const std::string& site) {
 
 TEST(Agent, StreamsAShortHouseRunWithEveryFrameAccepted) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"));
+  auto server = ServerProcess::Start(dir.File("data"));
   ASSERT_TRUE(server.ok()) << server.status();
   auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"sim", "--world", "house", "--scenario", "days", "--seed", "7",
                                                         "--frames", "400", "--rate", "max", "--server",
@@ -45,7 +45,7 @@ TEST(Agent, StreamsAShortHouseRunWithEveryFrameAccepted) {
 
 TEST(Agent, ReplaysARealLog) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"));
+  auto server = ServerProcess::Start(dir.File("data"));
   ASSERT_TRUE(server.ok());
   auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"replay", std::string(SEMAP_DATA_DIR) + "/intel-corrected.log.gz",
                                                         "--site", "intel", "--rate", "max", "--server",
@@ -74,7 +74,7 @@ TEST(Agent, ReplaysADirectoryOfRealPcdFrames) {
                            "frame_20121214T142256.332395.pcd"}) {
     std::filesystem::create_symlink(std::string(SEMAP_DATA_DIR) + "/" + name, frames + "/" + name);
   }
-  auto server = ServerProcess::Start(dir.File("semap.db"));
+  auto server = ServerProcess::Start(dir.File("data"));
   ASSERT_TRUE(server.ok()) << server.status();
   auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"pcd", frames, "--rate", "max", "--server", (*server)->address()});
   EXPECT_EQ(code, 0) << output;
@@ -108,7 +108,7 @@ TEST(Agent, ReplaysADirectoryOfRealPcdFrames) {
 
 TEST(Agent, ResumesAfterTheServerCrashesAndComesBack) {
   TempDir dir;
-  const std::string db = dir.File("semap.db");
+  const std::string db = dir.File("data");
   auto server = ServerProcess::Start(db);
   ASSERT_TRUE(server.ok());
   const std::string address = (*server)->address();
@@ -132,7 +132,7 @@ TEST(Agent, ResumesAfterTheServerCrashesAndComesBack) {
 
 TEST(Agent, LooksAgainAfterEachTourWithinItsBudgetGoingOnWithTheDaysSession) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"));
+  auto server = ServerProcess::Start(dir.File("data"));
   ASSERT_TRUE(server.ok()) << server.status();
   auto [code, output] = RunProgram(SEMAP_AGENT_BINARY, {"sim", "--scenario", "days", "--runs", "2", "--seed", "3",
                                                         "--laser-rate", "8", "--rate", "max", "--look-again", "0.3",

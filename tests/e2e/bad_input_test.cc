@@ -23,7 +23,7 @@ class BadInputTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    auto started = ServerProcess::Start(dir_->File("semap.db"), {"--max-message-mb", "4"});
+    auto started = ServerProcess::Start(dir_->File("data"), {"--max-message-mb", "4"});
     ASSERT_TRUE(started.ok()) << started.status();
     server_ = started->release();
   }
@@ -265,7 +265,7 @@ TEST_F(BadInputTest, MapsCallsWithBadArguments) {
 TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsAreServed) {
   TempDir dir;
   // A long --yield-silent-s: the first stream, silent once answered, keeps its place.
-  auto server = ServerProcess::Start(dir.File("semap.db"), {"--max-streams", "1", "--yield-silent-s", "600"});
+  auto server = ServerProcess::Start(dir.File("data"), {"--max-streams", "1", "--yield-silent-s", "600"});
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("lab", "", 0.0).ok());
@@ -292,7 +292,7 @@ TEST(StreamLimits, StreamsBeyondMaxStreamsAreRefusedWhileTheOthersAndShortCallsA
 // for --yield-silent-s gives its place to a robot that needs it.
 TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"), {"--yield-silent-s", "1"});
+  auto server = ServerProcess::Start(dir.File("data"), {"--yield-silent-s", "1"});
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("lab", "", 0.0).ok());
@@ -332,16 +332,59 @@ TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
   for (auto& reader : not_reading) (void)reader->Finish();
 }
 
-TEST(CorruptDatabase, TheServerRefusesToStartAndNamesTheFile) {
+// Two sites streamed into a data directory and the server stopped: what the tests below
+// damage.
+void MakeTwoSites(const std::string& data_dir) {
+  auto server = ServerProcess::Start(data_dir);
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  for (const std::string site : {"good", "bad"}) {
+    ASSERT_TRUE(client.CreateMap(site, "", 0.0).ok());
+    ASSERT_TRUE(StreamAll(client, RoomWireFrames(4, site)).summary.status.ok());
+  }
+  EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
+}
+
+// One file per site (issue 28, item 3): a damaged site's file fails that site's calls with
+// DATA_LOSS naming the file, is not written to, and the other sites are served.
+TEST(CorruptDatabase, ADamagedSiteFileFailsOnlyItsOwnSiteAndIsLeftAsItWas) {
   TempDir dir;
-  const std::string path = dir.File("corrupt.db");
+  const std::string data = dir.File("data");
+  MakeTwoSites(data);
+  const std::string bad = data + "/sites/bad.semap";
   const std::string garbage = std::string("SQLite format 3") + std::string(5000, '\x13');
-  WriteFileBytes(path, garbage);
-  const auto [code, output] = RunServerToExit({"--db", path, "--listen", "127.0.0.1:0"});
+  WriteFileBytes(bad, garbage);
+  auto server = ServerProcess::Start(data);
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  const Exchange refused = StreamAll(client, RoomWireFrames(2, "bad"));
+  ASSERT_FALSE(refused.answers.empty());
+  ASSERT_TRUE(refused.answers[0].has_frame_rejected());
+  EXPECT_EQ(refused.answers[0].frame_rejected().code(), static_cast<int>(absl::StatusCode::kDataLoss));
+  EXPECT_THAT(refused.answers[0].frame_rejected().reason(), HasSubstr(bad));
+  EXPECT_EQ(refused.summary.frames_accepted, 0u);
+  const Exchange served = StreamAll(client, RoomWireFrames(3, "good", "second"));
+  EXPECT_TRUE(served.summary.status.ok()) << served.summary.status;
+  EXPECT_EQ(served.summary.frames_accepted, 3u);
+  absl::StatusOr<v1::ListMapsResponse> listed = client.ListMaps();
+  ASSERT_TRUE(listed.ok()) << listed.status();
+  EXPECT_EQ(listed->maps_size(), 2) << "the damaged site is still listed, to be repaired or deleted";
+  EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
+  EXPECT_EQ(ReadFileBytes(bad), garbage);  // nothing was written into it
+}
+
+TEST(CorruptDatabase, ADamagedCatalogueStopsTheServerNamingTheFile) {
+  TempDir dir;
+  const std::string data = dir.File("data");
+  MakeTwoSites(data);
+  const std::string catalogue = data + "/catalogue.semap";
+  const std::string garbage = std::string("SQLite format 3") + std::string(5000, '\x13');
+  WriteFileBytes(catalogue, garbage);
+  const auto [code, output] = RunServerToExit({"--data-dir", data, "--listen", "127.0.0.1:0"});
   EXPECT_EQ(code, 2);
-  EXPECT_THAT(output, HasSubstr(path));
+  EXPECT_THAT(output, HasSubstr(catalogue));
   EXPECT_THAT(output, HasSubstr("DATA_LOSS"));
-  EXPECT_EQ(ReadFileBytes(path), garbage);  // nothing was written into it
+  EXPECT_EQ(ReadFileBytes(catalogue), garbage);
 }
 
 // Writes into a database file as another program would, without semap's migrations.
@@ -351,27 +394,32 @@ void ExecuteSql(const std::string& path, const std::string& sql) {
   ASSERT_TRUE((*db)->WriteTransaction([&] { return (*db)->Execute(sql); }).ok());
 }
 
-TEST(CorruptDatabase, AnotherApplicationsDatabaseAndANewerSchemaAreRefusedAndLeftUntouched) {
+TEST(CorruptDatabase, AnotherApplicationsDatabaseToImportAndANewerSiteFileAreRefusedAndLeftUntouched) {
   TempDir dir;
-  // Another application's SQLite file.
+  // Another application's SQLite file given to import.
   const std::string foreign = dir.File("foreign.db");
   ExecuteSql(foreign, "CREATE TABLE invoices (id INTEGER)");
   const std::string before = ReadFileBytes(foreign);
-  const auto [code, output] = RunServerToExit({"--db", foreign});
+  const auto [code, output] = RunServerToExit({"--data-dir", dir.File("fresh"), "--db", foreign});
   EXPECT_EQ(code, 2);
   EXPECT_THAT(output, HasSubstr("is an SQLite database of another application"));
   EXPECT_EQ(ReadFileBytes(foreign), before);
-  // A semap file from a newer build.
-  const std::string newer = dir.File("newer.db");
-  {
-    auto server = ServerProcess::Start(newer);
-    ASSERT_TRUE(server.ok()) << server.status();
-  }
+  // A site's file from a newer build: that site is refused, the others served.
+  const std::string data = dir.File("data");
+  MakeTwoSites(data);
+  const std::string newer = data + "/sites/bad.semap";
   ExecuteSql(newer, "INSERT INTO schema_version VALUES (999, 'future', 0)");
   const std::string stored = ReadFileBytes(newer);
-  const auto [refused, why] = RunServerToExit({"--db", newer});
-  EXPECT_EQ(refused, 2);
-  EXPECT_THAT(why, HasSubstr("schema version 999 but this build knows only up to"));
+  auto server = ServerProcess::Start(data);
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  const Exchange refused = StreamAll(client, RoomWireFrames(1, "bad"));
+  ASSERT_FALSE(refused.answers.empty());
+  ASSERT_TRUE(refused.answers[0].has_frame_rejected());
+  EXPECT_EQ(refused.answers[0].frame_rejected().code(), static_cast<int>(absl::StatusCode::kFailedPrecondition));
+  EXPECT_THAT(refused.answers[0].frame_rejected().reason(), HasSubstr("schema version 999 but this build knows only up to"));
+  EXPECT_EQ(StreamAll(client, RoomWireFrames(1, "good", "second")).summary.frames_accepted, 1u);
+  EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
   EXPECT_EQ(ReadFileBytes(newer), stored);
 }
 

@@ -21,7 +21,7 @@ using ::testing::Not;
 class CliTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    auto started = ServerProcess::Start(dir_.File("semap.db"));
+    auto started = ServerProcess::Start(dir_.File("data"));
     ASSERT_TRUE(started.ok()) << started.status();
     server_ = std::move(*started);
   }

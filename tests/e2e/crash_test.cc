@@ -130,24 +130,27 @@ void ExpectInvariants(const SitePipeline& pipeline) {
 void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, const RunStarts& runs,
                             uint64_t* stored_sequence,
                             uint64_t* next_model_id) {
-  absl::StatusOr<std::unique_ptr<storage::Database>> db = storage::Database::Open(path);
-  ASSERT_TRUE(db.ok()) << db.status();
+  absl::StatusOr<std::unique_ptr<storage::SiteDirectory>> sites = storage::SiteDirectory::Open(path);
+  ASSERT_TRUE(sites.ok()) << sites.status();
+  absl::StatusOr<std::unique_ptr<storage::SiteFile>> file = (*sites)->OpenSite("sim");
+  ASSERT_TRUE(file.ok()) << file.status();
+  storage::Database& db = *(*file)->db;
   std::string integrity;
-  ASSERT_TRUE((*db)->ReadTransaction([&]() -> absl::Status {
-    absl::StatusOr<storage::Statement> check = (*db)->Prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(db.ReadTransaction([&]() -> absl::Status {
+    absl::StatusOr<storage::Statement> check = db.Prepare("PRAGMA integrity_check");
     if (!check.ok()) return check.status();
     if (absl::StatusOr<bool> row = check->Step(); !row.ok()) return row.status();
     integrity = check->ColumnText(0);
     return absl::OkStatus();
   }).ok());
   EXPECT_EQ(integrity, "ok");
-  server::SiteRegistry registry(**db, server::SiteRegistry::Options{});
+  server::SiteRegistry registry(**sites, server::SiteRegistry::Options{});
   ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
     const uint64_t sequence = p.sessions().empty() ? 0 : p.sessions().begin()->second.last_sequence;
     EXPECT_GE(sequence, acked.durable) << "an acknowledged frame was lost";
     // Every acknowledged learning step that ended in an object booked a sighting with it,
     // in the same transaction: each of them is stored.
-    const std::map<std::pair<int, uint64_t>, int> stored = StoredSightings(**db, runs);
+    const std::map<std::pair<int, uint64_t>, int> stored = StoredSightings(db, runs);
     for (const auto& [run_and_track, acknowledged] : acked.SightingsUpToDurable()) {
       const auto it = stored.find(run_and_track);
       EXPECT_GE(it == stored.end() ? 0 : it->second, acknowledged)
@@ -163,7 +166,7 @@ void ExpectSoundAndComplete(const std::string& path, const Acknowledged& acked, 
 
 TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLearnsOn) {
   TempDir dir;
-  const std::string db = dir.File("semap.db");
+  const std::string db = dir.File("data");
   const std::vector<v1::SensorFrame> frames = ExplorationFrames();
   RunStarts runs{UnixSeconds()};
   auto server = ServerProcess::Start(db);

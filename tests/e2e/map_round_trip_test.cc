@@ -51,7 +51,7 @@ void ExpectRoom(const v1::StaticMap& map) {
 
 TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
   TempDir dir;
-  const std::string db = dir.File("semap.db");
+  const std::string db = dir.File("data");
   auto server = ServerProcess::Start(db);
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
@@ -82,7 +82,7 @@ TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
   EXPECT_EQ(png->data().substr(1, 3), "PNG");
 
   EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
-  EXPECT_THAT((*server)->Output(), HasSubstr("stopped, database closed"));
+  EXPECT_THAT((*server)->Output(), HasSubstr("stopped, data directory closed"));
 
   auto restarted = ServerProcess::Start(db);
   ASSERT_TRUE(restarted.ok()) << restarted.status();
@@ -114,7 +114,7 @@ TEST(MapRoundTrip, StreamedRoomComesOutAsAMapThatSurvivesARestart) {
 TEST(MapRoundTrip, AMapLargerThanAnAnswerIsReadByRegions) {
   TempDir dir;
   // The room's map is about 170 x 130 cells; an answer here holds at most 10000.
-  auto server = ServerProcess::Start(dir.File("semap.db"), {"--max-map-cells", "10000"});
+  auto server = ServerProcess::Start(dir.File("data"), {"--max-map-cells", "10000"});
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("room", "", 0.0).ok());
@@ -149,7 +149,7 @@ TEST(MapRoundTrip, AMapLargerThanAnAnswerIsReadByRegions) {
 
 TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {
   TempDir dir;
-  const std::string db = dir.File("semap.db");
+  const std::string db = dir.File("data");
   auto server = ServerProcess::Start(db, {"--shutdown-grace-ms", "300"});
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());

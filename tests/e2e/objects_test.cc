@@ -49,14 +49,14 @@ std::vector<v1::ObjectSummary> All(client::ObjectsClient& objects, const std::st
 class ObjectsService : public ::testing::Test {
  protected:
   void SetUp() override {
-    server_ = std::move(*ServerProcess::Start(dir_.File("semap.db")));
+    server_ = std::move(*ServerProcess::Start(dir_.File("data")));
     client_ = std::make_unique<client::SemapClient>(server_->address());
     objects_ = std::make_unique<client::ObjectsClient>(client_->channel(), server_->address());
     ASSERT_TRUE(client_->CreateMap("house", "", 0.0).ok());
   }
   void Restart(const std::vector<std::string>& server_args = {}) {
     ASSERT_EQ(server_->Stop(SIGTERM), 0);
-    server_ = std::move(*ServerProcess::Start(dir_.File("semap.db"), server_args));
+    server_ = std::move(*ServerProcess::Start(dir_.File("data"), server_args));
     client_ = std::make_unique<client::SemapClient>(server_->address());
     objects_ = std::make_unique<client::ObjectsClient>(client_->channel(), server_->address());
   }
@@ -406,7 +406,7 @@ TEST_F(ObjectsService, AWatcherReceivesNewAndLabelledEvents) {
 
 TEST(ObjectsServiceLimits, AWatcherThatFallsBehindIsEndedWithResourceExhausted) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"), {"--watch-queue", "1"});
+  auto server = ServerProcess::Start(dir.File("data"), {"--watch-queue", "1"});
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   client::ObjectsClient objects(client.channel(), (*server)->address());

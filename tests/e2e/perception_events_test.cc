@@ -17,7 +17,7 @@ namespace {
 
 TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   TempDir dir;
-  auto server = ServerProcess::Start(dir.File("semap.db"));
+  auto server = ServerProcess::Start(dir.File("data"));
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
   ASSERT_TRUE(client.CreateMap("house", "", 0.0).ok());

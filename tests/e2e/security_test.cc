@@ -61,7 +61,7 @@ class SecurityTest : public ::testing::Test {
     MakeCertificates(*dir_);
     std::ofstream(dir_->File("tokens")) << "# role token\nagent " << kAgentToken << "\nplanner " << kPlannerToken
                                         << "\nuser " << kUserToken << "\nadmin " << kAdminToken << "\n";
-    auto started = ServerProcess::Start(dir_->File("semap.db"),
+    auto started = ServerProcess::Start(dir_->File("data"),
                                         {"--tls-cert", dir_->File("server.pem"), "--tls-key", dir_->File("server.key"),
                                          "--tokens", dir_->File("tokens")});
     ASSERT_TRUE(started.ok()) << started.status();
@@ -270,10 +270,10 @@ TEST_F(SecurityTest, TheAgentBinaryStreamsWithItsTokenFromTheEnvironmentButCanno
 
 TEST(Exposure, BeyondLoopbackWithoutTlsAndTokensTheServerRefusesUnlessToldAndThenWarns) {
   TempDir dir;
-  const auto [code, output] = RunServerToExit({"--db", dir.File("a.db"), "--listen", "0.0.0.0:0"});
+  const auto [code, output] = RunServerToExit({"--data-dir", dir.File("a"), "--listen", "0.0.0.0:0"});
   EXPECT_EQ(code, 2);
   EXPECT_THAT(output, HasSubstr("beyond loopback) needs --tls-cert, --tls-key and --tokens"));
-  auto server = ServerProcess::Start(dir.File("b.db"), {"--listen", "0.0.0.0:0", "--allow-insecure-remote", "on"});
+  auto server = ServerProcess::Start(dir.File("b"), {"--listen", "0.0.0.0:0", "--allow-insecure-remote", "on"});
   ASSERT_TRUE(server.ok()) << server.status();
   EXPECT_THAT((*server)->Output(), HasSubstr("WARNING: serving 0.0.0.0:0 beyond loopback without TLS"));
 }
@@ -281,11 +281,11 @@ TEST(Exposure, BeyondLoopbackWithoutTlsAndTokensTheServerRefusesUnlessToldAndThe
 TEST(Exposure, ReflectionDescribesTheApiUnlessTurnedOff) {
   TempDir dir;
   const std::string method = "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo";
-  auto on = ServerProcess::Start(dir.File("a.db"));
+  auto on = ServerProcess::Start(dir.File("a"));
   ASSERT_TRUE(on.ok()) << on.status();
   EXPECT_EQ(CallWithEmptyRequest(client::SemapClient((*on)->address()).channel(), method).error_code(),
             grpc::StatusCode::OK);
-  auto off = ServerProcess::Start(dir.File("b.db"), {"--reflection", "off"});
+  auto off = ServerProcess::Start(dir.File("b"), {"--reflection", "off"});
   ASSERT_TRUE(off.ok()) << off.status();
   EXPECT_EQ(CallWithEmptyRequest(client::SemapClient((*off)->address()).channel(), method).error_code(),
             grpc::StatusCode::UNIMPLEMENTED);
@@ -294,14 +294,14 @@ TEST(Exposure, ReflectionDescribesTheApiUnlessTurnedOff) {
 TEST(Exposure, ABadTokensFileNamesTheLineButNeverTheToken) {
   TempDir dir;
   std::ofstream(dir.File("tokens")) << "agent short-secret\n";
-  const auto [code, output] = RunServerToExit({"--db", dir.File("a.db"), "--tokens", dir.File("tokens")});
+  const auto [code, output] = RunServerToExit({"--data-dir", dir.File("a"), "--tokens", dir.File("tokens")});
   EXPECT_EQ(code, 2);
   EXPECT_THAT(output, HasSubstr("tokens:1: a token has 12 characters; it needs 16 to 256"));
   EXPECT_THAT(output, Not(HasSubstr("short-secret")));
   std::ofstream(dir.File("tokens")) << "root 0123456789abcdef0123\n";
-  EXPECT_THAT(RunServerToExit({"--db", dir.File("a.db"), "--tokens", dir.File("tokens")}).second,
+  EXPECT_THAT(RunServerToExit({"--data-dir", dir.File("a"), "--tokens", dir.File("tokens")}).second,
               HasSubstr("expected 'ROLE TOKEN' with ROLE agent, planner, user or admin"));
-  const auto [half, why] = RunServerToExit({"--db", dir.File("a.db"), "--tls-cert", dir.File("x.pem")});
+  const auto [half, why] = RunServerToExit({"--data-dir", dir.File("a"), "--tls-cert", dir.File("x.pem")});
   EXPECT_EQ(half, 2);
   EXPECT_THAT(why, HasSubstr("--tls-cert and --tls-key go together"));
 }

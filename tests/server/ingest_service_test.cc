@@ -18,6 +18,7 @@
 #include "robot-agent/frame_to_proto.h"
 #include "robot-agent/sim/room_scenario.h"
 #include "server/maps_service.h"
+#include "tests/support/temp_dir.h"
 
 namespace semap::server {
 namespace {
@@ -27,7 +28,7 @@ using ::testing::HasSubstr;
 class IngestServiceTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    db_ = std::move(*storage::Database::OpenInMemory());
+    db_ = std::move(*storage::SiteDirectory::Open(data_dir_.path()));
     SiteRegistry::Options options;
     options.flush_every_frames = 2;
     registry_ = std::make_unique<SiteRegistry>(*db_, options);
@@ -65,7 +66,8 @@ class IngestServiceTest : public ::testing::Test {
     return info.sessions(0);
   }
 
-  std::unique_ptr<storage::Database> db_;
+  testing::TempDir data_dir_;
+  std::unique_ptr<storage::SiteDirectory> db_;
   std::unique_ptr<SiteRegistry> registry_;
   std::atomic<bool> stopping_{false};
   const CallAuthoriser open_;  // no tokens: every call allowed

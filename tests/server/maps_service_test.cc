@@ -7,12 +7,14 @@
 #include <gtest/gtest.h>
 
 #include "robot-agent/sim/room_scenario.h"
+#include "tests/support/temp_dir.h"
 
 namespace semap::server {
 namespace {
 
 TEST(MapsService, ListMapsListsEverySiteEvenWhenOneCannotBeLoadedNow) {
-  auto db = storage::Database::OpenInMemory();
+  testing::TempDir data_dir;
+  auto db = storage::SiteDirectory::Open(data_dir.path());
   ASSERT_TRUE(db.ok());
   SiteRegistry::Options options;
   options.max_loaded_sites = 1;

@@ -13,18 +13,20 @@ using ::testing::HasSubstr;
 TEST(ServerOptions, DefaultsAreTheDocumentedOnes) {
   absl::StatusOr<ServerOptions> options = ParseServerOptions({});
   ASSERT_TRUE(options.ok());
-  EXPECT_EQ(options->db_path, "./semap.db");
+  EXPECT_EQ(options->data_dir, "./semap-data");
+  EXPECT_EQ(options->import_db, "");
   EXPECT_EQ(options->listen, "127.0.0.1:50051");
   EXPECT_EQ(options->flush_every_frames, 20);
-  EXPECT_THAT(ServerUsage(), HasSubstr("[./semap.db]"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("[./semap-data]"));
   EXPECT_THAT(ServerUsage(), HasSubstr("[127.0.0.1:50051]"));
 }
 
 TEST(ServerOptions, FlagsTakeSpaceOrEqualsSeparatedValues) {
   absl::StatusOr<ServerOptions> options =
-      ParseServerOptions({"--db", "/tmp/x.db", "--listen=0.0.0.0:7000", "--flush-every", "5"});
+      ParseServerOptions({"--data-dir", "/tmp/x", "--db=/tmp/x.db", "--listen=0.0.0.0:7000", "--flush-every", "5"});
   ASSERT_TRUE(options.ok()) << options.status();
-  EXPECT_EQ(options->db_path, "/tmp/x.db");
+  EXPECT_EQ(options->data_dir, "/tmp/x");
+  EXPECT_EQ(options->import_db, "/tmp/x.db");
   EXPECT_EQ(options->listen, "0.0.0.0:7000");
   EXPECT_EQ(options->flush_every_frames, 5);
 }
@@ -33,14 +35,14 @@ TEST(ServerOptions, AConfigFileIsReadAndCommandLineFlagsOverrideIt) {
   testing::TempDir dir;
   testing::WriteFileBytes(dir.File("semap.conf"),
                           "# semap-server configuration\n"
-                          "db = /var/lib/semap/semap.db\n"
+                          "data-dir = /var/lib/semap/data\n"
                           "listen = 0.0.0.0:50051   # all interfaces\n"
                           "\n"
                           "flush-every = 40\n");
   absl::StatusOr<ServerOptions> options =
       ParseServerOptions({"--config", dir.File("semap.conf"), "--flush-every", "3"});
   ASSERT_TRUE(options.ok()) << options.status();
-  EXPECT_EQ(options->db_path, "/var/lib/semap/semap.db");
+  EXPECT_EQ(options->data_dir, "/var/lib/semap/data");
   EXPECT_EQ(options->listen, "0.0.0.0:50051");
   EXPECT_EQ(options->flush_every_frames, 3);
 }
@@ -68,7 +70,7 @@ TEST(ServerOptions, ErrorsNameTheFlagOrTheConfigLine) {
 TEST(ServerOptions, TheHelpListsEveryFlagWithTheDefaultTheCodeHas) {
   const std::string help = ServerUsage();
   const ServerOptions defaults;
-  for (const std::string& shown : std::vector<std::string>{"--db PATH", "[" + defaults.db_path + "]", "[" + defaults.listen + "]",
+  for (const std::string& shown : std::vector<std::string>{"--data-dir DIR", "--db FILE", "[" + defaults.data_dir + "]", "[" + defaults.listen + "]",
                                    "[" + std::to_string(defaults.flush_every_frames) + "]",
                                    "[" + std::to_string(defaults.max_streams) + "]", "--tokens FILE",
                                    "--allow-insecure-remote on|off", "--reflection on|off"}) {

@@ -21,9 +21,10 @@ std::vector<SensorFrame> RoomFrames(int n, const std::string& site = "lab") {
 }
 
 TEST(SiteRegistry, UnknownSitesAreNotFoundAndBadResolutionsRefused) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
-  SiteRegistry registry(**db, SiteRegistry::Options{});
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
+  SiteRegistry registry(**sites, SiteRegistry::Options{});
   EXPECT_EQ(registry.Ingest(RoomFrames(1)[0]).status().code(), absl::StatusCode::kNotFound);
   EXPECT_EQ(registry.CreateSite("lab", "", 5.0).status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(registry.CreateSite("a b", "", 0.0).status().code(), absl::StatusCode::kInvalidArgument);
@@ -34,11 +35,12 @@ TEST(SiteRegistry, UnknownSitesAreNotFoundAndBadResolutionsRefused) {
 }
 
 TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
   options.flush_every_frames = 4;
-  SiteRegistry registry(**db, options);
+  SiteRegistry registry(**sites, options);
   ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
   std::vector<uint64_t> durable;
   for (const SensorFrame& frame : RoomFrames(10)) {
@@ -49,7 +51,7 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
   EXPECT_EQ(durable, (std::vector<uint64_t>{0, 0, 0, 4, 4, 4, 4, 8, 8, 8}));
 
   // A second registry on the same database sees what was stored: frames 1 to 8.
-  SiteRegistry reopened(**db, options);
+  SiteRegistry reopened(**sites, options);
   std::size_t stored_cells = 0;
   ASSERT_TRUE(reopened.ReadSite("lab", [&](const storage::SiteRecord&, const SitePipeline& p) {
     EXPECT_EQ(p.sessions().at("run").last_sequence, 8u);
@@ -59,7 +61,7 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
   EXPECT_GT(stored_cells, 0u);
 
   ASSERT_TRUE(registry.Flush("lab").ok());
-  SiteRegistry after_flush(**db, options);
+  SiteRegistry after_flush(**sites, options);
   ASSERT_TRUE(after_flush.ReadSite("lab", [&](const storage::SiteRecord&, const SitePipeline& p) {
     EXPECT_EQ(p.sessions().at("run").last_sequence, 10u);
     EXPECT_GE(p.grid().ObservedCellCount(), stored_cells);
@@ -68,11 +70,12 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
 }
 
 TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
   options.flush_every_frames = 50;
-  SiteRegistry registry(**db, options);
+  SiteRegistry registry(**sites, options);
   ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
   sim::ScenarioOptions scenario;
   scenario.kind = sim::ScenarioKind::kExploration;
@@ -98,7 +101,7 @@ TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
   EXPECT_GT(words[0].size(), 3u) << "the exploration's tracks should have made TLD words";
   EXPECT_GT(words[1].size(), 3u) << "...and size words";
   EXPECT_GT(learned.models().size(), 2u) << "the exploration's ended tracks should have been learned";
-  SiteRegistry reopened(**db, options);
+  SiteRegistry reopened(**sites, options);
   ASSERT_TRUE(reopened.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
     EXPECT_TRUE(p.learner_memory() == learned) << "the learner's memory did not come back as it was";
     const std::vector<const OnlineDictionary*> restored = p.vocabulary().dictionaries();
@@ -128,23 +131,27 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
   std::size_t learning_frame = 0;
   int64_t writes = 0;
   {
-    auto db = storage::Database::OpenInMemory();
-    SiteRegistry registry(**db, options);
+    testing::TempDir data_dir;
+    auto sites = storage::SiteDirectory::Open(data_dir.path());
+    ASSERT_TRUE(sites.ok()) << sites.status();
+    SiteRegistry registry(**sites, options);
     ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
     for (; learning_frame < frames.size(); ++learning_frame) {
-      (*db)->write_faults().Arm(0, absl::OkStatus());  // count only
+      (*sites)->write_faults().Arm(0, absl::OkStatus());  // count only
       if (!registry.Ingest(frames[learning_frame])->frame.learned.empty()) break;
     }
     ASSERT_LT(learning_frame, frames.size()) << "nothing was learned";
-    writes = (*db)->write_faults().writes();
+    writes = (*sites)->write_faults().writes();
   }
   ASSERT_GT(writes, 5);
   for (int64_t n = 1; n <= writes; ++n) {
-    auto db = storage::Database::OpenInMemory();
-    SiteRegistry registry(**db, options);
+    testing::TempDir data_dir;
+    auto sites = storage::SiteDirectory::Open(data_dir.path());
+    ASSERT_TRUE(sites.ok()) << sites.status();
+    SiteRegistry registry(**sites, options);
     ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
     for (std::size_t i = 0; i < learning_frame; ++i) ASSERT_TRUE(registry.Ingest(frames[i]).ok());
-    (*db)->write_faults().Arm(n, absl::ResourceExhaustedError("disk full (injected)"));
+    (*sites)->write_faults().Arm(n, absl::ResourceExhaustedError("disk full (injected)"));
     absl::StatusOr<IngestResult> failed = registry.Ingest(frames[learning_frame]);
     ASSERT_TRUE(failed.ok()) << failed.status();  // applied in memory
     EXPECT_EQ(failed->storage.code(), absl::StatusCode::kResourceExhausted) << "write " << n;
@@ -161,7 +168,7 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     EXPECT_EQ(registry.storage_health().failures_in_a_row, 3u);
     EXPECT_FALSE(registry.storage_health().healthy);
     EXPECT_NE(registry.storage_health().last_error.find("disk full (injected)"), std::string::npos);
-    (*db)->write_faults().Disarm();
+    (*sites)->write_faults().Disarm();
     ASSERT_TRUE(registry.Flush("sim").ok()) << "write " << n;
     EXPECT_EQ(registry.storage_health().failures_in_a_row, 0u);
     EXPECT_TRUE(registry.storage_health().healthy);
@@ -169,7 +176,7 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     ASSERT_TRUE(stored.contains(frames[0].session_id)) << "write " << n;
     EXPECT_EQ(stored.at(frames[0].session_id), frames[learning_frame].sequence);
     // Everything is stored: a registry that loads the site sees what the first one holds.
-    SiteRegistry reopened(**db, options);
+    SiteRegistry reopened(**sites, options);
     ClusterMemory learned;
     std::size_t objects = 0;
     ASSERT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
@@ -187,28 +194,39 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
 }
 
 TEST(SiteRegistry, ASiteThatCannotBeLoadedIsRefusedWithoutReReadingItOnEveryFrameAndOthersGoOn) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
   options.load_retry_s = 3600.0;
   {
-    SiteRegistry writer(**db, options);
+    SiteRegistry writer(**sites, options);
     ASSERT_TRUE(writer.CreateSite("broken", "", 0.0).ok());
     ASSERT_TRUE(writer.CreateSite("fine", "", 0.0).ok());
   }
   // A learner this build does not know stands for any state that cannot be loaded.
-  ASSERT_TRUE((*db)->WriteTransaction([&] {
-    return (*db)->Execute(
-        "INSERT INTO learner_state (site_id, clusterer, next_model_id, next_cluster_id) "
-        "VALUES ('broken', 'from-the-future', 1, 1)");
-  }).ok());
-  SiteRegistry registry(**db, options);
+  {
+    auto broken = (*sites)->OpenSite("broken");
+    ASSERT_TRUE(broken.ok()) << broken.status();
+    storage::Database& file = *(*broken)->db;
+    ASSERT_TRUE(file.WriteTransaction([&] {
+      return file.Execute(
+          "INSERT INTO learner_state (site_id, clusterer, next_model_id, next_cluster_id) "
+          "VALUES ('broken', 'from-the-future', 1, 1)");
+    }).ok());
+  }
+  SiteRegistry registry(**sites, options);
   const absl::Status refused = registry.Ingest(RoomFrames(1, "broken")[0]).status();
   EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_THAT(std::string(refused.message()), ::testing::HasSubstr("'from-the-future'"));
   // Repaired behind the registry's back: the refusal stands until the retry time, so the
   // site was not read again (had it been, it would now load).
-  ASSERT_TRUE((*db)->WriteTransaction([&] { return (*db)->Execute("DELETE FROM learner_state"); }).ok());
+  {
+    auto broken = (*sites)->OpenSite("broken");
+    ASSERT_TRUE(broken.ok()) << broken.status();
+    storage::Database& file = *(*broken)->db;
+    ASSERT_TRUE(file.WriteTransaction([&] { return file.Execute("DELETE FROM learner_state"); }).ok());
+  }
   EXPECT_EQ(registry.Ingest(RoomFrames(1, "broken")[0]).status().code(), absl::StatusCode::kFailedPrecondition);
   // Another site is served meanwhile, and an unknown one leaves no slot behind.
   EXPECT_TRUE(registry.Ingest(RoomFrames(1, "fine")[0]).ok());
@@ -217,17 +235,18 @@ TEST(SiteRegistry, ASiteThatCannotBeLoadedIsRefusedWithoutReReadingItOnEveryFram
   // With no wait, the next frame loads it again, and now it loads.
   SiteRegistry::Options eager = options;
   eager.load_retry_s = 0.0;
-  SiteRegistry retrying(**db, eager);
+  SiteRegistry retrying(**sites, eager);
   EXPECT_TRUE(retrying.Ingest(RoomFrames(1, "broken")[0]).ok());
 }
 
 TEST(SiteRegistry, IdleSitesAreStoredAndReleasedAndComeBackWhenUsed) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
   options.release_idle_site_s = 0.0;  // any site not in use right now
   options.max_loaded_sites = 1;
-  SiteRegistry registry(**db, options);
+  SiteRegistry registry(**sites, options);
   ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
   ASSERT_TRUE(registry.CreateSite("hall", "", 0.0).ok());
   const std::vector<SensorFrame> lab = RoomFrames(4, "lab");
@@ -254,12 +273,13 @@ TEST(SiteRegistry, IdleSitesAreStoredAndReleasedAndComeBackWhenUsed) {
 // ago are stored and released, the one used last stays, and a released one comes back
 // where it was.
 TEST(SiteRegistry, BeyondTheMemoryBudgetTheLeastRecentlyUsedSitesAreReleased) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
+  testing::TempDir data_dir;
+  auto directory = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(directory.ok()) << directory.status();
   SiteRegistry::Options options;
   const std::vector<std::string> sites = {"lab", "hall", "yard"};
   {
-    SiteRegistry feeding(**db, options);
+    SiteRegistry feeding(**directory, options);
     for (const std::string& site : sites) {
       ASSERT_TRUE(feeding.CreateSite(site, "", 0.0).ok());
       for (const SensorFrame& frame : RoomFrames(2, site)) ASSERT_TRUE(feeding.Ingest(frame).ok());
@@ -271,13 +291,13 @@ TEST(SiteRegistry, BeyondTheMemoryBudgetTheLeastRecentlyUsedSitesAreReleased) {
       ASSERT_TRUE(registry.ReadSite(site, [](const auto&, const auto&) { return absl::OkStatus(); }).ok());
     }
   };
-  SiteRegistry measuring(**db, options);
+  SiteRegistry measuring(**directory, options);
   load_all(measuring);
   const std::size_t all_three = measuring.LoadedMapBytes();  // as loaded (no field computed yet)
   ASSERT_GT(all_three, 0u);
 
   options.memory_budget_bytes = all_three / 2;
-  SiteRegistry registry(**db, options);
+  SiteRegistry registry(**directory, options);
   load_all(registry);
   ASSERT_EQ(registry.LoadedMapBytes(), all_three);
   registry.EnforceMemoryBudget();
@@ -291,13 +311,14 @@ TEST(SiteRegistry, BeyondTheMemoryBudgetTheLeastRecentlyUsedSitesAreReleased) {
 }
 
 TEST(SiteRegistry, ASiteForgetsItsLeastRecentlyFedSessionsBeyondTheCount) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
   options.sessions.max_count = 2;
   options.pipeline.forget_session_state_s = 0.0;  // perception forgets a session once its tracks end
   {
-    SiteRegistry registry(**db, options);
+    SiteRegistry registry(**sites, options);
     ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
     for (const std::string session : {"first", "second", "third"}) {
       sim::RoomScenario room;
@@ -309,20 +330,21 @@ TEST(SiteRegistry, ASiteForgetsItsLeastRecentlyFedSessionsBeyondTheCount) {
     ASSERT_TRUE(registry.FlushAll().ok());
   }
   // The first registry's last store left three and forgot the one fed first.
-  SiteRegistry reopened(**db, options);
+  SiteRegistry reopened(**sites, options);
   absl::StatusOr<std::map<std::string, uint64_t>> durable = reopened.DurableSequences("lab");
   ASSERT_TRUE(durable.ok()) << durable.status();
   EXPECT_EQ(durable->size(), 2u);
   EXPECT_FALSE(durable->contains("first"));
   // ...and storage forgot it too: a third registry finds the same two.
-  SiteRegistry third(**db, SiteRegistry::Options{});
+  SiteRegistry third(**sites, SiteRegistry::Options{});
   EXPECT_EQ((*third.DurableSequences("lab")).size(), 2u);
 }
 
 TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
-  auto db = storage::Database::OpenInMemory();
-  ASSERT_TRUE(db.ok());
-  SiteRegistry registry(**db, SiteRegistry::Options{});
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
+  SiteRegistry registry(**sites, SiteRegistry::Options{});
   ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
   std::vector<SensorFrame> frames = RoomFrames(2);
   ASSERT_TRUE(registry.Ingest(frames[0]).ok());

@@ -80,11 +80,11 @@ TEST(Database, MigratesForwardStepByStep) {
 TEST(Database, ReopeningKeepsCommittedData) {
   testing::TempDir dir;
   {
-    auto db = Database::Open(dir.File("a.db"));
+    auto db = Database::Open(dir.File("a"));
     ASSERT_TRUE(db.ok());
     ASSERT_TRUE((*db)->WriteTransaction([&] { return InsertSite(**db, "lab"); }).ok());
   }
-  auto db = Database::Open(dir.File("a.db"));
+  auto db = Database::Open(dir.File("a"));
   ASSERT_TRUE(db.ok());
   EXPECT_EQ(*QueryText(**db, "SELECT site_id FROM sites"), "lab");
 }

@@ -24,7 +24,7 @@ std::vector<float> RandomHistogram(std::mt19937_64& rng, std::size_t bins) {
 
 TEST(DictionaryRepository, RoundTripsWordsExactlyAcrossAReopenAndAppends) {
   ::semap::testing::TempDir dir;
-  const std::string path = dir.File("semap.db");
+  const std::string path = dir.File("data");
   std::mt19937_64 rng(11);
   OnlineDictionary tld({DescriptorType::kTld, 0.3}), size({DescriptorType::kSize, 0.01});
   std::vector<std::vector<float>> queries;

@@ -51,7 +51,7 @@ std::unique_ptr<Database> Open(const std::string& path) {
 TEST(LearnerRepository, AResumedLearnerEndsInTheSameStateAsAnUninterruptedOne) {
   const std::vector<eval::SimulatedModel> models = Models(240);
   ::semap::testing::TempDir dir;
-  const std::string path = dir.File("semap.db");
+  const std::string path = dir.File("data");
   {
     auto db = Open(path);
     ASSERT_TRUE(SiteRepository(*db).Create({"lab", "", 0.05, 0}).ok());

@@ -42,12 +42,12 @@ std::string UniqueLogPath(const std::string& stem) {
 
 }  // namespace
 
-absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(const std::string& db_path,
+absl::StatusOr<std::unique_ptr<ServerProcess>> ServerProcess::Start(const std::string& data_dir,
                                                                     const std::vector<std::string>& extra_args) {
   const std::string log = UniqueLogPath("semap-server");
   const std::string ready = log + ".ready";
   std::filesystem::remove(ready);
-  std::vector<std::string> args{"--db", db_path, "--listen", "127.0.0.1:0", "--ready-file", ready};
+  std::vector<std::string> args{"--data-dir", data_dir, "--listen", "127.0.0.1:0", "--ready-file", ready};
   args.insert(args.end(), extra_args.begin(), extra_args.end());
   const pid_t pid = Spawn(SEMAP_SERVER_BINARY, args, log);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);

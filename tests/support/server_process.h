@@ -13,8 +13,9 @@ namespace semap::testing {
 // A real semap-server child process on a loopback port the OS picks.
 class ServerProcess {
  public:
-  // Starts the server on `db_path` and waits until it serves (or fails to start).
-  static absl::StatusOr<std::unique_ptr<ServerProcess>> Start(const std::string& db_path,
+  // Starts the server on the data directory `data_dir` and waits until it serves (or
+  // fails to start).
+  static absl::StatusOr<std::unique_ptr<ServerProcess>> Start(const std::string& data_dir,
                                                               const std::vector<std::string>& extra_args = {});
   ~ServerProcess();
   ServerProcess(const ServerProcess&) = delete;

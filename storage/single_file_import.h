@@ -1,0 +1,38 @@
+#ifndef SEMAP_STORAGE_SINGLE_FILE_IMPORT_H_
+#define SEMAP_STORAGE_SINGLE_FILE_IMPORT_H_
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "storage/site_directory.h"
+
+namespace semap::storage {
+
+// What importing a single-file database did.
+struct ImportReport {
+  bool already_imported = false;  // the catalogue records this file: nothing was done
+  std::vector<std::string> sites_copied;
+  std::vector<std::string> sites_already_there;  // copied by an import a crash cut short
+  std::map<std::string, int64_t> rows_by_table;  // every site's rows, summed
+  int64_t rows = 0;
+};
+
+// Moves a database of an earlier semap, which kept every site in one file, into a data
+// directory: each site's rows of every table go to that site's own file, and the rows
+// copied are counted against the source's, table by table, so that a row no site claims
+// fails the import (DATA_LOSS naming the table) instead of being left behind. The source is
+// read only, never changed: it is read from a copy migrated to this build's schema, made
+// in the directory and removed afterwards. Each site's file is written aside and put in
+// place whole; a site already in the directory is taken as copied when its rows match the
+// source's, and refused (FAILED_PRECONDITION) when they do not. The catalogue records the
+// import, so that the next start does not repeat it. `progress` hears one line per site.
+absl::StatusOr<ImportReport> ImportSingleFile(const std::string& source, SiteDirectory& directory,
+                                              const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace semap::storage
+
+#endif  // SEMAP_STORAGE_SINGLE_FILE_IMPORT_H_
