@@ -23,3 +23,7 @@ semap_warnings(semap_server_lib)
 add_executable(semap-server main.cc)
 target_link_libraries(semap-server PRIVATE semap_server_lib gRPC::grpc++_reflection)
 semap_warnings(semap-server)
+
+add_executable(semap-admin admin_main.cc)
+target_link_libraries(semap-admin PRIVATE semap_storage semap_flags absl::str_format)
+semap_warnings(semap-admin)

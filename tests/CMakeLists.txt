@@ -16,6 +16,7 @@ function(semap_test name)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} semap_test_support GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     SEMAP_CLI_BINARY="$<TARGET_FILE:semap>"
+    SEMAP_ADMIN_BINARY="$<TARGET_FILE:semap-admin>"
     SEMAP_AGENT_BINARY="$<TARGET_FILE:semap-agent>"
     SEMAP_EVAL_BINARY="$<TARGET_FILE:semap-eval>"
     SEMAP_SERVER_BINARY_PATH="$<TARGET_FILE:semap-server>"
@@ -69,7 +70,7 @@ semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc
           e2e/objects_test.cc e2e/security_test.cc e2e/crash_test.cc
   LIBS semap_client semap_agent_lib semap_sim semap_server_lib opencv_core opencv_imgcodecs)
-add_dependencies(e2e_test semap semap-agent)
+add_dependencies(e2e_test semap semap-agent semap-admin)
 
 semap_test(client_test
   SOURCES client/address_test.cc

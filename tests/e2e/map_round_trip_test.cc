@@ -3,6 +3,7 @@
 
 #include <signal.h>
 
+#include <filesystem>
 #include <thread>
 
 #include <cmath>
@@ -181,6 +182,54 @@ TEST(MapRoundTrip, ShutdownWithAnOpenStreamEndsItAndKeepsWhatWasAccepted) {
   ASSERT_EQ(info->sessions_size(), 1);
   EXPECT_EQ(info->sessions(0).last_sequence(), 5u);
   EXPECT_GT(info->known_cells(), 5000u);
+}
+
+// One file per site (issue 28, item 3): a database made by the last build that kept every
+// site in one file is imported at the server's first start, answers as it did, is not
+// imported twice; a site backed up while the server runs is, copied into another data
+// directory, that server's site.
+TEST(MapRoundTrip, ASingleFileDatabaseIsImportedAtFirstStartAndASiteBackedUpMovesAsOneFile) {
+  TempDir dir;
+  const std::string old_db = dir.File("semap.db");
+  std::filesystem::copy_file(std::string(SEMAP_TEST_FIXTURES) + "/single-file-cf788d2.db", old_db);
+  const std::string data = dir.File("data");
+  auto server = ServerProcess::Start(data, {"--db", old_db});
+  ASSERT_TRUE(server.ok()) << server.status();
+  EXPECT_THAT((*server)->Output(), HasSubstr("imported 3 sites"));
+  auto where_is = [](const std::string& address) {
+    return RunProgram(SEMAP_CLI_BINARY, {"--server", address, "where-is", "house", "red armchair"});
+  };
+  const auto [found, answer] = where_is((*server)->address());
+  EXPECT_EQ(found, 0) << answer;
+  EXPECT_THAT(answer, HasSubstr("last seen (2.78, 3.36)"));
+  client::SemapClient client((*server)->address());
+  EXPECT_EQ(client.ListMaps()->maps_size(), 3);
+  EXPECT_EQ(StreamAll(client, RoomWireFrames(3, "office-2")).summary.frames_accepted, 3u);
+  const std::string backup = dir.File("house-backup.semap");
+  const auto [backed_up, said] = RunProgram(SEMAP_ADMIN_BINARY, {"--data-dir", data, "backup", "house", backup});
+  EXPECT_EQ(backed_up, 0) << said;
+  EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
+
+  auto restarted = ServerProcess::Start(data, {"--db", old_db});
+  ASSERT_TRUE(restarted.ok()) << restarted.status();
+  EXPECT_THAT((*restarted)->Output(), HasSubstr("was imported into " + data + " before"));
+  client::SemapClient again((*restarted)->address());
+  absl::StatusOr<v1::MapInfo> office = again.GetMap("office-2");
+  ASSERT_TRUE(office.ok()) << office.status();
+  EXPECT_EQ(office->sessions_size(), 1) << "what was fed after the import is kept, not imported over";
+  const auto [listed, list] = RunProgram(SEMAP_ADMIN_BINARY, {"--data-dir", data, "list"});
+  EXPECT_EQ(listed, 0) << list;
+  EXPECT_THAT(list, HasSubstr("3 sites, 0 damaged"));
+
+  const std::string moved = dir.File("moved");
+  std::filesystem::create_directories(moved + "/sites");
+  std::filesystem::copy_file(backup, moved + "/sites/house.semap");
+  auto elsewhere = ServerProcess::Start(moved);
+  ASSERT_TRUE(elsewhere.ok()) << elsewhere.status();
+  const auto [found_again, answer_again] = where_is((*elsewhere)->address());
+  EXPECT_EQ(found_again, 0) << answer_again;
+  EXPECT_THAT(answer_again, HasSubstr("last seen (2.78, 3.36)"));
+  EXPECT_EQ(client::SemapClient((*elsewhere)->address()).ListMaps()->maps_size(), 1);
 }
 
 }  // namespace

@@ -47,6 +47,14 @@ TEST(ServerOptions, AConfigFileIsReadAndCommandLineFlagsOverrideIt) {
   EXPECT_EQ(options->flush_every_frames, 3);
 }
 
+TEST(ServerOptions, TheDeployedConfigurationExampleParses) {
+  const std::string example = std::string(SEMAP_PROTO_DIR) + "/../deploy/semap-server.conf.example";
+  absl::StatusOr<ServerOptions> options = ParseServerOptions({"--config", example});
+  ASSERT_TRUE(options.ok()) << options.status();
+  EXPECT_EQ(options->data_dir, "/var/lib/semap/data");
+  EXPECT_EQ(options->import_db, "") << "the import is left for the operator to turn on";
+}
+
 TEST(ServerOptions, ErrorsNameTheFlagOrTheConfigLine) {
   EXPECT_THAT(std::string(ParseServerOptions({"--bogus", "1"}).status().message()),
               HasSubstr("unknown option --bogus"));

@@ -1,6 +1,9 @@
 #include "server/site_registry.h"
 
 #include <algorithm>
+#include <filesystem>
+#include <future>
+#include <thread>
 #include <map>
 #include <string>
 
@@ -352,6 +355,46 @@ TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
   EXPECT_EQ(registry.Ingest(frames[1]).status().code(), absl::StatusCode::kNotFound);
   EXPECT_EQ(registry.DeleteSite("lab").code(), absl::StatusCode::kNotFound);
   EXPECT_TRUE(registry.ListSites()->empty());
+  EXPECT_FALSE(std::filesystem::exists((*sites)->SiteFilePath("lab"))) << "its file is removed with it";
+  // Created again, it starts afresh.
+  ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
+  absl::StatusOr<IngestResult> first = registry.Ingest(frames[0]);
+  ASSERT_TRUE(first.ok()) << first.status();
+  EXPECT_EQ(first->frame.sequence, 1u);
+}
+
+// Sites store through files of their own: while another program holds one site's file
+// locked for writing (a backup tool, a stuck disk), another site's frames are stored and
+// acknowledged durable at once, where one shared file would have made them wait for the
+// lock and fail after the busy timeout.
+TEST(SiteRegistry, OneSitesFileHeldLockedDoesNotHoldUpAnotherSitesStores) {
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
+  SiteRegistry::Options options;
+  options.flush_every_frames = 1;
+  SiteRegistry registry(**sites, options);
+  ASSERT_TRUE(registry.CreateSite("locked", "", 0.0).ok());
+  ASSERT_TRUE(registry.CreateSite("free", "", 0.0).ok());
+  auto held = (*sites)->OpenSite("locked");
+  ASSERT_TRUE(held.ok());
+  std::promise<void> locked, release;
+  std::thread holder([&] {
+    (*held)->db->WriteTransaction([&] {
+      locked.set_value();
+      release.get_future().wait();
+      return absl::OkStatus();
+    }).IgnoreError();
+  });
+  locked.get_future().wait();
+  for (const SensorFrame& frame : RoomFrames(3, "free")) {
+    absl::StatusOr<IngestResult> result = registry.Ingest(frame);
+    ASSERT_TRUE(result.ok()) << result.status();
+    EXPECT_TRUE(result->storage.ok()) << result->storage;
+    EXPECT_EQ(result->durable_sequence, frame.sequence);
+  }
+  release.set_value();
+  holder.join();
 }
 
 }  // namespace
