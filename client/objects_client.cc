@@ -4,6 +4,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "client/call_status.h"
+#include "client/site_routing.h"
 
 namespace semap::client {
 namespace {
@@ -14,6 +15,7 @@ absl::StatusOr<Response> Call(v1::Objects::Stub& stub, Method method, const Requ
                               const std::string& address) {
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() + kCallTimeout);
+  RouteToSite(context, request.site_id());
   Response response;
   const grpc::Status status = (stub.*method)(&context, request, &response);
   if (!status.ok()) return FromGrpc(status, address);
@@ -101,6 +103,7 @@ absl::Status ObjectsClient::WatchEvents(const std::string& site_id,
                                         grpc::ClientContext* context) {
   grpc::ClientContext own;
   grpc::ClientContext* used = context ? context : &own;
+  RouteToSite(*used, site_id);
   v1::WatchEventsRequest request;
   request.set_site_id(site_id);
   std::unique_ptr<grpc::ClientReader<v1::ObjectEvent>> reader = stub_->WatchEvents(used, request);

@@ -15,6 +15,7 @@
 #include "client/address.h"
 #include "absl/strings/str_cat.h"
 #include "client/call_status.h"
+#include "client/site_routing.h"
 #include "grpc/health/v1/health.grpc.pb.h"
 
 namespace semap::client {
@@ -119,6 +120,7 @@ absl::StatusOr<v1::MapInfo> SemapClient::CreateMap(const std::string& site_id,
                                                    double resolution) {
   grpc::ClientContext context;
   SetDeadline(context);
+  RouteToSite(context, site_id);
   v1::CreateMapRequest request;
   request.set_site_id(site_id);
   request.set_display_name(display_name);
@@ -141,6 +143,7 @@ absl::StatusOr<v1::ListMapsResponse> SemapClient::ListMaps() {
 absl::StatusOr<v1::MapInfo> SemapClient::GetMap(const std::string& site_id, const std::string& session_id) {
   grpc::ClientContext context;
   SetDeadline(context);
+  RouteToSite(context, site_id);
   v1::GetMapRequest request;
   request.set_site_id(site_id);
   request.set_session_id(session_id);
@@ -164,6 +167,7 @@ absl::StatusOr<v1::StaticMap> SemapClient::GetStaticMap(const std::string& site_
 absl::StatusOr<v1::StaticMap> SemapClient::GetStaticMap(const v1::GetStaticMapRequest& request) {
   grpc::ClientContext context;
   SetDeadline(context);
+  RouteToSite(context, request.site_id());
   v1::StaticMap response;
   grpc::Status status = maps_->GetStaticMap(&context, request, &response);
   if (!status.ok()) return FromGrpc(status, address_);
@@ -173,6 +177,7 @@ absl::StatusOr<v1::StaticMap> SemapClient::GetStaticMap(const v1::GetStaticMapRe
 absl::Status SemapClient::DeleteMap(const std::string& site_id) {
   grpc::ClientContext context;
   SetDeadline(context);
+  RouteToSite(context, site_id);
   v1::DeleteMapRequest request;
   request.set_site_id(site_id);
   v1::DeleteMapResponse response;
@@ -185,6 +190,10 @@ StreamSummary StreamFrames(grpc::Channel& channel,
   StreamSummary summary;
   auto stub = v1::Ingest::NewStub(std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
   grpc::ClientContext context;
+  // The first frame names the stream's site for a router (client/site_routing.h): a
+  // stream carries the frames of one site.
+  std::optional<v1::SensorFrame> frame = next();
+  if (frame) RouteToSite(context, frame->site_id());
   auto stream = stub->StreamFrames(&context);
 
   // Events are read on their own thread so that the server's answers never wait for the
@@ -203,7 +212,7 @@ StreamSummary StreamFrames(grpc::Channel& channel,
       if (on_event) on_event(event);
     }
   });
-  while (std::optional<v1::SensorFrame> frame = next()) {
+  for (; frame; frame = next()) {
     if (!stream->Write(*frame)) break;  // the server ended the call; Finish says why
     ++summary.frames_sent;
   }

@@ -14,6 +14,7 @@ add_library(semap_server_lib STATIC
   maps_service.cc
   objects_service.cc
   server_options.cc
+  site_routing.cc
 )
 target_include_directories(semap_server_lib PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_server_lib PUBLIC semap_core semap_storage semap_proto gRPC::grpc++ OpenSSL::Crypto semap_flags

@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "server/conversions.h"
 #include "server/perception_conversions.h"
+#include "server/site_routing.h"
 
 namespace semap::server {
 namespace {
@@ -20,6 +21,7 @@ struct Fed {
   std::set<std::string> sites;
   std::set<std::pair<std::string, std::string>> sessions;  // site, session
   absl::Status storage;
+  std::string routed_site;  // the site the router header names, if any
   void Failed(const absl::Status& status) {
     if (storage.ok()) storage = status;
   }
@@ -28,6 +30,10 @@ struct Fed {
 // One frame of a stream: converted, ingested, answered.
 std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::SensorFrame& wire, Fed& fed) {
   std::vector<v1::PerceptionEvent> events;
+  if (absl::Status routed = CheckRoutedSite(fed.routed_site, wire.site_id()); !routed.ok()) {
+    events.push_back(Rejection(wire.sequence(), routed));
+    return events;
+  }
   absl::StatusOr<SensorFrame> frame = FromProto(wire);
   if (!frame.ok()) {
     registry.CountUnreadableFrame(wire.site_id(), wire.session_id());
@@ -108,7 +114,9 @@ class FrameStream final : public grpc::ServerBidiReactor<v1::SensorFrame, v1::Pe
                           public std::enable_shared_from_this<FrameStream> {
  public:
   FrameStream(const IngestService::Shared& shared, grpc::CallbackServerContext* context)
-      : shared_(shared), context_(context) {}
+      : shared_(shared), context_(context) {
+    fed_.routed_site = RoutedSite(*context);
+  }
 
   void Begin() {
     self_ = shared_from_this();  // before anything can call back

@@ -9,6 +9,7 @@
 #include "core/mapping/map_render.h"
 #include "core/sensors/frame_validation.h"
 #include "server/conversions.h"
+#include "server/site_routing.h"
 
 namespace semap::server {
 
@@ -66,6 +67,9 @@ absl::Status MapsService::DescribeSite(const std::string& site_id, std::size_t s
 grpc::Status MapsService::CreateMap(grpc::ServerContext* context, const v1::CreateMapRequest* request,
                                     v1::MapInfo* response) {
   if (grpc::Status denied = auth_.Authorise(*context, Permission::kAdmin); !denied.ok()) return denied;
+  if (absl::Status routed = CheckRoutedSite(RoutedSite(*context), request->site_id()); !routed.ok()) {
+    return ToGrpcStatus(routed);
+  }
   absl::StatusOr<storage::SiteRecord> created =
       registry_.CreateSite(request->site_id(), request->display_name(), request->resolution());
   if (!created.ok()) return ToGrpcStatus(created.status());

@@ -1,7 +1,8 @@
 include(GoogleTest)
 
 # Helpers shared by tests: a temporary directory and a real semap-server process.
-add_library(semap_test_support STATIC support/temp_dir.cc support/server_process.cc)
+add_library(semap_test_support STATIC support/temp_dir.cc support/server_process.cc support/certificates.cc
+  support/nginx_process.cc)
 target_include_directories(semap_test_support PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_test_support PUBLIC GTest::gtest GTest::gmock absl::status absl::statusor)
 target_compile_definitions(semap_test_support PRIVATE
@@ -68,7 +69,7 @@ semap_test(robot_agent_test
 
 semap_test(e2e_test
   SOURCES e2e/map_round_trip_test.cc e2e/bad_input_test.cc e2e/cli_test.cc e2e/agent_test.cc e2e/perception_events_test.cc
-          e2e/objects_test.cc e2e/security_test.cc e2e/crash_test.cc
+          e2e/objects_test.cc e2e/security_test.cc e2e/crash_test.cc e2e/scale_out_test.cc
   LIBS semap_client semap_agent_lib semap_sim semap_server_lib opencv_core opencv_imgcodecs)
 add_dependencies(e2e_test semap semap-agent semap-admin)
 

@@ -1,0 +1,21 @@
+#include "server/site_routing.h"
+
+#include "absl/strings/str_cat.h"
+#include "client/site_routing.h"
+
+namespace semap::server {
+
+std::string RoutedSite(const grpc::ServerContextBase& context) {
+  const auto& metadata = context.client_metadata();
+  const auto it = metadata.find(client::kSiteHeader);
+  return it == metadata.end() ? std::string() : std::string(it->second.data(), it->second.size());
+}
+
+absl::Status CheckRoutedSite(const std::string& routed, const std::string& site_id) {
+  if (routed.empty() || routed == site_id) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      "the call was routed for site '", routed, "' (", client::kSiteHeader, ") but is about site '", site_id,
+      "'; a stream carries one site's frames, and the header must name the site of the request"));
+}
+
+}  // namespace semap::server
