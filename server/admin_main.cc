@@ -1,5 +1,5 @@
 // semap-admin: a data directory's sites, looked after on the machine that holds them, while
-// semap-server runs or not (docs/scaling.md).
+// semap-server runs or not: it only reads them (docs/scaling.md).
 
 #include <filesystem>
 #include <iostream>
@@ -14,6 +14,7 @@ const semap::flags::FlagSet& AdminFlags() {
   static const semap::flags::FlagSet* const kFlags = [] {
     auto* f = new semap::flags::FlagSet(
         "usage: semap-admin [options] COMMAND\n\n"
+        "Reads a data directory, beside the semap-server that may be running on it.\n\n"
         "commands:\n"
         "  list               every site of the data directory: its file, its size, and\n"
         "                     whether the file opens and passes SQLite's quick check\n"
@@ -28,10 +29,12 @@ const semap::flags::FlagSet& AdminFlags() {
   return *kFlags;
 }
 
+constexpr double kBytesPerMebibyte = 1 << 20;
+
 double Mebibytes(const std::string& path) {
   std::error_code error;
   const auto bytes = std::filesystem::file_size(path, error);
-  return error ? 0.0 : static_cast<double>(bytes) / (1 << 20);
+  return error ? 0.0 : static_cast<double>(bytes) / kBytesPerMebibyte;
 }
 
 int List(semap::storage::SiteDirectory& directory) {
@@ -86,7 +89,11 @@ int main(int argc, char** argv) {
     std::cerr << "semap-admin: " << data_dir << " is not a data directory\n";
     return 2;
   }
-  absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> directory = semap::storage::SiteDirectory::Open(data_dir);
+  // Only read: the server may be running on the directory, and its files are its own.
+  semap::storage::SiteDirectory::Options reading;
+  reading.read_only = true;
+  absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> directory =
+      semap::storage::SiteDirectory::Open(data_dir, reading);
   if (!directory.ok()) {
     std::cerr << "semap-admin: " << directory.status() << "\n";
     return 2;

@@ -251,8 +251,10 @@ int Run(const ServerOptions& options, const semap::server::CallAuthoriser& auth,
 // The data directory, with the single-file database of --db imported into it first if
 // that was not done before.
 absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> OpenDataDirectory(const ServerOptions& options) {
+  semap::storage::SiteDirectory::Options storing;
+  storing.database.sync_every_commit = options.sync_every_commit;
   absl::StatusOr<std::unique_ptr<semap::storage::SiteDirectory>> directory =
-      semap::storage::SiteDirectory::Open(options.data_dir);
+      semap::storage::SiteDirectory::Open(options.data_dir, storing);
   if (!directory.ok() || options.import_db.empty()) return directory;
   std::cout << "semap-server: importing " << options.import_db << " into " << options.data_dir << std::endl;
   absl::StatusOr<semap::storage::ImportReport> imported =

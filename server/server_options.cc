@@ -130,6 +130,11 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
   } else if (key == "db") {
     if (value.empty()) return absl::InvalidArgumentError("db must not be empty");
     options.import_db = value;
+  } else if (key == "sync") {
+    if (value != "full" && value != "normal") {
+      return absl::InvalidArgumentError(absl::StrCat("sync is '", value, "'; it must be full or normal"));
+    }
+    options.sync_every_commit = value == "full";
   } else if (key == "listen") {
     if (value.find(':') == std::string::npos) {
       return absl::InvalidArgumentError(absl::StrCat("listen is '", value, "'; it must be host:port"));
@@ -265,6 +270,10 @@ const flags::FlagSet& ServerFlags() {
     f->Section("options")
         .Add({"data-dir", "DIR", "where the sites are kept: DIR/sites/SITE.semap, one SQLite\n"
                                  "file per site, and DIR/catalogue.semap; created if missing", d.data_dir})
+        .Add({"sync", "full|normal", "full: every store is on the disk before it is acknowledged\n"
+                                     "durable (survives a power loss); normal: it survives a\n"
+                                     "crash of the server, but the last stores may be lost\n"
+                                     "with the machine's power (no fsync a commit)", "full"})
         .Add({"db", "FILE", "a database of an earlier semap (every site in one file):\n"
                             "its sites are copied into --data-dir on the first start,\n"
                             "and FILE is left as it was", ""})

@@ -18,6 +18,7 @@ namespace semap::server {
 struct ServerOptions {
   std::string data_dir = "./semap-data";    // one SQLite file per site, and a catalogue
   std::string import_db;                    // a single-file database of an earlier semap
+  bool sync_every_commit = true;            // storage::Database::Options::sync_every_commit
   std::string listen = "127.0.0.1:50051";   // host:port; port 0 lets the OS choose
   std::string ready_file;                   // if set, the bound address is written here
   int flush_every_frames = 20;              // frames of a site between two stores

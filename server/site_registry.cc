@@ -54,18 +54,22 @@ absl::StatusOr<storage::SiteRecord> SiteRegistry::CreateSite(const std::string& 
 }
 
 absl::Status SiteRegistry::DeleteSite(const std::string& site_id) {
+  // A slot, loaded or not, so that the file is removed under the site's lock and not the
+  // registry's: other sites' frames go on meanwhile, this site's wait and then find it gone.
   std::shared_ptr<Site> site;
   {
     std::lock_guard<std::mutex> registry_lock(mutex_);
     auto it = loaded_.find(site_id);
-    if (it == loaded_.end()) return directory_.Delete(site_id);
+    if (it == loaded_.end()) it = loaded_.emplace(site_id, std::make_shared<Site>(site_id)).first;
     site = it->second;
   }
   std::lock_guard<std::mutex> site_lock(site->mutex);
+  // Stored first: should its file not be removed, the site is loaded again from it as it was.
+  if (site->file) FlushLocked(*site).IgnoreError();
   site->file.reset();  // the file goes: no connection may stay open on it
   absl::Status removed = directory_.Delete(site_id);
-  // Deleted, or (when removing its file failed) released to be loaded afresh from the
-  // file: either way its slot is done with.
+  // Deleted (streams still holding it get NOT_FOUND), or released to be loaded afresh:
+  // either way the slot is done with.
   (removed.ok() ? site->deleted : site->released) = true;
   std::lock_guard<std::mutex> registry_lock(mutex_);
   if (auto it = loaded_.find(site_id); it != loaded_.end() && it->second == site) loaded_.erase(it);

@@ -12,6 +12,7 @@ add_library(semap_storage STATIC
   learner_repository.cc
   object_repository.cc
   site_directory.cc
+  site_tables.cc
   single_file_import.cc
 )
 target_include_directories(semap_storage PUBLIC "${PROJECT_SOURCE_DIR}")

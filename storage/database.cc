@@ -2,6 +2,8 @@
 
 #include <sqlite3.h>
 
+#include <filesystem>
+
 #include "absl/strings/str_cat.h"
 #include "storage/migrations.h"
 
@@ -10,7 +12,9 @@ namespace semap::storage {
 absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::string& path,
                                                                     const Options& options) {
   sqlite3* raw = nullptr;
-  const int mode = options.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int mode = options.read_only           ? SQLITE_OPEN_READONLY
+                   : options.create_if_missing ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+                                               : SQLITE_OPEN_READWRITE;
   const int rc = sqlite3_open_v2(path.c_str(), &raw, mode | SQLITE_OPEN_FULLMUTEX, nullptr);
   if (rc != SQLITE_OK) {
     absl::Status error = SqliteError(raw, rc, absl::StrCat("opening database ", path));
@@ -26,8 +30,9 @@ absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::st
   const bool in_memory = path == ":memory:";
   if (absl::Status ours = db->CheckOursOrEmpty(); !ours.ok()) return ours;
   absl::Status setup = db->Execute(in_memory || options.read_only ? "PRAGMA foreign_keys = ON;"
-                                             : "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; "
-                                               "PRAGMA synchronous = FULL;");
+                                   : options.sync_every_commit
+                                       ? "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = FULL;"
+                                       : "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL;");
   if (!setup.ok()) {
     return absl::Status(setup.code(), absl::StrCat(path, " cannot be used as a semap database: ",
                                                    setup.message()));
@@ -162,5 +167,10 @@ absl::Status Database::BackupTo(const std::string& destination) {
 }
 
 int64_t Database::LastInsertRowId() const { return sqlite3_last_insert_rowid(db_); }
+
+void RemoveDatabaseFile(const std::string& path) {
+  std::error_code ignored;
+  for (const std::string& file : {path, path + "-wal", path + "-shm"}) std::filesystem::remove(file, ignored);
+}
 
 }  // namespace semap::storage

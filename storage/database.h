@@ -31,6 +31,12 @@ class Database {
     // Opened read-only and left as it is: no journal mode set, nothing migrated (for
     // reading a file another program owns, such as a database being imported).
     bool read_only = false;
+    // Refused (CANTOPEN) rather than created when the file is not there.
+    bool create_if_missing = true;
+    // Every commit reaches the disk before it returns (PRAGMA synchronous = FULL): what is
+    // committed survives a power loss. Off (NORMAL), commits survive a crash of the
+    // process but the last of them may be lost with the machine's power.
+    bool sync_every_commit = true;
     // Where the writes' injected failures come from: tests give many databases (a data
     // directory's files) one set; by default each database has its own.
     std::shared_ptr<WriteFaults> faults;
@@ -91,6 +97,10 @@ class Database {
   int depth_ = 0;               // nesting of Transaction calls on the owning thread
   std::shared_ptr<WriteFaults> faults_;
 };
+
+// Removes a database file with SQLite's companions of it (its write-ahead log and shared
+// memory): a log left beside a file that is not its own would be replayed onto it.
+void RemoveDatabaseFile(const std::string& path);
 
 }  // namespace semap::storage
 

@@ -311,7 +311,7 @@ CREATE TABLE people_seen (
 // single-file databases imported into it, so that an import is never repeated.
 constexpr absl::string_view kSchemaV10 = R"sql(
 CREATE TABLE imports (
-  source      TEXT PRIMARY KEY,  -- the imported file's path as given
+  source      TEXT PRIMARY KEY,  -- the imported file's absolute path
   imported_at REAL NOT NULL,
   sites       INTEGER NOT NULL,
   rows        INTEGER NOT NULL   -- every row copied, over all tables

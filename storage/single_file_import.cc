@@ -1,159 +1,18 @@
 #include "storage/single_file_import.h"
 
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
+#include "storage/site_tables.h"
 
 namespace semap::storage {
 namespace fs = std::filesystem;
 namespace {
 
-// A table of a site's data, and how to choose one site's rows from it.
-struct SiteTable {
-  std::string name;
-  std::vector<std::string> columns;
-  std::string filter;  // SQL condition on src's rows
-  bool by_site_id = false;  // the filter is the site_id column's, with the id bound as ?1
-};
-
-// Tables that are not a site's data: the schema's own record, the catalogue's imports.
-bool IsSiteData(const std::string& table) {
-  return table != "schema_version" && table != "imports" && table.rfind("sqlite_", 0) != 0;
-}
-
-absl::StatusOr<std::vector<std::string>> Column(Database& db, const std::string& sql, const std::string& bound) {
-  std::vector<std::string> values;
-  absl::Status status = db.ReadTransaction([&]() -> absl::Status {
-    absl::StatusOr<Statement> query = db.Prepare(sql);
-    if (!query.ok()) return query.status();
-    if (!bound.empty()) query->Bind(1, bound);
-    return EachRow(*query, [&]() {
-      values.push_back(query->ColumnText(0));
-      return absl::OkStatus();
-    });
-  });
-  if (!status.ok()) return status;
-  return values;
-}
-
-struct ForeignKey {
-  std::string parent, from, to;
-};
-
-absl::StatusOr<std::vector<ForeignKey>> ForeignKeys(Database& db, const std::string& table) {
-  std::vector<ForeignKey> keys;
-  absl::Status status = db.ReadTransaction([&]() -> absl::Status {
-    absl::StatusOr<Statement> query =
-        db.Prepare("SELECT \"table\", \"from\", coalesce(\"to\", '') FROM pragma_foreign_key_list(?)");
-    if (!query.ok()) return query.status();
-    query->Bind(1, table);
-    return EachRow(*query, [&]() {
-      keys.push_back({query->ColumnText(0), query->ColumnText(1), query->ColumnText(2)});
-      return absl::OkStatus();
-    });
-  });
-  if (!status.ok()) return status;
-  return keys;
-}
-
-// The tables of `db`'s schema that hold sites' data, each after the tables it refers to:
-// a table with a site_id column is chosen by it, any other through a foreign key into a
-// table already copied (a dictionary's words by its dictionary, an edge by its observation).
-absl::StatusOr<std::vector<SiteTable>> SiteTables(Database& db) {
-  absl::StatusOr<std::vector<std::string>> names =
-      Column(db, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name", "");
-  if (!names.ok()) return names.status();
-  std::vector<std::string> pending;
-  std::copy_if(names->begin(), names->end(), std::back_inserter(pending), IsSiteData);
-  std::vector<SiteTable> ordered;
-  auto done = [&](const std::string& table) {
-    return std::any_of(ordered.begin(), ordered.end(), [&](const SiteTable& t) { return t.name == table; });
-  };
-  while (!pending.empty()) {
-    const std::size_t before = pending.size();
-    for (auto it = pending.begin(); it != pending.end();) {
-      absl::StatusOr<std::vector<std::string>> columns = Column(db, "SELECT name FROM pragma_table_info(?)", *it);
-      absl::StatusOr<std::vector<ForeignKey>> keys = ForeignKeys(db, *it);
-      if (!columns.ok()) return columns.status();
-      if (!keys.ok()) return keys.status();
-      const bool parents_done = std::all_of(keys->begin(), keys->end(), [&](const ForeignKey& k) {
-        return k.parent == *it || done(k.parent);
-      });
-      if (!parents_done) {
-        ++it;
-        continue;
-      }
-      SiteTable table{*it, *columns, "", false};
-      if (std::find(columns->begin(), columns->end(), "site_id") != columns->end()) {
-        table.filter = "site_id = ?1";
-        table.by_site_id = true;
-      } else if (auto key = std::find_if(keys->begin(), keys->end(), [&](const ForeignKey& k) { return k.parent != *it; });
-                 key != keys->end() && !key->to.empty()) {
-        table.filter = absl::StrCat("\"", key->from, "\" IN (SELECT \"", key->to, "\" FROM main.\"", key->parent, "\")");
-      } else {
-        return absl::InternalError(absl::StrCat("table '", *it, "' says of no row which site it belongs to"));
-      }
-      ordered.push_back(std::move(table));
-      it = pending.erase(it);
-    }
-    if (pending.size() == before) {
-      return absl::InternalError(absl::StrCat("the tables [", absl::StrJoin(pending, ", "), "] refer to each other"));
-    }
-  }
-  return ordered;
-}
-
-absl::StatusOr<int64_t> CountRows(Database& db, const std::string& schema, const std::string& table) {
-  absl::StatusOr<std::vector<std::string>> count =
-      Column(db, absl::StrCat("SELECT count(*) FROM ", schema, ".\"", table, "\""), "");
-  if (!count.ok()) return count.status();
-  return std::stoll(count->at(0));
-}
-
-using RowCounts = std::map<std::string, int64_t>;
-
-absl::StatusOr<RowCounts> CountTables(Database& db, const std::string& schema, const std::vector<SiteTable>& tables) {
-  RowCounts counts;
-  for (const SiteTable& table : tables) {
-    absl::StatusOr<int64_t> rows = CountRows(db, schema, table.name);
-    if (!rows.ok()) return rows.status();
-    counts[table.name] = *rows;
-  }
-  return counts;
-}
-
-// Writes one site's rows of the migrated copy into a new file at `target`.
-absl::StatusOr<RowCounts> CopySite(const std::string& copy, const std::string& site_id,
-                                   const std::vector<SiteTable>& tables, const std::string& target,
-                                   const Database::Options& options) {
-  absl::StatusOr<std::unique_ptr<Database>> opened = Database::Open(target, options);
-  if (!opened.ok()) return opened.status();
-  Database& db = **opened;
-  absl::StatusOr<Statement> attach = db.Prepare("ATTACH DATABASE ? AS src");
-  if (!attach.ok()) return attach.status();
-  if (absl::Status attached = attach->Bind(1, copy).Run(); !attached.ok()) return attached;
-  absl::Status copied = db.WriteTransaction([&]() -> absl::Status {
-    for (const SiteTable& table : tables) {
-      const std::string columns = absl::StrCat("\"", absl::StrJoin(table.columns, "\", \""), "\"");
-      absl::StatusOr<Statement> insert = db.Prepare(absl::StrCat("INSERT INTO main.\"", table.name, "\" (", columns,
-                                                                 ") SELECT ", columns, " FROM src.\"", table.name,
-                                                                 "\" WHERE ", table.filter));
-      if (!insert.ok()) return insert.status();
-      if (table.by_site_id) insert->Bind(1, site_id);
-      if (absl::Status s = insert->Run(); !s.ok()) {
-        return absl::Status(s.code(), absl::StrCat("copying table ", table.name, ": ", s.message()));
-      }
-    }
-    return absl::OkStatus();
-  });
-  if (!copied.ok()) return copied;
-  if (absl::Status detached = db.Execute("DETACH DATABASE src"); !detached.ok()) return detached;
-  return CountTables(db, "main", tables);
-}
+// Where the source's migrated copy is made, inside the data directory.
+constexpr absl::string_view kCopyFile = "import-in-progress.semap.tmp";
 
 int64_t Sum(const RowCounts& counts) {
   int64_t total = 0;
@@ -162,10 +21,17 @@ int64_t Sum(const RowCounts& counts) {
 }
 
 absl::StatusOr<bool> WasImported(Database& catalogue, const std::string& key) {
-  absl::StatusOr<std::vector<std::string>> found =
-      Column(catalogue, "SELECT source FROM imports WHERE source = ?", key);
-  if (!found.ok()) return found.status();
-  return !found->empty();
+  bool found = false;
+  absl::Status status = catalogue.ReadTransaction([&]() -> absl::Status {
+    absl::StatusOr<Statement> query = catalogue.Prepare("SELECT 1 FROM imports WHERE source = ?");
+    if (!query.ok()) return query.status();
+    absl::StatusOr<bool> row = query->Bind(1, key).Step();
+    if (!row.ok()) return row.status();
+    found = *row;
+    return absl::OkStatus();
+  });
+  if (!status.ok()) return status;
+  return found;
 }
 
 absl::Status RecordImport(Database& catalogue, const std::string& key, const ImportReport& report) {
@@ -188,42 +54,75 @@ absl::Status MigratedCopy(const std::string& source, const std::string& copy) {
   read_only.read_only = true;
   absl::StatusOr<std::unique_ptr<Database>> original = Database::Open(source, read_only);
   if (!original.ok()) return original.status();
-  std::error_code ignored;
-  fs::remove(copy, ignored);
+  RemoveDatabaseFile(copy);
   if (absl::Status backed_up = (*original)->BackupTo(copy); !backed_up.ok()) return backed_up;
   absl::StatusOr<std::unique_ptr<Database>> migrated = Database::Open(copy);
   return migrated.ok() ? absl::OkStatus() : migrated.status();
 }
 
-}  // namespace
+// What the migrated copy holds.
+struct Inventory {
+  std::vector<SiteTable> tables;
+  std::vector<SiteRecord> sites;
+  RowCounts rows;
+};
 
-namespace {
+absl::StatusOr<Inventory> Take(const std::string& copy) {
+  absl::StatusOr<std::unique_ptr<Database>> opened = Database::Open(copy);
+  if (!opened.ok()) return opened.status();
+  Inventory inventory;
+  absl::StatusOr<std::vector<SiteTable>> tables = SiteTables(**opened);
+  if (!tables.ok()) return tables.status();
+  inventory.tables = std::move(*tables);
+  absl::StatusOr<std::vector<SiteRecord>> sites = SiteRepository(**opened).List();
+  if (!sites.ok()) return sites.status();
+  inventory.sites = std::move(*sites);
+  absl::StatusOr<RowCounts> rows = CountTables(**opened, "main", inventory.tables);
+  if (!rows.ok()) return rows.status();
+  inventory.rows = std::move(*rows);
+  return inventory;
+}
 
-// Puts one site's freshly copied file in place, or checks it against the one already there.
-absl::Status PlaceSite(SiteDirectory& directory, const std::string& site_id, const std::string& importing,
-                       const RowCounts& copied, const std::vector<SiteTable>& tables, ImportReport& report) {
-  const std::string path = directory.SiteFilePath(site_id);
-  std::error_code error;
-  if (!fs::exists(path, error)) {
-    fs::rename(importing, path, error);
-    if (error) return absl::UnavailableError(absl::StrCat("putting ", path, " in place: ", error.message()));
-    if (absl::Status listed = directory.Adopt(site_id); !listed.ok()) return listed;
-    report.sites_copied.push_back(site_id);
-    return absl::OkStatus();
+// A site's file written aside, not yet in place.
+struct Staged {
+  std::string site_id;
+  std::string file;
+  bool already_there = false;  // the directory holds the same rows for the site already
+};
+
+// Writes every site's file aside and checks it against the directory before anything is
+// put in place: a site already there with other rows refuses the whole import.
+absl::StatusOr<std::vector<Staged>> StageSites(const std::string& copy, const Inventory& inventory,
+                                               SiteDirectory& directory, ImportReport& report) {
+  std::vector<Staged> staged;
+  auto remove_staged = [&] {
+    for (const Staged& s : staged) RemoveDatabaseFile(s.file);
+  };
+  Database::Options writing = directory.FileOptions();
+  writing.create_if_missing = true;
+  for (const SiteRecord& site : inventory.sites) {
+    Staged one{site.site_id, directory.ImportingPath(site.site_id), false};
+    RemoveDatabaseFile(one.file);
+    staged.push_back(one);
+    absl::StatusOr<RowCounts> rows = CopySiteRows(copy, site.site_id, inventory.tables, one.file, writing);
+    absl::StatusOr<bool> same = true;
+    std::error_code error;
+    if (rows.ok() && fs::exists(directory.SiteFilePath(site.site_id), error)) {
+      same = SameRows(one.file, directory.SiteFilePath(site.site_id), inventory.tables, directory.FileOptions());
+      if (same.ok() && !*same) {
+        same = absl::FailedPreconditionError(absl::StrCat(
+            "site '", site.site_id, "' is already in ", directory.SiteFilePath(site.site_id),
+            " with other contents than the database being imported; move one of them away"));
+      }
+      staged.back().already_there = true;
+    }
+    if (!rows.ok() || !same.ok()) {
+      remove_staged();
+      return rows.ok() ? same.status() : rows.status();
+    }
+    for (const auto& [table, count] : *rows) report.rows_by_table[table] += count;
   }
-  fs::remove(importing, error);
-  absl::StatusOr<std::unique_ptr<Database>> existing = Database::Open(path, directory.database_options());
-  if (!existing.ok()) return existing.status();
-  absl::StatusOr<RowCounts> there = CountTables(**existing, "main", tables);
-  if (!there.ok()) return there.status();
-  if (*there != copied) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "site '", site_id, "' is already in ", path, " with other contents than the database being imported; move "
-        "one of them away"));
-  }
-  if (absl::Status listed = directory.Adopt(site_id); !listed.ok() && !absl::IsAlreadyExists(listed)) return listed;
-  report.sites_already_there.push_back(site_id);
-  return absl::OkStatus();
+  return staged;
 }
 
 // Every row of the source must have gone to one site.
@@ -233,7 +132,33 @@ absl::Status CheckNothingLeftBehind(const RowCounts& source, const RowCounts& co
     const int64_t moved = it == copied.end() ? 0 : it->second;
     if (moved != rows) {
       return absl::DataLossError(absl::StrCat("table ", table, " of ", file, " has ", rows, " rows but its sites' "
-                                              "files received ", moved, "; the import is not recorded"));
+                                              "files received ", moved, "; nothing was imported"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status PlaceSites(const std::vector<Staged>& staged, SiteDirectory& directory, ImportReport& report,
+                        const std::function<void(const std::string&)>& progress) {
+  for (const Staged& site : staged) {
+    if (site.already_there) {
+      RemoveDatabaseFile(site.file);
+      report.sites_already_there.push_back(site.site_id);
+    } else {
+      std::error_code error;
+      fs::rename(site.file, directory.SiteFilePath(site.site_id), error);
+      if (error) {
+        return absl::InternalError(
+            absl::StrCat("putting ", directory.SiteFilePath(site.site_id), " in place: ", error.message()));
+      }
+      report.sites_copied.push_back(site.site_id);
+    }
+    if (absl::Status listed = directory.Adopt(site.site_id); !listed.ok() && !absl::IsAlreadyExists(listed)) {
+      return listed;
+    }
+    if (progress) {
+      progress(absl::StrCat("site '", site.site_id, "' into ", directory.SiteFilePath(site.site_id),
+                            site.already_there ? " (there already, the same rows)" : ""));
     }
   }
   return absl::OkStatus();
@@ -255,33 +180,24 @@ absl::StatusOr<ImportReport> ImportSingleFile(const std::string& source, SiteDir
     report.already_imported = true;
     return report;
   }
-  const std::string copy = directory.path() + "/import-in-progress.semap.tmp";
-  if (absl::Status made = MigratedCopy(source, copy); !made.ok()) return made;
-  absl::StatusOr<std::unique_ptr<Database>> opened = Database::Open(copy);
-  if (!opened.ok()) return opened.status();
-  absl::StatusOr<std::vector<SiteTable>> tables = SiteTables(**opened);
-  if (!tables.ok()) return tables.status();
-  absl::StatusOr<std::vector<SiteRecord>> sites = SiteRepository(**opened).List();
-  if (!sites.ok()) return sites.status();
-  absl::StatusOr<RowCounts> in_source = CountTables(**opened, "main", *tables);
-  if (!in_source.ok()) return in_source.status();
-  opened->reset();
-  for (const SiteRecord& site : *sites) {
-    const std::string importing = directory.SitesFolder() + "/" + site.site_id + ".semap.importing";
-    fs::remove(importing, error);
-    absl::StatusOr<RowCounts> copied = CopySite(copy, site.site_id, *tables, importing, directory.database_options());
-    if (!copied.ok()) return copied.status();
-    if (absl::Status placed = PlaceSite(directory, site.site_id, importing, *copied, *tables, report); !placed.ok()) {
-      return placed;
+  const std::string copy = absl::StrCat(directory.path(), "/", kCopyFile);
+  absl::Status done = MigratedCopy(source, copy);
+  absl::StatusOr<Inventory> inventory = done.ok() ? Take(copy) : absl::StatusOr<Inventory>(done);
+  absl::StatusOr<std::vector<Staged>> staged =
+      inventory.ok() ? StageSites(copy, *inventory, directory, report) : inventory.status();
+  if (staged.ok()) {
+    done = CheckNothingLeftBehind(inventory->rows, report.rows_by_table, source);
+    if (!done.ok()) {
+      for (const Staged& s : *staged) RemoveDatabaseFile(s.file);
     }
-    for (const auto& [table, rows] : *copied) report.rows_by_table[table] += rows;
-    if (progress) progress(absl::StrCat("site '", site.site_id, "': ", Sum(*copied), " rows into ",
-                                        directory.SiteFilePath(site.site_id)));
+  } else {
+    done = staged.status();
   }
+  if (done.ok()) done = PlaceSites(*staged, directory, report, progress);
   report.rows = Sum(report.rows_by_table);
-  if (absl::Status whole = CheckNothingLeftBehind(*in_source, report.rows_by_table, source); !whole.ok()) return whole;
-  if (absl::Status recorded = RecordImport(directory.catalogue(), key, report); !recorded.ok()) return recorded;
-  for (const std::string& file : {copy, copy + "-wal", copy + "-shm"}) fs::remove(file, error);
+  if (done.ok()) done = RecordImport(directory.catalogue(), key, report);
+  RemoveDatabaseFile(copy);
+  if (!done.ok()) return done;
   return report;
 }
 

@@ -23,13 +23,15 @@ struct ImportReport {
 
 // Moves a database of an earlier semap, which kept every site in one file, into a data
 // directory: each site's rows of every table go to that site's own file, and the rows
-// copied are counted against the source's, table by table, so that a row no site claims
-// fails the import (DATA_LOSS naming the table) instead of being left behind. The source is
-// read only, never changed: it is read from a copy migrated to this build's schema, made
-// in the directory and removed afterwards. Each site's file is written aside and put in
-// place whole; a site already in the directory is taken as copied when its rows match the
-// source's, and refused (FAILED_PRECONDITION) when they do not. The catalogue records the
-// import, so that the next start does not repeat it. `progress` hears one line per site.
+// copied are counted against the source's, table by table. The source is opened read only
+// and never changed: it is read from a copy migrated to this build's schema, made in the
+// directory and removed afterwards. Every site's file is written aside first; only when
+// every row of the source went to a site (else DATA_LOSS naming the table) and no site is
+// already in the directory with other rows (else FAILED_PRECONDITION naming it) are they
+// put in place, so a failed import leaves the directory as it was. A site already there
+// with the very same rows (an import a crash cut short) is taken as copied. The catalogue
+// records the import, so that the next start does not repeat it. `progress` hears one line
+// per site.
 absl::StatusOr<ImportReport> ImportSingleFile(const std::string& source, SiteDirectory& directory,
                                               const std::function<void(const std::string&)>& progress = {});
 

@@ -32,9 +32,14 @@ class SiteDirectory {
     // shared by all of them, so that a test can fail the directory's writes wherever
     // they go.
     Database::Options database;
+    // Only read, beside a server that may be running on it (semap-admin): nothing is
+    // recovered, adopted, created or migrated, every file is opened read only, and the
+    // directory's lock is not taken. Create, Delete and Adopt are FAILED_PRECONDITION.
+    bool read_only = false;
   };
 
-  // Creates the directory if missing and opens (or creates) its catalogue. Deletes a crash
+  // Creates the directory if missing, takes its lock (one server a directory: a second
+  // gets FAILED_PRECONDITION) and opens (or creates) its catalogue. Deletes a crash
   // interrupted are finished, and site files the catalogue does not list are adopted: one
   // created just before a crash, or one copied in from elsewhere while the server was down
   // (a file whose name and contents disagree, or that cannot be read, is reported and left).
@@ -42,6 +47,9 @@ class SiteDirectory {
   static absl::StatusOr<std::unique_ptr<SiteDirectory>> Open(const std::string& path) {
     return Open(path, Options{});
   }
+  ~SiteDirectory();
+  SiteDirectory(const SiteDirectory&) = delete;
+  SiteDirectory& operator=(const SiteDirectory&) = delete;
 
   // Creates the site's file holding its record, then lists it; ALREADY_EXISTS if taken.
   absl::Status Create(const SiteRecord& record);
@@ -62,23 +70,32 @@ class SiteDirectory {
 
   const std::string& path() const { return path_; }
   std::string SiteFilePath(absl::string_view site_id) const;
-  std::string SitesFolder() const { return path_ + "/sites"; }
+  // Where an import writes a site's file before putting it in place; what a crash leaves
+  // there is removed at the next Open.
+  std::string ImportingPath(absl::string_view site_id) const;
+  std::string SitesFolder() const;
   Database& catalogue() { return *catalogue_; }
   // The writes of every file of the directory fail as these say (tests only).
   WriteFaults& write_faults() { return *options_.database.faults; }
-  const Database::Options& database_options() const { return options_.database; }
+  // How the directory opens its files (not to be created when missing).
+  Database::Options FileOptions() const;
 
  private:
-  SiteDirectory(std::string path, Options options, std::unique_ptr<Database> catalogue)
-      : path_(std::move(path)), options_(std::move(options)), catalogue_(std::move(catalogue)), listed_(*catalogue_) {}
-  // What a crash or an operator left: half-done deletes, files not yet listed.
+  SiteDirectory(std::string path, Options options, std::unique_ptr<Database> catalogue, int lock_fd)
+      : path_(std::move(path)), options_(std::move(options)), catalogue_(std::move(catalogue)), listed_(*catalogue_),
+        lock_fd_(lock_fd) {}
+  // What a crash or an operator left in the sites folder.
   void Recover();
+  void FinishDelete(const std::string& site_id, const std::string& file);
+  void AdoptFound(const std::string& site_id, const std::string& file);
   absl::Status AdoptLocked(absl::string_view site_id);
+  absl::Status Writable() const;
 
   const std::string path_;
   const Options options_;
   std::unique_ptr<Database> catalogue_;
   SiteRepository listed_;  // the catalogue's sites
+  const int lock_fd_;      // holds the directory's lock; -1 when read only
   // Create, Delete and Adopt one at a time: each changes a file and its catalogue row together.
   std::mutex mutex_;
 };

@@ -1,6 +1,7 @@
 // Bad input against a real server: every rule of the contract answered with a rejection
 // or status that names the field and the rule, the stream going on, nothing half written.
 
+#include <algorithm>
 #include <chrono>
 #include <limits>
 #include <thread>
@@ -347,13 +348,20 @@ void MakeTwoSites(const std::string& data_dir) {
 
 // One file per site (issue 28, item 3): a damaged site's file fails that site's calls with
 // DATA_LOSS naming the file, is not written to, and the other sites are served.
+// (Storage tests cover a file that is not SQLite at all.)
 TEST(CorruptDatabase, ADamagedSiteFileFailsOnlyItsOwnSiteAndIsLeftAsItWas) {
   TempDir dir;
   const std::string data = dir.File("data");
   MakeTwoSites(data);
+  // Its header and schema page intact, every page after them overwritten: a file that
+  // opens as SQLite and fails the integrity check.
   const std::string bad = data + "/sites/bad.semap";
-  const std::string garbage = std::string("SQLite format 3") + std::string(5000, '\x13');
-  WriteFileBytes(bad, garbage);
+  std::string damaged = ReadFileBytes(bad);
+  constexpr std::size_t kPageSize = 4096;  // SQLite's default, semap's
+  ASSERT_GT(damaged.size(), 2 * kPageSize);
+  std::fill(damaged.begin() + kPageSize, damaged.end(), '\x13');
+  WriteFileBytes(bad, damaged);
+  const std::string garbage = damaged;
   auto server = ServerProcess::Start(data);
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());

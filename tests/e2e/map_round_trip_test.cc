@@ -205,9 +205,22 @@ TEST(MapRoundTrip, ASingleFileDatabaseIsImportedAtFirstStartAndASiteBackedUpMove
   client::SemapClient client((*server)->address());
   EXPECT_EQ(client.ListMaps()->maps_size(), 3);
   EXPECT_EQ(StreamAll(client, RoomWireFrames(3, "office-2")).summary.frames_accepted, 3u);
+  // Backed up while a robot streams into the very site (frames are stored every 20).
   const std::string backup = dir.File("house-backup.semap");
-  const auto [backed_up, said] = RunProgram(SEMAP_ADMIN_BINARY, {"--data-dir", data, "backup", "house", backup});
-  EXPECT_EQ(backed_up, 0) << said;
+  {
+    std::jthread robot([&] {
+      std::size_t next = 0;
+      const std::vector<v1::SensorFrame> frames = RoomWireFrames(60, "house", "during-backup");
+      client::StreamFrames(*client.channel(), [&]() -> std::optional<v1::SensorFrame> {
+        if (next >= frames.size()) return std::nullopt;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        return frames[next++];
+      });
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    const auto [backed_up, said] = RunProgram(SEMAP_ADMIN_BINARY, {"--data-dir", data, "backup", "house", backup});
+    EXPECT_EQ(backed_up, 0) << said;
+  }
   EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
 
   auto restarted = ServerProcess::Start(data, {"--db", old_db});

@@ -4,6 +4,7 @@
 
 #include <signal.h>
 
+#include <atomic>
 #include <chrono>
 #include <set>
 #include <thread>
@@ -27,7 +28,10 @@ namespace {
 std::string RouterConfig(int port, const TempDir& certificates, const std::vector<std::string>& servers) {
   std::string config = ReadFileBytes(std::string(SEMAP_PROTO_DIR) + "/../deploy/nginx/semap.conf");
   const std::size_t begin = config.find("    # servers:begin"), end = config.find("    # servers:end");
-  EXPECT_TRUE(begin != std::string::npos && end != std::string::npos);
+  if (begin == std::string::npos || end == std::string::npos) {
+    ADD_FAILURE() << "deploy/nginx/semap.conf has lost its servers:begin and servers:end lines";
+    return config;
+  }
   std::string lines;
   for (const std::string& server : servers) absl::StrAppend(&lines, "    server ", server, " max_fails=0;\n");
   config.replace(begin, end - begin, lines);
@@ -107,16 +111,23 @@ TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersR
   // The second server restarts while a robot of the first's streams on through the router.
   const std::string streaming = *on_first.begin(), restarting = *on_second.begin();
   client::StreamSummary robot;
+  std::atomic<bool> robot_done{false};
   const std::vector<v1::SensorFrame> tour = RoomWireFrames(150, streaming, "long-tour");
-  std::thread robot_thread([&] { robot = StreamPaced(router, tour, std::chrono::milliseconds(20)); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  EXPECT_EQ((*second)->Stop(SIGTERM), 0);
-  const absl::Status away = router.GetMap(restarting).status();
-  EXPECT_EQ(away.code(), absl::StatusCode::kUnavailable) << away;
-  EXPECT_THAT(std::string(away.message()), ::testing::HasSubstr("cannot be reached"));
-  auto restarted = ServerProcess::Start(dir.File("second"), {"--listen", second_address});
-  ASSERT_TRUE(restarted.ok()) << restarted.status();
-  robot_thread.join();
+  {
+    std::jthread robot_thread([&] {
+      robot = StreamPaced(router, tour, std::chrono::milliseconds(20));
+      robot_done = true;
+    });
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_EQ((*second)->Stop(SIGTERM), 0);
+    const absl::Status away = router.GetMap(restarting).status();
+    EXPECT_EQ(away.code(), absl::StatusCode::kUnavailable) << away;
+    EXPECT_THAT(std::string(away.message()), ::testing::HasSubstr("cannot be reached"));
+    auto restarted = ServerProcess::Start(dir.File("second"), {"--listen", second_address});
+    EXPECT_TRUE(restarted.ok()) << restarted.status();
+    second = std::move(restarted);
+    EXPECT_FALSE(robot_done) << "the robot ended before the restart was over: it streamed through none of it";
+  }  // the robot's stream ends
   EXPECT_TRUE(robot.status.ok()) << robot.status;
   EXPECT_EQ(robot.frames_accepted, tour.size()) << "the first server's robot was held up by the second's restart";
   absl::StatusOr<v1::MapInfo> back = router.GetMap(restarting);

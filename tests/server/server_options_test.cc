@@ -47,6 +47,14 @@ TEST(ServerOptions, AConfigFileIsReadAndCommandLineFlagsOverrideIt) {
   EXPECT_EQ(options->flush_every_frames, 3);
 }
 
+TEST(ServerOptions, CommitsAreSyncedUnlessToldOtherwise) {
+  EXPECT_TRUE(ParseServerOptions({})->sync_every_commit);
+  EXPECT_FALSE(ParseServerOptions({"--sync", "normal"})->sync_every_commit);
+  EXPECT_THAT(std::string(ParseServerOptions({"--sync", "sometimes"}).status().message()),
+              HasSubstr("it must be full or normal"));
+  EXPECT_THAT(ServerUsage(), HasSubstr("--sync full|normal"));
+}
+
 TEST(ServerOptions, TheDeployedConfigurationExampleParses) {
   const std::string example = std::string(SEMAP_PROTO_DIR) + "/../deploy/semap-server.conf.example";
   absl::StatusOr<ServerOptions> options = ParseServerOptions({"--config", example});

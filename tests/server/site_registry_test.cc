@@ -356,45 +356,69 @@ TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
   EXPECT_EQ(registry.DeleteSite("lab").code(), absl::StatusCode::kNotFound);
   EXPECT_TRUE(registry.ListSites()->empty());
   EXPECT_FALSE(std::filesystem::exists((*sites)->SiteFilePath("lab"))) << "its file is removed with it";
-  // Created again, it starts afresh.
+  // Created again, it starts afresh: no session, nothing mapped.
   ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
-  absl::StatusOr<IngestResult> first = registry.Ingest(frames[0]);
-  ASSERT_TRUE(first.ok()) << first.status();
-  EXPECT_EQ(first->frame.sequence, 1u);
+  ASSERT_TRUE(registry.ReadSite("lab", [](const storage::SiteRecord&, const SitePipeline& p) {
+    EXPECT_TRUE(p.sessions().empty());
+    EXPECT_EQ(p.grid().ObservedCellCount(), 0u);
+    return absl::OkStatus();
+  }).ok());
 }
 
-// Sites store through files of their own: while another program holds one site's file
-// locked for writing (a backup tool, a stuck disk), another site's frames are stored and
-// acknowledged durable at once, where one shared file would have made them wait for the
-// lock and fail after the busy timeout.
+// Holds a site's file locked for writing from another connection (a backup tool, a stuck
+// disk) until released or destroyed.
+class HeldWriteLock {
+ public:
+  explicit HeldWriteLock(storage::Database& db) {
+    std::promise<void> locked;
+    holder_ = std::thread([&db, &locked, this] {
+      db.WriteTransaction([&] {
+        locked.set_value();
+        release_.get_future().wait();
+        return absl::OkStatus();
+      }).IgnoreError();
+    });
+    locked.get_future().wait();
+  }
+  ~HeldWriteLock() {
+    release_.set_value();
+    holder_.join();
+  }
+
+ private:
+  std::promise<void> release_;
+  std::thread holder_;
+};
+
+// Sites store through files of their own: while one site's file is held locked, that
+// site's stores wait out the busy timeout and fail (the control), and another site's
+// frames are stored and acknowledged durable all the while, where one shared file would
+// have failed them too.
 TEST(SiteRegistry, OneSitesFileHeldLockedDoesNotHoldUpAnotherSitesStores) {
   testing::TempDir data_dir;
-  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  storage::SiteDirectory::Options impatient;
+  impatient.database.busy_timeout_ms = 200;
+  auto sites = storage::SiteDirectory::Open(data_dir.path(), impatient);
   ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
   options.flush_every_frames = 1;
   SiteRegistry registry(**sites, options);
   ASSERT_TRUE(registry.CreateSite("locked", "", 0.0).ok());
   ASSERT_TRUE(registry.CreateSite("free", "", 0.0).ok());
+  const std::vector<SensorFrame> locked_frames = RoomFrames(3, "locked");
+  ASSERT_TRUE(registry.Ingest(locked_frames[0]).ok());  // loaded before the lock is taken
   auto held = (*sites)->OpenSite("locked");
   ASSERT_TRUE(held.ok());
-  std::promise<void> locked, release;
-  std::thread holder([&] {
-    (*held)->db->WriteTransaction([&] {
-      locked.set_value();
-      release.get_future().wait();
-      return absl::OkStatus();
-    }).IgnoreError();
-  });
-  locked.get_future().wait();
+  HeldWriteLock lock(*(*held)->db);
+  absl::StatusOr<IngestResult> blocked = registry.Ingest(locked_frames[1]);
+  ASSERT_TRUE(blocked.ok()) << blocked.status();
+  EXPECT_FALSE(blocked->storage.ok()) << "the lock held nothing up: the test shows nothing";
   for (const SensorFrame& frame : RoomFrames(3, "free")) {
     absl::StatusOr<IngestResult> result = registry.Ingest(frame);
     ASSERT_TRUE(result.ok()) << result.status();
     EXPECT_TRUE(result->storage.ok()) << result->storage;
     EXPECT_EQ(result->durable_sequence, frame.sequence);
   }
-  release.set_value();
-  holder.join();
 }
 
 }  // namespace

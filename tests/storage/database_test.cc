@@ -1,5 +1,7 @@
 #include "storage/database.h"
 
+#include <filesystem>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -43,11 +45,29 @@ TEST(Database, AnEmptyFileIsMigratedToTheLatestSchemaInWalModeWithForeignKeys) {
   EXPECT_EQ(*SchemaVersion(**db), LatestSchemaVersion());
   EXPECT_EQ(*QueryText(**db, "PRAGMA journal_mode"), "wal");
   EXPECT_EQ(*QueryText(**db, "PRAGMA foreign_keys"), "1");
+  EXPECT_EQ(*QueryText(**db, "PRAGMA synchronous"), "2") << "FULL: each commit on the disk";
   for (const char* table : {"sites", "sessions", "map_tiles", "dictionaries", "words", "observations",
                             "similarity_edges", "clusters", "cluster_members", "learner_state", "objects",
                             "object_models", "object_places", "sightings", "object_state"}) {
     EXPECT_EQ(CountRows(**db, table), 0) << table;
   }
+}
+
+TEST(Database, CommitsNeedNotWaitForTheDiskWhenAsked) {
+  testing::TempDir dir;
+  Database::Options options;
+  options.sync_every_commit = false;
+  absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(dir.File("normal.db"), options);
+  ASSERT_TRUE(db.ok()) << db.status();
+  EXPECT_EQ(*QueryText(**db, "PRAGMA synchronous"), "1") << "NORMAL: the WAL is synced at checkpoints";
+}
+
+TEST(Database, AMissingFileIsNotCreatedWhenCreatingIsOff) {
+  testing::TempDir dir;
+  Database::Options options;
+  options.create_if_missing = false;
+  EXPECT_FALSE(Database::Open(dir.File("absent.db"), options).ok());
+  EXPECT_FALSE(std::filesystem::exists(dir.File("absent.db")));
 }
 
 TEST(Database, MigratesForwardStepByStep) {

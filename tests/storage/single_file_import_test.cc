@@ -121,25 +121,38 @@ TEST(SingleFileImport, AnImportCutShortIsFinishedAndASiteMadeAfreshIsNotOverwrit
     auto directory = SiteDirectory::Open(dir.File("cut"));
     ASSERT_TRUE(directory.ok());
     ASSERT_TRUE(ImportSingleFile(source, **directory).ok());
-    // As if it had stopped after the files and before recording the import.
+    // As if it had stopped after putting two sites in place: the third not there, the
+    // import not recorded, a staged file left behind.
+    ASSERT_TRUE((*directory)->Delete("room").ok());
     ASSERT_TRUE((*directory)->catalogue().WriteTransaction([&] {
       return (*directory)->catalogue().Execute("DELETE FROM imports");
     }).ok());
-    absl::StatusOr<ImportReport> finished = ImportSingleFile(source, **directory);
-    ASSERT_TRUE(finished.ok()) << finished.status();
-    EXPECT_THAT(finished->sites_already_there, UnorderedElementsAre("house", "room", "office-2"));
-    EXPECT_TRUE(finished->sites_copied.empty());
   }
-  auto directory = SiteDirectory::Open(dir.File("conflict"));
+  testing::WriteFileBytes(dir.File("cut/sites/room.semap.importing"), "half written");
+  auto directory = SiteDirectory::Open(dir.File("cut"));
   ASSERT_TRUE(directory.ok());
-  ASSERT_TRUE((*directory)->Create({"room", "a new room", 0.05, 1.0}).ok());
-  const absl::Status refused = ImportSingleFile(source, **directory).status();
+  absl::StatusOr<ImportReport> finished = ImportSingleFile(source, **directory);
+  ASSERT_TRUE(finished.ok()) << finished.status();
+  EXPECT_THAT(finished->sites_already_there, UnorderedElementsAre("house", "office-2"));
+  EXPECT_THAT(finished->sites_copied, UnorderedElementsAre("room"));
+  EXPECT_EQ((*directory)->List()->size(), 3u);
+  EXPECT_TRUE(ImportSingleFile(source, **directory)->already_imported);
+
+  // A site made afresh under a name the import also has, with rows that differ only in
+  // its record, is not overwritten, and nothing of the import is put in place.
+  auto fresh = SiteDirectory::Open(dir.File("conflict"));
+  ASSERT_TRUE(fresh.ok());
+  ASSERT_TRUE((*fresh)->Create({"office-2", "a new floor", 0.05, 1.0}).ok());
+  const absl::Status refused = ImportSingleFile(source, **fresh).status();
   EXPECT_EQ(refused.code(), absl::StatusCode::kFailedPrecondition);
-  EXPECT_THAT(std::string(refused.message()), HasSubstr("site 'room' is already in"));
-  EXPECT_EQ((*(*directory)->OpenSite("room"))->sites.Get("room")->display_name, "a new room");
+  EXPECT_THAT(std::string(refused.message()), HasSubstr("site 'office-2' is already in"));
+  EXPECT_EQ((*(*fresh)->OpenSite("office-2"))->sites.Get("office-2")->display_name, "a new floor");
+  EXPECT_EQ((*fresh)->List()->size(), 1u);
+  EXPECT_FALSE(fs::exists(dir.File("conflict/sites/house.semap")));
+  EXPECT_FALSE(fs::exists(dir.File("conflict/sites/house.semap.importing")));
 }
 
-TEST(SingleFileImport, ARowNoSiteClaimsFailsTheImportNamingItsTable) {
+TEST(SingleFileImport, ARowNoSiteClaimsFailsTheImportNamingItsTableAndImportsNothing) {
   testing::TempDir dir;
   const std::string source = CopyOfFixture(dir);
   {
@@ -149,16 +162,18 @@ TEST(SingleFileImport, ARowNoSiteClaimsFailsTheImportNamingItsTable) {
     ASSERT_TRUE((*db)->Execute("PRAGMA foreign_keys = OFF").ok());
     ASSERT_TRUE((*db)->Execute("INSERT INTO sessions (site_id, session_id, robot_id, started_at, last_frame_at, "
                                "frames_accepted, frames_rejected, last_sequence, last_timestamp) "
-                               "VALUES ('ghost', 's', 'r', 0, 0, 0, 0, 0, 0)").ok())
-        << (*db)->Execute("SELECT 1").ToString();
+                               "VALUES ('ghost', 's', 'r', 0, 0, 0, 0, 0, 0)").ok());
   }
   auto directory = SiteDirectory::Open(dir.File("data"));
   ASSERT_TRUE(directory.ok());
-  const absl::Status refused = ImportSingleFile(source, **directory).status();
-  EXPECT_EQ(refused.code(), absl::StatusCode::kDataLoss);
-  EXPECT_THAT(std::string(refused.message()), HasSubstr("table sessions"));
-  absl::StatusOr<ImportReport> retried = ImportSingleFile(source, **directory);
-  EXPECT_FALSE(retried.ok()) << "an import that lost a row is never recorded as done";
+  for (int attempt = 0; attempt < 2; ++attempt) {
+    const absl::Status refused = ImportSingleFile(source, **directory).status();
+    EXPECT_EQ(refused.code(), absl::StatusCode::kDataLoss) << refused;
+    EXPECT_THAT(std::string(refused.message()), HasSubstr("table sessions"));
+    EXPECT_TRUE((*directory)->List()->empty()) << "a failed import put sites in place";
+    EXPECT_EQ(Count((*directory)->catalogue(), "SELECT count(*) FROM imports"), 0);
+    EXPECT_TRUE(fs::is_empty(dir.File("data/sites"))) << "staged files were left behind";
+  }
 }
 
 TEST(SingleFileImport, AMissingFileIsNotFound) {

@@ -7,6 +7,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
+
 #include "tests/support/temp_dir.h"
 
 namespace semap::storage {
@@ -117,16 +119,54 @@ TEST(SiteDirectory, ACrashBetweenTheStepsOfCreatingOrDeletingLeavesAWholeSiteOrN
   // aside and stopped before putting it in place.
   fs::rename(dir.File("sites/deleting.semap"), dir.File("sites/deleting.semap.deleted"));
   testing::WriteFileBytes(dir.File("sites/half.semap.creating"), "partial");
-  auto directory = SiteDirectory::Open(dir.path());
-  ASSERT_TRUE(directory.ok()) << directory.status();
-  EXPECT_EQ(Ids(*(*directory)->List()), (std::vector<std::string>{"kept"}));
-  EXPECT_FALSE(fs::exists(dir.File("sites/deleting.semap.deleted")));
-  EXPECT_FALSE(fs::exists(dir.File("sites/half.semap.creating")));
-  ASSERT_TRUE((*directory)->Create(Record("half")).ok());
+  testing::WriteFileBytes(dir.File("sites/moved.semap.importing"), "partial");
+  // A deletion of "kept" that stopped after renaming, before "kept" was created anew: the
+  // stale file must not unlist the site that has a file again.
+  fs::copy_file(dir.File("sites/kept.semap"), dir.File("sites/kept.semap.deleted"));
+  {
+    auto directory = SiteDirectory::Open(dir.path());
+    ASSERT_TRUE(directory.ok()) << directory.status();
+    EXPECT_EQ(Ids(*(*directory)->List()), (std::vector<std::string>{"kept"}));
+    EXPECT_TRUE((*directory)->OpenSite("kept").ok());
+    for (const std::string leftover : {"deleting.semap.deleted", "half.semap.creating", "moved.semap.importing",
+                                       "kept.semap.deleted"}) {
+      EXPECT_FALSE(fs::exists(dir.File("sites/" + leftover))) << leftover;
+    }
+    // A write-ahead log left by a file moved away after a crash is not replayed onto a new
+    // site of that id.
+    testing::WriteFileBytes(dir.File("sites/half.semap-wal"), std::string(4096, '\x01'));
+    ASSERT_TRUE((*directory)->Create(Record("half", "new")).ok());
+    EXPECT_FALSE(fs::exists(dir.File("sites/half.semap-wal")));
+  }
+  auto reopened = SiteDirectory::Open(dir.path());
+  ASSERT_TRUE(reopened.ok()) << reopened.status();
+  EXPECT_EQ((*(*reopened)->OpenSite("half"))->sites.Get("half")->display_name, "new");
 }
 
-// Each write of the writer adds ten sessions in one transaction; every backup taken while
-// it writes holds a whole number of those transactions.
+TEST(SiteDirectory, OneServerADirectoryAndAReaderBesideIt) {
+  testing::TempDir dir;
+  auto owner = SiteDirectory::Open(dir.path());
+  ASSERT_TRUE(owner.ok()) << owner.status();
+  ASSERT_TRUE((*owner)->Create(Record("lab")).ok());
+  const absl::Status second = SiteDirectory::Open(dir.path()).status();
+  EXPECT_EQ(second.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(std::string(second.message()), HasSubstr("in use by another semap-server"));
+  // A reader (semap-admin) opens beside it, changes nothing and can back up.
+  SiteDirectory::Options reading;
+  reading.read_only = true;
+  testing::WriteFileBytes(dir.File("sites/stray.semap.creating"), "a server's file being written");
+  auto reader = SiteDirectory::Open(dir.path(), reading);
+  ASSERT_TRUE(reader.ok()) << reader.status();
+  EXPECT_TRUE(fs::exists(dir.File("sites/stray.semap.creating"))) << "a reader recovers nothing";
+  EXPECT_EQ(Ids(*(*reader)->List()), (std::vector<std::string>{"lab"}));
+  EXPECT_EQ((*reader)->Create(Record("hall")).code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ((*reader)->Delete("lab").code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_TRUE((*reader)->Backup("lab", dir.File("lab-copy.semap")).ok());
+  EXPECT_EQ(SiteDirectory::Open(dir.File("nowhere"), reading).status().code(), absl::StatusCode::kNotFound);
+}
+
+// Each write of the writer adds ten sessions in one transaction; every backup, taken
+// while it writes, holds a whole number of those transactions.
 TEST(SiteDirectory, ABackupTakenWhileTheSiteIsWrittenIsOneConsistentSnapshot) {
   testing::TempDir dir;
   auto directory = SiteDirectory::Open(dir.path());
@@ -134,25 +174,36 @@ TEST(SiteDirectory, ABackupTakenWhileTheSiteIsWrittenIsOneConsistentSnapshot) {
   ASSERT_TRUE((*directory)->Create(Record("busy")).ok());
   auto file = (*directory)->OpenSite("busy");
   ASSERT_TRUE(file.ok());
+  constexpr int kPerTransaction = 10;
+  std::atomic<int> batches{0};
   std::atomic<bool> done{false};
+  absl::Status written;
   std::thread writer([&] {
-    for (int batch = 0; batch < 200 && !done; ++batch) {
+    for (int batch = 0; !done && batch < 100000 && written.ok(); ++batch) {
       std::vector<SessionRecord> sessions;
-      for (int k = 0; k < 10; ++k) sessions.push_back(Session(std::to_string(batch) + "-" + std::to_string(k)));
-      ASSERT_TRUE((*file)->sites.SaveSessions("busy", sessions).ok());
+      for (int k = 0; k < kPerTransaction; ++k) sessions.push_back(Session(absl::StrCat(batch, "-", k)));
+      written = (*file)->sites.SaveSessions("busy", sessions);
+      ++batches;
     }
   });
+  while (batches < 5) std::this_thread::yield();  // the writer is under way
   std::vector<std::size_t> counts;
   for (int copy = 0; copy < 8; ++copy) {
-    const std::string path = dir.File("backup-" + std::to_string(copy) + ".semap");
+    const std::string path = dir.File(absl::StrCat("backup-", copy, ".semap"));
     ASSERT_TRUE((*directory)->Backup("busy", path).ok());
     auto copied = Database::Open(path);
     ASSERT_TRUE(copied.ok()) << copied.status();
-    counts.push_back(SiteRepository(**copied).Sessions("busy")->size());
+    absl::StatusOr<std::vector<SessionRecord>> sessions = SiteRepository(**copied).Sessions("busy");
+    ASSERT_TRUE(sessions.ok()) << sessions.status();
+    counts.push_back(sessions->size());
   }
   done = true;
   writer.join();
-  for (std::size_t count : counts) EXPECT_EQ(count % 10, 0u) << "a backup held part of a transaction";
+  ASSERT_TRUE(written.ok()) << written;
+  const std::size_t final_count = static_cast<std::size_t>(batches.load()) * kPerTransaction;
+  for (std::size_t count : counts) EXPECT_EQ(count % kPerTransaction, 0u) << "a backup held part of a transaction";
+  EXPECT_GT(counts.front(), 0u);
+  EXPECT_LT(counts.front(), final_count) << "the backups were not taken while the site was written";
 }
 
 TEST(SiteDirectory, TheDirectorysWriteFaultsFailEveryFileOfIt) {
