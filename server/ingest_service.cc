@@ -30,10 +30,6 @@ struct Fed {
 // One frame of a stream: converted, ingested, answered.
 std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::SensorFrame& wire, Fed& fed) {
   std::vector<v1::PerceptionEvent> events;
-  if (absl::Status routed = CheckRoutedSite(fed.routed_site, wire.site_id()); !routed.ok()) {
-    events.push_back(Rejection(wire.sequence(), routed));
-    return events;
-  }
   absl::StatusOr<SensorFrame> frame = FromProto(wire);
   if (!frame.ok()) {
     registry.CountUnreadableFrame(wire.site_id(), wire.session_id());
@@ -42,7 +38,7 @@ std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::S
   }
   absl::StatusOr<IngestResult> result = registry.Ingest(*frame);
   if (!result.ok()) {
-    events.push_back(Rejection(wire.sequence(), result.status()));
+    events.push_back(Rejection(wire.sequence(), ExplainRouting(result.status(), fed.routed_site, wire.site_id())));
     return events;
   }
   fed.sites.insert(frame->site_id);

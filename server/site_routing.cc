@@ -15,7 +15,13 @@ absl::Status CheckRoutedSite(const std::string& routed, const std::string& site_
   if (routed.empty() || routed == site_id) return absl::OkStatus();
   return absl::InvalidArgumentError(absl::StrCat(
       "the call was routed for site '", routed, "' (", client::kSiteHeader, ") but is about site '", site_id,
-      "'; a stream carries one site's frames, and the header must name the site of the request"));
+      "'; the header must name the site of the request"));
+}
+
+absl::Status ExplainRouting(const absl::Status& status, const std::string& routed, const std::string& site_id) {
+  if (!absl::IsNotFound(status) || routed.empty() || routed == site_id) return status;
+  return absl::NotFoundError(absl::StrCat(status.message(), " on this server; the stream was routed for site '", routed,
+                                          "' (", client::kSiteHeader, "): through a router a stream carries one site's frames"));
 }
 
 }  // namespace semap::server

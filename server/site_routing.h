@@ -14,9 +14,14 @@ namespace semap::server {
 std::string RoutedSite(const grpc::ServerContextBase& context);
 
 // INVALID_ARGUMENT when the call was routed for another site than `site_id`: behind a
-// router the call reached the server that owns the routed site, so a frame or a new site
-// of another one would land where that site does not live.
+// router the call reached the server that owns the routed site, so a new site of another
+// one would be made where the router never sends its calls.
 absl::Status CheckRoutedSite(const std::string& routed, const std::string& site_id);
+
+// `status`, saying also that the call was routed for another site when it was: behind a
+// router a frame of another site than the stream's reaches a server that may not hold it,
+// and its NOT_FOUND should say why.
+absl::Status ExplainRouting(const absl::Status& status, const std::string& routed, const std::string& site_id);
 
 }  // namespace semap::server
 

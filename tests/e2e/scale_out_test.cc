@@ -134,8 +134,8 @@ TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersR
   ASSERT_TRUE(back.ok()) << back.status();
   EXPECT_EQ(back->sessions_size(), 1) << "the restarted server's site came back as it was stored";
 
-  // A stream routed for one site cannot feed another: behind the router it would land on
-  // a server that does not own it.
+  // A frame of another site than its stream was routed for reaches the routed site's
+  // server, which does not hold it, and says why.
   grpc::ClientContext context;
   client::RouteToSite(context, streaming);
   auto stream = v1::Ingest::NewStub(client::SemapClient((*first)->address()).channel())->StreamFrames(&context);
@@ -143,8 +143,18 @@ TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersR
   v1::PerceptionEvent answer;
   ASSERT_TRUE(stream->Read(&answer));
   ASSERT_TRUE(answer.has_frame_rejected());
-  EXPECT_EQ(answer.frame_rejected().code(), static_cast<int>(absl::StatusCode::kInvalidArgument));
-  EXPECT_THAT(answer.frame_rejected().reason(), ::testing::HasSubstr("routed for site"));
+  EXPECT_EQ(answer.frame_rejected().code(), static_cast<int>(absl::StatusCode::kNotFound));
+  EXPECT_THAT(answer.frame_rejected().reason(), ::testing::HasSubstr("the stream was routed for site '" + streaming));
+  // And a site is never made on a server the router would not send its calls to.
+  grpc::ClientContext create_context;
+  client::RouteToSite(create_context, streaming);
+  v1::CreateMapRequest create;
+  create.set_site_id("elsewhere");
+  v1::MapInfo made;
+  const grpc::Status misrouted =
+      v1::Maps::NewStub(client::SemapClient((*first)->address()).channel())->CreateMap(&create_context, create, &made);
+  EXPECT_EQ(misrouted.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(misrouted.error_message(), ::testing::HasSubstr("routed for site"));
   stream->WritesDone();
   EXPECT_TRUE(stream->Finish().ok());
 }
