@@ -346,6 +346,18 @@ void MakeTwoSites(const std::string& data_dir) {
   EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
 }
 
+// A site's frames are each rejected with `code`, the reason saying `why`.
+void ExpectSiteRefused(client::SemapClient& client, const std::string& site, absl::StatusCode code,
+                       const std::string& why) {
+  const Exchange refused = StreamAll(client, RoomWireFrames(2, site, "refused"));
+  ASSERT_EQ(refused.answers.size(), 2u);
+  for (const v1::PerceptionEvent& answer : refused.answers) {
+    ASSERT_TRUE(answer.has_frame_rejected());
+    EXPECT_EQ(answer.frame_rejected().code(), static_cast<int>(code));
+    EXPECT_THAT(answer.frame_rejected().reason(), HasSubstr(why));
+  }
+}
+
 // One file per site (issue 28, item 3): a damaged site's file fails that site's calls with
 // DATA_LOSS naming the file, is not written to, and the other sites are served.
 // (Storage tests cover a file that is not SQLite at all.)
@@ -365,12 +377,7 @@ TEST(CorruptDatabase, ADamagedSiteFileFailsOnlyItsOwnSiteAndIsLeftAsItWas) {
   auto server = ServerProcess::Start(data);
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
-  const Exchange refused = StreamAll(client, RoomWireFrames(2, "bad"));
-  ASSERT_FALSE(refused.answers.empty());
-  ASSERT_TRUE(refused.answers[0].has_frame_rejected());
-  EXPECT_EQ(refused.answers[0].frame_rejected().code(), static_cast<int>(absl::StatusCode::kDataLoss));
-  EXPECT_THAT(refused.answers[0].frame_rejected().reason(), HasSubstr(bad));
-  EXPECT_EQ(refused.summary.frames_accepted, 0u);
+  ExpectSiteRefused(client, "bad", absl::StatusCode::kDataLoss, bad);
   const Exchange served = StreamAll(client, RoomWireFrames(3, "good", "second"));
   EXPECT_TRUE(served.summary.status.ok()) << served.summary.status;
   EXPECT_EQ(served.summary.frames_accepted, 3u);
@@ -421,11 +428,8 @@ TEST(CorruptDatabase, AnotherApplicationsDatabaseToImportAndANewerSiteFileAreRef
   auto server = ServerProcess::Start(data);
   ASSERT_TRUE(server.ok()) << server.status();
   client::SemapClient client((*server)->address());
-  const Exchange refused = StreamAll(client, RoomWireFrames(1, "bad"));
-  ASSERT_FALSE(refused.answers.empty());
-  ASSERT_TRUE(refused.answers[0].has_frame_rejected());
-  EXPECT_EQ(refused.answers[0].frame_rejected().code(), static_cast<int>(absl::StatusCode::kFailedPrecondition));
-  EXPECT_THAT(refused.answers[0].frame_rejected().reason(), HasSubstr("schema version 999 but this build knows only up to"));
+  ExpectSiteRefused(client, "bad", absl::StatusCode::kFailedPrecondition,
+                    "schema version 999 but this build knows only up to");
   EXPECT_EQ(StreamAll(client, RoomWireFrames(1, "good", "second")).summary.frames_accepted, 1u);
   EXPECT_EQ((*server)->Stop(SIGTERM), 0) << (*server)->Output();
   EXPECT_EQ(ReadFileBytes(newer), stored);
