@@ -67,6 +67,11 @@ client::StreamSummary StreamPaced(client::SemapClient& client, const std::vector
   });
 }
 
+// A client of nginx on `port`, over TLS with the test's CA, with `token` if not empty.
+client::SemapClient Through(int port, const TempDir& certificates, const std::string& token) {
+  return client::SemapClient(absl::StrCat("127.0.0.1:", port), {ReadFileBytes(certificates.File("ca.pem")), token});
+}
+
 TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersRobotsStream) {
   TempDir dir;
   MakeCertificates(dir);
@@ -78,7 +83,7 @@ TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersR
   auto nginx = NginxProcess::Start(dir.File("nginx"),
                                    RouterConfig(port, dir, {(*first)->address(), second_address}), port);
   ASSERT_TRUE(nginx.ok()) << nginx.status();
-  client::SemapClient router(absl::StrCat("127.0.0.1:", port), {ReadFileBytes(dir.File("ca.pem")), ""});
+  client::SemapClient router = Through(port, dir, "");
 
   // Robots of eight sites, each site created and fed through the router.
   const std::vector<std::string> sites = {"lab", "hall", "yard", "shop", "depot", "clinic", "office", "annex"};
@@ -157,6 +162,27 @@ TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersR
   EXPECT_THAT(misrouted.error_message(), ::testing::HasSubstr("routed for site"));
   stream->WritesDone();
   EXPECT_TRUE(stream->Finish().ok());
+}
+
+// The bearer token rides through nginx to the server, which checks its role there.
+TEST(ScaleOut, TokensPassThroughNginxAndEachRoleHoldsBehindIt) {
+  TempDir dir;
+  MakeCertificates(dir);
+  WriteFileBytes(dir.File("tokens"), "agent agent-0123456789abcdef\nadmin admin-0123456789abcdef\n");
+  auto server = ServerProcess::Start(dir.File("data"), {"--tokens", dir.File("tokens")});
+  ASSERT_TRUE(server.ok()) << server.status();
+  const int port = FreeLoopbackPort();
+  auto nginx = NginxProcess::Start(dir.File("nginx"), RouterConfig(port, dir, {(*server)->address()}), port);
+  ASSERT_TRUE(nginx.ok()) << nginx.status();
+  client::SemapClient admin = Through(port, dir, "admin-0123456789abcdef");
+  client::SemapClient agent = Through(port, dir, "agent-0123456789abcdef");
+  EXPECT_EQ(Through(port, dir, "").ListMaps().status().code(), absl::StatusCode::kUnauthenticated);
+  EXPECT_EQ(agent.CreateMap("lab", "", 0.0).status().code(), absl::StatusCode::kPermissionDenied);
+  ASSERT_TRUE(admin.CreateMap("lab", "", 0.0).ok());
+  EXPECT_EQ(StreamAll(agent, RoomWireFrames(3, "lab")).summary.frames_accepted, 3u);
+  client::SemapClient stranger = Through(port, dir, "");
+  EXPECT_EQ(StreamAll(stranger, RoomWireFrames(1, "lab", "stranger")).summary.status.code(),
+            absl::StatusCode::kUnauthenticated);
 }
 
 }  // namespace
