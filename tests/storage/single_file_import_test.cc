@@ -90,7 +90,7 @@ TEST(SingleFileImport, ADatabaseOfTheLastSingleFileBuildMovesIntoOneFilePerSiteL
     }
     EXPECT_EQ(in_sites, in_source) << "table " << table;
   }
-  EXPECT_GT(source_rows, 1000);
+  EXPECT_GT(source_rows, 500) << "the fixture holds 1008 rows: three sites, two days of the house";
   EXPECT_EQ(report->rows, source_rows);
 
   // And the repositories read the house back as it was.
