@@ -146,6 +146,7 @@ absl::Status PlaceSites(const std::vector<Staged>& staged, SiteDirectory& direct
       report.sites_already_there.push_back(site.site_id);
     } else {
       std::error_code error;
+      RemoveDatabaseFile(directory.SiteFilePath(site.site_id));  // a log a crash left there is no one's
       fs::rename(site.file, directory.SiteFilePath(site.site_id), error);
       if (error) {
         return absl::InternalError(

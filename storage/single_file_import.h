@@ -28,7 +28,8 @@ struct ImportReport {
 // directory and removed afterwards. Every site's file is written aside first; only when
 // every row of the source went to a site (else DATA_LOSS naming the table) and no site is
 // already in the directory with other rows (else FAILED_PRECONDITION naming it) are they
-// put in place, so a failed import leaves the directory as it was. A site already there
+// put in place, so an import that fails its checks leaves the directory as it was (one
+// whose renames fail part way leaves the sites placed so far, finished at the next start). A site already there
 // with the very same rows (an import a crash cut short) is taken as copied. The catalogue
 // records the import, so that the next start does not repeat it. `progress` hears one line
 // per site.

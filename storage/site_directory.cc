@@ -154,6 +154,7 @@ void SiteDirectory::FinishDelete(const std::string& site_id, const std::string& 
       std::cerr << "semap: finishing the deletion of site '" << site_id << "': " << unlisted << "\n";
       return;
     }
+    RemoveDatabaseFile(SiteFilePath(site_id));  // the log the deleted file may have left
   }
   RemoveDatabaseFile(file);
 }
@@ -242,8 +243,12 @@ absl::Status SiteDirectory::Delete(absl::string_view site_id) {
     if (error) return FileError(error, absl::StrCat("removing ", path));
   }
   if (absl::Status unlisted = listed_.Delete(site_id); !unlisted.ok()) {
-    if (had_file) fs::rename(deleting, path, error);  // still listed: it keeps its file
-    return unlisted;
+    if (!had_file) return unlisted;
+    fs::rename(deleting, path, error);  // still listed: it keeps its file
+    if (!error) return unlisted;
+    return absl::InternalError(absl::StrCat("site '", site_id, "' could not be unlisted (", unlisted.message(),
+                                            ") nor its file ", deleting, " put back as ", path, " (", error.message(),
+                                            "): put it back by hand, or the next start finishes deleting it"));
   }
   RemoveDatabaseFile(path);  // a log of the file left by a crash, now no one's
   RemoveDatabaseFile(deleting);

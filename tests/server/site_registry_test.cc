@@ -366,28 +366,33 @@ TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
 }
 
 // Holds a site's file locked for writing from another connection (a backup tool, a stuck
-// disk) until released or destroyed.
+// disk) until destroyed; held() says whether the lock was taken at all.
 class HeldWriteLock {
  public:
   explicit HeldWriteLock(storage::Database& db) {
-    std::promise<void> locked;
-    holder_ = std::thread([&db, &locked, this] {
+    holder_ = std::thread([&db, this] {
+      bool took = false;
       db.WriteTransaction([&] {
-        locked.set_value();
+        took = true;
+        locked_.set_value(true);
         release_.get_future().wait();
         return absl::OkStatus();
       }).IgnoreError();
+      if (!took) locked_.set_value(false);  // BEGIN IMMEDIATE itself failed
     });
-    locked.get_future().wait();
+    held_ = locked_.get_future().get();
   }
   ~HeldWriteLock() {
     release_.set_value();
     holder_.join();
   }
+  bool held() const { return held_; }
 
  private:
+  std::promise<bool> locked_;
   std::promise<void> release_;
   std::thread holder_;
+  bool held_ = false;
 };
 
 // Sites store through files of their own: while one site's file is held locked, that
@@ -410,6 +415,7 @@ TEST(SiteRegistry, OneSitesFileHeldLockedDoesNotHoldUpAnotherSitesStores) {
   auto held = (*sites)->OpenSite("locked");
   ASSERT_TRUE(held.ok());
   HeldWriteLock lock(*(*held)->db);
+  ASSERT_TRUE(lock.held());
   absl::StatusOr<IngestResult> blocked = registry.Ingest(locked_frames[1]);
   ASSERT_TRUE(blocked.ok()) << blocked.status();
   EXPECT_FALSE(blocked->storage.ok()) << "the lock held nothing up: the test shows nothing";

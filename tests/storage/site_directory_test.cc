@@ -176,17 +176,24 @@ TEST(SiteDirectory, ABackupTakenWhileTheSiteIsWrittenIsOneConsistentSnapshot) {
   ASSERT_TRUE(file.ok());
   constexpr int kPerTransaction = 10;
   std::atomic<int> batches{0};
-  std::atomic<bool> done{false};
+  std::atomic<bool> done{false}, writer_finished{false};
   absl::Status written;
-  std::thread writer([&] {
+  std::jthread writer([&] {
     for (int batch = 0; !done && batch < 100000 && written.ok(); ++batch) {
       std::vector<SessionRecord> sessions;
       for (int k = 0; k < kPerTransaction; ++k) sessions.push_back(Session(absl::StrCat(batch, "-", k)));
       written = (*file)->sites.SaveSessions("busy", sessions);
-      ++batches;
+      if (written.ok()) ++batches;
     }
+    writer_finished = true;
   });
-  while (batches < 5) std::this_thread::yield();  // the writer is under way
+  // Stops the writer however the test returns.
+  struct StopWriter {
+    std::atomic<bool>& done;
+    ~StopWriter() { done = true; }
+  } stop{done};
+  while (batches < 5 && !writer_finished) std::this_thread::yield();  // the writer is under way
+  ASSERT_GE(batches.load(), 5) << written;
   std::vector<std::size_t> counts;
   for (int copy = 0; copy < 8; ++copy) {
     const std::string path = dir.File(absl::StrCat("backup-", copy, ".semap"));
