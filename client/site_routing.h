@@ -9,8 +9,8 @@ namespace semap::client {
 
 // The metadata header naming the site a call is about. A router in front of several
 // semap-servers (deploy/nginx/semap.conf: nginx hashes it, consistently) sends every call
-// of one site to the one server that owns it; a server checks that the frames and the new
-// sites of a call are the site it names.
+// of one site to the one server that owns it; a server refuses a new site other than the
+// one it names (server/site_routing.h).
 inline constexpr char kSiteHeader[] = "x-semap-site";
 
 // Names the site on the call, if there is one to name.

@@ -122,9 +122,7 @@ absl::Status SiteRegistry::LoadLocked(Site& site) {
     }
     return file.status();
   }
-  absl::StatusOr<storage::SiteRecord> record = (*file)->sites.Get(site.site_id);
-  if (!record.ok()) return record.status();
-  absl::StatusOr<std::unique_ptr<SitePipeline>> pipeline = LoadPipeline(*record, **file);
+  absl::StatusOr<std::unique_ptr<SitePipeline>> pipeline = LoadPipeline((*file)->record, **file);
   if (!pipeline.ok()) return pipeline.status();
   absl::StatusOr<std::vector<SessionRecord>> sessions = (*file)->sites.Sessions(site.site_id);
   if (!sessions.ok()) return sessions.status();
@@ -132,7 +130,7 @@ absl::Status SiteRegistry::LoadLocked(Site& site) {
     (*pipeline)->RestoreSession(session);
     site.durable[session.session_id] = session.last_sequence;
   }
-  site.record = *record;
+  site.record = (*file)->record;
   site.file = std::move(*file);
   site.pipeline = std::move(*pipeline);
   site.load_error = absl::OkStatus();

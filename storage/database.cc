@@ -29,10 +29,10 @@ absl::StatusOr<std::unique_ptr<Database>> Database::OpenConnection(const std::st
   // one of another application is refused before anything is written to it.
   const bool in_memory = path == ":memory:";
   if (absl::Status ours = db->CheckOursOrEmpty(); !ours.ok()) return ours;
-  absl::Status setup = db->Execute(in_memory || options.read_only ? "PRAGMA foreign_keys = ON;"
-                                   : options.sync_every_commit
-                                       ? "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = FULL;"
-                                       : "PRAGMA journal_mode = WAL; PRAGMA foreign_keys = ON; PRAGMA synchronous = NORMAL;");
+  const std::string file_setup = absl::StrCat("PRAGMA journal_mode = WAL; PRAGMA synchronous = ",
+                                              options.sync_every_commit ? "FULL" : "NORMAL", ";");
+  absl::Status setup = db->Execute(absl::StrCat("PRAGMA foreign_keys = ON;",
+                                                in_memory || options.read_only ? "" : file_setup));
   if (!setup.ok()) {
     return absl::Status(setup.code(), absl::StrCat(path, " cannot be used as a semap database: ",
                                                    setup.message()));

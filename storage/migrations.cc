@@ -318,11 +318,11 @@ CREATE TABLE imports (
 ) STRICT;
 )sql";
 
+}  // namespace
+
 double UnixNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
-
-}  // namespace
 
 const std::vector<Migration>& AllMigrations() {
   static const std::vector<Migration> kMigrations = {

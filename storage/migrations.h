@@ -21,6 +21,9 @@ struct Migration {
   absl::string_view sql;
 };
 
+// Now, in the Unix seconds the schema stores times in.
+double UnixNow();
+
 const std::vector<Migration>& AllMigrations();
 int64_t LatestSchemaVersion();
 

@@ -1,10 +1,10 @@
 #include "storage/single_file_import.h"
 
-#include <chrono>
 #include <filesystem>
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
+#include "storage/migrations.h"
 #include "storage/site_tables.h"
 
 namespace semap::storage {
@@ -39,9 +39,8 @@ absl::Status RecordImport(Database& catalogue, const std::string& key, const Imp
     absl::StatusOr<Statement> insert =
         catalogue.Prepare("INSERT INTO imports (source, imported_at, sites, rows) VALUES (?, ?, ?, ?)");
     if (!insert.ok()) return insert.status();
-    const double now = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
     return insert->Bind(1, key)
-        .Bind(2, now)
+        .Bind(2, UnixNow())
         .Bind(3, static_cast<int64_t>(report.sites_copied.size() + report.sites_already_there.size()))
         .Bind(4, report.rows)
         .Run();
@@ -49,15 +48,14 @@ absl::Status RecordImport(Database& catalogue, const std::string& key, const Imp
 }
 
 // The source, read only and checked, copied whole into `copy` and migrated there.
-absl::Status MigratedCopy(const std::string& source, const std::string& copy) {
+absl::StatusOr<std::unique_ptr<Database>> MigratedCopy(const std::string& source, const std::string& copy) {
   Database::Options read_only;
   read_only.read_only = true;
   absl::StatusOr<std::unique_ptr<Database>> original = Database::Open(source, read_only);
   if (!original.ok()) return original.status();
   RemoveDatabaseFile(copy);
   if (absl::Status backed_up = (*original)->BackupTo(copy); !backed_up.ok()) return backed_up;
-  absl::StatusOr<std::unique_ptr<Database>> migrated = Database::Open(copy);
-  return migrated.ok() ? absl::OkStatus() : migrated.status();
+  return Database::Open(copy);
 }
 
 // What the migrated copy holds.
@@ -67,17 +65,16 @@ struct Inventory {
   RowCounts rows;
 };
 
-absl::StatusOr<Inventory> Take(const std::string& copy) {
-  absl::StatusOr<std::unique_ptr<Database>> opened = Database::Open(copy);
-  if (!opened.ok()) return opened.status();
+// Reads the inventory of the copy, and closes it: each site's copying attaches it anew.
+absl::StatusOr<Inventory> Take(std::unique_ptr<Database> copy) {
   Inventory inventory;
-  absl::StatusOr<std::vector<SiteTable>> tables = SiteTables(**opened);
+  absl::StatusOr<std::vector<SiteTable>> tables = SiteTables(*copy);
   if (!tables.ok()) return tables.status();
   inventory.tables = std::move(*tables);
-  absl::StatusOr<std::vector<SiteRecord>> sites = SiteRepository(**opened).List();
+  absl::StatusOr<std::vector<SiteRecord>> sites = SiteRepository(*copy).List();
   if (!sites.ok()) return sites.status();
   inventory.sites = std::move(*sites);
-  absl::StatusOr<RowCounts> rows = CountTables(**opened, "main", inventory.tables);
+  absl::StatusOr<RowCounts> rows = CountTables(*copy, "main", inventory.tables);
   if (!rows.ok()) return rows.status();
   inventory.rows = std::move(*rows);
   return inventory;
@@ -165,6 +162,21 @@ absl::Status PlaceSites(const std::vector<Staged>& staged, SiteDirectory& direct
   return absl::OkStatus();
 }
 
+// Everything after the migrated copy is made: the caller removes the copy however it ends.
+absl::Status ImportCopy(const std::string& copy, std::unique_ptr<Database> migrated, const std::string& source,
+                        SiteDirectory& directory, ImportReport& report,
+                        const std::function<void(const std::string&)>& progress) {
+  absl::StatusOr<Inventory> inventory = Take(std::move(migrated));
+  if (!inventory.ok()) return inventory.status();
+  absl::StatusOr<std::vector<Staged>> staged = StageSites(copy, *inventory, directory, report);
+  if (!staged.ok()) return staged.status();
+  if (absl::Status whole = CheckNothingLeftBehind(inventory->rows, report.rows_by_table, source); !whole.ok()) {
+    for (const Staged& site : *staged) RemoveDatabaseFile(site.file);
+    return whole;
+  }
+  return PlaceSites(*staged, directory, report, progress);
+}
+
 }  // namespace
 
 absl::StatusOr<ImportReport> ImportSingleFile(const std::string& source, SiteDirectory& directory,
@@ -182,19 +194,9 @@ absl::StatusOr<ImportReport> ImportSingleFile(const std::string& source, SiteDir
     return report;
   }
   const std::string copy = absl::StrCat(directory.path(), "/", kCopyFile);
-  absl::Status done = MigratedCopy(source, copy);
-  absl::StatusOr<Inventory> inventory = done.ok() ? Take(copy) : absl::StatusOr<Inventory>(done);
-  absl::StatusOr<std::vector<Staged>> staged =
-      inventory.ok() ? StageSites(copy, *inventory, directory, report) : inventory.status();
-  if (staged.ok()) {
-    done = CheckNothingLeftBehind(inventory->rows, report.rows_by_table, source);
-    if (!done.ok()) {
-      for (const Staged& s : *staged) RemoveDatabaseFile(s.file);
-    }
-  } else {
-    done = staged.status();
-  }
-  if (done.ok()) done = PlaceSites(*staged, directory, report, progress);
+  absl::StatusOr<std::unique_ptr<Database>> migrated = MigratedCopy(source, copy);
+  absl::Status done = migrated.ok() ? ImportCopy(copy, std::move(*migrated), source, directory, report, progress)
+                                    : migrated.status();
   report.rows = Sum(report.rows_by_table);
   if (done.ok()) done = RecordImport(directory.catalogue(), key, report);
   RemoveDatabaseFile(copy);

@@ -62,16 +62,18 @@ absl::StatusOr<int> TakeLock(const std::string& directory) {
 
 }  // namespace
 
-std::string SiteFileName(absl::string_view site_id) { return absl::StrCat(site_id, kSiteSuffix); }
-
 std::string SiteDirectory::SitesFolder() const { return absl::StrCat(path_, "/", kSitesFolder); }
 
 std::string SiteDirectory::SiteFilePath(absl::string_view site_id) const {
-  return absl::StrCat(SitesFolder(), "/", SiteFileName(site_id));
+  return PathWith(site_id, kSiteSuffix);
 }
 
 std::string SiteDirectory::ImportingPath(absl::string_view site_id) const {
-  return absl::StrCat(SitesFolder(), "/", site_id, kImportingSuffix);
+  return PathWith(site_id, kImportingSuffix);
+}
+
+std::string SiteDirectory::PathWith(absl::string_view site_id, absl::string_view suffix) const {
+  return absl::StrCat(SitesFolder(), "/", site_id, suffix);
 }
 
 Database::Options SiteDirectory::FileOptions() const {
@@ -206,7 +208,7 @@ absl::Status SiteDirectory::Create(const SiteRecord& record) {
               "site afresh"));
   }
   // Written aside and renamed into place, so that a crash leaves a whole site file or none.
-  const std::string creating = absl::StrCat(SitesFolder(), "/", record.site_id, kCreatingSuffix);
+  const std::string creating = PathWith(record.site_id, kCreatingSuffix);
   {
     absl::StatusOr<std::unique_ptr<Database>> file = Database::Open(creating, options_.database);
     absl::Status created = file.ok() ? SiteRepository(**file).Create(record) : file.status();
@@ -218,7 +220,7 @@ absl::Status SiteDirectory::Create(const SiteRecord& record) {
   }  // closed: its write-ahead log is folded into the file
   // Nothing of an earlier site of that id may be taken for this one's.
   RemoveDatabaseFile(path);
-  RemoveDatabaseFile(absl::StrCat(SitesFolder(), "/", record.site_id, kDeletingSuffix));
+  RemoveDatabaseFile(PathWith(record.site_id, kDeletingSuffix));
   fs::rename(creating, path, error);
   if (error) return FileError(error, absl::StrCat("putting ", path, " in place"));
   if (absl::Status listed = listed_.Create(record); !listed.ok()) {
@@ -235,7 +237,8 @@ absl::Status SiteDirectory::Delete(absl::string_view site_id) {
   // Renamed first: a crash then leaves a file Open recognises as being deleted, never a
   // listed site without its file, nor an unlisted file that would be adopted again.
   const std::string path = SiteFilePath(site_id);
-  const std::string deleting = absl::StrCat(SitesFolder(), "/", site_id, kDeletingSuffix);
+  const std::string deleting = PathWith(site_id, kDeletingSuffix);
+  MarkChecked(site_id, false);  // a file of that id made later is checked afresh
   std::error_code error;
   const bool had_file = fs::exists(path, error);
   if (had_file) {
@@ -265,13 +268,32 @@ absl::StatusOr<std::unique_ptr<SiteFile>> SiteDirectory::OpenSite(absl::string_v
     return absl::DataLossError(absl::StrCat("site '", site_id, "' is listed in ", catalogue_->path(),
                                             " but its file ", path, " is missing"));
   }
-  absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(path, FileOptions());
+  Database::Options options = FileOptions();
+  options.check_integrity = !Checked(site_id);
+  absl::StatusOr<std::unique_ptr<Database>> db = Database::Open(path, options);
   if (!db.ok()) return db.status();
   auto file = std::make_unique<SiteFile>(std::move(*db));
-  if (absl::StatusOr<SiteRecord> own = file->sites.Get(site_id); !own.ok()) {
+  absl::StatusOr<SiteRecord> own = file->sites.Get(site_id);
+  if (!own.ok()) {
     return absl::DataLossError(absl::StrCat(path, " does not hold site '", site_id, "': ", own.status().message()));
   }
+  file->record = std::move(*own);
+  if (options.check_integrity) MarkChecked(site_id, true);
   return file;
+}
+
+bool SiteDirectory::Checked(absl::string_view site_id) {
+  std::lock_guard<std::mutex> lock(checked_mutex_);
+  return checked_.count(std::string(site_id)) > 0;
+}
+
+void SiteDirectory::MarkChecked(absl::string_view site_id, bool checked) {
+  std::lock_guard<std::mutex> lock(checked_mutex_);
+  if (checked) {
+    checked_.insert(std::string(site_id));
+  } else {
+    checked_.erase(std::string(site_id));
+  }
 }
 
 absl::Status SiteDirectory::Backup(absl::string_view site_id, const std::string& destination) {

@@ -3,6 +3,7 @@
 
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -58,7 +59,9 @@ class SiteDirectory {
   absl::Status Delete(absl::string_view site_id);
   absl::StatusOr<std::vector<SiteRecord>> List();
   // The site's file, opened and migrated to this build's schema: NOT_FOUND for a site the
-  // catalogue does not list, DATA_LOSS naming the file for one missing or damaged.
+  // catalogue does not list, DATA_LOSS naming the file for one missing or damaged. Its
+  // integrity is checked (PRAGMA quick_check, which reads the whole file) the first time
+  // this directory opens it, not again each time a released site is loaded.
   absl::StatusOr<std::unique_ptr<SiteFile>> OpenSite(absl::string_view site_id);
   // Copies the site's file into `destination` with SQLite's online backup: one consistent
   // snapshot, while the server goes on writing it. The copy is itself a site file.
@@ -84,6 +87,8 @@ class SiteDirectory {
   SiteDirectory(std::string path, Options options, std::unique_ptr<Database> catalogue, int lock_fd)
       : path_(std::move(path)), options_(std::move(options)), catalogue_(std::move(catalogue)), listed_(*catalogue_),
         lock_fd_(lock_fd) {}
+  // A file of the sites folder named for the site: SITE_ID + suffix.
+  std::string PathWith(absl::string_view site_id, absl::string_view suffix) const;
   // What a crash or an operator left in the sites folder.
   void Recover();
   void FinishDelete(const std::string& site_id, const std::string& file);
@@ -98,10 +103,11 @@ class SiteDirectory {
   const int lock_fd_;      // holds the directory's lock; -1 when read only
   // Create, Delete and Adopt one at a time: each changes a file and its catalogue row together.
   std::mutex mutex_;
+  bool Checked(absl::string_view site_id);
+  void MarkChecked(absl::string_view site_id, bool checked);
+  std::mutex checked_mutex_;         // guards checked_
+  std::set<std::string> checked_;    // sites whose file passed its integrity check
 };
-
-// The file a site is kept in, under a data directory's sites folder.
-std::string SiteFileName(absl::string_view site_id);
 
 }  // namespace semap::storage
 

@@ -20,6 +20,7 @@ struct SiteFile {
       : db(std::move(database)), sites(*db), tiles(*db), dictionaries(*db), learner(*db), objects(*db) {}
 
   std::unique_ptr<Database> db;  // declared first: the repositories below refer to it
+  SiteRecord record;             // the site's own, as its file holds it
   SiteRepository sites;
   MapTileRepository tiles;
   DictionaryRepository dictionaries;

@@ -75,30 +75,38 @@ absl::StatusOr<std::vector<SiteTable>> SiteTables(Database& db) {
   absl::StatusOr<std::vector<std::string>> names =
       Column(db, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name", "");
   if (!names.ok()) return names.status();
-  std::vector<std::string> pending;
-  std::copy_if(names->begin(), names->end(), std::back_inserter(pending), IsSiteData);
-  std::vector<SiteTable> ordered;
-  auto copied = [&](const std::string& table) {
-    return std::any_of(ordered.begin(), ordered.end(), [&](const SiteTable& t) { return t.name == table; });
+  struct Schema {
+    std::vector<std::string> columns;
+    std::vector<ForeignKey> keys;
   };
+  std::map<std::string, Schema> pending;  // the tables not yet ordered
+  for (const std::string& name : *names) {
+    if (!IsSiteData(name)) continue;
+    absl::StatusOr<std::vector<std::string>> columns = Column(db, "SELECT name FROM pragma_table_info(?)", name);
+    if (!columns.ok()) return columns.status();
+    absl::StatusOr<std::vector<ForeignKey>> keys = ForeignKeys(db, name);
+    if (!keys.ok()) return keys.status();
+    pending[name] = {std::move(*columns), std::move(*keys)};
+  }
+  std::vector<SiteTable> ordered;
   while (!pending.empty()) {
     const std::size_t before = pending.size();
     for (auto it = pending.begin(); it != pending.end();) {
-      absl::StatusOr<std::vector<std::string>> columns = Column(db, "SELECT name FROM pragma_table_info(?)", *it);
-      if (!columns.ok()) return columns.status();
-      absl::StatusOr<std::vector<ForeignKey>> keys = ForeignKeys(db, *it);
-      if (!keys.ok()) return keys.status();
-      if (!std::all_of(keys->begin(), keys->end(), [&](const ForeignKey& k) { return k.parent == *it || copied(k.parent); })) {
-        ++it;
+      const auto& [name, schema] = *it;
+      if (std::any_of(schema.keys.begin(), schema.keys.end(),
+                      [&](const ForeignKey& k) { return k.parent != name && pending.count(k.parent) > 0; })) {
+        ++it;  // refers to a table not yet ordered
         continue;
       }
-      absl::StatusOr<SiteTable> table = ChooseRows(*it, *columns, *keys);
+      absl::StatusOr<SiteTable> table = ChooseRows(name, schema.columns, schema.keys);
       if (!table.ok()) return table.status();
       ordered.push_back(std::move(*table));
       it = pending.erase(it);
     }
     if (pending.size() == before) {
-      return absl::InternalError(absl::StrCat("the tables [", absl::StrJoin(pending, ", "), "] refer to each other"));
+      std::vector<std::string> left;
+      for (const auto& [name, schema] : pending) left.push_back(name);
+      return absl::InternalError(absl::StrCat("the tables [", absl::StrJoin(left, ", "), "] refer to each other"));
     }
   }
   return ordered;
