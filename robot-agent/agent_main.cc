@@ -109,6 +109,7 @@ struct SessionSource {
 struct Totals {
   uint64_t sent = 0, accepted = 0, rejected = 0, events = 0, sessions = 0;
   int reconnects = 0;
+  uint64_t replayed = 0;  // frames the server had stored, sent again to rebuild tracks
   // Tracks the server ended, and those that came with a graph-of-views model.
   uint64_t tracks_ended = 0, models = 0, model_nodes = 0, model_edges = 0;
   // Learning steps the server reported, and the learned objects they named.
@@ -235,6 +236,7 @@ absl::Status StreamOne(semap::client::SemapClient& client, const Common& common,
   totals.rejected += s.frames_rejected;
   totals.events += s.events_received;
   totals.reconnects += s.reconnects;
+  totals.replayed += s.frames_replayed;
   ++totals.sessions;
   return s.status;
 }
@@ -243,7 +245,10 @@ void PrintTotals(const Common& common, const Totals& totals) {
   std::cout << "semap-agent: site " << common.site << ": " << totals.sessions << " session(s), " << totals.sent
             << " frames sent, " << totals.accepted << " accepted, " << totals.rejected << " rejected, "
             << totals.events << " events received";
-  if (totals.reconnects) std::cout << ", " << totals.reconnects << " reconnect(s)";
+  if (totals.reconnects) {
+    std::cout << ", " << totals.reconnects << " reconnect(s), " << totals.replayed
+              << " stored frames replayed to rebuild the tracks a restart cut";
+  }
   std::cout << std::endl;
   if (totals.tracks_ended > 0) {
     std::cout << "semap-agent: " << totals.tracks_ended << " tracks ended, " << totals.models

@@ -16,19 +16,26 @@ bool IsTransient(const absl::Status& status) {
          absl::IsAborted(status);
 }
 
-// The last sequence of the session the server has stored, once it answers again: not
-// the last it accepted, which it may hold in memory only (a store that failed).
-absl::StatusOr<uint64_t> StoredSequence(client::SemapClient& client, const std::string& site_id,
-                                        const std::string& session_id, double timeout_s) {
+// The first frame of the session to send again: the first of the oldest track open at the
+// last stored frame, or the frame after it from a server that does not replay.
+uint64_t ResumeFrom(uint64_t durable_sequence, uint64_t replay_from) {
+  return replay_from != 0 ? replay_from : durable_sequence + 1;
+}
+
+// Where the session resumes, once the server answers again (ResumeFrom its stored
+// sequence: not the last it accepted, which it may hold in memory only after a store
+// that failed).
+absl::StatusOr<uint64_t> StoredResumePoint(client::SemapClient& client, const std::string& site_id,
+                                           const std::string& session_id, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   absl::Status last;
   while (std::chrono::steady_clock::now() < deadline) {
     absl::StatusOr<v1::MapInfo> info = client.GetMap(site_id, session_id);
     if (info.ok()) {
       for (const v1::SessionInfo& s : info->sessions()) {
-        if (s.session_id() == session_id) return s.durable_sequence();
+        if (s.session_id() == session_id) return ResumeFrom(s.durable_sequence(), s.replay_from());
       }
-      return 0;  // nothing of this session was stored
+      return 1;  // nothing of this session was stored
     }
     last = info.status();
     if (!IsTransient(last)) return last;
@@ -36,6 +43,51 @@ absl::StatusOr<uint64_t> StoredSequence(client::SemapClient& client, const std::
   }
   return absl::UnavailableError(absl::StrCat("the server did not come back within ", timeout_s, " s: ", last.message()));
 }
+
+// The frames sent and not yet dropped: from the oldest one the server may need again.
+class KeptFrames {
+ public:
+  explicit KeptFrames(std::size_t max_replay_bytes) : max_replay_bytes_(max_replay_bytes) {}
+
+  void Add(const v1::SensorFrame& frame) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    bytes_ += frame.ByteSizeLong();
+    frames_.push_back(frame);
+  }
+  // Drops what an acknowledgement says the server will not need: the frames before its
+  // resume point, then stored ones beyond the replay budget.
+  void Acknowledged(const v1::FrameAccepted& accepted) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const uint64_t keep_from = ResumeFrom(accepted.durable_sequence(), accepted.replay_from());
+    while (!frames_.empty() && frames_.front().sequence() < keep_from) PopFront();
+    while (!frames_.empty() && bytes_ > max_replay_bytes_ &&
+           frames_.front().sequence() <= accepted.durable_sequence()) {
+      PopFront();
+    }
+  }
+  // The kept frames from `resume_from` on, which leave this store.
+  std::deque<v1::SensorFrame> TakeFrom(uint64_t resume_from) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::deque<v1::SensorFrame> taken;
+    for (v1::SensorFrame& f : frames_) {
+      if (f.sequence() >= resume_from) taken.push_back(std::move(f));
+    }
+    frames_.clear();
+    bytes_ = 0;
+    return taken;
+  }
+
+ private:
+  void PopFront() {
+    bytes_ -= frames_.front().ByteSizeLong();
+    frames_.pop_front();
+  }
+
+  const std::size_t max_replay_bytes_;
+  std::mutex mutex_;
+  std::deque<v1::SensorFrame> frames_;  // guarded by mutex_
+  std::size_t bytes_ = 0;               // guarded by mutex_
+};
 
 }  // namespace
 
@@ -45,9 +97,8 @@ SessionStreamSummary StreamSession(client::SemapClient& client, const std::strin
                                    const std::function<void(const v1::PerceptionEvent&)>& on_event,
                                    const SessionStreamOptions& options) {
   SessionStreamSummary summary;
-  std::mutex mutex;
-  std::deque<v1::SensorFrame> unstored;  // guarded by mutex: sent, not yet durable
-  std::deque<v1::SensorFrame> resend;    // frames to send again before new ones
+  KeptFrames kept(options.max_replay_bytes);  // sent, and maybe needed again
+  std::deque<v1::SensorFrame> resend;         // frames to send again before new ones
   bool source_done = false;
   for (;;) {
     auto next = [&]() -> std::optional<v1::SensorFrame> {
@@ -60,17 +111,13 @@ SessionStreamSummary StreamSession(client::SemapClient& client, const std::strin
         if (!frame) source_done = true;
         else ++summary.frames_from_source;
       }
-      if (frame) {
-        std::lock_guard<std::mutex> lock(mutex);
-        unstored.push_back(*frame);
-      }
+      if (frame) kept.Add(*frame);
       return frame;
     };
     auto handle = [&](const v1::PerceptionEvent& event) {
       if (event.has_frame_accepted()) {
-        std::lock_guard<std::mutex> lock(mutex);
-        const uint64_t durable = event.frame_accepted().durable_sequence();
-        while (!unstored.empty() && unstored.front().sequence() <= durable) unstored.pop_front();
+        kept.Acknowledged(event.frame_accepted());
+        summary.frames_replayed += event.frame_accepted().replayed();
       }
       if (on_event) on_event(event);
     };
@@ -88,19 +135,17 @@ SessionStreamSummary StreamSession(client::SemapClient& client, const std::strin
       return summary;
     }
     // The connection was lost: find out what survived and send the rest again.
-    absl::StatusOr<uint64_t> stored = StoredSequence(client, site_id, session_id, options.reconnect_timeout_s);
-    if (!stored.ok()) {
-      summary.status = stored.status();
+    absl::StatusOr<uint64_t> resume_from =
+        StoredResumePoint(client, site_id, session_id, options.reconnect_timeout_s);
+    if (!resume_from.ok()) {
+      summary.status = resume_from.status();
       return summary;
     }
     ++summary.reconnects;
-    std::lock_guard<std::mutex> lock(mutex);
-    std::deque<v1::SensorFrame> again;
-    for (v1::SensorFrame& f : unstored) {
-      if (f.sequence() > *stored) again.push_back(std::move(f));
+    std::deque<v1::SensorFrame> again = kept.TakeFrom(*resume_from);
+    for (v1::SensorFrame& f : resend) {
+      if (f.sequence() >= *resume_from) again.push_back(std::move(f));
     }
-    for (v1::SensorFrame& f : resend) again.push_back(std::move(f));
-    unstored.clear();
     resend = std::move(again);
   }
 }

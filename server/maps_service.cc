@@ -36,7 +36,7 @@ std::vector<const SessionRecord*> SessionsToList(const std::map<std::string, Ses
 absl::Status MapsService::DescribeSite(const std::string& site_id, std::size_t sessions,
                                        const std::string& session_id, v1::MapInfo* info) {
   if (absl::Status valid = ValidateSiteId(site_id); !valid.ok()) return valid;
-  absl::StatusOr<std::map<std::string, uint64_t>> durable = registry_.DurableSequences(site_id);
+  absl::StatusOr<std::map<std::string, DurablePoint>> durable = registry_.DurablePoints(site_id);
   if (!durable.ok()) return durable.status();
   return registry_.ReadSite(site_id, [&](const storage::SiteRecord& record, const SitePipeline& pipeline) {
     info->set_site_id(record.site_id);
@@ -57,7 +57,8 @@ absl::Status MapsService::DescribeSite(const std::string& site_id, std::size_t s
       v1::SessionInfo* out = info->add_sessions();
       *out = ToProto(*session);
       if (auto stored = durable->find(session->session_id); stored != durable->end()) {
-        out->set_durable_sequence(stored->second);
+        out->set_durable_sequence(stored->second.sequence);
+        out->set_replay_from(stored->second.replay_from);
       }
     }
     return absl::OkStatus();

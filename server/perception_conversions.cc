@@ -113,7 +113,9 @@ v1::PerceptionEvent Acceptance(const IngestResult& result) {
       break;
   }
   accepted->set_confidence(result.frame.confidence);
-  accepted->set_durable_sequence(result.durable_sequence);
+  accepted->set_durable_sequence(result.durable.sequence);
+  accepted->set_replay_from(result.durable.replay_from);
+  accepted->set_replayed(result.frame.replayed);
   return event;
 }
 

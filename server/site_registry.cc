@@ -128,7 +128,7 @@ absl::Status SiteRegistry::LoadLocked(Site& site) {
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
     (*pipeline)->RestoreSession(session);
-    site.durable[session.session_id] = session.last_sequence;
+    site.durable[session.session_id] = {session.last_sequence, session.replay_from};
   }
   site.record = (*file)->record;
   site.file = std::move(*file);
@@ -223,7 +223,7 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   }
   PublishLocked(site, events);
   ingested.frame = std::move(frame);
-  ingested.durable_sequence = site.durable[session_id];
+  ingested.durable = site.durable[session_id];
   return ingested;
 }
 
@@ -429,15 +429,17 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   site.learner_dirty = false;
   grid.ClearDirtyTiles();
   site.pipeline->ClearDirtySessions();
-  for (const SessionRecord& session : sessions) site.durable[session.session_id] = session.last_sequence;
+  for (const SessionRecord& session : sessions) {
+    site.durable[session.session_id] = {session.last_sequence, session.replay_from};
+  }
   site.frames_since_flush = 0;
   // A site fed by ever new session ids forgets the oldest as it goes, not only at load.
   if (site.pipeline->sessions().size() > options_.sessions.max_count) PruneSessionsLocked(site).IgnoreError();
   return absl::OkStatus();
 }
 
-absl::StatusOr<std::map<std::string, uint64_t>> SiteRegistry::DurableSequences(const std::string& site_id) {
-  std::map<std::string, uint64_t> durable;
+absl::StatusOr<std::map<std::string, DurablePoint>> SiteRegistry::DurablePoints(const std::string& site_id) {
+  std::map<std::string, DurablePoint> durable;
   absl::Status status = WithSite(site_id, [&](Site& site) {
     durable = site.durable;
     return absl::OkStatus();

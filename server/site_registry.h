@@ -17,15 +17,22 @@
 
 namespace semap::server {
 
+// What of a session is stored: every accepted frame up to `sequence`, and the first frame
+// of the oldest track open then (SessionRecord::replay_from), from which a robot resuming
+// after a restart sends its frames again.
+struct DurablePoint {
+  uint64_t sequence = 0;
+  uint64_t replay_from = 0;
+};
+
 // What ingesting one frame produced, for the PerceptionEvents.
 struct IngestResult {
   FrameResult frame;
-  // Every accepted frame of the session up to here is stored.
-  uint64_t durable_sequence = 0;
+  DurablePoint durable;  // of the frame's session
   // The names of the objects the frame's recognitions mention.
   std::map<ObjectId, std::string> labels;
   // Not OK when storing what was due failed: the frame is applied in memory and stored
-  // with the next store that succeeds; durable_sequence stands still until then.
+  // with the next store that succeeds; `durable` stands still until then.
   absl::Status storage;
 };
 
@@ -141,7 +148,7 @@ class SiteRegistry {
 
   // Per session of the site, the last sequence that is stored (FrameAccepted's
   // durable_sequence); NOT_FOUND for an unknown site.
-  absl::StatusOr<std::map<std::string, uint64_t>> DurableSequences(const std::string& site_id);
+  absl::StatusOr<std::map<std::string, DurablePoint>> DurablePoints(const std::string& site_id);
 
   StorageHealth storage_health() const;
 
@@ -161,7 +168,7 @@ class SiteRegistry {
     std::unique_ptr<SitePipeline> pipeline;       // guarded by mutex; null until loaded
     absl::Status load_error;                      // guarded by mutex: the last failed load
     double load_failed_at = 0.0;                  // guarded by mutex
-    std::map<std::string, uint64_t> durable;      // guarded by mutex: session -> stored seq
+    std::map<std::string, DurablePoint> durable;  // guarded by mutex: session -> what is stored
     int frames_since_flush = 0;                   // guarded by mutex
     bool learner_dirty = false;                   // guarded by mutex: learned since stored
     bool learned_since_refined = false;           // guarded by mutex

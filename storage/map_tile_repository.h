@@ -14,16 +14,19 @@ namespace semap::storage {
 // writes only the tiles a scan touched.
 class MapTileRepository {
  public:
-  // The layer name of the occupancy grid's log-odds tiles.
+  // The layer names of the occupancy grid's log-odds tiles, and of their return counts
+  // (OccupancyGrid::TileCounts).
   static constexpr absl::string_view kOccupancyLayer = "occupancy";
+  static constexpr absl::string_view kReturnCountsLayer = "return_counts";
 
   explicit MapTileRepository(Database& db) : db_(db) {}
 
-  // Writes the given tiles of the grid (inserting or replacing them) in one transaction.
+  // Writes the given tiles of the grid (their cells and return counts, inserting or
+  // replacing them) in one transaction.
   absl::Status SaveTiles(absl::string_view site_id, const OccupancyGrid& grid,
                          const std::vector<OccupancyGrid::TileKey>& keys, double now);
-  // Restores every stored tile of the site into the grid. A tile blob of the wrong size is
-  // DATA_LOSS naming the tile: the grid is not touched then.
+  // Restores every stored tile of the site into the grid, with its counts where stored. A
+  // tile blob of the wrong size is DATA_LOSS naming the tile: the grid is not touched then.
   absl::Status LoadTiles(absl::string_view site_id, OccupancyGrid& grid);
 
  private:

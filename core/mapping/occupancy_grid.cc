@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <tuple>
 
 #include "core/sensors/beam_directions.h"
 
@@ -290,6 +291,8 @@ std::vector<OccupancyGrid::TileKey> OccupancyGrid::TileKeys() const {
   std::vector<TileKey> keys;
   keys.reserve(tiles_.size());
   for (const auto& [key, tile] : tiles_) keys.push_back(key);
+  std::sort(keys.begin(), keys.end(),
+            [](const TileKey& a, const TileKey& b) { return std::tie(a.ty, a.tx) < std::tie(b.ty, b.tx); });
   return keys;
 }
 
@@ -319,6 +322,22 @@ void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
   ++occupied_version_;
   changes_known_since_ = occupied_version_;
   occupancy_changes_.clear();
+}
+
+std::optional<OccupancyGrid::TileCounts> OccupancyGrid::FindTileCounts(const TileKey& key) const {
+  auto it = tiles_.find(key);
+  if (it == tiles_.end()) return std::nullopt;
+  TileCounts counts;
+  std::copy(it->second->returns.begin(), it->second->returns.end(), counts.begin());
+  std::copy(it->second->crossings.begin(), it->second->crossings.end(), counts.begin() + kTileCells);
+  return counts;
+}
+
+void OccupancyGrid::RestoreTileCounts(const TileKey& key, const TileCounts& counts) {
+  auto it = tiles_.find(key);
+  if (it == tiles_.end()) return;  // counts of a tile whose cells were not stored
+  std::copy(counts.begin(), counts.begin() + kTileCells, it->second->returns.begin());
+  std::copy(counts.begin() + kTileCells, counts.end(), it->second->crossings.begin());
 }
 
 std::size_t OccupancyGrid::MemoryBytes() const { return tiles_.size() * sizeof(Tile); }

@@ -88,6 +88,9 @@ class OccupancyGrid {
   };
   // Log-odds of each cell, row-major (y then x); NaN marks a cell never observed.
   using TileCells = std::array<float, kTileCells>;
+  // What full insertions saw of each cell of a tile (ReturnShare): the scans with a return
+  // in it, then the scans crossing it, in the cells' order, saturating.
+  using TileCounts = std::array<uint16_t, 2 * kTileCells>;
 
   explicit OccupancyGrid(const Options& options);
   OccupancyGrid(const OccupancyGrid&) = delete;
@@ -136,11 +139,15 @@ class OccupancyGrid {
   float free_log_odds() const { return free_log_odds_; }
   // Calls visit(cell, log_odds) for every stored cell, NaN (unobserved) ones included,
   // tile by tile: one look-up per 4096 cells instead of one per cell.
+  // Tiles come in TileKeys' order, not the hash map's: what is built from the cells (the
+  // localiser's free cells, among which it draws random hypotheses) must not depend on the
+  // order the tiles were made or loaded in, or a restarted site localises differently.
   template <typename Visit>
   void ForEachStoredCell(Visit&& visit) const {
-    for (const auto& [key, tile] : tiles_) {
+    for (const TileKey& key : TileKeys()) {
+      const Tile& tile = *tiles_.at(key);
       for (int i = 0; i < kTileCells; ++i) {
-        visit(CellIndex{key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide}, tile->log_odds[i]);
+        visit(CellIndex{key.tx * kTileSide + i % kTileSide, key.ty * kTileSide + i / kTileSide}, tile.log_odds[i]);
       }
     }
   }
@@ -188,7 +195,7 @@ class OccupancyGrid {
   std::size_t TileCount() const { return tiles_.size(); }
   // What the stored tiles take in memory.
   std::size_t MemoryBytes() const;
-  std::vector<TileKey> TileKeys() const;
+  std::vector<TileKey> TileKeys() const;  // ordered by ty, then tx
   const TileCells* FindTile(const TileKey& key) const;
   std::vector<TileKey> DirtyTiles() const;
   void ClearDirtyTiles() {
@@ -196,13 +203,18 @@ class OccupancyGrid {
     cached_tile_ = nullptr;  // TileFor marks a tile dirty only when it is not the cached one
   }
   void RestoreTile(const TileKey& key, const TileCells& cells);
+  // A tile's return counts, to persist with its cells (none for a tile not there), and
+  // restoring them into a restored tile (a restart must not forget which free cells are
+  // structure: KnownFree would take them for new ground).
+  std::optional<TileCounts> FindTileCounts(const TileKey& key) const;
+  void RestoreTileCounts(const TileKey& key, const TileCounts& counts);
 
  private:
   struct Tile {
     TileCells log_odds;
     std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated each cell
     // What full insertions saw of each cell: scans with a return in it, scans crossing
-    // it (saturating). Not persisted: a restored tile starts again from none.
+    // it (saturating); persisted as TileCounts.
     std::array<uint16_t, kTileCells> returns{};
     std::array<uint16_t, kTileCells> crossings{};
   };

@@ -106,6 +106,16 @@ bool Tracker::IsOver(const Track& track, double time, uint64_t sequence) const {
   return sequence - track.views.back().sequence > options_.timeout_frames || track.views.size() >= options_.max_views;
 }
 
+std::optional<uint64_t> Tracker::OldestLiveSequence() const {
+  std::optional<uint64_t> oldest;
+  for (const auto& [id, track] : live_) {
+    if (track.views.empty()) continue;
+    const uint64_t first = track.views.front().sequence;
+    if (!oldest || first < *oldest) oldest = first;
+  }
+  return oldest;
+}
+
 std::vector<Track> Tracker::EndAll() {
   std::vector<Track> ended;
   for (auto& [id, track] : live_) ended.push_back(std::move(track));

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -93,6 +94,8 @@ class Tracker {
   std::vector<Track> EndAll();
 
   const std::map<uint64_t, Track>& live() const { return live_; }
+  // The sequence of the first view of the oldest live track; none when no track is live.
+  std::optional<uint64_t> OldestLiveSequence() const;
 
   // The gap between two detections, the first moved by `shift`: their nearest pair of
   // points.

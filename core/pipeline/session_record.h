@@ -25,6 +25,11 @@ struct SessionRecord {
   bool defines_map_frame = false;
   bool placed = false;
   Pose2 map_from_odom;
+  // The first frame of the oldest track open after last_sequence (last_sequence + 1 when
+  // none was open; 0 in records stored before it was kept). A server that restarts loses
+  // its open tracks; the robot sends the frames from here again, and the frames up to
+  // last_sequence are perceived again to rebuild those tracks (SitePipeline, replayed).
+  uint64_t replay_from = 0;
 };
 
 }  // namespace semap

@@ -70,6 +70,10 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   ++stage_times_.frames;
   FrameResult result;
   result.sequence = frame.sequence;
+  // Admitted at or before the session's last accepted frame: a replay (MayReplay).
+  if (auto session = sessions_.find(frame.session_id); session != sessions_.end()) {
+    result.replayed = frame.sequence <= session->second.last_sequence;
+  }
   auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
   SessionPerception& perception = perception_it->second;
   if (first_frame) StartPerception(frame.session_id, perception);
@@ -99,7 +103,7 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     StageTimer timer(stage_times_, PipelineStage::kRgbdSubmit);
     SubmitRgbd(perception, frame, result);
   }
-  UpdateMap(perception, frame, now, result);
+  if (!result.replayed) UpdateMap(perception, frame, now, result);  // it changed the map before the restart
   StageTimer timer(stage_times_, PipelineStage::kBook);
   BookSession(perception, frame, result, now);
   return result;
@@ -149,6 +153,9 @@ void SitePipeline::StartPerception(const std::string& session_id, SessionPercept
   const SessionRecord& record = known->second;
   perception.defines_map_frame = record.defines_map_frame;
   if (record.placed) perception.localiser.SetGuess(record.map_from_odom);
+  if (record.replay_from != 0 && record.replay_from <= record.last_sequence) {
+    perception.replay_through = record.last_sequence;
+  }
 }
 
 absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
@@ -161,6 +168,7 @@ absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
   if (session_it == sessions_.end()) return absl::OkStatus();
   const SessionRecord& session = session_it->second;
   if (frame.sequence <= session.last_sequence) {
+    if (MayReplay(frame, session)) return absl::OkStatus();
     return absl::AlreadyExistsError(absl::StrCat("sequence ", frame.sequence,
                                                  " is not after the last accepted sequence ", session.last_sequence,
                                                  " of session '", frame.session_id, "'"));
@@ -171,6 +179,18 @@ absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
                                                    "; time must not go backwards within a session"));
   }
   return absl::OkStatus();
+}
+
+bool SitePipeline::MayReplay(const SensorFrame& frame, const SessionRecord& session) const {
+  if (session.replay_from == 0 || frame.sequence < session.replay_from) return false;
+  auto it = perception_.find(frame.session_id);
+  // No perception state yet: the session's first frame since the site was loaded, which
+  // begins the replay (StartPerception). A session whose tracks were ended in this run
+  // (its stream ended, it fell silent) has replay_from past last_sequence.
+  if (it == perception_.end()) return true;
+  const SessionPerception& perception = it->second;
+  return frame.sequence <= perception.replay_through && frame.sequence > perception.last_sequence &&
+         frame.timestamp >= perception.last_timestamp;
 }
 
 absl::Status SitePipeline::CheckMapExtent(const SensorFrame& frame) const {
@@ -304,7 +324,9 @@ void SitePipeline::LearnEndedTracks(SessionPerception& perception, const std::st
   for (const Track& track : ended) {
     std::optional<TrackModel> model = perception.modeller.Finish(track.id);
     if (!model) continue;
-    if (model->views >= options_.min_views_to_learn) result.learned.push_back(LearnTrack(track, *model, session_id, now));
+    if (model->views >= options_.min_views_to_learn && !result.replayed) {
+      result.learned.push_back(LearnTrack(track, *model, session_id, now));
+    }
     result.models_ended.push_back(std::move(*model));
   }
   for (Track& track : ended) result.tracks_ended.push_back(std::move(track));
@@ -341,8 +363,11 @@ ViewSectors SitePipeline::SidesSeen(const Track& track, const Eigen::Vector2d& f
   return SectorsSeenFrom(footprint, robot, options_.side_min_distance_m);
 }
 
-void SitePipeline::BookSession(const SessionPerception& perception, const SensorFrame& frame,
+void SitePipeline::BookSession(SessionPerception& perception, const SensorFrame& frame,
                                const FrameResult& result, double now) {
+  perception.last_sequence = frame.sequence;
+  perception.last_timestamp = frame.timestamp;
+  if (result.replayed) return;  // booked before the restart
   auto [it, fresh] = sessions_.try_emplace(frame.session_id);
   SessionRecord& session = it->second;
   if (fresh) {
@@ -359,6 +384,7 @@ void SitePipeline::BookSession(const SessionPerception& perception, const Sensor
     session.placed = true;
     session.map_from_odom = result.map_from_robot * frame.odometry.Inverse();
   }
+  session.replay_from = perception.tracker.OldestLiveSequence().value_or(frame.sequence + 1);
   dirty_sessions_.insert(frame.session_id);
 }
 
@@ -366,14 +392,26 @@ FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double
   FrameResult result;
   auto it = perception_.find(session_id);
   if (it == perception_.end()) return result;
-  if (auto session = sessions_.find(session_id); session != sessions_.end()) {
-    result.sequence = session->second.last_sequence;
-  }
+  SessionPerception& perception = it->second;
+  auto session = sessions_.find(session_id);
+  if (session != sessions_.end()) result.sequence = session->second.last_sequence;
   // The stream's last camera frames join their tracks before the tracks end.
   rgbd_worker_.WaitIdle();
   AttachRgbdViews(result);
   result.detections.clear();  // reported with no frame to carry them
-  LearnEndedTracks(it->second, session_id, it->second.tracker.EndAll(), now, result);
+  // A stream cut while it replayed leaves partial tracks (some of their things' tracks
+  // ended before the restart and were learned then): they end unlearned, and the state
+  // starts afresh so that the next stream replays from the same frame.
+  result.replayed = perception.last_sequence < perception.replay_through;
+  LearnEndedTracks(perception, session_id, perception.tracker.EndAll(), now, result);
+  if (result.replayed) {
+    perception = SessionPerception(options_);
+    StartPerception(session_id, perception);
+  } else if (session != sessions_.end()) {
+    // Nothing open is left to rebuild after a restart: the tracks were learned now.
+    session->second.replay_from = session->second.last_sequence + 1;
+    dirty_sessions_.insert(session_id);
+  }
   return result;
 }
 

@@ -70,6 +70,11 @@ struct ProvisionalRecognition {
 
 struct FrameResult {
   uint64_t sequence = 0;
+  // A frame the site had stored before the server restarted, perceived again to rebuild
+  // the tracks that were open then (SessionRecord::replay_from): it is tracked and
+  // described, but neither maps, nor books, nor learns a track that ends in it (a track
+  // ending before the restart was learned then).
+  bool replayed = false;
   Pose2 map_from_robot;  // meaningful unless placement is kNotLocalised
   Placement placement = Placement::kOdometryAsMapFrame;
   double confidence = 0.0;  // the localiser's match score; 1 for the frame-defining session
@@ -156,7 +161,8 @@ class SitePipeline {
   // Validates the frame, checks it comes after its session's last one, looks for what
   // moved (novelty against the static map as it was, and segmentation), feeds the
   // session's tracker, and folds the scan into the static map. A rejected frame changes
-  // nothing but its session's rejected count.
+  // nothing but its session's rejected count. A frame of a session restored from storage,
+  // from its replay_from up to its last_sequence, is replayed (FrameResult::replayed).
   // `now` is the server clock (Unix seconds).
   absl::StatusOr<FrameResult> ProcessFrame(const SensorFrame& frame, double now);
 
@@ -252,6 +258,11 @@ class SitePipeline {
     TrackModeller modeller;
     bool defines_map_frame = false;
     double last_rgbd_time = -std::numeric_limits<double>::infinity();  // robot clock
+    // Frames up to this one (the session's last stored when this state began) may be
+    // replayed to rebuild the tracks a restart lost; 0: none.
+    uint64_t replay_through = 0;
+    uint64_t last_sequence = 0;  // the last frame this state perceived, replayed or not
+    double last_timestamp = -std::numeric_limits<double>::infinity();
   };
   // The options of the site's distance field, which the localisers' likelihoods need too.
   static DistanceField::Options FieldOptions(const Options& options);
@@ -259,6 +270,10 @@ class SitePipeline {
   // CheckFrame, CheckMapExtent and the session limit: whether the frame may be processed.
   absl::Status AdmitFrame(const SensorFrame& frame);
   absl::Status CheckFrame(const SensorFrame& frame) const;
+  // Whether a frame at or before its session's last accepted one may be replayed: the
+  // session's tracks were open when it was stored, the frame is not before the oldest's
+  // first, and this server has not perceived it yet.
+  bool MayReplay(const SensorFrame& frame, const SessionRecord& session) const;
   // OUT_OF_RANGE if the frame would grow the map beyond StaticMap::Options::max_side_m.
   absl::Status CheckMapExtent(const SensorFrame& frame) const;
   void Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
@@ -277,13 +292,15 @@ class SitePipeline {
   // Whether at least segment_min_free_share of the points are KnownFree: a laser segment
   // or camera view standing mostly on the map's structure is the map's, not a new thing.
   bool MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points) const;
+  // Learns the ended tracks' models, unless the frame is replayed (then their models are
+  // only closed).
   void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,
                         double now, FrameResult& result);
   // The object memory's look around and the static map's update, under a placement the
   // localiser is confident of (or in the defining session).
   void UpdateMap(const SessionPerception& perception, const SensorFrame& frame, double now, FrameResult& result);
-  void BookSession(const SessionPerception& perception, const SensorFrame& frame, const FrameResult& result,
-                   double now);
+  // Books the frame to its session (a replayed one only to its perception state).
+  void BookSession(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result, double now);
   // A session's first frame since the pipeline was made: its role and starting placement.
   void StartPerception(const std::string& session_id, SessionPerception& perception);
   void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,

@@ -14,6 +14,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "client/objects_client.h"
 #include "robot-agent/frame_to_proto.h"
 #include "robot-agent/sim/scenario.h"
 #include "server/site_registry.h"
@@ -226,6 +227,93 @@ TEST(CrashSafety, KilledAtRandomMomentsTheServerLosesNothingItAcknowledgedAndLea
     runs.push_back(UnixSeconds());
     server = ServerProcess::Start(db, {"--listen", address});
     ASSERT_TRUE(server.ok()) << server.status();
+  }
+}
+
+
+// The object memory a run of the days scenario leaves: how many objects and sightings.
+struct Memory {
+  std::size_t objects = 0;
+  uint64_t sightings = 0;
+  int reconnects = 0;  // of the robot
+};
+
+Memory MemoryOf(const std::string& address) {
+  client::SemapClient client(address);
+  client::ObjectsClient objects(client.channel(), address);
+  v1::ListObjectsRequest request;
+  request.set_site_id("sim");
+  absl::StatusOr<std::vector<v1::ObjectSummary>> listed = objects.ListObjects(request);
+  EXPECT_TRUE(listed.ok()) << listed.status();
+  Memory memory;
+  if (!listed.ok()) return memory;
+  memory.objects = listed->size();
+  for (const v1::ObjectSummary& o : *listed) memory.sightings += o.sighting_count();
+  return memory;
+}
+
+// The frames the server at `address` has accepted over all sessions of site "sim" (0
+// while it does not answer).
+uint64_t FramesAccepted(const std::string& address) {
+  absl::StatusOr<v1::MapInfo> info = client::SemapClient(address).GetMap("sim");
+  uint64_t accepted = 0;
+  if (info.ok()) {
+    for (const v1::SessionInfo& s : info->sessions()) accepted += s.frames_accepted();
+  }
+  return accepted;
+}
+
+// Two days of the house streamed by semap-agent (which keeps its frames and resumes after
+// a restart) to a server SIGKILLed `kills` times and restarted on the same directory. Each
+// kill comes a seeded number of frames after the robot streams again, so that every kill
+// cuts a stream, whatever the machine's speed.
+Memory MemoryAfterTwoDays(int kills, uint32_t kill_seed) {
+  TempDir dir;
+  const std::string data = dir.File("data");
+  auto server = ServerProcess::Start(data);
+  EXPECT_TRUE(server.ok()) << server.status();
+  if (!server.ok()) return {};
+  const std::string address = (*server)->address();
+  BackgroundProgram agent(SEMAP_AGENT_BINARY, {"sim", "--scenario", "days", "--runs", "2", "--seed", "3",
+                                               "--laser-rate", "8", "--rate", "max", "--server", address});
+  std::mt19937 rng(kill_seed);
+  std::uniform_int_distribution<uint64_t> frames_before_kill(150, 600);
+  for (int kill = 0; kill < kills; ++kill) {
+    const uint64_t at = FramesAccepted(address) + frames_before_kill(rng);
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (FramesAccepted(address) < at && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    (*server)->Stop(SIGKILL);
+    server = ServerProcess::Start(data, {"--listen", address});
+    EXPECT_TRUE(server.ok()) << server.status();
+    if (!server.ok()) return {};
+  }
+  auto [code, output] = agent.Wait();
+  EXPECT_EQ(code, 0) << output;
+  Memory memory = MemoryOf(address);
+  if (const std::size_t at = output.find(" reconnect(s)"); at != std::string::npos) {
+    memory.reconnects = std::stoi(output.substr(output.rfind(' ', at - 1) + 1));
+  }
+  return memory;
+}
+
+// Issue 28, item 5: tracks open at a kill were cut and lost, and a restarted site forgot
+// which free cells were structure and drew its localiser's hypotheses in another order;
+// before this, five kills over two days left 26-31 objects and 45-51 sightings against 33
+// and 58 (kill seeds 1-5). The robot now resends from the oldest open track's first frame
+// and the server replays the stored ones.
+TEST(CrashSafety, KilledMidStreamTheServerResumesToTheMemoryItWouldHaveHad) {
+  const Memory whole = MemoryAfterTwoDays(0, 0);
+  std::cout << "uninterrupted: " << whole.objects << " objects, " << whole.sightings << " sightings\n";
+  ASSERT_GT(whole.objects, 10u);
+  for (uint32_t seed : {1u, 2u}) {
+    const Memory killed = MemoryAfterTwoDays(5, seed);
+    std::cout << "killed 5 times (kill seed " << seed << "): " << killed.reconnects << " reconnects, "
+              << killed.objects << " objects, " << killed.sightings << " sightings\n";
+    EXPECT_EQ(killed.reconnects, 5) << "every kill cuts a stream";
+    EXPECT_NEAR(static_cast<double>(killed.objects), static_cast<double>(whole.objects), 2.0);
+    EXPECT_NEAR(static_cast<double>(killed.sightings), static_cast<double>(whole.sightings), 3.0);
   }
 }
 

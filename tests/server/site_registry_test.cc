@@ -49,7 +49,7 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
   for (const SensorFrame& frame : RoomFrames(10)) {
     absl::StatusOr<IngestResult> result = registry.Ingest(frame);
     ASSERT_TRUE(result.ok()) << result.status();
-    durable.push_back(result->durable_sequence);
+    durable.push_back(result->durable.sequence);
   }
   EXPECT_EQ(durable, (std::vector<uint64_t>{0, 0, 0, 4, 4, 4, 4, 8, 8, 8}));
 
@@ -158,11 +158,11 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     absl::StatusOr<IngestResult> failed = registry.Ingest(frames[learning_frame]);
     ASSERT_TRUE(failed.ok()) << failed.status();  // applied in memory
     EXPECT_EQ(failed->storage.code(), absl::StatusCode::kResourceExhausted) << "write " << n;
-    EXPECT_EQ(failed->durable_sequence, 0u) << "write " << n;
+    EXPECT_EQ(failed->durable.sequence, 0u) << "write " << n;
     // No frame of the session is durable yet: it is absent, or at 0.
-    const std::map<std::string, uint64_t> durable = *registry.DurableSequences("sim");
+    const std::map<std::string, DurablePoint> durable = *registry.DurablePoints("sim");
     const auto session = durable.find(frames[0].session_id);
-    EXPECT_TRUE(session == durable.end() || session->second == 0u) << "write " << n;
+    EXPECT_TRUE(session == durable.end() || session->second.sequence == 0u) << "write " << n;
     EXPECT_FALSE(registry.Flush("sim").ok());  // still failing
     // Both failures are counted, and the third in a row makes the server unhealthy.
     EXPECT_EQ(registry.storage_health().failures, 2u) << "write " << n;
@@ -175,9 +175,9 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     ASSERT_TRUE(registry.Flush("sim").ok()) << "write " << n;
     EXPECT_EQ(registry.storage_health().failures_in_a_row, 0u);
     EXPECT_TRUE(registry.storage_health().healthy);
-    const std::map<std::string, uint64_t> stored = *registry.DurableSequences("sim");
+    const std::map<std::string, DurablePoint> stored = *registry.DurablePoints("sim");
     ASSERT_TRUE(stored.contains(frames[0].session_id)) << "write " << n;
-    EXPECT_EQ(stored.at(frames[0].session_id), frames[learning_frame].sequence);
+    EXPECT_EQ(stored.at(frames[0].session_id).sequence, frames[learning_frame].sequence);
     // Everything is stored: a registry that loads the site sees what the first one holds.
     SiteRegistry reopened(**sites, options);
     ClusterMemory learned;
@@ -259,7 +259,7 @@ TEST(SiteRegistry, IdleSitesAreStoredAndReleasedAndComeBackWhenUsed) {
   EXPECT_EQ(full.code(), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(std::string(full.message()), ::testing::HasSubstr("at most 1 sites in memory"));
   registry.ReleaseIdleSites();  // stores lab's two frames, then lets it go
-  EXPECT_EQ((*registry.DurableSequences("hall")).size(), 0u);  // hall loads now
+  EXPECT_EQ((*registry.DurablePoints("hall")).size(), 0u);  // hall loads now
   registry.ReleaseIdleSites();
   // lab comes back from storage and goes on where it was.
   absl::StatusOr<IngestResult> third = registry.Ingest(lab[2]);
@@ -309,7 +309,7 @@ TEST(SiteRegistry, BeyondTheMemoryBudgetTheLeastRecentlyUsedSitesAreReleased) {
   ASSERT_TRUE(registry.ReadSite("yard", [](const auto&, const auto&) { return absl::OkStatus(); }).ok());
   EXPECT_EQ(registry.LoadedMapBytes(), all_three / 3);
   // ...while lab had gone, and comes back as stored.
-  EXPECT_EQ((*registry.DurableSequences("lab")).at("run"), 2u);
+  EXPECT_EQ((*registry.DurablePoints("lab")).at("run").sequence, 2u);
   EXPECT_EQ(registry.LoadedMapBytes(), 2 * (all_three / 3));
 }
 
@@ -334,13 +334,13 @@ TEST(SiteRegistry, ASiteForgetsItsLeastRecentlyFedSessionsBeyondTheCount) {
   }
   // The first registry's last store left three and forgot the one fed first.
   SiteRegistry reopened(**sites, options);
-  absl::StatusOr<std::map<std::string, uint64_t>> durable = reopened.DurableSequences("lab");
+  absl::StatusOr<std::map<std::string, DurablePoint>> durable = reopened.DurablePoints("lab");
   ASSERT_TRUE(durable.ok()) << durable.status();
   EXPECT_EQ(durable->size(), 2u);
   EXPECT_FALSE(durable->contains("first"));
   // ...and storage forgot it too: a third registry finds the same two.
   SiteRegistry third(**sites, SiteRegistry::Options{});
-  EXPECT_EQ((*third.DurableSequences("lab")).size(), 2u);
+  EXPECT_EQ((*third.DurablePoints("lab")).size(), 2u);
 }
 
 TEST(SiteRegistry, ADeletedSiteRefusesFurtherFrames) {
@@ -423,8 +423,100 @@ TEST(SiteRegistry, OneSitesFileHeldLockedDoesNotHoldUpAnotherSitesStores) {
     absl::StatusOr<IngestResult> result = registry.Ingest(frame);
     ASSERT_TRUE(result.ok()) << result.status();
     EXPECT_TRUE(result->storage.ok()) << result->storage;
-    EXPECT_EQ(result->durable_sequence, frame.sequence);
+    EXPECT_EQ(result->durable.sequence, frame.sequence);
   }
+}
+
+
+// What one frame made, to compare two runs frame by frame.
+struct FrameSign {
+  std::size_t detections = 0, started = 0, ended = 0, learned = 0;
+  bool operator==(const FrameSign&) const = default;
+};
+using FrameKey = std::pair<std::string, uint64_t>;  // session, sequence
+
+std::vector<SensorFrame> DaysFrames(int runs) {
+  sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kDays;
+  scenario.runs = runs;
+  scenario.seed = 3;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  std::vector<SensorFrame> frames;
+  for (std::optional<sim::SimFrame> f = runner->Next(); f; f = runner->Next()) {
+    f->frame.site_id = "sim";
+    frames.push_back(std::move(f->frame));
+  }
+  return frames;
+}
+
+// Feeds frames[from, to) as a robot would (a session's tracks ended when the next begins),
+// recording what each frame that is not replayed made.
+void Feed(SiteRegistry& registry, const std::vector<SensorFrame>& frames, std::size_t from, std::size_t to,
+          std::map<FrameKey, FrameSign>& signs) {
+  for (std::size_t i = from; i < to; ++i) {
+    if (i > from && frames[i].session_id != frames[i - 1].session_id) {
+      ASSERT_TRUE(registry.EndSessionTracks("sim", frames[i - 1].session_id).ok());
+    }
+    absl::StatusOr<IngestResult> r = registry.Ingest(frames[i]);
+    ASSERT_TRUE(r.ok()) << r.status();
+    if (r->frame.replayed) continue;
+    signs[{frames[i].session_id, frames[i].sequence}] = {r->frame.detections.size(), r->frame.tracks_started.size(),
+                                                         r->frame.tracks_ended.size(), r->frame.learned.size()};
+  }
+}
+
+std::size_t ObjectCount(SiteRegistry& registry) {
+  std::size_t objects = 0;
+  EXPECT_TRUE(registry.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    objects = p.objects().objects().size();
+    return absl::OkStatus();
+  }).ok());
+  return objects;
+}
+
+// A server that stops with tracks open and loads the site again, fed from the replay point
+// it stored, perceives every later frame as the one that never stopped: the same
+// detections, tracks and learning steps. Before, the tracks open were lost, the cells'
+// return counts were not stored (free cells that are structure took for new ground), and
+// the loaded tiles' order changed where the localiser drew its hypotheses.
+TEST(SiteRegistry, ASiteStoppedWithTracksOpenAndLoadedAgainPerceivesAsIfItHadNotStopped) {
+  const std::vector<SensorFrame> frames = DaysFrames(2);
+  constexpr std::size_t kStop = 600;  // in the first day, with a track open
+  std::map<FrameKey, FrameSign> whole, resumed;
+  std::size_t whole_objects = 0, resumed_objects = 0;
+  {
+    testing::TempDir data_dir;
+    auto sites = storage::SiteDirectory::Open(data_dir.path());
+    SiteRegistry registry(**sites, SiteRegistry::Options{});
+    ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
+    Feed(registry, frames, 0, frames.size(), whole);
+    whole_objects = ObjectCount(registry);
+  }
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  uint64_t replay_from = 0;
+  {
+    SiteRegistry stopped(**sites, SiteRegistry::Options{});
+    ASSERT_TRUE(stopped.CreateSite("sim", "", 0.0).ok());
+    Feed(stopped, frames, 0, kStop, resumed);
+    ASSERT_TRUE(stopped.FlushAll().ok());
+    replay_from = (*stopped.DurablePoints("sim")).at(frames[kStop - 1].session_id).replay_from;
+  }
+  ASSERT_LT(replay_from, frames[kStop - 1].sequence) << "a track was open where it stopped";
+  SiteRegistry loaded(**sites, SiteRegistry::Options{});
+  const std::size_t resume_at = kStop - (frames[kStop - 1].sequence - replay_from + 1);
+  Feed(loaded, frames, resume_at, frames.size(), resumed);
+  resumed_objects = ObjectCount(loaded);
+  std::size_t differing = 0, learned_whole = 0, learned_resumed = 0;
+  for (const auto& [key, sign] : whole) {
+    differing += resumed[key] != sign;
+    learned_whole += sign.learned;
+    learned_resumed += resumed[key].learned;
+  }
+  EXPECT_EQ(differing, 0u) << "of " << whole.size() << " frames";
+  EXPECT_EQ(learned_resumed, learned_whole);
+  EXPECT_EQ(resumed_objects, whole_objects);
 }
 
 }  // namespace

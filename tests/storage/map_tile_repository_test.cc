@@ -1,6 +1,7 @@
 #include "storage/map_tile_repository.h"
 
 #include <cstring>
+#include <optional>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -42,6 +43,34 @@ TEST_F(MapTileRepositoryTest, TilesRoundTripBitForBit) {
                           sizeof(OccupancyGrid::TileCells)), 0);
   }
   EXPECT_EQ(loaded.ObservedCellCount(), grid_.ObservedCellCount());
+}
+
+TEST_F(MapTileRepositoryTest, TheCellsReturnCountsRoundTripAndAFileWithoutThemLoadsWithNone) {
+  MapTileRepository repo(*db_);
+  ASSERT_TRUE(repo.SaveTiles("lab", grid_, grid_.DirtyTiles(), 1.0).ok());
+  OccupancyGrid loaded(OccupancyGrid::Options{});
+  ASSERT_TRUE(repo.LoadTiles("lab", loaded).ok());
+  std::size_t counted = 0;
+  for (const OccupancyGrid::TileKey& key : grid_.TileKeys()) {
+    const std::optional<OccupancyGrid::TileCounts> counts = grid_.FindTileCounts(key);
+    EXPECT_EQ(loaded.FindTileCounts(key), counts);
+    for (uint16_t n : *counts) counted += n > 0;
+  }
+  EXPECT_GT(counted, 1000u) << "the room's scans counted returns and crossings";
+  // A cell of the room's wall returns in most scans that see it: structure, after a
+  // restart as before it.
+  std::optional<CellIndex> wall;
+  grid_.ForEachStoredCell([&](const CellIndex& cell, float) {
+    if (!wall && grid_.ReturnShare(cell) > 0.5) wall = cell;
+  });
+  ASSERT_TRUE(wall.has_value());
+  EXPECT_DOUBLE_EQ(loaded.ReturnShare(*wall), grid_.ReturnShare(*wall));
+  // Files stored before the counts were kept have none: their tiles load, counting none.
+  ASSERT_TRUE(db_->WriteTransaction([&] { return db_->Execute("DELETE FROM map_tiles WHERE layer = 'return_counts'"); }).ok());
+  OccupancyGrid older(OccupancyGrid::Options{});
+  ASSERT_TRUE(repo.LoadTiles("lab", older).ok());
+  EXPECT_EQ(older.TileCount(), grid_.TileCount());
+  EXPECT_EQ(older.ReturnShare(*wall), 0.0);
 }
 
 TEST_F(MapTileRepositoryTest, AFailedSaveStoresNoTileAtAll) {

@@ -1,6 +1,10 @@
 #include "core/mapping/occupancy_grid.h"
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -157,6 +161,28 @@ TEST(OccupancyGrid, TracksDirtyTilesUntilCleared) {
   grid.ClearDirtyTiles();
   grid.InsertScan({3.3, 0.025, 0.0}, OneBeam(0.1f));  // within the second tile only
   EXPECT_EQ(grid.DirtyTiles().size(), 1u);
+}
+
+TEST(OccupancyGrid, ItsStoredCellsComeInOneOrderHoweverItsTilesWereMadeOrLoaded) {
+  OccupancyGrid scanned(OccupancyGrid::Options{});
+  for (double x : {0.0, 6.0, -5.0, 12.0}) scanned.InsertScan({x, x / 2.0, 0.0}, OneBeam(4.0f));
+  std::vector<OccupancyGrid::TileKey> keys = scanned.TileKeys();
+  ASSERT_GT(keys.size(), 4u);
+  // Restored in the opposite order, as a store may hand them back.
+  OccupancyGrid restored(OccupancyGrid::Options{});
+  for (auto key = keys.rbegin(); key != keys.rend(); ++key) restored.RestoreTile(*key, *scanned.FindTile(*key));
+  auto cells_of = [](const OccupancyGrid& grid) {
+    std::vector<std::pair<int32_t, int32_t>> cells;
+    grid.ForEachStoredCell([&](const CellIndex& c, float log_odds) {
+      if (!std::isnan(log_odds)) cells.emplace_back(c.x, c.y);
+    });
+    return cells;
+  };
+  EXPECT_EQ(cells_of(restored), cells_of(scanned));
+  EXPECT_EQ(restored.TileKeys().size(), keys.size());
+  EXPECT_TRUE(std::is_sorted(keys.begin(), keys.end(), [](const auto& a, const auto& b) {
+    return std::tie(a.ty, a.tx) < std::tie(b.ty, b.tx);
+  }));
 }
 
 }  // namespace

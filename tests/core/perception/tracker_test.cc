@@ -68,5 +68,18 @@ TEST(Tracker, AFullTrackEndsAndTheThingStillSeenStartsANewOne) {
   EXPECT_NE(next.assigned[0], first);
 }
 
+TEST(Tracker, TellsTheFirstFrameOfItsOldestLiveTrack) {
+  Tracker tracker(Tracker::Options{});
+  EXPECT_FALSE(tracker.OldestLiveSequence().has_value());
+  tracker.Process({At(2.0, 0.0)}, {}, 0.0, 7);
+  tracker.Process({At(2.0, 0.0), At(-3.0, 0.0)}, {}, 0.1, 8);
+  EXPECT_EQ(tracker.OldestLiveSequence(), 7u);
+  // The box is no longer seen and its track ends; the other, begun at frame 8, is oldest.
+  for (uint64_t k = 9; k < 40; ++k) tracker.Process({At(-3.0, 0.0)}, {}, 0.1 * static_cast<double>(k), k);
+  EXPECT_EQ(tracker.OldestLiveSequence(), 8u);
+  tracker.EndAll();
+  EXPECT_FALSE(tracker.OldestLiveSequence().has_value());
+}
+
 }  // namespace
 }  // namespace semap

@@ -129,6 +129,88 @@ TEST(SitePipeline, TheSessionThatDefinedTheMapKeepsItsRoleAcrossARestart) {
   EXPECT_NE(after.ProcessFrame(stranger, 0)->placement, Placement::kOdometryAsMapFrame);
 }
 
+// The house explored until a track is open at the last frame: the frames, and the
+// pipeline that took them.
+// Past frame 500 the ground where things are seen is mapped free: a replay is perceived
+// against the map as it stands, and a thing first seen on new ground, which the scans
+// after it may have mapped as structure, is not found again.
+std::vector<SensorFrame> ExploreUntilATrackIsOpen(SitePipeline& pipeline) {
+  sim::ScenarioOptions scenario;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  std::vector<SensorFrame> frames;
+  for (std::optional<sim::SimFrame> f = runner->Next(); f; f = runner->Next()) {
+    frames.push_back(f->frame);
+    frames.back().site_id = pipeline.site_id();
+    EXPECT_TRUE(pipeline.ProcessFrame(frames.back(), 0).ok());
+    const SessionRecord& session = pipeline.sessions().at(frames.back().session_id);
+    if (frames.size() > 500 && session.replay_from + 3 <= session.last_sequence) break;
+  }
+  return frames;
+}
+
+// A restart: a new pipeline restores the map (with its return counts) and the sessions as
+// storage keeps them.
+void Restore(const SitePipeline& from, SitePipeline& to) {
+  for (const OccupancyGrid::TileKey& key : from.grid().TileKeys()) {
+    to.mutable_grid().RestoreTile(key, *from.grid().FindTile(key));
+    to.mutable_grid().RestoreTileCounts(key, *from.grid().FindTileCounts(key));
+  }
+  for (const auto& [id, record] : from.sessions()) to.RestoreSession(record);
+  to.mutable_grid().ClearDirtyTiles();
+}
+
+TEST(SitePipeline, AfterARestartTheFramesFromTheOldestOpenTracksFirstAreReplayedNotMappedOrBookedAgain) {
+  SitePipeline before("house", SitePipeline::Options{});
+  const std::vector<SensorFrame> frames = ExploreUntilATrackIsOpen(before);
+  const SessionRecord stored = before.sessions().at(frames.back().session_id);
+  ASSERT_LT(stored.replay_from, stored.last_sequence) << "no track was open at the last frame";
+  const std::size_t first = frames.size() - (stored.last_sequence - stored.replay_from + 1);
+  ASSERT_EQ(frames[first].sequence, stored.replay_from);
+
+  SitePipeline after("house", SitePipeline::Options{});
+  Restore(before, after);
+  // A frame before the oldest open track's first is stored and needed by nothing.
+  EXPECT_EQ(after.ProcessFrame(frames[first - 1], 0).status().code(), absl::StatusCode::kAlreadyExists);
+  for (std::size_t i = first; i < frames.size(); ++i) {
+    absl::StatusOr<FrameResult> replayed = after.ProcessFrame(frames[i], 0);
+    ASSERT_TRUE(replayed.ok()) << replayed.status();
+    EXPECT_TRUE(replayed->replayed);
+    EXPECT_TRUE(replayed->learned.empty());
+  }
+  EXPECT_TRUE(after.HasOpenTracks()) << "the open tracks are rebuilt";
+  EXPECT_TRUE(after.grid().DirtyTiles().empty()) << "a replayed frame maps nothing again";
+  EXPECT_EQ(after.sessions().at(stored.session_id).frames_accepted, stored.frames_accepted);
+  EXPECT_EQ(after.sessions().at(stored.session_id).last_sequence, stored.last_sequence);
+  // Once replayed, a frame is not replayed again in this run.
+  EXPECT_EQ(after.ProcessFrame(frames[first], 0).status().code(), absl::StatusCode::kAlreadyExists);
+}
+
+TEST(SitePipeline, AStreamCutWhileItReplaysLearnsNothingAndTheNextReplaysFromTheSameFrame) {
+  SitePipeline before("house", SitePipeline::Options{});
+  const std::vector<SensorFrame> frames = ExploreUntilATrackIsOpen(before);
+  const SessionRecord stored = before.sessions().at(frames.back().session_id);
+  ASSERT_LT(stored.replay_from, stored.last_sequence);
+  const std::size_t first = frames.size() - (stored.last_sequence - stored.replay_from + 1);
+
+  SitePipeline after("house", SitePipeline::Options{});
+  Restore(before, after);
+  ASSERT_TRUE(after.ProcessFrame(frames[first], 0).ok());
+  ASSERT_TRUE(after.ProcessFrame(frames[first + 1], 0).ok());
+  const FrameResult cut = after.EndSessionTracks(stored.session_id, 0);
+  EXPECT_TRUE(cut.learned.empty()) << "partial tracks of a replay are not learned";
+  EXPECT_EQ(after.sessions().at(stored.session_id).replay_from, stored.replay_from);
+  absl::StatusOr<FrameResult> again = after.ProcessFrame(frames[first], 0);
+  ASSERT_TRUE(again.ok()) << again.status();
+  EXPECT_TRUE(again->replayed);
+  // A stream that ends after its replay ends its tracks as any does: nothing is left to
+  // replay after a later restart.
+  for (std::size_t i = first + 1; i < frames.size(); ++i) ASSERT_TRUE(after.ProcessFrame(frames[i], 0).ok());
+  after.EndSessionTracks(stored.session_id, 0);
+  const SessionRecord& ended = after.sessions().at(stored.session_id);
+  EXPECT_EQ(ended.replay_from, ended.last_sequence + 1);
+}
+
 TEST(SitePipeline, ASilentSessionGivesUpItsStateAndGoesOnWhereItWasWhenItComesBack) {
   SitePipeline::Options options;
   options.forget_session_state_s = 60.0;
