@@ -1,5 +1,6 @@
 #include "robot-agent/resuming_streamer.h"
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <mutex>
@@ -24,7 +25,7 @@ uint64_t ResumeFrom(uint64_t durable_sequence, uint64_t replay_from) {
 
 // Where the session resumes, once the server answers again (ResumeFrom its stored
 // sequence: not the last it accepted, which it may hold in memory only after a store
-// that failed).
+// that failed); 0 when the server lists nothing of the session.
 absl::StatusOr<uint64_t> StoredResumePoint(client::SemapClient& client, const std::string& site_id,
                                            const std::string& session_id, double timeout_s) {
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
@@ -35,7 +36,7 @@ absl::StatusOr<uint64_t> StoredResumePoint(client::SemapClient& client, const st
       for (const v1::SessionInfo& s : info->sessions()) {
         if (s.session_id() == session_id) return ResumeFrom(s.durable_sequence(), s.replay_from());
       }
-      return 1;  // nothing of this session was stored
+      return 0;
     }
     last = info.status();
     if (!IsTransient(last)) return last;
@@ -58,12 +59,18 @@ class KeptFrames {
   // resume point, then stored ones beyond the replay budget.
   void Acknowledged(const v1::FrameAccepted& accepted) {
     std::lock_guard<std::mutex> lock(mutex_);
+    last_durable_ = std::max(last_durable_, accepted.durable_sequence());
     const uint64_t keep_from = ResumeFrom(accepted.durable_sequence(), accepted.replay_from());
     while (!frames_.empty() && frames_.front().sequence() < keep_from) PopFront();
     while (!frames_.empty() && bytes_ > max_replay_bytes_ &&
            frames_.front().sequence() <= accepted.durable_sequence()) {
       PopFront();
     }
+  }
+  // The highest durable_sequence acknowledged.
+  uint64_t last_durable() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return last_durable_;
   }
   // The kept frames from `resume_from` on, which leave this store.
   std::deque<v1::SensorFrame> TakeFrom(uint64_t resume_from) {
@@ -87,6 +94,7 @@ class KeptFrames {
   std::mutex mutex_;
   std::deque<v1::SensorFrame> frames_;  // guarded by mutex_
   std::size_t bytes_ = 0;               // guarded by mutex_
+  uint64_t last_durable_ = 0;           // guarded by mutex_
 };
 
 }  // namespace
@@ -142,6 +150,9 @@ SessionStreamSummary StreamSession(client::SemapClient& client, const std::strin
       return summary;
     }
     ++summary.reconnects;
+    // A session the server does not list (its record was forgotten, or never stored): the
+    // frames it had acknowledged as stored are not sent again, lest they be mapped twice.
+    if (*resume_from == 0) *resume_from = kept.last_durable() + 1;
     std::deque<v1::SensorFrame> again = kept.TakeFrom(*resume_from);
     for (v1::SensorFrame& f : resend) {
       if (f.sequence() >= *resume_from) again.push_back(std::move(f));

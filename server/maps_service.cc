@@ -58,7 +58,10 @@ absl::Status MapsService::DescribeSite(const std::string& site_id, std::size_t s
       *out = ToProto(*session);
       if (auto stored = durable->find(session->session_id); stored != durable->end()) {
         out->set_durable_sequence(stored->second.sequence);
-        out->set_replay_from(stored->second.replay_from);
+        // A server that still holds the session's tracks needs nothing replayed (a stream
+        // cut by the network, not a restart): the robot resumes after the stored frame.
+        const bool replays = stored->second.replay_from == 0 || pipeline.ReplaysOnResume(session->session_id);
+        out->set_replay_from(replays ? stored->second.replay_from : stored->second.sequence + 1);
       }
     }
     return absl::OkStatus();

@@ -146,8 +146,9 @@ class SiteRegistry {
                         const std::function<absl::Status(const storage::SiteRecord&,
                                                          const SitePipeline&)>& read);
 
-  // Per session of the site, the last sequence that is stored (FrameAccepted's
-  // durable_sequence); NOT_FOUND for an unknown site.
+  // Per session of the site, what is stored: the last sequence (FrameAccepted's
+  // durable_sequence) and the frame a resuming robot replays from; NOT_FOUND for an
+  // unknown site.
   absl::StatusOr<std::map<std::string, DurablePoint>> DurablePoints(const std::string& site_id);
 
   StorageHealth storage_health() const;

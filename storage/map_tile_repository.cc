@@ -3,6 +3,7 @@
 #include <bit>
 #include <cstring>
 #include <functional>
+#include <memory>
 #include <span>
 
 #include "absl/strings/str_cat.h"
@@ -19,29 +20,35 @@ std::span<const uint8_t> BytesOf(const Array& array) {
   return {reinterpret_cast<const uint8_t*>(array.data()), sizeof(Array)};
 }
 
-// Every stored tile of one layer of the site, each checked to be `bytes` long (DATA_LOSS
-// naming the tile and layer otherwise), handed to `take`.
-absl::Status ReadLayer(Database& db, absl::string_view site_id, absl::string_view layer, std::size_t bytes,
+// DATA_LOSS naming the first stored tile of the layer whose blob is not `bytes` long.
+absl::Status CheckLayer(Database& db, absl::string_view site_id, absl::string_view layer, std::size_t bytes) {
+  absl::StatusOr<Statement> select = db.Prepare(
+      "SELECT tile_x, tile_y, length(cells) FROM map_tiles WHERE site_id = ? AND layer = ? AND length(cells) != ? "
+      "LIMIT 1");
+  if (!select.ok()) return select.status();
+  select->Bind(1, site_id).Bind(2, layer).Bind(3, static_cast<int64_t>(bytes));
+  absl::StatusOr<bool> row = select->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return absl::OkStatus();
+  return absl::DataLossError(absl::StrCat("map tile (", select->ColumnInt(0), ", ", select->ColumnInt(1), ") of site '",
+                                          site_id, "' has ", select->ColumnInt(2), " bytes of ", layer, "; expected ",
+                                          bytes));
+}
+
+// Hands every stored tile of one layer of the site to `take`, blob sizes checked before.
+absl::Status ReadLayer(Database& db, absl::string_view site_id, absl::string_view layer,
                        const std::function<void(const OccupancyGrid::TileKey&, std::span<const uint8_t>)>& take) {
-  return db.ReadTransaction([&]() -> absl::Status {
-    absl::StatusOr<Statement> select =
-        db.Prepare("SELECT tile_x, tile_y, cells FROM map_tiles WHERE site_id = ? AND layer = ?");
-    if (!select.ok()) return select.status();
-    select->Bind(1, site_id).Bind(2, layer);
-    for (;;) {
-      absl::StatusOr<bool> row = select->Step();
-      if (!row.ok()) return row.status();
-      if (!*row) return absl::OkStatus();
-      const OccupancyGrid::TileKey key{static_cast<int32_t>(select->ColumnInt(0)),
-                                       static_cast<int32_t>(select->ColumnInt(1))};
-      std::span<const uint8_t> blob = select->ColumnBlob(2);
-      if (blob.size() != bytes) {
-        return absl::DataLossError(absl::StrCat("map tile (", key.tx, ", ", key.ty, ") of site '", site_id,
-                                                "' has ", blob.size(), " bytes of ", layer, "; expected ", bytes));
-      }
-      take(key, blob);
-    }
-  });
+  absl::StatusOr<Statement> select =
+      db.Prepare("SELECT tile_x, tile_y, cells FROM map_tiles WHERE site_id = ? AND layer = ?");
+  if (!select.ok()) return select.status();
+  select->Bind(1, site_id).Bind(2, layer);
+  for (;;) {
+    absl::StatusOr<bool> row = select->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return absl::OkStatus();
+    take({static_cast<int32_t>(select->ColumnInt(0)), static_cast<int32_t>(select->ColumnInt(1))},
+         select->ColumnBlob(2));
+  }
 }
 
 }  // namespace
@@ -76,26 +83,28 @@ absl::Status MapTileRepository::SaveTiles(absl::string_view site_id, const Occup
 }
 
 absl::Status MapTileRepository::LoadTiles(absl::string_view site_id, OccupancyGrid& grid) {
-  std::vector<std::pair<OccupancyGrid::TileKey, OccupancyGrid::TileCells>> cells;
-  std::vector<std::pair<OccupancyGrid::TileKey, OccupancyGrid::TileCounts>> counts;
-  absl::Status read = ReadLayer(db_, site_id, kOccupancyLayer, sizeof(OccupancyGrid::TileCells),
-                                [&](const OccupancyGrid::TileKey& key, std::span<const uint8_t> blob) {
-                                  auto& [k, tile] = cells.emplace_back();
-                                  k = key;
-                                  std::memcpy(tile.data(), blob.data(), blob.size());
-                                });
-  if (!read.ok()) return read;
-  // Files from before the counts were kept have none: their tiles start from no counts.
-  read = ReadLayer(db_, site_id, kReturnCountsLayer, sizeof(OccupancyGrid::TileCounts),
-                   [&](const OccupancyGrid::TileKey& key, std::span<const uint8_t> blob) {
-                     auto& [k, tile] = counts.emplace_back();
-                     k = key;
-                     std::memcpy(tile.data(), blob.data(), blob.size());
-                   });
-  if (!read.ok()) return read;
-  for (const auto& [key, tile] : cells) grid.RestoreTile(key, tile);
-  for (const auto& [key, tile] : counts) grid.RestoreTileCounts(key, tile);
-  return absl::OkStatus();
+  // Both layers are checked before the grid is touched, and read in one transaction; each
+  // tile goes straight into the grid (no copy of the whole map is held on the way).
+  return db_.ReadTransaction([&]() -> absl::Status {
+    if (absl::Status s = CheckLayer(db_, site_id, kOccupancyLayer, sizeof(OccupancyGrid::TileCells)); !s.ok()) return s;
+    if (absl::Status s = CheckLayer(db_, site_id, kReturnCountsLayer, sizeof(OccupancyGrid::TileCounts)); !s.ok()) {
+      return s;
+    }
+    auto cells = std::make_unique<OccupancyGrid::TileCells>();
+    absl::Status read = ReadLayer(db_, site_id, kOccupancyLayer,
+                                  [&](const OccupancyGrid::TileKey& key, std::span<const uint8_t> blob) {
+                                    std::memcpy(cells->data(), blob.data(), blob.size());
+                                    grid.RestoreTile(key, *cells);
+                                  });
+    if (!read.ok()) return read;
+    // Files from before the counts were kept have none: their tiles start from no counts.
+    auto counts = std::make_unique<OccupancyGrid::TileCounts>();
+    return ReadLayer(db_, site_id, kReturnCountsLayer,
+                     [&](const OccupancyGrid::TileKey& key, std::span<const uint8_t> blob) {
+                       std::memcpy(counts->data(), blob.data(), blob.size());
+                       grid.RestoreTileCounts(key, *counts);
+                     });
+  });
 }
 
 }  // namespace semap::storage

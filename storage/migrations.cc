@@ -320,8 +320,11 @@ CREATE TABLE imports (
 
 // A server killed with tracks open lost them (issue 28, item 5): each session keeps the
 // first frame of its oldest open track, from which a resuming robot sends its frames again.
+// (The grid's return counts are stored too, as map_tiles rows of layer 'return_counts'
+// whose `cells` hold uint16 counts: MapTileRepository; no schema change.)
 constexpr absl::string_view kSchemaV11 = R"sql(
 ALTER TABLE sessions ADD COLUMN replay_from INTEGER NOT NULL DEFAULT 0;  -- 0: unknown, nothing to replay
+ALTER TABLE sessions ADD COLUMN tracking INTEGER NOT NULL DEFAULT 0;  -- 1: its last frame was placed
 )sql";
 
 }  // namespace
@@ -343,7 +346,8 @@ const std::vector<Migration>& AllMigrations() {
       {8, "where each observation was made, union models' parts, objects held apart", kSchemaV8},
       {9, "sightings of people per square of the map and hour", kSchemaV9},
       {10, "a data directory's catalogue: the single-file databases imported into it", kSchemaV10},
-      {11, "the first frame of each session's oldest open track, to replay after a crash", kSchemaV11},
+      {11, "the first frame of each session's oldest open track, to replay after a crash, and whether it was tracking",
+       kSchemaV11},
   };
   return kMigrations;
 }

@@ -74,8 +74,8 @@ absl::Status SiteRepository::SaveSessions(absl::string_view site_id,
     absl::StatusOr<Statement> upsert = db_.Prepare(
         "INSERT OR REPLACE INTO sessions (site_id, session_id, robot_id, started_at, last_frame_at, "
         "frames_accepted, frames_rejected, last_sequence, last_timestamp, defines_map_frame, placed, "
-        "map_from_odom_x, map_from_odom_y, map_from_odom_theta, replay_from) "
-        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "map_from_odom_x, map_from_odom_y, map_from_odom_theta, replay_from, tracking) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     if (!upsert.ok()) return upsert.status();
     for (const SessionRecord& s : sessions) {
       absl::Status written = upsert->Reset()
@@ -94,6 +94,7 @@ absl::Status SiteRepository::SaveSessions(absl::string_view site_id,
                                  .Bind(13, s.map_from_odom.y)
                                  .Bind(14, s.map_from_odom.theta)
                                  .Bind(15, static_cast<int64_t>(s.replay_from))
+                                 .Bind(16, static_cast<int64_t>(s.tracking))
                                  .Run();
       if (!written.ok()) return written;
     }
@@ -119,7 +120,7 @@ absl::StatusOr<std::vector<SessionRecord>> SiteRepository::Sessions(absl::string
     absl::StatusOr<Statement> select = db_.Prepare(
         "SELECT session_id, robot_id, started_at, last_frame_at, frames_accepted, frames_rejected, "
         "last_sequence, last_timestamp, defines_map_frame, placed, map_from_odom_x, map_from_odom_y, "
-        "map_from_odom_theta, replay_from FROM sessions WHERE site_id = ? ORDER BY started_at, session_id");
+        "map_from_odom_theta, replay_from, tracking FROM sessions WHERE site_id = ? ORDER BY started_at, session_id");
     if (!select.ok()) return select.status();
     select->Bind(1, site_id);
     for (;;) {
@@ -139,6 +140,7 @@ absl::StatusOr<std::vector<SessionRecord>> SiteRepository::Sessions(absl::string
       s.placed = select->ColumnInt(9) != 0;
       s.map_from_odom = Pose2{select->ColumnDouble(10), select->ColumnDouble(11), select->ColumnDouble(12)};
       s.replay_from = static_cast<uint64_t>(select->ColumnInt(13));
+      s.tracking = select->ColumnInt(14) != 0;
       sessions.push_back(std::move(s));
     }
   });

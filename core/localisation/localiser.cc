@@ -45,6 +45,11 @@ void Localiser::SetGuess(const Pose2& map_from_odom) {
   estimate_.map_from_odom = map_from_odom;
 }
 
+void Localiser::ResumeTracking(const Pose2& map_from_odom) {
+  SetGuess(map_from_odom);
+  estimate_.localised = true;
+}
+
 double Localiser::Score(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
                         const DistanceField& field) const {
   return ScoreAbove(map_from_odom, points, field, -std::numeric_limits<double>::infinity());

@@ -194,6 +194,11 @@ class Localiser {
 
   // A prior for the transform (a robot that knows roughly where it started).
   void SetGuess(const Pose2& map_from_odom);
+  // Tracking again from a transform the session was localised at when it was stored (the
+  // server restarted): it is not searched for again, which would leave its first frames
+  // unplaced; a transform the scans no longer confirm is lost as any tracked one is
+  // (lost_updates), and searched for from there.
+  void ResumeTracking(const Pose2& map_from_odom);
 
   // One update with a new scan taken at odom_from_robot. `free_cells` (from
   // FreeCellCentres) are where uniform hypotheses are drawn. With `grid` (the map the

@@ -25,6 +25,9 @@ struct SessionRecord {
   bool defines_map_frame = false;
   bool placed = false;
   Pose2 map_from_odom;
+  // Whether the last accepted frame was placed (localised, or in the defining session):
+  // a restart resumes tracking from map_from_odom rather than searching around it.
+  bool tracking = false;
   // The first frame of the oldest track open after last_sequence (last_sequence + 1 when
   // none was open; 0 in records stored before it was kept). A server that restarts loses
   // its open tracks; the robot sends the frames from here again, and the frames up to

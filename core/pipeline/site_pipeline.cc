@@ -152,7 +152,11 @@ void SitePipeline::StartPerception(const std::string& session_id, SessionPercept
   // role, a placed one starts from its last placement.
   const SessionRecord& record = known->second;
   perception.defines_map_frame = record.defines_map_frame;
-  if (record.placed) perception.localiser.SetGuess(record.map_from_odom);
+  if (record.placed && record.tracking) {
+    perception.localiser.ResumeTracking(record.map_from_odom);
+  } else if (record.placed) {
+    perception.localiser.SetGuess(record.map_from_odom);
+  }
   if (record.replay_from != 0 && record.replay_from <= record.last_sequence) {
     perception.replay_through = record.last_sequence;
   }
@@ -183,6 +187,7 @@ absl::Status SitePipeline::CheckFrame(const SensorFrame& frame) const {
 
 bool SitePipeline::MayReplay(const SensorFrame& frame, const SessionRecord& session) const {
   if (session.replay_from == 0 || frame.sequence < session.replay_from) return false;
+  if (frame.timestamp > session.last_timestamp) return false;  // not the frame that was stored
   auto it = perception_.find(frame.session_id);
   // No perception state yet: the session's first frame since the site was loaded, which
   // begins the replay (StartPerception). A session whose tracks were ended in this run
@@ -367,6 +372,7 @@ void SitePipeline::BookSession(SessionPerception& perception, const SensorFrame&
                                const FrameResult& result, double now) {
   perception.last_sequence = frame.sequence;
   perception.last_timestamp = frame.timestamp;
+  perception.last_fed_at = now;
   if (result.replayed) return;  // booked before the restart
   auto [it, fresh] = sessions_.try_emplace(frame.session_id);
   SessionRecord& session = it->second;
@@ -380,7 +386,8 @@ void SitePipeline::BookSession(SessionPerception& perception, const SensorFrame&
   session.last_timestamp = frame.timestamp;
   session.last_frame_at = now;
   session.defines_map_frame = perception.defines_map_frame;
-  if (result.placement != Placement::kNotLocalised) {
+  session.tracking = result.placement != Placement::kNotLocalised;
+  if (session.tracking) {
     session.placed = true;
     session.map_from_odom = result.map_from_robot * frame.odometry.Inverse();
   }
@@ -419,7 +426,10 @@ std::vector<std::pair<std::string, FrameResult>> SitePipeline::EndIdleSessionTra
   std::vector<std::pair<std::string, FrameResult>> ended;
   for (auto it = perception_.begin(); it != perception_.end();) {
     auto session = sessions_.find(it->first);
-    const double silent = session == sessions_.end() ? 0.0 : now - session->second.last_frame_at;
+    // A replaying session is fed (last_fed_at) though its record's last frame is old.
+    const double last_fed = std::max(it->second.last_fed_at,
+                                     session == sessions_.end() ? 0.0 : session->second.last_frame_at);
+    const double silent = session == sessions_.end() ? 0.0 : now - last_fed;
     if (!it->second.tracker.live().empty() && silent > options_.tracker.timeout_s) {
       ended.emplace_back(it->first, EndSessionTracks(it->first, now));
     }
@@ -441,6 +451,11 @@ std::set<std::string> SitePipeline::SessionsWithState() const {
   std::set<std::string> with_state;
   for (const auto& [id, perception] : perception_) with_state.insert(id);
   return with_state;
+}
+
+bool SitePipeline::ReplaysOnResume(const std::string& session_id) const {
+  auto it = perception_.find(session_id);
+  return it == perception_.end() || it->second.last_sequence < it->second.replay_through;
 }
 
 bool SitePipeline::HasOpenTracks() const {

@@ -166,8 +166,10 @@ class SitePipeline {
   // `now` is the server clock (Unix seconds).
   absl::StatusOr<FrameResult> ProcessFrame(const SensorFrame& frame, double now);
 
-  // Ends the session's open tracks and learns them, as when its stream ends. The result
-  // holds only tracks_ended, models_ended and learned. Nothing for an unknown session.
+  // Ends the session's open tracks and learns them, as when its stream ends (a stream cut
+  // while it replays ends them unlearned: FrameResult::replayed, and the next stream
+  // replays from the same frame). The result holds only tracks_ended, models_ended and
+  // learned. Nothing for an unknown session.
   FrameResult EndSessionTracks(const std::string& session_id, double now);
   // Ends the open tracks of every session that has sent nothing (server clock) for longer
   // than the tracker's timeout: a robot that stopped talking must not keep them open.
@@ -189,6 +191,11 @@ class SitePipeline {
   std::set<std::string> SessionsWithState() const;
   // Whether any session has a track open.
   bool HasOpenTracks() const;
+  // Whether a robot resuming the session now would have its stored frames from
+  // replay_from replayed: this server has no perception state for it yet (it restarted or
+  // loaded the site again), or a replay was cut. Otherwise it holds the session's tracks
+  // and a robot resumes after the last stored frame.
+  bool ReplaysOnResume(const std::string& session_id) const;
   // Forgets sessions' records (session_pruning.h); sessions with state are kept.
   void ForgetSessions(const std::vector<std::string>& session_ids);
   // The site's laser dictionaries.
@@ -263,6 +270,7 @@ class SitePipeline {
     uint64_t replay_through = 0;
     uint64_t last_sequence = 0;  // the last frame this state perceived, replayed or not
     double last_timestamp = -std::numeric_limits<double>::infinity();
+    double last_fed_at = 0.0;  // server clock: a replaying robot is not silent
   };
   // The options of the site's distance field, which the localisers' likelihoods need too.
   static DistanceField::Options FieldOptions(const Options& options);
@@ -301,7 +309,8 @@ class SitePipeline {
   void UpdateMap(const SessionPerception& perception, const SensorFrame& frame, double now, FrameResult& result);
   // Books the frame to its session (a replayed one only to its perception state).
   void BookSession(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result, double now);
-  // A session's first frame since the pipeline was made: its role and starting placement.
+  // A session's first frame since the pipeline was made (or since a cut replay reset its
+  // state): its role, starting placement and the frames it may replay.
   void StartPerception(const std::string& session_id, SessionPerception& perception);
   void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
                            FrameResult& result) const;

@@ -57,6 +57,7 @@ TEST_F(SiteRepositoryTest, SessionsRoundTripAndAreReplacedOnSave) {
   s.placed = true;
   s.map_from_odom = Pose2{1.5, -2.0, 0.25};
   s.replay_from = 31;  // a track open since frame 31
+  s.tracking = true;
   ASSERT_TRUE(repo_->SaveSessions("lab", {s}).ok());
   s.frames_accepted = 41;
   s.last_sequence = 42;
@@ -75,6 +76,7 @@ TEST_F(SiteRepositoryTest, SessionsRoundTripAndAreReplacedOnSave) {
   EXPECT_DOUBLE_EQ((*loaded)[0].map_from_odom.y, -2.0);
   EXPECT_DOUBLE_EQ((*loaded)[0].map_from_odom.theta, 0.25);
   EXPECT_EQ((*loaded)[0].replay_from, 31u);
+  EXPECT_TRUE((*loaded)[0].tracking);
 }
 
 TEST_F(SiteRepositoryTest, SessionsOfAnUnknownSiteViolateTheForeignKey) {

@@ -129,22 +129,49 @@ TEST(SitePipeline, TheSessionThatDefinedTheMapKeepsItsRoleAcrossARestart) {
   EXPECT_NE(after.ProcessFrame(stranger, 0)->placement, Placement::kOdometryAsMapFrame);
 }
 
-// The house explored until a track is open at the last frame: the frames, and the
-// pipeline that took them.
-// Past frame 500 the ground where things are seen is mapped free: a replay is perceived
-// against the map as it stands, and a thing first seen on new ground, which the scans
-// after it may have mapped as structure, is not found again.
+// The server clock of the run before the restart, and of the one after it.
+constexpr double kBeforeRestart = 1000.0, kAfterRestart = 2000.0;
+
+// Two days of the house, until, at a frame of the second (localised in the first day's
+// map), a track has been open for at least twice the views learning needs, and a track
+// that learning took began and ended since the oldest open one began: a replay from there
+// ends a track learning would take, and cut late it holds one too. (A replay is perceived
+// against the map as it stands: in the session that defines the map, a thing first seen
+// on new ground, which the scans after it may have mapped as structure, is not found
+// again, so the first day is no place to test it.) The frames of the second day.
 std::vector<SensorFrame> ExploreUntilATrackIsOpen(SitePipeline& pipeline) {
   sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kDays;
+  scenario.runs = 2;
+  scenario.seed = 3;
   scenario.laser_rate_hz = 8.0;
   auto runner = *sim::ScenarioRunner::Create(scenario);
+  const uint64_t long_enough = 2 * static_cast<uint64_t>(SitePipeline::Options{}.min_views_to_learn);
   std::vector<SensorFrame> frames;
+  std::string first_day;
+  uint64_t latest_learned_start = 0;  // the first frame of the latest track learned
   for (std::optional<sim::SimFrame> f = runner->Next(); f; f = runner->Next()) {
+    if (first_day.empty()) first_day = f->frame.session_id;
+    if (f->frame.session_id != first_day && !frames.empty() && frames.back().session_id == first_day) {
+      pipeline.EndSessionTracks(first_day, kBeforeRestart);
+      frames.clear();
+      latest_learned_start = 0;
+    }
     frames.push_back(f->frame);
     frames.back().site_id = pipeline.site_id();
-    EXPECT_TRUE(pipeline.ProcessFrame(frames.back(), 0).ok());
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(frames.back(), kBeforeRestart);
+    EXPECT_TRUE(result.ok()) << result.status();
+    if (!result.ok()) break;
+    for (const LearnedTrack& learned : result->learned) {
+      for (const Track& track : result->tracks_ended) {
+        if (track.id == learned.track_id) latest_learned_start = track.views.front().sequence;
+      }
+    }
     const SessionRecord& session = pipeline.sessions().at(frames.back().session_id);
-    if (frames.size() > 500 && session.replay_from + 3 <= session.last_sequence) break;
+    if (session.session_id != first_day && session.replay_from + long_enough <= session.last_sequence &&
+        latest_learned_start >= session.replay_from) {
+      break;
+    }
   }
   return frames;
 }
@@ -160,6 +187,13 @@ void Restore(const SitePipeline& from, SitePipeline& to) {
   to.mutable_grid().ClearDirtyTiles();
 }
 
+// Whether any of the tracks ended has a model learning would take.
+bool EndsALearnableTrack(const FrameResult& result) {
+  return std::any_of(result.models_ended.begin(), result.models_ended.end(), [](const TrackModel& m) {
+    return m.views >= SitePipeline::Options{}.min_views_to_learn;
+  });
+}
+
 TEST(SitePipeline, AfterARestartTheFramesFromTheOldestOpenTracksFirstAreReplayedNotMappedOrBookedAgain) {
   SitePipeline before("house", SitePipeline::Options{});
   const std::vector<SensorFrame> frames = ExploreUntilATrackIsOpen(before);
@@ -170,20 +204,32 @@ TEST(SitePipeline, AfterARestartTheFramesFromTheOldestOpenTracksFirstAreReplayed
 
   SitePipeline after("house", SitePipeline::Options{});
   Restore(before, after);
-  // A frame before the oldest open track's first is stored and needed by nothing.
-  EXPECT_EQ(after.ProcessFrame(frames[first - 1], 0).status().code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_TRUE(after.ReplaysOnResume(stored.session_id));
+  // A frame before the oldest open track's first is stored and needed by nothing, and a
+  // frame later than the stored last one in time is not one that was stored.
+  EXPECT_EQ(after.ProcessFrame(frames[first - 1], kAfterRestart).status().code(), absl::StatusCode::kAlreadyExists);
+  SensorFrame from_the_future = frames[first];
+  from_the_future.timestamp = stored.last_timestamp + 1e6;
+  EXPECT_EQ(after.ProcessFrame(from_the_future, kAfterRestart).status().code(), absl::StatusCode::kAlreadyExists);
+  bool ended_learnable = false;
   for (std::size_t i = first; i < frames.size(); ++i) {
-    absl::StatusOr<FrameResult> replayed = after.ProcessFrame(frames[i], 0);
+    absl::StatusOr<FrameResult> replayed = after.ProcessFrame(frames[i], kAfterRestart);
     ASSERT_TRUE(replayed.ok()) << replayed.status();
     EXPECT_TRUE(replayed->replayed);
-    EXPECT_TRUE(replayed->learned.empty());
+    // The session was tracking when it was stored: it tracks on from there, unsearched.
+    EXPECT_EQ(replayed->placement, Placement::kLocalised) << "frame " << frames[i].sequence;
+    EXPECT_TRUE(replayed->learned.empty()) << "a track ending in a replay was learned before the restart";
+    ended_learnable |= EndsALearnableTrack(*replayed);
   }
+  EXPECT_TRUE(ended_learnable) << "no track long enough to learn ended in the replay: the check above proves nothing";
   EXPECT_TRUE(after.HasOpenTracks()) << "the open tracks are rebuilt";
+  EXPECT_FALSE(after.ReplaysOnResume(stored.session_id)) << "this server now holds the session's tracks";
   EXPECT_TRUE(after.grid().DirtyTiles().empty()) << "a replayed frame maps nothing again";
   EXPECT_EQ(after.sessions().at(stored.session_id).frames_accepted, stored.frames_accepted);
   EXPECT_EQ(after.sessions().at(stored.session_id).last_sequence, stored.last_sequence);
+  EXPECT_DOUBLE_EQ(after.sessions().at(stored.session_id).last_frame_at, kBeforeRestart);
   // Once replayed, a frame is not replayed again in this run.
-  EXPECT_EQ(after.ProcessFrame(frames[first], 0).status().code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(after.ProcessFrame(frames[first], kAfterRestart).status().code(), absl::StatusCode::kAlreadyExists);
 }
 
 TEST(SitePipeline, AStreamCutWhileItReplaysLearnsNothingAndTheNextReplaysFromTheSameFrame) {
@@ -195,18 +241,25 @@ TEST(SitePipeline, AStreamCutWhileItReplaysLearnsNothingAndTheNextReplaysFromThe
 
   SitePipeline after("house", SitePipeline::Options{});
   Restore(before, after);
-  ASSERT_TRUE(after.ProcessFrame(frames[first], 0).ok());
-  ASSERT_TRUE(after.ProcessFrame(frames[first + 1], 0).ok());
-  const FrameResult cut = after.EndSessionTracks(stored.session_id, 0);
+  for (std::size_t i = first; i + 1 < frames.size(); ++i) ASSERT_TRUE(after.ProcessFrame(frames[i], kAfterRestart).ok());
+  // The replaying robot is fed, though its session's last stored frame is a restart ago:
+  // the idle sweeper leaves its tracks alone.
+  EXPECT_TRUE(after.EndIdleSessionTracks(kAfterRestart + 1.0).empty());
+  EXPECT_TRUE(after.HasOpenTracks());
+  const FrameResult cut = after.EndSessionTracks(stored.session_id, kAfterRestart);
+  EXPECT_TRUE(EndsALearnableTrack(cut)) << "the cut ends a track long enough to learn";
   EXPECT_TRUE(cut.learned.empty()) << "partial tracks of a replay are not learned";
   EXPECT_EQ(after.sessions().at(stored.session_id).replay_from, stored.replay_from);
-  absl::StatusOr<FrameResult> again = after.ProcessFrame(frames[first], 0);
+  EXPECT_TRUE(after.ReplaysOnResume(stored.session_id));
+  absl::StatusOr<FrameResult> again = after.ProcessFrame(frames[first], kAfterRestart);
   ASSERT_TRUE(again.ok()) << again.status();
   EXPECT_TRUE(again->replayed);
   // A stream that ends after its replay ends its tracks as any does: nothing is left to
   // replay after a later restart.
-  for (std::size_t i = first + 1; i < frames.size(); ++i) ASSERT_TRUE(after.ProcessFrame(frames[i], 0).ok());
-  after.EndSessionTracks(stored.session_id, 0);
+  for (std::size_t i = first + 1; i < frames.size(); ++i) {
+    ASSERT_TRUE(after.ProcessFrame(frames[i], kAfterRestart).ok());
+  }
+  after.EndSessionTracks(stored.session_id, kAfterRestart);
   const SessionRecord& ended = after.sessions().at(stored.session_id);
   EXPECT_EQ(ended.replay_from, ended.last_sequence + 1);
 }
