@@ -32,7 +32,7 @@ target_include_directories(semap_replay PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_replay PUBLIC semap_core absl::strings absl::time PRIVATE semap_rgbd ZLIB::ZLIB)
 semap_warnings(semap_replay)
 
-add_library(semap_agent_lib STATIC frame_to_proto.cc resuming_streamer.cc look_again.cc)
+add_library(semap_agent_lib STATIC frame_to_proto.cc kept_frames.cc resuming_streamer.cc look_again.cc)
 target_link_libraries(semap_agent_lib PUBLIC semap_core semap_proto semap_client semap_sim)
 target_include_directories(semap_agent_lib PUBLIC "${PROJECT_SOURCE_DIR}")
 semap_warnings(semap_agent_lib)

@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "robot-agent/kept_frames.h"
 
 namespace semap::agent {
 namespace {
@@ -15,12 +16,6 @@ namespace {
 bool IsTransient(const absl::Status& status) {
   return absl::IsUnavailable(status) || absl::IsCancelled(status) || absl::IsDeadlineExceeded(status) ||
          absl::IsAborted(status);
-}
-
-// The first frame of the session to send again: the first of the oldest track open at the
-// last stored frame, or the frame after it from a server that does not replay.
-uint64_t ResumeFrom(uint64_t durable_sequence, uint64_t replay_from) {
-  return replay_from != 0 ? replay_from : durable_sequence + 1;
 }
 
 // Where the session resumes, once the server answers again (ResumeFrom its stored
@@ -44,58 +39,6 @@ absl::StatusOr<uint64_t> StoredResumePoint(client::SemapClient& client, const st
   }
   return absl::UnavailableError(absl::StrCat("the server did not come back within ", timeout_s, " s: ", last.message()));
 }
-
-// The frames sent and not yet dropped: from the oldest one the server may need again.
-class KeptFrames {
- public:
-  explicit KeptFrames(std::size_t max_replay_bytes) : max_replay_bytes_(max_replay_bytes) {}
-
-  void Add(const v1::SensorFrame& frame) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    bytes_ += frame.ByteSizeLong();
-    frames_.push_back(frame);
-  }
-  // Drops what an acknowledgement says the server will not need: the frames before its
-  // resume point, then stored ones beyond the replay budget.
-  void Acknowledged(const v1::FrameAccepted& accepted) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    last_durable_ = std::max(last_durable_, accepted.durable_sequence());
-    const uint64_t keep_from = ResumeFrom(accepted.durable_sequence(), accepted.replay_from());
-    while (!frames_.empty() && frames_.front().sequence() < keep_from) PopFront();
-    while (!frames_.empty() && bytes_ > max_replay_bytes_ &&
-           frames_.front().sequence() <= accepted.durable_sequence()) {
-      PopFront();
-    }
-  }
-  // The highest durable_sequence acknowledged.
-  uint64_t last_durable() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return last_durable_;
-  }
-  // The kept frames from `resume_from` on, which leave this store.
-  std::deque<v1::SensorFrame> TakeFrom(uint64_t resume_from) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::deque<v1::SensorFrame> taken;
-    for (v1::SensorFrame& f : frames_) {
-      if (f.sequence() >= resume_from) taken.push_back(std::move(f));
-    }
-    frames_.clear();
-    bytes_ = 0;
-    return taken;
-  }
-
- private:
-  void PopFront() {
-    bytes_ -= frames_.front().ByteSizeLong();
-    frames_.pop_front();
-  }
-
-  const std::size_t max_replay_bytes_;
-  std::mutex mutex_;
-  std::deque<v1::SensorFrame> frames_;  // guarded by mutex_
-  std::size_t bytes_ = 0;               // guarded by mutex_
-  uint64_t last_durable_ = 0;           // guarded by mutex_
-};
 
 }  // namespace
 

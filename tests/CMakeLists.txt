@@ -64,7 +64,7 @@ semap_test(server_test
 semap_test(robot_agent_test
   SOURCES robot-agent/sim/sensors_test.cc robot-agent/sim/scenario_test.cc
           robot-agent/replay/carmen_log_test.cc robot-agent/replay/pcd_frames_test.cc
-          robot-agent/real/stationary_people_test.cc
+          robot-agent/real/stationary_people_test.cc robot-agent/kept_frames_test.cc
   LIBS semap_sim semap_replay semap_agent_lib semap_rgbd)
 
 semap_test(e2e_test
