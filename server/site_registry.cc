@@ -128,7 +128,7 @@ absl::Status SiteRegistry::LoadLocked(Site& site) {
   if (!sessions.ok()) return sessions.status();
   for (const SessionRecord& session : *sessions) {
     (*pipeline)->RestoreSession(session);
-    site.durable[session.session_id] = {session.last_sequence, session.replay_from};
+    site.durable[session.session_id] = DurablePoint::Of(session);
   }
   site.record = (*file)->record;
   site.file = std::move(*file);
@@ -429,9 +429,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   site.learner_dirty = false;
   grid.ClearDirtyTiles();
   site.pipeline->ClearDirtySessions();
-  for (const SessionRecord& session : sessions) {
-    site.durable[session.session_id] = {session.last_sequence, session.replay_from};
-  }
+  for (const SessionRecord& session : sessions) site.durable[session.session_id] = DurablePoint::Of(session);
   site.frames_since_flush = 0;
   // A site fed by ever new session ids forgets the oldest as it goes, not only at load.
   if (site.pipeline->sessions().size() > options_.sessions.max_count) PruneSessionsLocked(site).IgnoreError();

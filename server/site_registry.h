@@ -23,6 +23,8 @@ namespace semap::server {
 struct DurablePoint {
   uint64_t sequence = 0;
   uint64_t replay_from = 0;
+  // What a session record, once stored, makes durable.
+  static DurablePoint Of(const SessionRecord& stored) { return {stored.last_sequence, stored.replay_from}; }
 };
 
 // What ingesting one frame produced, for the PerceptionEvents.

@@ -75,7 +75,7 @@ absl::Status MapTileRepository::SaveTiles(absl::string_view site_id, const Occup
       const OccupancyGrid::TileCells* tile = grid.FindTile(key);
       if (!tile) continue;
       if (absl::Status written = write(key, kOccupancyLayer, BytesOf(*tile)); !written.ok()) return written;
-      const std::optional<OccupancyGrid::TileCounts> counts = grid.FindTileCounts(key);
+      const OccupancyGrid::TileCounts* counts = grid.FindTileCounts(key);
       if (absl::Status written = write(key, kReturnCountsLayer, BytesOf(*counts)); !written.ok()) return written;
     }
     return absl::OkStatus();

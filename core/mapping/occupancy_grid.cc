@@ -106,7 +106,7 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta, bool counted) {
   if (tile.last_scan[offset] == scan_counter_) return;
   tile.last_scan[offset] = scan_counter_;
   if (counted) {
-    uint16_t& count = delta > 0 ? tile.returns[offset] : tile.crossings[offset];
+    uint16_t& count = tile.counts[delta > 0 ? offset : kTileCells + offset];
     if (count < UINT16_MAX) ++count;
   }
   float& value = tile.log_odds[offset];
@@ -223,7 +223,8 @@ double OccupancyGrid::ReturnShare(const CellIndex& cell) const {
   auto it = tiles_.find(key);
   if (it == tiles_.end()) return 0.0;
   const int offset = OffsetInTile(cell, key);
-  const double returns = it->second->returns[offset], seen = returns + it->second->crossings[offset];
+  const TileCounts& counts = it->second->counts;
+  const double returns = counts[offset], seen = returns + counts[kTileCells + offset];
   return seen > 0 ? returns / seen : 0.0;
 }
 
@@ -324,20 +325,15 @@ void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
   occupancy_changes_.clear();
 }
 
-std::optional<OccupancyGrid::TileCounts> OccupancyGrid::FindTileCounts(const TileKey& key) const {
+const OccupancyGrid::TileCounts* OccupancyGrid::FindTileCounts(const TileKey& key) const {
   auto it = tiles_.find(key);
-  if (it == tiles_.end()) return std::nullopt;
-  TileCounts counts;
-  std::copy(it->second->returns.begin(), it->second->returns.end(), counts.begin());
-  std::copy(it->second->crossings.begin(), it->second->crossings.end(), counts.begin() + kTileCells);
-  return counts;
+  return it == tiles_.end() ? nullptr : &it->second->counts;
 }
 
 void OccupancyGrid::RestoreTileCounts(const TileKey& key, const TileCounts& counts) {
   auto it = tiles_.find(key);
   if (it == tiles_.end()) return;  // counts of a tile whose cells were not stored
-  std::copy(counts.begin(), counts.begin() + kTileCells, it->second->returns.begin());
-  std::copy(counts.begin() + kTileCells, counts.end(), it->second->crossings.begin());
+  it->second->counts = counts;
 }
 
 std::size_t OccupancyGrid::MemoryBytes() const { return tiles_.size() * sizeof(Tile); }

@@ -203,20 +203,19 @@ class OccupancyGrid {
     cached_tile_ = nullptr;  // TileFor marks a tile dirty only when it is not the cached one
   }
   void RestoreTile(const TileKey& key, const TileCells& cells);
-  // A tile's return counts, to persist with its cells (none for a tile not there), and
+  // A tile's return counts, to persist with its cells (null for a tile not there), and
   // restoring them into a restored tile (a restart must not forget which free cells are
   // structure: KnownFree would take them for new ground).
-  std::optional<TileCounts> FindTileCounts(const TileKey& key) const;
+  const TileCounts* FindTileCounts(const TileKey& key) const;
   void RestoreTileCounts(const TileKey& key, const TileCounts& counts);
 
  private:
   struct Tile {
     TileCells log_odds;
     std::array<uint32_t, kTileCells> last_scan{};  // which scan last updated each cell
-    // What full insertions saw of each cell: scans with a return in it, scans crossing
-    // it (saturating); persisted as TileCounts.
-    std::array<uint16_t, kTileCells> returns{};
-    std::array<uint16_t, kTileCells> crossings{};
+    // What full insertions saw of each cell (TileCounts, persisted as they are): scans
+    // with a return in it at [i], scans crossing it at [kTileCells + i].
+    TileCounts counts{};
   };
   Tile& TileFor(const TileKey& key);
   // Reading cells along a beam: the tile of the last cell read, found once.

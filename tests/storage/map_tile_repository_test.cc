@@ -52,8 +52,9 @@ TEST_F(MapTileRepositoryTest, TheCellsReturnCountsRoundTripAndAFileWithoutThemLo
   ASSERT_TRUE(repo.LoadTiles("lab", loaded).ok());
   std::size_t counted = 0;
   for (const OccupancyGrid::TileKey& key : grid_.TileKeys()) {
-    const std::optional<OccupancyGrid::TileCounts> counts = grid_.FindTileCounts(key);
-    EXPECT_EQ(loaded.FindTileCounts(key), counts);
+    const OccupancyGrid::TileCounts* counts = grid_.FindTileCounts(key);
+    ASSERT_NE(loaded.FindTileCounts(key), nullptr);
+    EXPECT_EQ(*loaded.FindTileCounts(key), *counts);
     for (uint16_t n : *counts) counted += n > 0;
   }
   EXPECT_GT(counted, 1000u) << "the room's scans counted returns and crossings";
