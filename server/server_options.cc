@@ -281,7 +281,8 @@ const flags::FlagSet& ServerFlags() {
         .Add({"config", "FILE", "read options from FILE (\"key = value\" lines, keys as the\n"
                                 "flags without dashes); command-line flags override it", ""})
         .Add({"ready-file", "PATH", "once serving, write the bound address to PATH", ""})
-        .Add({"flush-every", "N", "store a site's map every N frames", number(d.flush_every_frames)})
+        .Add({"flush-every", "N", "store a site once one of its sessions has sent N frames since the last store",
+              number(d.flush_every_frames)})
         .Add({"shutdown-grace-ms", "MS", "on SIGINT/SIGTERM, time open streams get", number(d.shutdown_grace_ms)})
         .Add({"max-message-mb", "MB", "largest frame accepted", number(d.max_message_mb)})
         .Section("load (docs/reliability.md)")

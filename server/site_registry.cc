@@ -193,17 +193,23 @@ absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
 
 IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id,
                                           bool counts_as_frame) {
-  // A learning step is stored at once, with everything the frames before it changed, so
-  // that what is durable stays consistent (thesis 6.3.3 learning is not idempotent).
   if (!frame.learned.empty()) site.learner_dirty = site.learned_since_refined = true;
+  int session_frames = 0;  // since the last store
   if (counts_as_frame) {
-    ++site.frames_since_flush;
+    session_frames = ++site.frames_since_flush[session_id];
     site.last_frame_at = UnixNow();
     site.map_bytes = site.pipeline->MapMemoryBytes();
   }
+  HoldEventsLocked(site, FrameEvents(frame));
+  // A frame's learning step and object changes are stored with its batch: one transaction
+  // holds the learner, the objects and the sessions, so what is durable is consistent at
+  // every store (thesis 6.3.3: learning is not idempotent, and a step is durable exactly
+  // when the frame that made it is). Storing each step at once held the site's other robots
+  // for a sync about once a second. Changes made outside a frame (a stream's end, the idle
+  // sweep) are stored at once: no batch of the session may follow.
+  const bool changed = site.learner_dirty || !site.pipeline->objects().dirty().empty();
   IngestResult ingested;
-  if (site.frames_since_flush >= options_.flush_every_frames || site.learner_dirty ||
-      !site.pipeline->objects().dirty().empty()) {
+  if (session_frames >= options_.flush_every_frames || (!counts_as_frame && changed)) {
     if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
       // The frame is applied in memory and stays dirty, so the next flush retries it; the
       // robot sees durable_sequence stand still meanwhile, and is told.
@@ -212,35 +218,52 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
     }
   }
   const ObjectMemory& objects = site.pipeline->objects();
-  std::vector<ObjectEvent> events;
   for (const LearnedTrack& learned : frame.learned) {
-    events.insert(events.end(), learned.object.events.begin(), learned.object.events.end());
     if (const LearnedObject* o = objects.Find(learned.object.object)) ingested.labels[o->id] = o->label;
   }
-  events.insert(events.end(), frame.object_events.begin(), frame.object_events.end());
   for (const ProvisionalRecognition& p : frame.provisional) {
     if (const LearnedObject* o = objects.Find(p.object)) ingested.labels[o->id] = o->label;
   }
-  PublishLocked(site, events);
   ingested.frame = std::move(frame);
   ingested.durable = site.durable[session_id];
   return ingested;
 }
 
+std::vector<ObjectEvent> SiteRegistry::FrameEvents(const FrameResult& frame) {
+  std::vector<ObjectEvent> events;
+  for (const LearnedTrack& learned : frame.learned) {
+    events.insert(events.end(), learned.object.events.begin(), learned.object.events.end());
+  }
+  events.insert(events.end(), frame.object_events.begin(), frame.object_events.end());
+  return events;
+}
+
 absl::Status SiteRegistry::StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events,
                                                  absl::string_view done) {
   if (site.pipeline->TakeLearnerChanged()) site.learner_dirty = true;
+  HoldEventsLocked(site, events);
   if (absl::Status stored = FlushLocked(site); !stored.ok()) {
     return absl::UnavailableError(
         absl::StrCat(done, " but not yet stored (", stored.message(), "); it is retried with the site's next store"));
   }
-  PublishLocked(site, events);
   return absl::OkStatus();
 }
 
-void SiteRegistry::PublishLocked(Site& site, const std::vector<ObjectEvent>& events) {
+void SiteRegistry::HoldEventsLocked(Site& site, const std::vector<ObjectEvent>& events) {
   if (events.empty() || !events_.HasWatchers(site.site_id)) return;
-  events_.Publish(site.site_id, ToProto(events, site.pipeline->objects()));
+  // More than a watcher's queue cannot reach any watcher whole: published together they
+  // overflow each of them (RESOURCE_EXHAUSTED), so one event past the bound is all that
+  // is kept, and the rest of a long storage failure costs no memory.
+  for (v1::ObjectEvent& e : ToProto(events, site.pipeline->objects())) {
+    if (site.unpublished.size() > options_.watch_queue) break;
+    site.unpublished.push_back(std::move(e));
+  }
+}
+
+void SiteRegistry::PublishHeldLocked(Site& site) {
+  if (site.unpublished.empty()) return;
+  events_.Publish(site.site_id, site.unpublished);
+  site.unpublished.clear();
 }
 
 absl::Status SiteRegistry::WithSite(const std::string& site_id, const std::function<absl::Status(Site&)>& body) {
@@ -404,6 +427,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
   ObjectMemory& objects = site.pipeline->mutable_objects();
   if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty && objects.dirty().empty()) {
+    PublishHeldLocked(site);  // what they tell of is stored
     return absl::OkStatus();
   }
   const std::string& site_id = site.site_id;
@@ -430,7 +454,8 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   grid.ClearDirtyTiles();
   site.pipeline->ClearDirtySessions();
   for (const SessionRecord& session : sessions) site.durable[session.session_id] = DurablePoint::Of(session);
-  site.frames_since_flush = 0;
+  site.frames_since_flush.clear();
+  PublishHeldLocked(site);
   // A site fed by ever new session ids forgets the oldest as it goes, not only at load.
   if (site.pipeline->sessions().size() > options_.sessions.max_count) PruneSessionsLocked(site).IgnoreError();
   return absl::OkStatus();

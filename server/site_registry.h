@@ -44,15 +44,19 @@ struct IngestResult {
 //
 // Each site is kept in a file of its own (storage/site_directory.h), opened while the site
 // is loaded, so sites store in parallel and a damaged file fails only its own site's calls.
-// Persistence is batched: a site's changed map tiles and sessions are written together in
-// one transaction every `flush_every_frames` frames, when a stream ends, and at shutdown.
-// A crash therefore loses at most the last batch of a site, never half of one, and
-// FrameAccepted.durable_sequence tells the robot what is safe.
+// Persistence is batched: what a site's frames changed (map tiles, sessions, learning,
+// objects) is written together in one transaction once a session has sent
+// `flush_every_frames` frames since the last store (whichever session gets there first:
+// a site's robots are stored together, so a site of five robots stores as often as a site
+// of one), when a stream ends, at shutdown, and at once after a change no frame made (a
+// name, an answer, the idle sweep). A crash therefore loses at most the last batch of a
+// site, never half of one, FrameAccepted.durable_sequence tells the robot what is safe,
+// and watchers hear of object changes once they are stored.
 class SiteRegistry {
  public:
   struct Options {
     SitePipeline::Options pipeline;
-    int flush_every_frames = 20;  // half a second of a 40 Hz laser
+    int flush_every_frames = 20;  // of one session: half a second of a 40 Hz laser
     std::size_t watch_queue = 1024;  // object events a watcher may fall behind
     // A site whose stored state cannot be loaded is refused with the same error for this
     // long before loading is tried again, rather than re-read from SQLite on every frame.
@@ -172,7 +176,10 @@ class SiteRegistry {
     absl::Status load_error;                      // guarded by mutex: the last failed load
     double load_failed_at = 0.0;                  // guarded by mutex
     std::map<std::string, DurablePoint> durable;  // guarded by mutex: session -> what is stored
-    int frames_since_flush = 0;                   // guarded by mutex
+    // Frames since the last store, by session; guarded by mutex.
+    std::map<std::string, int> frames_since_flush;
+    // Guarded by mutex: events of changes not stored yet, at most watch_queue + 1.
+    std::vector<v1::ObjectEvent> unpublished;
     bool learner_dirty = false;                   // guarded by mutex: learned since stored
     bool learned_since_refined = false;           // guarded by mutex
     double last_frame_at = 0.0;                   // guarded by mutex: server clock
@@ -202,7 +209,12 @@ class SiteRegistry {
   // Stores what a processed frame (or ended session) changed when due, tells the
   // watchers, and says what is durable.
   IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);
-  void PublishLocked(Site& site, const std::vector<ObjectEvent>& events);
+  // The object events a frame's learning and look-around made.
+  static std::vector<ObjectEvent> FrameEvents(const FrameResult& frame);
+  // Object events wait for the store that holds what they tell of: a watcher never hears
+  // of a change that a crash could take back. FlushLocked publishes them once stored.
+  void HoldEventsLocked(Site& site, const std::vector<ObjectEvent>& events);
+  void PublishHeldLocked(Site& site);
   // After a change people made (a name, an answer, a refinement): stores the site at once
   // (UNAVAILABLE saying `done` but not yet stored, when that fails) and tells the watchers.
   absl::Status StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events, absl::string_view done);

@@ -86,6 +86,9 @@ class WatchCall final : public grpc::ServerWriteReactor<v1::ObjectEvent>,
     watcher_ = shared_.registry.events().Watch(site_id_, [weak] {
       if (std::shared_ptr<WatchCall> call = weak.lock()) call->OnEvents();
     });
+    // The watch is in place: a client waiting for the initial metadata knows that every
+    // event from now on reaches it (and that its place among --max-watchers is taken).
+    StartSendInitialMetadata();
     WriteNextLocked();
   }
 

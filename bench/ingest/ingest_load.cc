@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <random>
 #include <thread>
 #include <vector>
 
@@ -51,6 +52,7 @@ struct Robot {
   int index = 0;
   std::string site;
   std::size_t first_frame = 0;
+  double phase_s = 0.0;  // when within each period its frames are due
 };
 
 client::StreamSummary StreamRobot(const std::string& address, const RecordedFleet& fleet, const Robot& robot,
@@ -62,8 +64,8 @@ client::StreamSummary StreamRobot(const std::string& address, const RecordedFlee
   std::mutex sent_mutex;
   uint64_t sequence = 0;
   auto next = [&]() -> std::optional<v1::SensorFrame> {
-    const auto due = start + std::chrono::duration_cast<Clock::duration>(
-                                 std::chrono::duration<double>(options.rate_hz > 0 ? sequence / options.rate_hz : 0.0));
+    const double due_s = options.rate_hz > 0 ? robot.phase_s + static_cast<double>(sequence) / options.rate_hz : 0.0;
+    const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(due_s));
     if (options.rate_hz > 0) std::this_thread::sleep_until(due);
     if (Clock::now() - start >= std::chrono::duration<double>(options.seconds)) return std::nullopt;
     const std::size_t at = robot.first_frame + sequence;
@@ -149,10 +151,13 @@ LoadReport RunLoad(const std::string& address, const RecordedFleet& fleet, const
   std::vector<client::StreamSummary> summaries(static_cast<std::size_t>(options.robots));
   const int per_site = (options.robots + options.sites - 1) / options.sites;
   const std::size_t stride = fleet.touring_day.size() / static_cast<std::size_t>(std::max(per_site, 1));
+  std::mt19937_64 phases(options.phase_seed);
+  std::uniform_real_distribution<double> within_period(0.0, options.rate_hz > 0 ? 1.0 / options.rate_hz : 0.0);
   const Clock::time_point start = Clock::now();
   std::vector<std::thread> robots;
   for (int i = 0; i < options.robots; ++i) {
-    const Robot robot{i, SiteName(i % options.sites), static_cast<std::size_t>(i / options.sites) * stride};
+    const double phase_s = options.aligned_phases ? 0.0 : within_period(phases);
+    const Robot robot{i, SiteName(i % options.sites), static_cast<std::size_t>(i / options.sites) * stride, phase_s};
     robots.emplace_back([&, robot] { summaries[robot.index] = StreamRobot(address, fleet, robot, options, start, acks); });
   }
   std::atomic<bool> done{false};

@@ -17,6 +17,12 @@ struct LoadOptions {
   double seconds = 60.0;    // of streaming, after the sites are mapped
   double rate_hz = 40.0;    // per robot; 0: each as fast as its stream takes frames (HTTP/2 flow control)
   double warmup_s = 10.0;   // left out of the sustained figures (sessions still localising)
+  // Paced robots' scanners fire at independent instants, as real robots' clocks do: each
+  // robot's frames are due at its own offset within the period, drawn from this seed. With
+  // aligned_phases every robot's frame is due at the same instant, the worst case: the
+  // whole fleet's frames arrive as one burst each period.
+  bool aligned_phases = false;
+  uint64_t phase_seed = 1;
 };
 
 // What the robots saw. Latency: from when a frame was due (paced) or handed to gRPC (as

@@ -39,6 +39,9 @@ const semap::flags::FlagSet& Flags() {
         .Add({"seconds", "S", "how long the robots stream", "60"})
         .Add({"rate", "HZ|max", "frames a second per robot, or each as fast as its stream takes them\n"
                                 "(HTTP/2 flow control); paced latency counts from when a frame was due", "40"})
+        .Add({"phases", "spread|aligned", "spread: each paced robot's frames are due at its own instant within the\n"
+                                            "period (drawn from --seed), as independent robots' scanners fire;\n"
+                                            "aligned: all robots' frames are due at once, one burst a period", "spread"})
         .Add({"warmup", "S", "seconds left out of the sustained figures (sessions localising)", "10"})
         .Add({"world", "NAME", "the simulated world (house, office, hall, corridor, lab)", "house"})
         .Add({"seed", "N", "the simulation's seed", "1"})
@@ -70,7 +73,12 @@ std::optional<semap::bench::LoadOptions> LoadOptionsFrom(const semap::flags::Par
   const auto seconds = NumberFlag(args, "seconds", 60, 1, 86400), warmup = NumberFlag(args, "warmup", 10, 0, 86400);
   const bool as_fast = args.Get("rate", "40") == "max";
   const auto rate = as_fast ? std::optional<double>(0.0) : NumberFlag(args, "rate", 40, 0.1, 1000);
-  if (!robots || !sites || !seconds || !warmup || !rate) return std::nullopt;
+  const std::string phases = args.Get("phases", "spread");
+  const auto seed = NumberFlag(args, "seed", 1, 0, 1e15);
+  if (!robots || !sites || !seconds || !warmup || !rate || !seed) return std::nullopt;
+  if (phases != "spread" && phases != "aligned") return std::nullopt;
+  options.aligned_phases = phases == "aligned";
+  options.phase_seed = static_cast<uint64_t>(*seed);
   options.robots = static_cast<int>(*robots);
   options.sites = static_cast<int>(std::min(*sites, *robots));
   options.seconds = *seconds;
@@ -84,7 +92,9 @@ void PrintReport(const semap::bench::LoadReport& report, const semap::bench::Loa
                  const std::optional<semap::bench::ProcessStats>& before,
                  const std::optional<semap::bench::ProcessStats>& after) {
   std::cout << absl::StrFormat("robots %d on %d sites, %.0f s at %s\n", options.robots, options.sites, options.seconds,
-                               options.rate_hz > 0 ? absl::StrCat(options.rate_hz, " Hz each") : "max");
+                               options.rate_hz > 0 ? absl::StrCat(options.rate_hz, " Hz each, phases ",
+                                                                  options.aligned_phases ? "aligned" : "spread")
+                                                   : "max");
   std::cout << absl::StrFormat("frames: %d sent, %d acknowledged, %d rejected\n", report.frames_sent,
                                report.frames_accepted, report.frames_rejected);
   std::cout << absl::StrFormat("sustained after %.0f s of warm-up: %.0f frames/s acknowledged; latency p50 %.1f ms, "
@@ -123,7 +133,10 @@ int main(int argc, char** argv) {
     return 0;
   }
   const std::optional<semap::bench::LoadOptions> options = LoadOptionsFrom(*parsed);
-  if (!options) return Usage("--robots, --sites, --seconds, --warmup and --rate need numbers in range");
+  if (!options) {
+    return Usage("--robots, --sites, --seconds, --warmup, --rate and --seed need numbers in range, --phases spread or "
+                 "aligned");
+  }
   semap::bench::FleetOptions fleet_options;
   fleet_options.world = parsed->Get("world", "house");
   fleet_options.laser_rate_hz = options->rate_hz > 0 ? options->rate_hz : 40.0;

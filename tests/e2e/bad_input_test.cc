@@ -310,8 +310,12 @@ TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
     silent.push_back(ingest->StreamFrames(contexts.back().get()));
     contexts.push_back(std::make_unique<grpc::ClientContext>());
     not_reading.push_back(objects->WatchEvents(contexts.back().get(), watch));
+    // In place before the next is asked for: on a busy machine the server could otherwise
+    // seat the extra watcher below before the last of these (it then hears nothing until
+    // its deadline).
+    not_reading.back()->WaitForInitialMetadata();
   }
-  // Every place is taken: another watcher is refused...
+  // Every place is taken: another watcher is refused.
   {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));  // fails, not hangs
@@ -319,7 +323,7 @@ TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
     v1::ObjectEvent event;
     EXPECT_FALSE(extra->Read(&event));
     const grpc::Status refused = extra->Finish();
-    EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
     EXPECT_THAT(refused.error_message(), HasSubstr("at most 64 watchers at once (--max-watchers)"));
   }
   // ...but once the silent streams have been silent long enough, a robot is served.

@@ -1,6 +1,7 @@
 #include "server/site_registry.h"
 
 #include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <future>
 #include <thread>
@@ -72,6 +73,38 @@ TEST(SiteRegistry, StoresInBatchesAndReportsWhatIsDurable) {
   }).ok());
 }
 
+// The batch is counted in one session's frames: a site of two robots stores when one of
+// them has sent a batch, not every batch of the site's frames (a site of five robots at 40
+// Hz stored ten times a second), and every robot's frames stay durable within a batch of
+// its own.
+TEST(SiteRegistry, StoresWhenOneSessionHasSentABatchNotAtEveryBatchOfTheSitesFrames) {
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
+  SiteRegistry::Options options;
+  options.flush_every_frames = 4;
+  SiteRegistry registry(**sites, options);
+  ASSERT_TRUE(registry.CreateSite("lab", "", 0.0).ok());
+  const std::vector<SensorFrame> first = RoomFrames(10);
+  std::vector<SensorFrame> second = first;
+  for (SensorFrame& f : second) f.session_id = f.robot_id = "second";
+  std::vector<uint64_t> first_durable, second_durable;
+  for (std::size_t i = 0; i < first.size(); ++i) {  // the two robots' frames in turn
+    absl::StatusOr<IngestResult> a = registry.Ingest(first[i]);
+    ASSERT_TRUE(a.ok()) << a.status();
+    absl::StatusOr<IngestResult> b = registry.Ingest(second[i]);
+    ASSERT_TRUE(b.ok()) << b.status();
+    first_durable.push_back(a->durable.sequence);
+    second_durable.push_back(b->durable.sequence);
+  }
+  // Counted over the site, the fourth frame (the second robot's 2nd) would have stored,
+  // and every second frame after it. Counted by session, the first robot's 4th stores
+  // (the second's 3 go with it), then the second's 4th since (its 7th), and so on: five
+  // stores in twenty frames of the site became two.
+  EXPECT_EQ(first_durable, (std::vector<uint64_t>{0, 0, 0, 4, 4, 4, 4, 7, 7, 7}));
+  EXPECT_EQ(second_durable, (std::vector<uint64_t>{0, 0, 0, 3, 3, 3, 7, 7, 7, 7}));
+}
+
 TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
   testing::TempDir data_dir;
   auto sites = storage::SiteDirectory::Open(data_dir.path());
@@ -119,7 +152,7 @@ TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
 }
 
 // Every write of a store that learns (map tiles, dictionaries, learner, objects, sessions)
-// is failed in turn: the frame stays applied in memory, the failure is reported, what is
+// is failed in turn: the frames stay applied in memory, the failure is reported, what is
 // durable stands still, and the next store that can write stores everything.
 TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) {
   sim::ScenarioOptions scenario;
@@ -129,8 +162,8 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
   std::vector<SensorFrame> frames;
   for (int i = 0; i < 400; ++i) frames.push_back(runner->Next()->frame);
   SiteRegistry::Options options;
-  options.flush_every_frames = 1000;  // only learning steps store, and the test's own flushes
-  // Where the first learning step comes, and how many writes its store makes.
+  options.flush_every_frames = 1000;  // only the test's own stores
+  // Where the first learning step comes, and how many writes the store after it makes.
   std::size_t learning_frame = 0;
   int64_t writes = 0;
   {
@@ -140,10 +173,11 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     SiteRegistry registry(**sites, options);
     ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
     for (; learning_frame < frames.size(); ++learning_frame) {
-      (*sites)->write_faults().Arm(0, absl::OkStatus());  // count only
       if (!registry.Ingest(frames[learning_frame])->frame.learned.empty()) break;
     }
     ASSERT_LT(learning_frame, frames.size()) << "nothing was learned";
+    (*sites)->write_faults().Arm(0, absl::OkStatus());  // count only
+    ASSERT_TRUE(registry.Flush("sim").ok());
     writes = (*sites)->write_faults().writes();
   }
   ASSERT_GT(writes, 5);
@@ -153,12 +187,9 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
     ASSERT_TRUE(sites.ok()) << sites.status();
     SiteRegistry registry(**sites, options);
     ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
-    for (std::size_t i = 0; i < learning_frame; ++i) ASSERT_TRUE(registry.Ingest(frames[i]).ok());
+    for (std::size_t i = 0; i <= learning_frame; ++i) ASSERT_TRUE(registry.Ingest(frames[i]).ok());
     (*sites)->write_faults().Arm(n, absl::ResourceExhaustedError("disk full (injected)"));
-    absl::StatusOr<IngestResult> failed = registry.Ingest(frames[learning_frame]);
-    ASSERT_TRUE(failed.ok()) << failed.status();  // applied in memory
-    EXPECT_EQ(failed->storage.code(), absl::StatusCode::kResourceExhausted) << "write " << n;
-    EXPECT_EQ(failed->durable.sequence, 0u) << "write " << n;
+    EXPECT_EQ(registry.Flush("sim").code(), absl::StatusCode::kResourceExhausted) << "write " << n;
     // No frame of the session is durable yet: it is absent, or at 0.
     const std::map<std::string, DurablePoint> durable = *registry.DurablePoints("sim");
     const auto session = durable.find(frames[0].session_id);
@@ -194,6 +225,58 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
       return absl::OkStatus();
     }).ok());
   }
+}
+
+// A learning step is stored with its frame's batch, never alone (a step is durable exactly
+// when the frame that made it is), and a watcher hears of the objects it made once they
+// are stored.
+TEST(SiteRegistry, ALearningStepIsStoredWithItsBatchAndWatchersHearOfItOnceStored) {
+  sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kExploration;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  std::vector<SensorFrame> frames;
+  for (int i = 0; i < 400; ++i) frames.push_back(runner->Next()->frame);
+  testing::TempDir data_dir;
+  auto sites = storage::SiteDirectory::Open(data_dir.path());
+  ASSERT_TRUE(sites.ok()) << sites.status();
+  SiteRegistry::Options options;
+  options.flush_every_frames = 1000;
+  SiteRegistry registry(**sites, options);
+  ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
+  std::atomic<int> told{0};
+  std::shared_ptr<ObjectEventHub::Watcher> watcher = registry.events().Watch("sim", [&] { ++told; });
+  std::size_t learning_frame = 0;
+  for (; learning_frame < frames.size(); ++learning_frame) {
+    absl::StatusOr<IngestResult> result = registry.Ingest(frames[learning_frame]);
+    ASSERT_TRUE(result.ok()) << result.status();
+    EXPECT_EQ(result->durable.sequence, 0u) << "frame " << learning_frame << " stored alone";
+    const std::vector<LearnedTrack>& learned = result->frame.learned;
+    if (std::any_of(learned.begin(), learned.end(), [](const LearnedTrack& l) { return !l.object.events.empty(); })) {
+      break;
+    }
+  }
+  ASSERT_LT(learning_frame, frames.size()) << "no learning step made an object";
+  v1::ObjectEvent event;
+  EXPECT_EQ(told.load(), 0);
+  EXPECT_FALSE(watcher->Pop(event)) << "told of an object that is not stored";
+  SiteRegistry unstored(**sites, options);
+  ASSERT_TRUE(unstored.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    EXPECT_TRUE(p.learner_memory().models().empty()) << "the step was stored without its frame";
+    return absl::OkStatus();
+  }).ok());
+
+  ASSERT_TRUE(registry.Flush("sim").ok());
+  EXPECT_EQ(told.load(), 1);
+  ASSERT_TRUE(watcher->Pop(event));
+  EXPECT_EQ(event.kind(), v1::ObjectEvent::KIND_NEW);
+  SiteRegistry stored(**sites, options);
+  ASSERT_TRUE(stored.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
+    EXPECT_FALSE(p.learner_memory().models().empty());
+    EXPECT_EQ(p.sessions().at(frames[0].session_id).last_sequence, frames[learning_frame].sequence);
+    return absl::OkStatus();
+  }).ok());
+  registry.events().Unwatch("sim", watcher);
 }
 
 TEST(SiteRegistry, ASiteThatCannotBeLoadedIsRefusedWithoutReReadingItOnEveryFrameAndOthersGoOn) {
