@@ -24,6 +24,17 @@ std::vector<SensorFrame> RoomFrames(int n, const std::string& site = "lab") {
   return sim::RoomFrames(room, site, "run");
 }
 
+// The exploration scenario's first frames at 8 Hz: long enough for learning steps.
+std::vector<SensorFrame> ExplorationFrames(int n) {
+  sim::ScenarioOptions scenario;
+  scenario.kind = sim::ScenarioKind::kExploration;
+  scenario.laser_rate_hz = 8.0;
+  auto runner = *sim::ScenarioRunner::Create(scenario);
+  std::vector<SensorFrame> frames;
+  for (int i = 0; i < n; ++i) frames.push_back(runner->Next()->frame);
+  return frames;
+}
+
 TEST(SiteRegistry, UnknownSitesAreNotFoundAndBadResolutionsRefused) {
   testing::TempDir data_dir;
   auto sites = storage::SiteDirectory::Open(data_dir.path());
@@ -155,12 +166,7 @@ TEST(SiteRegistry, StoresTheSitesDictionariesAndLearnerAndRestoresThemExactly) {
 // is failed in turn: the frames stay applied in memory, the failure is reported, what is
 // durable stands still, and the next store that can write stores everything.
 TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) {
-  sim::ScenarioOptions scenario;
-  scenario.kind = sim::ScenarioKind::kExploration;
-  scenario.laser_rate_hz = 8.0;
-  auto runner = *sim::ScenarioRunner::Create(scenario);
-  std::vector<SensorFrame> frames;
-  for (int i = 0; i < 400; ++i) frames.push_back(runner->Next()->frame);
+  const std::vector<SensorFrame> frames = ExplorationFrames(400);
   SiteRegistry::Options options;
   options.flush_every_frames = 1000;  // only the test's own stores
   // Where the first learning step comes, and how many writes the store after it makes.
@@ -231,12 +237,7 @@ TEST(SiteRegistry, AStoreFailingAtAnyWriteLosesNothingAndDurableNeverRunsAhead) 
 // when the frame that made it is), and a watcher hears of the objects it made once they
 // are stored.
 TEST(SiteRegistry, ALearningStepIsStoredWithItsBatchAndWatchersHearOfItOnceStored) {
-  sim::ScenarioOptions scenario;
-  scenario.kind = sim::ScenarioKind::kExploration;
-  scenario.laser_rate_hz = 8.0;
-  auto runner = *sim::ScenarioRunner::Create(scenario);
-  std::vector<SensorFrame> frames;
-  for (int i = 0; i < 400; ++i) frames.push_back(runner->Next()->frame);
+  const std::vector<SensorFrame> frames = ExplorationFrames(400);
   testing::TempDir data_dir;
   auto sites = storage::SiteDirectory::Open(data_dir.path());
   ASSERT_TRUE(sites.ok()) << sites.status();
