@@ -50,7 +50,7 @@ commands:
   label SITE ID --remove         remove its name
   where-is SITE NAME|ID          where it was last seen, then where it usually is, each
                                  with a confidence (a whole number is taken as an id)
-  watch SITE                     print the site's object events as they happen
+  watch SITE                     print the site's object events as they are stored
   looks SITE [--from X Y] [--max N]
                                  the objects whose identity is least settled, why, and a
                                  route round each (map frame), chained from X, Y (default:

@@ -21,7 +21,7 @@ struct ServerOptions {
   bool sync_every_commit = true;            // storage::Database::Options::sync_every_commit
   std::string listen = "127.0.0.1:50051";   // host:port; port 0 lets the OS choose
   std::string ready_file;                   // if set, the bound address is written here
-  int flush_every_frames = 20;              // frames of a site between two stores
+  int flush_every_frames = 20;              // a session's frames between two stores of its site
   int shutdown_grace_ms = 2000;             // how long open streams get to finish
   int max_message_mb = 32;                  // largest accepted frame (an RGB-D VGA frame is 1.5)
   int watch_queue = 1024;                   // object events a watcher may fall behind

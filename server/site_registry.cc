@@ -204,12 +204,14 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   // A frame's learning step and object changes are stored with its batch: one transaction
   // holds the learner, the objects and the sessions, so what is durable is consistent at
   // every store (thesis 6.3.3: learning is not idempotent, and a step is durable exactly
-  // when the frame that made it is). Storing each step at once held the site's other robots
-  // for a sync about once a second. Changes made outside a frame (a stream's end, the idle
-  // sweep) are stored at once: no batch of the session may follow.
-  const bool changed = site.learner_dirty || !site.pipeline->objects().dirty().empty();
+  // when the frame that made it is), and the site's other robots are not held for a sync
+  // at each step. What changes outside a frame (a stream's end, the idle sweep ending
+  // tracks) is stored at once: no batch of the session may follow.
+  const bool changed_outside_a_frame =
+      !counts_as_frame && (site.learner_dirty || !site.pipeline->objects().dirty().empty() ||
+                           !site.pipeline->DirtySessions().empty());
   IngestResult ingested;
-  if (session_frames >= options_.flush_every_frames || (!counts_as_frame && changed)) {
+  if (session_frames >= options_.flush_every_frames || changed_outside_a_frame) {
     if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
       // The frame is applied in memory and stays dirty, so the next flush retries it; the
       // robot sees durable_sequence stand still meanwhile, and is told.
@@ -427,7 +429,8 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
   ObjectMemory& objects = site.pipeline->mutable_objects();
   if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty && objects.dirty().empty()) {
-    PublishHeldLocked(site);  // what they tell of is stored
+    site.frames_since_flush.clear();  // replayed frames change nothing: their batch is done
+    PublishHeldLocked(site);          // what they tell of is stored
     return absl::OkStatus();
   }
   const std::string& site_id = site.site_id;

@@ -22,7 +22,7 @@ struct WatchShared {
 };
 
 // Objects.WatchEvents on gRPC's callback API, already authorised and checked: the site's
-// object events as they happen, each written once the last one is taken. A watcher that
+// object events once stored, each written once the last one is taken. A watcher that
 // falls more than the hub's queue behind ends RESOURCE_EXHAUSTED; one that stops reading
 // holds no thread, and its stalled write is cancelled after the roster's idle time.
 grpc::ServerWriteReactor<v1::ObjectEvent>* StartWatch(const WatchShared& shared, grpc::CallbackServerContext* context,

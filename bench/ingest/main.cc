@@ -44,7 +44,7 @@ const semap::flags::FlagSet& Flags() {
                                             "aligned: all robots' frames are due at once, one burst a period", "spread"})
         .Add({"warmup", "S", "seconds left out of the sustained figures (sessions localising)", "10"})
         .Add({"world", "NAME", "the simulated world (house, office, hall, corridor, lab)", "house"})
-        .Add({"seed", "N", "the simulation's seed", "1"})
+        .Add({"seed", "N", "the simulation's seed (it also draws the robots' phases)", "1"})
         .Add({"server", "HOST:PORT", "a running server to load (sites bench-0... are made if missing)", ""})
         .Add({"server-binary", "PATH", "the semap-server to start (empty: the one built beside this tool)", ""})
         .Add({"help", "", "show this text", ""});

@@ -315,7 +315,7 @@ TEST(StreamLimits, SilentStreamsAndWatchersThatNeverReadDoNotKeepARobotOut) {
     // its deadline).
     not_reading.back()->WaitForInitialMetadata();
   }
-  // Every place is taken: another watcher is refused.
+  // Every place is taken: another watcher is refused...
   {
     grpc::ClientContext context;
     context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));  // fails, not hangs

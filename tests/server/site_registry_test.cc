@@ -109,7 +109,7 @@ TEST(SiteRegistry, StoresWhenOneSessionHasSentABatchNotAtEveryBatchOfTheSitesFra
     second_durable.push_back(b->durable.sequence);
   }
   // Counted over the site, the fourth frame (the second robot's 2nd) would have stored,
-  // and every second frame after it. Counted by session, the first robot's 4th stores
+  // and every fourth of the site's frames after it. Counted by session, the first robot's 4th stores
   // (the second's 3 go with it), then the second's 4th since (its 7th), and so on: five
   // stores in twenty frames of the site became two.
   EXPECT_EQ(first_durable, (std::vector<uint64_t>{0, 0, 0, 4, 4, 4, 4, 7, 7, 7}));
@@ -242,7 +242,7 @@ TEST(SiteRegistry, ALearningStepIsStoredWithItsBatchAndWatchersHearOfItOnceStore
   auto sites = storage::SiteDirectory::Open(data_dir.path());
   ASSERT_TRUE(sites.ok()) << sites.status();
   SiteRegistry::Options options;
-  options.flush_every_frames = 1000;
+  options.flush_every_frames = 1000;  // only the test's own store
   SiteRegistry registry(**sites, options);
   ASSERT_TRUE(registry.CreateSite("sim", "", 0.0).ok());
   std::atomic<int> told{0};
@@ -271,6 +271,8 @@ TEST(SiteRegistry, ALearningStepIsStoredWithItsBatchAndWatchersHearOfItOnceStore
   EXPECT_EQ(told.load(), 1);
   ASSERT_TRUE(watcher->Pop(event));
   EXPECT_EQ(event.kind(), v1::ObjectEvent::KIND_NEW);
+  ASSERT_TRUE(registry.Flush("sim").ok());
+  EXPECT_EQ(told.load(), 1) << "published twice";
   SiteRegistry stored(**sites, options);
   ASSERT_TRUE(stored.ReadSite("sim", [&](const storage::SiteRecord&, const SitePipeline& p) {
     EXPECT_FALSE(p.learner_memory().models().empty());
