@@ -191,6 +191,20 @@ absl::StatusOr<IngestResult> SiteRegistry::Ingest(const SensorFrame& frame) {
   return ingested;
 }
 
+namespace {
+
+// The object events a frame's learning and look-around made.
+std::vector<ObjectEvent> FrameEvents(const FrameResult& frame) {
+  std::vector<ObjectEvent> events;
+  for (const LearnedTrack& learned : frame.learned) {
+    events.insert(events.end(), learned.object.events.begin(), learned.object.events.end());
+  }
+  events.insert(events.end(), frame.object_events.begin(), frame.object_events.end());
+  return events;
+}
+
+}  // namespace
+
 IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id,
                                           bool counts_as_frame) {
   if (!frame.learned.empty()) site.learner_dirty = site.learned_since_refined = true;
@@ -209,7 +223,7 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   // tracks) is stored at once: no batch of the session may follow.
   const bool changed_outside_a_frame =
       !counts_as_frame && (site.learner_dirty || !site.pipeline->objects().dirty().empty() ||
-                           !site.pipeline->DirtySessions().empty());
+                           site.pipeline->HasDirtySessions());
   IngestResult ingested;
   if (session_frames >= options_.flush_every_frames || changed_outside_a_frame) {
     if (absl::Status flushed = FlushLocked(site); !flushed.ok()) {
@@ -229,15 +243,6 @@ IngestResult SiteRegistry::ConcludeLocked(Site& site, FrameResult frame, const s
   ingested.frame = std::move(frame);
   ingested.durable = site.durable[session_id];
   return ingested;
-}
-
-std::vector<ObjectEvent> SiteRegistry::FrameEvents(const FrameResult& frame) {
-  std::vector<ObjectEvent> events;
-  for (const LearnedTrack& learned : frame.learned) {
-    events.insert(events.end(), learned.object.events.begin(), learned.object.events.end());
-  }
-  events.insert(events.end(), frame.object_events.begin(), frame.object_events.end());
-  return events;
 }
 
 absl::Status SiteRegistry::StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events,
@@ -262,9 +267,10 @@ void SiteRegistry::HoldEventsLocked(Site& site, const std::vector<ObjectEvent>& 
   }
 }
 
-void SiteRegistry::PublishHeldLocked(Site& site) {
+void SiteRegistry::EndBatchLocked(Site& site) {
+  site.frames_since_flush.clear();
   if (site.unpublished.empty()) return;
-  events_.Publish(site.site_id, site.unpublished);
+  events_.Publish(site.site_id, site.unpublished);  // what they tell of is stored
   site.unpublished.clear();
 }
 
@@ -429,8 +435,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   for (const OnlineDictionary* d : dictionaries) new_words |= d->first_unstored() < static_cast<int32_t>(d->size());
   ObjectMemory& objects = site.pipeline->mutable_objects();
   if (tiles.empty() && sessions.empty() && !new_words && !site.learner_dirty && objects.dirty().empty()) {
-    site.frames_since_flush.clear();  // replayed frames change nothing: their batch is done
-    PublishHeldLocked(site);          // what they tell of is stored
+    EndBatchLocked(site);  // replayed frames change nothing: their batch is done
     return absl::OkStatus();
   }
   const std::string& site_id = site.site_id;
@@ -457,8 +462,7 @@ absl::Status SiteRegistry::FlushLocked(Site& site) {
   grid.ClearDirtyTiles();
   site.pipeline->ClearDirtySessions();
   for (const SessionRecord& session : sessions) site.durable[session.session_id] = DurablePoint::Of(session);
-  site.frames_since_flush.clear();
-  PublishHeldLocked(site);
+  EndBatchLocked(site);
   // A site fed by ever new session ids forgets the oldest as it goes, not only at load.
   if (site.pipeline->sessions().size() > options_.sessions.max_count) PruneSessionsLocked(site).IgnoreError();
   return absl::OkStatus();

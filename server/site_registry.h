@@ -209,12 +209,12 @@ class SiteRegistry {
   // Stores what a processed frame (or ended session) changed when due, tells the
   // watchers, and says what is durable.
   IngestResult ConcludeLocked(Site& site, FrameResult frame, const std::string& session_id, bool counts_as_frame);
-  // The object events a frame's learning and look-around made.
-  static std::vector<ObjectEvent> FrameEvents(const FrameResult& frame);
   // Object events wait for the store that holds what they tell of: a watcher never hears
   // of a change that a crash could take back. FlushLocked publishes them once stored.
   void HoldEventsLocked(Site& site, const std::vector<ObjectEvent>& events);
-  void PublishHeldLocked(Site& site);
+  // After a store (or one that found nothing to write): a new batch starts for every
+  // session, and the held events are published.
+  void EndBatchLocked(Site& site);
   // After a change people made (a name, an answer, a refinement): stores the site at once
   // (UNAVAILABLE saying `done` but not yet stored, when that fails) and tells the watchers.
   absl::Status StoreAndPublishLocked(Site& site, const std::vector<ObjectEvent>& events, absl::string_view done);

@@ -244,6 +244,7 @@ class SitePipeline {
   void RestoreSession(const SessionRecord& session);
   // Sessions changed since they were last marked clean (once safely stored).
   std::vector<SessionRecord> DirtySessions() const;
+  bool HasDirtySessions() const { return !dirty_sessions_.empty(); }
   void ClearDirtySessions() { dirty_sessions_.clear(); }
 
  private:
