@@ -29,8 +29,16 @@ struct House {
     return ScanEndpoints(f.frame.scan, f.truth.robot_pose);
   }
   StaticMap map{StaticMap::Options{}};
-  DistanceField field{DistanceField::Options{}};
+  // Keeping the localiser's likelihoods, as the server's field does.
+  DistanceField field{FieldOptions()};
   std::vector<sim::SimFrame> frames;
+
+ private:
+  static DistanceField::Options FieldOptions() {
+    DistanceField::Options options;
+    options.likelihood_sigma_m = Localiser::Options{}.likelihood_sigma_m;
+    return options;
+  }
 };
 
 const House& TheHouse() {
@@ -148,6 +156,29 @@ void BM_LocaliserTracking(benchmark::State& state) { LocaliserStep(state, true);
 void BM_LocaliserSearching(benchmark::State& state) { LocaliserStep(state, false); }
 BENCHMARK(BM_LocaliserTracking)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_LocaliserSearching)->Unit(benchmark::kMillisecond);
+
+// A whole placement: a robot of the second day found from scratch, from each of several
+// points of its tour, until localised. The fleet's first seconds are 25 of these at once;
+// the counter `updates` is how many frames each took, and the time is per frame.
+void BM_LocaliserPlacing(benchmark::State& state) {
+  const House& house = TheHouse();
+  const std::vector<Eigen::Vector2d> free = FreeCellCentres(house.map.grid());
+  constexpr std::size_t kStarts = 8;
+  constexpr std::size_t kMaxUpdates = 400;
+  std::size_t updates = 0;
+  std::size_t placements = 0;
+  for (auto _ : state) {
+    const std::size_t start = (placements++ % kStarts) * house.frames.size() / kStarts;
+    Localiser localiser(Localiser::Options{});
+    for (std::size_t k = 0; k < kMaxUpdates; ++k, ++updates) {
+      const sim::SimFrame& f = house.frames[(start + k) % house.frames.size()];
+      if (localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free, &house.map.grid()).localised) break;
+    }
+  }
+  state.counters["updates"] = benchmark::Counter(static_cast<double>(updates) / static_cast<double>(placements));
+  state.counters["s_per_update"] = benchmark::Counter(static_cast<double>(updates), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_LocaliserPlacing)->Iterations(16)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace semap

@@ -66,17 +66,27 @@ double Localiser::ScoreAbove(const Pose2& map_from_odom, const std::vector<Eigen
   // The slack keeps rounding in the sums from cutting a pose that would have won.
   const double floor_sum = floor * n - kScoreSlack;
   // A field that keeps the likelihoods for this sigma is looked up (the same values).
-  const bool looked_up = field.likelihood_sigma_m() == options_.likelihood_sigma_m;
+  if (field.likelihood_sigma_m() == options_.likelihood_sigma_m) {
+    const DistanceField::LikelihoodCells cells = field.likelihood_cells();
+    const double k = cells.cells_per_metre;
+    // The pose in cell units: a point's cell is then one multiply-add per axis away.
+    const double ck = c * k, sk = s * k;
+    const double tx = map_from_odom.x * k - cells.min.x, ty = map_from_odom.y * k - cells.min.y;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      const Eigen::Vector2d& p = points[i];
+      sum += cells.At(tx + ck * p.x() - sk * p.y(), ty + sk * p.x() + ck * p.y());
+      const auto remaining = static_cast<double>(points.size() - i - 1);
+      if (sum + remaining < floor_sum) return (sum + remaining) / n;
+    }
+    return sum / n;
+  }
   double sum = 0.0;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector2d& p = points[i];
     const Eigen::Vector2d m(map_from_odom.x + c * p.x() - s * p.y(), map_from_odom.y + s * p.x() + c * p.y());
-    if (looked_up) {
-      sum += field.Likelihood(m);
-    } else {
-      const double d = field.Distance(m);
-      sum += std::exp(-d * d * inverse_two_sigma2);
-    }
+    const double d = field.Distance(m);
+    sum += std::exp(-d * d * inverse_two_sigma2);
     const auto remaining = static_cast<double>(points.size() - i - 1);
     if (sum + remaining < floor_sum) return (sum + remaining) / n;
   }
@@ -260,11 +270,16 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
   auto [best_score, rival_score] = PickBestAndRival(candidates, odom_from_robot);
   // Probing costs a refinement per probe (eleven by default): only for a best that could
   // be a match and that no rival already makes ambiguous.
-  if (best_score >= options_.localised_score && (!rival_ || best_score - rival_score >= options_.ambiguity_margin)) {
+  if (best_score >= options_.localised_score && (!rival_ || best_score - rival_score >= options_.ambiguity_margin) &&
+      ProbeDue(odom_from_robot)) {
     for (const Pose2& probe : Probes(*best_, odom_from_robot)) {
       candidates.push_back(Refine(probe, wide_m, wide_rad, 0.0, odom_from_robot, points, field));
     }
     std::tie(best_score, rival_score) = PickBestAndRival(candidates, odom_from_robot);
+    ++probings_;
+    probed_ = best_;
+    probed_path_m_ = path_m_;
+    probed_turn_rad_ = turn_rad_;
   }
   const bool same_best = previous_best && !Distinct(*best_, *previous_best, odom_from_robot);
   const bool ambiguous = Ambiguous(rival_ ? best_score - rival_score : options_.ambiguity_margin, same_best);
@@ -279,6 +294,7 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
   estimate_ = {*best_, best_score, localised, ambiguous};
   if (localised) {
     rival_.reset();
+    probed_.reset();
     challenger_.reset();
     challenger_streak_ = poor_streak_ = 0;
   }
@@ -313,6 +329,11 @@ std::vector<Pose2> Localiser::Probes(const Pose2& best, const Pose2& odom_from_r
     probes.push_back(Pose2{robot.x, robot.y, NormaliseAngle(robot.theta + turn)} * robot_from_odom);
   }
   return probes;
+}
+
+bool Localiser::ProbeDue(const Pose2& odom_from_robot) const {
+  return !probed_ || Distinct(*best_, *probed_, odom_from_robot) ||
+         path_m_ - probed_path_m_ >= options_.probe_every_m || turn_rad_ - probed_turn_rad_ >= options_.probe_every_rad;
 }
 
 bool Localiser::Ambiguous(double lead, bool same_best) {

@@ -160,6 +160,12 @@ class Localiser {
     // driven either way, and the sparse robot of aces-corrected.log was placed facing
     // backwards, 3 m off and running away from the truth.
     int turned_probes = 3;
+    // The same best is probed again only once the robot has moved probe_every_m or turned
+    // probe_every_rad since its last probing: the probes are eleven of a searching update's
+    // fourteen refinements, and a dense robot's next scan adds a centimetre of view, so
+    // they came out as before; the rival they found is refined every update with the rest.
+    double probe_every_m = 0.1;
+    double probe_every_rad = 0.1;
     // While tracking, a hypothesis one first-round width away from the odometry's
     // prediction pays this much score, half of it per unit of squared distance.
     double prior_weight = 0.05;
@@ -218,6 +224,9 @@ class Localiser {
                          const OccupancyGrid* grid = nullptr);
 
   const Estimate& estimate() const { return estimate_; }
+  // How many times a searching best was probed (each probing costs probes + turned_probes
+  // refinements).
+  int probings() const { return probings_; }
 
   // The mean likelihood of `points` (odometry frame) under map_from_odom.
   double Score(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
@@ -279,6 +288,8 @@ class Localiser {
   // The hypotheses whose robot stands probe_m from where `best` puts it, one per probe,
   // and those turned where it stands.
   std::vector<Pose2> Probes(const Pose2& best, const Pose2& odom_from_robot) const;
+  // Whether best_ is due to be probed: a new best, or enough travel since the last probing.
+  bool ProbeDue(const Pose2& odom_from_robot) const;
 
   Options options_;
   std::mt19937_64 rng_;
@@ -308,6 +319,10 @@ class Localiser {
   double streak_start_path_m_ = 0.0;
   int updates_ = 0;
   bool guessed_ = false;
+  // Searching: the best when it was last probed, and the odometry's travel then.
+  std::optional<Pose2> probed_;
+  double probed_path_m_ = 0.0, probed_turn_rad_ = 0.0;
+  int probings_ = 0;
 };
 
 }  // namespace semap

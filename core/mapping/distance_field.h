@@ -44,6 +44,28 @@ class DistanceField {
   }
   double likelihood_sigma_m() const { return options_.likelihood_sigma_m; }
 
+  // The likelihood table seen in cell units, for a loop that looks up many points of one
+  // pose (the localiser's score, most of a placement's time): the pose is scaled into
+  // cells once, and each point then costs a multiply-add and a load rather than two
+  // divisions and two floors. Valid until the next Update; only when that sigma is > 0.
+  struct LikelihoodCells {
+    const double* values = nullptr;
+    int32_t width = 0, height = 0;
+    double cells_per_metre = 0.0;
+    CellIndex min;  // the first cell's index in the grid
+    double outside = 0.0;
+    // The likelihood at (x, y) in cells from the first cell's corner.
+    double At(double x, double y) const {
+      // Comparing before the cast keeps huge and NaN coordinates out of the int.
+      if (!(x >= 0.0 && y >= 0.0 && x < width && y < height)) return outside;
+      return values[static_cast<std::size_t>(static_cast<int32_t>(y)) * static_cast<std::size_t>(width) +
+                    static_cast<std::size_t>(static_cast<int32_t>(x))];
+    }
+  };
+  LikelihoodCells likelihood_cells() const {
+    return {likelihood_.data(), width_, height_, 1.0 / resolution_, min_, outside_likelihood_};
+  }
+
   // The distance interpolated bilinearly between cell centres, and its gradient (per
   // metre): smooth enough for a scan matcher to descend. Outside the field it is
   // max_distance_m with a zero gradient.

@@ -32,8 +32,10 @@ struct Errors {
 // frames whose estimated pose is within the tolerance of the truth.
 class LocalisationRun {
  public:
-  LocalisationRun(const OccupancyGrid& map, double tolerance_m, double tolerance_rad, int settle = 20)
-      : tolerance_m_(tolerance_m), tolerance_rad_(tolerance_rad), settle_(settle), field_(DistanceField::Options{}) {
+  LocalisationRun(const OccupancyGrid& map, double tolerance_m, double tolerance_rad, int settle = 20,
+                  const Localiser::Options& options = {})
+      : tolerance_m_(tolerance_m), tolerance_rad_(tolerance_rad), settle_(settle), field_(DistanceField::Options{}),
+        localiser_(options) {
     field_.Update(map);
     free_ = FreeCellCentres(map);
   }
@@ -55,7 +57,7 @@ class LocalisationRun {
   int settle_;
   DistanceField field_;
   std::vector<Eigen::Vector2d> free_;
-  Localiser localiser_{Localiser::Options{}};
+  Localiser localiser_;
   Errors errors_;
   int step_ = 0;
 };
@@ -145,6 +147,36 @@ TEST(Localiser, LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
 
 // A plain rectangle looks the same turned half round: the localiser must say it cannot
 // tell (not localised, ambiguous) rather than pick one of the two.
+// A dense robot's next scan adds a centimetre of view: its best is probed again only once
+// it has moved probe_every_m (or turned probe_every_rad), not at every update, and it is
+// placed as well; probed at every update (probe_every_m 0), the same robot pays a probing
+// for nearly every update of its confirmations.
+TEST(Localiser, ProbesTheSameBestAgainOnlyOnceTheRobotHasMoved) {
+  const HouseDays& house = TheHouse();
+  auto place = [&](const Localiser::Options& options) {
+    LocalisationRun run(house.map.grid(), 0.05, 1.0 * kDegree, /*settle=*/0, options);
+    double path_m = 0.0;
+    for (std::size_t k = 0; k < house.day_two.size() && !run.localiser().estimate().localised; ++k) {
+      const sim::SimFrame& f = house.day_two[k];
+      if (k > 0) path_m += (f.frame.odometry.translation() - house.day_two[k - 1].frame.odometry.translation()).norm();
+      run.Step(f.frame.odometry, f.frame.scan, f.truth.robot_pose);
+    }
+    const Errors& e = run.errors();
+    std::cout << "probe_every_m " << options.probe_every_m << ": placed after " << e.first_localised << " updates, "
+              << path_m << " m, " << run.localiser().probings() << " probings\n";
+    EXPECT_GE(e.first_localised, 0) << "never localised";
+    EXPECT_EQ(e.within, e.frames) << "placed off the truth";
+    return std::tuple{e.first_localised, run.localiser().probings(), path_m};
+  };
+  const Localiser::Options options;
+  const auto [updates, probings, path_m] = place(options);
+  EXPECT_LE(probings, path_m / options.probe_every_m + 5) << "in " << updates << " updates";
+  Localiser::Options every_update;
+  every_update.probe_every_m = 0.0;
+  const auto [updates_before, probings_before, path_before_m] = place(every_update);
+  EXPECT_GE(2 * probings_before, 3 * probings) << "in " << updates_before << " updates, " << path_before_m << " m";
+}
+
 TEST(Localiser, StaysAmbiguousInASymmetricRoom) {
   sim::RoomScenario room;
   room.width_m = 8.0;
