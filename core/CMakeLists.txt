@@ -56,7 +56,7 @@ add_library(semap_core STATIC
 )
 target_include_directories(semap_core PUBLIC "${PROJECT_SOURCE_DIR}")
 target_link_libraries(semap_core
-  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings absl::flat_hash_map
   PRIVATE opencv_core opencv_imgproc opencv_imgcodecs semap_rgbd Threads::Threads absl::flat_hash_set)
 semap_warnings(semap_core)
 

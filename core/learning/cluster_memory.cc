@@ -247,7 +247,7 @@ void ClusterMemory::AddToMerged(ClusterId cluster, const GraphOfViews& graph) {
 namespace {
 
 template <typename Key>
-void Unindex(std::map<Key, std::set<ClusterId>>& index, const Key& key, ClusterId cluster) {
+void Unindex(absl::flat_hash_map<Key, std::set<ClusterId>>& index, const Key& key, ClusterId cluster) {
   auto it = index.find(key);
   if (it == index.end()) return;
   it->second.erase(cluster);

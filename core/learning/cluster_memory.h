@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
 #include "core/learning/merged_model.h"
 #include "core/recognition/graph_of_views.h"
@@ -154,8 +155,9 @@ class ClusterMemory {
   std::map<ModelId, std::map<ModelId, double>> edges_;  // symmetric
   std::map<ClusterId, Cluster> clusters_;
   std::map<ModelId, ClusterId> cluster_of_;
-  std::map<Word, std::set<ClusterId>> node_index_;       // which merged models hold a word
-  std::map<WordPair, std::set<ClusterId>> edge_index_;   // ...and a word pair
+  // Which merged models hold a word, and a word pair: looked up, never walked in order.
+  absl::flat_hash_map<Word, std::set<ClusterId>> node_index_;
+  absl::flat_hash_map<WordPair, std::set<ClusterId>> edge_index_;
   ModelId next_model_ = 1;
   ClusterId next_cluster_ = 1;
   struct Journal {

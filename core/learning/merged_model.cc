@@ -4,7 +4,7 @@ namespace semap {
 namespace {
 
 template <typename Key>
-void Decrement(std::map<Key, int>& counts, const Key& key) {
+void Decrement(absl::flat_hash_map<Key, int>& counts, const Key& key) {
   auto it = counts.find(key);
   if (it == counts.end()) return;
   if (--it->second == 0) counts.erase(it);

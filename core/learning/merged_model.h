@@ -1,7 +1,7 @@
 #ifndef SEMAP_CORE_LEARNING_MERGED_MODEL_H_
 #define SEMAP_CORE_LEARNING_MERGED_MODEL_H_
 
-#include <map>
+#include "absl/container/flat_hash_map.h"
 
 #include "core/recognition/graph_of_views.h"
 
@@ -20,14 +20,15 @@ class MergedModel {
   GraphOfViews ToGraph() const;
   bool Contains(const Word& n) const { return nodes_.contains(n); }
   bool Contains(const WordPair& e) const { return edges_.contains(e); }
-  const std::map<Word, int>& node_counts() const { return nodes_; }
-  const std::map<WordPair, int>& edge_counts() const { return edges_; }
+  // In no particular order.
+  const absl::flat_hash_map<Word, int>& node_counts() const { return nodes_; }
+  const absl::flat_hash_map<WordPair, int>& edge_counts() const { return edges_; }
   std::size_t size() const { return nodes_.size() + edges_.size(); }
   bool operator==(const MergedModel&) const = default;
 
  private:
-  std::map<Word, int> nodes_;
-  std::map<WordPair, int> edges_;
+  absl::flat_hash_map<Word, int> nodes_;
+  absl::flat_hash_map<WordPair, int> edges_;
 };
 
 }  // namespace semap

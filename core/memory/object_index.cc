@@ -6,7 +6,7 @@ namespace {
 // Counts one more (or one fewer) holding of `key` by `object`; returns +1 when the object
 // now holds a key it did not, -1 when it no longer holds one, else 0.
 template <typename Key>
-int Count(std::map<Key, std::map<ObjectId, int>>& index, const Key& key, ObjectId object, int delta,
+int Count(absl::flat_hash_map<Key, std::map<ObjectId, int>>& index, const Key& key, ObjectId object, int delta,
           std::map<ObjectId, std::size_t>& sizes) {
   auto found = index.find(key);
   if (delta < 0 && (found == index.end() || !found->second.contains(object))) return 0;  // never added
@@ -32,7 +32,7 @@ void CountOfType(std::map<std::pair<ObjectId, DescriptorType>, std::size_t>& cou
 
 // Adds one to `shared` for each object holding each key `keep` accepts.
 template <typename Key, typename Keys, typename Keep>
-void CountHolders(const std::map<Key, std::map<ObjectId, int>>& index, const Keys& keys, Keep keep,
+void CountHolders(const absl::flat_hash_map<Key, std::map<ObjectId, int>>& index, const Keys& keys, Keep keep,
                   std::map<ObjectId, std::size_t>& shared) {
   for (const Key& key : keys) {
     if (!keep(key)) continue;

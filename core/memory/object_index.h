@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <map>
 
+#include "absl/container/flat_hash_map.h"
+
 #include "core/memory/object.h"
 #include "core/recognition/graph_of_views.h"
 
@@ -28,8 +30,9 @@ class ObjectIndex {
   bool operator==(const ObjectIndex&) const = default;
 
  private:
-  std::map<Word, std::map<ObjectId, int>> words_;
-  std::map<WordPair, std::map<ObjectId, int>> pairs_;
+  // Looked up for every node and edge of every graph compared, never walked in order.
+  absl::flat_hash_map<Word, std::map<ObjectId, int>> words_;
+  absl::flat_hash_map<WordPair, std::map<ObjectId, int>> pairs_;
   std::map<ObjectId, std::size_t> sizes_;
   std::map<std::pair<ObjectId, DescriptorType>, std::size_t> words_of_type_;
 };

@@ -17,6 +17,10 @@ struct WordPair {
   Word first, second;
   static WordPair Of(const Word& a, const Word& b) { return a <= b ? WordPair{a, b} : WordPair{b, a}; }
   auto operator<=>(const WordPair&) const = default;
+  template <typename H>
+  friend H AbslHashValue(H h, const WordPair& e) {
+    return H::combine(std::move(h), e.first, e.second);
+  }
 };
 
 // A modality (thesis 5.3.3): a node's descriptor type, or an edge's unordered pair of

@@ -3,6 +3,7 @@
 
 #include <compare>
 #include <cstdint>
+#include <utility>
 
 #include "core/description/descriptor.h"
 
@@ -14,6 +15,12 @@ struct Word {
   DescriptorType type = DescriptorType::kTld;
   int32_t id = 0;
   auto operator<=>(const Word&) const = default;
+  // For Abseil's hashed containers: the memories' indexes look a word up for every node of
+  // every graph they compare, and a tree's comparisons were most of a learning step.
+  template <typename H>
+  friend H AbslHashValue(H h, const Word& w) {
+    return H::combine(std::move(h), w.type, w.id);
+  }
 };
 
 }  // namespace semap
