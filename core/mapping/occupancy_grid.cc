@@ -235,14 +235,6 @@ CellIndex OccupancyGrid::CellOf(const Eigen::Vector2d& point) const {
           static_cast<int32_t>(std::floor(point.y() / options_.resolution_m))};
 }
 
-Eigen::Vector2d OccupancyGrid::CellCorner(const CellIndex& cell) const {
-  return {cell.x * options_.resolution_m, cell.y * options_.resolution_m};
-}
-
-Eigen::Vector2d OccupancyGrid::CellCentre(const CellIndex& cell) const {
-  return CellCorner(cell) + Eigen::Vector2d::Constant(0.5 * options_.resolution_m);
-}
-
 OccupancyGrid::TileKey OccupancyGrid::TileKeyOf(const CellIndex& cell) { return TileOf(cell); }
 
 CellBounds OccupancyGrid::TileCellsOf(const CellIndex& cell) {

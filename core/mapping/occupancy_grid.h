@@ -131,8 +131,14 @@ class OccupancyGrid {
 
   CellIndex CellOf(const Eigen::Vector2d& point) const;
   // Map-frame position of a cell's lower-left corner.
-  Eigen::Vector2d CellCorner(const CellIndex& cell) const;
-  Eigen::Vector2d CellCentre(const CellIndex& cell) const;
+  // Inline: the localiser's free cells take every free cell's centre whenever the
+  // occupied cells change, which on a real log is nearly every frame.
+  Eigen::Vector2d CellCorner(const CellIndex& cell) const {
+    return {cell.x * options_.resolution_m, cell.y * options_.resolution_m};
+  }
+  Eigen::Vector2d CellCentre(const CellIndex& cell) const {
+    return CellCorner(cell) + Eigen::Vector2d::Constant(0.5 * options_.resolution_m);
+  }
 
   // The log-odds equivalents of occupied_probability and free_probability.
   float occupied_log_odds() const { return occupied_log_odds_; }
