@@ -159,7 +159,8 @@ BENCHMARK(BM_LocaliserSearching)->Unit(benchmark::kMillisecond);
 
 // A whole placement: a robot of the second day found from scratch, from each of several
 // points of its tour, until localised. The fleet's first seconds are 25 of these at once;
-// the counter `updates` is how many frames each took, and the time is per frame.
+// the counter `updates` is how many frames each took and `s_per_update` the time a frame
+// (the Time column is a whole placement).
 void BM_LocaliserPlacing(benchmark::State& state) {
   const House& house = TheHouse();
   const std::vector<Eigen::Vector2d> free = FreeCellCentres(house.map.grid());
@@ -170,8 +171,9 @@ void BM_LocaliserPlacing(benchmark::State& state) {
   for (auto _ : state) {
     const std::size_t start = (placements++ % kStarts) * house.frames.size() / kStarts;
     Localiser localiser(Localiser::Options{});
-    for (std::size_t k = 0; k < kMaxUpdates; ++k, ++updates) {
+    for (std::size_t k = 0; k < kMaxUpdates; ++k) {
       const sim::SimFrame& f = house.frames[(start + k) % house.frames.size()];
+      ++updates;
       if (localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free, &house.map.grid()).localised) break;
     }
   }

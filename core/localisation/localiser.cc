@@ -41,6 +41,7 @@ Localiser::Localiser(const Options& options) : options_(options), rng_(options.s
 
 void Localiser::SetGuess(const Pose2& map_from_odom) {
   best_ = map_from_odom;
+  probed_.reset();
   guessed_ = true;
   estimate_.map_from_odom = map_from_odom;
 }
@@ -269,15 +270,19 @@ void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
   const std::optional<Pose2> previous_best = best_;
   auto [best_score, rival_score] = PickBestAndRival(candidates, odom_from_robot);
   // Probing costs a refinement per probe (eleven by default): only for a best that could
-  // be a match and that no rival already makes ambiguous.
+  // be a match, that no rival already makes ambiguous, and that is new or has been
+  // carried far enough since its last probing to be seen from elsewhere (ProbeDue).
   if (best_score >= options_.localised_score && (!rival_ || best_score - rival_score >= options_.ambiguity_margin) &&
       ProbeDue(odom_from_robot)) {
-    for (const Pose2& probe : Probes(*best_, odom_from_robot)) {
+    // What was probed around, not what the probes found: a probe that refines to a better
+    // place is a new best whose own neighbours are yet to be probed, next update.
+    const Pose2 probed_around = *best_;
+    for (const Pose2& probe : Probes(probed_around, odom_from_robot)) {
       candidates.push_back(Refine(probe, wide_m, wide_rad, 0.0, odom_from_robot, points, field));
     }
     std::tie(best_score, rival_score) = PickBestAndRival(candidates, odom_from_robot);
     ++probings_;
-    probed_ = best_;
+    probed_ = probed_around;
     probed_path_m_ = path_m_;
     probed_turn_rad_ = turn_rad_;
   }

@@ -161,9 +161,10 @@ class Localiser {
     // backwards, 3 m off and running away from the truth.
     int turned_probes = 3;
     // The same best is probed again only once the robot has moved probe_every_m or turned
-    // probe_every_rad since its last probing: the probes are eleven of a searching update's
-    // fourteen refinements, and a dense robot's next scan adds a centimetre of view, so
-    // they came out as before; the rival they found is refined every update with the rest.
+    // probe_every_rad since its last probing. A probing is probes + turned_probes
+    // refinements, most of a searching update's, and a dense robot's next scan adds a
+    // centimetre of view: probed again at once, the neighbours refine to the places they
+    // refined to before. The rival they found is refined every update with the rest.
     double probe_every_m = 0.1;
     double probe_every_rad = 0.1;
     // While tracking, a hypothesis one first-round width away from the odometry's

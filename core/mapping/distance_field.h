@@ -56,14 +56,17 @@ class DistanceField {
     double outside = 0.0;
     // The likelihood at (x, y) in cells from the first cell's corner.
     double At(double x, double y) const {
-      // Comparing before the cast keeps huge and NaN coordinates out of the int.
+      // Truncation is the floor only from 0 up, so (-1, 0) must be outside before the cast;
+      // and comparing first keeps huge and NaN coordinates out of the int.
       if (!(x >= 0.0 && y >= 0.0 && x < width && y < height)) return outside;
       return values[static_cast<std::size_t>(static_cast<int32_t>(y)) * static_cast<std::size_t>(width) +
                     static_cast<std::size_t>(static_cast<int32_t>(x))];
     }
   };
   LikelihoodCells likelihood_cells() const {
-    return {likelihood_.data(), width_, height_, 1.0 / resolution_, min_, outside_likelihood_};
+    // Without a table, no cell is inside: every point reads `outside`, never a null table.
+    const int32_t width = likelihood_.empty() ? 0 : width_, height = likelihood_.empty() ? 0 : height_;
+    return {likelihood_.data(), width, height, 1.0 / resolution_, min_, outside_likelihood_};
   }
 
   // The distance interpolated bilinearly between cell centres, and its gradient (per

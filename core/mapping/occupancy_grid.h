@@ -131,7 +131,7 @@ class OccupancyGrid {
 
   CellIndex CellOf(const Eigen::Vector2d& point) const;
   // Map-frame position of a cell's lower-left corner.
-  // Inline: the localiser's free cells take every free cell's centre whenever the
+  // Inline, as the localiser's free cells take every free cell's centre whenever the
   // occupied cells change, which on a real log is nearly every frame.
   Eigen::Vector2d CellCorner(const CellIndex& cell) const {
     return {cell.x * options_.resolution_m, cell.y * options_.resolution_m};

@@ -5,6 +5,7 @@
 #include <compare>
 #include <map>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "core/recognition/word.h"

@@ -145,8 +145,6 @@ TEST(Localiser, LocalisesRawOdometryOfMitCsailOnTheMapOfItsCorrectedTwin) {
   EXPECT_GE(e.within, 0.95 * matched);
 }
 
-// A plain rectangle looks the same turned half round: the localiser must say it cannot
-// tell (not localised, ambiguous) rather than pick one of the two.
 // A dense robot's next scan adds a centimetre of view: its best is probed again only once
 // it has moved probe_every_m (or turned probe_every_rad), not at every update, and it is
 // placed as well; probed at every update (probe_every_m 0), the same robot pays a probing
@@ -170,13 +168,18 @@ TEST(Localiser, ProbesTheSameBestAgainOnlyOnceTheRobotHasMoved) {
   };
   const Localiser::Options options;
   const auto [updates, probings, path_m] = place(options);
-  EXPECT_LE(probings, path_m / options.probe_every_m + 5) << "in " << updates << " updates";
+  // Beyond one probing per probe_every_m of travel: those the turning and new bests call for.
+  constexpr int kOtherProbings = 5;
+  EXPECT_LE(probings, path_m / options.probe_every_m + kOtherProbings) << "in " << updates << " updates";
+  EXPECT_GE(probings, 3) << "a best carried 0.85 m is probed again on the way";
   Localiser::Options every_update;
   every_update.probe_every_m = 0.0;
   const auto [updates_before, probings_before, path_before_m] = place(every_update);
   EXPECT_GE(2 * probings_before, 3 * probings) << "in " << updates_before << " updates, " << path_before_m << " m";
 }
 
+// A plain rectangle looks the same turned half round: the localiser must say it cannot
+// tell (not localised, ambiguous) rather than pick one of the two.
 TEST(Localiser, StaysAmbiguousInASymmetricRoom) {
   sim::RoomScenario room;
   room.width_m = 8.0;

@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -34,6 +36,47 @@ TEST(DistanceField, MeasuresToTheNearestOccupiedCellAndRecomputesOnlyOnChange) {
   for (int i = 0; i < 3; ++i) map.InsertScan({0.025, 0.025, 0.0}, scan);  // a new occupied cell
   EXPECT_TRUE(field.Update(map.grid()));
   EXPECT_EQ(field.computations(), 2u);
+}
+
+// The localiser's score reads the likelihood table in cell units (the pose scaled once);
+// each point must read the very cell Likelihood(point) reads, outside included, and a
+// point nowhere on the grid (NaN, huge, just below the first cell) must read `outside`.
+TEST(DistanceField, ItsLikelihoodTableReadInCellUnitsIsTheSameAsByPoint) {
+  StaticMap map{StaticMap::Options{}};
+  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));
+  DistanceField::Options options;
+  options.likelihood_sigma_m = 0.1;
+  DistanceField field(options);
+  field.Update(map.grid());
+  const DistanceField::LikelihoodCells cells = field.likelihood_cells();
+  ASSERT_GT(cells.width, 0);
+  const double k = cells.cells_per_metre;
+  auto by_cells = [&](const Eigen::Vector2d& p) { return cells.At(p.x() * k - cells.min.x, p.y() * k - cells.min.y); };
+  std::mt19937 rng(7);
+  // Beyond the field's own extent on every side, so that outside is sampled too; points
+  // are drawn at cell centres plus up to 0.45 of a cell, away from the edges where the two
+  // roundings of the same point may fall either side.
+  std::uniform_int_distribution<int32_t> cell_x(cells.min.x - 20, cells.min.x + cells.width + 20);
+  std::uniform_int_distribution<int32_t> cell_y(cells.min.y - 20, cells.min.y + cells.height + 20);
+  std::uniform_real_distribution<double> within(-0.45, 0.45);
+  int inside = 0;
+  for (int i = 0; i < 20000; ++i) {
+    const Eigen::Vector2d p((cell_x(rng) + 0.5 + within(rng)) / k, (cell_y(rng) + 0.5 + within(rng)) / k);
+    ASSERT_EQ(by_cells(p), field.Likelihood(p)) << p.transpose();
+    inside += by_cells(p) != cells.outside;
+  }
+  EXPECT_GT(inside, 1000) << "points on the field itself";
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (const Eigen::Vector2d& nowhere : {Eigen::Vector2d(nan, 0.0), Eigen::Vector2d(0.0, nan), Eigen::Vector2d(1e300, 0.0),
+                                         Eigen::Vector2d(-1e300, 0.0)}) {
+    EXPECT_EQ(by_cells(nowhere), cells.outside);
+  }
+  EXPECT_EQ(cells.At(-0.5, 0.5), cells.outside) << "just below the first cell: truncation would give cell 0";
+  EXPECT_EQ(cells.At(0.5, cells.height), cells.outside);
+  // A field without a table has no cells to read.
+  DistanceField plain(DistanceField::Options{});
+  plain.Update(map.grid());
+  EXPECT_EQ(plain.likelihood_cells().width, 0);
 }
 
 TEST(DistanceField, InterpolatesBetweenCellCentresWithItsGradient) {
