@@ -56,16 +56,32 @@ double Localiser::Score(const Pose2& map_from_odom, const std::vector<Eigen::Vec
   return ScoreAbove(map_from_odom, points, field, -std::numeric_limits<double>::infinity());
 }
 
+namespace {
+
+// The mean of `likelihood_of(point)` over the points, or, once even all the remaining
+// points at 1 (each adds at most 1) could not lift the sum to `floor_sum`, the bound it
+// cannot beat: the rest need not be looked up. A template, so that the per-point lookup
+// of either kind inlines into the loop.
+template <typename LikelihoodOf>
+double MeanLikelihoodAbove(const std::vector<Eigen::Vector2d>& points, double floor_sum, LikelihoodOf likelihood_of) {
+  const auto n = static_cast<double>(points.size());
+  double sum = 0.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    sum += likelihood_of(points[i]);
+    const auto remaining = static_cast<double>(points.size() - i - 1);
+    if (sum + remaining < floor_sum) return (sum + remaining) / n;
+  }
+  return sum / n;
+}
+
+}  // namespace
+
 double Localiser::ScoreAbove(const Pose2& map_from_odom, const std::vector<Eigen::Vector2d>& points,
                              const DistanceField& field, double floor) const {
   if (points.empty()) return 0.0;
   const double c = std::cos(map_from_odom.theta), s = std::sin(map_from_odom.theta);
-  const double inverse_two_sigma2 = 1.0 / (2.0 * options_.likelihood_sigma_m * options_.likelihood_sigma_m);
-  const auto n = static_cast<double>(points.size());
-  // Each point adds at most 1: once even all the remaining points at 1 could not lift the
-  // sum above the floor's, the pose cannot beat it, and the rest need not be looked up.
   // The slack keeps rounding in the sums from cutting a pose that would have won.
-  const double floor_sum = floor * n - kScoreSlack;
+  const double floor_sum = floor * static_cast<double>(points.size()) - kScoreSlack;
   // A field that keeps the likelihoods for this sigma is looked up (the same values).
   if (field.likelihood_sigma_m() == options_.likelihood_sigma_m) {
     const DistanceField::LikelihoodCells cells = field.likelihood_cells();
@@ -73,25 +89,15 @@ double Localiser::ScoreAbove(const Pose2& map_from_odom, const std::vector<Eigen
     // The pose in cell units: a point's cell is then one multiply-add per axis away.
     const double ck = c * k, sk = s * k;
     const double tx = map_from_odom.x * k - cells.min.x, ty = map_from_odom.y * k - cells.min.y;
-    double sum = 0.0;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      const Eigen::Vector2d& p = points[i];
-      sum += cells.At(tx + ck * p.x() - sk * p.y(), ty + sk * p.x() + ck * p.y());
-      const auto remaining = static_cast<double>(points.size() - i - 1);
-      if (sum + remaining < floor_sum) return (sum + remaining) / n;
-    }
-    return sum / n;
+    return MeanLikelihoodAbove(points, floor_sum, [&](const Eigen::Vector2d& p) {
+      return cells.At(tx + ck * p.x() - sk * p.y(), ty + sk * p.x() + ck * p.y());
+    });
   }
-  double sum = 0.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const Eigen::Vector2d& p = points[i];
-    const Eigen::Vector2d m(map_from_odom.x + c * p.x() - s * p.y(), map_from_odom.y + s * p.x() + c * p.y());
-    const double d = field.Distance(m);
-    sum += std::exp(-d * d * inverse_two_sigma2);
-    const auto remaining = static_cast<double>(points.size() - i - 1);
-    if (sum + remaining < floor_sum) return (sum + remaining) / n;
-  }
-  return sum / n;
+  const double inverse_two_sigma2 = 1.0 / (2.0 * options_.likelihood_sigma_m * options_.likelihood_sigma_m);
+  return MeanLikelihoodAbove(points, floor_sum, [&](const Eigen::Vector2d& p) {
+    const double d = field.Distance({map_from_odom.x + c * p.x() - s * p.y(), map_from_odom.y + s * p.x() + c * p.y()});
+    return std::exp(-d * d * inverse_two_sigma2);
+  });
 }
 
 std::vector<Eigen::Vector2d> Localiser::DrawEndpoints(double within_path_m, double within_turn_rad) {
