@@ -85,8 +85,14 @@ TEST(ScaleOut, NginxRoutesEachSiteToOneServerAndOneServerRestartsWhileTheOthersR
   ASSERT_TRUE(nginx.ok()) << nginx.status();
   client::SemapClient router = Through(port, dir, "");
 
-  // Robots of eight sites, each site created and fed through the router.
-  const std::vector<std::string> sites = {"lab", "hall", "yard", "shop", "depot", "clinic", "office", "annex"};
+  // Robots of 24 sites, each site created and fed through the router. The ring nginx hashes
+  // sites onto is built from the servers' addresses, whose ports are drawn afresh each run:
+  // with eight sites, all of them now and then landed on one server (a CI run saw it; by
+  // our estimate one run in fifty), with 24 a few in a million.
+  std::vector<std::string> sites;
+  for (const char* place : {"lab", "hall", "yard", "shop", "depot", "clinic", "office", "annex"}) {
+    for (const char* wing : {"north", "south", "west"}) sites.push_back(absl::StrCat(place, "-", wing));
+  }
   for (const std::string& site : sites) {
     absl::StatusOr<v1::MapInfo> created = router.CreateMap(site, "", 0.0);
     ASSERT_TRUE(created.ok()) << site << ": " << created.status() << (*nginx)->ErrorLog();
