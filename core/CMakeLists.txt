@@ -10,6 +10,7 @@ add_library(semap_core STATIC
   mapping/static_map.cc
   mapping/distance_field.cc
   mapping/free_space.cc
+  mapping/free_cells.cc
   localisation/localiser.cc
   localisation/scan_matcher.cc
   perception/novelty_detector.cc

@@ -42,7 +42,7 @@ semap_test(core_test
           core/memory/object_memory_test.cc core/memory/object_index_test.cc core/memory/places_test.cc core/memory/object_queries_test.cc
           core/memory/absence_test.cc core/memory/object_learning_test.cc core/memory/join_policy_test.cc
           core/memory/people_counts_test.cc
-          core/memory/look_suggestions_test.cc core/memory/questions_test.cc core/memory/refinement_test.cc core/memory/view_coverage_test.cc core/mapping/free_space_test.cc
+          core/memory/look_suggestions_test.cc core/memory/questions_test.cc core/memory/refinement_test.cc core/memory/view_coverage_test.cc core/mapping/free_space_test.cc core/mapping/free_cells_test.cc
   LIBS semap_core semap_sim semap_replay semap_eval opencv_core opencv_imgcodecs)
 
 semap_test(storage_test

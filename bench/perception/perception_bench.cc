@@ -130,7 +130,7 @@ BENCHMARK(BM_Tracking)->Unit(benchmark::kMicrosecond);
 // uniform hypotheses, the best and the rival refined), against the thesis's 50 ms.
 void LocaliserStep(benchmark::State& state, bool localised) {
   const House& house = TheHouse();
-  const std::vector<Eigen::Vector2d> free = FreeCellCentres(house.map.grid());
+  const FreeCells free(house.map.grid());
   Localiser localiser(Localiser::Options{});
   if (localised) {
     localiser.SetGuess({});
@@ -163,7 +163,7 @@ BENCHMARK(BM_LocaliserSearching)->Unit(benchmark::kMillisecond);
 // (the Time column is a whole placement).
 void BM_LocaliserPlacing(benchmark::State& state) {
   const House& house = TheHouse();
-  const std::vector<Eigen::Vector2d> free = FreeCellCentres(house.map.grid());
+  const FreeCells free(house.map.grid());
   constexpr std::size_t kStarts = 8;
   constexpr std::size_t kMaxUpdates = 400;
   std::size_t updates = 0;

@@ -28,15 +28,6 @@ std::vector<Eigen::Vector2d> VoxelThinned(const std::vector<Eigen::Vector2d>& po
   return kept;
 }
 
-std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid) {
-  std::vector<Eigen::Vector2d> centres;
-  const float free_below = grid.free_log_odds();
-  grid.ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
-    if (log_odds < free_below) centres.push_back(grid.CellCentre(cell));
-  });
-  return centres;
-}
-
 Localiser::Localiser(const Options& options) : options_(options), rng_(options.seed), matcher_(options.matcher) {}
 
 void Localiser::SetGuess(const Pose2& map_from_odom) {
@@ -181,7 +172,7 @@ std::pair<Pose2, double> Localiser::Refine(Pose2 start, double widest_m, double 
 std::optional<std::pair<Pose2, double>> Localiser::DrawUniform(std::size_t count, const Pose2& odom_from_robot,
                                                                const std::vector<Eigen::Vector2d>& points,
                                                                const DistanceField& field,
-                                                               const std::vector<Eigen::Vector2d>& free_cells,
+                                                               const FreeCells& free_cells,
                                                                double wanted_above) {
   if (free_cells.empty() || count == 0) return std::nullopt;
   const Pose2 robot_from_odom = odom_from_robot.Inverse();
@@ -204,7 +195,7 @@ bool Localiser::Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_
 }
 
 Localiser::Estimate Localiser::Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-                                      const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
+                                      const FreeCells& free_cells, const OccupancyGrid* grid) {
   Remember(odom_from_robot, scan);
   if (estimate_.localised) {
     Track(odom_from_robot, scan, field, free_cells, grid);
@@ -258,7 +249,7 @@ void Localiser::Remember(const Pose2& odom_from_robot, const LaserScan& scan) {
 // comparing them before refining would favour whichever happened to land nearer its
 // basin's floor.
 void Localiser::Search(const Pose2& odom_from_robot, const DistanceField& field,
-                       const std::vector<Eigen::Vector2d>& free_cells) {
+                       const FreeCells& free_cells) {
   const std::vector<Eigen::Vector2d> points = DrawEndpoints(options_.window_path_m, std::numeric_limits<double>::infinity());
   const bool trusting_guess = guessed_ && updates_ <= options_.guess_patience;
   const double wide_m = options_.searching_scale * options_.gaussian_sigma_m;
@@ -398,7 +389,7 @@ Localiser::NewestMatch Localiser::MatchNewest(const Pose2& map_from_odom, const 
 }
 
 void Localiser::Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-                      const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid) {
+                      const FreeCells& free_cells, const OccupancyGrid* grid) {
   // Predicted by the odometry's step at the scale its metre has been found to have.
   const Pose2 previous_robot = *best_ * (odom_from_robot * last_step_.Inverse());
   const Pose2 scaled_step{odometry_scale_ * last_step_.x, odometry_scale_ * last_step_.y, last_step_.theta};
@@ -444,7 +435,7 @@ void Localiser::LearnOdometryScale(const Pose2& previous_robot, const Pose2& mat
 }
 
 void Localiser::Challenge(const Pose2& odom_from_robot, const DistanceField& field,
-                          const std::vector<Eigen::Vector2d>& free_cells) {
+                          const FreeCells& free_cells) {
   const std::vector<Eigen::Vector2d> points =
       DrawEndpoints(options_.tracking_window_path_m, options_.tracking_window_turn_rad);
   const double tracked = Score(*best_, points, field);

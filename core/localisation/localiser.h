@@ -15,6 +15,7 @@
 #include "core/geometry/pose2.h"
 #include "core/localisation/scan_matcher.h"
 #include "core/mapping/distance_field.h"
+#include "core/mapping/free_cells.h"
 #include "core/mapping/occupancy_grid.h"
 #include "core/sensors/sensor_frame.h"
 
@@ -23,9 +24,6 @@ namespace semap {
 // The first of `points` in each square of side voxel_m (all of them when it is 0): a
 // surface then counts by its length, not by how many beams happen to hit it.
 std::vector<Eigen::Vector2d> VoxelThinned(const std::vector<Eigen::Vector2d>& points, double voxel_m);
-
-// The map-frame centres of a grid's free cells: where a robot can be.
-std::vector<Eigen::Vector2d> FreeCellCentres(const OccupancyGrid& grid);
 
 // Global localisation of a session's odometry frame in the static map, thesis 3.4.2: a
 // fixed number of endpoints drawn at random from the last several scans; hypotheses of
@@ -207,13 +205,13 @@ class Localiser {
   // (lost_updates), and searched for from there.
   void ResumeTracking(const Pose2& map_from_odom);
 
-  // One update with a new scan taken at odom_from_robot. `free_cells` (from
-  // FreeCellCentres) are where uniform hypotheses are drawn. With `grid` (the map the
+  // One update with a new scan taken at odom_from_robot. `free_cells` (the
+  // map's, FreeCells) are where uniform hypotheses are drawn. With `grid` (the map the
   // field was made from), tracking leaves out of the match the endpoints that land on
   // cells the map knows free, away from its walls: a person walking ahead of the robot
   // would otherwise drag it along.
   Estimate Update(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-                  const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid = nullptr);
+                  const FreeCells& free_cells, const OccupancyGrid* grid = nullptr);
 
   // One update of the session that defines the map: its odometry frame is the map frame
   // at the start, and each scan is matched to the map built so far (`field`, `grid`) from
@@ -253,14 +251,14 @@ class Localiser {
   // a bound: hypotheses that cannot pass it are not scored in full.
   std::optional<std::pair<Pose2, double>> DrawUniform(
       std::size_t count, const Pose2& odom_from_robot, const std::vector<Eigen::Vector2d>& points,
-      const DistanceField& field, const std::vector<Eigen::Vector2d>& free_cells,
+      const DistanceField& field, const FreeCells& free_cells,
       double wanted_above = -std::numeric_limits<double>::infinity());
   // Keeps the scan (odometry frame) and the odometry step since the last update.
   void Remember(const Pose2& odom_from_robot, const LaserScan& scan);
   // The two modes of Update.
-  void Search(const Pose2& odom_from_robot, const DistanceField& field, const std::vector<Eigen::Vector2d>& free_cells);
+  void Search(const Pose2& odom_from_robot, const DistanceField& field, const FreeCells& free_cells);
   void Track(const Pose2& odom_from_robot, const LaserScan& scan, const DistanceField& field,
-             const std::vector<Eigen::Vector2d>& free_cells, const OccupancyGrid* grid);
+             const FreeCells& free_cells, const OccupancyGrid* grid);
   // Tracking's match of the newest scan, from the odometry's prediction.
   // `may_sample`: a big odometry step is searched by sampling first.
   struct NewestMatch {
@@ -276,7 +274,7 @@ class Localiser {
                           const Eigen::Matrix3d& information);
   // A random hypothesis that keeps beating the tracked one, moving with the odometry.
   void Challenge(const Pose2& odom_from_robot, const DistanceField& field,
-                 const std::vector<Eigen::Vector2d>& free_cells);
+                 const FreeCells& free_cells);
   bool Distinct(const Pose2& a, const Pose2& b, const Pose2& odom_from_robot) const;
   // Sorts `candidates` (hypotheses and their scores), makes the first the best and the
   // first distinct from it the rival (none: -1); their scores.

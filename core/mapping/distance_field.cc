@@ -6,6 +6,15 @@
 #include <opencv2/imgproc.hpp>
 
 namespace semap {
+namespace {
+
+// A transform's distances in cells, to metres saturating at max_distance_m.
+void ScaleToMetres(std::vector<float>& cells, double resolution_m, double max_distance_m) {
+  const float saturated = static_cast<float>(max_distance_m), resolution = static_cast<float>(resolution_m);
+  for (float& m : cells) m = std::min(saturated, m * resolution);
+}
+
+}  // namespace
 
 bool DistanceField::Update(const OccupancyGrid& grid) {
   if (grid_ == &grid && version_ == grid.occupied_version()) return false;
@@ -27,7 +36,12 @@ bool DistanceField::Update(const OccupancyGrid& grid) {
   const bool same_extent = grid_ == &grid && bounds && min == min_ && width == width_ && height == height_;
   if (same_extent) {
     if (const std::optional<CellBounds> changed = grid.OccupancyChangesSince(version_)) {
-      RecomputeAround(grid, *changed, margin);
+      const std::optional<std::vector<CellIndex>> occupied = grid.OnlyNewlyOccupiedSince(version_);
+      if (occupied && LowerAround(*occupied, *changed, margin)) {
+        ++lowering_computations_;
+      } else {
+        RecomputeAround(grid, *changed, margin);
+      }
       version_ = grid.occupied_version();
       ++window_computations_;
       return true;
@@ -79,6 +93,44 @@ void DistanceField::RecomputeAround(const OccupancyGrid& grid, const CellBounds&
   }
 }
 
+void DistanceField::MakeStencil(int32_t margin) {
+  if (stencil_margin_ == margin) return;
+  const int32_t side = 2 * margin + 1;
+  stencil_metres_.assign(static_cast<std::size_t>(side) * side, static_cast<float>(options_.max_distance_m));
+  cv::Mat free(side, side, CV_8UC1, cv::Scalar(255));
+  free.at<uint8_t>(margin, margin) = 0;
+  cv::Mat cells(side, side, CV_32F, stencil_metres_.data());
+  cv::distanceTransform(free, cells, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+  ScaleToMetres(stencil_metres_, resolution_, options_.max_distance_m);
+  stencil_likelihood_.clear();
+  if (options_.likelihood_sigma_m > 0.0) {
+    for (float m : stencil_metres_) stencil_likelihood_.push_back(LikelihoodOf(m));
+  }
+  stencil_margin_ = margin;
+}
+
+bool DistanceField::LowerAround(const std::vector<CellIndex>& occupied, const CellBounds& changed, int32_t margin) {
+  const int64_t side = 2 * margin + 1;
+  const int64_t window = static_cast<int64_t>(changed.width() + 4 * margin + 4) * (changed.height() + 4 * margin + 4);
+  if (static_cast<int64_t>(occupied.size()) * side * side > window) return false;
+  MakeStencil(margin);
+  for (const CellIndex& cell : occupied) {
+    // The stencil's rows and columns that fall on the field.
+    const int32_t x0 = std::max(cell.x - margin, min_.x), x1 = std::min(cell.x + margin, min_.x + width_ - 1);
+    const int32_t y0 = std::max(cell.y - margin, min_.y), y1 = std::min(cell.y + margin, min_.y + height_ - 1);
+    for (int32_t y = y0; y <= y1; ++y) {
+      const std::size_t from = static_cast<std::size_t>(y - cell.y + margin) * side + (x0 - cell.x + margin);
+      const std::size_t to = static_cast<std::size_t>(y - min_.y) * width_ + (x0 - min_.x);
+      for (int32_t i = 0; i <= x1 - x0; ++i) {
+        if (!(stencil_metres_[from + i] < metres_[to + i])) continue;
+        metres_[to + i] = stencil_metres_[from + i];
+        if (!likelihood_.empty()) likelihood_[to + i] = stencil_likelihood_[from + i];
+      }
+    }
+  }
+  return true;
+}
+
 std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellIndex& min, int32_t width,
                                           int32_t height) const {
   const float saturated = static_cast<float>(options_.max_distance_m);
@@ -96,8 +148,7 @@ std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellI
   // Written straight into the field's memory (in cells), then scaled in place.
   cv::Mat cells(height, width, CV_32F, metres.data());
   cv::distanceTransform(free, cells, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
-  const float resolution = static_cast<float>(grid.resolution());
-  for (float& m : metres) m = std::min(saturated, m * resolution);
+  ScaleToMetres(metres, grid.resolution(), options_.max_distance_m);
   return metres;
 }
 

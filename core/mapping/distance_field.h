@@ -79,8 +79,10 @@ class DistanceField {
   std::size_t MemoryBytes() const {
     return metres_.capacity() * sizeof(float) + likelihood_.capacity() * sizeof(double);
   }
-  // Of those, the ones that recomputed only around the changed cells.
+  // Of those, the ones that recomputed only around the changed cells...
   uint64_t window_computations() const { return window_computations_; }
+  // ...and of those, the ones that only lowered distances around newly occupied cells.
+  uint64_t lowering_computations() const { return lowering_computations_; }
 
  private:
   // The field over width x height cells from `min`, in metres.
@@ -99,6 +101,16 @@ class DistanceField {
   int32_t MarginCells(const OccupancyGrid& grid) const;
   // Brings the field up to date around the cells in `changed` (same extent as before).
   void RecomputeAround(const OccupancyGrid& grid, const CellBounds& changed, int32_t margin);
+  // Brings it up to date when the only changes are `occupied`, cells that became occupied:
+  // each cell's distance becomes the nearer of what it was and its distance to the new
+  // cells, read off a stencil of one occupied cell's field (what the transform itself
+  // gives), so that a handful of new cells costs a handful of stencils rather than a
+  // transform over a window four margins wide. False, and nothing done, when the
+  // stencils would cover more cells than that window: a batch of many new cells.
+  bool LowerAround(const std::vector<CellIndex>& occupied, const CellBounds& changed, int32_t margin);
+  // The field of one occupied cell at the centre of a (2 margin + 1)-cell square, in
+  // metres and likelihoods, made on first use.
+  void MakeStencil(int32_t margin);
 
   Options options_;
   std::vector<float> metres_;  // row-major, row 0 at min.y
@@ -111,6 +123,10 @@ class DistanceField {
   const OccupancyGrid* grid_ = nullptr;
   uint64_t computations_ = 0;
   uint64_t window_computations_ = 0;
+  uint64_t lowering_computations_ = 0;
+  int32_t stencil_margin_ = -1;
+  std::vector<float> stencil_metres_;
+  std::vector<double> stencil_likelihood_;
 };
 
 }  // namespace semap

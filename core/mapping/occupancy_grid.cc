@@ -117,7 +117,8 @@ void OccupancyGrid::Update(const CellIndex& cell, float delta, bool counted) {
   const float occupied_above = occupied_log_odds_;
   value = std::clamp(before + delta, options_.log_odds_min, options_.log_odds_max);
   if (first_observation) IncludeObserved(cell);
-  if ((before > occupied_above) != (value > occupied_above)) RecordOccupancyChange(cell);
+  if ((before > occupied_above) != (value > occupied_above)) RecordOccupancyChange(cell, value > occupied_above);
+  if ((before < free_log_odds_) != (value < free_log_odds_)) tile.free_stamp = ++free_version_;
 }
 
 void OccupancyGrid::IncludeObserved(const CellIndex& cell) {
@@ -128,7 +129,7 @@ void OccupancyGrid::IncludeObserved(const CellIndex& cell) {
   }
 }
 
-void OccupancyGrid::RecordOccupancyChange(const CellIndex& cell) {
+void OccupancyGrid::RecordOccupancyChange(const CellIndex& cell, bool became_occupied) {
   ++occupied_version_;
   if (occupancy_changes_.size() >= kOccupancyChangesKept) {
     // The older half goes: a reader further behind than that recomputes everything.
@@ -136,18 +137,37 @@ void OccupancyGrid::RecordOccupancyChange(const CellIndex& cell) {
     changes_known_since_ = (dropped - 1)->version;
     occupancy_changes_.erase(occupancy_changes_.begin(), dropped);
   }
-  occupancy_changes_.push_back({occupied_version_, cell});
+  occupancy_changes_.push_back({occupied_version_, cell, became_occupied});
+}
+
+std::vector<OccupancyGrid::OccupancyChange>::const_iterator OccupancyGrid::FirstChangeAfter(uint64_t version) const {
+  // Changes are in version order.
+  return std::upper_bound(occupancy_changes_.begin(), occupancy_changes_.end(), version,
+                          [](uint64_t v, const OccupancyChange& c) { return v < c.version; });
+}
+
+bool OccupancyGrid::KnowsChangesSince(uint64_t version) const {
+  return version >= changes_known_since_ && version < occupied_version_;
 }
 
 std::optional<CellBounds> OccupancyGrid::OccupancyChangesSince(uint64_t version) const {
-  if (version < changes_known_since_ || version >= occupied_version_) return std::nullopt;
-  // Changes are in version order: the first one after `version` and all that follow.
-  auto first = std::upper_bound(occupancy_changes_.begin(), occupancy_changes_.end(), version,
-                                [](uint64_t v, const OccupancyChange& c) { return v < c.version; });
+  if (!KnowsChangesSince(version)) return std::nullopt;
+  const auto first = FirstChangeAfter(version);
   if (first == occupancy_changes_.end()) return std::nullopt;
   CellBounds bounds{first->cell, first->cell};
   for (auto it = first; it != occupancy_changes_.end(); ++it) bounds.Include({it->cell, it->cell});
   return bounds;
+}
+
+std::optional<std::vector<CellIndex>> OccupancyGrid::OnlyNewlyOccupiedSince(uint64_t version) const {
+  if (!KnowsChangesSince(version)) return std::nullopt;
+  std::vector<CellIndex> cells;
+  for (auto it = FirstChangeAfter(version); it != occupancy_changes_.end(); ++it) {
+    if (!it->became_occupied) return std::nullopt;
+    cells.push_back(it->cell);
+  }
+  if (cells.empty()) return std::nullopt;
+  return cells;
 }
 
 bool OccupancyGrid::InOpenSpace(const LaserScan& scan, std::size_t i) const {
@@ -302,6 +322,7 @@ void OccupancyGrid::RestoreTile(const TileKey& key, const TileCells& cells) {
     ExtendTileExtent(key);
   }
   tile->log_odds = cells;
+  tile->free_stamp = ++free_version_;
   // A replaced tile may have held the only observed cells at an edge: measured again.
   // A new one only adds its own.
   if (replaced) {
@@ -326,6 +347,11 @@ void OccupancyGrid::RestoreTileCounts(const TileKey& key, const TileCounts& coun
   auto it = tiles_.find(key);
   if (it == tiles_.end()) return;  // counts of a tile whose cells were not stored
   it->second->counts = counts;
+}
+
+uint64_t OccupancyGrid::FreeStamp(const TileKey& key) const {
+  auto it = tiles_.find(key);
+  return it == tiles_.end() ? 0 : it->second->free_stamp;
 }
 
 std::size_t OccupancyGrid::MemoryBytes() const { return tiles_.size() * sizeof(Tile); }

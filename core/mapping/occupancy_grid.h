@@ -131,8 +131,7 @@ class OccupancyGrid {
 
   CellIndex CellOf(const Eigen::Vector2d& point) const;
   // Map-frame position of a cell's lower-left corner.
-  // Inline, as the localiser's free cells take every free cell's centre whenever the
-  // occupied cells change, which on a real log is nearly every frame.
+  // Inline: taking a tile's free cells (FreeCells) takes each one's centre.
   Eigen::Vector2d CellCorner(const CellIndex& cell) const {
     return {cell.x * options_.resolution_m, cell.y * options_.resolution_m};
   }
@@ -193,7 +192,16 @@ class OccupancyGrid {
   // when nothing changed, or when the grid no longer knows (it keeps the last
   // kOccupancyChangesKept changes, and none across a RestoreTile): then assume everything.
   std::optional<CellBounds> OccupancyChangesSince(uint64_t version) const;
+  // The cells that became occupied since occupied_version() was `version`, when nothing
+  // else changed (no cell stopped being occupied) and the grid still knows; nothing
+  // otherwise. A session localised in the map only adds: distances then only shrink.
+  std::optional<std::vector<CellIndex>> OnlyNewlyOccupiedSince(uint64_t version) const;
   static constexpr std::size_t kOccupancyChangesKept = 8192;
+  // Changes whenever a cell becomes or stops being free, or a tile is restored: what the
+  // free cells depend on (FreeCells). A tile's FreeStamp is the version its free cells
+  // last changed at (0 for a tile not there, or whose cells never were free).
+  uint64_t free_version() const { return free_version_; }
+  uint64_t FreeStamp(const TileKey& key) const;
 
   // Persistence: the tiles there are; one tile's cells (null if absent); the tiles changed
   // since they were last marked clean (the caller clears them only once they are safely
@@ -222,6 +230,7 @@ class OccupancyGrid {
     // What full insertions saw of each cell (TileCounts, persisted as they are): scans
     // with a return in it at [i], scans crossing it at [kTileCells + i].
     TileCounts counts{};
+    uint64_t free_stamp = 0;  // free_version_ when a cell of it last became or stopped being free
   };
   Tile& TileFor(const TileKey& key);
   // Reading cells along a beam: the tile of the last cell read, found once.
@@ -247,7 +256,7 @@ class OccupancyGrid {
   void ExtendTileExtent(const TileKey& key);
   bool HasOccupiedNeighbour(const CellIndex& cell) const;
   void IncludeObserved(const CellIndex& cell);
-  void RecordOccupancyChange(const CellIndex& cell);
+  void RecordOccupancyChange(const CellIndex& cell, bool became_occupied);
   // ObservedBounds measured over every stored cell.
   std::optional<CellBounds> ScanObservedBounds() const;
   // Applies `delta` unless the cell was already updated during the current scan, or is
@@ -267,13 +276,18 @@ class OccupancyGrid {
   std::optional<CellBounds> tile_extent_;
   uint32_t scan_counter_ = 0;
   uint64_t occupied_version_ = 0;
+  uint64_t free_version_ = 0;
   std::optional<CellBounds> observed_bounds_;
   // The latest changes of occupancy, oldest first, each with the version it made.
   struct OccupancyChange {
     uint64_t version = 0;
     CellIndex cell;
+    bool became_occupied = false;
   };
   std::vector<OccupancyChange> occupancy_changes_;
+  // Whether every change after `version` is in the list, and the first of them.
+  bool KnowsChangesSince(uint64_t version) const;
+  std::vector<OccupancyChange>::const_iterator FirstChangeAfter(uint64_t version) const;
   uint64_t changes_known_since_ = 0;  // changes after this version are all in the list
 };
 

@@ -121,7 +121,7 @@ absl::Status SitePipeline::AdmitFrame(const SensorFrame& frame) {
   return absl::OkStatus();
 }
 
-void SitePipeline::UpdateMap(const SessionPerception& perception, const SensorFrame& frame, double now,
+void SitePipeline::UpdateMap(SessionPerception& perception, const SensorFrame& frame, double now,
                              FrameResult& result) {
   // The map changes only under a confident placement, and after detection: what this scan
   // saw is compared with the map as it stood before it.
@@ -134,9 +134,20 @@ void SitePipeline::UpdateMap(const SessionPerception& perception, const SensorFr
   StageTimer timer(stage_times_, PipelineStage::kMapInsert);
   if (perception.defines_map_frame) {
     static_map_.InsertScan(result.map_from_robot, frame.scan);
-  } else if (confident) {
+  } else if (confident && DueToExtendMap(perception, result.map_from_robot, frame.timestamp)) {
     static_map_.InsertLocalisedScan(result.map_from_robot, frame.scan);
+    perception.last_mapped_pose = result.map_from_robot;
+    perception.last_mapped_time = frame.timestamp;
   }
+}
+
+bool SitePipeline::DueToExtendMap(const SessionPerception& perception, const Pose2& map_from_robot,
+                                  double timestamp) const {
+  if (!perception.last_mapped_pose) return true;
+  const Pose2 step = perception.last_mapped_pose->Inverse() * map_from_robot;
+  return step.translation().norm() >= options_.localised_map_step_m ||
+         std::abs(step.theta) >= options_.localised_map_step_rad ||
+         timestamp - perception.last_mapped_time >= options_.localised_map_every_s;
 }
 
 void SitePipeline::StartPerception(const std::string& session_id, SessionPerception& perception) {
@@ -224,10 +235,7 @@ void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame
     result.confidence = 1.0;
     return;
   }
-  if (free_cells_version_ != static_map_.grid().occupied_version()) {
-    free_cells_ = FreeCellCentres(static_map_.grid());
-    free_cells_version_ = static_map_.grid().occupied_version();
-  }
+  free_cells_.Update(static_map_.grid());
   const Localiser::Estimate estimate =
       perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_, &static_map_.grid());
   result.confidence = estimate.score;

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <limits>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 #include <utility>
@@ -134,6 +135,17 @@ class SitePipeline {
     // A free cell that returned in at least this share of the map-defining scans that saw
     // it is structure the free lock hid, not free space (OccupancyGrid::ReturnShare).
     double structure_return_share = 0.1;
+    // A localised session's scan extends the map (StaticMap::InsertLocalisedScan) only once
+    // the robot has moved this far or turned this much since its last one did, or this
+    // long has passed: a motion filter, as Cartographer's before a scan enters a submap. At
+    // 40 Hz the next scan sees a centimetre more, and a localised scan touches only cells
+    // not yet known, a few beams' ends; yet finding them walks every cell of every beam,
+    // half an office frame's time. The steps are the defining session's matching steps
+    // (Localiser::Options::mapping_step_m and _rad); robots at a few hertz pass them every
+    // frame.
+    double localised_map_step_m = 0.05;
+    double localised_map_step_rad = 0.02;
+    double localised_map_every_s = 1.0;
     ObjectMemory::Options objects;
     RefineOptions refine;  // refining with hindsight (core/memory/refinement.h)
     // A sighting's place: the footprint of the views since the thing last moved.
@@ -272,6 +284,9 @@ class SitePipeline {
     uint64_t last_sequence = 0;  // the last frame this state perceived, replayed or not
     double last_timestamp = -std::numeric_limits<double>::infinity();
     double last_fed_at = 0.0;  // server clock: a replaying robot is not silent
+    // Where and when (robot clock) this session's scan last extended the map, if one did.
+    std::optional<Pose2> last_mapped_pose;
+    double last_mapped_time = 0.0;
   };
   // The options of the site's distance field, which the localisers' likelihoods need too.
   static DistanceField::Options FieldOptions(const Options& options);
@@ -307,7 +322,10 @@ class SitePipeline {
                         double now, FrameResult& result);
   // The object memory's look around and the static map's update, under a placement the
   // localiser is confident of (or in the defining session).
-  void UpdateMap(const SessionPerception& perception, const SensorFrame& frame, double now, FrameResult& result);
+  void UpdateMap(SessionPerception& perception, const SensorFrame& frame, double now, FrameResult& result);
+  // Whether a localised session's scan at `map_from_robot` extends the map (the motion
+  // filter of Options::localised_map_step_m).
+  bool DueToExtendMap(const SessionPerception& perception, const Pose2& map_from_robot, double timestamp) const;
   // Books the frame to its session (a replayed one only to its perception state).
   void BookSession(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result, double now);
   // A session's first frame since the pipeline was made (or since a cut replay reset its
@@ -321,8 +339,7 @@ class SitePipeline {
 
   std::map<std::string, SessionPerception> perception_;
   RgbdWorker rgbd_worker_;  // declared after perception_: destroyed (joined) first
-  std::vector<Eigen::Vector2d> free_cells_;  // for the localiser, as of free_cells_version_
-  uint64_t free_cells_version_ = UINT64_MAX;
+  FreeCells free_cells_;  // for the localisers
   std::map<std::string, SessionRecord> sessions_;
   std::set<std::string> dirty_sessions_;
   StageTimes stage_times_;

@@ -37,7 +37,7 @@ class LocalisationRun {
       : tolerance_m_(tolerance_m), tolerance_rad_(tolerance_rad), settle_(settle), field_(DistanceField::Options{}),
         localiser_(options) {
     field_.Update(map);
-    free_ = FreeCellCentres(map);
+    free_.Update(map);
   }
   Localiser& localiser() { return localiser_; }
   void Step(const Pose2& odom, const LaserScan& scan, const std::optional<Pose2>& truth) {
@@ -56,7 +56,7 @@ class LocalisationRun {
   double tolerance_m_, tolerance_rad_;
   int settle_;
   DistanceField field_;
-  std::vector<Eigen::Vector2d> free_;
+  FreeCells free_;
   Localiser localiser_;
   Errors errors_;
   int step_ = 0;
@@ -234,7 +234,7 @@ std::pair<int, int> LocaliseInPostHall(const Localiser::Options& options) {
   static const PostHall* hall = new PostHall();
   DistanceField field{DistanceField::Options{}};
   field.Update(hall->map.grid());
-  const std::vector<Eigen::Vector2d> free = FreeCellCentres(hall->map.grid());
+  const FreeCells free(hall->map.grid());
   Localiser localiser(options);
   const Pose2 unknown{-20.0, 13.0, -2.5};
   int first = -1, wrong = 0;
@@ -273,7 +273,7 @@ TEST(Localiser, ASparseRobotIsNotPlacedInALookAlikeCorridor) {
   for (std::size_t i = 0; i < log->scans.size(); i += 2) map.InsertScan(log->scans[i].robot_pose, log->scans[i].scan);
   DistanceField field{DistanceField::Options{}};
   field.Update(map.grid());
-  const std::vector<Eigen::Vector2d> free = FreeCellCentres(map.grid());
+  const FreeCells free(map.grid());
   sim::OdometryModel drifting;
   drifting.translation_noise = drifting.rotation_noise = 0.01;
   drifting.rotation_per_metre = 0.0;

@@ -103,28 +103,34 @@ TEST(DistanceField, InterpolatesBetweenCellCentresWithItsGradient) {
 
 // Over a map built scan by scan (the house's first day, then its second day localised
 // at the true poses), the field kept up to date around the changes equals, cell for
-// cell, a field computed afresh; and most updates were windows, not whole recomputations.
+// cell, a field computed afresh, distances and likelihoods; most updates were windows,
+// not whole recomputations, and the localised day's (which only add occupied cells)
+// mostly lowered distances around the new cells.
 TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
   std::unique_ptr<sim::ScenarioRunner> runner = *sim::ScenarioRunner::Create(sim::HouseDays(3, 2));
   StaticMap map{StaticMap::Options{}};
-  DistanceField kept{DistanceField::Options{}};
+  DistanceField::Options options;
+  options.likelihood_sigma_m = 0.1;
+  DistanceField kept{options};
   int frames = 0, compared = 0;
+  uint64_t lowered_on_first_day = 0;
   while (std::optional<sim::SimFrame> f = runner->Next()) {
     if (f->truth.run == 0) {
       map.InsertScan(f->truth.robot_pose, f->frame.scan);
+      lowered_on_first_day = kept.lowering_computations();
     } else {
       map.InsertLocalisedScan(f->truth.robot_pose, f->frame.scan);
     }
     kept.Update(map.grid());
     if (++frames % 40 != 0) continue;  // a fresh field is a whole computation: now and then
-    DistanceField fresh{DistanceField::Options{}};
+    DistanceField fresh{options};
     fresh.Update(map.grid());
     const CellBounds bounds = *map.grid().ObservedBounds();
     int differing = 0;
     for (int32_t y = bounds.min.y - 70; y <= bounds.max.y + 70; y += 1) {
       for (int32_t x = bounds.min.x - 70; x <= bounds.max.x + 70; x += 1) {
         const Eigen::Vector2d p = map.grid().CellCentre({x, y});
-        differing += kept.Distance(p) != fresh.Distance(p);
+        differing += kept.Distance(p) != fresh.Distance(p) || kept.Likelihood(p) != fresh.Likelihood(p);
       }
     }
     EXPECT_EQ(differing, 0) << "frame " << frames;
@@ -133,6 +139,26 @@ TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
   ASSERT_GE(compared, 20);
   EXPECT_GT(kept.window_computations(), kept.computations() / 3)
       << kept.window_computations() << " of " << kept.computations();
+  const uint64_t lowered_on_second_day = kept.lowering_computations() - lowered_on_first_day;
+  EXPECT_GT(lowered_on_second_day, 10u) << "the localised day's updates that only lowered distances";
+}
+
+// A batch of new occupied cells may come with one that stopped being occupied: the grid
+// then gives no list of new cells, and the field recomputes its window.
+TEST(DistanceField, TheGridListsNewlyOccupiedCellsOnlyWhenNothingElseChanged) {
+  StaticMap map{StaticMap::Options{}};
+  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));  // cell (40, 0) occupied
+  const uint64_t first = map.grid().occupied_version();
+  EXPECT_FALSE(map.grid().OnlyNewlyOccupiedSince(first).has_value());  // nothing since
+  map.InsertScan({0.025, 0.025, M_PI / 2}, testing::OneBeam(2.0f));    // (0, 40) occupied
+  const std::optional<std::vector<CellIndex>> added = map.grid().OnlyNewlyOccupiedSince(first);
+  ASSERT_TRUE(added.has_value());
+  ASSERT_EQ(added->size(), 1u);
+  EXPECT_EQ((*added)[0], (CellIndex{0, 40}));
+  map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(3.0f));  // (60, 0) occupied, (40, 0) crossed
+  ASSERT_NE(map.grid().State({40, 0}), CellState::kOccupied);
+  EXPECT_FALSE(map.grid().OnlyNewlyOccupiedSince(first).has_value()) << "(40, 0) stopped being occupied";
+  EXPECT_TRUE(map.grid().OccupancyChangesSince(first).has_value());
 }
 
 // The grid knows where occupancy changed since a version, and says when it no longer does.
