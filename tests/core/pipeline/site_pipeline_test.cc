@@ -378,6 +378,45 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
   EXPECT_GE(recurring, 0.8 * long_models);
 }
 
+// Frames of a localised robot standing still for 3 s at 40 Hz (its last frame of the
+// house's second day, sent again): how many of them extended the map. A scan writes
+// the tiles it touches (their dirty marks), so a frame that leaves none extended nothing.
+int StandingStillFramesThatExtendTheMap(const SitePipeline::Options& options) {
+  auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(4, 2));
+  SitePipeline pipeline("sim", options);
+  std::optional<SensorFrame> last;
+  int localised = 0;
+  while (std::optional<sim::SimFrame> f = runner->Next()) {
+    const FrameResult result = *pipeline.ProcessFrame(f->frame, 0.0);
+    last = f->frame;
+    if (f->truth.run == 1 && result.placement == Placement::kLocalised && ++localised == 40) break;
+  }
+  EXPECT_EQ(localised, 40) << "the second session must be localised for a while first";
+  int extending = 0;
+  for (int i = 1; i <= 120; ++i) {
+    pipeline.mutable_grid().ClearDirtyTiles();
+    SensorFrame again = *last;
+    again.sequence += i;
+    again.timestamp += i * 0.025;
+    const FrameResult result = *pipeline.ProcessFrame(again, 0.0);
+    EXPECT_EQ(result.placement, Placement::kLocalised) << i;
+    extending += !pipeline.grid().DirtyTiles().empty();
+  }
+  return extending;
+}
+
+// A localised robot standing still extends the map once a second, not with every frame
+// (Options::localised_map_step_m, the motion filter): its next scan shows nothing new.
+TEST(SitePipeline, ALocalisedRobotStandingStillExtendsTheMapOnceASecond) {
+  SitePipeline::Options filtered;
+  const int extending = StandingStillFramesThatExtendTheMap(filtered);
+  EXPECT_GE(extending, 2);
+  EXPECT_LE(extending, 4) << "3 s standing still";
+  SitePipeline::Options every_frame;
+  every_frame.localised_map_step_m = 0.0;  // any step is enough: every frame extends it
+  EXPECT_EQ(StandingStillFramesThatExtendTheMap(every_frame), 120);
+}
+
 // The days scenario of `world` seen by a SICK, as semap-eval localisation runs it.
 sim::ScenarioOptions SickDays(const std::string& world, int runs, uint64_t seed) {
   sim::ScenarioOptions options;
