@@ -51,7 +51,7 @@ bool DistanceField::Update(const OccupancyGrid& grid) {
   std::vector<double> likelihood;
   if (options_.likelihood_sigma_m > 0.0) {
     likelihood.resize(metres.size());
-    for (std::size_t i = 0; i < metres.size(); ++i) likelihood[i] = LikelihoodOf(metres[i]);
+    FillLikelihoods(metres.data(), likelihood.data(), metres.size());
   }
   metres_.swap(metres);
   likelihood_.swap(likelihood);
@@ -89,7 +89,7 @@ void DistanceField::RecomputeAround(const OccupancyGrid& grid, const CellBounds&
     std::copy(from, from + kept.width(), to);
     if (likelihood_.empty()) continue;
     double* likely = &likelihood_[static_cast<std::size_t>(y - min_.y) * width_ + (kept.min.x - min_.x)];
-    for (int32_t x = 0; x < kept.width(); ++x) likely[x] = LikelihoodOf(from[x]);
+    FillLikelihoods(from, likely, static_cast<std::size_t>(kept.width()));
   }
 }
 
@@ -104,7 +104,8 @@ void DistanceField::MakeStencil(int32_t margin) {
   ScaleToMetres(stencil_metres_, resolution_, options_.max_distance_m);
   stencil_likelihood_.clear();
   if (options_.likelihood_sigma_m > 0.0) {
-    for (float m : stencil_metres_) stencil_likelihood_.push_back(LikelihoodOf(m));
+    stencil_likelihood_.resize(stencil_metres_.size());
+    FillLikelihoods(stencil_metres_.data(), stencil_likelihood_.data(), stencil_metres_.size());
   }
   stencil_margin_ = margin;
 }
@@ -155,6 +156,13 @@ std::vector<float> DistanceField::Compute(const OccupancyGrid& grid, const CellI
 double DistanceField::Distance(const Eigen::Vector2d& point) const {
   const std::size_t i = IndexOf(point);
   return i == kOutside ? options_.max_distance_m : metres_[i];
+}
+
+void DistanceField::FillLikelihoods(const float* metres, double* likelihood, std::size_t count) const {
+  // Most of a building is further than max_distance_m from any wall: one exp for them all.
+  const float saturated = static_cast<float>(options_.max_distance_m);
+  const double at_saturation = LikelihoodOf(saturated);
+  for (std::size_t i = 0; i < count; ++i) likelihood[i] = metres[i] == saturated ? at_saturation : LikelihoodOf(metres[i]);
 }
 
 double DistanceField::LikelihoodOf(double distance) const {

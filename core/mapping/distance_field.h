@@ -97,6 +97,8 @@ class DistanceField {
   }
   // The likelihood of a distance, for options.likelihood_sigma_m.
   double LikelihoodOf(double distance) const;
+  // likelihood[i] = LikelihoodOf(metres[i]) for `count` cells.
+  void FillLikelihoods(const float* metres, double* likelihood, std::size_t count) const;
   // Cells of margin around the observed area: max_distance_m.
   int32_t MarginCells(const OccupancyGrid& grid) const;
   // Brings the field up to date around the cells in `changed` (same extent as before).
