@@ -8,6 +8,12 @@
 namespace semap {
 namespace {
 
+// What a cell of a window recomputed (RecomputeAround: the grid read, the transform, the
+// copy back) costs in cells of stencil laid (LowerAround: a comparison, a rare store).
+// Measured with pipeline_bench's localised frames, 2-core EPYC: 5.6 to 8 ns against 0.66
+// to 0.72 ns, 8 to 12 times. Either way the field is the same.
+constexpr int64_t kStencilCellsPerWindowCell = 8;
+
 // A transform's distances in cells, to metres saturating at max_distance_m.
 void ScaleToMetres(std::vector<float>& cells, double resolution_m, double max_distance_m) {
   const float saturated = static_cast<float>(max_distance_m), resolution = static_cast<float>(resolution_m);
@@ -113,7 +119,7 @@ void DistanceField::MakeStencil(int32_t margin) {
 bool DistanceField::LowerAround(const std::vector<CellIndex>& occupied, const CellBounds& changed, int32_t margin) {
   const int64_t side = 2 * margin + 1;
   const int64_t window = static_cast<int64_t>(changed.width() + 4 * margin + 4) * (changed.height() + 4 * margin + 4);
-  if (static_cast<int64_t>(occupied.size()) * side * side > window) return false;
+  if (static_cast<int64_t>(occupied.size()) * side * side > kStencilCellsPerWindowCell * window) return false;
   MakeStencil(margin);
   for (const CellIndex& cell : occupied) {
     // The stencil's rows and columns that fall on the field.

@@ -108,7 +108,7 @@ class DistanceField {
   // cells, read off a stencil of one occupied cell's field (what the transform itself
   // gives), so that a handful of new cells costs a handful of stencils rather than a
   // transform over a window four margins wide. False, and nothing done, when the
-  // stencils would cover more cells than that window: a batch of many new cells.
+  // stencils would cost more than that window: a batch of many new cells.
   bool LowerAround(const std::vector<CellIndex>& occupied, const CellBounds& changed, int32_t margin);
   // The field of one occupied cell at the centre of a (2 margin + 1)-cell square, in
   // metres and likelihoods, made on first use.
