@@ -14,6 +14,11 @@ namespace {
 // to 0.72 ns, 8 to 12 times. Either way the field is the same.
 constexpr int64_t kStencilCellsPerWindowCell = 8;
 
+// RecomputeAround transforms the changed cells grown by this many cells on each side:
+// two margins (the cells that may change, and the occupied cells they may be nearest to)
+// and a cell of rounding each.
+int32_t WindowGrowth(int32_t margin) { return 2 * margin + 2; }
+
 // A transform's distances in cells, to metres saturating at max_distance_m.
 void ScaleToMetres(std::vector<float>& cells, double resolution_m, double max_distance_m) {
   const float saturated = static_cast<float>(max_distance_m), resolution = static_cast<float>(resolution_m);
@@ -86,7 +91,7 @@ void DistanceField::RecomputeAround(const OccupancyGrid& grid, const CellBounds&
                          std::min(min_.y + height_ - 1, changed.max.y + by)};
     return CellBounds{low, high};
   };
-  const CellBounds kept = grown(margin + 1), window = grown(2 * margin + 2);
+  const CellBounds kept = grown(margin + 1), window = grown(WindowGrowth(margin));
   if (kept.width() <= 0 || kept.height() <= 0) return;
   const std::vector<float> part = Compute(grid, window.min, window.width(), window.height());
   for (int32_t y = kept.min.y; y <= kept.max.y; ++y) {
@@ -100,7 +105,7 @@ void DistanceField::RecomputeAround(const OccupancyGrid& grid, const CellBounds&
 }
 
 void DistanceField::MakeStencil(int32_t margin) {
-  if (stencil_margin_ == margin) return;
+  if (stencil_margin_ == margin && stencil_resolution_ == resolution_) return;
   const int32_t side = 2 * margin + 1;
   stencil_metres_.assign(static_cast<std::size_t>(side) * side, static_cast<float>(options_.max_distance_m));
   cv::Mat free(side, side, CV_8UC1, cv::Scalar(255));
@@ -114,11 +119,13 @@ void DistanceField::MakeStencil(int32_t margin) {
     FillLikelihoods(stencil_metres_.data(), stencil_likelihood_.data(), stencil_metres_.size());
   }
   stencil_margin_ = margin;
+  stencil_resolution_ = resolution_;
 }
 
 bool DistanceField::LowerAround(const std::vector<CellIndex>& occupied, const CellBounds& changed, int32_t margin) {
   const int64_t side = 2 * margin + 1;
-  const int64_t window = static_cast<int64_t>(changed.width() + 4 * margin + 4) * (changed.height() + 4 * margin + 4);
+  const int32_t growth = 2 * WindowGrowth(margin);
+  const int64_t window = static_cast<int64_t>(changed.width() + growth) * (changed.height() + growth);
   if (static_cast<int64_t>(occupied.size()) * side * side > kStencilCellsPerWindowCell * window) return false;
   MakeStencil(margin);
   for (const CellIndex& cell : occupied) {

@@ -111,7 +111,7 @@ class DistanceField {
   // stencils would cost more than that window: a batch of many new cells.
   bool LowerAround(const std::vector<CellIndex>& occupied, const CellBounds& changed, int32_t margin);
   // The field of one occupied cell at the centre of a (2 margin + 1)-cell square, in
-  // metres and likelihoods, made on first use.
+  // metres and likelihoods, made on first use and again for another margin or resolution.
   void MakeStencil(int32_t margin);
 
   Options options_;
@@ -127,6 +127,7 @@ class DistanceField {
   uint64_t window_computations_ = 0;
   uint64_t lowering_computations_ = 0;
   int32_t stencil_margin_ = -1;
+  double stencil_resolution_ = 0.0;  // the stencil is in metres at this resolution
   std::vector<float> stencil_metres_;
   std::vector<double> stencil_likelihood_;
 };

@@ -140,9 +140,10 @@ class SitePipeline {
     // long has passed: a motion filter, as Cartographer's before a scan enters a submap. At
     // 40 Hz the next scan sees a centimetre more, and a localised scan touches only cells
     // not yet known, a few beams' ends; yet finding them walks every cell of every beam,
-    // half an office frame's time. The steps are the defining session's matching steps
-    // (Localiser::Options::mapping_step_m and _rad); robots at a few hertz pass them every
-    // frame.
+    // half an office frame's time. The steps have the values of the defining session's
+    // matching steps (Localiser::Options::mapping_step_m and _rad). The simulated robot
+    // (0.3 m/s) passes them on every other frame at 8 Hz when driving straight, every frame
+    // when turning. Not rebuilt by a replay after a restart (docs/reliability.md).
     double localised_map_step_m = 0.05;
     double localised_map_step_rad = 0.02;
     double localised_map_every_s = 1.0;

@@ -105,7 +105,7 @@ TEST(DistanceField, InterpolatesBetweenCellCentresWithItsGradient) {
 // at the true poses), the field kept up to date around the changes equals, cell for
 // cell, a field computed afresh, distances and likelihoods; most updates were windows,
 // not whole recomputations, and the localised day's (which only add occupied cells)
-// mostly lowered distances around the new cells.
+// lowered distances around the new cells more than ten times.
 TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
   std::unique_ptr<sim::ScenarioRunner> runner = *sim::ScenarioRunner::Create(sim::HouseDays(3, 2));
   StaticMap map{StaticMap::Options{}};
@@ -117,11 +117,11 @@ TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
   while (std::optional<sim::SimFrame> f = runner->Next()) {
     if (f->truth.run == 0) {
       map.InsertScan(f->truth.robot_pose, f->frame.scan);
-      lowered_on_first_day = kept.lowering_computations();
     } else {
       map.InsertLocalisedScan(f->truth.robot_pose, f->frame.scan);
     }
     kept.Update(map.grid());
+    if (f->truth.run == 0) lowered_on_first_day = kept.lowering_computations();
     if (++frames % 40 != 0) continue;  // a fresh field is a whole computation: now and then
     DistanceField fresh{options};
     fresh.Update(map.grid());
@@ -144,7 +144,7 @@ TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
 }
 
 // A batch of new occupied cells may come with one that stopped being occupied: the grid
-// then gives no list of new cells, and the field recomputes its window.
+// then gives no list of new cells (so a distance field recomputes its window instead).
 TEST(DistanceField, TheGridListsNewlyOccupiedCellsOnlyWhenNothingElseChanged) {
   StaticMap map{StaticMap::Options{}};
   map.InsertScan({0.025, 0.025, 0.0}, testing::OneBeam(2.0f));  // cell (40, 0) occupied

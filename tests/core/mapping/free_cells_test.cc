@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,15 @@
 
 namespace semap {
 namespace {
+
+// Every free cell's centre, walked cell by cell over the grid: what FreeCells must hold.
+std::vector<Eigen::Vector2d> EveryFreeCentre(const OccupancyGrid& grid) {
+  std::vector<Eigen::Vector2d> centres;
+  grid.ForEachStoredCell([&](const CellIndex& cell, float log_odds) {
+    if (log_odds < grid.free_log_odds()) centres.push_back(grid.CellCentre(cell));
+  });
+  return centres;
+}
 
 TEST(FreeCells, AreTheCentresOfTheFreeCells) {
   StaticMap map{StaticMap::Options{}};
@@ -30,7 +40,8 @@ TEST(FreeCells, AreTheCentresOfTheFreeCells) {
 }
 
 // Over the house's first day mapped and its second localised, the free cells kept up to
-// date equal, centre for centre and in order, free cells taken afresh from the same grid;
+// date equal, centre for centre and in order, every free cell of the grid walked cell by
+// cell (the tiles' order, then the cells');
 // and keeping them took far fewer tiles than taking every tile at each change would.
 TEST(FreeCells, KeptUpToDateTheyAreWhatTakingThemAfreshGives) {
   std::unique_ptr<sim::ScenarioRunner> runner = *sim::ScenarioRunner::Create(sim::HouseDays(3, 2));
@@ -47,10 +58,10 @@ TEST(FreeCells, KeptUpToDateTheyAreWhatTakingThemAfreshGives) {
     if (kept.Update(map.grid())) tiles_if_taken_afresh += map.grid().TileCount();
     EXPECT_FALSE(kept.Update(map.grid())) << "nothing changed since";
     if (++frames % 40 != 0) continue;
-    const FreeCells fresh(map.grid());
-    ASSERT_EQ(kept.size(), fresh.size()) << "frame " << frames;
+    const std::vector<Eigen::Vector2d> every = EveryFreeCentre(map.grid());
+    ASSERT_EQ(kept.size(), every.size()) << "frame " << frames;
     std::size_t differing = 0;
-    for (std::size_t i = 0; i < fresh.size(); ++i) differing += kept[i] != fresh[i];
+    for (std::size_t i = 0; i < every.size(); ++i) differing += kept[i] != every[i];
     EXPECT_EQ(differing, 0u) << "frame " << frames;
     ++compared;
   }

@@ -378,8 +378,8 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
   EXPECT_GE(recurring, 0.8 * long_models);
 }
 
-// Frames of a localised robot standing still for 3 s at 40 Hz (its last frame of the
-// house's second day, sent again): how many of them extended the map. A scan writes
+// Frames of a localised robot standing still for 3 s at 40 Hz (its 40th placed frame of
+// the house's second day, sent again): how many of them extended the map. A scan writes
 // the tiles it touches (their dirty marks), so a frame that leaves none extended nothing.
 int StandingStillFramesThatExtendTheMap(const SitePipeline::Options& options) {
   auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(4, 2));
