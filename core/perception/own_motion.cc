@@ -46,24 +46,48 @@ class SeenSurfaces {
   std::unordered_map<uint64_t, int> cells_;
 };
 
-// Each view's points clear of the static map's walls, looked up once.
-std::vector<std::vector<Eigen::Vector2d>> ClearOfWalls(const Track& track, const DistanceField& static_map,
-                                                       double clearance_m) {
-  std::vector<std::vector<Eigen::Vector2d>> clear(track.views.size());
-  for (std::size_t v = 0; v < track.views.size(); ++v) {
-    for (const Eigen::Vector2d& p : track.views[v].detection.points) {
-      if (static_map.Distance(p) > clearance_m) clear[v].push_back(p);
+// Which of each view's points are clear of the static map's walls, looked up once: a flag
+// a point, not a copy of the points (a long track's copy was megabytes, made as it ended).
+class ClearOfWalls {
+ public:
+  ClearOfWalls(const Track& track, const DistanceField& static_map, double clearance_m) : track_(track) {
+    first_.reserve(track.views.size() + 1);
+    for (const TrackView& view : track.views) {
+      first_.push_back(clear_.size());
+      std::size_t count = 0;
+      for (const Eigen::Vector2d& p : view.detection.points) {
+        const bool clear = static_map.Distance(p) > clearance_m;
+        clear_.push_back(clear);
+        count += clear;
+      }
+      counts_.push_back(count);
+    }
+    first_.push_back(clear_.size());
+  }
+  // How many of view v's points are clear.
+  std::size_t Count(std::size_t v) const { return counts_[v]; }
+  // Calls visit(point) for each of view v's clear points, in order.
+  template <typename Visit>
+  void ForEach(std::size_t v, Visit&& visit) const {
+    const std::vector<Eigen::Vector2d>& points = track_.views[v].detection.points;
+    for (std::size_t i = 0; i < points.size(); ++i) {
+      if (clear_[first_[v] + i]) visit(points[i]);
     }
   }
-  return clear;
-}
+
+ private:
+  const Track& track_;
+  std::vector<bool> clear_;         // every view's points, in order
+  std::vector<std::size_t> first_;  // first_[v]: view v's first point in clear_
+  std::vector<std::size_t> counts_;
+};
 
 }  // namespace
 
 std::optional<double> StillShare(const Track& track, const DistanceField& static_map, const OwnMotionOptions& options) {
   // Each view is compared with the views of [t - lag - window, t - lag]: what stood still
   // is there again, while a walker pacing up and down only meets its older steps.
-  const std::vector<std::vector<Eigen::Vector2d>> clear = ClearOfWalls(track, static_map, options.wall_clearance_m);
+  const ClearOfWalls clear(track, static_map, options.wall_clearance_m);
   SeenSurfaces seen(options.same_surface_m);
   std::size_t added = 0, removed = 0;  // views [removed, added) are in `seen`
   std::size_t compared = 0;
@@ -71,15 +95,16 @@ std::optional<double> StillShare(const Track& track, const DistanceField& static
   for (std::size_t v = 0; v < track.views.size(); ++v) {
     const double t = track.views[v].time;
     for (; added < v && track.views[added].time <= t - options.lag_s; ++added) {
-      for (const Eigen::Vector2d& p : clear[added]) seen.Add(p);
+      clear.ForEach(added, [&](const Eigen::Vector2d& p) { seen.Add(p); });
     }
     for (; removed < added && track.views[removed].time < t - options.lag_s - options.window_s; ++removed) {
-      for (const Eigen::Vector2d& p : clear[removed]) seen.Remove(p);
+      clear.ForEach(removed, [&](const Eigen::Vector2d& p) { seen.Remove(p); });
     }
-    if (removed == added || clear[v].empty()) continue;
-    const auto still = std::count_if(clear[v].begin(), clear[v].end(), [&](const Eigen::Vector2d& p) { return seen.Near(p); });
+    if (removed == added || clear.Count(v) == 0) continue;
+    std::size_t still = 0;
+    clear.ForEach(v, [&](const Eigen::Vector2d& p) { still += seen.Near(p); });
     ++compared;
-    share_sum += static_cast<double>(still) / static_cast<double>(clear[v].size());
+    share_sum += static_cast<double>(still) / static_cast<double>(clear.Count(v));
   }
   if (compared < options.min_views_compared) return std::nullopt;
   return share_sum / static_cast<double>(compared);
