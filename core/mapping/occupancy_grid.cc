@@ -211,12 +211,10 @@ void OccupancyGrid::InsertScan(const Pose2& map_from_robot, const LaserScan& sca
     const double reach = BeamReach(scan, i);
     if (!hit && reach <= 0.0) continue;
     const Eigen::Vector2d end = map_from_sensor * Eigen::Vector2d(reach * directions.cos[i], reach * directions.sin[i]);
-    if (hit) {
-      // A return the insertion may not apply still marks its cell as updated this scan,
-      // so that no crossing beam clears it.
-      const bool applies = full || unknown(CellOf(end));
-      Update(CellOf(end), applies ? options_.log_odds_hit : 0.0f, full);
-    }
+    // A return on a known cell that the insertion may not change is left alone, unmarked:
+    // no crossing beam of this scan changes a known cell either, and a mark would have its
+    // tile stored again for nothing.
+    if (hit && (full || unknown(CellOf(end)))) Update(CellOf(end), options_.log_odds_hit, full);
     ends.push_back(end);
     is_return.push_back(hit);
   }

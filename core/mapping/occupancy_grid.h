@@ -203,6 +203,9 @@ class OccupancyGrid {
   uint64_t free_version() const { return free_version_; }
   uint64_t FreeStamp(const TileKey& key) const;
 
+  // Scans inserted so far, whatever they changed.
+  uint32_t scans_inserted() const { return scan_counter_; }
+
   // Persistence: the tiles there are; one tile's cells (null if absent); the tiles changed
   // since they were last marked clean (the caller clears them only once they are safely
   // stored); restoring a stored tile.

@@ -231,5 +231,25 @@ TEST(StaticMap, ALocalisedSessionExtendsTheMapButNeverRewritesWhatItKnows) {
   EXPECT_EQ(room.State({40, 0}), CellState::kFree);
 }
 
+// A localised scan that sees only what the map knows changes no cell, and marks no tile as
+// changed: the store would write it again for nothing.
+TEST(StaticMap, ALocalisedScanOfWhatItKnowsMarksNoTileChanged) {
+  StaticMap map{StaticMap::Options{}};
+  const Pose2 robot{0.025, 0.025, 0.0};
+  for (int i = 0; i < 5; ++i) map.InsertScan(robot, testing::OneBeam(2.0f));  // wall at 2 m, all known up to it
+  map.mutable_grid().ClearDirtyTiles();
+  const OccupancyGrid::TileCells before = *map.grid().FindTile({0, 0});
+  map.InsertLocalisedScan(robot, testing::OneBeam(2.0f));
+  EXPECT_EQ(map.grid().scans_inserted(), 6u);
+  EXPECT_TRUE(map.grid().DirtyTiles().empty());
+  const OccupancyGrid::TileCells& after = *map.grid().FindTile({0, 0});
+  for (int i = 0; i < OccupancyGrid::kTileCells; ++i) {
+    ASSERT_TRUE(before[i] == after[i] || (std::isnan(before[i]) && std::isnan(after[i]))) << i;
+  }
+  // One that reaches new ground marks its tile.
+  map.InsertLocalisedScan(robot, testing::OneBeam(2.5f));
+  EXPECT_FALSE(map.grid().DirtyTiles().empty());
+}
+
 }  // namespace
 }  // namespace semap

@@ -379,8 +379,8 @@ TEST(SitePipeline, ASecondSessionIsLocalisedBeforeItChangesTheMap) {
 }
 
 // Frames of a localised robot standing still for 3 s at 40 Hz (its 40th placed frame of
-// the house's second day, sent again): how many of them extended the map. A scan writes
-// the tiles it touches (their dirty marks), so a frame that leaves none extended nothing.
+// the house's second day, sent again): how many of them extended the map, as the grid
+// counts the scans inserted into it.
 int StandingStillFramesThatExtendTheMap(const SitePipeline::Options& options) {
   auto runner = *sim::ScenarioRunner::Create(sim::HouseDays(4, 2));
   SitePipeline pipeline("sim", options);
@@ -394,13 +394,13 @@ int StandingStillFramesThatExtendTheMap(const SitePipeline::Options& options) {
   EXPECT_EQ(localised, 40) << "the second session must be localised for a while first";
   int extending = 0;
   for (int i = 1; i <= 120; ++i) {
-    pipeline.mutable_grid().ClearDirtyTiles();
+    const uint32_t inserted_before = pipeline.grid().scans_inserted();
     SensorFrame again = *last;
     again.sequence += i;
     again.timestamp += i * 0.025;
     const FrameResult result = *pipeline.ProcessFrame(again, 0.0);
     EXPECT_EQ(result.placement, Placement::kLocalised) << i;
-    extending += !pipeline.grid().DirtyTiles().empty();
+    extending += pipeline.grid().scans_inserted() != inserted_before;
   }
   return extending;
 }
