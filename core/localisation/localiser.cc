@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "absl/container/flat_hash_set.h"
+#include "core/geometry/motion_step.h"
 #include "core/sensors/scan_points.h"
 
 namespace semap {
@@ -209,11 +210,9 @@ Localiser::Estimate Localiser::UpdateMapping(const Pose2& odom_from_robot, const
                                              const DistanceField& field, const OccupancyGrid* grid) {
   Remember(odom_from_robot, scan);
   if (!best_) best_ = Pose2{};
-  if (last_mapping_odom_) {
-    const Pose2 moved = last_mapping_odom_->Inverse() * odom_from_robot;
-    if (moved.translation().norm() < options_.mapping_step_m && std::abs(moved.theta) < options_.mapping_step_rad) {
-      return estimate_;
-    }
+  if (last_mapping_odom_ &&
+      !MovedAtLeast(*last_mapping_odom_, odom_from_robot, options_.mapping_step_m, options_.mapping_step_rad)) {
+    return estimate_;
   }
   last_mapping_odom_ = odom_from_robot;
   const double predicted_score = Score(*best_, scans_.back().endpoints, field);

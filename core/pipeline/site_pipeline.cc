@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "absl/strings/str_cat.h"
+#include "core/geometry/motion_step.h"
 #include "core/sensors/scan_points.h"
 
 namespace semap {
@@ -144,9 +145,8 @@ void SitePipeline::UpdateMap(SessionPerception& perception, const SensorFrame& f
 bool SitePipeline::DueToExtendMap(const SessionPerception& perception, const Pose2& map_from_robot,
                                   double timestamp) const {
   if (!perception.last_mapped_pose) return true;
-  const Pose2 step = perception.last_mapped_pose->Inverse() * map_from_robot;
-  return step.translation().norm() >= options_.localised_map_step_m ||
-         std::abs(step.theta) >= options_.localised_map_step_rad ||
+  return MovedAtLeast(*perception.last_mapped_pose, map_from_robot, options_.localised_map_step_m,
+                      options_.localised_map_step_rad) ||
          timestamp - perception.last_mapped_time >= options_.localised_map_every_s;
 }
 
