@@ -55,11 +55,11 @@ class ClearOfWalls {
     for (const TrackView& view : track.views) {
       first_.push_back(clear_.size());
       std::size_t count = 0;
-      for (const Eigen::Vector2d& p : view.detection.points) {
+      view.ForEachPoint([&](const Eigen::Vector2d& p) {
         const bool clear = static_map.Distance(p) > clearance_m;
         clear_.push_back(clear);
         count += clear;
-      }
+      });
       counts_.push_back(count);
     }
     first_.push_back(clear_.size());
@@ -69,10 +69,10 @@ class ClearOfWalls {
   // Calls visit(point) for each of view v's clear points, in order.
   template <typename Visit>
   void ForEach(std::size_t v, Visit&& visit) const {
-    const std::vector<Eigen::Vector2d>& points = track_.views[v].detection.points;
-    for (std::size_t i = 0; i < points.size(); ++i) {
-      if (clear_[first_[v] + i]) visit(points[i]);
-    }
+    std::size_t i = first_[v];
+    track_.views[v].ForEachPoint([&](const Eigen::Vector2d& p) {
+      if (clear_[i++]) visit(p);
+    });
   }
 
  private:

@@ -15,6 +15,12 @@ std::string DetectionSourceName(DetectionSource source) {
   return "?";
 }
 
+void TrackView::Keep() {
+  kept_offsets.reserve(kept_offsets.size() + detection.points.size());
+  for (const Eigen::Vector2d& p : detection.points) kept_offsets.push_back((p - detection.centroid).cast<float>());
+  std::vector<Eigen::Vector2d>().swap(detection.points);
+}
+
 double Tracker::Gap(const Detection& a, const Eigen::Vector2d& shift, const Detection& b) {
   if (a.points.empty() || b.points.empty()) return (a.centroid + shift - b.centroid).norm();
   // Strided so that two 500-point views cost at most 40 x 40 distances.
@@ -76,12 +82,17 @@ Tracker::Update Tracker::Process(const std::vector<Detection>& detections, const
         const Eigen::Vector2d measured = (d.centroid - nearest->centroid) / (time - nearest->last_time);
         nearest->velocity = 0.8 * nearest->velocity + 0.2 * measured;
       }
-      nearest->views.push_back({d, map_from_robot, time, sequence});
+      nearest->views.push_back({d, {}, map_from_robot, time, sequence});
       update.updated.push_back(nearest->id);
     }
     nearest->centroid = nearest->views.back().detection.centroid;
     nearest->last_time = time;
     update.assigned.push_back(nearest->id);
+  }
+  // Only now, once every detection has been compared with the views from before it.
+  for (uint64_t id : update.updated) {
+    std::vector<TrackView>& views = live_.at(id).views;
+    if (views.size() >= 2) views[views.size() - 2].Keep();
   }
   return update;
 }

@@ -25,11 +25,29 @@ struct Detection {
 };
 
 // A view of a tracked thing: what a detection saw, from where, when.
+//
+// A track's latest view keeps its points in `detection` as they came (it is matched,
+// merged and described); once a newer view arrives the older one keeps them as floats
+// from its centroid (`Keep`), which only the footprint and the own-motion check read.
+// The views of the tracks open at once were the largest swing of the server's heap (20 MB
+// of doubles, many with twice their size reserved); floats within a few metres of the
+// centroid are a micrometre from the doubles.
 struct TrackView {
   Detection detection;
+  std::vector<Eigen::Vector2f> kept_offsets;  // from detection.centroid, once kept
   Pose2 map_from_robot;
   double time = 0.0;
   uint64_t sequence = 0;
+
+  // Moves the points into kept_offsets, freeing detection.points.
+  void Keep();
+  std::size_t point_count() const { return detection.points.size() + kept_offsets.size(); }
+  // Calls visit(point) for each point in the map frame, in the order they came.
+  template <typename Visit>
+  void ForEachPoint(Visit&& visit) const {
+    for (const Eigen::Vector2d& p : detection.points) visit(p);
+    for (const Eigen::Vector2f& o : kept_offsets) visit(Eigen::Vector2d(detection.centroid + o.cast<double>()));
+  }
 };
 
 // The thesis's "tracker" (3.4.5): every view of one thing from its first detection until

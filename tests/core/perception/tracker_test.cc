@@ -81,5 +81,42 @@ TEST(Tracker, TellsTheFirstFrameOfItsOldestLiveTrack) {
   EXPECT_FALSE(tracker.OldestLiveSequence().has_value());
 }
 
+TEST(Tracker, KeepsItsOlderViewsAsFloatsAndItsLatestAsItCame) {
+  Tracker tracker(Tracker::Options{});
+  // Two clusters of one chair in each frame, far from the origin (floats are coarsest
+  // there): the latest view holds both clusters' points as doubles, older ones as floats.
+  auto chair = [](double t, double dx) {
+    Detection d{DetectionSource::kNovelty, {}, {}};
+    for (int i = 0; i < 10; ++i) d.points.push_back({120.0 + dx + 0.0123457 * i, -80.0 + 0.01 * t});
+    d.centroid = (d.points.front() + d.points.back()) / 2;
+    return d;
+  };
+  std::vector<std::vector<Eigen::Vector2d>> sent;
+  for (int k = 0; k < 5; ++k) {
+    const Detection left = chair(k, 0.0), right = chair(k, 0.3);
+    tracker.Process({left, right}, {}, 0.1 * k, static_cast<uint64_t>(k + 1));
+    sent.push_back(left.points);
+    sent.back().insert(sent.back().end(), right.points.begin(), right.points.end());
+  }
+  ASSERT_EQ(tracker.live().size(), 1u);
+  const Track& track = tracker.live().begin()->second;
+  ASSERT_EQ(track.views.size(), 5u);
+  for (std::size_t v = 0; v < track.views.size(); ++v) {
+    const TrackView& view = track.views[v];
+    const bool latest = v + 1 == track.views.size();
+    EXPECT_EQ(view.detection.points.empty(), !latest) << "view " << v;
+    ASSERT_EQ(view.point_count(), 20u);
+    std::size_t i = 0;
+    view.ForEachPoint([&](const Eigen::Vector2d& p) {
+      if (latest) {
+        EXPECT_EQ(p, sent[v][i]);
+      } else {
+        EXPECT_LT((p - sent[v][i]).norm(), 1e-6) << "view " << v << " point " << i;
+      }
+      ++i;
+    });
+  }
+}
+
 }  // namespace
 }  // namespace semap
