@@ -11,6 +11,7 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
+#include "core/geometry/standing.h"
 #include "core/learning/merged_model.h"
 #include "core/recognition/graph_of_views.h"
 
@@ -36,6 +37,7 @@ struct Observation {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   double learned_at = 0.0;
   uint32_t seen_from = 0;
+  Standing standing;  // its heights and support, where a camera saw it
   // A union's parts (GraphClusterer::MergeModels), each the observation as it was learned,
   // so that the union can be taken apart again; empty for an observation as learned.
   std::vector<Observation> parts;

@@ -29,6 +29,7 @@ struct ObjectSighting {
   double score = 0.0;       // recognition score: inclusion in the object's clusters, [0, 1]
   bool moved = false;       // farther than ObjectMemory::Options::moved_distance_m from the last place
   ViewSectors seen_from = 0;  // the sides the track's views were taken from (not stored)
+  Standing standing;  // its heights and what it stood on, where a camera saw it
 };
 
 // Sightings grouped within a radius: where an object usually is.

@@ -23,6 +23,7 @@ ObjectLearning::Learned ObjectLearning::Learn(Observation observation, const Obj
   observation.position = where.position;
   observation.learned_at = where.now;
   observation.seen_from = where.seen_from;
+  observation.standing = where.standing;
   if (!where.session_id.empty()) {
     observation.session_id = where.session_id;
     observation.track_id = where.track_id;

@@ -87,7 +87,7 @@ ObjectMemory::StepResult ObjectMemory::Apply(const LearnResult& learned, const s
   }
   if (result.object != 0 && where.known) {
     ObjectSighting sighting{result.object, where.session_id, where.track_id, where.position,
-                            where.robot_time, where.now, result.score, false, where.seen_from};
+                            where.robot_time, where.now, result.score, false, where.seen_from, where.standing};
     AddSighting(objects_.at(result.object), sighting, step.events);
     result.sighting = objects_.at(result.object).last;
   }

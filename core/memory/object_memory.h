@@ -115,6 +115,7 @@ class ObjectMemory {
     bool moving = false;  // the track moved on its own (a person): its place says little
     ViewSectors seen_from = 0;  // the sides its views were taken from (view_coverage.h)
     Eigen::Vector2d position = Eigen::Vector2d::Zero();
+    Standing standing;  // its heights and support, where a camera saw it
     std::string session_id;
     uint64_t track_id = 0;
     double robot_time = 0.0;

@@ -137,6 +137,7 @@ ObjectSighting SightingOf(const Observation& seen, ObjectId object) {
   s.robot_time = seen.ended_at;
   s.seen_at = seen.learned_at;
   s.seen_from = seen.seen_from;
+  s.standing = seen.standing;
   return s;
 }
 

@@ -87,6 +87,9 @@ class Tracker {
     // one): a robot parked in front of a chair must not grow one track without bound.
     // At 40 Hz, 75 s of views; the longest tracks of the days scenario have a few hundred.
     std::size_t max_views = 3000;
+    // The first track's id: a session's laser and camera trackers number their tracks in
+    // ranges of their own, so that one id names one track.
+    uint64_t first_id = 1;
   };
 
   struct Update {
@@ -96,7 +99,7 @@ class Tracker {
     std::vector<Track> ended;
   };
 
-  explicit Tracker(const Options& options) : options_(options) {}
+  explicit Tracker(const Options& options) : options_(options), next_id_(options.first_id) {}
 
   // Ends the tracks not seen within the timeout (seconds or frames) before `time` and
   // `sequence`, and the full ones (max_views), then assigns detections.
@@ -124,7 +127,7 @@ class Tracker {
 
   Options options_;
   std::map<uint64_t, Track> live_;
-  uint64_t next_id_ = 1;
+  uint64_t next_id_;
 };
 
 }  // namespace semap

@@ -96,6 +96,7 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
     detections = Detect(frame, result);
   }
   std::vector<Track> ended = TrackAndDescribe(perception, std::move(detections), frame, result);
+  for (Track& track : EndCameraTracks(perception, frame)) ended.push_back(std::move(track));
   {
     StageTimer timer(stage_times_, PipelineStage::kLearn);
     LearnEndedTracks(perception, frame.session_id, std::move(ended), now, result);
@@ -335,10 +336,15 @@ void SitePipeline::RecogniseLiveTracks(const SessionPerception& perception, cons
 void SitePipeline::LearnEndedTracks(SessionPerception& perception, const std::string& session_id,
                                     std::vector<Track> ended, double now, FrameResult& result) {
   for (const Track& track : ended) {
+    Standing standing;
+    if (auto tally = perception.standings.find(track.id); tally != perception.standings.end()) {
+      standing = tally->second.Summary();
+      perception.standings.erase(tally);
+    }
     std::optional<TrackModel> model = perception.modeller.Finish(track.id);
     if (!model) continue;
     if (model->views >= options_.min_views_to_learn && !result.replayed) {
-      result.learned.push_back(LearnTrack(track, *model, session_id, now));
+      result.learned.push_back(LearnTrack(track, *model, standing, session_id, now));
     }
     result.models_ended.push_back(std::move(*model));
   }
@@ -347,8 +353,8 @@ void SitePipeline::LearnEndedTracks(SessionPerception& perception, const std::st
 
 // One learning step per ended track (thesis Algorithm 8), then the object memory follows
 // what the learner changed and books the sighting.
-LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id,
-                                      double now) {
+LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& model, const Standing& standing,
+                                      const std::string& session_id, double now) {
   Observation observation;
   observation.graph = model.graph;
   observation.length = model.views;
@@ -361,6 +367,7 @@ LearnedTrack SitePipeline::LearnTrack(const Track& track, const TrackModel& mode
   where.position = Footprint(track, distance_field_, options_.footprint);
   where.moving = MovesOnItsOwn(track, distance_field_, options_.own_motion);
   where.seen_from = SidesSeen(track, where.position);
+  where.standing = standing;
   where.session_id = session_id;
   where.track_id = track.id;
   where.robot_time = track.last_time;
@@ -399,7 +406,7 @@ void SitePipeline::BookSession(SessionPerception& perception, const SensorFrame&
     session.placed = true;
     session.map_from_odom = result.map_from_robot * frame.odometry.Inverse();
   }
-  session.replay_from = perception.tracker.OldestLiveSequence().value_or(frame.sequence + 1);
+  session.replay_from = OldestLiveSequence(perception).value_or(frame.sequence + 1);
   dirty_sessions_.insert(frame.session_id);
 }
 
@@ -418,7 +425,11 @@ FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double
   // ended before the restart and were learned then): they end unlearned, and the state
   // starts afresh so that the next stream replays from the same frame.
   result.replayed = perception.last_sequence < perception.replay_through;
-  LearnEndedTracks(perception, session_id, perception.tracker.EndAll(), now, result);
+  std::vector<Track> ended = perception.tracker.EndAll();
+  for (Track& track : std::move(perception.camera_ended)) ended.push_back(std::move(track));
+  perception.camera_ended.clear();
+  for (Track& track : perception.camera_tracker.EndAll()) ended.push_back(std::move(track));
+  LearnEndedTracks(perception, session_id, std::move(ended), now, result);
   if (result.replayed) {
     perception = SessionPerception(options_);
     StartPerception(session_id, perception);
@@ -438,10 +449,10 @@ std::vector<std::pair<std::string, FrameResult>> SitePipeline::EndIdleSessionTra
     const double last_fed = std::max(it->second.last_fed_at,
                                      session == sessions_.end() ? 0.0 : session->second.last_frame_at);
     const double silent = session == sessions_.end() ? 0.0 : now - last_fed;
-    if (!it->second.tracker.live().empty() && silent > options_.tracker.timeout_s) {
+    if (HasOpenTracks(it->second) && silent > options_.tracker.timeout_s) {
       ended.emplace_back(it->first, EndSessionTracks(it->first, now));
     }
-    if (it->second.tracker.live().empty() && silent > options_.forget_session_state_s) {
+    if (!HasOpenTracks(it->second) && silent > options_.forget_session_state_s) {
       it = perception_.erase(it);
     } else {
       ++it;
@@ -466,9 +477,19 @@ bool SitePipeline::ReplaysOnResume(const std::string& session_id) const {
   return it == perception_.end() || it->second.last_sequence < it->second.replay_through;
 }
 
+std::optional<uint64_t> SitePipeline::OldestLiveSequence(const SessionPerception& perception) {
+  const std::optional<uint64_t> laser = perception.tracker.OldestLiveSequence();
+  std::optional<uint64_t> camera = perception.camera_tracker.OldestLiveSequence();
+  for (const Track& track : perception.camera_ended) {
+    if (!track.views.empty() && (!camera || track.views.front().sequence < *camera)) camera = track.views.front().sequence;
+  }
+  if (!laser || !camera) return laser ? laser : camera;
+  return std::min(*laser, *camera);
+}
+
 bool SitePipeline::HasOpenTracks() const {
   return std::any_of(perception_.begin(), perception_.end(),
-                     [](const auto& entry) { return !entry.second.tracker.live().empty(); });
+                     [](const auto& entry) { return HasOpenTracks(entry.second); });
 }
 
 void SitePipeline::ForgetSessions(const std::vector<std::string>& session_ids) {

@@ -48,6 +48,17 @@ enum class Placement {
   kNotLocalised,
 };
 
+// Camera tracks: numbered from 10^12 (a session's laser tracks never get that far), and
+// a tenth of the laser's gap, since the camera tells apart a cup from the bottle beside
+// it on a table (docs/design.md, camera tracks). The timeouts are the laser's.
+inline constexpr uint64_t kFirstCameraTrackId = 1'000'000'000'000;
+inline Tracker::Options CameraTrackerOptions() {
+  Tracker::Options options;
+  options.first_id = kFirstCameraTrackId;
+  options.max_distance_m = 0.1;
+  return options;
+}
+
 // A detection as the frame produced it, with the track it joined.
 struct FrameDetection {
   Detection detection;
@@ -111,6 +122,10 @@ class SitePipeline {
     RgbdWorker::Options rgbd;
     RgbdVocabulary::Options rgbd_vocabulary;
     double rgbd_rate_hz = 2.0;
+    // The camera views standing on a surface (a table, a desk), which join no laser track
+    // (a mug beside a chair is not the chair), are tracked on their own, in the map frame,
+    // into camera tracks learned as laser tracks are (CameraTrackerOptions).
+    Tracker::Options camera_tracker = CameraTrackerOptions();
     TrackModeller::Options modeller;
     // The object learner: graph clustering as the thesis writes it. Through the live
     // service on the days scenario the consolidating variant seems to converge (about one
@@ -273,8 +288,15 @@ class SitePipeline {
   // Per session: each has its own clock (tracks) and its own odometry frame (localiser).
   struct SessionPerception {
     explicit SessionPerception(const Options& options)
-        : tracker(options.tracker), localiser(options.localiser), modeller(options.modeller) {}
+        : tracker(options.tracker), camera_tracker(options.camera_tracker), localiser(options.localiser),
+          modeller(options.modeller) {}
     Tracker tracker;
+    Tracker camera_tracker;  // the camera's views on no laser track
+    // The heights and supports of the camera views each live track got.
+    std::map<uint64_t, StandingTally> standings;
+    // Camera tracks that ended while another session's frame took the camera's results:
+    // learned at this session's next frame.
+    std::vector<Track> camera_ended;
     Localiser localiser;
     TrackModeller modeller;
     bool defines_map_frame = false;
@@ -308,9 +330,13 @@ class SitePipeline {
   // RGB-D (site_pipeline_rgbd.cc): hands a camera frame to the worker when the session's
   // rate allows; joins the views the worker has described to their tracks.
   void SubmitRgbd(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result);
+  // Camera views join their laser tracks, or the camera's own tracks (whose ended ones
+  // wait in their session's camera_ended).
   void AttachRgbdViews(FrameResult& result);
-  void AttachRgbdView(SessionPerception& perception, const RgbdWorker::Done& done, const DescribedRgbdView& view,
-                      FrameResult& result);
+  void AttachRgbdFrame(SessionPerception& perception, const RgbdWorker::Done& done, FrameResult& result);
+  // The session's camera tracks that ended: those waiting, and those not seen within the
+  // tracker's timeout before the frame.
+  std::vector<Track> EndCameraTracks(SessionPerception& perception, const SensorFrame& frame);
   // A map point on a cell the static map knows as free (and that did not return in the
   // defining scans): where something new can stand.
   bool KnownFree(const Eigen::Vector2d& point) const;
@@ -334,7 +360,15 @@ class SitePipeline {
   void StartPerception(const std::string& session_id, SessionPerception& perception);
   void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
                            FrameResult& result) const;
-  LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const std::string& session_id, double now);
+  LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const Standing& standing,
+                          const std::string& session_id, double now);
+  // A session's tracks, laser or camera, open or ended and not yet learned.
+  static bool HasOpenTracks(const SessionPerception& perception) {
+    return !perception.tracker.live().empty() || !perception.camera_tracker.live().empty() ||
+           !perception.camera_ended.empty();
+  }
+  // The first frame of the session's oldest live track, laser or camera.
+  static std::optional<uint64_t> OldestLiveSequence(const SessionPerception& perception);
   // The sides of the thing at `footprint` that the track's views were taken from.
   ViewSectors SidesSeen(const Track& track, const Eigen::Vector2d& footprint) const;
 

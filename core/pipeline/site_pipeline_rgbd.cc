@@ -1,7 +1,9 @@
 // The RGB-D steps of SitePipeline::ProcessFrame (thesis 3.3.2 and 5.3): camera frames go
-// to the worker; the views it describes join the laser tracks of the things they show.
+// to the worker; the views it describes join the laser tracks of the things they show,
+// or, of things the laser cannot see (the mug on the table), camera tracks of their own.
 
 #include <algorithm>
+#include <set>
 
 #include "core/pipeline/site_pipeline.h"
 
@@ -29,20 +31,69 @@ void SitePipeline::AttachRgbdViews(FrameResult& result) {
   for (const RgbdWorker::Done& done : rgbd_worker_.TakeDone()) {
     auto it = perception_.find(done.stamp.session_id);
     if (it == perception_.end()) continue;  // the session was forgotten meanwhile
-    for (const DescribedRgbdView& view : done.views) AttachRgbdView(it->second, done, view, result);
+    AttachRgbdFrame(it->second, done, result);
   }
 }
 
-void SitePipeline::AttachRgbdView(SessionPerception& perception, const RgbdWorker::Done& done,
-                                  const DescribedRgbdView& view, FrameResult& result) {
-  Detection detection{DetectionSource::kRgbd, {}, done.stamp.map_from_robot * view.centroid};
+namespace {
+
+Detection InMapFrame(const DescribedRgbdView& view, const Pose2& map_from_robot) {
+  Detection detection{DetectionSource::kRgbd, {}, map_from_robot * view.centroid};
   detection.points.reserve(view.footprint.size());
-  for (const Eigen::Vector2d& p : view.footprint) detection.points.push_back(done.stamp.map_from_robot * p);
-  if (!MostlyOnKnownFree(detection.points)) return;  // furniture, a wall's foot: the map's
-  const uint64_t track = perception.tracker.Attach(detection, done.stamp.time);
-  if (track == 0) return;
-  perception.modeller.AddView(track, rgbd_vocabulary_.Learn(view.descriptors), view.centroid, TrackModeller::kRgbdSensor);
-  result.detections.push_back({std::move(detection), track});
+  for (const Eigen::Vector2d& p : view.footprint) detection.points.push_back(map_from_robot * p);
+  return detection;
+}
+
+}  // namespace
+
+void SitePipeline::AttachRgbdFrame(SessionPerception& perception, const RgbdWorker::Done& done, FrameResult& result) {
+  const Pose2& map_from_robot = done.stamp.map_from_robot;
+  std::vector<Detection> own;  // for the camera's own tracks
+  std::vector<const DescribedRgbdView*> own_views;
+  std::vector<std::size_t> own_reported;  // where each is in result.detections
+  std::set<uint64_t> described;  // tracks that got this frame's words
+  auto join = [&](uint64_t track, const DescribedRgbdView& view) {
+    perception.standings[track].Add(view.standing);
+    if (!described.insert(track).second) return;  // one camera view of a track a frame
+    perception.modeller.AddView(track, rgbd_vocabulary_.Learn(view.descriptors), view.centroid,
+                                TrackModeller::kRgbdSensor);
+  };
+  for (const DescribedRgbdView& view : done.views) {
+    Detection detection = InMapFrame(view, map_from_robot);
+    if (!MostlyOnKnownFree(detection.points)) continue;  // furniture, a wall's foot: the map's
+    // A thing on a table is no laser track's (the laser sweeps below the top).
+    const bool laser_could_see = view.standing.support != Support::kSurface;
+    if (const uint64_t track = laser_could_see ? perception.tracker.Attach(detection, done.stamp.time) : 0) {
+      join(track, view);
+      result.detections.push_back({std::move(detection), track});
+    } else if (view.standing.support == Support::kSurface) {
+      // The laser's things are seen by the laser: a camera view of one on the floor whose
+      // laser track has ended would make it two observations. A view standing on nothing
+      // seen is a part of something (the edge of a table top, a chair cut off by the
+      // image's edge).
+      own.push_back(detection);
+      own_views.push_back(&view);
+      own_reported.push_back(result.detections.size());
+      result.detections.push_back({std::move(detection), 0});
+    }
+  }
+  Tracker::Update update = perception.camera_tracker.Process(own, map_from_robot, done.stamp.time, done.stamp.sequence);
+  for (std::size_t i = 0; i < own.size(); ++i) {
+    result.detections[own_reported[i]].track_id = update.assigned[i];
+    join(update.assigned[i], *own_views[i]);
+  }
+  for (uint64_t id : update.started) result.tracks_started.push_back(id);
+  for (Track& ended : update.ended) perception.camera_ended.push_back(std::move(ended));
+}
+
+std::vector<Track> SitePipeline::EndCameraTracks(SessionPerception& perception, const SensorFrame& frame) {
+  std::vector<Track> ended = std::move(perception.camera_ended);
+  perception.camera_ended.clear();
+  // No detections: only the tracks not seen within the timeout end.
+  for (Track& track : perception.camera_tracker.Process({}, Pose2{}, frame.timestamp, frame.sequence).ended) {
+    ended.push_back(std::move(track));
+  }
+  return ended;
 }
 
 }  // namespace semap

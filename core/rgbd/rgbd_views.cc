@@ -11,6 +11,7 @@ std::vector<DescribedRgbdView> RgbdViewExtractor::Extract(const RgbdImage& image
   for (const ColouredCloud& v : segmented.views) {
     DescribedRgbdView view;
     view.points = v.size();
+    view.standing = segmenter_.StandingOf(segmented, v);
     const std::size_t step = std::max<std::size_t>(1, v.size() / options_.max_footprint_points);
     Eigen::Vector2d sum = Eigen::Vector2d::Zero();
     for (std::size_t i = 0; i < v.size(); ++i) {

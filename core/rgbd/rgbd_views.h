@@ -15,14 +15,23 @@
 namespace semap {
 
 // One object view of an RGB-D frame, ready for the tracker and the dictionaries: where it
-// stands on the floor (robot frame) and its descriptors (surflet, TBGR, colour opponent:
+// stands on the floor (robot frame), how high, on what, and its descriptors (surflet, TBGR, colour opponent:
 // those the view had points enough for).
 struct DescribedRgbdView {
   std::vector<Eigen::Vector2d> footprint;  // its points on the floor, robot frame, thinned
   Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
   std::size_t points = 0;  // voxels of the view
+  Standing standing;  // its heights above the floor, what holds it up
   std::vector<Descriptor> descriptors;
 };
+
+// The segmenter as the robot frame calls for: the camera's mount puts the floor at z = 0,
+// known to a few centimetres, so a table filling the image is not taken for the floor.
+inline RgbdSegmenter::Options RobotFrameSegmenterOptions() {
+  RgbdSegmenter::Options options;
+  options.floor_max_offset_m = 0.15;
+  return options;
+}
 
 // An RGB-D frame to described views: segmentation (thesis 3.3.2) and the three RGB-D
 // descriptors (5.4.1). Const and without shared state, so any thread may run it.
@@ -30,7 +39,7 @@ class RgbdViewExtractor {
  public:
   struct Options {
     CloudOptions cloud;
-    RgbdSegmenter::Options segmenter;
+    RgbdSegmenter::Options segmenter = RobotFrameSegmenterOptions();
     SurfletOptions surflet;
     TbgrOptions tbgr;
     ColourOpponentOptions colour;

@@ -18,7 +18,7 @@ constexpr LaserSurface kThinWire{0.25, 0.005};  // wire baskets: beams slip thro
 constexpr Rgb kBlue{40, 70, 180}, kBlack{25, 25, 28}, kRed{180, 30, 35}, kWood{150, 110, 70};
 constexpr Rgb kCardboard{176, 136, 90}, kGrey{128, 128, 130}, kMetal{190, 192, 198};
 constexpr Rgb kWhite{230, 230, 225}, kGreen{60, 130, 70}, kSkin{200, 160, 130}, kJeans{50, 70, 110};
-constexpr Rgb kOrange{220, 120, 30}, kBeige{200, 185, 150}, kDarkGrey{70, 70, 75};
+constexpr Rgb kOrange{220, 120, 30}, kBeige{200, 185, 150}, kDarkGrey{70, 70, 75}, kYellow{225, 200, 40};
 
 Band Slab(double z0, double z1, std::vector<Part> parts, Rgb side, Rgb top, LaserSurface s = kMatte) {
   return Band{z0, z1, std::move(parts), side, top, s};
@@ -105,23 +105,44 @@ std::vector<ObjectType> Build() {
     person.walking = true;
     add(person);
   }
+  // Small things, for tables and desks: distinct in colour and shape where the laser
+  // could not tell them apart (it does not see them at all). A mug is 10 cm across, the
+  // least the camera's 2 cm voxels give descriptors for (30 points).
+  auto small = [&](ObjectType t) {
+    t.small = true;
+    types.push_back(std::move(t));
+  };
+  small({"mug_red", {Slab(0, 0.12, {Part::Disc(0, 0, 0.05)}, kRed, kRed)}});
+  small({"mug_blue", {Slab(0, 0.12, {Part::Disc(0, 0, 0.05)}, kBlue, kBlue)}});
+  small({"bottle_green", {Slab(0, 0.2, {Part::Disc(0, 0, 0.045)}, kGreen, kGreen),
+                          Slab(0.2, 0.3, {Part::Disc(0, 0, 0.02)}, kGreen, kGreen)}});
+  small(Box("book_yellow", 0.24, 0.17, 0.05, kYellow));
+  small(Box("tea_box", 0.16, 0.10, 0.14, kOrange));
   // Static furniture: part of the building, never moved by a scenario.
   auto furniture = [&](ObjectType t) {
     t.movable = false;
     types.push_back(std::move(t));
   };
-  furniture({"table", {Slab(0, 0.72, FourLegs(1.3, 0.7, 0.03), kWood, kWood),
-                       Slab(0.72, 0.76, {Part::Rectangle(0, 0, 1.4, 0.8)}, kWood, kWood)}});
+  auto with_top = [](ObjectType t, double height, double length, double width) {
+    t.top_height_m = height;
+    t.top_length_m = length;
+    t.top_width_m = width;
+    return t;
+  };
+  furniture(with_top({"table", {Slab(0, 0.72, FourLegs(1.3, 0.7, 0.03), kWood, kWood),
+                                Slab(0.72, 0.76, {Part::Rectangle(0, 0, 1.4, 0.8)}, kWood, kWood)}},
+                     0.76, 1.4, 0.8));
   furniture(Box("shelf", 0.8, 0.35, 1.8, kWhite));
   furniture(Box("wardrobe", 1.0, 0.6, 2.0, kBeige));
   // Seat 0.85 deep along x and 1.9 long along y, the back at -x (against the wall).
   furniture({"sofa", {Slab(0, 0.45, {Part::Rectangle(0, 0, 0.85, 1.9)}, kGrey, kGrey),
                       Slab(0.45, 0.85, {Part::Rectangle(-0.33, 0, 0.2, 1.9)}, kGrey, kGrey)}});
   furniture(Box("bed", 2.0, 1.4, 0.5, kWhite));
-  furniture(Box("kitchen_counter", 2.0, 0.6, 0.9, kWhite));
-  furniture({"desk", {Slab(0, 0.72, {Part::Rectangle(0, 0.55, 0.6, 0.1), Part::Rectangle(0, -0.55, 0.6, 0.1)},
-                           kWhite, kWhite),
-                      Slab(0.72, 0.75, {Part::Rectangle(0, 0, 0.7, 1.2)}, kWhite, kWhite)}});
+  furniture(with_top(Box("kitchen_counter", 2.0, 0.6, 0.9, kWhite), 0.9, 2.0, 0.6));
+  furniture(with_top({"desk", {Slab(0, 0.72, {Part::Rectangle(0, 0.55, 0.6, 0.1), Part::Rectangle(0, -0.55, 0.6, 0.1)},
+                                    kWhite, kWhite),
+                               Slab(0.72, 0.75, {Part::Rectangle(0, 0, 0.7, 1.2)}, kWhite, kWhite)}},
+                     0.75, 0.7, 1.2));
   furniture(Box("door_panel", 0.04, 0.8, 2.0, kWood));
   // Building structure that stands in the open: a square column, an office screen.
   furniture(Box("pillar", 0.4, 0.4, 2.5, kGrey));
@@ -167,7 +188,15 @@ absl::StatusOr<const ObjectType*> FindType(const std::string& name) {
 std::vector<std::string> MovableTypeNames() {
   std::vector<std::string> names;
   for (const ObjectType& type : Catalogue()) {
-    if (type.movable) names.push_back(type.name);
+    if (type.movable && !type.small) names.push_back(type.name);
+  }
+  return names;
+}
+
+std::vector<std::string> SmallTypeNames() {
+  std::vector<std::string> names;
+  for (const ObjectType& type : Catalogue()) {
+    if (type.small) names.push_back(type.name);
   }
   return names;
 }

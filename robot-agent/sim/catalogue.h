@@ -16,6 +16,13 @@ struct ObjectType {
   std::vector<Band> bands;
   bool movable = true;   // false: furniture that is part of the static structure
   bool walking = false;  // the walking person: legs swing with time (see ShapeAt)
+  // A small thing (a mug, a bottle, a book) that stands on tables and desks, above the
+  // laser's plane: scenarios place it on surfaces only, never among the floor's things.
+  bool small = false;
+  // A top things can stand on (a table's, a desk's): its height and its size about the
+  // type's origin, along x and y. 0 high: none.
+  double top_height_m = 0.0;
+  double top_length_m = 0.0, top_width_m = 0.0;
   double Reach() const;  // bounding radius of every band, metres
 };
 
@@ -27,7 +34,10 @@ std::vector<Band> ShapeAt(const ObjectType& type, double t);
 const std::vector<ObjectType>& Catalogue();
 // NOT_FOUND naming the type and listing the known ones.
 absl::StatusOr<const ObjectType*> FindType(const std::string& name);
+// The movable types scenarios put on the floor (small things not among them).
 std::vector<std::string> MovableTypeNames();
+// The small things' types.
+std::vector<std::string> SmallTypeNames();
 
 }  // namespace semap::sim
 

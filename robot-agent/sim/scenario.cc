@@ -115,6 +115,43 @@ void AddSome(int count, const std::vector<RunPlan>& planned, std::vector<Placed>
   }
 }
 
+// Small things, each on its own spot of the world's tops, numbered after `objects`. They
+// draw from a random stream of their own, so that a scenario without them is unchanged.
+std::vector<Placed> PlaceSmallThings(int count, const std::vector<Placed>& objects, std::vector<SurfaceSpot>& spots,
+                                     Rng& rng) {
+  std::shuffle(spots.begin(), spots.end(), rng);
+  const std::vector<std::string> types = SmallTypeNames();
+  int32_t id = 1;
+  for (const Placed& o : objects) id = std::max(id, o.id + 1);
+  std::vector<Placed> small;
+  for (int k = 0; k < count && !spots.empty() && !types.empty(); ++k) {
+    const SurfaceSpot spot = spots.back();
+    spots.pop_back();
+    const ObjectType* type = *FindType(types[static_cast<std::size_t>(k) % types.size()]);
+    small.push_back({id++, type, {spot.pose.x, spot.pose.y, RandomHeading(rng)}, spot.elevation_m});
+  }
+  return small;
+}
+
+// Moves some small things to free spots on tops (their old spots become free).
+void MoveSmallThings(int count, std::vector<Placed>& small, std::vector<SurfaceSpot>& spots, Rng& rng) {
+  std::shuffle(spots.begin(), spots.end(), rng);
+  for (int k = 0; k < count && !spots.empty() && !small.empty(); ++k) {
+    Placed& thing = small[static_cast<std::size_t>(Unit(rng) * small.size()) % small.size()];
+    const SurfaceSpot to = spots.back();
+    spots.back() = {thing.pose, thing.elevation_m};
+    thing.pose = {to.pose.x, to.pose.y, RandomHeading(rng)};
+    thing.elevation_m = to.elevation_m;
+    std::shuffle(spots.begin(), spots.end(), rng);
+  }
+}
+
+// The spacing of small things' spots on tops: a mug and a bottle 30 cm apart are two
+// things to the camera.
+constexpr double kSurfaceSpotSpacingM = 0.3;
+// The small things' random stream, beside the scenario's seed.
+constexpr uint64_t kSmallThingsStream = 29;
+
 // Exploration and days: the world's tour, run after run, the things changed between runs
 // in the days scenario.
 std::vector<RunPlan> PlanTours(const ScenarioOptions& options, const World& world, const MotionLimits& motion,
@@ -123,17 +160,23 @@ std::vector<RunPlan> PlanTours(const ScenarioOptions& options, const World& worl
   const int runs = options.runs > 0 ? options.runs : (days ? 8 : 1);
   std::vector<Placed> objects = options.objects ? world.objects : std::vector<Placed>{};
   std::vector<Pose2> free_spots = world.placements;
+  std::seed_seq small_seed{options.seed, kSmallThingsStream};
+  Rng small_rng(small_seed);
+  std::vector<SurfaceSpot> tops = SurfaceSpots(world, kSurfaceSpotSpacingM);
+  std::vector<Placed> small = PlaceSmallThings(options.small_things, objects, tops, small_rng);
   std::vector<RunPlan> plans;
   for (int r = 0; r < runs; ++r) {
     if (r > 0 && days) {
       RemoveSome(options.removed_per_run, objects, free_spots, rng);
       MoveSome(options.moved_per_run, objects, free_spots, rng);
       if (options.objects) AddSome(options.added_per_run, plans, objects, free_spots, rng);
+      MoveSmallThings(options.small_moved_per_run, small, tops, small_rng);
     }
     RunPlan plan;
     plan.session_id = absl::StrCat(prefix, "-run", r + 1);
     plan.trajectory = FollowWaypoints(world.dock, world.tour, motion);
     plan.objects = objects;
+    plan.objects.insert(plan.objects.end(), small.begin(), small.end());
     plan.person = options.person && world.person_path.size() >= 2;
     plan.person_phase_s = 30.0 * Unit(rng);
     plan.illumination = 0.8 + 0.4 * Unit(rng);
@@ -290,7 +333,9 @@ SimFrame ScenarioRunner::MakeFrame(Drive& drive) {
     extra.push_back({kPersonId, walker, ShapeAt(person, time), person.Reach()});
     sim.truth.objects.push_back({kPersonId, "person", map_from_world * walker});
   }
-  for (const Placed& o : drive.world.objects) sim.truth.objects.push_back({o.id, o.type->name, map_from_world * o.pose});
+  for (const Placed& o : drive.world.objects) {
+    sim.truth.objects.push_back({o.id, o.type->name, map_from_world * o.pose, o.elevation_m});
+  }
   const Scene scene(drive.world, time, extra);
 
   SensorFrame& frame = sim.frame;

@@ -38,6 +38,11 @@ struct ScenarioOptions {
   // false: the world's movable objects stay out and none is brought in, so that nothing
   // but the person (if any) is not structure: an empty building (exploration, days).
   bool objects = true;
+  // Exploration and days: this many small things (the catalogue's small types in turn:
+  // mugs, a bottle, a book) on the world's tables and desks, above the laser's plane;
+  // each day after the first moves this many of them to other spots on tops.
+  int small_things = 0;
+  int small_moved_per_run = 2;
   // approach and spiral: the objects recorded, each alone on the stage; empty = every
   // movable type but the person.
   std::vector<std::string> object_types;
@@ -56,6 +61,7 @@ struct ObjectTruth {
   int32_t id = 0;
   std::string type;
   Pose2 pose;
+  double elevation_m = 0.0;  // the top it stands on; 0: the floor
 };
 struct FrameTruth {
   int run = 0;

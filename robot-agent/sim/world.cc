@@ -1,5 +1,6 @@
 #include "robot-agent/sim/world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -123,10 +124,34 @@ absl::StatusOr<World> ParseWorld(const std::string& json, const std::string& def
   return world;
 }
 
+std::vector<SurfaceSpot> SurfaceSpots(const World& world, double spacing_m) {
+  std::vector<SurfaceSpot> spots;
+  for (const Placed& f : world.furniture) {
+    const ObjectType& type = *f.type;
+    if (type.top_height_m <= 0.0) continue;
+    const int along = std::max(1, static_cast<int>(std::floor(type.top_length_m / spacing_m)));
+    const int across = std::max(1, static_cast<int>(std::floor(type.top_width_m / spacing_m)));
+    for (int i = 0; i < along; ++i) {
+      for (int j = 0; j < across; ++j) {
+        const Eigen::Vector2d local((i + 0.5) * spacing_m - along * spacing_m / 2,
+                                    (j + 0.5) * spacing_m - across * spacing_m / 2);
+        const Eigen::Vector2d at = f.pose * local;
+        spots.push_back({{at.x(), at.y(), f.pose.theta}, type.top_height_m});
+      }
+    }
+  }
+  return spots;
+}
+
 Scene::Scene(const World& world, double time, const std::vector<SceneItem>& extra) : world_(world) {
   for (const std::vector<Placed>* group : {&world.furniture, &world.objects}) {
     for (const Placed& p : *group) {
-      items_.push_back({p.id, p.pose, ShapeAt(*p.type, time), p.type->Reach()});
+      std::vector<Band> bands = ShapeAt(*p.type, time);
+      for (Band& band : bands) {  // standing on a top: raised with it
+        band.z_min += p.elevation_m;
+        band.z_max += p.elevation_m;
+      }
+      items_.push_back({p.id, p.pose, std::move(bands), p.type->Reach()});
     }
   }
   items_.insert(items_.end(), extra.begin(), extra.end());

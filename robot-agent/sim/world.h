@@ -26,7 +26,15 @@ struct Placed {
   int32_t id = 0;
   const ObjectType* type = nullptr;
   Pose2 pose;
+  double elevation_m = 0.0;  // the height of the top it stands on; 0: the floor
 };
+
+// A spot on a piece of furniture's top where a small thing may stand.
+struct SurfaceSpot {
+  Pose2 pose;
+  double elevation_m = 0.0;
+};
+
 
 // The simulated building: static walls and furniture, movable objects, and the places a
 // scenario uses (dock, tour, placements, the person's path, the stage).
@@ -47,6 +55,10 @@ struct World {
   // Adds an object and returns its id.
   int32_t AddObject(const ObjectType* type, const Pose2& pose);
 };
+
+// Spots on every top of the world's furniture, `spacing_m` apart and at least half that
+// from the top's edges.
+std::vector<SurfaceSpot> SurfaceSpots(const World& world, double spacing_m);
 
 // Reads a world file (robot-agent/sim/world_file.proto, as JSON). `name_or_path` is a
 // file path, or the name of a bundled world ("house", "lab"). Errors name the file and

@@ -518,7 +518,7 @@ TEST(SitePipeline, LaterSessionsAreHeldAsWellAsTheFirstOneAfterTheMaps) {
 // camera view that joins a track lies on a real thing (not the floor, a wall or the
 // map's furniture), and long tracks' models hold the camera's words beside the laser's:
 // not all of them, for the laser sees all round and the camera only 57 degrees ahead
-// (measured on seed 4: 17 of 40).
+// (measured on seed 4: 14 of 40).
 TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
   sim::ScenarioOptions options = sim::HouseDays(4, 2);
   options.rgbd_rate_hz = 2.0;
@@ -528,6 +528,7 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
   SitePipeline::Options pipeline_options;
   SitePipeline pipeline("sim", pipeline_options);
   int camera_views = 0, on_a_thing = 0, long_models = 0, with_camera_words = 0;
+  int own_views = 0, own_on_a_thing = 0;  // camera tracks' views
   while (std::optional<sim::SimFrame> f = runner->Next()) {
     // On the first day the movable things are part of the map (only the person is new),
     // so its camera frames are left out: they would only cost time.
@@ -536,12 +537,14 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
     ASSERT_TRUE(result.ok()) << result.status();
     for (const FrameDetection& d : result->detections) {
       if (d.detection.source != DetectionSource::kRgbd) continue;
-      ++camera_views;
       EXPECT_NE(d.track_id, 0u);
+      const bool camera_track = d.track_id >= kFirstCameraTrackId;
       // Truth is in the map frame of the first day's odometry (2 %): within 0.5 m.
-      on_a_thing += std::any_of(f->truth.objects.begin(), f->truth.objects.end(), [&](const sim::ObjectTruth& o) {
+      const bool on = std::any_of(f->truth.objects.begin(), f->truth.objects.end(), [&](const sim::ObjectTruth& o) {
         return (Eigen::Vector2d(o.pose.x, o.pose.y) - d.detection.centroid).norm() < 0.5;
       });
+      (camera_track ? own_views : camera_views) += 1;
+      (camera_track ? own_on_a_thing : on_a_thing) += on;
     }
     for (const TrackModel& m : result->models_ended) {
       if (m.views < 20) continue;
@@ -551,10 +554,62 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
     }
   }
   std::cout << camera_views << " camera views joined tracks, " << on_a_thing << " on a thing; " << with_camera_words
-            << " of " << long_models << " long models hold surflet words\n";
+            << " of " << long_models << " long models hold surflet words; " << own_views << " on camera tracks, "
+            << own_on_a_thing << " on a thing\n";
   EXPECT_GT(camera_views, 50);
   EXPECT_GT(on_a_thing, 0.9 * camera_views);
   EXPECT_GT(with_camera_words, 0.25 * long_models);
+  // Nothing small stands on the tops here: the camera tracks of its own are few (seed 4:
+  // 2 views, against 143 on laser tracks).
+  EXPECT_LT(own_views, 0.1 * camera_views);
+}
+
+// Small things on the house's table, desk and counter, above the laser's plane, and a
+// camera 1.2 m up at 2 Hz over two days: the camera tracks them on its own, and each
+// camera track learned stands on a surface at a top's height, where a small thing stood.
+TEST(SitePipeline, SmallThingsOnTablesAreLearnedFromTheCameraAlone) {
+  // Seeds 1-5: 4-9 camera tracks learned, all on a top where a small thing stood, 2-4 of
+  // the 5 small things found (seeds 1 and 2: 3).
+  for (uint64_t seed : {1u, 2u}) {
+    sim::ScenarioOptions options = sim::HouseDays(seed, 2);
+    options.small_things = 5;
+    options.laser_rate_hz = 10.0;
+    options.rgbd_rate_hz = 2.0;
+    options.camera.width = 160;
+    options.camera.height = 120;
+    options.camera.mount_z_m = 1.2;
+    options.camera.tilt_down_deg = 25.0;
+    auto runner = *sim::ScenarioRunner::Create(options);
+    SitePipeline pipeline("sim", SitePipeline::Options{});
+    int learned = 0, on_a_top = 0, where_a_small_thing_stood = 0;
+    std::set<int32_t> small_things_found;
+    while (std::optional<sim::SimFrame> f = runner->Next()) {
+      absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, f->frame.timestamp);
+      ASSERT_TRUE(result.ok()) << result.status();
+      for (const LearnedTrack& t : result->learned) {
+        if (t.track_id < kFirstCameraTrackId || !t.object.sighting) continue;
+        ++learned;
+        const Standing& standing = t.object.sighting->standing;
+        const bool on_top = standing.known && standing.support == Support::kSurface &&
+                            std::abs(standing.support_height_m - 0.8) < 0.12;  // tops: 0.75-0.9 m
+        on_a_top += on_top;
+        for (const sim::ObjectTruth& o : f->truth.objects) {
+          if (o.elevation_m <= 0.0) continue;
+          // Truth is in the map frame of the first day's odometry (2 %): within 0.3 m.
+          if ((Eigen::Vector2d(o.pose.x, o.pose.y) - t.object.sighting->position).norm() > 0.3) continue;
+          where_a_small_thing_stood += 1;
+          small_things_found.insert(o.id);
+          break;
+        }
+      }
+    }
+    std::cout << "seed " << seed << ": " << learned << " camera tracks learned, " << on_a_top << " on a top, "
+              << where_a_small_thing_stood << " where a small thing stood; " << small_things_found.size()
+              << " small things found\n";
+    EXPECT_GE(small_things_found.size(), 2u) << "seed " << seed;
+    EXPECT_GE(on_a_top, 0.8 * learned) << "seed " << seed;
+    EXPECT_GE(where_a_small_thing_stood, 0.8 * learned) << "seed " << seed;
+  }
 }
 
 // Objects are moved between the days of the days scenario (thesis 3.5.2). An object the

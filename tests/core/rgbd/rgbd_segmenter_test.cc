@@ -15,6 +15,7 @@
 #include "core/rgbd/coloured_cloud.h"
 #include "core/perception/tracker.h"
 #include "core/rgbd/pcd_file.h"
+#include "core/rgbd/rgbd_views.h"
 #include "robot-agent/sim/sensors.h"
 #include "robot-agent/sim/world.h"
 
@@ -83,6 +84,58 @@ TEST(RgbdSegmenter, EachObjectInViewBecomesOneCluster) {
       for (std::size_t i = 0; i < placed.size(); ++i) views_of[i] += (in_map - placed[i].second).norm() < 0.3;
     }
     for (std::size_t i = 0; i < placed.size(); ++i) EXPECT_EQ(views_of[i], 1) << placed[i].first << ", seed " << seed;
+  }
+}
+
+// A table 2.5 m ahead with a red mug, a green bottle and a book on it, a chair on the
+// floor beside it; the camera 1.2 m up, tilted 25 degrees down (a table top seen from a
+// camera at 0.9 m is a few rows of pixels). The segmenter finds the table top as a
+// surface at its height, and each thing on it as a view standing on it.
+TEST(RgbdSegmenter, ThingsOnATableStandOnItAndAChairStandsOnTheFloor) {
+  sim::World lab = EmptyLab();
+  lab.furniture.push_back({sim::kStaticStructure, *sim::FindType("table"), {4.5, 4.0, std::numbers::pi / 2}});
+  const double top = (*sim::FindType("table"))->top_height_m;
+  const std::vector<std::pair<std::string, Eigen::Vector2d>> on_table = {
+      {"mug_red", {4.35, 3.7}}, {"bottle_green", {4.6, 4.25}}, {"book_yellow", {4.4, 4.45}}};
+  for (const auto& [type, at] : on_table) {
+    lab.objects.push_back({static_cast<int32_t>(lab.objects.size()) + 1, *sim::FindType(type), {at.x(), at.y(), 0.4}, top});
+  }
+  const Eigen::Vector2d chair_at(4.6, 2.7);
+  lab.AddObject(*sim::FindType("chair_blue"), {chair_at.x(), chair_at.y(), 0.0});
+  sim::CameraModel camera;
+  camera.mount_z_m = 1.2;
+  camera.tilt_down_deg = 25.0;
+  const Pose2 robot{2.0, 4.0, 0.0};
+  const RgbdSegmenter segmenter(RobotFrameSegmenterOptions());
+  for (uint64_t seed = 1; seed <= 5; ++seed) {
+    std::mt19937_64 rng(seed);
+    const RgbdImage image = sim::SimulateCamera(sim::Scene(lab, 0.0), robot, camera, 1.0, rng, nullptr);
+    const RgbdSegmenter::Result result = segmenter.Segment(CloudFromImage(image, CloudOptions{}));
+    ASSERT_EQ(result.surfaces.size(), 1u) << "seed " << seed;
+    EXPECT_NEAR(result.surfaces[0].height_m, top, 0.03) << "seed " << seed;
+    std::vector<int> standing_on_table(on_table.size(), 0);
+    int chair_on_floor = 0;
+    for (const ColouredCloud& v : result.views) {
+      const Eigen::Vector3f c = Centroid(v);
+      const Eigen::Vector2d in_map = robot * Eigen::Vector2d(c.x(), c.y());
+      const Standing standing = segmenter.StandingOf(result, v);
+      for (std::size_t i = 0; i < on_table.size(); ++i) {
+        if ((in_map - on_table[i].second).norm() > 0.15) continue;
+        EXPECT_EQ(standing.support, Support::kSurface) << on_table[i].first << ", seed " << seed;
+        EXPECT_NEAR(standing.support_height_m, top, 0.03) << on_table[i].first << ", seed " << seed;
+        EXPECT_GT(standing.bottom_m, top) << on_table[i].first << ", seed " << seed;
+        ++standing_on_table[i];
+      }
+      if ((in_map - chair_at).norm() < 0.3) {
+        EXPECT_EQ(standing.support, Support::kFloor) << "seed " << seed;
+        EXPECT_GT(standing.top_m, 0.8f) << "seed " << seed;  // its back, 0.88 m high
+        ++chair_on_floor;
+      }
+    }
+    for (std::size_t i = 0; i < on_table.size(); ++i) {
+      EXPECT_EQ(standing_on_table[i], 1) << on_table[i].first << ", seed " << seed;
+    }
+    EXPECT_EQ(chair_on_floor, 1) << "seed " << seed;
   }
 }
 
