@@ -1,3 +1,4 @@
+#include "storage/standing_columns.h"
 #include "storage/learner_repository.h"
 
 #include <functional>
@@ -24,14 +25,15 @@ absl::StatusOr<std::map<uint64_t, int64_t>> IdPairs(Database& db, absl::string_v
   return pairs;
 }
 
-// Where and when an observation was made: placed, x, y, learned_at and seen_from, from
-// column `first` on (ObservationFromRow reads them back).
+// Where and when an observation was made: placed, x, y, learned_at, seen_from and its
+// standing's columns, from column `first` on (ObservationFromRow reads them back).
 Statement& BindWhere(Statement& statement, int first, const Observation& o) {
-  return statement.Bind(first, static_cast<int64_t>(o.placed))
+  statement.Bind(first, static_cast<int64_t>(o.placed))
       .Bind(first + 1, o.position.x())
       .Bind(first + 2, o.position.y())
       .Bind(first + 3, o.learned_at)
       .Bind(first + 4, static_cast<int64_t>(o.seen_from));
+  return BindStanding(statement, first + 5, o.standing);
 }
 
 }  // namespace
@@ -67,10 +69,12 @@ absl::StatusOr<std::map<uint64_t, int64_t>> LearnerRepository::SaveModels(absl::
   }
   absl::StatusOr<Statement> insert = db_.Prepare(
       "INSERT INTO observations (site_id, session_id, track_id, started_at, ended_at, view_count, model, model_id, "
-      "length, placed, x, y, learned_at, seen_from) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "length, placed, x, y, learned_at, seen_from, support, support_m, bottom_m, top_m) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   absl::StatusOr<Statement> insert_part = db_.Prepare(
       "INSERT INTO model_parts (observation_id, part, session_id, track_id, started_at, ended_at, length, placed, x, "
-      "y, learned_at, seen_from, model) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "y, learned_at, seen_from, support, support_m, bottom_m, top_m, model) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert.ok()) return insert.status();
   if (!insert_part.ok()) return insert_part.status();
   for (const auto& [id, model] : memory.models()) {
@@ -108,7 +112,7 @@ absl::Status LearnerRepository::SaveParts(Statement& insert, int64_t row, const 
                                    .Bind(6, part.ended_at)
                                    .Bind(7, part.length),
                                8, part)
-                         .BindBlob(13, blob)
+                         .BindBlob(17, blob)
                          .Run();
     if (!s.ok()) return s;
   }
@@ -259,7 +263,7 @@ absl::Status LearnerRepository::SaveState(absl::string_view site_id, absl::strin
 namespace {
 
 // An observation from a row whose columns, from `first`, are model, length, session_id,
-// track_id, started_at, ended_at, placed, x, y, learned_at, seen_from.
+// track_id, started_at, ended_at, placed, x, y, learned_at, seen_from and the standing's.
 absl::StatusOr<Observation> ObservationFromRow(const Statement& row, int first) {
   absl::StatusOr<GraphOfViews> graph = DecodeGraph(row.ColumnBlob(first));
   if (!graph.ok()) return graph.status();
@@ -274,6 +278,7 @@ absl::StatusOr<Observation> ObservationFromRow(const Statement& row, int first) 
   o.position = {row.ColumnDouble(first + 7), row.ColumnDouble(first + 8)};
   o.learned_at = row.ColumnDouble(first + 9);
   o.seen_from = static_cast<uint32_t>(row.ColumnInt(first + 10));
+  o.standing = StandingFromRow(row, first + 11);
   return o;
 }
 
@@ -283,7 +288,8 @@ absl::StatusOr<std::map<int64_t, std::vector<Observation>>> LearnerRepository::L
   std::map<int64_t, std::vector<Observation>> parts;
   absl::StatusOr<Statement> select = db_.Prepare(
       "SELECT p.observation_id, p.part, p.model, p.length, p.session_id, p.track_id, p.started_at, p.ended_at, "
-      "p.placed, p.x, p.y, p.learned_at, p.seen_from FROM model_parts p JOIN observations o ON o.observation_id = "
+      "p.placed, p.x, p.y, p.learned_at, p.seen_from, p.support, p.support_m, p.bottom_m, p.top_m FROM model_parts p "
+      "JOIN observations o ON o.observation_id = "
       "p.observation_id WHERE o.site_id = ? ORDER BY p.observation_id, p.part");
   if (!select.ok()) return select.status();
   select->Bind(1, site_id);
@@ -312,7 +318,8 @@ absl::StatusOr<LearnerRepository::ModelOfRow> LearnerRepository::LoadModels(absl
   if (!parts.ok()) return parts.status();
   absl::StatusOr<Statement> models = db_.Prepare(
       "SELECT observation_id, model_id, model, length, session_id, track_id, started_at, ended_at, placed, x, y, "
-      "learned_at, seen_from FROM observations WHERE site_id = ? AND model_id IS NOT NULL ORDER BY model_id");
+      "learned_at, seen_from, support, support_m, bottom_m, top_m FROM observations WHERE site_id = ? AND model_id IS "
+      "NOT NULL ORDER BY model_id");
   if (!models.ok()) return models.status();
   models->Bind(1, site_id);
   absl::Status read = EachRow(*models, [&]() -> absl::Status {

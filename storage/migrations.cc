@@ -327,6 +327,27 @@ ALTER TABLE sessions ADD COLUMN replay_from INTEGER NOT NULL DEFAULT 0;  -- 0: u
 ALTER TABLE sessions ADD COLUMN tracking INTEGER NOT NULL DEFAULT 0;  -- 1: its last frame was placed
 )sql";
 
+// Where a camera saw a thing stand (core/geometry/standing.h; storage/standing_columns.h):
+// support -1 is not known, as for everything stored before.
+constexpr absl::string_view kSchemaV12 = R"sql(
+ALTER TABLE sightings ADD COLUMN support INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE sightings ADD COLUMN support_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE sightings ADD COLUMN bottom_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE sightings ADD COLUMN top_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE objects ADD COLUMN last_support INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE objects ADD COLUMN last_support_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE objects ADD COLUMN last_bottom_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE objects ADD COLUMN last_top_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE observations ADD COLUMN support INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE observations ADD COLUMN support_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE observations ADD COLUMN bottom_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE observations ADD COLUMN top_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE model_parts ADD COLUMN support INTEGER NOT NULL DEFAULT -1;
+ALTER TABLE model_parts ADD COLUMN support_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE model_parts ADD COLUMN bottom_m REAL NOT NULL DEFAULT 0;
+ALTER TABLE model_parts ADD COLUMN top_m REAL NOT NULL DEFAULT 0;
+)sql";
+
 }  // namespace
 
 double UnixNow() {
@@ -348,6 +369,7 @@ const std::vector<Migration>& AllMigrations() {
       {10, "a data directory's catalogue: the single-file databases imported into it", kSchemaV10},
       {11, "the first frame of each session's oldest open track, to replay after a crash, and whether it was tracking",
        kSchemaV11},
+      {12, "where a camera saw each thing stand: its heights and support (the floor, a table)", kSchemaV12},
   };
   return kMigrations;
 }

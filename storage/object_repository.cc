@@ -1,6 +1,7 @@
 #include "storage/object_repository.h"
 
 #include "absl/strings/str_cat.h"
+#include "storage/standing_columns.h"
 
 namespace semap::storage {
 namespace {
@@ -15,11 +16,12 @@ ObjectSighting SightingFromRow(const Statement& row, int first_column) {
   s.seen_at = row.ColumnDouble(first_column + 6);
   s.score = row.ColumnDouble(first_column + 7);
   s.moved = row.ColumnInt(first_column + 8) != 0;
+  s.standing = StandingFromRow(row, first_column + 9);
   return s;
 }
 
 constexpr absl::string_view kSightingColumns =
-    "object_id, session_id, track_id, x, y, robot_time, seen_at, score, moved";
+    "object_id, session_id, track_id, x, y, robot_time, seen_at, score, moved, support, support_m, bottom_m, top_m";
 
 }  // namespace
 
@@ -48,21 +50,22 @@ absl::Status ObjectRepository::SaveObjects(absl::string_view site_id, const Obje
   absl::StatusOr<Statement> upsert = db_.Prepare(
       "INSERT INTO objects (site_id, object_id, label, labelled_at, created_at, merged_into, split_from, "
       "sighting_count, has_last, last_x, last_y, last_seen, last_robot_time, last_session, seen_gone_at, "
-      "moves_on_its_own, seen_from) "
-      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (site_id, object_id) DO UPDATE SET "
+      "moves_on_its_own, seen_from, last_support, last_support_m, last_bottom_m, last_top_m) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?) ON CONFLICT (site_id, object_id) DO UPDATE SET "
       "label = excluded.label, labelled_at = excluded.labelled_at, merged_into = excluded.merged_into, "
       "split_from = excluded.split_from, sighting_count = excluded.sighting_count, has_last = excluded.has_last, "
       "last_x = excluded.last_x, last_y = excluded.last_y, last_seen = excluded.last_seen, "
       "last_robot_time = excluded.last_robot_time, last_session = excluded.last_session, "
       "seen_gone_at = excluded.seen_gone_at, moves_on_its_own = excluded.moves_on_its_own, "
-      "seen_from = excluded.seen_from");
+      "seen_from = excluded.seen_from, last_support = excluded.last_support, last_support_m = excluded.last_support_m, "
+      "last_bottom_m = excluded.last_bottom_m, last_top_m = excluded.last_top_m");
   if (!upsert.ok()) return upsert.status();
   for (ObjectId id : memory.dirty().objects) {
     auto it = memory.objects().find(id);
     if (it == memory.objects().end()) continue;
     const LearnedObject& o = it->second;
     const ObjectSighting last = o.last.value_or(ObjectSighting{});
-    absl::Status s = upsert->Reset()
+    absl::Status s = BindStanding(upsert->Reset(), 18, last.standing)
                          .Bind(1, site_id)
                          .Bind(2, static_cast<int64_t>(o.id))
                          .Bind(3, o.label)
@@ -88,11 +91,11 @@ absl::Status ObjectRepository::SaveObjects(absl::string_view site_id, const Obje
 
 absl::Status ObjectRepository::SaveSightings(absl::string_view site_id, const ObjectMemory& memory) {
   absl::StatusOr<Statement> insert = db_.Prepare(absl::StrCat("INSERT INTO sightings (site_id, ", kSightingColumns,
-                                                              ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
+                                                              ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
   if (!insert.ok()) return insert.status();
   for (const ObjectSighting& s : memory.dirty().sightings) {
     if (!memory.objects().contains(s.object)) continue;  // forgotten since
-    absl::Status stored = insert->Reset()
+    absl::Status stored = BindStanding(insert->Reset(), 11, s.standing)
                               .Bind(1, site_id)
                               .Bind(2, static_cast<int64_t>(s.object))
                               .Bind(3, s.session_id)
@@ -288,7 +291,8 @@ absl::Status ObjectRepository::Load(absl::string_view site_id, ObjectMemory& mem
 absl::StatusOr<std::map<ObjectId, LearnedObject>> ObjectRepository::LoadObjects(absl::string_view site_id) {
   absl::StatusOr<Statement> select = db_.Prepare(
       "SELECT object_id, label, labelled_at, created_at, merged_into, split_from, sighting_count, has_last, last_x, "
-      "last_y, last_seen, last_robot_time, last_session, seen_gone_at, moves_on_its_own, seen_from FROM objects "
+      "last_y, last_seen, last_robot_time, last_session, seen_gone_at, moves_on_its_own, seen_from, last_support, "
+      "last_support_m, last_bottom_m, last_top_m FROM objects "
       "WHERE site_id = ?");
   if (!select.ok()) return select.status();
   select->Bind(1, site_id);
@@ -309,6 +313,7 @@ absl::StatusOr<std::map<ObjectId, LearnedObject>> ObjectRepository::LoadObjects(
       last.seen_at = select->ColumnDouble(10);
       last.robot_time = select->ColumnDouble(11);
       last.session_id = select->ColumnText(12);
+      last.standing = StandingFromRow(*select, 16);
       o.last = last;
     }
     o.seen_gone_at = select->ColumnDouble(13);

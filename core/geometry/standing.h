@@ -28,6 +28,7 @@ struct Standing {
   float bottom_m = 0.0f, top_m = 0.0f;
   Support support = Support::kUnknown;
   float support_height_m = 0.0f;  // the surface's height above the floor; 0 on the floor
+  bool operator==(const Standing&) const = default;
 };
 
 // A track's views' standings summed up: what most of them stood on (the mean height of

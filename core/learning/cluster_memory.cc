@@ -379,7 +379,8 @@ namespace {
 
 bool SameWhere(const Observation& a, const Observation& b) {
   return a.graph == b.graph && a.length == b.length && a.session_id == b.session_id && a.track_id == b.track_id &&
-         a.placed == b.placed && a.position == b.position && a.learned_at == b.learned_at && a.seen_from == b.seen_from;
+         a.placed == b.placed && a.position == b.position && a.learned_at == b.learned_at && a.seen_from == b.seen_from &&
+         a.standing == b.standing;
 }
 
 bool SameObservation(const Observation& a, const Observation& b) {

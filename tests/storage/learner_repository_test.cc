@@ -28,6 +28,11 @@ std::vector<eval::SimulatedModel> Models(int n) {
     o.position = {0.25 * static_cast<double>(i % 7), -1.5 * static_cast<double>(i % 3)};
     o.learned_at = 1000.0 + static_cast<double>(i);
     o.seen_from = static_cast<uint32_t>(i % 4096);
+    if (i % 3 == 0) {  // a camera saw it stand: on a table, or on the floor
+      const bool on_table = i % 2 == 0;
+      o.standing = {true, on_table ? 0.77f : 0.0f, on_table ? 0.89f : 0.45f,
+                    on_table ? Support::kSurface : Support::kFloor, on_table ? 0.76f : 0.0f};
+    }
     o.session_id = "day" + std::to_string(i / 40);
     o.track_id = i;
   }

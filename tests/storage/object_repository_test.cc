@@ -155,6 +155,38 @@ TEST(ObjectRepository, TheSidesAnObjectWasSeenFromAreStillKnownAfterARestart) {
   EXPECT_EQ(loaded.Find(chair)->seen_from, 0b100000000111u);
 }
 
+// Where a camera saw a thing stand (a mug on a table) is still known after a restart: in
+// its last sighting and in its stored sightings; a thing only the laser saw has none.
+TEST(ObjectRepository, WhatAThingStoodOnIsStillKnownAfterARestart) {
+  const std::unique_ptr<Database> opened = LabDatabase();
+  ASSERT_NE(opened, nullptr);
+  Database& db = *opened;
+  Site site;
+  ObjectMemory::Where where;
+  where.known = true;
+  where.position = {2, 2};
+  where.now = 10;
+  where.session_id = "run";
+  where.standing = {true, 0.77f, 0.89f, Support::kSurface, 0.76f};
+  const ObjectId mug = site.Learn(Words(0, 30), where);
+  where.position = {5, 1};
+  where.standing = {};
+  const ObjectId chair = site.Learn(Words(100, 130), where);
+  ASSERT_TRUE(Store(db, site).ok());
+  ObjectMemory loaded{ObjectMemory::Options{}};
+  ASSERT_TRUE(ObjectRepository(db).Load("lab", loaded).ok());
+  ASSERT_NE(loaded.Find(mug), nullptr);
+  ASSERT_TRUE(loaded.Find(mug)->last.has_value());
+  const Standing expected{true, 0.77f, 0.89f, Support::kSurface, 0.76f};
+  EXPECT_EQ(loaded.Find(mug)->last->standing, expected);
+  absl::StatusOr<std::vector<ObjectSighting>> stored = ObjectRepository(db).Sightings("lab", mug, 10);
+  ASSERT_TRUE(stored.ok()) << stored.status();
+  ASSERT_EQ(stored->size(), 1u);
+  EXPECT_EQ(stored->front().standing, expected);
+  ASSERT_NE(loaded.Find(chair), nullptr);
+  EXPECT_FALSE(loaded.Find(chair)->last->standing.known);
+}
+
 // Refining with hindsight split an object seen in two places in one tour: after a
 // restart the two are still held apart, and each one's stored sightings are its own.
 TEST(ObjectRepository, ObjectsARefinementSplitStayApartAndKeepTheirOwnSightings) {
