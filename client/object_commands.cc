@@ -52,6 +52,19 @@ std::string At(const v1::Point2D& p) {
 
 std::string Name(const std::string& label) { return label.empty() ? "-" : "\"" + label + "\""; }
 
+// "on the floor", "on a surface 0.76 m up", "": what a camera saw a thing stand on.
+std::string StandsOn(const v1::Standing& standing) {
+  std::ostringstream out;
+  out << std::fixed << std::setprecision(2);
+  switch (standing.support()) {
+    case v1::Standing::FLOOR: out << "on the floor"; break;
+    case v1::Standing::SURFACE: out << "on a surface " << standing.support_height() << " m up"; break;
+    default: out << "its foot not seen"; break;
+  }
+  out << ", " << standing.bottom() << "-" << standing.top() << " m high";
+  return out.str();
+}
+
 void PrintObjects(const std::vector<v1::ObjectSummary>& objects) {
   if (objects.empty()) {
     std::cout << "no objects\n";
@@ -59,10 +72,11 @@ void PrintObjects(const std::vector<v1::ObjectSummary>& objects) {
   }
   std::printf("%-8s %-24s %-18s %-16s %9s %7s\n", "ID", "LABEL", "LAST SEEN AT (m)", "WHEN", "SIGHTINGS", "MODELS");
   for (const v1::ObjectSummary& o : objects) {
-    std::printf("%-8llu %-24s %-18s %-16s %9llu %7u%s\n", static_cast<unsigned long long>(o.object_id()),
+    std::printf("%-8llu %-24s %-18s %-16s %9llu %7u%s%s\n", static_cast<unsigned long long>(o.object_id()),
                 Name(o.label()).c_str(), o.has_position() ? At(o.last_position()).c_str() : "-",
                 Ago(o.last_seen()).c_str(), static_cast<unsigned long long>(o.sighting_count()), o.model_count(),
-                o.moves_on_its_own() ? "  moves on its own" : "");
+                o.moves_on_its_own() ? "  moves on its own" : "",
+                o.has_last_standing() ? ("  " + StandsOn(o.last_standing())).c_str() : "");
   }
 }
 
@@ -134,7 +148,7 @@ int ShowCommand(ObjectsClient& objects, const ObjectCommand& c) {
   for (const v1::Sighting& x : detail->sightings()) {
     std::cout << "  " << At(x.position()) << " " << Ago(x.seen_at()) << ", session " << x.session_id() << " track "
               << x.track_id() << ", score " << std::fixed << std::setprecision(2) << x.confidence()
-              << (x.moved() ? ", moved" : "") << "\n";
+              << (x.moved() ? ", moved" : "") << (x.has_standing() ? ", " + StandsOn(x.standing()) : "") << "\n";
   }
   return 0;
 }
@@ -171,7 +185,9 @@ int WhereIsCommand(ObjectsClient& objects, const ObjectCommand& c) {
     PrintJson(*answer);
     return 0;
   }
-  std::cout << "object " << answer->object().object_id() << " " << Name(answer->object().label()) << ":\n";
+  std::cout << "object " << answer->object().object_id() << " " << Name(answer->object().label())
+            << (answer->object().has_last_standing() ? ", last seen " + StandsOn(answer->object().last_standing()) : "")
+            << ":\n";
   if (answer->places().empty()) std::cout << "  not seen anywhere yet\n";
   PrintPlaces(answer->places());
   if (!answer->candidates().empty()) std::cout << "  not found again since; it may be, most alike first:\n";

@@ -63,6 +63,8 @@ const semap::flags::FlagSet& AgentFlags() {
         .Add({"laser-rate", "HZ", "laser scans per second", "40"})
         .Add({"rgbd-rate", "HZ", "RGB-D frames per second (0 = none)", "0"})
         .Add({"rgbd-size", "WxH", "RGB-D image size", "640x480"})
+        .Add({"small-things", "N", "exploration, days: small things (mugs, a bottle, a book) on the\n"
+                                   "world's tables, desks and counters; days move two a run", "0"})
         .Add({"laser", "NAME", "hokuyo (270 degrees, 1081 beams, 30 m) or sick (180 degrees,\n"
                                "361 beams, 80 m)", "hokuyo"})
         .Add({"odometry", "MODEL", "odometry error: default (2 % noise), exact, scale1 (1 %),\n"
@@ -79,10 +81,11 @@ const semap::flags::FlagSet& AgentFlags() {
         .Add({"every", "N", "replay: send every N-th scan", "1"})
         .Add({"width", "M", "room: its width in metres", "6"})
         .Add({"height", "M", "room: its depth in metres", "4"})
-        .Section("pcd options")
+        .Section("sim and pcd options")
         .Add({"camera-height", "M", "the camera's height above the floor (with --camera-tilt)",
-              "found from the floor in the first frame"})
-        .Add({"camera-tilt", "DEG", "how far the camera looks down from level", "as --camera-height"})
+              "sim: 0.9; pcd: found from the floor in the first frame"})
+        .Add({"camera-tilt", "DEG", "how far the camera looks down from level", "sim: 20; pcd: as --camera-height"})
+        .Section("pcd options")
         .Add({"interval", "S", "seconds between frames whose names hold no time (PCL's\n"
                                "frame_YYYYMMDDTHHMMSS.ffffff.pcd do)", "0.5"});
     return f;
@@ -329,6 +332,24 @@ bool ParseNumber(const std::string& text, double min, double max, double& out) {
   return true;
 }
 
+// --camera-height and --camera-tilt, both or neither: metres and degrees.
+struct CameraHeightAndTilt {
+  double height_m = 0.0, tilt_deg = 0.0;
+};
+absl::StatusOr<std::optional<CameraHeightAndTilt>> CameraFlags(const Args& args) {
+  const bool height = args.values.contains("camera-height"), tilt = args.values.contains("camera-tilt");
+  if (!height && !tilt) return std::nullopt;
+  CameraHeightAndTilt c;
+  if (!height || !tilt) return absl::InvalidArgumentError("give --camera-height and --camera-tilt together");
+  if (!ParseNumber(args.values.at("camera-height"), 0.05, 5, c.height_m)) {
+    return absl::InvalidArgumentError("--camera-height must be 0.05 to 5 metres");
+  }
+  if (!ParseNumber(args.values.at("camera-tilt"), -30, 89, c.tilt_deg)) {
+    return absl::InvalidArgumentError("--camera-tilt must be -30 to 89 degrees");
+  }
+  return c;
+}
+
 // The scenario the sim flags describe; INVALID_ARGUMENT names a flag out of range.
 absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   semap::sim::ScenarioOptions options;
@@ -346,8 +367,8 @@ absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   const auto runs = number("runs", 0, 10000, 0), seed = number("seed", 0, 1e18, 1),
              moved = number("moved", 0, 1000, 8), added = number("added", 0, 1000, 1),
              removed = number("removed", 0, 1000, 1), laser = number("laser-rate", 0.1, 1000, 40),
-             rgbd = number("rgbd-rate", 0, 60, 0);
-  if (!runs || !seed || !moved || !added || !removed || !laser || !rgbd) {
+             rgbd = number("rgbd-rate", 0, 60, 0), small = number("small-things", 0, 100, 0);
+  if (!runs || !seed || !moved || !added || !removed || !laser || !rgbd || !small) {
     return absl::InvalidArgumentError("a numeric sim option is out of range (see --help)");
   }
   options.runs = static_cast<int>(*runs);
@@ -357,6 +378,7 @@ absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   options.removed_per_run = static_cast<int>(*removed);
   options.laser_rate_hz = *laser;
   options.rgbd_rate_hz = *rgbd;
+  options.small_things = static_cast<int>(*small);
   options.person = !args.Has("no-person");
   absl::StatusOr<semap::sim::LaserModel> laser_model = semap::sim::LaserByName(args.Get("laser", "hokuyo"));
   if (!laser_model.ok()) return absl::InvalidArgumentError(laser_model.status().message());
@@ -367,6 +389,12 @@ absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   options.odometry = *odometry;
   if (args.values.contains("objects")) {
     options.object_types = absl::StrSplit(args.values.at("objects"), ',', absl::SkipEmpty());
+  }
+  absl::StatusOr<std::optional<CameraHeightAndTilt>> camera = CameraFlags(args);
+  if (!camera.ok()) return camera.status();
+  if (*camera) {
+    options.camera.mount_z_m = (*camera)->height_m;
+    options.camera.tilt_down_deg = (*camera)->tilt_deg;
   }
   if (args.values.contains("rgbd-size")) {
     std::vector<std::string> wh = absl::StrSplit(args.values.at("rgbd-size"), 'x');
@@ -535,19 +563,12 @@ int RunReplay(const Args& args, Common common) {
   return Stream(common, {source}, scans->size() / step);
 }
 
-// --camera-height and --camera-tilt, both or neither (the mounting found from the floor).
+// The PCD replay's camera mounting from the flags; none: found from the floor.
 absl::StatusOr<std::optional<semap::CameraPose>> CameraMount(const Args& args) {
-  const bool height = args.values.contains("camera-height"), tilt = args.values.contains("camera-tilt");
-  if (!height && !tilt) return std::nullopt;
-  double h = 0, t = 0;
-  if (!height || !tilt) return absl::InvalidArgumentError("give --camera-height and --camera-tilt together");
-  if (!ParseNumber(args.values.at("camera-height"), 0.05, 5, h)) {
-    return absl::InvalidArgumentError("--camera-height must be 0.05 to 5 metres");
-  }
-  if (!ParseNumber(args.values.at("camera-tilt"), -30, 89, t)) {
-    return absl::InvalidArgumentError("--camera-tilt must be -30 to 89 degrees");
-  }
-  return semap::replay::MountAt(h, t);
+  absl::StatusOr<std::optional<CameraHeightAndTilt>> flags = CameraFlags(args);
+  if (!flags.ok()) return flags.status();
+  if (!*flags) return std::nullopt;
+  return semap::replay::MountAt((*flags)->height_m, (*flags)->tilt_deg);
 }
 
 int RunPcd(const Args& args, Common common) {

@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
 #include "core/mapping/map_render.h"
 #include "core/sensors/frame_validation.h"
 #include "server/conversions.h"
@@ -116,13 +117,17 @@ grpc::Status MapsService::GetMap(grpc::ServerContext* context, const v1::GetMapR
 
 namespace {
 
-// Every live object seen somewhere, captioned with its name, else "#id".
+// Every live object seen somewhere, captioned with its name, else "#id"; one standing on a
+// surface is a square, captioned with the surface's height.
 std::vector<MapMark> ObjectMarks(const ObjectMemory& objects) {
   std::vector<MapMark> marks;
   for (const auto& [id, object] : objects.objects()) {
     if (!object.alive() || !object.last) continue;
-    marks.push_back({object.last->position, object.label.empty() ? absl::StrCat("#", id) : object.label,
-                     !object.label.empty()});
+    const Standing& standing = object.last->standing;
+    const bool raised = standing.known && standing.support == Support::kSurface;
+    std::string caption = object.label.empty() ? absl::StrCat("#", id) : object.label;
+    if (raised) absl::StrAppend(&caption, absl::StrFormat(" @%.2f m", standing.support_height_m));
+    marks.push_back({object.last->position, std::move(caption), !object.label.empty(), raised});
   }
   return marks;
 }

@@ -2,6 +2,15 @@
 
 namespace semap::server {
 
+void ToProto(const Standing& standing, v1::Standing& out) {
+  out.set_support(standing.support == Support::kFloor     ? v1::Standing::FLOOR
+                  : standing.support == Support::kSurface ? v1::Standing::SURFACE
+                                                          : v1::Standing::SUPPORT_UNKNOWN);
+  out.set_support_height(standing.support_height_m);
+  out.set_bottom(standing.bottom_m);
+  out.set_top(standing.top_m);
+}
+
 v1::ObjectSummary ToSummary(const LearnedObject& object) {
   v1::ObjectSummary s;
   s.set_object_id(object.id);
@@ -15,6 +24,7 @@ v1::ObjectSummary ToSummary(const LearnedObject& object) {
     s.mutable_last_position()->set_x(object.last->position.x());
     s.mutable_last_position()->set_y(object.last->position.y());
     s.set_last_seen(object.last->seen_at);
+    if (object.last->standing.known) ToProto(object.last->standing, *s.mutable_last_standing());
   }
   return s;
 }
@@ -29,6 +39,7 @@ v1::Sighting ToProto(const ObjectSighting& sighting) {
   s.set_robot_time(sighting.robot_time);
   s.set_track_id(sighting.track_id);
   s.set_moved(sighting.moved);
+  if (sighting.standing.known) ToProto(sighting.standing, *s.mutable_standing());
   return s;
 }
 

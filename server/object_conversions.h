@@ -14,6 +14,8 @@
 
 namespace semap::server {
 
+// A standing in the map API's terms.
+void ToProto(const Standing& standing, v1::Standing& out);
 v1::ObjectSummary ToSummary(const LearnedObject& object);
 v1::Sighting ToProto(const ObjectSighting& sighting);
 v1::Place ToProto(const RankedPlace& place, ObjectId object);

@@ -58,6 +58,7 @@ semap_test(flags_test
 
 semap_test(server_test
   SOURCES server/server_options_test.cc server/site_registry_test.cc server/ingest_service_test.cc server/maps_service_test.cc
+          server/object_conversions_test.cc
           server/stream_roster_test.cc
   LIBS semap_server_lib semap_sim semap_client semap_agent_lib)
 

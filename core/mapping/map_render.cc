@@ -92,7 +92,12 @@ absl::StatusOr<std::vector<uint8_t>> EncodeMarkedPng(const RasterMap& map, const
     const Eigen::Vector2d cell = (mark.position - map.origin) / map.resolution;
     const cv::Point at(static_cast<int>(cell.x() * scale), static_cast<int>((map.height - cell.y()) * scale));
     const cv::Scalar colour = mark.highlighted ? highlighted : plain;
-    cv::circle(image, at, 2 * scale, colour, cv::FILLED, cv::LINE_AA);
+    if (mark.raised) {
+      const cv::Point half(2 * scale, 2 * scale);
+      cv::rectangle(image, at - half, at + half, colour, cv::FILLED, cv::LINE_AA);
+    } else {
+      cv::circle(image, at, 2 * scale, colour, cv::FILLED, cv::LINE_AA);
+    }
     cv::putText(image, mark.caption, at + cv::Point(3 * scale, -2 * scale), cv::FONT_HERSHEY_SIMPLEX, font_scale,
                 colour, 1, cv::LINE_AA);
   }

@@ -40,6 +40,7 @@ struct MapMark {
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   std::string caption;
   bool highlighted = false;  // drawn in a second colour (e.g. named objects)
+  bool raised = false;       // it stands on a surface (a table): a square, not a dot
 };
 // How much larger than the map a marked PNG is drawn, so that captions stay readable.
 inline constexpr int kMarkedMapScale = 2;

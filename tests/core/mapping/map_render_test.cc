@@ -60,6 +60,28 @@ TEST(MapRender, ImagesPutTheHighestRowOnTop) {
   EXPECT_EQ(std::string(pgm->begin(), pgm->begin() + 2), "P5");  // binary PGM, as map_server reads
 }
 
+// A thing standing on a table is drawn as a square, one on the floor as a dot: the
+// square's corner is coloured, the dot's bounding corner is still the free floor.
+TEST(MapRender, AThingOnASurfaceIsASquareAndOneOnTheFloorADot) {
+  OccupancyGrid grid(OccupancyGrid::Options{});
+  OccupancyGrid::TileCells cells;
+  cells.fill(-2.0f);  // all free
+  grid.RestoreTile({0, 0}, cells);
+  const std::optional<RasterMap> map = Rasterise(grid);
+  ASSERT_TRUE(map.has_value());
+  const double r = map->resolution;
+  const std::vector<MapMark> marks = {{{10 * r, 20 * r}, "", false, false}, {{30 * r, 20 * r}, "", false, true}};
+  absl::StatusOr<std::vector<uint8_t>> bytes = EncodeMarkedPng(*map, marks, kMarkedMapScale);
+  ASSERT_TRUE(bytes.ok()) << bytes.status();
+  const cv::Mat image = cv::imdecode(*bytes, cv::IMREAD_COLOR);
+  const int s = kMarkedMapScale, row = (map->height - 20) * s, corner = 2 * s;
+  auto free_floor = [&](int x, int y) { return image.at<cv::Vec3b>(y, x) == cv::Vec3b(254, 254, 254); };
+  EXPECT_FALSE(free_floor(10 * s, row)) << "the dot's centre";
+  EXPECT_TRUE(free_floor(10 * s + corner, row + corner)) << "beyond the dot";
+  EXPECT_FALSE(free_floor(30 * s, row)) << "the square's centre";
+  EXPECT_FALSE(free_floor(30 * s + corner, row + corner)) << "the square's corner";
+}
+
 TEST(MapRender, YamlFollowsTheMapServerConvention) {
   const std::string yaml = MapServerYaml(*Rasterise(SmallGrid()), "room.pgm");
   EXPECT_THAT(yaml, HasSubstr("image: room.pgm\n"));
