@@ -50,7 +50,7 @@ enum class Placement {
 
 // Camera tracks: numbered from 10^12 (a session's laser tracks never get that far), and
 // a tenth of the laser's gap, since the camera tells apart a cup from the bottle beside
-// it on a table (docs/design.md, camera tracks). The timeouts are the laser's.
+// it on a table (docs/results.md, camera tracks). The timeouts are the laser's.
 inline constexpr uint64_t kFirstCameraTrackId = 1'000'000'000'000;
 inline Tracker::Options CameraTrackerOptions() {
   Tracker::Options options;
