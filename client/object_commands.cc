@@ -52,13 +52,13 @@ std::string At(const v1::Point2D& p) {
 
 std::string Name(const std::string& label) { return label.empty() ? "-" : "\"" + label + "\""; }
 
-// "on the floor", "on a surface 0.76 m up", "": what a camera saw a thing stand on.
+// "on a surface 0.76 m up, 0.78-0.90 m high": what a camera saw a thing stand on.
 std::string StandsOn(const v1::Standing& standing) {
   std::ostringstream out;
   out << std::fixed << std::setprecision(2);
   switch (standing.support()) {
-    case v1::Standing::FLOOR: out << "on the floor"; break;
-    case v1::Standing::SURFACE: out << "on a surface " << standing.support_height() << " m up"; break;
+    case v1::Standing::SUPPORT_FLOOR: out << "on the floor"; break;
+    case v1::Standing::SUPPORT_SURFACE: out << "on a surface " << standing.support_height() << " m up"; break;
     default: out << "its foot not seen"; break;
   }
   out << ", " << standing.bottom() << "-" << standing.top() << " m high";

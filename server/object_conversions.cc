@@ -3,8 +3,8 @@
 namespace semap::server {
 
 void ToProto(const Standing& standing, v1::Standing& out) {
-  out.set_support(standing.support == Support::kFloor     ? v1::Standing::FLOOR
-                  : standing.support == Support::kSurface ? v1::Standing::SURFACE
+  out.set_support(standing.support == Support::kFloor     ? v1::Standing::SUPPORT_FLOOR
+                  : standing.support == Support::kSurface ? v1::Standing::SUPPORT_SURFACE
                                                           : v1::Standing::SUPPORT_UNKNOWN);
   out.set_support_height(standing.support_height_m);
   out.set_bottom(standing.bottom_m);

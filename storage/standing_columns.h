@@ -10,8 +10,6 @@ namespace semap::storage {
 
 // A Standing in four columns (schema version 12), in this order: support (-1: not known,
 // else the Support's number), support_m, bottom_m and top_m.
-inline constexpr int kStandingColumnCount = 4;
-
 inline Statement& BindStanding(Statement& statement, int first, const Standing& standing) {
   return statement.Bind(first, standing.known ? static_cast<int64_t>(standing.support) : int64_t{-1})
       .Bind(first + 1, static_cast<double>(standing.support_height_m))

@@ -245,6 +245,14 @@ std::vector<ObjectEvent> ObjectMemory::LookedAtPlace(ObjectId id, PlaceLook look
   return events;
 }
 
+namespace {
+
+bool OnASurface(const LearnedObject& object) {
+  return object.last && object.last->standing.known && object.last->standing.support == Support::kSurface;
+}
+
+}  // namespace
+
 std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const Pose2& map_from_robot, double now) {
   std::vector<ObjectEvent> events;
   const AbsenceOptions& absence = options_.absence;
@@ -256,7 +264,9 @@ std::vector<ObjectEvent> ObjectMemory::LookAround(const LaserScan& scan, const P
     }
     // Gone already, or never counted gone (one look-up: this runs for every scan).
     const LearnedObject& object = objects_.at(id);
-    if (object.seen_gone_at > 0.0 || object.moves_on_its_own) continue;
+    // A thing on a table stands above the laser's plane: beams passing under the top say
+    // nothing of it.
+    if (object.seen_gone_at > 0.0 || object.moves_on_its_own || OnASurface(object)) continue;
     const PlaceLook look = LookAtPlace(scan, map_from_robot, place, absence);
     if (look != PlaceLook::kNotSeen) looks.emplace_back(id, look);
   }

@@ -107,9 +107,8 @@ class Tracker {
                  uint64_t sequence);
   // The live track a camera's detection is of: the one whose latest view, moved by its
   // velocity to `time`, lies within max_distance_m of the detection (0: none). The track
-  // is not changed: a camera view joins the track's model, not its laser views, and an
-  // object the laser has not seen starts no track (a camera sees table tops and shelves
-  // the laser's map does not hold).
+  // is not changed: a camera view joins the track's model, not its laser views (what the
+  // laser cannot see, a mug on a table, goes to a camera tracker of its own).
   uint64_t Attach(const Detection& detection, double time) const;
   // Ends every live track (at the end of a session).
   std::vector<Track> EndAll();

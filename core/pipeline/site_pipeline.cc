@@ -88,7 +88,7 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   }
   {
     StageTimer timer(stage_times_, PipelineStage::kRgbdAttach);
-    AttachRgbdViews(result);  // before the tracker ends tracks: late camera views still count
+    AttachRgbdViews(perception, result);  // before the tracker ends tracks: late camera views still count
   }
   std::vector<Detection> detections;
   {
@@ -311,7 +311,8 @@ std::vector<Track> SitePipeline::TrackAndDescribe(SessionPerception& perception,
     StageTimer timer(stage_times_, PipelineStage::kRecognise);
     RecogniseLiveTracks(perception, update.updated, result);
   }
-  result.tracks_started = std::move(update.started);
+  // After the camera's: AttachRgbdViews may have started camera tracks in this frame.
+  result.tracks_started.insert(result.tracks_started.end(), update.started.begin(), update.started.end());
   return std::move(update.ended);
 }
 
@@ -419,7 +420,7 @@ FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double
   if (session != sessions_.end()) result.sequence = session->second.last_sequence;
   // The stream's last camera frames join their tracks before the tracks end.
   rgbd_worker_.WaitIdle();
-  AttachRgbdViews(result);
+  AttachRgbdViews(perception, result);
   result.detections.clear();  // reported with no frame to carry them
   // A stream cut while it replayed leaves partial tracks (some of their things' tracks
   // ended before the restart and were learned then): they end unlearned, and the state

@@ -49,8 +49,9 @@ enum class Placement {
 };
 
 // Camera tracks: numbered from 10^12 (a session's laser tracks never get that far), and
-// a tenth of the laser's gap, since the camera tells apart a cup from the bottle beside
-// it on a table (docs/results.md, camera tracks). The timeouts are the laser's.
+// a fifth of the laser tracker's default gap, since the camera tells apart a cup from the
+// bottle beside it on a table (docs/results.md, camera tracks). The timeouts are the
+// laser tracker's defaults.
 inline constexpr uint64_t kFirstCameraTrackId = 1'000'000'000'000;
 inline Tracker::Options CameraTrackerOptions() {
   Tracker::Options options;
@@ -196,8 +197,9 @@ class SitePipeline {
 
   // Ends the session's open tracks and learns them, as when its stream ends (a stream cut
   // while it replays ends them unlearned: FrameResult::replayed, and the next stream
-  // replays from the same frame). The result holds only tracks_ended, models_ended and
-  // learned. Nothing for an unknown session.
+  // replays from the same frame). The result holds tracks_ended, models_ended and learned,
+  // and tracks_started for camera tracks its last camera results started. Nothing for an
+  // unknown session.
   FrameResult EndSessionTracks(const std::string& session_id, double now);
   // Ends the open tracks of every session that has sent nothing (server clock) for longer
   // than the tracker's timeout: a robot that stopped talking must not keep them open.
@@ -294,8 +296,10 @@ class SitePipeline {
     Tracker camera_tracker;  // the camera's views on no laser track
     // The heights and supports of the camera views each live track got.
     std::map<uint64_t, StandingTally> standings;
-    // Camera tracks that ended while another session's frame took the camera's results:
-    // learned at this session's next frame.
+    // The camera's results for this session, taken during another session's frame.
+    std::vector<RgbdWorker::Done> rgbd_waiting;
+    // Camera tracks that ended as the camera's results were attached: learned in the
+    // same frame, with the laser's.
     std::vector<Track> camera_ended;
     Localiser localiser;
     TrackModeller modeller;
@@ -330,9 +334,10 @@ class SitePipeline {
   // RGB-D (site_pipeline_rgbd.cc): hands a camera frame to the worker when the session's
   // rate allows; joins the views the worker has described to their tracks.
   void SubmitRgbd(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result);
-  // Camera views join their laser tracks, or the camera's own tracks (whose ended ones
-  // wait in their session's camera_ended).
-  void AttachRgbdViews(FrameResult& result);
+  // The camera's results go to their sessions; the current session's views join its laser
+  // tracks, or its camera's own tracks (whose ended ones wait in camera_ended). Another
+  // session's wait for its own next frame, so that each stream hears of its own tracks.
+  void AttachRgbdViews(SessionPerception& current, FrameResult& result);
   void AttachRgbdFrame(SessionPerception& perception, const RgbdWorker::Done& done, FrameResult& result);
   // The session's camera tracks that ended: those waiting, and those not seen within the
   // tracker's timeout before the frame.

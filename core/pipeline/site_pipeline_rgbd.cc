@@ -27,12 +27,14 @@ void SitePipeline::SubmitRgbd(SessionPerception& perception, const SensorFrame& 
   rgbd_worker_.Submit({{frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot}, *frame.rgbd});
 }
 
-void SitePipeline::AttachRgbdViews(FrameResult& result) {
-  for (const RgbdWorker::Done& done : rgbd_worker_.TakeDone()) {
+void SitePipeline::AttachRgbdViews(SessionPerception& current, FrameResult& result) {
+  for (RgbdWorker::Done& done : rgbd_worker_.TakeDone()) {
     auto it = perception_.find(done.stamp.session_id);
     if (it == perception_.end()) continue;  // the session was forgotten meanwhile
-    AttachRgbdFrame(it->second, done, result);
+    it->second.rgbd_waiting.push_back(std::move(done));
   }
+  for (const RgbdWorker::Done& done : current.rgbd_waiting) AttachRgbdFrame(current, done, result);
+  current.rgbd_waiting.clear();
 }
 
 namespace {
@@ -60,13 +62,15 @@ void SitePipeline::AttachRgbdFrame(SessionPerception& perception, const RgbdWork
   };
   for (const DescribedRgbdView& view : done.views) {
     Detection detection = InMapFrame(view, map_from_robot);
-    if (!MostlyOnKnownFree(detection.points)) continue;  // furniture, a wall's foot: the map's
+    const bool on_a_surface = view.standing.support == Support::kSurface;
+    // Furniture, a wall's foot: the map's. What stands on a surface is not the surface
+    // (taken out as the floor is), and a counter's top is over the map's occupied cells.
+    if (!on_a_surface && !MostlyOnKnownFree(detection.points)) continue;
     // A thing on a table is no laser track's (the laser sweeps below the top).
-    const bool laser_could_see = view.standing.support != Support::kSurface;
-    if (const uint64_t track = laser_could_see ? perception.tracker.Attach(detection, done.stamp.time) : 0) {
+    if (const uint64_t track = on_a_surface ? 0 : perception.tracker.Attach(detection, done.stamp.time)) {
       join(track, view);
       result.detections.push_back({std::move(detection), track});
-    } else if (view.standing.support == Support::kSurface) {
+    } else if (on_a_surface) {
       // The laser's things are seen by the laser: a camera view of one on the floor whose
       // laser track has ended would make it two observations. A view standing on nothing
       // seen is a part of something (the edge of a table top, a chair cut off by the

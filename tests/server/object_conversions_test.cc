@@ -23,13 +23,13 @@ TEST(ObjectConversions, AThingOnATableSaysSoAndAThingTheLaserSawSaysNothing) {
   mug.last = SightingAt({true, 0.78f, 0.9f, Support::kSurface, 0.76f});
   const v1::ObjectSummary summary = ToSummary(mug);
   ASSERT_TRUE(summary.has_last_standing());
-  EXPECT_EQ(summary.last_standing().support(), v1::Standing::SURFACE);
+  EXPECT_EQ(summary.last_standing().support(), v1::Standing::SUPPORT_SURFACE);
   EXPECT_NEAR(summary.last_standing().support_height(), 0.76, 1e-6);
   EXPECT_NEAR(summary.last_standing().bottom(), 0.78, 1e-6);
   EXPECT_NEAR(summary.last_standing().top(), 0.9, 1e-6);
   const v1::Sighting sighting = ToProto(*mug.last);
   ASSERT_TRUE(sighting.has_standing());
-  EXPECT_EQ(sighting.standing().support(), v1::Standing::SURFACE);
+  EXPECT_EQ(sighting.standing().support(), v1::Standing::SUPPORT_SURFACE);
 
   LearnedObject chair;
   chair.id = 8;
@@ -38,7 +38,7 @@ TEST(ObjectConversions, AThingOnATableSaysSoAndAThingTheLaserSawSaysNothing) {
   EXPECT_FALSE(ToProto(*chair.last).has_standing());
   LearnedObject on_floor;
   on_floor.last = SightingAt({true, 0.0f, 0.45f, Support::kFloor, 0.0f});
-  EXPECT_EQ(ToSummary(on_floor).last_standing().support(), v1::Standing::FLOOR);
+  EXPECT_EQ(ToSummary(on_floor).last_standing().support(), v1::Standing::SUPPORT_FLOOR);
 }
 
 }  // namespace

@@ -583,9 +583,14 @@ TEST(SitePipeline, SmallThingsOnTablesAreLearnedFromTheCameraAlone) {
     SitePipeline pipeline("sim", SitePipeline::Options{});
     int learned = 0, on_a_top = 0, where_a_small_thing_stood = 0;
     std::set<int32_t> small_things_found;
+    std::set<uint64_t> started;  // every track that ends was announced
     while (std::optional<sim::SimFrame> f = runner->Next()) {
       absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(f->frame, f->frame.timestamp);
       ASSERT_TRUE(result.ok()) << result.status();
+      for (uint64_t id : result->tracks_started) started.insert(id);
+      for (const Track& t : result->tracks_ended) {
+        EXPECT_TRUE(started.contains(t.id)) << "track " << t.id << " ended, never started; seed " << seed;
+      }
       for (const LearnedTrack& t : result->learned) {
         if (t.track_id < kFirstCameraTrackId || !t.object.sighting) continue;
         ++learned;
