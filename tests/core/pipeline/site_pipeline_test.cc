@@ -560,7 +560,7 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
   EXPECT_GT(on_a_thing, 0.9 * camera_views);
   EXPECT_GT(with_camera_words, 0.25 * long_models);
   // Nothing small stands on the tops here: the camera tracks of its own are few (seed 4:
-  // 2 views, against 143 on laser tracks).
+  // 4 views, against 143 on laser tracks).
   EXPECT_LT(own_views, 0.1 * camera_views);
 }
 
@@ -568,8 +568,8 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
 // camera 1.2 m up at 2 Hz over two days: the camera tracks them on its own, and each
 // camera track learned stands on a surface at a top's height, where a small thing stood.
 TEST(SitePipeline, SmallThingsOnTablesAreLearnedFromTheCameraAlone) {
-  // Seeds 1-5: 4-9 camera tracks learned, all on a top where a small thing stood, 2-4 of
-  // the 5 small things found (seeds 1 and 2: 3).
+  // Seeds 1-5: 7-10 camera tracks learned, all on a top where a small thing stood, 3-4 of
+  // the 5 small things found (seeds 1 and 2: 4).
   for (uint64_t seed : {1u, 2u}) {
     sim::ScenarioOptions options = sim::HouseDays(seed, 2);
     options.small_things = 5;
@@ -611,7 +611,7 @@ TEST(SitePipeline, SmallThingsOnTablesAreLearnedFromTheCameraAlone) {
     std::cout << "seed " << seed << ": " << learned << " camera tracks learned, " << on_a_top << " on a top, "
               << where_a_small_thing_stood << " where a small thing stood; " << small_things_found.size()
               << " small things found\n";
-    EXPECT_GE(small_things_found.size(), 2u) << "seed " << seed;
+    EXPECT_GE(small_things_found.size(), 3u) << "seed " << seed;
     EXPECT_GE(on_a_top, 0.8 * learned) << "seed " << seed;
     EXPECT_GE(where_a_small_thing_stood, 0.8 * learned) << "seed " << seed;
   }
