@@ -199,11 +199,11 @@ Cloud::Ptr RemoveSurfaces(Cloud::Ptr cloud, const Eigen::Vector3f& up, const Rgb
     surface.height_m = static_cast<float>(height_sum / static_cast<double>(plane->inliers->indices.size()));
     Cloud::Ptr kept(new Cloud);
     kept->reserve(cloud->size());
+    const Footprint extent{surface.low, surface.high};
     for (const Point& p : *cloud) {
       const bool on = std::abs(plane->coefficients.head<3>().dot(p.getVector3fMap()) + plane->coefficients[3]) <=
                           options.surface_clearance_m &&
-                      (axes.On(p.getVector3fMap()).array() >= surface.low.array()).all() &&
-                      (axes.On(p.getVector3fMap()).array() <= surface.high.array()).all();
+                      extent.Holds(axes.On(p.getVector3fMap()), 0.0f);
       if (!on) kept->push_back(p);
     }
     cloud = kept;

@@ -21,18 +21,21 @@ GraphOfViews Words(int from, int to) {
   return g;
 }
 
+// A sighting of session "run" at `at`, at server time `now`.
+ObjectMemory::Where SeenAt(const Eigen::Vector2d& at, double now) {
+  ObjectMemory::Where where;
+  where.known = true;
+  where.position = at;
+  where.now = now;
+  where.session_id = "run";
+  return where;
+}
+
 struct Site {
   GraphClusterer learner{GraphClusterer::Options{}};
   ObjectMemory objects{ObjectMemory::Options{}};
 
-  void Learn(const GraphOfViews& graph, Eigen::Vector2d at, double now) {
-    ObjectMemory::Where where;
-    where.known = true;
-    where.position = at;
-    where.now = now;
-    where.session_id = "run";
-    Learn(graph, where);
-  }
+  void Learn(const GraphOfViews& graph, Eigen::Vector2d at, double now) { Learn(graph, SeenAt(at, now)); }
 
   // One learning step, booked where `where` says; the object it ended in.
   ObjectId Learn(const GraphOfViews& graph, const ObjectMemory::Where& where) {
@@ -142,10 +145,7 @@ TEST(ObjectRepository, TheSidesAnObjectWasSeenFromAreStillKnownAfterARestart) {
   ASSERT_NE(opened, nullptr);
   Database& db = *opened;
   Site site;
-  ObjectMemory::Where where;
-  where.known = true;
-  where.position = {2, 2};
-  where.now = 10;
+  ObjectMemory::Where where = SeenAt({2, 2}, 10);
   where.seen_from = 0b100000000111;  // bearings of 330 to 90 degrees, through the east
   const ObjectId chair = site.Learn(Words(0, 30), where);
   ASSERT_TRUE(Store(db, site).ok());
@@ -162,11 +162,7 @@ TEST(ObjectRepository, WhatAThingStoodOnIsStillKnownAfterARestart) {
   ASSERT_NE(opened, nullptr);
   Database& db = *opened;
   Site site;
-  ObjectMemory::Where where;
-  where.known = true;
-  where.position = {2, 2};
-  where.now = 10;
-  where.session_id = "run";
+  ObjectMemory::Where where = SeenAt({2, 2}, 10);
   where.standing = {true, 0.77f, 0.89f, Support::kSurface, 0.76f};
   const ObjectId mug = site.Learn(Words(0, 30), where);
   where.position = {5, 1};
