@@ -12,6 +12,7 @@ add_library(semap_core STATIC
   mapping/free_space.cc
   mapping/free_cells.cc
   localisation/localiser.cc
+  localisation/robot_pose_check.cc
   localisation/scan_matcher.cc
   perception/novelty_detector.cc
   perception/scan_segmenter.cc
@@ -20,6 +21,7 @@ add_library(semap_core STATIC
   perception/own_motion.cc
   pipeline/site_pipeline.cc
   pipeline/rgbd_worker.cc
+  pipeline/site_pipeline_place.cc
   pipeline/site_pipeline_rgbd.cc
   pipeline/stage_times.cc
   pipeline/session_pruning.cc

@@ -109,6 +109,11 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                                        "8 objects, 4 moved between runs, nobody walking)", "days"},
       {"rgbd", "on|off", "live: the robot also sends RGB-D frames (2 a second, 320 x 240), which the\n"
                          "server segments, describes and adds to its models", "off"},
+      {"own-poses", "on|off", "live: the robot sends the poses of its own localiser (the true pose with\n"
+                              "2 cm and 0.6 degrees of error), checked by the server instead of\n"
+                              "localising it", "off"},
+      {"camera-only-from", "DAY", "live: from this day on (0: the first) the robot has no laser, only its\n"
+                                  "camera; needs --own-poses on and --rgbd on (-1: never)", "-1"},
       {"look-again", "BUDGET", "live: after each day's tour the robot drives the routes SuggestLooks\n"
                                "gives, up to BUDGET times the tour's length (0.5: half as many\n"
                                "metres again; 0: it does not look again)", "0"},
@@ -200,6 +205,23 @@ void Progress(const std::string& what, int done, int total) {
   if (done == total) std::cerr << "\n";
 }
 
+// live: --own-poses and --camera-only-from (after --rgbd).
+absl::Status ParseRobotSensors(const std::map<std::string, std::string>& values, semap::eval::LiveOptions& live) {
+  const std::string& own = values.at("own-poses");
+  if (own != "on" && own != "off") return absl::InvalidArgumentError("--own-poses must be on or off");
+  live.own_poses = own == "on";
+  long from = 0;
+  if (values.at("camera-only-from") == "-1") return absl::OkStatus();
+  if (!ParseCount(values.at("camera-only-from"), 0, 100, from)) {
+    return absl::InvalidArgumentError("--camera-only-from must be a day, 0 to 100, or -1 for never");
+  }
+  if (!live.own_poses || live.rgbd_rate_hz <= 0) {
+    return absl::InvalidArgumentError("--camera-only-from needs --own-poses on and --rgbd on");
+  }
+  live.camera_only_from_run = static_cast<int>(from);
+  return absl::OkStatus();
+}
+
 absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::map<std::string, std::string>& values, long seed,
                                                      long rate) {
   long seeds = 0, runs = 0;
@@ -212,6 +234,7 @@ absl::StatusOr<std::vector<semap::eval::ExperimentOutput>> RunLive(const std::ma
   live.laser_rate_hz = static_cast<double>(rate);
   if (values.at("rgbd") != "on" && values.at("rgbd") != "off") return absl::InvalidArgumentError("--rgbd must be on or off");
   if (values.at("rgbd") == "on") live.rgbd_rate_hz = semap::eval::LiveOptions::kCameraRateHz;
+  if (absl::Status sensors = ParseRobotSensors(values, live); !sensors.ok()) return sensors;
   if (!absl::SimpleAtod(values.at("look-again"), &live.look_again) || !(live.look_again >= 0 && live.look_again <= 100)) {
     return absl::InvalidArgumentError("--look-again must be a share of the tour's length, 0 to 100");
   }

@@ -248,6 +248,8 @@ sim::ScenarioOptions SeedScenario(const LiveOptions& options, uint64_t seed, con
   scenario.rgbd_rate_hz = options.rgbd_rate_hz;
   scenario.camera.width = options.rgbd_width;
   scenario.camera.height = options.rgbd_height;
+  if (options.own_poses) scenario.own_localiser = sim::ScenarioOptions::OwnLocaliser{};
+  scenario.camera_only_from_run = options.camera_only_from_run;
   scenario.site_id = site;
   return scenario;
 }

@@ -33,6 +33,11 @@ struct LiveOptions {
   static constexpr double kCameraRateHz = 2.0;  // --rgbd on: as semap-server's --rgbd-rate
   uint32_t rgbd_width = 320;
   uint32_t rgbd_height = 240;
+  // The robot sends the poses of its own localiser (sim::ScenarioOptions::own_localiser),
+  // which the server checks against the map instead of localising it.
+  bool own_poses = false;
+  // From this day on (0: the first) the robot has no laser, only its camera; -1: never.
+  int camera_only_from_run = -1;
   // After each day's tour, the robot drives the looks SuggestLooks gives within this
   // share of the tour's length (0: it does not look again), as semap-agent --look-again.
   double look_again = 0.0;

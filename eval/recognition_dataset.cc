@@ -63,8 +63,8 @@ absl::StatusOr<std::vector<RecordedRun>> RecordRuns(const DatasetOptions& option
     }
     odometer += (f->truth.robot_pose.translation() - last_pose.translation()).norm();
     last_pose = f->truth.robot_pose;
-    if (run >= plans.size() || plans[run].objects.empty() || f->frame.scan.ranges.empty() ||
-        f->truth.beam_ids.size() != f->frame.scan.ranges.size()) {
+    if (run >= plans.size() || plans[run].objects.empty() || f->frame.scan->ranges.empty() ||
+        f->truth.beam_ids.size() != f->frame.scan->ranges.size()) {
       continue;
     }
     const int32_t subject_id = plans[run].objects.front().id;
@@ -81,7 +81,7 @@ absl::StatusOr<std::vector<RecordedRun>> RecordRuns(const DatasetOptions& option
         runs[run].camera_views.push_back(std::move(*c));
       }
     }
-    const LaserScan& scan = f->frame.scan;
+    const LaserScan& scan = *f->frame.scan;
     LaserView view;
     view.odometer_m = odometer;
     for (std::size_t b = 0; b < scan.ranges.size(); ++b) {

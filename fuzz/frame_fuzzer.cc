@@ -20,12 +20,11 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   semap::v1::SensorFrame wire;
   if (!wire.ParseFromArray(data, static_cast<int>(size))) return 0;
-  absl::StatusOr<semap::SensorFrame> frame = semap::server::FromProto(wire);
-  if (!frame.ok()) return 0;
-  if (!semap::ValidateFrame(*frame).ok()) return 0;
+  const semap::SensorFrame frame = semap::server::FromProto(wire);
+  if (!semap::ValidateFrame(frame).ok() || !frame.scan) return 0;
   semap::StaticMap::Options options;
   options.max_side_m = 50.0;  // keeps each input's map small
   semap::StaticMap map(options);
-  if (map.CheckExtent(frame->odometry, frame->scan, "odometry").ok()) map.InsertScan(frame->odometry, frame->scan);
+  if (map.CheckExtent(frame.odometry, *frame.scan, "odometry").ok()) map.InsertScan(frame.odometry, *frame.scan);
   return 0;
 }

@@ -74,6 +74,12 @@ const semap::flags::FlagSet& AgentFlags() {
                                       "suggests (SuggestLooks) for up to BUDGET times the tour's length\n"
                                       "(0.5: half as many metres again), streaming as it goes; not after\n"
                                       "the tour that makes the map", "0: none"})
+        .Add({"own-poses", "", "the robot localises itself: each frame carries its pose in the map\n"
+                               "frame (the true pose with 2 cm and 0.6 degrees of error), which\n"
+                               "the server checks against the map instead of localising it", ""})
+        .Add({"camera-only-from", "RUN", "days: from this run on (0: the first) the robot has no laser,\n"
+                                         "only its camera; needs --own-poses and --rgbd-rate. A site\n"
+                                         "mapped by no laser has no map, and nothing is found on it", "never"})
         .Add({"render", "FILE.png", "draw the world, objects, trajectories and one scan", ""})
         .Add({"render-only", "", "draw and exit without streaming", ""})
         .Section("replay, pcd and room options")
@@ -351,6 +357,42 @@ absl::StatusOr<std::optional<CameraHeightAndTilt>> CameraFlags(const Args& args)
 }
 
 // The scenario the sim flags describe; INVALID_ARGUMENT names a flag out of range.
+// --camera-height, --camera-tilt and --rgbd-size.
+absl::Status SetSimCamera(const Args& args, semap::sim::ScenarioOptions& options) {
+  absl::StatusOr<std::optional<CameraHeightAndTilt>> camera = CameraFlags(args);
+  if (!camera.ok()) return camera.status();
+  if (*camera) {
+    options.camera.mount_z_m = (*camera)->height_m;
+    options.camera.tilt_down_deg = (*camera)->tilt_deg;
+  }
+  if (!args.values.contains("rgbd-size")) return absl::OkStatus();
+  std::vector<std::string> wh = absl::StrSplit(args.values.at("rgbd-size"), 'x');
+  double w = 0, h = 0;
+  if (wh.size() != 2 || !ParseNumber(wh[0], 8, 4096, w) || !ParseNumber(wh[1], 8, 4096, h)) {
+    return absl::InvalidArgumentError("--rgbd-size must be WIDTHxHEIGHT, e.g. 160x120");
+  }
+  options.camera.width = static_cast<uint32_t>(w);
+  options.camera.height = static_cast<uint32_t>(h);
+  return absl::OkStatus();
+}
+
+// --own-poses and --camera-only-from.
+absl::Status SetOwnLocaliserAndLaser(const Args& args, semap::sim::ScenarioOptions& options) {
+  if (args.Has("own-poses")) options.own_localiser = semap::sim::ScenarioOptions::OwnLocaliser{};
+  if (!args.values.contains("camera-only-from")) return absl::OkStatus();
+  double run = 0;
+  if (!ParseNumber(args.values.at("camera-only-from"), 0, 10000, run)) {
+    return absl::InvalidArgumentError("--camera-only-from must be a run number, 0 or more");
+  }
+  if (!options.own_localiser || options.rgbd_rate_hz <= 0) {
+    return absl::InvalidArgumentError(
+        "--camera-only-from needs --own-poses and --rgbd-rate: without a laser the robot is placed by its own "
+        "poses and sees by its camera");
+  }
+  options.camera_only_from_run = static_cast<int>(run);
+  return absl::OkStatus();
+}
+
 absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   semap::sim::ScenarioOptions options;
   absl::StatusOr<semap::sim::ScenarioKind> kind = semap::sim::ParseScenarioKind(args.Get("scenario", "exploration"));
@@ -390,21 +432,8 @@ absl::StatusOr<semap::sim::ScenarioOptions> SimOptions(const Args& args) {
   if (args.values.contains("objects")) {
     options.object_types = absl::StrSplit(args.values.at("objects"), ',', absl::SkipEmpty());
   }
-  absl::StatusOr<std::optional<CameraHeightAndTilt>> camera = CameraFlags(args);
-  if (!camera.ok()) return camera.status();
-  if (*camera) {
-    options.camera.mount_z_m = (*camera)->height_m;
-    options.camera.tilt_down_deg = (*camera)->tilt_deg;
-  }
-  if (args.values.contains("rgbd-size")) {
-    std::vector<std::string> wh = absl::StrSplit(args.values.at("rgbd-size"), 'x');
-    double w = 0, h = 0;
-    if (wh.size() != 2 || !ParseNumber(wh[0], 8, 4096, w) || !ParseNumber(wh[1], 8, 4096, h)) {
-      return absl::InvalidArgumentError("--rgbd-size must be WIDTHxHEIGHT, e.g. 160x120");
-    }
-    options.camera.width = static_cast<uint32_t>(w);
-    options.camera.height = static_cast<uint32_t>(h);
-  }
+  if (absl::Status camera = SetSimCamera(args, options); !camera.ok()) return camera;
+  if (absl::Status own = SetOwnLocaliserAndLaser(args, options); !own.ok()) return own;
   return options;
 }
 

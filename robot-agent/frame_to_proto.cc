@@ -9,6 +9,16 @@ void SetPose(const Pose2& pose, v1::Pose2D* out) {
   out->set_theta(pose.theta);
 }
 
+void SetScan(const LaserScan& scan, v1::LaserScan* out) {
+  out->set_angle_min(scan.angle_min);
+  out->set_angle_increment(scan.angle_increment);
+  out->set_range_min(scan.range_min);
+  out->set_range_max(scan.range_max);
+  out->mutable_ranges()->Assign(scan.ranges.begin(), scan.ranges.end());
+  out->mutable_intensities()->Assign(scan.intensities.begin(), scan.intensities.end());
+  SetPose(scan.sensor_pose, out->mutable_sensor_pose());
+}
+
 }  // namespace
 
 v1::SensorFrame ToProto(const SensorFrame& frame) {
@@ -19,14 +29,13 @@ v1::SensorFrame ToProto(const SensorFrame& frame) {
   out.set_sequence(frame.sequence);
   out.set_timestamp(frame.timestamp);
   SetPose(frame.odometry, out.mutable_odometry());
-  v1::LaserScan* scan = out.mutable_scan();
-  scan->set_angle_min(frame.scan.angle_min);
-  scan->set_angle_increment(frame.scan.angle_increment);
-  scan->set_range_min(frame.scan.range_min);
-  scan->set_range_max(frame.scan.range_max);
-  scan->mutable_ranges()->Assign(frame.scan.ranges.begin(), frame.scan.ranges.end());
-  scan->mutable_intensities()->Assign(frame.scan.intensities.begin(), frame.scan.intensities.end());
-  SetPose(frame.scan.sensor_pose, scan->mutable_sensor_pose());
+  if (frame.scan) SetScan(*frame.scan, out.mutable_scan());
+  if (frame.map_pose) {
+    v1::RobotMapPose* pose = out.mutable_map_pose();
+    SetPose(frame.map_pose->map_from_robot, pose->mutable_pose());
+    pose->set_sigma_xy(frame.map_pose->sigma_xy_m);
+    pose->set_sigma_theta(frame.map_pose->sigma_theta_rad);
+  }
   if (frame.rgbd) {
     const RgbdImage& image = *frame.rgbd;
     v1::RgbdFrame* rgbd = out.mutable_rgbd();

@@ -19,8 +19,19 @@ v1::Pose2D ToProto(const Pose2& pose) {
   return out;
 }
 
-absl::StatusOr<SensorFrame> FromProto(const v1::SensorFrame& in) {
-  if (!in.has_scan()) return absl::InvalidArgumentError("scan is missing; every frame needs a laser scan");
+LaserScan FromProto(const v1::LaserScan& in) {
+  LaserScan scan;
+  scan.angle_min = in.angle_min();
+  scan.angle_increment = in.angle_increment();
+  scan.range_min = in.range_min();
+  scan.range_max = in.range_max();
+  scan.ranges.assign(in.ranges().begin(), in.ranges().end());
+  scan.intensities.assign(in.intensities().begin(), in.intensities().end());
+  scan.sensor_pose = FromProto(in.sensor_pose());
+  return scan;
+}
+
+SensorFrame FromProto(const v1::SensorFrame& in) {
   SensorFrame frame;
   frame.site_id = in.site_id();
   frame.robot_id = in.robot_id();
@@ -28,14 +39,12 @@ absl::StatusOr<SensorFrame> FromProto(const v1::SensorFrame& in) {
   frame.sequence = in.sequence();
   frame.timestamp = in.timestamp();
   frame.odometry = FromProto(in.odometry());
-  const v1::LaserScan& scan = in.scan();
-  frame.scan.angle_min = scan.angle_min();
-  frame.scan.angle_increment = scan.angle_increment();
-  frame.scan.range_min = scan.range_min();
-  frame.scan.range_max = scan.range_max();
-  frame.scan.ranges.assign(scan.ranges().begin(), scan.ranges().end());
-  frame.scan.intensities.assign(scan.intensities().begin(), scan.intensities().end());
-  frame.scan.sensor_pose = FromProto(scan.sensor_pose());
+  // Whether a frame without a scan is acceptable is validation's to say (ValidateFrame).
+  if (in.has_scan()) frame.scan = FromProto(in.scan());
+  if (in.has_map_pose()) {
+    const v1::RobotMapPose& pose = in.map_pose();
+    frame.map_pose = RobotMapPose{FromProto(pose.pose()), pose.sigma_xy(), pose.sigma_theta()};
+  }
   if (in.has_rgbd()) {
     const v1::RgbdFrame& rgbd = in.rgbd();
     RgbdImage image;

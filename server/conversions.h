@@ -6,7 +6,6 @@
 
 #include <grpcpp/support/status.h>
 
-#include "absl/status/statusor.h"
 #include "core/geometry/pose2.h"
 #include "core/pipeline/site_pipeline.h"
 #include "core/sensors/sensor_frame.h"
@@ -19,8 +18,9 @@ namespace semap::server {
 // absl codes are gRPC codes, one to one.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 
-// INVALID_ARGUMENT if a required message is absent ("scan is missing").
-absl::StatusOr<SensorFrame> FromProto(const v1::SensorFrame& frame);
+// The frame as it came; ValidateFrame says whether it is acceptable (a missing scan is,
+// with rgbd or map_pose).
+SensorFrame FromProto(const v1::SensorFrame& frame);
 
 Pose2 FromProto(const v1::Pose2D& pose);
 v1::Pose2D ToProto(const Pose2& pose);

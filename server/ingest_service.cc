@@ -30,19 +30,14 @@ struct Fed {
 // One frame of a stream: converted, ingested, answered.
 std::vector<v1::PerceptionEvent> HandleFrame(SiteRegistry& registry, const v1::SensorFrame& wire, Fed& fed) {
   std::vector<v1::PerceptionEvent> events;
-  absl::StatusOr<SensorFrame> frame = FromProto(wire);
-  if (!frame.ok()) {
-    registry.CountUnreadableFrame(wire.site_id(), wire.session_id());
-    events.push_back(Rejection(wire.sequence(), frame.status()));
-    return events;
-  }
-  absl::StatusOr<IngestResult> result = registry.Ingest(*frame);
+  const SensorFrame frame = FromProto(wire);
+  absl::StatusOr<IngestResult> result = registry.Ingest(frame);
   if (!result.ok()) {
     events.push_back(Rejection(wire.sequence(), ExplainRouting(result.status(), fed.routed_site, wire.site_id())));
     return events;
   }
-  fed.sites.insert(frame->site_id);
-  fed.sessions.emplace(frame->site_id, frame->session_id);
+  fed.sites.insert(frame.site_id);
+  fed.sessions.emplace(frame.site_id, frame.session_id);
   if (!result->storage.ok()) fed.Failed(result->storage);
   events.push_back(Acceptance(*result));
   for (v1::PerceptionEvent& e : Perceptions(result->frame, result->labels)) events.push_back(std::move(e));

@@ -95,6 +95,28 @@ std::vector<v1::PerceptionEvent> Perceptions(const FrameResult& frame,
   return events;
 }
 
+namespace {
+
+void SetRobotPoseCheck(const RobotPoseVerdict& verdict, v1::FrameAccepted& accepted) {
+  switch (verdict.agreement) {
+    case RobotPoseAgreement::kUnchecked:
+      accepted.set_robot_pose_check(v1::ROBOT_POSE_UNCHECKED);
+      break;
+    case RobotPoseAgreement::kAgrees:
+      accepted.set_robot_pose_check(v1::ROBOT_POSE_AGREES);
+      break;
+    case RobotPoseAgreement::kDisagrees:
+      accepted.set_robot_pose_check(v1::ROBOT_POSE_DISAGREES);
+      *accepted.mutable_scan_fits_pose() = ToProto(verdict.scan_fits);
+      break;
+    case RobotPoseAgreement::kUnconfirmed:
+      accepted.set_robot_pose_check(v1::ROBOT_POSE_UNCONFIRMED);
+      break;
+  }
+}
+
+}  // namespace
+
 v1::PerceptionEvent Acceptance(const IngestResult& result) {
   v1::PerceptionEvent event;
   v1::FrameAccepted* accepted = event.mutable_frame_accepted();
@@ -110,6 +132,11 @@ v1::PerceptionEvent Acceptance(const IngestResult& result) {
       break;
     case Placement::kNotLocalised:
       accepted->set_source(v1::LOCALISATION_SOURCE_NOT_LOCALISED);
+      break;
+    case Placement::kRobotPose:
+      accepted->set_source(v1::LOCALISATION_SOURCE_ROBOT);
+      *accepted->mutable_map_pose() = ToProto(result.frame.map_from_robot);
+      SetRobotPoseCheck(result.frame.robot_pose, *accepted);
       break;
   }
   accepted->set_confidence(result.frame.confidence);

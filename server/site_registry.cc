@@ -393,14 +393,6 @@ absl::StatusOr<std::vector<v1::ObjectEvent>> SiteRegistry::AnswerQuestion(const 
   return answered;
 }
 
-void SiteRegistry::CountUnreadableFrame(const std::string& site_id, const std::string& session_id) {
-  if (!ValidateSiteId(site_id).ok()) return;
-  WithSite(site_id, [&](Site& site) {
-    site.pipeline->CountRejection(session_id);
-    return absl::OkStatus();
-  }).IgnoreError();
-}
-
 absl::Status SiteRegistry::ReadSite(
     const std::string& site_id,
     const std::function<absl::Status(const storage::SiteRecord&, const SitePipeline&)>& read) {

@@ -143,10 +143,6 @@ class SiteRegistry {
   // The site's object events, for WatchEvents.
   ObjectEventHub& events() { return events_; }
 
-  // Counts a frame rejected before it could reach the pipeline (it could not even be
-  // converted) against its session, if the site and session exist.
-  void CountUnreadableFrame(const std::string& site_id, const std::string& session_id);
-
   // Runs `read` on the site's pipeline while no frame is being processed there.
   absl::Status ReadSite(const std::string& site_id,
                         const std::function<absl::Status(const storage::SiteRecord&,

@@ -31,11 +31,12 @@ endfunction()
 semap_test(core_test
   SOURCES core/concurrency/work_pool_test.cc core/geometry/pose2_test.cc core/sensors/frame_validation_test.cc
           core/mapping/occupancy_grid_test.cc core/mapping/map_render_test.cc
-          core/pipeline/site_pipeline_test.cc core/pipeline/rgbd_worker_test.cc core/pipeline/session_pruning_test.cc core/mapping/static_map_test.cc core/mapping/distance_field_test.cc
+          core/pipeline/site_pipeline_test.cc core/pipeline/site_pipeline_place_test.cc core/pipeline/rgbd_worker_test.cc core/pipeline/session_pruning_test.cc core/mapping/static_map_test.cc core/mapping/distance_field_test.cc
           core/perception/novelty_detector_test.cc core/perception/scan_segmenter_test.cc
           core/perception/footprint_test.cc core/perception/tracker_test.cc
           core/perception/own_motion_test.cc
-          core/localisation/localiser_test.cc core/localisation/scan_matcher_test.cc
+          core/localisation/localiser_test.cc core/localisation/robot_pose_check_test.cc
+          core/localisation/scan_matcher_test.cc
           core/description/laser_descriptors_test.cc
           core/recognition/graph_of_views_test.cc core/recognition/similarity_test.cc
           core/recognition/online_dictionary_test.cc core/learning/graph_clusterer_test.cc

@@ -24,7 +24,7 @@ void BM_InsertScan(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const SensorFrame& f = frames[i++ % frames.size()];
-    grid.InsertScan(f.odometry, f.scan);
+    grid.InsertScan(f.odometry, *f.scan);
   }
   state.SetItemsProcessed(state.iterations() * 1081);
   state.SetLabel("items = beams");
@@ -36,13 +36,13 @@ BENCHMARK(BM_InsertScan)->Arg(6)->Arg(20)->Unit(benchmark::kMicrosecond);
 void BM_InsertLocalisedScan(benchmark::State& state) {
   const std::vector<SensorFrame> frames = Room(static_cast<double>(state.range(0)));
   OccupancyGrid grid(OccupancyGrid::Options{});
-  for (const SensorFrame& f : frames) grid.InsertScan(f.odometry, f.scan);
+  for (const SensorFrame& f : frames) grid.InsertScan(f.odometry, *f.scan);
   OccupancyGrid::Insertion localised;
   localised.rewrites_known_cells = false;
   std::size_t i = 0;
   for (auto _ : state) {
     const SensorFrame& f = frames[i++ % frames.size()];
-    grid.InsertScan(f.odometry, f.scan, localised);
+    grid.InsertScan(f.odometry, *f.scan, localised);
   }
   state.SetItemsProcessed(state.iterations() * 1081);
   state.SetLabel("items = beams");
@@ -51,7 +51,7 @@ BENCHMARK(BM_InsertLocalisedScan)->Arg(6)->Arg(20)->Unit(benchmark::kMicrosecond
 
 void BM_Rasterise(benchmark::State& state) {
   OccupancyGrid grid(OccupancyGrid::Options{});
-  for (const SensorFrame& f : Room(static_cast<double>(state.range(0)))) grid.InsertScan(f.odometry, f.scan);
+  for (const SensorFrame& f : Room(static_cast<double>(state.range(0)))) grid.InsertScan(f.odometry, *f.scan);
   for (auto _ : state) benchmark::DoNotOptimize(Rasterise(grid));
 }
 BENCHMARK(BM_Rasterise)->Arg(6)->Arg(20)->Unit(benchmark::kMicrosecond);

@@ -26,7 +26,7 @@ struct House {
     field.Update(map.grid());
   }
   std::vector<Eigen::Vector2d> Endpoints(const sim::SimFrame& f) const {
-    return ScanEndpoints(f.frame.scan, f.truth.robot_pose);
+    return ScanEndpoints(*f.frame.scan, f.truth.robot_pose);
   }
   StaticMap map{StaticMap::Options{}};
   // Keeping the localiser's likelihoods, as the server's field does.
@@ -52,7 +52,7 @@ void BM_StaticMapUpdate(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
-    map.InsertScan(f.truth.robot_pose, f.frame.scan);
+    map.InsertScan(f.truth.robot_pose, *f.frame.scan);
   }
 }
 BENCHMARK(BM_StaticMapUpdate)->Unit(benchmark::kMicrosecond);
@@ -64,7 +64,7 @@ void BM_MapExtentCheck(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
-    benchmark::DoNotOptimize(house.map.CheckExtent(f.truth.robot_pose, f.frame.scan, "odometry"));
+    benchmark::DoNotOptimize(house.map.CheckExtent(f.truth.robot_pose, *f.frame.scan, "odometry"));
   }
 }
 BENCHMARK(BM_MapExtentCheck)->Unit(benchmark::kMicrosecond);
@@ -96,7 +96,7 @@ void BM_Segmentation(benchmark::State& state) {
   std::size_t i = 0;
   for (auto _ : state) {
     const sim::SimFrame& f = house.frames[(i += 7) % house.frames.size()];
-    benchmark::DoNotOptimize(segmenter.Segment(f.frame.scan, f.truth.robot_pose));
+    benchmark::DoNotOptimize(segmenter.Segment(*f.frame.scan, f.truth.robot_pose));
   }
   ThesisRatio(state, 0.7);
 }
@@ -136,14 +136,14 @@ void LocaliserStep(benchmark::State& state, bool localised) {
     localiser.SetGuess({});
     for (int k = 0; k < 40; ++k) {
       const sim::SimFrame& f = house.frames[k];
-      localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free);
+      localiser.Update(f.truth.robot_pose, *f.frame.scan, house.field, free);
     }
     if (!localiser.estimate().localised) state.SkipWithError("did not localise");
   }
   std::size_t i = 40;
   for (auto _ : state) {
     const sim::SimFrame& f = house.frames[i++ % house.frames.size()];
-    benchmark::DoNotOptimize(localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free, &house.map.grid()));
+    benchmark::DoNotOptimize(localiser.Update(f.truth.robot_pose, *f.frame.scan, house.field, free, &house.map.grid()));
     if (!localised) {
       state.PauseTiming();
       localiser = Localiser(Localiser::Options{});
@@ -174,7 +174,7 @@ void BM_LocaliserPlacing(benchmark::State& state) {
     for (std::size_t k = 0; k < kMaxUpdates; ++k) {
       const sim::SimFrame& f = house.frames[(start + k) % house.frames.size()];
       ++updates;
-      if (localiser.Update(f.truth.robot_pose, f.frame.scan, house.field, free, &house.map.grid()).localised) break;
+      if (localiser.Update(f.truth.robot_pose, *f.frame.scan, house.field, free, &house.map.grid()).localised) break;
     }
   }
   state.counters["updates"] = benchmark::Counter(static_cast<double>(updates) / static_cast<double>(placements));

@@ -34,7 +34,7 @@ void BM_SaveDirtyTiles(benchmark::State& state) {
     for (auto _ : state) {
       const SensorFrame& f = frames[i++ % frames.size()];
       state.PauseTiming();
-      grid.InsertScan(f.odometry, f.scan);
+      grid.InsertScan(f.odometry, *f.scan);
       const auto dirty = grid.DirtyTiles();
       state.ResumeTiming();
       if (!tiles.SaveTiles("bench", grid, dirty, 0.0).ok()) state.SkipWithError("save failed");

@@ -37,6 +37,8 @@ class RgbdWorker {
     uint64_t sequence = 0;
     double time = 0.0;
     Pose2 map_from_robot;
+    // The frame had a laser scan: the things on the floor it shows have laser tracks.
+    bool with_laser = true;
   };
   struct Job {
     Stamp stamp;

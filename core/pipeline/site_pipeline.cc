@@ -54,7 +54,15 @@ SitePipeline::SitePipeline(std::string site_id, const Options& options)
       vocabulary_(options.vocabulary),
       rgbd_vocabulary_(options.rgbd_vocabulary),
       learning_({options.learner, options.objects, options.refine}),
-      rgbd_worker_(options.rgbd) {}
+      rgbd_worker_(options.rgbd),
+      robot_pose_check_(PoseCheckOptions(options)) {}
+
+RobotPoseCheck::Options SitePipeline::PoseCheckOptions(const Options& options) {
+  RobotPoseCheck::Options check = options.robot_pose_check;
+  // A given pose must meet the bar the service's own placements meet.
+  check.fits_score = options.localiser.localised_score;
+  return check;
+}
 
 void SitePipeline::CountRejection(const std::string& session_id) {
   auto it = sessions_.find(session_id);
@@ -127,17 +135,17 @@ void SitePipeline::UpdateMap(SessionPerception& perception, const SensorFrame& f
                              FrameResult& result) {
   // The map changes only under a confident placement, and after detection: what this scan
   // saw is compared with the map as it stood before it.
-  const bool confident =
-      result.placement != Placement::kNotLocalised && result.confidence >= options_.localiser.localised_score;
+  if (!frame.scan || !Perceives(result)) return;
+  const bool confident = result.confidence >= options_.localiser.localised_score;
   if (perception.defines_map_frame || confident) {
     StageTimer timer(stage_times_, PipelineStage::kLookAround);
-    result.object_events = mutable_objects().LookAround(frame.scan, result.map_from_robot, now);
+    result.object_events = mutable_objects().LookAround(*frame.scan, result.map_from_robot, now);
   }
   StageTimer timer(stage_times_, PipelineStage::kMapInsert);
   if (perception.defines_map_frame) {
-    static_map_.InsertScan(result.map_from_robot, frame.scan);
+    static_map_.InsertScan(result.map_from_robot, *frame.scan);
   } else if (confident && DueToExtendMap(perception, result.map_from_robot, frame.timestamp)) {
-    static_map_.InsertLocalisedScan(result.map_from_robot, frame.scan);
+    static_map_.InsertLocalisedScan(result.map_from_robot, *frame.scan);
     perception.last_mapped_pose = result.map_from_robot;
     perception.last_mapped_time = frame.timestamp;
   }
@@ -214,34 +222,16 @@ absl::Status SitePipeline::CheckMapExtent(const SensorFrame& frame) const {
   // Where the frame would be mapped, as its odometry and the session's placement so far
   // predict it: a session not yet placed maps nothing. (A placement this frame corrects
   // by a little can still not grow the map beyond its limit: StaticMap refuses that.)
+  if (!frame.scan) return absl::OkStatus();  // maps nothing
+  if (frame.map_pose) return static_map_.CheckExtent(frame.map_pose->map_from_robot, *frame.scan, "map_pose");
   auto it = perception_.find(frame.session_id);
   if (it == perception_.end()) {
     if (static_map_.grid().TileCount() != 0) return absl::OkStatus();
-    return static_map_.CheckExtent(frame.odometry, frame.scan, "odometry");
+    return static_map_.CheckExtent(frame.odometry, *frame.scan, "odometry");
   }
   const Localiser::Estimate& estimate = it->second.localiser.estimate();
   if (!it->second.defines_map_frame && !estimate.localised) return absl::OkStatus();
-  return static_map_.CheckExtent(estimate.map_from_odom * frame.odometry, frame.scan, "odometry");
-}
-
-void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result) {
-  if (perception.defines_map_frame) {
-    result.map_from_robot = frame.odometry;
-    if (options_.match_defining_scans) {
-      const Localiser::Estimate estimate =
-          perception.localiser.UpdateMapping(frame.odometry, frame.scan, distance_field_, &static_map_.grid());
-      result.map_from_robot = estimate.map_from_odom * frame.odometry;
-    }
-    result.placement = Placement::kOdometryAsMapFrame;
-    result.confidence = 1.0;
-    return;
-  }
-  free_cells_.Update(static_map_.grid());
-  const Localiser::Estimate estimate =
-      perception.localiser.Update(frame.odometry, frame.scan, distance_field_, free_cells_, &static_map_.grid());
-  result.confidence = estimate.score;
-  result.placement = estimate.localised ? Placement::kLocalised : Placement::kNotLocalised;
-  result.map_from_robot = estimate.map_from_odom * frame.odometry;
+  return static_map_.CheckExtent(estimate.map_from_odom * frame.odometry, *frame.scan, "odometry");
 }
 
 bool SitePipeline::KnownFree(const Eigen::Vector2d& point) const {
@@ -257,7 +247,8 @@ bool SitePipeline::MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points)
 
 std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const FrameResult& result) {
   std::vector<Detection> detections;
-  if (result.placement == Placement::kNotLocalised) return detections;
+  if (!frame.scan || !Perceives(result)) return detections;
+  const LaserScan& scan = *frame.scan;
   // Only what moved is novel. Algorithm 1 compares endpoints with the static map's
   // occupied cells, and the thesis's static map holds as free the cells "seen at least
   // one time as free": we read its outliers as the endpoints that fall on such cells. A
@@ -269,7 +260,7 @@ std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const Fram
   const OccupancyGrid& grid = static_map_.grid();
   auto known_free = [this](const Eigen::Vector2d& p) { return KnownFree(p); };
   std::vector<Eigen::Vector2d> endpoints;
-  for (const Eigen::Vector2d& end : ScanEndpoints(frame.scan, result.map_from_robot)) {
+  for (const Eigen::Vector2d& end : ScanEndpoints(scan, result.map_from_robot)) {
     if (!std::isnan(grid.LogOdds(grid.CellOf(end)))) endpoints.push_back(end);
   }
   for (PointCluster& c : novelty_.Detect(distance_field_, endpoints, known_free)) {
@@ -279,7 +270,7 @@ std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const Fram
   // Segmentation finds things whatever the map holds (thesis 3.4.4), so it would take the
   // map's own pillars and furniture for objects: a segment counts only where most of its
   // points stand on cells known free.
-  for (ScanSegment& s : segmenter_.Segment(frame.scan, result.map_from_robot)) {
+  for (ScanSegment& s : segmenter_.Segment(scan, result.map_from_robot)) {
     if (!MostlyOnKnownFree(s.points)) continue;
     const Eigen::Vector2d mean = Centroid(s.points);
     detections.push_back({DetectionSource::kSegmentation, std::move(s.points), mean});

@@ -13,6 +13,7 @@
 #include "absl/status/statusor.h"
 #include "core/geometry/pose2.h"
 #include "core/localisation/localiser.h"
+#include "core/localisation/robot_pose_check.h"
 #include "core/mapping/distance_field.h"
 #include "core/mapping/occupancy_grid.h"
 #include "core/mapping/static_map.h"
@@ -46,6 +47,10 @@ enum class Placement {
   // The localiser has not converged: the frame has no map pose, and neither maps nor
   // detects anything.
   kNotLocalised,
+  // The frame carried the robot's own pose in the map frame (SensorFrame::map_pose), or
+  // came without a scan in a session that did: placed there (from the last given pose by
+  // the odometry), and its scan checked against the map (FrameResult::robot_pose).
+  kRobotPose,
 };
 
 // Camera tracks: numbered from 10^12 (a session's laser tracks never get that far), and
@@ -91,6 +96,8 @@ struct FrameResult {
   Pose2 map_from_robot;  // meaningful unless placement is kNotLocalised
   Placement placement = Placement::kOdometryAsMapFrame;
   double confidence = 0.0;  // the localiser's match score; 1 for the frame-defining session
+  // kRobotPose: what the scan said of the robot's pose, and where it fits when it disagrees.
+  RobotPoseVerdict robot_pose;
   std::vector<FrameDetection> detections;
   std::vector<uint64_t> tracks_started;
   std::vector<Track> tracks_ended;
@@ -144,6 +151,10 @@ class SitePipeline {
     // to 0.21 of frames placed, freiburg-079 to 0 (docs/results.md). Off by default, so
     // the poses sent are trusted; on for robots with plain wheel odometry.
     bool match_defining_scans = false;
+    // A frame that gives the robot's own pose in the map frame is placed there, its scan
+    // checked against the map (fits_score follows localiser.localised_score in the
+    // constructor).
+    RobotPoseCheck::Options robot_pose_check;
     int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
     // A laser segment is a detection only if at least this share of its points falls on
     // cells the static map knows as free: the rest is the map's own structure.
@@ -314,7 +325,11 @@ class SitePipeline {
     // Where and when (robot clock) this session's scan last extended the map, if one did.
     std::optional<Pose2> last_mapped_pose;
     double last_mapped_time = 0.0;
+    // map_from_odom at the robot's last given pose (SensorFrame::map_pose), while its
+    // frames give one: a frame without a pose is placed from it.
+    std::optional<Pose2> robot_map_from_odom;
   };
+  static RobotPoseCheck::Options PoseCheckOptions(const Options& options);
   // The options of the site's distance field, which the localisers' likelihoods need too.
   static DistanceField::Options FieldOptions(const Options& options);
   // The steps of ProcessFrame, in order.
@@ -328,6 +343,14 @@ class SitePipeline {
   // OUT_OF_RANGE if the frame would grow the map beyond StaticMap::Options::max_side_m.
   absl::Status CheckMapExtent(const SensorFrame& frame) const;
   void Place(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
+  // Place's cases: at the pose the robot gave, checked against the map; a frame without
+  // a scan, by its odometry from the session's placement; a scan localised.
+  void PlaceAtRobotPose(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
+  void PlaceByOdometry(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
+  void Localise(SessionPerception& perception, const SensorFrame& frame, FrameResult& result);
+  // Whether the frame is placed well enough to look for things in: placed, and not at a
+  // robot's pose its scan contradicts or cannot confirm.
+  static bool Perceives(const FrameResult& result);
   std::vector<Detection> Detect(const SensorFrame& frame, const FrameResult& result);
   std::vector<Track> TrackAndDescribe(SessionPerception& perception, std::vector<Detection> detections,
                                       const SensorFrame& frame, FrameResult& result);
@@ -379,6 +402,7 @@ class SitePipeline {
 
   std::map<std::string, SessionPerception> perception_;
   RgbdWorker rgbd_worker_;  // declared after perception_: destroyed (joined) first
+  RobotPoseCheck robot_pose_check_;
   FreeCells free_cells_;  // for the localisers
   std::map<std::string, SessionRecord> sessions_;
   std::set<std::string> dirty_sessions_;

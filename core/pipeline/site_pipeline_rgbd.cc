@@ -21,10 +21,12 @@ absl::Status SitePipeline::RestoreDictionary(OnlineDictionary dictionary) {
 }
 
 void SitePipeline::SubmitRgbd(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result) {
-  if (!frame.rgbd || options_.rgbd_rate_hz <= 0.0 || result.placement == Placement::kNotLocalised) return;
+  if (!frame.rgbd || options_.rgbd_rate_hz <= 0.0 || !Perceives(result)) return;
   if (frame.timestamp - perception.last_rgbd_time < 1.0 / options_.rgbd_rate_hz) return;
   perception.last_rgbd_time = frame.timestamp;
-  rgbd_worker_.Submit({{frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot}, *frame.rgbd});
+  const bool with_laser = frame.scan.has_value();
+  rgbd_worker_.Submit({{frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot, with_laser},
+                       *frame.rgbd});
 }
 
 void SitePipeline::AttachRgbdViews(SessionPerception& current, FrameResult& result) {
@@ -66,15 +68,17 @@ void SitePipeline::AttachRgbdFrame(SessionPerception& perception, const RgbdWork
     // Furniture, a wall's foot: the map's. What stands on a surface is not the surface
     // (taken out as the floor is), and a counter's top is over the map's occupied cells.
     if (!on_a_surface && !MostlyOnKnownFree(detection.points)) continue;
-    // A thing on a table is no laser track's (the laser sweeps below the top).
-    if (const uint64_t track = on_a_surface ? 0 : perception.tracker.Attach(detection, done.stamp.time)) {
+    // A thing on a table is no laser track's (the laser sweeps below the top), and a
+    // frame without a scan has none of its own.
+    const bool laser_sees_it = !on_a_surface && done.stamp.with_laser;
+    if (const uint64_t track = laser_sees_it ? perception.tracker.Attach(detection, done.stamp.time) : 0) {
       join(track, view);
       result.detections.push_back({std::move(detection), track});
-    } else if (on_a_surface) {
-      // The laser's things are seen by the laser: a camera view of one on the floor whose
-      // laser track has ended would make it two observations. A view standing on nothing
-      // seen is a part of something (the edge of a table top, a chair cut off by the
-      // image's edge).
+    } else if (on_a_surface || (!done.stamp.with_laser && view.standing.support == Support::kFloor)) {
+      // Where the laser sees, its things are seen by the laser: a camera view of one on
+      // the floor whose laser track has ended would make it two observations. A view
+      // standing on nothing seen is a part of something (the edge of a table top, a chair
+      // cut off by the image's edge).
       own.push_back(detection);
       own_views.push_back(&view);
       own_reported.push_back(result.detections.size());

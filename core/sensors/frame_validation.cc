@@ -123,6 +123,16 @@ absl::Status ValidateRgbd(const RgbdImage& rgbd, const FrameLimits& limits) {
   return absl::OkStatus();
 }
 
+absl::Status ValidateMapPose(const RobotMapPose& map_pose, const FrameLimits& limits) {
+  if (auto s = CheckPose("map_pose.pose", map_pose.map_from_robot, limits.max_abs_coordinate_m); !s.ok()) return s;
+  for (auto [name, sigma] : {std::pair{"map_pose.sigma_xy", map_pose.sigma_xy_m},
+                             {"map_pose.sigma_theta", map_pose.sigma_theta_rad}}) {
+    if (auto s = CheckFinite(name, sigma); !s.ok()) return s;
+    if (sigma < 0.0) return Invalid(name, absl::StrCat("is ", sigma, "; a standard deviation must be >= 0"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::Status ValidateSiteId(absl::string_view site_id) {
@@ -149,7 +159,15 @@ absl::Status ValidateFrame(const SensorFrame& frame, const FrameLimits& limits) 
   if (frame.sequence == 0) return Invalid("sequence", "is 0; sequence numbers start at 1");
   if (auto s = CheckFinite("timestamp", frame.timestamp); !s.ok()) return s;
   if (auto s = CheckPose("odometry", frame.odometry, limits.max_abs_coordinate_m); !s.ok()) return s;
-  if (auto s = ValidateScan(frame.scan, limits); !s.ok()) return s;
+  if (!frame.scan && !frame.rgbd && !frame.map_pose) {
+    return Invalid("scan", "is missing; a frame without a laser scan needs rgbd or map_pose");
+  }
+  if (frame.scan) {
+    if (auto s = ValidateScan(*frame.scan, limits); !s.ok()) return s;
+  }
+  if (frame.map_pose) {
+    if (auto s = ValidateMapPose(*frame.map_pose, limits); !s.ok()) return s;
+  }
   if (frame.rgbd) return ValidateRgbd(*frame.rgbd, limits);
   return absl::OkStatus();
 }

@@ -55,7 +55,17 @@ struct RgbdImage {
   CameraPose camera_pose;          // robot_from_camera
 };
 
-// One synchronised reading of a robot's sensors, as it arrives from the robot.
+// A pose the robot already has in the site's map frame (from its own localiser: AMCL,
+// slam_toolbox), with its uncertainty as standard deviations.
+struct RobotMapPose {
+  Pose2 map_from_robot;
+  double sigma_xy_m = 0.0;
+  double sigma_theta_rad = 0.0;
+};
+
+// One synchronised reading of a robot's sensors, as it arrives from the robot. A frame
+// without a laser scan carries a camera image or its pose in the map frame (a robot with
+// only a depth camera).
 struct SensorFrame {
   std::string site_id;
   std::string robot_id;
@@ -63,8 +73,9 @@ struct SensorFrame {
   uint64_t sequence = 0;
   double timestamp = 0.0;  // seconds
   Pose2 odometry;          // odom_from_robot
-  LaserScan scan;
+  std::optional<LaserScan> scan;
   std::optional<RgbdImage> rgbd;
+  std::optional<RobotMapPose> map_pose;
 };
 
 }  // namespace semap

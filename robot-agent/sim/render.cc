@@ -88,11 +88,12 @@ absl::Status RenderScenario(const ScenarioRunner& runner, const SimFrame& frame,
   }
   // The frame's scan from its true pose (truth poses are in the dock frame).
   const Pose2 world_from_robot = world.dock * frame.truth.robot_pose;
-  const Pose2 world_from_sensor = world_from_robot * frame.frame.scan.sensor_pose;
-  for (std::size_t i = 0; i < frame.frame.scan.ranges.size(); ++i) {
-    const float r = frame.frame.scan.ranges[i];
-    if (!frame.frame.scan.IsReturn(r)) continue;
-    const double a = frame.frame.scan.BeamAngle(i);
+  const LaserScan scan = frame.frame.scan.value_or(LaserScan{});  // a camera-only robot's has no beams
+  const Pose2 world_from_sensor = world_from_robot * scan.sensor_pose;
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const float r = scan.ranges[i];
+    if (!scan.IsReturn(r)) continue;
+    const double a = scan.BeamAngle(i);
     const Eigen::Vector2d end = world_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a));
     cv::circle(canvas.image(), canvas.At(end), 1, cv::Scalar(0, 0, 230), cv::FILLED);
   }

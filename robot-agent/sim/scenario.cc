@@ -67,6 +67,12 @@ double Unit(Rng& rng) { return std::uniform_real_distribution<double>(0.0, 1.0)(
 
 double RandomHeading(Rng& rng) { return NormaliseAngle(2 * std::numbers::pi * Unit(rng)); }
 
+RobotMapPose OwnLocaliserPose(const Pose2& truth, const ScenarioOptions::OwnLocaliser& localiser, Rng& rng) {
+  std::normal_distribution<double> metres(0.0, localiser.sigma_m), radians(0.0, localiser.sigma_rad);
+  const double dx = metres(rng), dy = metres(rng), dtheta = radians(rng);
+  return {{truth.x + dx, truth.y + dy, NormaliseAngle(truth.theta + dtheta)}, localiser.sigma_m, localiser.sigma_rad};
+}
+
 // A day's changes (thesis 3.5.2). Takes some things away, freeing their spots.
 void RemoveSome(int count, std::vector<Placed>& objects, std::vector<Pose2>& free_spots, Rng& rng) {
   for (int k = 0; k < count && objects.size() > 1; ++k) {
@@ -346,7 +352,9 @@ SimFrame ScenarioRunner::MakeFrame(Drive& drive) {
   frame.timestamp = time;
   frame.odometry = step == 0 ? drive.odometry->pose()
                              : drive.odometry->Step(plan.trajectory[step - 1].pose, now.pose);
-  frame.scan = SimulateLaser(scene, now.pose, options_.laser, drive.rng, &sim.truth.beam_ids);
+  const bool has_laser = options_.camera_only_from_run < 0 || sim.truth.run < options_.camera_only_from_run;
+  if (has_laser) frame.scan = SimulateLaser(scene, now.pose, options_.laser, drive.rng, &sim.truth.beam_ids);
+  if (options_.own_localiser) frame.map_pose = OwnLocaliserPose(sim.truth.robot_pose, *options_.own_localiser, drive.rng);
   if (options_.rgbd_rate_hz > 0 && now.time + 1e-9 >= drive.next_rgbd_time) {  // the drive's own camera clock
     frame.rgbd = SimulateCamera(scene, now.pose, options_.camera, plan.illumination, drive.rng, &sim.truth.pixel_ids);
     drive.next_rgbd_time += 1.0 / options_.rgbd_rate_hz;

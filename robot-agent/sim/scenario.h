@@ -48,6 +48,17 @@ struct ScenarioOptions {
   std::vector<std::string> object_types;
   double laser_rate_hz = 40.0;
   double rgbd_rate_hz = 0.0;  // 0: no camera frames
+  // From this run on the robot has no laser, only its camera (frames without a scan);
+  // -1: it always has one. A camera-only robot needs poses of its own (own_localiser).
+  int camera_only_from_run = -1;
+  // The robot's own localiser (AMCL on a map of the site, say): each frame carries its
+  // pose in the map frame (the dock's), the true pose with independent gaussian errors
+  // of these deviations, which it also sends as the pose's sigmas.
+  struct OwnLocaliser {
+    double sigma_m = 0.02;
+    double sigma_rad = 0.01;
+  };
+  std::optional<OwnLocaliser> own_localiser;
   MotionLimits motion;
   LaserModel laser;
   CameraModel camera;

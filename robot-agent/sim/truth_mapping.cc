@@ -6,7 +6,7 @@ std::vector<SimFrame> MapRunsFromTruth(ScenarioRunner& runner, int first_kept_ru
   std::vector<SimFrame> kept;
   while (std::optional<SimFrame> f = runner.Next()) {
     if (f->truth.run < first_kept_run) {
-      map.InsertScan(f->truth.robot_pose, f->frame.scan);
+      if (f->frame.scan) map.InsertScan(f->truth.robot_pose, *f->frame.scan);
     } else {
       kept.push_back(std::move(*f));
     }

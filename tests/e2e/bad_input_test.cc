@@ -2,6 +2,7 @@
 // or status that names the field and the rule, the stream going on, nothing half written.
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <limits>
 #include <thread>
@@ -198,7 +199,20 @@ TEST_F(BadInputTest, AnRgbdFrameWithoutCameraPose) {
 }
 
 TEST_F(BadInputTest, AMissingScan) {
-  ExpectRejected(Broken([](auto& f) { f.clear_scan(); }), grpc::StatusCode::INVALID_ARGUMENT, "scan is missing");
+  ExpectRejected(Broken([](auto& f) { f.clear_scan(); }), grpc::StatusCode::INVALID_ARGUMENT,
+                 "scan is missing; a frame without a laser scan needs rgbd or map_pose");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, ARobotsOwnPoseThatIsNotANumber) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_map_pose()->mutable_pose()->set_x(std::nan("")); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "map_pose.pose.x is nan");
+  ExpectMapUnchangedByRejections();
+}
+
+TEST_F(BadInputTest, ARobotsOwnPoseWithANegativeSigma) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_map_pose()->set_sigma_theta(-1.0); }),
+                 grpc::StatusCode::INVALID_ARGUMENT, "map_pose.sigma_theta is -1; a standard deviation must be >= 0");
   ExpectMapUnchangedByRejections();
 }
 

@@ -2,6 +2,7 @@
 // localised, then reports novelty detections of the objects moved overnight, each on a
 // track that was announced before it was used.
 
+#include <cmath>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -83,6 +84,70 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   EXPECT_GT(provisional, 0) << "long tracks should be recognised while they are live";
   EXPECT_GE(objects.size(), 2u);
   EXPECT_LT(objects.size(), static_cast<std::size_t>(recognitions)) << "learning should group some observations";
+}
+
+double Distance(const v1::Pose2D& a, const v1::Pose2D& b) { return std::hypot(a.x() - b.x(), a.y() - b.y()); }
+
+// A robot that localises itself (issue 29): the server places its frames where it says
+// and answers whether its scan agrees; a stretch of poses half a metre off is told where
+// its scans fit, and frames without a scan (its laser off) are placed unchecked.
+TEST(PerceptionEvents, ARobotThatLocalisesItselfHearsWhetherItsScansAgree) {
+  TempDir dir;
+  auto server = ServerProcess::Start(dir.File("data"));
+  ASSERT_TRUE(server.ok()) << server.status();
+  client::SemapClient client((*server)->address());
+  ASSERT_TRUE(client.CreateMap("house", "", 0.0).ok());
+  sim::ScenarioOptions options = sim::HouseDays(4, 2);
+  options.site_id = "house";
+  options.laser_rate_hz = 10.0;
+  options.own_localiser = sim::ScenarioOptions::OwnLocaliser{};
+  auto runner = *sim::ScenarioRunner::Create(options);
+  std::vector<std::vector<v1::SensorFrame>> days(2);
+  while (std::optional<sim::SimFrame> f = runner->Next()) days[f->truth.run].push_back(agent::ToProto(f->frame));
+
+  const Exchange first = StreamAll(client, days[0]);
+  ASSERT_EQ(first.summary.frames_accepted, days[0].size());
+  for (std::size_t i = 0; i < first.answers.size(); ++i) {
+    const v1::FrameAccepted& accepted = first.answers[i].frame_accepted();
+    EXPECT_EQ(accepted.source(), v1::LOCALISATION_SOURCE_ROBOT);
+    EXPECT_EQ(accepted.robot_pose_check(), v1::ROBOT_POSE_UNCHECKED);  // its poses define the map
+    EXPECT_EQ(Distance(accepted.map_pose(), days[0][i].map_pose().pose()), 0.0);
+  }
+  std::vector<v1::SensorFrame> second = days[1];
+  const std::size_t off_from = second.size() / 2, off_to = off_from + 200, unscanned_to = off_to + 100;
+  ASSERT_LT(unscanned_to, second.size());
+  std::vector<v1::Pose2D> given;  // before the shift: within centimetres of the truth
+  for (std::size_t i = 0; i < second.size(); ++i) {
+    given.push_back(second[i].map_pose().pose());
+    v1::Pose2D& pose = *second[i].mutable_map_pose()->mutable_pose();
+    if (i >= off_from && i < off_to) {  // half a metre to the robot's left
+      pose.set_x(pose.x() - 0.5 * std::sin(pose.theta()));
+      pose.set_y(pose.y() + 0.5 * std::cos(pose.theta()));
+    } else if (i >= off_to && i < unscanned_to) {
+      second[i].clear_scan();
+    }
+  }
+  const Exchange exchange = StreamAll(client, second);
+  ASSERT_EQ(exchange.summary.frames_accepted, second.size());
+  int agrees = 0, disagrees = 0, fits_near = 0;
+  for (std::size_t i = 0; i < exchange.answers.size(); ++i) {
+    const v1::FrameAccepted& accepted = exchange.answers[i].frame_accepted();
+    ASSERT_EQ(accepted.source(), v1::LOCALISATION_SOURCE_ROBOT) << "frame " << i;
+    if (i >= off_to && i < unscanned_to) {
+      EXPECT_EQ(accepted.robot_pose_check(), v1::ROBOT_POSE_UNCHECKED) << "frame " << i;
+      EXPECT_EQ(accepted.confidence(), 0.0);
+    } else if (i >= off_from && i < off_to) {
+      if (accepted.robot_pose_check() != v1::ROBOT_POSE_DISAGREES) continue;
+      ++disagrees;
+      fits_near += Distance(accepted.scan_fits_pose(), given[i]) < 0.2;
+    } else {
+      agrees += accepted.robot_pose_check() == v1::ROBOT_POSE_AGREES;
+    }
+  }
+  const std::size_t given_right = second.size() - (unscanned_to - off_from);
+  EXPECT_GE(agrees, 0.95 * given_right) << agrees << " of " << given_right;
+  EXPECT_GE(disagrees, 0.9 * (off_to - off_from));
+  EXPECT_GE(fits_near, 0.9 * disagrees);
 }
 
 }  // namespace

@@ -22,7 +22,7 @@ class MapTileRepositoryTest : public ::testing::Test {
     db_ = std::move(*opened);
     ASSERT_TRUE(SiteRepository(*db_).Create({"lab", "", 0.05, 0}).ok());
     for (const SensorFrame& f : sim::RoomFrames(sim::RoomScenario{}, "lab", "s")) {
-      grid_.InsertScan(f.odometry, f.scan);
+      grid_.InsertScan(f.odometry, *f.scan);
     }
   }
   std::unique_ptr<Database> db_;

@@ -23,11 +23,11 @@ struct Endpoint {
 
 inline std::vector<Endpoint> Endpoints(const sim::SimFrame& f) {
   std::vector<Endpoint> points;
-  const Pose2 map_from_sensor = f.truth.robot_pose * f.frame.scan.sensor_pose;
-  for (std::size_t i = 0; i < f.frame.scan.ranges.size(); ++i) {
-    const float r = f.frame.scan.ranges[i];
-    if (!f.frame.scan.IsReturn(r)) continue;
-    const double a = f.frame.scan.BeamAngle(i);
+  const Pose2 map_from_sensor = f.truth.robot_pose * f.frame.scan->sensor_pose;
+  for (std::size_t i = 0; i < f.frame.scan->ranges.size(); ++i) {
+    const float r = f.frame.scan->ranges[i];
+    if (!f.frame.scan->IsReturn(r)) continue;
+    const double a = f.frame.scan->BeamAngle(i);
     points.push_back({map_from_sensor * Eigen::Vector2d(r * std::cos(a), r * std::sin(a)), f.truth.beam_ids[i]});
   }
   return points;

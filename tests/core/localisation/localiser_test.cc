@@ -81,7 +81,7 @@ void ExpectLocalisedInHouse(const std::optional<Pose2>& guess, const char* what)
   const HouseDays& house = TheHouse();
   LocalisationRun run(house.map.grid(), 0.05, 1.0 * kDegree);
   if (guess) run.localiser().SetGuess(*guess);
-  for (const sim::SimFrame& f : house.day_two) run.Step(f.frame.odometry, f.frame.scan, f.truth.robot_pose);
+  for (const sim::SimFrame& f : house.day_two) run.Step(f.frame.odometry, *f.frame.scan, f.truth.robot_pose);
   const Errors& e = run.errors();
   std::cout << "house, " << what << ": localised after " << e.first_localised << " scans; " << e.within << " of "
             << e.frames << " later scans within 5 cm and 1 degree\n";
@@ -157,7 +157,7 @@ TEST(Localiser, ProbesTheSameBestAgainOnlyOnceTheRobotHasMoved) {
     for (std::size_t k = 0; k < house.day_two.size() && !run.localiser().estimate().localised; ++k) {
       const sim::SimFrame& f = house.day_two[k];
       if (k > 0) path_m += (f.frame.odometry.translation() - house.day_two[k - 1].frame.odometry.translation()).norm();
-      run.Step(f.frame.odometry, f.frame.scan, f.truth.robot_pose);
+      run.Step(f.frame.odometry, *f.frame.scan, f.truth.robot_pose);
     }
     const Errors& e = run.errors();
     std::cout << "probe_every_m " << options.probe_every_m << ": placed after " << e.first_localised << " updates, "
@@ -188,12 +188,12 @@ TEST(Localiser, StaysAmbiguousInASymmetricRoom) {
   room.laser = sim::SickLmsLaser();
   const std::vector<SensorFrame> frames = sim::RoomFrames(room, "room", "first");
   StaticMap map{StaticMap::Options{}};
-  for (const SensorFrame& f : frames) map.InsertScan(f.odometry, f.scan);
+  for (const SensorFrame& f : frames) map.InsertScan(f.odometry, *f.scan);
   LocalisationRun run(map.grid(), 0.10, 2.0 * kDegree);
   const Pose2 unknown{12.0, -7.0, 2.0};  // the second session's odometry frame
   int localised = 0, ambiguous = 0;
   for (const SensorFrame& f : frames) {
-    run.Step(unknown * f.odometry, f.scan, std::nullopt);
+    run.Step(unknown * f.odometry, *f.scan, std::nullopt);
     localised += run.localiser().estimate().localised;
     ambiguous += run.localiser().estimate().ambiguous;
   }
@@ -313,7 +313,7 @@ TEST(Localiser, ReportsAKidnapAndRelocalises) {
   LocalisationRun run(house.map.grid(), 0.10, 2.0 * kDegree);
   const std::size_t kidnap = 300, resume = 1100;
   ASSERT_GT(house.day_two.size(), resume + 600);
-  for (std::size_t i = 0; i < kidnap; ++i) run.Step(house.day_two[i].frame.odometry, house.day_two[i].frame.scan, std::nullopt);
+  for (std::size_t i = 0; i < kidnap; ++i) run.Step(house.day_two[i].frame.odometry, *house.day_two[i].frame.scan, std::nullopt);
   ASSERT_TRUE(run.localiser().estimate().localised);
   // From `resume` on, odometry goes on from where it was at the kidnap.
   const Pose2 odom_at_kidnap = house.day_two[kidnap - 1].frame.odometry;
@@ -323,7 +323,7 @@ TEST(Localiser, ReportsAKidnapAndRelocalises) {
   for (std::size_t i = resume; i < resume + 600; ++i) {
     const sim::SimFrame& f = house.day_two[i];
     const Pose2 odom = jump * f.frame.odometry;
-    run.Step(odom, f.frame.scan, std::nullopt);
+    run.Step(odom, *f.frame.scan, std::nullopt);
     const Localiser::Estimate& e = run.localiser().estimate();
     const double error = ((e.map_from_odom * odom).translation() - f.truth.robot_pose.translation()).norm();
     confident_and_wrong += e.localised && e.score >= localised_score && error > 0.5;
@@ -354,9 +354,9 @@ TEST(Localiser, MappingSessionCorrectsTheOdometrysDrift) {
     int frames = 0;
     while (std::optional<sim::SimFrame> f = runner->Next()) {
       field.Update(map.grid());
-      const Localiser::Estimate e = localiser.UpdateMapping(f->frame.odometry, f->frame.scan, field, &map.grid());
+      const Localiser::Estimate e = localiser.UpdateMapping(f->frame.odometry, *f->frame.scan, field, &map.grid());
       const Pose2 placed = e.map_from_odom * f->frame.odometry;
-      map.InsertScan(placed, f->frame.scan);
+      map.InsertScan(placed, *f->frame.scan);
       const Eigen::Vector2d truth = f->truth.robot_pose.translation();
       odometry_error += (f->frame.odometry.translation() - truth).norm();
       const double error = (placed.translation() - truth).norm();

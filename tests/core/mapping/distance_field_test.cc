@@ -116,9 +116,9 @@ TEST(DistanceField, RecomputingAroundTheChangesGivesTheWholeComputation) {
   uint64_t lowered_on_first_day = 0;
   while (std::optional<sim::SimFrame> f = runner->Next()) {
     if (f->truth.run == 0) {
-      map.InsertScan(f->truth.robot_pose, f->frame.scan);
+      map.InsertScan(f->truth.robot_pose, *f->frame.scan);
     } else {
-      map.InsertLocalisedScan(f->truth.robot_pose, f->frame.scan);
+      map.InsertLocalisedScan(f->truth.robot_pose, *f->frame.scan);
     }
     kept.Update(map.grid());
     if (f->truth.run == 0) lowered_on_first_day = kept.lowering_computations();
@@ -186,7 +186,7 @@ TEST(DistanceField, ObservedBoundsFollowTheObservedCells) {
   StaticMap map{StaticMap::Options{}};
   int frames = 0;
   while (std::optional<sim::SimFrame> f = runner->Next()) {
-    map.InsertScan(f->truth.robot_pose, f->frame.scan);
+    map.InsertScan(f->truth.robot_pose, *f->frame.scan);
     if (++frames % 100 != 0) continue;
     std::optional<CellBounds> counted;
     map.grid().ForEachStoredCell([&](const CellIndex& cell, float log_odds) {

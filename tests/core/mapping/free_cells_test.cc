@@ -51,9 +51,9 @@ TEST(FreeCells, KeptUpToDateTheyAreWhatTakingThemAfreshGives) {
   uint64_t tiles_if_taken_afresh = 0;
   while (std::optional<sim::SimFrame> f = runner->Next()) {
     if (f->truth.run == 0) {
-      map.InsertScan(f->truth.robot_pose, f->frame.scan);
+      map.InsertScan(f->truth.robot_pose, *f->frame.scan);
     } else {
-      map.InsertLocalisedScan(f->truth.robot_pose, f->frame.scan);
+      map.InsertLocalisedScan(f->truth.robot_pose, *f->frame.scan);
     }
     if (kept.Update(map.grid())) tiles_if_taken_afresh += map.grid().TileCount();
     EXPECT_FALSE(kept.Update(map.grid())) << "nothing changed since";

@@ -65,7 +65,7 @@ RoomCounts ScoreRoom(const OccupancyGrid& grid, double width, double height) {
 TEST(OccupancyGrid, AKnownRoomScannedFromKnownPosesHasWallsFreeInsideUnknownOutside) {
   sim::RoomScenario room;  // 6 x 4 m, 12 poses, Hokuyo-like laser with 1 cm noise
   OccupancyGrid grid(OccupancyGrid::Options{});
-  for (const SensorFrame& frame : sim::RoomFrames(room, "lab", "s")) grid.InsertScan(frame.odometry, frame.scan);
+  for (const SensorFrame& frame : sim::RoomFrames(room, "lab", "s")) grid.InsertScan(frame.odometry, *frame.scan);
 
   const RoomCounts counts = ScoreRoom(grid, room.width_m, room.height_m);
   ASSERT_GT(counts.interior, 8000);

@@ -76,7 +76,7 @@ TEST(SitePipeline, RejectsInvalidFramesTimeGoingBackAndForeignSites) {
               HasSubstr("time must not go backwards"));
 
   SensorFrame bad = frames[2];
-  bad.scan.ranges[3] = -1.0f;
+  bad.scan->ranges[3] = -1.0f;
   EXPECT_EQ(pipeline.ProcessFrame(bad, 0).status().code(), absl::StatusCode::kInvalidArgument);
 
   SensorFrame elsewhere = frames[2];
@@ -305,7 +305,7 @@ TEST(SitePipeline, OneSessionMoreThanItHoldsStateForIsRefusedUntilOneIsForgotten
 TEST(SitePipeline, AnInvalidFirstFrameCreatesNoSession) {
   SitePipeline pipeline("lab", SitePipeline::Options{});
   SensorFrame bad = Frames(1)[0];
-  bad.scan.ranges.clear();
+  bad.scan->ranges.clear();
   EXPECT_FALSE(pipeline.ProcessFrame(bad, 0).ok());
   EXPECT_TRUE(pipeline.sessions().empty());
   EXPECT_TRUE(pipeline.DirtySessions().empty());

@@ -18,11 +18,12 @@ SensorFrame ValidFrame() {
   frame.robot_id = "r1";
   frame.sequence = 1;
   frame.timestamp = 100.0;
-  frame.scan.angle_min = -1.0f;
-  frame.scan.angle_increment = 0.01f;
-  frame.scan.range_min = 0.1f;
-  frame.scan.range_max = 30.0f;
-  frame.scan.ranges.assign(201, 2.0f);
+  frame.scan.emplace();
+  frame.scan->angle_min = -1.0f;
+  frame.scan->angle_increment = 0.01f;
+  frame.scan->range_min = 0.1f;
+  frame.scan->range_max = 30.0f;
+  frame.scan->ranges.assign(201, 2.0f);
   return frame;
 }
 
@@ -53,42 +54,42 @@ TEST(FrameValidation, AcceptsAWellFormedFrame) {
 
 TEST(FrameValidation, RejectsAScanWithoutRanges) {
   SensorFrame frame = ValidFrame();
-  frame.scan.ranges.clear();
+  frame.scan->ranges.clear();
   ExpectInvalid(frame, "scan.ranges has 0 values");
 }
 
 TEST(FrameValidation, NamesTheBeamHoldingANonFiniteOrNegativeRange) {
   for (float bad : {std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), -0.5f}) {
     SensorFrame frame = ValidFrame();
-    frame.scan.ranges[12] = bad;
+    frame.scan->ranges[12] = bad;
     ExpectInvalid(frame, "scan.ranges[12] is ");
   }
 }
 
 TEST(FrameValidation, RejectsAZeroOrTooWideAngleIncrement) {
   SensorFrame frame = ValidFrame();
-  frame.scan.angle_increment = 0.0f;
+  frame.scan->angle_increment = 0.0f;
   ExpectInvalid(frame, "scan.angle_increment is 0");
-  frame.scan.angle_increment = 0.1f;  // 200 steps of 0.1 rad: over three turns
+  frame.scan->angle_increment = 0.1f;  // 200 steps of 0.1 rad: over three turns
   ExpectInvalid(frame, "at most one turn");
 }
 
 TEST(FrameValidation, RejectsInconsistentRangeLimits) {
   SensorFrame frame = ValidFrame();
-  frame.scan.range_max = 0.05f;
+  frame.scan->range_max = 0.05f;
   ExpectInvalid(frame, "scan.range_max is 0.05; it must be above range_min");
   frame = ValidFrame();
-  frame.scan.range_max = 1e5f;
+  frame.scan->range_max = 1e5f;
   ExpectInvalid(frame, "at most 1000");
   frame = ValidFrame();
-  frame.scan.range_min = -1.0f;
+  frame.scan->range_min = -1.0f;
   ExpectInvalid(frame, "scan.range_min is -1");
 }
 
 TEST(FrameValidation, RejectsAbsurdSizes) {
   SensorFrame frame = ValidFrame();
-  frame.scan.angle_increment = 1e-5f;
-  frame.scan.ranges.assign(100001, 1.0f);
+  frame.scan->angle_increment = 1e-5f;
+  frame.scan->ranges.assign(100001, 1.0f);
   ExpectInvalid(frame, "scan.ranges has 100001 values; a scan needs 1 to 100000");
   frame = ValidFrame();
   frame.rgbd = ValidImage(2, 2);
@@ -98,7 +99,7 @@ TEST(FrameValidation, RejectsAbsurdSizes) {
 
 TEST(FrameValidation, RejectsSizesThatDisagree) {
   SensorFrame frame = ValidFrame();
-  frame.scan.intensities.assign(7, 1.0f);
+  frame.scan->intensities.assign(7, 1.0f);
   ExpectInvalid(frame, "scan.intensities has 7 values");
   frame = ValidFrame();
   frame.rgbd = ValidImage(64, 48);
@@ -143,6 +144,37 @@ TEST(FrameValidation, RejectsNonFiniteOrFarAwayPoses) {
   frame = ValidFrame();
   frame.timestamp = std::numeric_limits<double>::infinity();
   ExpectInvalid(frame, "timestamp is inf");
+}
+
+// A robot with only a depth camera sends no scan; a frame with neither a scan, a camera
+// image nor a pose of its own says nothing.
+TEST(FrameValidation, AFrameWithoutAScanNeedsACameraImageOrAPose) {
+  SensorFrame frame = ValidFrame();
+  frame.scan.reset();
+  ExpectInvalid(frame, "scan is missing; a frame without a laser scan needs rgbd or map_pose");
+  SensorFrame camera_only = frame;
+  camera_only.rgbd = ValidImage(4, 3);
+  camera_only.rgbd->camera_pose = {0, 0, 1, 1, 0, 0, 0};
+  EXPECT_TRUE(ValidateFrame(camera_only).ok());
+  SensorFrame placed = frame;
+  placed.map_pose = RobotMapPose{{1.0, 2.0, 0.5}, 0.05, 0.02};
+  EXPECT_TRUE(ValidateFrame(placed).ok());
+}
+
+TEST(FrameValidation, ARobotsOwnPoseMustBeFiniteWithSigmasOfZeroOrMore) {
+  SensorFrame frame = ValidFrame();
+  frame.map_pose = RobotMapPose{{1.0, 2.0, 0.5}, 0.0, 0.0};
+  EXPECT_TRUE(ValidateFrame(frame).ok());  // 0: the robot does not say
+  frame.map_pose->map_from_robot.y = std::nan("");
+  ExpectInvalid(frame, "map_pose.pose.y is nan");
+  frame.map_pose->map_from_robot.y = -2e6;
+  ExpectInvalid(frame, "map_pose.pose.y is -2e+06; its magnitude must be at most");
+  frame.map_pose->map_from_robot.y = 2.0;
+  frame.map_pose->sigma_xy_m = -0.1;
+  ExpectInvalid(frame, "map_pose.sigma_xy is -0.1; a standard deviation must be >= 0");
+  frame.map_pose->sigma_xy_m = 0.1;
+  frame.map_pose->sigma_theta_rad = std::numeric_limits<double>::infinity();
+  ExpectInvalid(frame, "map_pose.sigma_theta is inf");
 }
 
 }  // namespace

@@ -175,13 +175,13 @@ TEST(PcdFrames, TheScanMeetsWhatStandsInTheLasersBandAndNoMore) {
   const double half_field = std::atan(79.5 / 131.25);
   EXPECT_NEAR(scan.angle_min, -half_field, 0.01);
   EXPECT_NEAR(scan.BeamAngle(scan.ranges.size() - 1), half_field, 0.01);
-  EXPECT_TRUE(ValidateFrame({"s", "r", "x", 1, 0.0, {}, scan, image}).ok());
+  EXPECT_TRUE(ValidateFrame({"s", "r", "x", 1, 0.0, {}, scan, image, std::nullopt}).ok());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     EXPECT_NEAR(scan.ranges[i] * std::cos(scan.BeamAngle(i)), 2.0, 0.05) << i;
   }
   image.camera_pose = MountAt(2.0, 89.0);
   const LaserScan down = ScanFromImage(image, {});
-  EXPECT_TRUE(ValidateFrame({"s", "r", "x", 1, 0.0, {}, down, image}).ok());
+  EXPECT_TRUE(ValidateFrame({"s", "r", "x", 1, 0.0, {}, down, image, std::nullopt}).ok());
   for (float r : down.ranges) EXPECT_EQ(r, 0.0f);
 }
 
@@ -204,7 +204,7 @@ TEST(PcdFrames, TheGrabbersSequenceReplaysAsValidFramesWithTheSameViews) {
     EXPECT_TRUE(ValidateFrame(f).ok()) << ValidateFrame(f);
     EXPECT_EQ(f.sequence, times.size() + 1);
     times.push_back(f.timestamp);
-    EXPECT_GT(std::count_if(f.scan.ranges.begin(), f.scan.ranges.end(), [&](float r) { return f.scan.IsReturn(r); }), 20);
+    EXPECT_GT(std::count_if(f.scan->ranges.begin(), f.scan->ranges.end(), [&](float r) { return f.scan->IsReturn(r); }), 20);
     std::vector<Eigen::Vector2d> seen;
     for (const DescribedRgbdView& view : extractor.Extract(*f.rgbd)) {
       seen.push_back(view.centroid);

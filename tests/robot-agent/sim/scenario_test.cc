@@ -86,7 +86,7 @@ TEST(Scenario, FramesCarryGroundTruthThatTheWireNeverSees) {
   std::optional<SimFrame> first = runner->Next();
   ASSERT_TRUE(first.has_value());
   EXPECT_EQ(first->frame.sequence, 1u);
-  EXPECT_EQ(first->truth.beam_ids.size(), first->frame.scan.ranges.size());
+  EXPECT_EQ(first->truth.beam_ids.size(), first->frame.scan->ranges.size());
   // The map frame is the dock's: the run starts at its origin.
   EXPECT_NEAR(first->truth.robot_pose.x, 0.0, 1e-9);
   EXPECT_NEAR(first->frame.odometry.x, 0.0, 1e-9);
