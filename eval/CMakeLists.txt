@@ -8,6 +8,7 @@ add_library(semap_eval STATIC
   experiment_output.cc
   clustering_simulation.cc
   clustering_experiments.cc
+  live_small_things.cc
   live_truth.cc
   live_experiment.cc
   localisation_cases.cc

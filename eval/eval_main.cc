@@ -114,6 +114,9 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                               "localising it", "off"},
       {"camera-only-from", "DAY", "live: from this day on (0: the first) the robot has no laser, only its\n"
                                   "camera; needs --own-poses on and --rgbd on (-1: never)", "-1"},
+      {"small-things", "N", "live: N small things (mugs, a bottle, a book, a tea box) on the house's\n"
+                            "tops, two moved a day, scored apart in live_small.csv (seen by the\n"
+                            "camera only: with --rgbd on)", "0"},
       {"look-again", "BUDGET", "live: after each day's tour the robot drives the routes SuggestLooks\n"
                                "gives, up to BUDGET times the tour's length (0.5: half as many\n"
                                "metres again; 0: it does not look again)", "0"},
@@ -205,11 +208,14 @@ void Progress(const std::string& what, int done, int total) {
   if (done == total) std::cerr << "\n";
 }
 
-// live: --own-poses and --camera-only-from (after --rgbd).
+// live: --own-poses, --small-things and --camera-only-from (after --rgbd).
 absl::Status ParseRobotSensors(const std::map<std::string, std::string>& values, semap::eval::LiveOptions& live) {
   const std::string& own = values.at("own-poses");
   if (own != "on" && own != "off") return absl::InvalidArgumentError("--own-poses must be on or off");
   live.own_poses = own == "on";
+  long small = 0;
+  if (!ParseCount(values.at("small-things"), 0, 50, small)) return absl::InvalidArgumentError("--small-things must be 0 to 50");
+  live.small_things = static_cast<int>(small);
   long from = 0;
   if (values.at("camera-only-from") == "-1") return absl::OkStatus();
   if (!ParseCount(values.at("camera-only-from"), 0, 100, from)) {

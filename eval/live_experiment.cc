@@ -12,6 +12,7 @@
 #include "client/objects_client.h"
 #include "client/semap_client.h"
 #include "eval/live_truth.h"
+#include "eval/live_small_things.h"
 #include "robot-agent/frame_to_proto.h"
 #include "robot-agent/look_again.h"
 #include "robot-agent/sim/truth_mapping.h"
@@ -44,6 +45,9 @@ struct SeedResult {
   int refine_merges_right = 0, refine_merges_wrong = 0, refine_merges_unknown = 0;
   // Asking, over all days: questions asked, answers given (same, different; the rest names).
   int questions_asked = 0, answers = 0, answers_same = 0, answers_different = 0;
+  // The small things on tops, apart (LiveOptions::small_things).
+  std::vector<SmallThingWhereIs> small_where_is;
+  SmallThingScores small;
 };
 
 // Whether WhereIs's first place, or one of its first `candidates` candidates' last place,
@@ -203,6 +207,8 @@ void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, co
     auto it = object_of.find(p.id);
     std::vector<std::string> row{absl::StrCat(p.id), p.type->name, absl::StrCat(p.pose.x), absl::StrCat(p.pose.y),
                                  absl::StrCat(it == object_of.end() ? 0 : it->second), "", "", ""};
+    const bool small = world_placed.type->small;
+    if (small) out.small_where_is.push_back({p.id});
     if (it == object_of.end()) {
       out.where_is_rows.push_back(row);
       continue;
@@ -224,6 +230,7 @@ void ScoreWhereIs(const LiveOptions& options, client::ObjectsClient& objects, co
     row[6] = absl::StrCat(answer->places(0).position().y());
     row[7] = absl::StrCat(error);
     out.where_is_rows.push_back(row);
+    if (small) out.small_where_is.back() = {p.id, error, OnItsSurface(*answer, world_placed.elevation_m)};
     out.where_is_worst_m = std::max(out.where_is_worst_m, error);
     out.where_is_within += error <= options.where_is_tolerance_m;
   }
@@ -248,6 +255,7 @@ sim::ScenarioOptions SeedScenario(const LiveOptions& options, uint64_t seed, con
   scenario.rgbd_rate_hz = options.rgbd_rate_hz;
   scenario.camera.width = options.rgbd_width;
   scenario.camera.height = options.rgbd_height;
+  scenario.small_things = options.small_things;
   if (options.own_poses) scenario.own_localiser = sim::ScenarioOptions::OwnLocaliser{};
   scenario.camera_only_from_run = options.camera_only_from_run;
   scenario.site_id = site;
@@ -462,6 +470,10 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   if (!live.ok()) return live.status();
   result.counts = CountLive(log.learned, static_cast<int>(live->size()), options.reobservation_views, walker);
   ScoreWhereIs(options, objects, site, **runner, log.learned, result);
+  if (options.small_things > 0) {
+    result.small = ScoreSmallThings(SmallThingIds(**runner), log.learned, result.small_where_is,
+                                    options.where_is_tolerance_m, options.reobservation_views);
+  }
   if (absl::Status s = ScoreWalker(objects, site, walker, *live, log.learned, result); !s.ok()) return s;
   result.observations = std::move(log.learned);
   return result;
@@ -545,6 +557,7 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
   Curves curve{"learned objects per distinct object seen, after each day", "day", "learned / distinct", {}, {}, 0.0,
                false};
   std::vector<SeedResult> seeds;
+  std::vector<std::pair<uint64_t, SmallThingScores>> small;
   for (int k = 0; k < options.seeds; ++k) {
     const uint64_t seed = options.first_seed + static_cast<uint64_t>(k);
     absl::StatusOr<SeedResult> r = RunSeed(options, seed, progress);
@@ -576,11 +589,14 @@ absl::StatusOr<std::vector<ExperimentOutput>> RunLiveExperiment(
       row.insert(row.begin(), absl::StrCat(seed));
       where_is.table.rows.push_back(std::move(row));
     }
+    small.emplace_back(seed, r->small);
     seeds.push_back(std::move(*r));
   }
   out.curves.push_back(std::move(curve));
   Summarise(seeds, out);
-  return std::vector<ExperimentOutput>{std::move(out), std::move(observations), std::move(where_is), std::move(rules)};
+  std::vector<ExperimentOutput> outputs{std::move(out), std::move(observations), std::move(where_is), std::move(rules)};
+  if (options.small_things > 0) outputs.push_back(SmallThingsOutput(small));
+  return outputs;
 }
 
 }  // namespace semap::eval

@@ -38,6 +38,9 @@ struct LiveOptions {
   bool own_poses = false;
   // From this day on (0: the first) the robot has no laser, only its camera; -1: never.
   int camera_only_from_run = -1;
+  // Small things on the house's tops (sim::ScenarioOptions::small_things), scored apart
+  // in live_small.csv.
+  int small_things = 0;
   // After each day's tour, the robot drives the looks SuggestLooks gives within this
   // share of the tour's length (0: it does not look again), as semap-agent --look-again.
   double look_again = 0.0;

@@ -39,7 +39,10 @@ absl::StatusOr<std::unique_ptr<ServerChild>> ServerChild::Start(std::string bina
   // Refined only when the evaluation asks (--refine), so that a slow machine's idle time
   // changes nothing.
   std::vector<std::string> args{binary,         "--data-dir", folder + "/live-data", "--listen", "127.0.0.1:0",
-                                "--ready-file", ready,        "--refine-idle",       "0"};
+                                "--ready-file", ready,        "--refine-idle",       "0",
+                                // Frames stream faster than real time: every camera frame is
+                                // described, none dropped for a busy worker.
+                                "--rgbd-when-busy", "wait"};
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

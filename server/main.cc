@@ -125,6 +125,7 @@ semap::server::SiteRegistry::Options RegistryOptions(const ServerOptions& option
   registry_options.pipeline.match_defining_scans = options.match_defining_scans;
   registry_options.pipeline.rgbd_rate_hz = options.rgbd_rate_hz;
   registry_options.pipeline.rgbd.pool = &pool;
+  registry_options.pipeline.rgbd.describe_when_full = options.rgbd_wait_when_busy;
   registry_options.memory_budget_bytes = static_cast<std::size_t>(options.memory_budget_mb) << 20;
   registry_options.sessions.max_age_s = options.session_max_age_days * 24 * 3600.0;
   registry_options.sessions.max_count = static_cast<std::size_t>(options.max_sessions_per_site);

@@ -187,6 +187,11 @@ absl::Status Apply(const std::string& key, const std::string& value, ServerOptio
           absl::StrCat("rgbd-rate is '", value, "'; it must be frames per second from 0 to ", kMaxRgbdRateHz));
     }
     options.rgbd_rate_hz = parsed;
+  } else if (key == "rgbd-when-busy") {
+    if (value != "drop" && value != "wait") {
+      return absl::InvalidArgumentError(absl::StrCat("rgbd-when-busy is '", value, "'; it must be drop or wait"));
+    }
+    options.rgbd_wait_when_busy = value == "wait";
   } else if (key == "object-near-distance") {
     return SetMetres(key, value, kMaxNearDistanceM, options.objects.near_distance_m);
   } else if (key == "look-clearance") {
@@ -362,6 +367,10 @@ const flags::FlagSet& ServerFlags() {
                                  "second, on the workers (0: camera frames are ignored);\n"
                                  "frames beyond what they keep up with are dropped, never\n"
                                  "the laser's", number(d.rgbd_rate_hz)})
+        .Add({"rgbd-when-busy", "drop|wait", "a camera frame that finds the workers' queue full:\n"
+                                             "dropped, or described by its own frame's worker,\n"
+                                             "slowing its stream (replays, evaluations faster than\n"
+                                             "real time). A frame without a laser scan always waits", "drop"})
         .Section("limits (docs/reliability.md)")
         .Add({"max-map-side", "M", "a site's map spans at most M metres along x and y; frames\n"
                                    "that would grow it further are rejected (OUT_OF_RANGE)",

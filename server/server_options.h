@@ -41,6 +41,7 @@ struct ServerOptions {
   double refine_idle_s = 600.0;             // SiteRegistry::Options::refine_idle_s
   bool match_defining_scans = false;        // SitePipeline::Options::match_defining_scans
   double rgbd_rate_hz = SitePipeline::Options{}.rgbd_rate_hz;  // camera frames per session per second
+  bool rgbd_wait_when_busy = false;  // --rgbd-when-busy wait
   double max_map_side_m = StaticMap::Options{}.max_side_m;
   double mapping_range_m = StaticMap::Options{}.mapping_range_m;
   uint64_t max_map_cells = MapsService::Options{}.max_response_cells;

@@ -40,8 +40,13 @@ bool RgbdWorker::Submit(Job job) {
     return true;
   }
   if (shared_->pending.size() >= options_.max_pending) {
-    ++shared_->dropped;
-    return false;
+    if (!options_.describe_when_full) {
+      ++shared_->dropped;
+      return false;
+    }
+    shared_->pending.push_back(std::move(job));
+    DescribePending(*shared_, lock);
+    return true;
   }
   shared_->pending.push_back(std::move(job));
   if (shared_->scheduled) return true;
@@ -53,6 +58,12 @@ bool RgbdWorker::Submit(Job job) {
     shared->scheduled = false;
   });
   return true;
+}
+
+void RgbdWorker::Describe(Job job) {
+  std::unique_lock<std::mutex> lock(shared_->mutex);
+  shared_->pending.push_back(std::move(job));
+  DescribePending(*shared_, lock);
 }
 
 std::vector<RgbdWorker::Done> RgbdWorker::TakeDone() {

@@ -28,6 +28,10 @@ class RgbdWorker {
   struct Options {
     WorkPool* pool = nullptr;  // not owned; must outlive the worker's last Submit
     std::size_t max_pending = 2;
+    // True: a frame that finds max_pending queued is described on the caller's thread (its
+    // site's stream slows) rather than dropped, for replays and evaluations that stream
+    // faster than real time and must see every frame (semap-server --rgbd-when-busy wait).
+    bool describe_when_full = false;
     RgbdViewExtractor::Options extractor;
   };
 
@@ -54,8 +58,13 @@ class RgbdWorker {
   RgbdWorker(const RgbdWorker&) = delete;
   RgbdWorker& operator=(const RgbdWorker&) = delete;
 
-  // Queues a frame; false (and the frame dropped) when max_pending are waiting.
+  // Queues a frame; false (and the frame dropped) when max_pending are waiting, unless
+  // describe_when_full (then it is described at once, as Describe does).
   bool Submit(Job job);
+  // Describes a frame on the calling thread, after those queued before it, never dropping
+  // it: for a frame whose camera image is all it brings (no laser scan), whose stream is
+  // then slowed rather than its image lost.
+  void Describe(Job job);
   // The frames described since the last call, in the order they were submitted.
   std::vector<Done> TakeDone();
   // Until every submitted frame is described (the end of a stream): describes the queued

@@ -25,8 +25,11 @@ void SitePipeline::SubmitRgbd(SessionPerception& perception, const SensorFrame& 
   if (frame.timestamp - perception.last_rgbd_time < 1.0 / options_.rgbd_rate_hz) return;
   perception.last_rgbd_time = frame.timestamp;
   const bool with_laser = frame.scan.has_value();
-  rgbd_worker_.Submit({{frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot, with_laser},
-                       *frame.rgbd});
+  RgbdWorker::Job job{{frame.session_id, frame.sequence, frame.timestamp, result.map_from_robot, with_laser},
+                      *frame.rgbd};
+  // A camera-only robot's image is all its frame brings: it waits for the worker.
+  if (!with_laser) return rgbd_worker_.Describe(std::move(job));
+  rgbd_worker_.Submit(std::move(job));
 }
 
 void SitePipeline::AttachRgbdViews(SessionPerception& current, FrameResult& result) {

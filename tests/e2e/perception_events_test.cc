@@ -16,6 +16,14 @@
 namespace semap::testing {
 namespace {
 
+// The scenario's frames as they go on the wire, day by day.
+std::vector<std::vector<v1::SensorFrame>> WireDays(const sim::ScenarioOptions& options) {
+  auto runner = *sim::ScenarioRunner::Create(options);
+  std::vector<std::vector<v1::SensorFrame>> days(runner->runs().size());
+  while (std::optional<sim::SimFrame> f = runner->Next()) days[f->truth.run].push_back(agent::ToProto(f->frame));
+  return days;
+}
+
 TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   TempDir dir;
   auto server = ServerProcess::Start(dir.File("data"));
@@ -24,9 +32,7 @@ TEST(PerceptionEvents, ASecondDayIsLocalisedAndReportsTrackedNovelty) {
   ASSERT_TRUE(client.CreateMap("house", "", 0.0).ok());
   sim::ScenarioOptions options = sim::HouseDays(4, 2);
   options.site_id = "house";
-  auto runner = *sim::ScenarioRunner::Create(options);
-  std::vector<std::vector<v1::SensorFrame>> days(2);
-  while (std::optional<sim::SimFrame> f = runner->Next()) days[f->truth.run].push_back(agent::ToProto(f->frame));
+  const std::vector<std::vector<v1::SensorFrame>> days = WireDays(options);
 
   const Exchange first = StreamAll(client, days[0]);
   ASSERT_EQ(first.summary.frames_accepted, days[0].size());
@@ -101,9 +107,7 @@ TEST(PerceptionEvents, ARobotThatLocalisesItselfHearsWhetherItsScansAgree) {
   options.site_id = "house";
   options.laser_rate_hz = 10.0;
   options.own_localiser = sim::ScenarioOptions::OwnLocaliser{};
-  auto runner = *sim::ScenarioRunner::Create(options);
-  std::vector<std::vector<v1::SensorFrame>> days(2);
-  while (std::optional<sim::SimFrame> f = runner->Next()) days[f->truth.run].push_back(agent::ToProto(f->frame));
+  const std::vector<std::vector<v1::SensorFrame>> days = WireDays(options);
 
   const Exchange first = StreamAll(client, days[0]);
   ASSERT_EQ(first.summary.frames_accepted, days[0].size());

@@ -218,6 +218,18 @@ TEST(ServerOptions, TheObjectRuleAndTheMapSessionMatchingAreSetAndTheirDefaultsD
               HasSubstr("a number from 1 to 100"));
 }
 
+TEST(ServerOptions, CameraFramesAreDroppedWhenTheWorkersAreBusyUnlessToldToWait) {
+  absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
+  ASSERT_TRUE(defaults.ok());
+  EXPECT_FALSE(defaults->rgbd_wait_when_busy);
+  EXPECT_THAT(ServerUsage(), HasSubstr("--rgbd-when-busy drop|wait"));
+  absl::StatusOr<ServerOptions> wait = ParseServerOptions({"--rgbd-when-busy", "wait"});
+  ASSERT_TRUE(wait.ok()) << wait.status();
+  EXPECT_TRUE(wait->rgbd_wait_when_busy);
+  EXPECT_THAT(std::string(ParseServerOptions({"--rgbd-when-busy", "block"}).status().message()),
+              HasSubstr("rgbd-when-busy is 'block'; it must be drop or wait"));
+}
+
 TEST(ServerOptions, TheMapLimitsAreSetBoundedAndTheirDefaultsDocumented) {
   absl::StatusOr<ServerOptions> defaults = ParseServerOptions({});
   ASSERT_TRUE(defaults.ok());

@@ -1,5 +1,5 @@
 // The RGB-D worker: frames described on a shared pool, in order; a full queue drops
-// frames rather than making the caller wait.
+// frames rather than making the caller wait, unless the caller describes them itself.
 
 #include "core/pipeline/rgbd_worker.h"
 
@@ -63,6 +63,50 @@ TEST(RgbdWorker, AFullQueueDropsFramesAndTheRestComeInOrder) {
   EXPECT_EQ(static_cast<int>(done.size()), accepted);
   EXPECT_EQ(worker.dropped() + done.size(), 10u);
   EXPECT_GE(worker.dropped(), 1u);  // a description takes milliseconds, ten submits microseconds
+  for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LT(done[i - 1].stamp.sequence, done[i].stamp.sequence);
+}
+
+// Asked to describe rather than drop (a replay faster than real time), a full queue makes
+// the caller describe: every frame is described, in order.
+TEST(RgbdWorker, AFullQueueMadeToWaitDescribesEveryFrameInOrder) {
+  WorkPool pool(2);
+  RgbdWorker::Options options;
+  options.pool = &pool;
+  options.describe_when_full = true;
+  RgbdWorker worker(options);
+  const RgbdImage image = LabFrame();
+  for (uint64_t s = 1; s <= 10; ++s) EXPECT_TRUE(worker.Submit(JobOf(image, s)));
+  worker.WaitIdle();
+  const std::vector<RgbdWorker::Done> done = worker.TakeDone();
+  ASSERT_EQ(done.size(), 10u);
+  for (std::size_t i = 0; i < done.size(); ++i) EXPECT_EQ(done[i].stamp.sequence, i + 1);
+  EXPECT_EQ(worker.dropped(), 0u);
+}
+
+// A camera-only robot's frames are described by the caller, never dropped, after those
+// queued before them and in order with them, however fast they come.
+TEST(RgbdWorker, AFrameDescribedByTheCallerIsNeverDroppedAndKeepsItsPlace) {
+  WorkPool pool(2);
+  RgbdWorker::Options options;
+  options.pool = &pool;
+  RgbdWorker worker(options);
+  const RgbdImage image = LabFrame();
+  int queued = 0;
+  for (uint64_t s = 1; s <= 10; ++s) {
+    if (s % 2 == 1) {
+      queued += worker.Submit(JobOf(image, s));
+    } else {
+      worker.Describe(JobOf(image, s));
+    }
+  }
+  worker.WaitIdle();
+  const std::vector<RgbdWorker::Done> done = worker.TakeDone();
+  EXPECT_EQ(static_cast<int>(done.size()), queued + 5);
+  std::vector<uint64_t> described;
+  for (const RgbdWorker::Done& d : done) {
+    if (d.stamp.sequence % 2 == 0) described.push_back(d.stamp.sequence);
+  }
+  EXPECT_EQ(described, (std::vector<uint64_t>{2, 4, 6, 8, 10}));
   for (std::size_t i = 1; i < done.size(); ++i) EXPECT_LT(done[i - 1].stamp.sequence, done[i].stamp.sequence);
 }
 

@@ -12,6 +12,7 @@
 #include "core/pipeline/site_pipeline.h"
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/truth_mapping.h"
+#include "tests/support/table_top_camera.h"
 
 namespace semap {
 namespace {
@@ -136,11 +137,7 @@ TEST(SitePipelinePlace, ACameraOnlyRobotLearnsWhatItSeesFromItsOwnPoses) {
   for (uint64_t seed : {1u, 2u}) {
     sim::ScenarioOptions options = SelfLocalisingDays(seed);
     options.camera_only_from_run = 1;
-    options.rgbd_rate_hz = 2.0;
-    options.camera.width = 160;
-    options.camera.height = 120;
-    options.camera.mount_z_m = 1.2;
-    options.camera.tilt_down_deg = 25.0;
+    testing::UseTableTopCamera(options);
     auto runner = *sim::ScenarioRunner::Create(options);
     SitePipeline pipeline("sim", SitePipeline::Options{});
     const std::vector<sim::SimFrame> day_two = StreamFirstDay(pipeline, *runner);

@@ -15,6 +15,7 @@
 #include "robot-agent/sim/scenario.h"
 #include "robot-agent/sim/truth_mapping.h"
 #include "core/memory/object_queries.h"
+#include "tests/support/table_top_camera.h"
 #include "tests/support/temp_dir.h"
 
 namespace semap {
@@ -574,11 +575,7 @@ TEST(SitePipeline, SmallThingsOnTablesAreLearnedFromTheCameraAlone) {
     sim::ScenarioOptions options = sim::HouseDays(seed, 2);
     options.small_things = 5;
     options.laser_rate_hz = 10.0;
-    options.rgbd_rate_hz = 2.0;
-    options.camera.width = 160;
-    options.camera.height = 120;
-    options.camera.mount_z_m = 1.2;
-    options.camera.tilt_down_deg = 25.0;
+    testing::UseTableTopCamera(options);
     auto runner = *sim::ScenarioRunner::Create(options);
     SitePipeline pipeline("sim", SitePipeline::Options{});
     int learned = 0, on_a_top = 0, where_a_small_thing_stood = 0;
