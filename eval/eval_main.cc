@@ -114,6 +114,8 @@ const std::vector<semap::flags::Flag>& EvalFlags() {
                               "localising it", "off"},
       {"camera-only-from", "DAY", "live: from this day on (0: the first) the robot has no laser, only its\n"
                                   "camera; needs --own-poses on and --rgbd on (-1: never)", "-1"},
+      {"camera-height", "M", "live: the camera's height above the floor (the simulator's: 0.9)", ""},
+      {"camera-tilt", "DEG", "live: how far the camera looks down (the simulator's: 20)", ""},
       {"small-things", "N", "live: N small things (mugs, a bottle, a book, a tea box) on the house's\n"
                             "tops, two moved a day, scored apart in live_small.csv (seen by the\n"
                             "camera only: with --rgbd on)", "0"},
@@ -208,7 +210,8 @@ void Progress(const std::string& what, int done, int total) {
   if (done == total) std::cerr << "\n";
 }
 
-// live: --own-poses, --small-things and --camera-only-from (after --rgbd).
+// live: --own-poses, --small-things, --camera-height, --camera-tilt and --camera-only-from
+// (after --rgbd).
 absl::Status ParseRobotSensors(const std::map<std::string, std::string>& values, semap::eval::LiveOptions& live) {
   const std::string& own = values.at("own-poses");
   if (own != "on" && own != "off") return absl::InvalidArgumentError("--own-poses must be on or off");
@@ -216,6 +219,19 @@ absl::Status ParseRobotSensors(const std::map<std::string, std::string>& values,
   long small = 0;
   if (!ParseCount(values.at("small-things"), 0, 50, small)) return absl::InvalidArgumentError("--small-things must be 0 to 50");
   live.small_things = static_cast<int>(small);
+  double mount = 0;
+  if (!values.at("camera-height").empty()) {
+    if (!absl::SimpleAtod(values.at("camera-height"), &mount) || !(mount >= 0.05 && mount <= 5)) {
+      return absl::InvalidArgumentError("--camera-height must be 0.05 to 5 metres");
+    }
+    live.camera_height_m = mount;
+  }
+  if (!values.at("camera-tilt").empty()) {
+    if (!absl::SimpleAtod(values.at("camera-tilt"), &mount) || !(mount >= -30 && mount <= 89)) {
+      return absl::InvalidArgumentError("--camera-tilt must be -30 to 89 degrees");
+    }
+    live.camera_tilt_deg = mount;
+  }
   long from = 0;
   if (values.at("camera-only-from") == "-1") return absl::OkStatus();
   if (!ParseCount(values.at("camera-only-from"), 0, 100, from)) {

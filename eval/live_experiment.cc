@@ -256,6 +256,8 @@ sim::ScenarioOptions SeedScenario(const LiveOptions& options, uint64_t seed, con
   scenario.camera.width = options.rgbd_width;
   scenario.camera.height = options.rgbd_height;
   scenario.small_things = options.small_things;
+  if (options.camera_height_m) scenario.camera.mount_z_m = *options.camera_height_m;
+  if (options.camera_tilt_deg) scenario.camera.tilt_down_deg = *options.camera_tilt_deg;
   if (options.own_poses) scenario.own_localiser = sim::ScenarioOptions::OwnLocaliser{};
   scenario.camera_only_from_run = options.camera_only_from_run;
   scenario.site_id = site;

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,8 @@ struct LiveOptions {
   static constexpr double kCameraRateHz = 2.0;  // --rgbd on: as semap-server's --rgbd-rate
   uint32_t rgbd_width = 320;
   uint32_t rgbd_height = 240;
+  // The camera's mount; unset: the simulator's (0.9 m up, 20 degrees down).
+  std::optional<double> camera_height_m, camera_tilt_deg;
   // The robot sends the poses of its own localiser (sim::ScenarioOptions::own_localiser),
   // which the server checks against the map instead of localising it.
   bool own_poses = false;

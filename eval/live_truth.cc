@@ -15,7 +15,12 @@ void TrackTruth::Detection(const std::string& session, uint64_t sequence, uint64
   if (frame == frames_.end() || track == 0) return;
   int32_t nearest = -1;
   double best = options_.max_match_m;
+  // The laser sweeps below a table's top: a laser track is of something on the floor,
+  // however near a mug on the table above it stands. (Camera tracks are numbered from
+  // kFirstCameraTrackId and may be of either.)
+  const bool laser_track = track < options_.first_camera_track;
   for (const sim::ObjectTruth& o : frame->second) {
+    if (laser_track && o.elevation_m > 0.0) continue;
     const double d = (Eigen::Vector2d(o.pose.x, o.pose.y) - centroid).norm();
     if (d < best) {
       best = d;

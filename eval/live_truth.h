@@ -25,6 +25,7 @@ class TrackTruth {
   struct Options {
     double max_match_m = 1.0;        // a detection farther than this from every object is clutter
     double min_majority = 0.7;       // a track is of an object if this share of its votes agree
+    uint64_t first_camera_track = 1'000'000'000'000;  // SitePipeline's kFirstCameraTrackId
   };
   explicit TrackTruth(const Options& options) : options_(options) {}
 

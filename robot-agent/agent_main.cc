@@ -40,7 +40,7 @@ const semap::flags::FlagSet& AgentFlags() {
         "  room     a robot looping in an empty rectangular room (the smallest known map)\n"
         "  pcd DIR  a directory of organised PCD frames (a Kinect's, PCL's recorders), sent in\n"
         "           name order as RGB-D frames from a robot standing still, each with a laser\n"
-        "           scan made from its points 0.05 to 1 m above the floor\n");
+        "           scan made from its points 0.05 to 1 m above the floor (--camera-only: none)\n");
     f->Section("common options")
         .Add({"server", "HOST:PORT", "the server; default $SEMAP_SERVER, else 127.0.0.1:50051 (TLS and\n"
                                      "a token from $SEMAP_TLS_CA and $SEMAP_TOKEN, docs/security.md)", ""})
@@ -93,7 +93,12 @@ const semap::flags::FlagSet& AgentFlags() {
         .Add({"camera-tilt", "DEG", "how far the camera looks down from level", "sim: 20; pcd: as --camera-height"})
         .Section("pcd options")
         .Add({"interval", "S", "seconds between frames whose names hold no time (PCL's\n"
-                               "frame_YYYYMMDDTHHMMSS.ffffff.pcd do)", "0.5"});
+                               "frame_YYYYMMDDTHHMMSS.ffffff.pcd do)", "0.5"})
+        .Add({"repeat", "N", "send the frames N times over, as a robot standing still watching\n"
+                             "(one cloud makes a camera track of N views; 5 are learned)", "1"})
+        .Add({"camera-only", "", "frames carry no made-up laser scan: a robot with only a depth\n"
+                                 "camera; on a site no laser mapped, what the camera segments\n"
+                                 "off the floor and walls is learned as things", ""});
     return f;
   }();
   return *kFlags;
@@ -610,6 +615,12 @@ int RunPcd(const Args& args, Common common) {
   if (args.values.contains("interval") && !ParseNumber(args.values.at("interval"), 0.001, 3600, options.frame_interval_s)) {
     return Usage("--interval must be 0.001 to 3600 seconds");
   }
+  double repeat = 1;
+  if (args.values.contains("repeat") && !ParseNumber(args.values.at("repeat"), 1, 1000, repeat)) {
+    return Usage("--repeat must be 1 to 1000");
+  }
+  options.repeat = static_cast<int>(repeat);
+  options.with_scan = !args.Has("camera-only");
   absl::StatusOr<std::vector<std::string>> files = semap::replay::ListPcdFrames(directory, options);
   if (!files.ok()) {
     std::cerr << "semap-agent: " << files.status().message() << "\n";

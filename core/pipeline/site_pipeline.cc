@@ -245,6 +245,15 @@ bool SitePipeline::MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points)
   return static_cast<double>(on_free) >= options_.segment_min_free_share * static_cast<double>(points.size());
 }
 
+bool SitePipeline::MostlyOffTheMap(const std::vector<Eigen::Vector2d>& points, bool with_laser) const {
+  if (with_laser) return MostlyOnKnownFree(points);
+  const OccupancyGrid& grid = static_map_.grid();
+  const auto off = std::count_if(points.begin(), points.end(), [&](const Eigen::Vector2d& p) {
+    return KnownFree(p) || grid.State(grid.CellOf(p)) == CellState::kUnknown;
+  });
+  return static_cast<double>(off) >= options_.segment_min_free_share * static_cast<double>(points.size());
+}
+
 std::vector<Detection> SitePipeline::Detect(const SensorFrame& frame, const FrameResult& result) {
   std::vector<Detection> detections;
   if (!frame.scan || !Perceives(result)) return detections;
@@ -335,7 +344,9 @@ void SitePipeline::LearnEndedTracks(SessionPerception& perception, const std::st
     }
     std::optional<TrackModel> model = perception.modeller.Finish(track.id);
     if (!model) continue;
-    if (model->views >= options_.min_views_to_learn && !result.replayed) {
+    const bool camera_track = track.id >= kFirstCameraTrackId;
+    const int views = camera_track ? static_cast<int>(track.views.size()) : model->views;
+    if (views >= options_.min_views_to_learn && !result.replayed) {
       result.learned.push_back(LearnTrack(track, *model, standing, session_id, now));
     }
     result.models_ended.push_back(std::move(*model));

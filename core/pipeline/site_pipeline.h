@@ -155,7 +155,11 @@ class SitePipeline {
     // checked against the map (fits_score follows localiser.localised_score in the
     // constructor).
     RobotPoseCheck::Options robot_pose_check;
-    int min_views_to_learn = 5;  // shorter tracks are too partial to learn from
+    // Shorter tracks are too partial to learn from: a laser track counts the views its
+    // model kept (the view filter drops those that add nothing, thesis 4.3.4); a camera
+    // track (2 a second, not 40) counts every view, since a camera standing still before a
+    // thing keeps one view of it however long it looks, and would never learn it.
+    int min_views_to_learn = 5;
     // A laser segment is a detection only if at least this share of its points falls on
     // cells the static map knows as free: the rest is the map's own structure.
     double segment_min_free_share = 0.5;
@@ -371,6 +375,10 @@ class SitePipeline {
   // Whether at least segment_min_free_share of the points are KnownFree: a laser segment
   // or camera view standing mostly on the map's structure is the map's, not a new thing.
   bool MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points) const;
+  // The same for a camera view: of a frame without a laser scan, a point on a cell the
+  // map has never seen counts too (no scan of this robot will map it: on a site no laser
+  // has mapped, what the camera segments off the floor and the walls is a thing).
+  bool MostlyOffTheMap(const std::vector<Eigen::Vector2d>& points, bool with_laser) const;
   // Learns the ended tracks' models, unless the frame is replayed (then their models are
   // only closed).
   void LearnEndedTracks(SessionPerception& perception, const std::string& session_id, std::vector<Track> ended,

@@ -70,7 +70,7 @@ void SitePipeline::AttachRgbdFrame(SessionPerception& perception, const RgbdWork
     const bool on_a_surface = view.standing.support == Support::kSurface;
     // Furniture, a wall's foot: the map's. What stands on a surface is not the surface
     // (taken out as the floor is), and a counter's top is over the map's occupied cells.
-    if (!on_a_surface && !MostlyOnKnownFree(detection.points)) continue;
+    if (!on_a_surface && !MostlyOffTheMap(detection.points, done.stamp.with_laser)) continue;
     // A thing on a table is no laser track's (the laser sweeps below the top), and a
     // frame without a scan has none of its own.
     const bool laser_sees_it = !on_a_surface && done.stamp.with_laser;

@@ -257,8 +257,8 @@ PcdFrameReader::PcdFrameReader(std::vector<std::string> files, const PcdReplayOp
     : files_(std::move(files)), options_(options) {}
 
 std::optional<absl::StatusOr<SensorFrame>> PcdFrameReader::Next() {
-  if (next_ >= files_.size()) return std::nullopt;
-  const std::string& path = files_[next_++];
+  if (files_.empty() || next_ >= size()) return std::nullopt;
+  const std::string& path = files_[next_++ % files_.size()];
   return Read(path);
 }
 
@@ -290,7 +290,7 @@ absl::StatusOr<SensorFrame> PcdFrameReader::Read(const std::string& path) {
   frame.robot_id = "pcd";
   frame.sequence = next_;
   frame.timestamp = FrameTime(path);
-  frame.scan = ScanFromImage(*image, options_);
+  if (options_.with_scan) frame.scan = ScanFromImage(*image, options_);
   frame.rgbd = std::move(*image);
   return frame;
 }

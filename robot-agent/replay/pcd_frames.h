@@ -25,6 +25,13 @@ struct PcdReplayOptions {
   std::optional<CameraPose> mount;
   // Seconds between frames whose names carry no time.
   double frame_interval_s = 0.5;
+  // The files are sent this many times over, as by a robot standing still and watching:
+  // one cloud is then a camera track of `repeat` views (the service learns tracks of 5
+  // views or more). The repeats' names' times are past, so they take frame_interval_s.
+  int repeat = 1;
+  // False: frames carry no scan (a robot with only a depth camera), and on a site no
+  // laser has mapped everything the camera segments off the floor and walls is a thing.
+  bool with_scan = true;
   // A directory of more files than this is refused before any is read.
   std::size_t max_files = 100'000;
   std::size_t max_points = 4'000'000;  // per file, as LoadPcd
@@ -87,7 +94,7 @@ class PcdFrameReader {
   // The next frame (robot standing at the odometry origin: PCD files carry no pose), an
   // error naming the file that cannot be used, or nullopt after the last.
   std::optional<absl::StatusOr<SensorFrame>> Next();
-  std::size_t size() const { return files_.size(); }
+  std::size_t size() const { return files_.size() * static_cast<std::size_t>(options_.repeat); }
   // The mounting in use: given, or found in the first frame.
   const std::optional<CameraPose>& mount() const { return options_.mount; }
 

@@ -570,7 +570,9 @@ TEST(SitePipeline, CameraViewsJoinTheLaserTracksOfTheThingsTheyShow) {
 // camera track learned stands on a surface at a top's height, where a small thing stood.
 TEST(SitePipeline, SmallThingsOnTablesAreLearnedFromTheCameraAlone) {
   // Seeds 1-5: 7-10 camera tracks learned, all on a top where a small thing stood, 3-4 of
-  // the 5 small things found (seeds 1 and 2: 4).
+  // the 5 small things found (seeds 1 and 2: 4). Since camera tracks count every view
+  // towards the five a track needs (Options::min_views_to_learn), seeds 1 and 2: 8 and 10
+  // learned, all on a top, all 5 found.
   for (uint64_t seed : {1u, 2u}) {
     sim::ScenarioOptions options = sim::HouseDays(seed, 2);
     options.small_things = 5;
