@@ -63,7 +63,7 @@ absl::StatusOr<std::vector<RecordedRun>> RecordRuns(const DatasetOptions& option
     }
     odometer += (f->truth.robot_pose.translation() - last_pose.translation()).norm();
     last_pose = f->truth.robot_pose;
-    if (run >= plans.size() || plans[run].objects.empty() || f->frame.scan->ranges.empty() ||
+    if (run >= plans.size() || plans[run].objects.empty() || !f->frame.scan || f->frame.scan->ranges.empty() ||
         f->truth.beam_ids.size() != f->frame.scan->ranges.size()) {
       continue;
     }

@@ -78,8 +78,9 @@ const semap::flags::FlagSet& AgentFlags() {
                                "frame (the true pose with 2 cm and 0.6 degrees of error), which\n"
                                "the server checks against the map instead of localising it", ""})
         .Add({"camera-only-from", "RUN", "days: from this run on (0: the first) the robot has no laser,\n"
-                                         "only its camera; needs --own-poses and --rgbd-rate. A site\n"
-                                         "mapped by no laser has no map, and nothing is found on it", "never"})
+                                         "only its camera; needs --own-poses and --rgbd-rate. On a\n"
+                                         "site no laser mapped, what it segments off the floor and\n"
+                                         "walls counts as things", "never"})
         .Add({"render", "FILE.png", "draw the world, objects, trajectories and one scan", ""})
         .Add({"render-only", "", "draw and exit without streaming", ""})
         .Section("replay, pcd and room options")

@@ -1,5 +1,7 @@
 #include "server/conversions.h"
 
+#include <cmath>
+
 #include "absl/strings/str_cat.h"
 
 namespace semap::server {
@@ -43,7 +45,9 @@ SensorFrame FromProto(const v1::SensorFrame& in) {
   if (in.has_scan()) frame.scan = FromProto(in.scan());
   if (in.has_map_pose()) {
     const v1::RobotMapPose& pose = in.map_pose();
-    frame.map_pose = RobotMapPose{FromProto(pose.pose()), pose.sigma_xy(), pose.sigma_theta()};
+    // A pose left out is not the origin: NaN, which validation names.
+    const Pose2 given = pose.has_pose() ? FromProto(pose.pose()) : Pose2{std::nan(""), std::nan(""), std::nan("")};
+    frame.map_pose = RobotMapPose{given, pose.sigma_xy(), pose.sigma_theta()};
   }
   if (in.has_rgbd()) {
     const v1::RgbdFrame& rgbd = in.rgbd();

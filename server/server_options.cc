@@ -368,9 +368,10 @@ const flags::FlagSet& ServerFlags() {
                                  "frames beyond what they keep up with are dropped, never\n"
                                  "the laser's", number(d.rgbd_rate_hz)})
         .Add({"rgbd-when-busy", "drop|wait", "a camera frame that finds the workers' queue full:\n"
-                                             "dropped, or described by its own frame's worker,\n"
-                                             "slowing its stream (replays, evaluations faster than\n"
-                                             "real time). A frame without a laser scan always waits", "drop"})
+                                             "dropped, or described in its site's turn (the site's\n"
+                                             "other frames and queries wait: replays, evaluations\n"
+                                             "faster than real time). A frame without a laser scan\n"
+                                             "always waits", "drop"})
         .Section("limits (docs/reliability.md)")
         .Add({"max-map-side", "M", "a site's map spans at most M metres along x and y; frames\n"
                                    "that would grow it further are rejected (OUT_OF_RANGE)",

@@ -38,8 +38,10 @@ std::vector<Pose2> RobotPoseCheck::Starts(const Pose2& pose) const {
 }
 
 bool RobotPoseCheck::WithinTolerance(const Pose2& a, const Pose2& b, const RobotMapPose& pose) const {
-  const double tolerance_m = std::max(options_.min_tolerance_m, options_.tolerance_sigmas * pose.sigma_xy_m);
-  const double tolerance_rad = std::max(options_.min_tolerance_rad, options_.tolerance_sigmas * pose.sigma_theta_rad);
+  const double tolerance_m = std::clamp(options_.tolerance_sigmas * pose.sigma_xy_m, options_.min_tolerance_m,
+                                        options_.max_tolerance_m);
+  const double tolerance_rad = std::clamp(options_.tolerance_sigmas * pose.sigma_theta_rad, options_.min_tolerance_rad,
+                                          options_.max_tolerance_rad);
   return std::hypot(a.x - b.x, a.y - b.y) <= tolerance_m && std::abs(NormaliseAngle(a.theta - b.theta)) <= tolerance_rad;
 }
 
@@ -49,6 +51,7 @@ RobotPoseVerdict RobotPoseCheck::Check(const LaserScan& scan, const RobotMapPose
   RobotPoseVerdict verdict;
   verdict.score = MeanLikelihood(points, pose.map_from_robot, field);
   verdict.scan_fits = pose.map_from_robot;
+  verdict.fit_score = verdict.score;
   if (points.empty()) return verdict;  // no return to check: unchecked
   if (verdict.score >= options_.fits_score) {
     verdict.agreement = RobotPoseAgreement::kAgrees;
@@ -70,12 +73,14 @@ RobotPoseVerdict RobotPoseCheck::Check(const LaserScan& scan, const RobotMapPose
     if (WithinTolerance(matched, pose.map_from_robot, pose)) {
       verdict.agreement = RobotPoseAgreement::kAgrees;
       verdict.scan_fits = matched;
+      verdict.fit_score = score;
       return verdict;
     }
     if (score >= best_score) {
       best_score = score;
       verdict.agreement = RobotPoseAgreement::kDisagrees;
       verdict.scan_fits = matched;
+      verdict.fit_score = score;
     }
   }
   return verdict;

@@ -22,9 +22,9 @@ enum class RobotPoseAgreement {
 
 struct RobotPoseVerdict {
   RobotPoseAgreement agreement = RobotPoseAgreement::kUnchecked;
-  // The mean likelihood of the scan's endpoints at the given pose: the confidence a
-  // localised frame reports.
+  // The mean likelihood of the scan's endpoints at the given pose, and at scan_fits.
   double score = 0.0;
+  double fit_score = 0.0;
   // Where the scan fits the map best (kDisagrees), or the fit within the tolerance that
   // confirmed the pose, or the pose itself.
   Pose2 scan_fits;
@@ -49,6 +49,10 @@ class RobotPoseCheck {
     double min_tolerance_m = 0.2;
     double min_tolerance_rad = 0.087;  // 5 degrees
     double tolerance_sigmas = 3.0;
+    // ...and at most these, whatever sigmas the robot states: about how far the search
+    // reaches, so that a robot claiming to know nothing is not taken as agreeing.
+    double max_tolerance_m = 0.6;
+    double max_tolerance_rad = 0.3;
     // The lattice of starts: the pose, and each combination of -1, 0, +1 steps in x, y and
     // theta, nearest first.
     double search_step_m = 0.3;

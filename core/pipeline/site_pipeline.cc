@@ -85,7 +85,7 @@ absl::StatusOr<FrameResult> SitePipeline::ProcessFrame(const SensorFrame& frame,
   }
   auto [perception_it, first_frame] = perception_.try_emplace(frame.session_id, options_);
   SessionPerception& perception = perception_it->second;
-  if (first_frame) StartPerception(frame.session_id, perception);
+  if (first_frame) StartPerception(frame.session_id, perception, &frame);
   {
     StageTimer timer(stage_times_, PipelineStage::kDistanceField);
     distance_field_.Update(static_map_.grid());
@@ -159,12 +159,17 @@ bool SitePipeline::DueToExtendMap(const SessionPerception& perception, const Pos
          timestamp - perception.last_mapped_time >= options_.localised_map_every_s;
 }
 
-void SitePipeline::StartPerception(const std::string& session_id, SessionPerception& perception) {
+void SitePipeline::StartPerception(const std::string& session_id, SessionPerception& perception,
+                                   const SensorFrame* first) {
+  const bool gives_pose = first != nullptr && first->map_pose;
   auto known = sessions_.find(session_id);
   if (known == sessions_.end()) {
     // A session that begins on an empty map defines the map frame (thesis 3.4.2); any
-    // other is localised in the static map before it may change it.
-    perception.defines_map_frame = static_map_.grid().TileCount() == 0;
+    // other is localised in the static map before it may change it. A camera-only frame
+    // without a pose has nothing to define it with.
+    const bool placeable = first != nullptr && (first->scan || gives_pose);
+    perception.defines_map_frame = static_map_.grid().TileCount() == 0 && placeable;
+    perception.poses_define_map = perception.defines_map_frame && gives_pose;
     return;
   }
   // A session seen before (the server restarted, its stream was cut, or its state was
@@ -172,6 +177,8 @@ void SitePipeline::StartPerception(const std::string& session_id, SessionPercept
   // role, a placed one starts from its last placement.
   const SessionRecord& record = known->second;
   perception.defines_map_frame = record.defines_map_frame;
+  // Not stored: a defining session resumed with a pose is taken to have given poses all along.
+  perception.poses_define_map = record.defines_map_frame && gives_pose;
   if (record.placed && record.tracking) {
     perception.localiser.ResumeTracking(record.map_from_odom);
   } else if (record.placed) {
@@ -228,6 +235,9 @@ absl::Status SitePipeline::CheckMapExtent(const SensorFrame& frame) const {
   if (it == perception_.end()) {
     if (static_map_.grid().TileCount() != 0) return absl::OkStatus();
     return static_map_.CheckExtent(frame.odometry, *frame.scan, "odometry");
+  }
+  if (const std::optional<Pose2>& given = it->second.robot_map_from_odom) {
+    return static_map_.CheckExtent(*given * frame.odometry, *frame.scan, "odometry");  // placed from it
   }
   const Localiser::Estimate& estimate = it->second.localiser.estimate();
   if (!it->second.defines_map_frame && !estimate.localised) return absl::OkStatus();
@@ -404,7 +414,8 @@ void SitePipeline::BookSession(SessionPerception& perception, const SensorFrame&
   session.last_timestamp = frame.timestamp;
   session.last_frame_at = now;
   session.defines_map_frame = perception.defines_map_frame;
-  session.tracking = result.placement != Placement::kNotLocalised;
+  // A pose the scan contradicts or cannot confirm is no placement to resume from.
+  session.tracking = Perceives(result);
   if (session.tracking) {
     session.placed = true;
     session.map_from_odom = result.map_from_robot * frame.odometry.Inverse();
@@ -435,7 +446,7 @@ FrameResult SitePipeline::EndSessionTracks(const std::string& session_id, double
   LearnEndedTracks(perception, session_id, std::move(ended), now, result);
   if (result.replayed) {
     perception = SessionPerception(options_);
-    StartPerception(session_id, perception);
+    StartPerception(session_id, perception, nullptr);
   } else if (session != sessions_.end()) {
     // Nothing open is left to rebuild after a restart: the tracks were learned now.
     session->second.replay_from = session->second.last_sequence + 1;

@@ -319,6 +319,10 @@ class SitePipeline {
     Localiser localiser;
     TrackModeller modeller;
     bool defines_map_frame = false;
+    // The defining session's first frame gave the robot's pose: its poses make the map,
+    // and are not checked against it (a session that began on its odometry and gives
+    // poses later is checked).
+    bool poses_define_map = false;
     double last_rgbd_time = -std::numeric_limits<double>::infinity();  // robot clock
     // Frames up to this one (the session's last stored when this state began) may be
     // replayed to rebuild the tracks a restart lost; 0: none.
@@ -393,7 +397,9 @@ class SitePipeline {
   void BookSession(SessionPerception& perception, const SensorFrame& frame, const FrameResult& result, double now);
   // A session's first frame since the pipeline was made (or since a cut replay reset its
   // state): its role, starting placement and the frames it may replay.
-  void StartPerception(const std::string& session_id, SessionPerception& perception);
+  // `first`: the frame that begins it, if any (a cut replay restarts the state without
+  // one); a frame with neither a scan nor a pose cannot define a map frame on an empty site.
+  void StartPerception(const std::string& session_id, SessionPerception& perception, const SensorFrame* first);
   void RecogniseLiveTracks(const SessionPerception& perception, const std::vector<uint64_t>& updated,
                            FrameResult& result) const;
   LearnedTrack LearnTrack(const Track& track, const TrackModel& model, const Standing& standing,

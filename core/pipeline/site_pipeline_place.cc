@@ -21,14 +21,19 @@ void SitePipeline::Place(SessionPerception& perception, const SensorFrame& frame
 void SitePipeline::PlaceAtRobotPose(SessionPerception& perception, const SensorFrame& frame, FrameResult& result) {
   result.map_from_robot = frame.map_pose->map_from_robot;
   result.placement = Placement::kRobotPose;
-  perception.robot_map_from_odom = result.map_from_robot * frame.odometry.Inverse();
-  if (perception.defines_map_frame) {
+  if (perception.defines_map_frame && perception.poses_define_map) {
     result.confidence = 1.0;  // its poses make the map
-    return;
-  }
-  if (!frame.scan) return;  // unchecked, confidence 0: nothing saw the map
-  result.robot_pose = robot_pose_check_.Check(*frame.scan, *frame.map_pose, distance_field_);
-  result.confidence = result.robot_pose.score;
+  } else if (frame.scan) {
+    result.robot_pose = robot_pose_check_.Check(*frame.scan, *frame.map_pose, distance_field_);
+    result.confidence = result.robot_pose.score;
+    if (result.robot_pose.agreement == RobotPoseAgreement::kAgrees) {
+      // Within the tolerance, where the scan fits is the better of the two.
+      result.map_from_robot = result.robot_pose.scan_fits;
+      result.confidence = result.robot_pose.fit_score;
+    }
+  }  // else unchecked, confidence 0: nothing saw the map
+  // Only a pose the scan does not contradict places the frames that come without one.
+  if (Perceives(result)) perception.robot_map_from_odom = result.map_from_robot * frame.odometry.Inverse();
 }
 
 void SitePipeline::PlaceByOdometry(SessionPerception& perception, const SensorFrame& frame, FrameResult& result) {

@@ -124,7 +124,11 @@ absl::Status ValidateRgbd(const RgbdImage& rgbd, const FrameLimits& limits) {
 }
 
 absl::Status ValidateMapPose(const RobotMapPose& map_pose, const FrameLimits& limits) {
-  if (auto s = CheckPose("map_pose.pose", map_pose.map_from_robot, limits.max_abs_coordinate_m); !s.ok()) return s;
+  const Pose2& p = map_pose.map_from_robot;
+  if (std::isnan(p.x) && std::isnan(p.y) && std::isnan(p.theta)) {
+    return Invalid("map_pose.pose", "is missing (or all NaN); a map_pose needs the pose it gives");
+  }
+  if (auto s = CheckPose("map_pose.pose", p, limits.max_abs_coordinate_m); !s.ok()) return s;
   for (auto [name, sigma] : {std::pair{"map_pose.sigma_xy", map_pose.sigma_xy_m},
                              {"map_pose.sigma_theta", map_pose.sigma_theta_rad}}) {
     if (auto s = CheckFinite(name, sigma); !s.ok()) return s;

@@ -290,7 +290,13 @@ absl::StatusOr<SensorFrame> PcdFrameReader::Read(const std::string& path) {
   frame.robot_id = "pcd";
   frame.sequence = next_;
   frame.timestamp = FrameTime(path);
-  if (options_.with_scan) frame.scan = ScanFromImage(*image, options_);
+  if (options_.with_scan) {
+    frame.scan = ScanFromImage(*image, options_);
+  } else {
+    // Without a scan the service cannot place the frame itself: the robot says it stands
+    // at the map's origin, as its odometry does.
+    frame.map_pose = RobotMapPose{};
+  }
   frame.rgbd = std::move(*image);
   return frame;
 }

@@ -29,8 +29,9 @@ struct PcdReplayOptions {
   // one cloud is then a camera track of `repeat` views (the service learns tracks of 5
   // views or more). The repeats' names' times are past, so they take frame_interval_s.
   int repeat = 1;
-  // False: frames carry no scan (a robot with only a depth camera), and on a site no
-  // laser has mapped everything the camera segments off the floor and walls is a thing.
+  // False: frames carry no scan (a robot with only a depth camera) but the robot's pose,
+  // the map's origin; on a site no laser has mapped, everything the camera segments off
+  // the floor and walls is a thing.
   bool with_scan = true;
   // A directory of more files than this is refused before any is read.
   std::size_t max_files = 100'000;

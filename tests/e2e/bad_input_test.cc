@@ -210,8 +210,17 @@ TEST_F(BadInputTest, ARobotsOwnPoseThatIsNotANumber) {
   ExpectMapUnchangedByRejections();
 }
 
+TEST_F(BadInputTest, ARobotsOwnPoseWithoutItsPose) {
+  ExpectRejected(Broken([](auto& f) { f.mutable_map_pose()->set_sigma_xy(0.1); }), grpc::StatusCode::INVALID_ARGUMENT,
+                 "map_pose.pose is missing");
+  ExpectMapUnchangedByRejections();
+}
+
 TEST_F(BadInputTest, ARobotsOwnPoseWithANegativeSigma) {
-  ExpectRejected(Broken([](auto& f) { f.mutable_map_pose()->set_sigma_theta(-1.0); }),
+  ExpectRejected(Broken([](auto& f) {
+                   f.mutable_map_pose()->mutable_pose()->set_x(1.0);
+                   f.mutable_map_pose()->set_sigma_theta(-1.0);
+                 }),
                  grpc::StatusCode::INVALID_ARGUMENT, "map_pose.sigma_theta is -1; a standard deviation must be >= 0");
   ExpectMapUnchangedByRejections();
 }

@@ -83,7 +83,8 @@ TEST(SitePipelinePlace, ARobotThatGivesItsPoseIsPlacedThereAtOnceAndCheckedAgain
       }
       ++given;
       ASSERT_EQ(result->placement, Placement::kRobotPose);
-      EXPECT_TRUE(Within(result->map_from_robot, frame.map_pose->map_from_robot, 1e-9, 1e-9));
+      // Where the robot says, or where its scan fits within the tolerance of it.
+      EXPECT_TRUE(Within(result->map_from_robot, frame.map_pose->map_from_robot, 0.2, 5 * kDegree));
       agrees += result->robot_pose.agreement == RobotPoseAgreement::kAgrees;
       detections += static_cast<int>(result->detections.size());
     }
@@ -119,6 +120,23 @@ TEST(SitePipelinePlace, APoseTheScanContradictsIsReportedAndChangesNothing) {
     detections += static_cast<int>(result->detections.size());
     unchanged += pipeline.grid().ObservedCellCount() == cells;
     fits_near_truth += Within(result->robot_pose.scan_fits, f.truth.robot_pose, 0.2, 3 * kDegree);
+  }
+  // The contradicted poses are no placement: frames with neither a scan nor a pose after
+  // them are not placed either.
+  for (std::size_t i = 0; i < 10; ++i) {
+    SensorFrame blind = day_two.back().frame;
+    blind.sequence += i + 1;
+    blind.timestamp += 0.1 * static_cast<double>(i + 1);
+    blind.scan.reset();
+    blind.map_pose.reset();
+    blind.rgbd = RgbdImage{};  // a frame needs one of the three
+    blind.rgbd->width = blind.rgbd->height = 1;
+    blind.rgbd->depth_le16.assign(2, 0);
+    blind.rgbd->rgb.assign(3, 0);
+    blind.rgbd->fx = blind.rgbd->fy = 1.0;
+    absl::StatusOr<FrameResult> result = pipeline.ProcessFrame(blind, blind.timestamp);
+    ASSERT_TRUE(result.ok()) << result.status();
+    EXPECT_EQ(result->placement, Placement::kNotLocalised);
   }
   std::cout << disagrees << " of " << day_two.size() << " frames half a metre off disagreed, " << fits_near_truth
             << " of them found within 0.2 m and 3 degrees of the truth\n";
