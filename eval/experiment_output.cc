@@ -136,6 +136,20 @@ cv::Mat DrawCurves(const Curves& curves) {
 
 }  // namespace
 
+void AddMinMeanMax(const std::string& prefix, const std::vector<double>& values,
+                   std::map<std::string, double>& headline) {
+  if (values.empty()) return;
+  double low = 1e300, high = -1e300, sum = 0;
+  for (double v : values) {
+    low = std::min(low, v);
+    high = std::max(high, v);
+    sum += v;
+  }
+  headline[prefix + "_min"] = low;
+  headline[prefix + "_mean"] = sum / static_cast<double>(values.size());
+  headline[prefix + "_max"] = high;
+}
+
 absl::Status WriteExperiment(const ExperimentOutput& output, const std::string& folder) {
   if (absl::Status s = WriteCsv(output.table, absl::StrCat(folder, "/", output.name, ".csv")); !s.ok()) return s;
   int figure = 0;

@@ -60,6 +60,13 @@ struct ExperimentOutput {
   std::map<std::string, double> headline;
 };
 
+// part / whole, 0 when whole is 0.
+inline double Share(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
+
+// headline[prefix + "_min"], "_mean" and "_max" of the values (one per seed); none when empty.
+void AddMinMeanMax(const std::string& prefix, const std::vector<double>& values,
+                   std::map<std::string, double>& headline);
+
 // Writes the CSV and the PNG figures of `output` into `folder`.
 absl::Status WriteExperiment(const ExperimentOutput& output, const std::string& folder);
 

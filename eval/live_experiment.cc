@@ -481,19 +481,11 @@ absl::StatusOr<SeedResult> RunSeed(const LiveOptions& options, uint64_t seed,
   return result;
 }
 
-double Share(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
-
 void Summarise(const std::vector<SeedResult>& seeds, ExperimentOutput& out) {
   auto minmean = [&](const std::string& name, const std::function<double(const SeedResult&)>& value) {
-    double low = 1e300, high = -1e300, sum = 0;
-    for (const SeedResult& s : seeds) {
-      low = std::min(low, value(s));
-      high = std::max(high, value(s));
-      sum += value(s);
-    }
-    out.headline["live_" + name + "_min"] = low;
-    out.headline["live_" + name + "_mean"] = sum / seeds.size();
-    out.headline["live_" + name + "_max"] = high;
+    std::vector<double> values;
+    for (const SeedResult& s : seeds) values.push_back(value(s));
+    AddMinMeanMax("live_" + name, values, out.headline);
   };
   minmean("learned_per_distinct", [](const SeedResult& s) { return Share(s.counts.learned, s.counts.distinct); });
   minmean("corrupted_share", [](const SeedResult& s) { return Share(s.counts.corrupted, s.counts.learned); });

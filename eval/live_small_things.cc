@@ -47,12 +47,6 @@ SmallThingScores ScoreSmallThings(const std::set<int32_t>& small, const std::vec
   return scores;
 }
 
-namespace {
-
-double Share(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
-
-}  // namespace
-
 ExperimentOutput SmallThingsOutput(const std::vector<std::pair<uint64_t, SmallThingScores>>& seeds) {
   ExperimentOutput out;
   out.name = "live_small";
@@ -67,15 +61,9 @@ ExperimentOutput SmallThingsOutput(const std::vector<std::pair<uint64_t, SmallTh
                               absl::StrCat(s.where_is_within), absl::StrCat(s.on_its_surface)});
   }
   auto minmean = [&](const std::string& name, const std::function<double(const SmallThingScores&)>& value) {
-    double low = 1e300, high = -1e300, sum = 0;
-    for (const auto& [seed, s] : seeds) {
-      low = std::min(low, value(s));
-      high = std::max(high, value(s));
-      sum += value(s);
-    }
-    out.headline["live_small_" + name + "_min"] = low;
-    out.headline["live_small_" + name + "_mean"] = sum / static_cast<double>(seeds.size());
-    out.headline["live_small_" + name + "_max"] = high;
+    std::vector<double> values;
+    for (const auto& [seed, s] : seeds) values.push_back(value(s));
+    AddMinMeanMax("live_small_" + name, values, out.headline);
   };
   minmean("seen_share", [](const SmallThingScores& s) { return Share(s.counts.distinct, s.things); });
   minmean("objects_per_seen", [](const SmallThingScores& s) { return Share(s.counts.learned, s.counts.distinct); });

@@ -92,7 +92,6 @@ absl::StatusOr<Score> RunCase(const Case& c, const LocalisationOptions& o) {
   return score;
 }
 
-double Share(int part, int whole) { return whole > 0 ? static_cast<double>(part) / whole : 0.0; }
 std::string Fixed(double v, int digits = 3) { return absl::StrFormat("%.*f", digits, v); }
 
 std::string KindName(CaseKind kind) {

@@ -35,8 +35,7 @@ void RgbdWorker::DescribePending(Shared& shared, std::unique_lock<std::mutex>& l
 bool RgbdWorker::Submit(Job job) {
   std::unique_lock<std::mutex> lock(shared_->mutex);
   if (options_.pool == nullptr) {
-    shared_->pending.push_back(std::move(job));
-    DescribePending(*shared_, lock);
+    DescribeHere(std::move(job), lock);
     return true;
   }
   if (shared_->pending.size() >= options_.max_pending) {
@@ -44,8 +43,7 @@ bool RgbdWorker::Submit(Job job) {
       ++shared_->dropped;
       return false;
     }
-    shared_->pending.push_back(std::move(job));
-    DescribePending(*shared_, lock);
+    DescribeHere(std::move(job), lock);
     return true;
   }
   shared_->pending.push_back(std::move(job));
@@ -62,6 +60,10 @@ bool RgbdWorker::Submit(Job job) {
 
 void RgbdWorker::Describe(Job job) {
   std::unique_lock<std::mutex> lock(shared_->mutex);
+  DescribeHere(std::move(job), lock);
+}
+
+void RgbdWorker::DescribeHere(Job job, std::unique_lock<std::mutex>& lock) {
   shared_->pending.push_back(std::move(job));
   DescribePending(*shared_, lock);
 }

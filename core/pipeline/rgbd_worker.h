@@ -89,6 +89,8 @@ class RgbdWorker {
   };
   // Describes queued frames until none is left (or the worker is going).
   static void DescribePending(Shared& shared, std::unique_lock<std::mutex>& lock);
+  // Queues `job` and describes the queue on the calling thread (`lock` held on entry).
+  void DescribeHere(Job job, std::unique_lock<std::mutex>& lock);
 
   const Options options_;
   const std::shared_ptr<Shared> shared_;

@@ -251,15 +251,13 @@ bool SitePipeline::KnownFree(const Eigen::Vector2d& point) const {
 }
 
 bool SitePipeline::MostlyOnKnownFree(const std::vector<Eigen::Vector2d>& points) const {
-  const auto on_free = std::count_if(points.begin(), points.end(), [this](const Eigen::Vector2d& p) { return KnownFree(p); });
-  return static_cast<double>(on_free) >= options_.segment_min_free_share * static_cast<double>(points.size());
+  return MostlyOffTheMap(points, /*with_laser=*/true);
 }
 
 bool SitePipeline::MostlyOffTheMap(const std::vector<Eigen::Vector2d>& points, bool with_laser) const {
-  if (with_laser) return MostlyOnKnownFree(points);
   const OccupancyGrid& grid = static_map_.grid();
   const auto off = std::count_if(points.begin(), points.end(), [&](const Eigen::Vector2d& p) {
-    return KnownFree(p) || grid.State(grid.CellOf(p)) == CellState::kUnknown;
+    return KnownFree(p) || (!with_laser && grid.State(grid.CellOf(p)) == CellState::kUnknown);
   });
   return static_cast<double>(off) >= options_.segment_min_free_share * static_cast<double>(points.size());
 }
